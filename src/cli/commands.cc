@@ -1,0 +1,42 @@
+#include "cli/commands.h"
+
+#include <map>
+
+namespace hrlq::cli {
+namespace {
+std::vector<std::pair<CLI::App*, Runner>>& Table() {
+  static std::vector<std::pair<CLI::App*, Runner>> t;
+  return t;
+}
+}  // namespace
+
+void AddRunner(CLI::App* sub, Runner run) { Table().emplace_back(sub, std::move(run)); }
+
+// Weak defaults so that subcommands can land one at a time.
+__attribute__((weak)) void RegisterSim(CLI::App&) {}
+__attribute__((weak)) void RegisterPath(CLI::App&) {}
+__attribute__((weak)) void RegisterPolicy(CLI::App&) {}
+__attribute__((weak)) void RegisterEval(CLI::App&) {}
+__attribute__((weak)) void RegisterTrain(CLI::App&) {}
+__attribute__((weak)) void RegisterBatch(CLI::App&) {}
+
+void RegisterAll(CLI::App& app) {
+  RegisterSim(app);
+  RegisterPath(app);
+  RegisterPolicy(app);
+  RegisterEval(app);
+  RegisterTrain(app);
+  RegisterBatch(app);
+}
+
+int RunSelected(CLI::App& /*app*/) {
+  for (auto& [sub, run] : Table()) {
+    if (sub->parsed()) {
+      // Nested subcommands (e.g. "path check") register the innermost app.
+      return run();
+    }
+  }
+  return 0;
+}
+
+}  // namespace hrlq::cli

@@ -1,0 +1,26 @@
+#pragma once
+// Registration of hrl's subcommands. Each subcommand file defines one
+// Register<Name>(CLI::App&) that adds its subcommand and sets a callback in
+// the Runner table; main() runs the selected one.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <vector>
+
+namespace hrlq::cli {
+
+using Runner = std::function<int()>;
+
+// Adds a subcommand's runner; called by Register* functions.
+void AddRunner(CLI::App* sub, Runner run);
+
+void RegisterSim(CLI::App& app);
+void RegisterPath(CLI::App& app);
+void RegisterPolicy(CLI::App& app);
+void RegisterEval(CLI::App& app);
+void RegisterTrain(CLI::App& app);
+void RegisterBatch(CLI::App& app);
+
+void RegisterAll(CLI::App& app);
+int RunSelected(CLI::App& app);
+
+}  // namespace hrlq::cli

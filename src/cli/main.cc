@@ -1,0 +1,32 @@
+// hrl: the suite's single command-line program. Subcommands are thin: parse
+// flags, build options, call the library, report. Each lives in its own file
+// and registers itself in commands.h.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "cli/commands.h"
+#include "core/error.h"
+#include "hrlq/version.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"hrl: hierarchical RL for quadruped locomotion (Minitaur, PMTG, ARS)"};
+  app.set_version_flag("--version", std::string(hrlq::kVersion) + " (" + hrlq::kGitDescribe + ")");
+  app.require_subcommand(1);
+  hrlq::cli::RegisterAll(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : hrlq::kExitInputError;
+  }
+  try {
+    return hrlq::cli::RunSelected(app);
+  } catch (const hrlq::InputError& e) {
+    std::fprintf(stderr, "hrl: error: %s\n", e.what());
+    return hrlq::kExitInputError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hrl: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,112 @@
+#include "core/csv.h"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+namespace hrlq {
+
+std::string FormatDouble(double v) { return fmt::format("{}", v); }
+
+CsvWriter::CsvWriter(std::ostream& out, std::vector<std::string> header)
+    : out_(out), header_(std::move(header)) {
+  for (size_t i = 0; i < header_.size(); ++i) out_ << (i ? "," : "") << header_[i];
+  out_ << '\n';
+}
+
+void CsvWriter::Row(std::span<const double> values) {
+  HRLQ_CHECK(values.size() == header_.size(), "CSV row width differs from header");
+  std::string line;
+  line.reserve(values.size() * 12);
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (i) line.push_back(',');
+    fmt::format_to(std::back_inserter(line), "{}", values[i]);
+  }
+  line.push_back('\n');
+  out_ << line;
+}
+
+size_t CsvTable::Column(const std::string& name) const {
+  for (size_t i = 0; i < header.size(); ++i)
+    if (header[i] == name) return i;
+  throw InputError(source, 1, name, "missing column");
+}
+
+bool CsvTable::HasColumn(const std::string& name) const {
+  for (const auto& h : header)
+    if (h == name) return true;
+  return false;
+}
+
+namespace {
+std::string Trim(std::string s) {
+  const char* ws = " \t\r";
+  s.erase(0, s.find_first_not_of(ws));
+  s.erase(s.find_last_not_of(ws) + 1);
+  return s;
+}
+std::vector<std::string> SplitComma(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream ss(line);
+  while (std::getline(ss, cell, ',')) out.push_back(Trim(cell));
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
+}
+}  // namespace
+
+CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
+                         const std::vector<std::string>& required) {
+  CsvTable t;
+  t.source = source;
+  std::istringstream in(text);
+  std::string line;
+  int lineno = 0;
+  bool have_header = false;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (Trim(line).empty() || Trim(line)[0] == '#') continue;
+    auto cells = SplitComma(line);
+    if (!have_header) {
+      t.header = cells;
+      for (size_t i = 0; i < cells.size(); ++i) {
+        if (cells[i].empty()) throw InputError(source, lineno, "", "empty column name in header");
+        for (size_t j = 0; j < i; ++j)
+          if (cells[j] == cells[i]) throw InputError(source, lineno, cells[i], "duplicate column");
+      }
+      have_header = true;
+      continue;
+    }
+    if (cells.size() != t.header.size())
+      throw InputError(source, lineno, "",
+                       fmt::format("expected {} cells, found {}", t.header.size(), cells.size()));
+    std::vector<double> row(cells.size());
+    for (size_t i = 0; i < cells.size(); ++i) {
+      const std::string& c = cells[i];
+      double v = 0;
+      auto [ptr, ec] = std::from_chars(c.data(), c.data() + c.size(), v);
+      if (c.empty() || ec != std::errc() || ptr != c.data() + c.size())
+        throw InputError(source, lineno, t.header[i], "not a number: '" + c + "'");
+      if (!std::isfinite(v)) throw InputError(source, lineno, t.header[i], "not finite: " + c);
+      row[i] = v;
+    }
+    t.rows.push_back(std::move(row));
+    t.line_of_row.push_back(lineno);
+  }
+  if (!have_header) throw InputError(source, 0, "", "empty file: no header row");
+  for (const auto& r : required) t.Column(r);
+  return t;
+}
+
+CsvTable ReadNumericCsv(const std::filesystem::path& path,
+                        const std::vector<std::string>& required) {
+  return ParseNumericCsv(ReadFileOrThrow(path), path.string(), required);
+}
+
+}  // namespace hrlq

@@ -1,0 +1,50 @@
+#pragma once
+// CSV in and out. One header row, one observation per row, SI units.
+//
+// Numbers are written in the shortest form that reads back to the same double
+// (fmt's "{}"), so a CSV round trip is bit-exact and two runs can be compared
+// with cmp.
+#include <filesystem>
+#include <ostream>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace hrlq {
+
+class CsvWriter {
+ public:
+  CsvWriter(std::ostream& out, std::vector<std::string> header);
+  void Row(std::span<const double> values);
+  // A row with a leading non-numeric field (e.g. a method name) is written by
+  // the caller directly; this class is for purely numeric tables.
+  size_t columns() const { return header_.size(); }
+
+ private:
+  std::ostream& out_;
+  std::vector<std::string> header_;
+};
+
+// A numeric CSV table read from a file. Every cell must parse as a finite
+// number; errors name the file, the line and the column.
+struct CsvTable {
+  std::string source;                      // file name, for error messages
+  std::vector<std::string> header;         // column names
+  std::vector<std::vector<double>> rows;   // rows x columns
+  std::vector<int> line_of_row;            // 1-based file line of each row
+
+  // Index of a column; throws InputError naming the file if absent.
+  size_t Column(const std::string& name) const;
+  bool HasColumn(const std::string& name) const;
+};
+
+// Reads a numeric CSV. `required` columns must exist; other columns are read too
+// and must be numeric unless listed in `ignore_non_numeric` (then skipped, NaN).
+CsvTable ReadNumericCsv(const std::filesystem::path& path,
+                        const std::vector<std::string>& required = {});
+CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
+                         const std::vector<std::string>& required = {});
+
+std::string FormatDouble(double v);
+
+}  // namespace hrlq

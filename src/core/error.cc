@@ -1,0 +1,35 @@
+#include "core/error.h"
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace hrlq {
+namespace {
+std::string FormatInputError(const std::string& source, int line, const std::string& field,
+                             const std::string& problem) {
+  std::string s = source;
+  if (line > 0) s += ":" + std::to_string(line);
+  s += ": ";
+  if (!field.empty()) s += field + ": ";
+  s += problem;
+  // Keep it one line whatever the caller passed.
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  return s;
+}
+}  // namespace
+
+InputError::InputError(std::string source, int line, std::string field, std::string problem)
+    : std::runtime_error(FormatInputError(source, line, field, problem)),
+      source_(std::move(source)),
+      line_(line),
+      field_(std::move(field)),
+      problem_(std::move(problem)) {}
+
+void CheckFailed(const char* expr, const char* file, int line, const std::string& msg) {
+  std::fprintf(stderr, "hrlq: internal check failed at %s:%d: %s: %s\n", file, line, expr,
+               msg.c_str());
+  std::abort();
+}
+
+}  // namespace hrlq

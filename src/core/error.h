@@ -1,0 +1,40 @@
+#pragma once
+// Errors in user input (files, configs, flags) versus programmer errors.
+//
+// An InputError is what a user sees: one line naming the source (file or flag),
+// where in it (line, field) and what is wrong. The CLI prints it and exits with
+// status kExitInputError. Programmer errors use HRLQ_CHECK, which aborts.
+#include <stdexcept>
+#include <string>
+
+namespace hrlq {
+
+inline constexpr int kExitInputError = 2;
+
+class InputError : public std::runtime_error {
+ public:
+  // source: file path or flag name; line: 1-based, 0 if not applicable;
+  // field: the key or column at fault, empty if none.
+  InputError(std::string source, int line, std::string field, std::string problem);
+
+  const std::string& source() const { return source_; }
+  int line() const { return line_; }
+  const std::string& field() const { return field_; }
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string source_;
+  int line_;
+  std::string field_;
+  std::string problem_;
+};
+
+[[noreturn]] void CheckFailed(const char* expr, const char* file, int line, const std::string& msg);
+
+}  // namespace hrlq
+
+// Programmer-error check, active in every build type.
+#define HRLQ_CHECK(cond, msg)                                   \
+  do {                                                          \
+    if (!(cond)) ::hrlq::CheckFailed(#cond, __FILE__, __LINE__, (msg)); \
+  } while (0)

@@ -1,0 +1,50 @@
+#pragma once
+// What a search method optimises: a black-box episode return of a flat
+// parameter vector. ARS (src/learn/ars.h) sees only this interface; the
+// locomotion problems (flat, expert, latent hierarchical; src/learn/
+// locomotion_problem.h) and the test problems (quadratic, linear-quadratic
+// regulator) implement it.
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "core/running_stats.h"
+
+namespace hrlq {
+
+// Observation normalisation handed to a rollout (ARS V2): the policy computes
+// (o - mean) / std elementwise. All normalised inputs of a policy are
+// concatenated in one vector of ObsStatsDim() entries. For V1 the problem gets
+// mean 0 and std 1.
+struct ObsNormalisation {
+  Eigen::VectorXd mean;  // ObsStatsDim()
+  Eigen::VectorXd std;   // ObsStatsDim(), > 0
+};
+
+struct EpisodeOutcome {
+  double episode_return = 0;  // sum of rewards
+  int64_t env_steps = 0;      // low-level steps taken
+  // Raw (unnormalised) observations visited, when requested (ARS V2 updates
+  // its normaliser from the perturbed rollouts).
+  RunningStats obs_stats;
+  // Task-specific extras, e.g. the fraction of the path completed in [0, 1].
+  double progress = 0;
+  bool success = false;
+};
+
+class Problem {
+ public:
+  virtual ~Problem() = default;
+  // Length of the parameter vector.
+  virtual int Dim() const = 0;
+  // Length of the concatenated observation vector that V2 normalises (0 if none).
+  virtual int ObsStatsDim() const = 0;
+  // Which parameters the search may change (1) and which it must keep (0);
+  // e.g. a transferred low-level is frozen. Default: all free.
+  virtual Eigen::VectorXd FreeMask() const { return Eigen::VectorXd::Ones(Dim()); }
+  // Runs one episode. Must be safe to call concurrently from many threads on
+  // the same object, and deterministic in (params, norm, seed).
+  virtual EpisodeOutcome Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm,
+                                  uint64_t episode_seed, bool collect_obs_stats) const = 0;
+};
+
+}  // namespace hrlq

@@ -1,0 +1,102 @@
+#pragma once
+// Options of the simulation: physics, actuation, sensing and timing. Plain
+// structs with documented defaults and IsValid(), in the Ceres style. The
+// defaults are the project's chosen settings (see bench/README.md, fidelity
+// study); Preset() gives the named alternatives.
+#include <string>
+#include <vector>
+
+#include "sim/robot_model.h"
+
+namespace hrlq {
+
+struct PhysicsOptions {
+  // Physics step, s. Smaller is more accurate and proportionally slower.
+  double time_step_s = 0.002;
+  // Upper bound on sequential-impulse iterations per step (the solver stops
+  // early once the residual falls below residual_threshold). Below about 30
+  // the knee loops open by millimetres; see the fidelity study.
+  int solver_iterations = 60;
+  // Early-exit threshold on the solver's least-squares residual (pybullet: 1e-7).
+  double residual_threshold = 1e-7;
+  // Solver constants as pybullet's physics server sets them.
+  double erp2 = 0.08;            // contact/joint error reduction
+  double friction_erp = 0.2;
+  double linear_slop = 1e-5;     // m
+  double warmstarting_factor = 0.1;
+  bool warmstarting = true;
+  double gravity_mps2 = 10.0;    // magnitude, along -z (pybullet env uses 10)
+  // Multibody velocity damping (pybullet's default 0.04; the reactive
+  // Minitaur environment removes it).
+  double body_damping = 0.0;
+  // Maximum impulse of each knee loop-closure constraint (pybullet: 500).
+  double loop_max_impulse = 500.0;
+  // Ground.
+  double ground_friction = 1.0;     // combined with the feet's 1.0 by product
+  double ground_restitution = 0.0;  // combined with the robot's by product
+  // Use the URDF's soft contact (stiffness 1e4 N/m, damping 10 N s/m on the
+  // lower legs) rather than rigid contact.
+  bool soft_contact = true;
+
+  bool IsValid(std::string* error) const;
+};
+
+// The public environment's "accurate" DC motor model, in position mode.
+struct MotorOptions {
+  double kp = 1.0;                    // PWM per rad
+  double kd = 0.015;                  // PWM per rad/s
+  double voltage_v = 16.0;            // supply
+  double resistance_ohm = 0.186;
+  double torque_constant_nm_per_a = 0.0954;  // also the back-EMF constant, V s/rad
+  double viscous_damping = 0.0;       // V s/rad, added to the back-EMF term
+  double voltage_clip_v = 50.0;       // net voltage clipped by the controller's diodes
+  double observed_torque_limit_nm = 5.7;
+  // Empirical current -> torque magnitude table (linear interpolation, held
+  // at the last value).
+  std::vector<double> current_table_a = {0, 10, 20, 30, 40, 50, 60};
+  std::vector<double> torque_table_nm = {0, 1, 1.9, 2.45, 3.0, 3.25, 3.5};
+  double strength_ratio = 1.0;        // scales the actual torque (motor weakness)
+
+  bool IsValid(std::string* error) const;
+};
+
+struct SensorOptions {
+  // Latency of the angles and velocities the motor's PD loop sees, s.
+  double pd_latency_s = 0.003;
+  // Latency of everything the policy sees (IMU, motor angles), s.
+  double control_latency_s = 0.020;
+  // Gaussian noise standard deviations, added to the policy's observations.
+  double noise_motor_angle_rad = 0.0;
+  double noise_motor_velocity_radps = 0.0;
+  double noise_rpy_rad = 0.0;
+  double noise_rate_radps = 0.0;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct SimOptions {
+  ModelOptions model;
+  PhysicsOptions physics;
+  MotorOptions motor;
+  SensorOptions sensors;
+  // Low-level control period, s (the paper: 6 ms). Must be a whole number of
+  // physics steps.
+  double control_period_s = 0.006;
+  // Time spent holding the reset pose before t = 0, s, so that the robot has
+  // landed and settled when a rollout starts.
+  double settle_s = 0.5;
+
+  // Number of physics steps per control step; valid only when IsValid().
+  int substeps() const;
+  bool IsValid(std::string* error) const;
+
+  // Named settings:
+  //  "default"       the project's defaults (fastest within 5% of high_fidelity)
+  //  "high_fidelity" 1 ms step, 300 iterations, residual 1e-9, links as in the URDF
+  //  "pybullet"      as the public pybullet environment builds it: 26 links,
+  //                  2 ms step, 60 iterations, 10 ms control step
+  static SimOptions Preset(const std::string& name);
+  static std::vector<std::string> PresetNames();
+};
+
+}  // namespace hrlq
