@@ -28,8 +28,14 @@ bool PhysicsOptions::IsValid(std::string* e) const {
   if (!(Finite(linear_slop) && linear_slop >= 0)) return Fail(e, "physics.linear_slop: must be >= 0");
   if (!(Finite(warmstarting_factor) && warmstarting_factor >= 0 && warmstarting_factor <= 1))
     return Fail(e, "physics.warmstarting_factor: must be in [0, 1]");
+  if (!(Finite(articulated_warmstarting_factor) && articulated_warmstarting_factor >= 0 &&
+        articulated_warmstarting_factor <= 1))
+    return Fail(e, "physics.articulated_warmstarting_factor: must be in [0, 1]");
   if (!(Finite(gravity_mps2) && gravity_mps2 >= 0)) return Fail(e, "physics.gravity_mps2: must be >= 0");
   if (!(Finite(body_damping) && body_damping >= 0)) return Fail(e, "physics.body_damping: must be >= 0");
+  if (!(Finite(loop_erp) && loop_erp >= 0 && loop_erp <= 1)) return Fail(e, "physics.loop_erp: must be in [0, 1]");
+  if (loop_inner_iterations < 1 || loop_inner_iterations > 100)
+    return Fail(e, "physics.loop_inner_iterations: must be in [1, 100]");
   if (!(Finite(loop_max_impulse) && loop_max_impulse > 0))
     return Fail(e, "physics.loop_max_impulse: must be > 0");
   if (!(Finite(ground_friction) && ground_friction >= 0))
@@ -98,12 +104,16 @@ SimOptions SimOptions::Preset(const std::string& name) {
     o.physics.time_step_s = 0.001;
     o.physics.solver_iterations = 300;
     o.physics.residual_threshold = 1e-9;
+    o.physics.articulated_warmstarting_factor = 0;
+    o.physics.friction_anchors = false;
     o.model.merge_fixed_links = false;
     return o;
   }
   if (name == "pybullet") {
     o.physics.time_step_s = 0.002;
     o.physics.solver_iterations = 60;
+    o.physics.articulated_warmstarting_factor = 0;
+    o.physics.friction_anchors = false;
     o.model.merge_fixed_links = false;
     o.control_period_s = 0.010;
     o.motor.kd = 0.02;

@@ -16,7 +16,7 @@ struct PhysicsOptions {
   // Upper bound on sequential-impulse iterations per step (the solver stops
   // early once the residual falls below residual_threshold). Below about 30
   // the knee loops open by millimetres; see the fidelity study.
-  int solver_iterations = 60;
+  int solver_iterations = 20;
   // Early-exit threshold on the solver's least-squares residual (pybullet: 1e-7).
   double residual_threshold = 1e-7;
   // Solver constants as pybullet's physics server sets them.
@@ -25,10 +25,24 @@ struct PhysicsOptions {
   double linear_slop = 1e-5;     // m
   double warmstarting_factor = 0.1;
   bool warmstarting = true;
+  // Warm starting of multibody contact impulses (Bullet 3's
+  // SOLVER_USE_ARTICULATED_WARMSTARTING), 0 = off as in pybullet. It lets the
+  // solver converge in fewer iterations.
+  double articulated_warmstarting_factor = 0.85;
   double gravity_mps2 = 10.0;    // magnitude, along -z (pybullet env uses 10)
   // Multibody velocity damping (pybullet's default 0.04; the reactive
   // Minitaur environment removes it).
   double body_damping = 0.0;
+  // Friction anchors on the feet: the friction rows also correct the drift of
+  // the contact point (pybullet's changeDynamics(frictionAnchor=1); off by default).
+  bool friction_anchors = true;
+  // Error reduction of the non-contact constraints, i.e. the knee loop
+  // closures (Bullet's m_erp; pybullet leaves Bullet's 0.2).
+  double loop_erp = 0.2;
+  // Passes over the loop-closure constraints per solver iteration (Bullet's
+  // m_numNonContactInnerIterations; pybullet: 1). They are cheap next to the
+  // contacts, and more passes keep the loops closed with fewer iterations.
+  int loop_inner_iterations = 1;
   // Maximum impulse of each knee loop-closure constraint (pybullet: 500).
   double loop_max_impulse = 500.0;
   // Ground.
@@ -92,7 +106,9 @@ struct SimOptions {
 
   // Named settings:
   //  "default"       the project's defaults (fastest within 5% of high_fidelity)
-  //  "high_fidelity" 1 ms step, 300 iterations, residual 1e-9, links as in the URDF
+  //  "high_fidelity" 1 ms step, 300 iterations, residual 1e-9, links as in the
+  //                  URDF, solver as pybullet sets it (no contact warm start, no
+  //                  friction anchors)
   //  "pybullet"      as the public pybullet environment builds it: 26 links,
   //                  2 ms step, 60 iterations, 10 ms control step
   static SimOptions Preset(const std::string& name);

@@ -119,7 +119,15 @@ World::World(std::shared_ptr<const RobotModel> model, const PhysicsOptions& opti
   si.m_linearSlop = options_.linear_slop;
   si.m_warmstartingFactor = options_.warmstarting_factor;
   si.m_minimumSolverBatchSize = 0;
+  si.m_erp = options_.loop_erp;
+  si.m_numNonContactInnerIterations = options_.loop_inner_iterations;
   if (!options_.warmstarting) si.m_solverMode &= ~SOLVER_USE_WARMSTARTING;
+  // Warm starting of multibody contacts is a separate switch in Bullet 3
+  // (off by default, and off in pybullet).
+  if (options_.articulated_warmstarting_factor > 0) {
+    si.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
+    si.m_articulatedWarmstartingFactor = options_.articulated_warmstarting_factor;
+  }
 
   // Ground: a static plane z = 0.
   impl_->ground_shape = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0);
@@ -166,6 +174,8 @@ World::World(std::shared_ptr<const RobotModel> model, const PhysicsOptions& opti
     col->setRestitution(0);
     if (options_.soft_contact && b.contact.has_stiffness)
       col->setContactStiffnessAndDamping(b.contact.stiffness, b.contact.damping);
+    if (options_.friction_anchors && b.contact.present)
+      col->setCollisionFlags(col->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
     const int mask = b.touches_ground ? kGroundGroup : 0;
     w.addCollisionObject(col.get(), kRobotGroup, mask);
     if (i == 0)
@@ -310,6 +320,14 @@ int World::GroundContacts() const {
       if (m->getContactPoint(j).getDistance() <= 0) ++n;
   }
   return n;
+}
+
+int World::LastSolverIterations() const {
+  btAlignedObjectArray<btSolverAnalyticsData> islands;
+  impl_->world.getAnalyticsData(islands);
+  int most = 0;
+  for (int i = 0; i < islands.size(); ++i) most = std::max(most, islands[i].m_numIterationsUsed);
+  return most;
 }
 
 Eigen::Vector3d RollPitchYaw(const Eigen::Quaterniond& q) {

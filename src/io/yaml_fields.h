@@ -1,0 +1,86 @@
+#pragma once
+// Strict reading of YAML mappings into option structs: every key must be
+// known, every value of the right type and finite, and every error names the
+// file, the line and the dotted field path. Writing goes through the same
+// field list, so a resolved config can be saved next to a run's results and
+// read back (Drake's one-visitor idea).
+#include <yaml-cpp/yaml.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+
+namespace hrlq {
+
+// A visitor over a struct's fields. Read mode fills the fields from a YAML
+// mapping; write mode emits them.
+class YamlFields {
+ public:
+  // Reading from `node` (a mapping; may be null = all defaults).
+  YamlFields(const YAML::Node& node, std::string source, std::string prefix);
+  // Writing into `out`.
+  explicit YamlFields(YAML::Node* out);
+
+  void Field(const char* key, double* v);
+  void Field(const char* key, int* v);
+  void Field(const char* key, int64_t* v);
+  void Field(const char* key, uint64_t* v);
+  void Field(const char* key, bool* v);
+  void Field(const char* key, std::string* v);
+  void Field(const char* key, std::vector<double>* v);
+  void Field(const char* key, std::vector<int>* v);
+  void Field(const char* key, std::vector<std::string>* v);
+  // An enumeration stored as a string.
+  template <class E>
+  void Enum(const char* key, E* v, const std::vector<std::pair<std::string, E>>& names);
+  // A nested mapping handled by `visit`.
+  void Section(const char* key, const std::function<void(YamlFields&)>& visit);
+
+  // Reading: throws InputError for keys not visited. Call after all Field()s.
+  void Finish();
+
+  bool reading() const { return out_ == nullptr; }
+  const std::string& source() const { return source_; }
+  // Error helpers for validation done by the caller.
+  [[noreturn]] void Fail(const char* key, const std::string& problem) const;
+  int LineOf(const char* key) const;  // 1-based; the mapping's line if absent
+
+ private:
+  YAML::Node Get(const char* key);
+  std::string Path(const char* key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  YAML::Node node_;
+  YAML::Node* out_ = nullptr;
+  std::string source_;
+  std::string prefix_;
+  std::vector<std::string> seen_;
+};
+
+// One line for a YAML parse error: "file:line: YAML syntax error: ...".
+YAML::Node LoadYamlFile(const std::string& path);
+YAML::Node LoadYamlString(const std::string& text, const std::string& source);
+
+template <class E>
+void YamlFields::Enum(const char* key, E* v, const std::vector<std::pair<std::string, E>>& names) {
+  if (!reading()) {
+    for (const auto& [n, e] : names)
+      if (e == *v) (*out_)[key] = n;
+    return;
+  }
+  YAML::Node n = Get(key);
+  if (!n) return;
+  std::string s;
+  Field(key, &s);
+  std::string all;
+  for (const auto& [name, e] : names) {
+    if (name == s) {
+      *v = e;
+      return;
+    }
+    all += (all.empty() ? "" : ", ") + name;
+  }
+  Fail(key, "unknown value '" + s + "' (expected one of: " + all + ")");
+}
+
+}  // namespace hrlq
