@@ -36,6 +36,7 @@ TEST(SimOptions, ControlPeriodMustBeWholePhysicsSteps) {
 TEST(MinitaurSim, StandsStillAtTheResetPose) {
   SimOptions o;
   MinitaurSim sim(Model(o), o);
+  sim.Reset();
   const Eigen::Vector3d start = sim.TrueBase().position;
   double max_gap = 0;
   while (sim.time_s() < 5.0) {
@@ -55,6 +56,7 @@ TEST(MinitaurSim, StandsStillAtTheResetPose) {
 TEST(MinitaurSim, SineGaitWalksForward) {
   SimOptions o;
   MinitaurSim sim(Model(o), o);
+  sim.Reset();
   SineGaitOptions g;
   while (sim.time_s() < 5.0) {
     sim.Step(SineGaitCommand(g, sim.time_s()));
@@ -67,6 +69,7 @@ TEST(MinitaurSim, SineGaitWalksForward) {
 
 std::string RunGait(const SimOptions& o, std::shared_ptr<const RobotModel> model, double duration) {
   MinitaurSim sim(model, o);
+  sim.Reset();
   SineGaitOptions g;
   std::ostringstream out;
   RunOpenLoop(sim, [&](double t) { return SineGaitCommand(g, t); }, duration, out);
@@ -93,6 +96,7 @@ TEST(MinitaurSim, SameInputsGiveBitIdenticalTrajectories) {
 TEST(MinitaurSim, ResetStartsAFreshEpisode) {
   SimOptions o;
   MinitaurSim sim(Model(o), o);
+  sim.Reset();
   SineGaitOptions g;
   auto run = [&] {
     std::ostringstream out;
@@ -110,6 +114,7 @@ TEST(MinitaurSim, ObservationsAreDelayedByTheControlLatency) {
   o.sensors.control_latency_s = 0.012;  // exactly 6 physics steps, 2 control steps
   o.sensors.pd_latency_s = 0;
   MinitaurSim sim(Model(o), o);
+  sim.Reset();
   SineGaitOptions g;
   std::vector<Vec8> truth;
   for (int i = 0; i < 100; ++i) {
@@ -123,6 +128,7 @@ TEST(MinitaurSim, ObservationsAreDelayedByTheControlLatency) {
   // Half a physics step of latency blends the two neighbouring samples.
   o.sensors.control_latency_s = 0.001;
   MinitaurSim half(Model(o), o);
+  half.Reset();
   half.Step(Vec8::Constant(M_PI / 2));
   EXPECT_TRUE(half.Observe().motor_angles.allFinite());
 }
@@ -133,6 +139,9 @@ TEST(MinitaurSim, NoiseIsSeededAndOnlyInTheObservation) {
   o.sensors.noise_motor_angle_rad = 0.01;
   auto model = Model(o);
   MinitaurSim a(model, o, 1), b(model, o, 1), c(model, o, 2);
+  a.Reset();
+  b.Reset();
+  c.Reset();
   for (int i = 0; i < 10; ++i) {
     const Vec8 cmd = Vec8::Constant(M_PI / 2);
     a.Step(cmd);
@@ -159,6 +168,8 @@ TEST(MinitaurSim, MergingFixedLinksKeepsMassAndCentreOfMass) {
     EXPECT_TRUE(w1.LinkPose(l.name).isApprox(w2.LinkPose(l.name), 1e-9)) << l.name;
   // And the dynamics agree: after 1 s of standing the heights match closely.
   MinitaurSim s1(m1, merged), s2(m2, split);
+  s1.Reset();
+  s2.Reset();
   for (int i = 0; i < 166; ++i) {
     s1.Step(Vec8::Constant(M_PI / 2));
     s2.Step(Vec8::Constant(M_PI / 2));
@@ -170,6 +181,7 @@ TEST(MinitaurSim, ResetPoseMatchesThePublicEnvironment) {
   SimOptions o;
   o.settle_s = 0;
   MinitaurSim sim(Model(o), o);
+  sim.Reset();
   const Vec8 q = sim.TrueMotorAngles();
   for (int k = 0; k < 8; ++k) EXPECT_NEAR(q[k], M_PI / 2, 1e-12);
   const Vec8 knees = sim.world().KneeJointAngles();
@@ -183,6 +195,7 @@ TEST(MinitaurSim, FallsWhenTheLegsGiveWay) {
   SimOptions o;
   o.motor.strength_ratio = 0.0;  // limp motors
   MinitaurSim sim(Model(o), o);
+  sim.Reset();
   bool fell = false;
   for (int i = 0; i < 300 && !fell; ++i) {
     sim.Step(Vec8::Constant(M_PI / 2));

@@ -16,17 +16,17 @@ double WrapPi(double a) { return std::remainder(a, 2.0 * M_PI); }
 
 MinitaurSim::MinitaurSim(std::shared_ptr<const RobotModel> model, const SimOptions& options,
                          uint64_t noise_seed)
-    : model_(std::move(model)), options_(options), noise_(noise_seed) {
+    : model_(std::move(model)), options_(options), noise_seed_(noise_seed), noise_(noise_seed) {
   std::string err;
   if (!options_.IsValid(&err)) throw InputError("simulation options", 0, "", err);
   const double max_latency = std::max(options_.sensors.pd_latency_s, options_.sensors.control_latency_s);
   history_.resize(static_cast<size_t>(std::ceil(max_latency / options_.physics.time_step_s)) + 3);
-  Reset();
 }
 
 MinitaurSim::~MinitaurSim() = default;
 
-void MinitaurSim::Reset(double x, double y, double yaw) {
+void MinitaurSim::Reset(double x, double y, double yaw, std::optional<uint64_t> noise_seed) {
+  noise_.Seed(noise_seed.value_or(noise_seed_));
   world_ = std::make_unique<World>(model_, options_.physics);
   world_->SetResetPose(x, y, yaw);
   head_ = 0;
@@ -42,6 +42,7 @@ void MinitaurSim::Reset(double x, double y, double yaw) {
 }
 
 void MinitaurSim::Step(const Vec8& motor_commands) {
+  HRLQ_CHECK(world_ != nullptr, "MinitaurSim::Reset() must be called before Step()");
   HRLQ_CHECK(motor_commands.allFinite(), "motor commands must be finite");
   const int n = options_.substeps();
   for (int i = 0; i < n; ++i) PhysicsStep(motor_commands);

@@ -6,6 +6,7 @@
 // angle times the direction sign; reset pose pi/2 everywhere).
 #include <Eigen/Geometry>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/random.h"
@@ -28,7 +29,8 @@ struct RobotObservation {
 
 class MinitaurSim {
  public:
-  // Throws InputError if the options are invalid (names the option).
+  // Throws InputError if the options are invalid (names the option). Call
+  // Reset() to start an episode before stepping or observing.
   MinitaurSim(std::shared_ptr<const RobotModel> model, const SimOptions& options,
               uint64_t noise_seed = 0);
   ~MinitaurSim();
@@ -37,8 +39,10 @@ class MinitaurSim {
   const RobotModel& model() const { return *model_; }
 
   // Starts an episode: a fresh world, the reset pose at (x, y) with `yaw`, and
-  // settle_s of holding it. Afterwards time_s() == 0.
-  void Reset(double x = 0, double y = 0, double yaw = 0);
+  // settle_s of holding it. Afterwards time_s() == 0. The sensor noise
+  // generator restarts from `noise_seed` (the constructor's seed if absent).
+  void Reset(double x = 0, double y = 0, double yaw = 0, std::optional<uint64_t> noise_seed = {});
+  bool started() const { return world_ != nullptr; }
   // One control period holding `motor_commands` (motor convention, rad).
   void Step(const Vec8& motor_commands);
 
@@ -75,6 +79,7 @@ class MinitaurSim {
   std::shared_ptr<const RobotModel> model_;
   SimOptions options_;
   std::unique_ptr<World> world_;
+  uint64_t noise_seed_;
   Rng noise_;
   std::vector<Sample> history_;  // ring buffer, newest at head_
   size_t head_ = 0, size_ = 0;
