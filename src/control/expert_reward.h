@@ -1,0 +1,92 @@
+#pragma once
+// The expert baseline's low-level pre-training reward (paper, Appendix) and
+// its episode setup. The low level (PolicyMethod::kExpert) gets a steering
+// command l in [-1, 1], -1 far left, +1 far right, fixed for the episode, and
+// per low-level step t the reward
+//
+//   theta(t)   = clip(-mean yaw rate over the last `window_steps` steps
+//                      / max_turn_rate_radps, -1, 1)
+//                (the average steering: yaw grows counter-clockwise, i.e. to
+//                the left, hence the minus so that right turns are positive;
+//                over the steps available while fewer than window_steps have
+//                been taken)
+//   r_steer(t) = min(|l|, sign(l) theta(t))     for l != 0,
+//                -|theta(t)|                    for l == 0
+//                (the paper's min(l, theta) for l > 0, mirrored for l < 0 so
+//                that a left command rewards left turns in the same way; l = 0
+//                rewards going straight)
+//   r_fw(t)    = min(forward_cap_m, (p(t) - p(t-1)) . (cos yaw(t-1), sin yaw(t-1)))
+//                (displacement along the heading the robot had at the start
+//                of the step; moving backwards is not capped)
+//   r(t)       = r_steer(t) + alpha r_fw(t)
+//
+// The yaw rate of a step is the wrapped yaw difference over the control
+// period, so crossing +-pi does not produce a spike.
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hrlq {
+
+struct ExpertRewardOptions {
+  // Weight of the forward term. With the defaults the capped forward term is
+  // worth alpha * forward_cap_m = 0.6 per step, comparable to the steering
+  // term's maximum of |l|: larger favours speed over turning.
+  double alpha = 200.0;
+  // Cap on the forward displacement per step, m (0.003 m per 6 ms = 0.5 m/s,
+  // above the default gait's 0.35 m/s), so that speed cannot buy everything.
+  double forward_cap_m = 0.003;
+  // Averaging window of the steering angle, low-level steps (paper: 50).
+  int window_steps = 50;
+  // Yaw rate that counts as full steering (theta = +-1), rad/s.
+  double max_turn_rate_radps = 1.0;
+  // Low-level control period, s (for the yaw rate).
+  double control_period_s = 0.006;
+  // Length of a pre-training episode, low-level steps (6 s at 6 ms).
+  int episode_steps = 1000;
+
+  bool IsValid(std::string* error) const;
+};
+
+// The command l of a pre-training episode: uniform in [-1, 1), drawn from the
+// episode seed alone (core/random.h), so the same seed gives the same l.
+double SampleSteeringCommand(uint64_t episode_seed);
+
+struct ExpertEpisode {
+  double command = 0;  // l, [-1, 1]
+  int episode_steps = 0;
+};
+ExpertEpisode MakeExpertEpisode(const ExpertRewardOptions& options, uint64_t episode_seed);
+
+struct ExpertRewardTerms {
+  double steering = 0;     // theta(t), [-1, 1]
+  double r_steer = 0;
+  double r_fw = 0;         // m
+  double reward = 0;       // r_steer + alpha r_fw
+};
+
+// Per-episode reward state: a ring buffer of yaw rates and the last pose.
+class ExpertSteeringReward {
+ public:
+  // Throws InputError("expert reward options", 0, field, ...) on invalid options.
+  ExpertSteeringReward(const ExpertRewardOptions& options, double command);
+
+  // Starts an episode at the robot's pose.
+  void Reset(double x_m, double y_m, double yaw_rad);
+  // After each low-level step, with the pose reached.
+  ExpertRewardTerms Step(double x_m, double y_m, double yaw_rad);
+
+  double command() const { return command_; }
+  const ExpertRewardOptions& options() const { return options_; }
+
+ private:
+  ExpertRewardOptions options_;
+  double command_;
+  std::vector<double> yaw_rate_;  // ring buffer, window_steps
+  int head_ = 0, count_ = 0;
+  double sum_ = 0;  // recomputed from the buffer each step: no drift
+  double x_ = 0, y_ = 0, yaw_ = 0;
+};
+
+}  // namespace hrlq

@@ -1,0 +1,100 @@
+// The `hrl policy` subcommands, run as a user would.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "control/policy_io.h"
+#include "core/atomic_file.h"
+
+namespace hrlq {
+namespace {
+namespace fs = std::filesystem;
+
+class PolicyCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) /
+           ("hrlq_policy_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs `hrl <args>`; returns the exit status, stdout and stderr in out_/err_.
+  int Hrl(const std::string& args) {
+    const std::string cmd = std::string(HRLQ_HRL_BINARY) + " " + args + " > " +
+                            (dir_ / "stdout").string() + " 2> " + (dir_ / "stderr").string();
+    const int status = std::system(cmd.c_str());
+    out_ = ReadFileOrThrow(dir_ / "stdout");
+    err_ = ReadFileOrThrow(dir_ / "stderr");
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+
+  fs::path dir_;
+  std::string out_, err_;
+};
+
+TEST_F(PolicyCli, InitWritesALoadableZeroPolicy) {
+  struct Case {
+    std::string flags;
+    PolicyMethod method;
+    int command_dim, parameters;
+  };
+  for (const Case& c : {Case{"--method latent", PolicyMethod::kLatent, 4, 276},
+                        Case{"--method latent --latent-dim 2", PolicyMethod::kLatent, 2, 236},
+                        Case{"--method expert", PolicyMethod::kExpert, 1, 216},
+                        Case{"--method flat --low-level-bias", PolicyMethod::kFlat, 0, 272}}) {
+    const std::string file = Path("p.json");
+    ASSERT_EQ(Hrl("policy init " + c.flags + " --out " + file), 0) << c.flags << ": " << err_;
+    const HierarchicalPolicy p = LoadPolicy(file);
+    EXPECT_EQ(p.method(), c.method);
+    EXPECT_EQ(p.spec().CommandDim(), c.command_dim);
+    EXPECT_EQ(p.NumParameters(), c.parameters) << c.flags;
+    EXPECT_EQ(p.GetParameters(), Eigen::VectorXd::Zero(c.parameters));
+    EXPECT_EQ(p.normalisation().mean, Eigen::VectorXd::Zero(16));
+    EXPECT_EQ(p.normalisation().std, Eigen::VectorXd::Ones(16));
+
+    ASSERT_EQ(Hrl("policy show " + file), 0) << err_;
+    EXPECT_NE(out_.find(std::string(MethodName(c.method)) + " policy"), std::string::npos) << out_;
+    EXPECT_NE(out_.find("parameters: " + std::to_string(c.parameters)), std::string::npos) << out_;
+  }
+}
+
+TEST_F(PolicyCli, BadFlagsExitTwoAndWriteNothing) {
+  const std::string file = Path("never.json");
+  const std::pair<std::string, std::string> cases[] = {
+      {"--method hrl", "--method: unknown method 'hrl' (expected flat, expert or latent)"},
+      {"--method latent --latent-dim 0", "--latent-dim: 0 is not in [1, 16]"},
+      {"--method latent --latent-dim 17", "--latent-dim: 17 is not in [1, 16]"},
+      {"--method flat --latent-dim 4", "--latent-dim: applies only to --method latent, not flat"},
+      {"--method flat --high-level-bias", "--high-level-bias: a flat policy has no high level"},
+      {"--method latent --latent-dim four", ""},  // CLI11's own message
+  };
+  for (const auto& [flags, message] : cases) {
+    EXPECT_EQ(Hrl("policy init " + flags + " --out " + file), 2) << flags;
+    if (!message.empty()) {
+      EXPECT_EQ(err_, "hrl: error: " + message + "\n");
+    }
+    EXPECT_FALSE(fs::exists(file)) << flags;
+  }
+  EXPECT_EQ(Hrl("policy init --method latent"), 2);  // --out is required
+}
+
+TEST_F(PolicyCli, ShowReportsACorruptFileOnOneLine) {
+  const std::string file = Path("p.json");
+  ASSERT_EQ(Hrl("policy init --method expert --out " + file), 0);
+  const std::string text = ReadFileOrThrow(file);
+  WriteFileAtomic(file, text.substr(0, text.size() - 10));
+  EXPECT_EQ(Hrl("policy show " + file), 2);
+  EXPECT_EQ(err_.rfind("hrl: error: " + file + ":", 0), 0u) << err_;
+  EXPECT_EQ(std::count(err_.begin(), err_.end(), '\n'), 1) << err_;
+  EXPECT_EQ(Hrl("policy show " + Path("absent.json")), 2);
+}
+
+}  // namespace
+}  // namespace hrlq
