@@ -83,6 +83,8 @@ TEST_F(PolicyCli, BadFlagsExitTwoAndWriteNothing) {
     EXPECT_FALSE(fs::exists(file)) << flags;
   }
   EXPECT_EQ(Hrl("policy init --method latent"), 2);  // --out is required
+  EXPECT_EQ(Hrl("policy init --method latent --out " + dir_.string()), 2);
+  EXPECT_EQ(err_, "hrl: error: --out: " + dir_.string() + " is a directory\n");
 }
 
 TEST_F(PolicyCli, ShowReportsACorruptFileOnOneLine) {

@@ -341,6 +341,15 @@ TEST(HierarchicalPolicy, SharedAcrossThreadsIsDeterministic) {
   EXPECT_EQ(b, alone);
 }
 
+TEST(HierarchicalPolicyDeathTest, StateOfAnotherPolicyAborts) {
+  const HierarchicalPolicy a(Spec(PolicyMethod::kLatent, 4));
+  const HierarchicalPolicy b(Spec(PolicyMethod::kLatent, 2));
+  PolicyState s = b.NewState(Identity());
+  EXPECT_DEATH(a.Act(PolicyObservation{}, &s), "was not made by NewState");
+  PolicyState blank;
+  EXPECT_DEATH(a.Decide(PolicyObservation{}, &blank), "was not made by NewState");
+}
+
 // The point of the default gait: a zero-initialised policy already walks
 // forward in the simulation (2 s, the paper's 6 ms control step).
 TEST(HierarchicalPolicy, ZeroPolicyWalksForwardInSimulation) {

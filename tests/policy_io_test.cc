@@ -293,7 +293,14 @@ TEST_F(PolicyIoTest, LowLevelLoadsAloneAndTransfers) {
   }
   spec = low.spec;
   spec.pmtg.residual_range = 0.2;
-  EXPECT_THROW(TransferLowLevel(low, spec), InputError);
+  try {
+    TransferLowLevel(low, spec);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              file.string() +
+                  ": pmtg.residual_range: the new policy has 0.2, the transferred low level 0.15");
+  }
 
   // A flat policy has no low level to transfer.
   const fs::path flat = dir_ / "flat.json";

@@ -1,6 +1,7 @@
 // hrl policy init | show: create a zero-initialised policy file, or describe one.
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <memory>
 
 #include "cli/commands.h"
@@ -90,6 +91,8 @@ void RegisterPolicy(CLI::App& app) {
   init->add_flag("--low-level-bias", args->low_level_bias, "Give the low level a bias");
   AddRunner(init, [args, latent] {
     const HierarchicalPolicy p(SpecFromFlags(*args, latent->count() > 0), "flags");
+    if (std::filesystem::is_directory(args->out))
+      throw InputError("--out", 0, "", fmt::format("{} is a directory", args->out));
     SavePolicy(p, args->out);
     fmt::print("wrote {}: {} policy, {} parameters\n", args->out, MethodName(p.method()),
                p.NumParameters());

@@ -260,8 +260,19 @@ Eigen::VectorXd HierarchicalPolicy::RawObservation(const PolicyObservation& o,
   return out;
 }
 
+void HierarchicalPolicy::CheckState(const PolicyState& s) const {
+  // A state from NewState of a policy with the same spec; anything else would
+  // index past the scratch buffers.
+  HRLQ_CHECK(s.low_z.size() == spec_.LowLevelInputs() &&
+                 s.high_z.size() == spec_.HighLevelInputs() &&
+                 s.command.size() == spec_.CommandDim() && s.norm.mean.size() == kObsStatsDim,
+             fmt::format("PolicyState was not made by NewState() of this {} policy",
+                         MethodName(method())));
+}
+
 HighLevelDecision HierarchicalPolicy::Decide(const PolicyObservation& o, PolicyState* s) const {
   HRLQ_CHECK(HasHighLevel(), "the flat policy has no high level");
+  CheckState(*s);
   const Eigen::Vector4d oh(o.x_m, o.y_m, std::cos(o.yaw_rad), std::sin(o.yaw_rad));
   NormaliseObservation(oh, s->norm.mean.head(kHighLevelObsDim),
                        s->norm.std.head(kHighLevelObsDim), s->high_z);
@@ -274,6 +285,7 @@ HighLevelDecision HierarchicalPolicy::Decide(const PolicyObservation& o, PolicyS
 }
 
 LowLevelAction HierarchicalPolicy::Act(const PolicyObservation& o, PolicyState* s) const {
+  CheckState(*s);
   Eigen::VectorXd& z = s->low_z;
   const Eigen::VectorXd& mean = s->norm.mean;
   const Eigen::VectorXd& std = s->norm.std;
@@ -315,6 +327,7 @@ PolicyStep HierarchicalPolicy::Step(const PolicyObservation& o, PolicyState* s) 
 
 void HierarchicalPolicy::SetCommand(PolicyState* s,
                                     const Eigen::Ref<const Eigen::VectorXd>& command) const {
+  CheckState(*s);
   HRLQ_CHECK(command.size() == spec_.CommandDim(),
              fmt::format("{} policy command: expected {} values, got {}", MethodName(method()),
                          spec_.CommandDim(), command.size()));

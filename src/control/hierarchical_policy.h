@@ -220,6 +220,7 @@ class HierarchicalPolicy {
 
  private:
   void BuildLayouts();
+  void CheckState(const PolicyState& s) const;
 
   PolicySpec spec_;
   Pmtg pmtg_;

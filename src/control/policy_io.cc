@@ -6,6 +6,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <tuple>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -406,49 +407,55 @@ TransferableLowLevel LoadLowLevel(const std::filesystem::path& path) {
 }
 
 namespace {
-bool SamePmtg(const PmtgOptions& a, const PmtgOptions& b, std::string* field) {
-  auto same_range = [](const ParameterRange& x, const ParameterRange& y) {
-    return x.min == y.min && x.default_value == y.default_value && x.max == y.max;
+// The first PMTG setting that differs: its name and both values, or false.
+bool PmtgDiffers(const PmtgOptions& a, const PmtgOptions& b, std::string* field, std::string* va,
+                 std::string* vb) {
+  auto range = [](const ParameterRange& r) {
+    return fmt::format("[{}, {}, {}]", r.min, r.default_value, r.max);
   };
-  const std::pair<const char*, bool> checks[] = {
-      {"control_period_s", a.control_period_s == b.control_period_s},
-      {"leg_phase_offsets", a.leg_phase_offsets == b.leg_phase_offsets},
-      {"frequency_hz", same_range(a.frequency_hz, b.frequency_hz)},
-      {"intensity", same_range(a.intensity, b.intensity)},
-      {"swing_stance_ratio", a.swing_stance_ratio == b.swing_stance_ratio},
-      {"walking_height", a.walking_height == b.walking_height},
-      {"swing_amplitude", a.swing_amplitude == b.swing_amplitude},
-      {"lift_amplitude", a.lift_amplitude == b.lift_amplitude},
-      {"stance_amplitude", a.stance_amplitude == b.stance_amplitude},
-      {"residual_range", a.residual_range == b.residual_range}};
-  for (const auto& [name, same] : checks)
-    if (!same) {
+  auto vec = [](const Eigen::Vector4d& v) {
+    return fmt::format("[{}, {}, {}, {}]", v[0], v[1], v[2], v[3]);
+  };
+  const std::tuple<const char*, std::string, std::string> fields[] = {
+      {"control_period_s", fmt::format("{}", a.control_period_s), fmt::format("{}", b.control_period_s)},
+      {"leg_phase_offsets", vec(a.leg_phase_offsets), vec(b.leg_phase_offsets)},
+      {"frequency_hz", range(a.frequency_hz), range(b.frequency_hz)},
+      {"intensity", range(a.intensity), range(b.intensity)},
+      {"swing_stance_ratio", fmt::format("{}", a.swing_stance_ratio), fmt::format("{}", b.swing_stance_ratio)},
+      {"walking_height", fmt::format("{}", a.walking_height), fmt::format("{}", b.walking_height)},
+      {"swing_amplitude", fmt::format("{}", a.swing_amplitude), fmt::format("{}", b.swing_amplitude)},
+      {"lift_amplitude", fmt::format("{}", a.lift_amplitude), fmt::format("{}", b.lift_amplitude)},
+      {"stance_amplitude", fmt::format("{}", a.stance_amplitude), fmt::format("{}", b.stance_amplitude)},
+      {"residual_range", fmt::format("{}", a.residual_range), fmt::format("{}", b.residual_range)}};
+  // fmt's shortest round-trip formatting: equal strings mean equal doubles.
+  for (const auto& [name, x, y] : fields)
+    if (x != y) {
       *field = name;
-      return false;
+      *va = x;
+      *vb = y;
+      return true;
     }
-  return true;
+  return false;
 }
 }  // namespace
 
 HierarchicalPolicy TransferLowLevel(const TransferableLowLevel& low,
                                     const std::optional<PolicySpec>& spec) {
-  PolicySpec s = spec ? *spec : low.spec;
+  const PolicySpec s = spec ? *spec : low.spec;
   const std::string source = low.source.empty() ? "low-level transfer" : low.source;
   auto differ = [&](const std::string& field, const std::string& ours, const std::string& theirs) {
     throw InputError(source, 0, field,
-                     fmt::format("the transferred low level has {}, the new policy {}", theirs, ours));
+                     fmt::format("the new policy has {}, the transferred low level {}", ours, theirs));
   };
-  if (s.method != low.spec.method)
-    differ("method", MethodName(s.method), MethodName(low.spec.method));
+  if (s.method != low.spec.method) differ("method", MethodName(s.method), MethodName(low.spec.method));
   if (s.CommandDim() != low.spec.CommandDim())
     differ("dimensions.command_dim", std::to_string(s.CommandDim()),
            std::to_string(low.spec.CommandDim()));
   if (s.low_level_bias != low.spec.low_level_bias)
     differ("low_level.bias", s.low_level_bias ? "a bias" : "no bias",
            low.spec.low_level_bias ? "a bias" : "no bias");
-  std::string field;
-  if (!SamePmtg(s.pmtg, low.spec.pmtg, &field))
-    differ("pmtg." + field, "other settings", "different settings");
+  std::string field, ours, theirs;
+  if (PmtgDiffers(s.pmtg, low.spec.pmtg, &field, &ours, &theirs)) differ("pmtg." + field, ours, theirs);
   HierarchicalPolicy policy(s, source);
   policy.SetLowLevel(low.level);
   return policy;
