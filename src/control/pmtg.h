@@ -90,8 +90,8 @@ struct PmtgOptions {
   // in the default simulation (SimOptions::Preset("default")): trot, 2.5 Hz,
   // intensity 0.5, walking height 0.3 walks 3.5 m forward (+x), drifts 3 mm
   // sideways, turns 0.004 rad, with |roll|, |pitch| <= 0.11 rad and the base
-  // never below 0.153 m. The walk gait at the same settings tilts more (0.19
-  // rad) and goes half as far; intensity 1 (tg_simple's default) drops the
+  // never below 0.153 m. At walking height 0.5 the walk gait tilts more than
+  // the trot (0.19 against 0.11 rad) and goes half as far; intensity 1 (tg_simple's default) drops the
   // base under the 0.13 m "fallen" height within 0.1 s, because a 0.64 swing
   // shortens the stance legs' vertical reach.
   Eigen::Vector4d leg_phase_offsets{0.0, 0.5, 0.5, 0.0};
@@ -119,7 +119,7 @@ struct PmtgOptions {
   double residual_range = 0.15;
 
   // Names the first violated constraint in *error, e.g.
-  // "frequency_hz.min: -1 is negative".
+  // "frequency_hz.min: -1 is below 0".
   bool IsValid(std::string* error) const;
 };
 
