@@ -1,0 +1,72 @@
+// hrl eval: run a policy on a path and report each episode.
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "cli/commands.h"
+#include "control/policy_io.h"
+#include "control/rollout.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/random.h"
+#include "io/sim_config.h"
+#include "task/path_io.h"
+
+namespace hrlq::cli {
+
+void RegisterEval(CLI::App& app) {
+  auto* sub = app.add_subcommand("eval", "Run a policy on a path: return, distance along the path, goal, decisions");
+  struct Args {
+    std::string policy, path, trajectory, preset = "default", sim_config;
+    int episodes = 1;
+    uint64_t seed = 0;
+    double time_limit = -1;
+  };
+  auto a = std::make_shared<Args>();
+  sub->add_option("--policy", a->policy, "policy file (JSON)")->required()->check(CLI::ExistingFile);
+  sub->add_option("--path", a->path, "path file (YAML)")->required()->check(CLI::ExistingFile);
+  sub->add_option("--episodes", a->episodes, "number of episodes")->check(CLI::Range(1, 100000));
+  sub->add_option("--seed", a->seed, "root seed of the episodes' sensor noise");
+  sub->add_option("--trajectory", a->trajectory, "CSV of the first episode, one row per low-level step");
+  sub->add_option("--time-limit", a->time_limit, "episode length, s (default: the path file's)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--preset", a->preset, "simulation preset")->check(CLI::IsMember(SimOptions::PresetNames()));
+  sub->add_option("--sim-config", a->sim_config, "YAML simulation config")->check(CLI::ExistingFile);
+  AddRunner(sub, [a] {
+    const HierarchicalPolicy policy = LoadPolicy(a->policy);
+    const auto path = LoadPathFile(a->path);
+    const SimOptions options = a->sim_config.empty() ? SimOptions::Preset(a->preset) : LoadSimOptions(a->sim_config);
+    MinitaurSim sim(RobotModel::Create(options.model), options);
+    RolloutOptions ro;
+    if (a->time_limit > 0) ro.task.time_limit_s = a->time_limit;
+    const ObsNormalisation norm = policy.normalisation();
+    double sum_return = 0, sum_along = 0;
+    int goals = 0;
+    fmt::print("{} policy {} on path {} ({:.2f} m)\n", MethodName(policy.method()), a->policy, path->name(),
+               path->Length());
+    fmt::print("{:>7} {:>10} {:>12} {:>9} {:>6} {:>10} {:>11}\n", "episode", "return_m", "along_path_m",
+               "progress", "goal", "decisions", "end");
+    for (int e = 0; e < a->episodes; ++e) {
+      ro.noise_seed = DeriveSeed(a->seed, {static_cast<uint64_t>(e)});
+      ro.record_trajectory = (e == 0 && !a->trajectory.empty());
+      const RolloutResult r = RunPathEpisode(policy, norm, *path, sim, ro);
+      sum_return += r.episode_return;
+      sum_along += r.along_path_m;
+      goals += r.reached_goal;
+      fmt::print("{:>7} {:>10.4f} {:>12.3f} {:>9.3f} {:>6} {:>10} {:>11}\n", e, r.episode_return, r.along_path_m,
+                 r.progress, r.reached_goal ? "yes" : "no", r.decisions.size(), ToString(r.termination));
+      if (ro.record_trajectory) {
+        AtomicOutputFile out(a->trajectory);
+        WriteTrajectoryCsv(r.trajectory, policy.spec().CommandDim(), out.stream());
+        out.Commit();
+      }
+    }
+    if (a->episodes > 1)
+      fmt::print("mean return {:.4f} m, mean along path {:.3f} m, goal reached in {}/{} episodes\n",
+                 sum_return / a->episodes, sum_along / a->episodes, goals, a->episodes);
+    if (!a->trajectory.empty()) fmt::print("wrote {}\n", a->trajectory);
+    return 0;
+  });
+}
+
+}  // namespace hrlq::cli

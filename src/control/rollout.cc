@@ -1,0 +1,177 @@
+#include "control/rollout.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "core/csv.h"
+#include "core/error.h"
+
+namespace hrlq {
+namespace {
+
+PolicyObservation Observe(const MinitaurSim& sim) {
+  const BaseState b = sim.TrueBase();
+  PolicyObservation o;
+  o.x_m = b.position.x();
+  o.y_m = b.position.y();
+  o.yaw_rad = RollPitchYaw(b.orientation)[2];
+  o.imu = sim.Observe().Imu();
+  return o;
+}
+
+void CheckPeriods(const HierarchicalPolicy& policy, const MinitaurSim& sim) {
+  const double a = policy.spec().pmtg.control_period_s, b = sim.options().control_period_s;
+  if (std::abs(a - b) > 1e-12)
+    throw InputError("policy", 0, "pmtg.control_period_s",
+                     fmt::format("{} s differs from the simulation's control period {} s", a, b));
+}
+
+TrajectorySample Sample(const MinitaurSim& sim, int64_t step, const PolicyObservation& o,
+                        const Eigen::VectorXd& command) {
+  TrajectorySample s;
+  s.step = step;
+  s.t_s = sim.time_s();
+  s.base = sim.TrueBase().position;
+  s.rpy = sim.TrueRollPitchYaw();
+  s.com = sim.CenterOfMass().head<2>();
+  s.imu = o.imu;
+  s.command = command;
+  return s;
+}
+
+}  // namespace
+
+RolloutResult RunPathEpisode(const HierarchicalPolicy& policy, const ObsNormalisation& norm,
+                             const Path& path, MinitaurSim& sim, const RolloutOptions& options) {
+  CheckPeriods(policy, sim);
+  RolloutResult r;
+  if (options.collect_obs_stats) r.obs_stats = RunningStats(policy.ObsStatsDim());
+  const Pose2& start = path.start();
+  sim.Reset(start.xy.x(), start.xy.y(), start.yaw_rad, options.noise_seed);
+  PathTask task(path, options.task);
+  task.Reset(sim.CenterOfMass().head<2>());
+  PolicyState state = policy.NewState(norm);
+  Eigen::VectorXd raw(policy.ObsStatsDim());
+  if (options.record_trajectory) {
+    const PolicyObservation o0 = Observe(sim);
+    TrajectorySample s = Sample(sim, 0, o0, state.command);
+    s.progress = task.progress();
+    r.trajectory.push_back(s);
+  }
+  while (!task.done()) {
+    const PolicyObservation o = Observe(sim);
+    if (options.collect_obs_stats) {
+      policy.RawObservation(o, state, raw);
+      r.obs_stats.Push(raw);
+    }
+    const PolicyStep step = policy.Step(o, &state);
+    if (step.decided) {
+      HighLevelRecord d;
+      d.step = state.steps - 1;
+      d.t_s = sim.time_s();
+      d.x_m = o.x_m;
+      d.y_m = o.y_m;
+      d.yaw_rad = o.yaw_rad;
+      d.command = step.decision.command;
+      d.duration_steps = step.decision.duration_steps;
+      r.decisions.push_back(std::move(d));
+    }
+    sim.Step(step.action.motor_angles());
+    const PathTaskStep ts = task.Step(sim.CenterOfMass().head<2>(), sim.HasFallen(), sim.time_s());
+    if (options.record_trajectory) {
+      TrajectorySample s = Sample(sim, state.steps, o, state.command);
+      s.decided = step.decided;
+      s.duration_steps = step.decided ? step.decision.duration_steps : 0;
+      s.motor_command = step.action.motor_angles();
+      s.reward = ts.reward;
+      s.episode_return = task.episode_return();
+      s.progress = task.progress();
+      r.trajectory.push_back(std::move(s));
+    }
+  }
+  r.episode_return = task.episode_return();
+  r.steps = state.steps;
+  r.duration_s = sim.time_s();
+  r.termination = task.termination();
+  r.reached_goal = r.termination == Termination::kGoal;
+  r.progress = r.reached_goal ? 1.0 : task.progress();
+  r.along_path_m = task.along_path_m();
+  return r;
+}
+
+ExpertEpisodeResult RunExpertEpisode(const HierarchicalPolicy& policy, const ObsNormalisation& norm,
+                                     MinitaurSim& sim, const ExpertRewardOptions& options, double command,
+                                     bool collect_obs_stats, bool record_trajectory, uint64_t noise_seed) {
+  HRLQ_CHECK(policy.method() == PolicyMethod::kExpert, "expert episodes need an expert policy");
+  CheckPeriods(policy, sim);
+  ExpertEpisodeResult r;
+  r.command = command;
+  if (collect_obs_stats) r.obs_stats = RunningStats(policy.ObsStatsDim());
+  sim.Reset(0, 0, 0, noise_seed);
+  PolicyState state = policy.NewState(norm);
+  policy.SetCommand(&state, Eigen::VectorXd::Constant(1, command));
+  ExpertSteeringReward reward(options, command);
+  PolicyObservation o = Observe(sim);
+  reward.Reset(o.x_m, o.y_m, o.yaw_rad);
+  Eigen::VectorXd raw(policy.ObsStatsDim());
+  if (record_trajectory) r.trajectory.push_back(Sample(sim, 0, o, state.command));
+  for (int i = 0; i < options.episode_steps; ++i) {
+    if (collect_obs_stats) {
+      policy.RawObservation(o, state, raw);
+      r.obs_stats.Push(raw);
+    }
+    const LowLevelAction a = policy.Act(o, &state);
+    sim.Step(a.motor_angles());
+    const PolicyObservation next = Observe(sim);
+    const ExpertRewardTerms terms = reward.Step(next.x_m, next.y_m, next.yaw_rad);
+    r.episode_return += terms.reward;
+    r.mean_steering += terms.steering;
+    r.forward_m += terms.r_fw;
+    ++r.steps;
+    if (record_trajectory) {
+      TrajectorySample s = Sample(sim, r.steps, o, state.command);
+      s.motor_command = a.motor_angles();
+      s.reward = terms.reward;
+      s.episode_return = r.episode_return;
+      r.trajectory.push_back(std::move(s));
+    }
+    o = next;
+    if (sim.HasFallen()) {
+      r.fell = true;
+      break;
+    }
+  }
+  if (r.steps > 0) r.mean_steering /= static_cast<double>(r.steps);
+  return r;
+}
+
+void WriteTrajectoryCsv(const std::vector<TrajectorySample>& traj, int command_dim, std::ostream& out) {
+  std::vector<std::string> h = {"step",     "t",       "x",         "y",         "z",
+                                "roll",     "pitch",   "yaw",       "com_x",     "com_y",
+                                "imu_roll", "imu_pitch", "imu_roll_rate", "imu_pitch_rate"};
+  for (int i = 0; i < command_dim; ++i) h.push_back(fmt::format("cmd_{}", i));
+  h.push_back("decided");
+  h.push_back("duration_steps");
+  for (int i = 0; i < 8; ++i) h.push_back(fmt::format("motor_cmd_{}", i));
+  h.push_back("reward");
+  h.push_back("return");
+  h.push_back("progress");
+  CsvWriter w(out, h);
+  std::vector<double> row;
+  for (const auto& s : traj) {
+    row.clear();
+    row.insert(row.end(), {static_cast<double>(s.step), s.t_s, s.base.x(), s.base.y(), s.base.z(), s.rpy[0],
+                           s.rpy[1], s.rpy[2], s.com.x(), s.com.y(), s.imu[0], s.imu[1], s.imu[2], s.imu[3]});
+    for (int i = 0; i < command_dim; ++i) row.push_back(i < s.command.size() ? s.command[i] : 0.0);
+    row.push_back(s.decided ? 1.0 : 0.0);
+    row.push_back(static_cast<double>(s.duration_steps));
+    for (int i = 0; i < 8; ++i) row.push_back(s.motor_command[i]);
+    row.push_back(s.reward);
+    row.push_back(s.episode_return);
+    row.push_back(s.progress);
+    w.Row(row);
+  }
+}
+
+}  // namespace hrlq

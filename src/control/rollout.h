@@ -1,0 +1,102 @@
+#pragma once
+// Episodes: the paper's Algorithm 1 on the path task for all three methods
+// (flat, expert, latent), and the expert's low-level pre-training episode
+// (steering reward, no path). One function per kind of episode serves every
+// caller: evaluation (`hrl eval`), training (ARS problems), analysis tools.
+//
+// Per low-level step of a path episode:
+//   o = {base x, y, yaw (ground truth, as motion capture gives the robot),
+//        IMU (on-board, delayed and noisy as the simulation's sensors)}
+//   [statistics: push the 16 raw values the policy normalises]
+//   step = policy.Step(o)      -- the high level decides when d reaches 0
+//   sim.Step(step motor angles)
+//   r = task.Step(centre of mass (x, y), fallen, t)
+// The episode ends when the task says so (left the path, fell, goal, time).
+#include <Eigen/Core>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "control/expert_reward.h"
+#include "control/hierarchical_policy.h"
+#include "core/running_stats.h"
+#include "sim/minitaur_sim.h"
+#include "task/path_task.h"
+
+namespace hrlq {
+
+struct RolloutOptions {
+  PathTaskOptions task;             // goal radius and time limit overrides
+  bool collect_obs_stats = false;   // fill RolloutResult::obs_stats (ARS V2)
+  bool record_trajectory = false;   // fill RolloutResult::trajectory
+  uint64_t noise_seed = 0;          // sensor noise of this episode
+};
+
+// One row per low-level step, plus the state at t = 0 (step 0).
+struct TrajectorySample {
+  int64_t step = 0;
+  double t_s = 0;
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();  // base link origin, world, m
+  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();   // true roll, pitch, yaw, rad
+  Eigen::Vector2d com = Eigen::Vector2d::Zero();   // centre of mass (x, y), m: the task's position
+  Eigen::Vector4d imu = Eigen::Vector4d::Zero();   // what the low level saw
+  Eigen::VectorXd command;                         // command held during the step (k, 1 or 0)
+  bool decided = false;                            // the high level decided at this step
+  int duration_steps = 0;                          // its duration, when decided
+  Vec8 motor_command = Vec8::Zero();               // motor angles sent, rad, motor convention
+  double reward = 0;                               // m
+  double episode_return = 0;                       // m
+  double progress = 0;                             // fraction of the path, [0, 1]
+};
+
+struct HighLevelRecord {
+  int64_t step = 0;  // low-level step at which the high level ran
+  double t_s = 0;
+  double x_m = 0, y_m = 0, yaw_rad = 0;  // what it saw
+  Eigen::VectorXd command;
+  int duration_steps = 0;
+};
+
+struct RolloutResult {
+  double episode_return = 0;  // sum of rewards, m
+  int64_t steps = 0;          // low-level steps
+  double duration_s = 0;
+  Termination termination = Termination::kRunning;
+  bool reached_goal = false;
+  double progress = 0;        // fraction of the path completed, [0, 1]
+  double along_path_m = 0;    // distance travelled along the path, m
+  std::vector<HighLevelRecord> decisions;  // every high-level decision
+  RunningStats obs_stats;                  // when collect_obs_stats
+  std::vector<TrajectorySample> trajectory;  // when record_trajectory
+};
+
+// Runs one path episode. `sim` is reset to the path's start pose. Checks that
+// the policy's PMTG period equals the simulation's control period.
+RolloutResult RunPathEpisode(const HierarchicalPolicy& policy, const ObsNormalisation& norm,
+                             const Path& path, MinitaurSim& sim, const RolloutOptions& options);
+
+struct ExpertEpisodeResult {
+  double episode_return = 0;
+  int64_t steps = 0;
+  bool fell = false;
+  double command = 0;
+  double mean_steering = 0;   // mean theta over the episode
+  double forward_m = 0;       // sum of the forward term's displacement
+  RunningStats obs_stats;
+  std::vector<TrajectorySample> trajectory;
+};
+
+// The expert's low-level pre-training episode: a fixed steering command for
+// the whole episode, reward of control/expert_reward.h, start at the origin;
+// ends after options.episode_steps or when the robot falls.
+ExpertEpisodeResult RunExpertEpisode(const HierarchicalPolicy& policy, const ObsNormalisation& norm,
+                                     MinitaurSim& sim, const ExpertRewardOptions& options, double command,
+                                     bool collect_obs_stats, bool record_trajectory, uint64_t noise_seed);
+
+// Trajectory CSV (documented in analysis/README.md): step, t, x, y, z, roll,
+// pitch, yaw, com_x, com_y, imu_roll, imu_pitch, imu_roll_rate,
+// imu_pitch_rate, cmd_0 .. cmd_{k-1}, decided, duration_steps,
+// motor_cmd_0 .. motor_cmd_7, reward, return, progress.
+void WriteTrajectoryCsv(const std::vector<TrajectorySample>& trajectory, int command_dim, std::ostream& out);
+
+}  // namespace hrlq
