@@ -1,0 +1,53 @@
+// hrl path check FILE: validates a path file and summarises its geometry.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "cli/commands.h"
+#include "task/path_io.h"
+
+namespace hrlq::cli {
+
+void RegisterPath(CLI::App& app) {
+  CLI::App* path = app.add_subcommand("path", "Path files of the path-following task");
+  path->require_subcommand(1);
+  CLI::App* check = path->add_subcommand(
+      "check",
+      "Validate a path file (see paths/README.md) and print its geometry; exit status 2 with "
+      "a one-line error if it is invalid");
+  auto file = std::make_shared<std::string>();
+  check->add_option("FILE", *file, "path file (YAML)")->required();
+  AddRunner(check, [file] {
+    const auto p = LoadPathFile(*file);
+    const auto& c = p->curvature();
+    constexpr double kDeg = 180.0 / 3.14159265358979323846;
+    std::string out;
+    out += fmt::format("file: {}\n", *file);
+    out += fmt::format("name: {}\n", p->name());
+    if (!p->spec().description.empty()) out += fmt::format("description: {}\n", p->spec().description);
+    out += fmt::format("centreline: {} ({} input points)\n",
+                       p->spec().kind == CentrelineKind::kPolyline ? "polyline" : "Catmull-Rom curve",
+                       p->spec().points.size());
+    out += fmt::format("length_m: {:.3f}\n", p->Length());
+    out += fmt::format("width_m: {:g}\n", p->width_m());
+    out += fmt::format("start: x {:.3f} m, y {:.3f} m, yaw {:.1f} deg\n", p->start().xy.x(),
+                       p->start().xy.y(), p->start().yaw_rad * kDeg);
+    out += fmt::format("goal: x {:.3f} m, y {:.3f} m\n", p->goal().x(), p->goal().y());
+    out += fmt::format("goal_radius_m: {:g}\n", p->goal_radius_m());
+    out += fmt::format("time_limit_s: {:g}\n", p->time_limit_s());
+    out += fmt::format("samples: {}\n", p->samples().size());
+    if (std::isfinite(c.min_radius_m))
+      out += fmt::format("min_radius_m: {:.3f} at ({:.3f}, {:.3f})\n", c.min_radius_m,
+                         c.min_radius_at.x(), c.min_radius_at.y());
+    else
+      out += "min_radius_m: inf (straight)\n";
+    out += fmt::format("turning_deg: left {:.1f}, right {:.1f}\n", c.left_turn_deg, c.right_turn_deg);
+    std::fputs(out.c_str(), stdout);
+    return 0;
+  });
+}
+
+}  // namespace hrlq::cli
