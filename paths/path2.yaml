@@ -1,23 +1,25 @@
 # Path 2: an S, first to the right, then back to the left (the transfer task).
-# Control points every 0.4 m along a curve that runs straight for 0.3 m, then
-# has curvature -0.7 sin(2 pi (s - 0.3) / 3.7) /m: about 50 degrees each way,
-# 1.4 m of lateral shift, smallest radius about 1.1 m.
+# Control points along a curve that runs straight for 0.4 m, then has a
+# curvature of -0.7 sin(2 pi (s - 0.4) / 3.6) /m: about 45 degrees each way,
+# 1.35 m of lateral shift, smallest radius about 1.3 m. The first three points
+# lie on the x axis, so the path leaves the start heading +x.
 name: path2
-description: 4 m, an S-bend to the right then the left
+description: 4 m, an S-bend to the right then to the left
 width_m: 0.55
 centreline:
   control_points:
     - [0.000, 0.000]
+    - [0.200, 0.000]
     - [0.400, 0.000]
-    - [0.799, -0.024]
-    - [1.184, -0.127]
-    - [1.528, -0.329]
-    - [1.821, -0.600]
-    - [2.096, -0.891]
-    - [2.400, -1.150]
-    - [2.757, -1.328]
-    - [3.148, -1.408]
-    - [3.548, -1.420]
+    - [0.800, -0.013]
+    - [1.190, -0.094]
+    - [1.546, -0.274]
+    - [1.851, -0.532]
+    - [2.131, -0.817]
+    - [2.436, -1.075]
+    - [2.792, -1.256]
+    - [3.183, -1.337]
+    - [3.582, -1.350]
   resolution_m: 0.02
 start: {x: 0, y: 0, yaw_deg: 0}
 goal_radius_m: 0.275

@@ -154,6 +154,20 @@ bool CheckPoints(const PathSpec& spec, PathSpecProblem* problem) {
   return true;
 }
 
+// The phantom point before pts[a] (beyond the end), where the next two
+// points are pts[b] and pts[c]: pts[c] mirrored across the perpendicular
+// bisector of pts[a] pts[b]. The end span is then symmetric, so the curve
+// keeps bending at the ends as the first (last) three points bend (a circle's
+// points give the circle) instead of straightening with an inflection, as the
+// common phantom 2 pts[a] - pts[b] makes it. Three points on a line give a
+// straight end. With only two points, the line through them.
+Eigen::Vector2d Phantom(const std::vector<Eigen::Vector2d>& pts, size_t a, size_t b, size_t c) {
+  if (pts.size() < 3) return 2 * pts[a] - pts[b];
+  const Eigen::Vector2d u = (pts[b] - pts[a]).normalized();
+  const Eigen::Vector2d mid = 0.5 * (pts[a] + pts[b]);
+  return pts[c] - 2 * (pts[c] - mid).dot(u) * u;
+}
+
 }  // namespace
 
 std::vector<Eigen::Vector2d> SampleCatmullRom(const std::vector<Eigen::Vector2d>& pts,
@@ -164,11 +178,8 @@ std::vector<Eigen::Vector2d> SampleCatmullRom(const std::vector<Eigen::Vector2d>
   std::vector<Eigen::Vector2d> out{pts[0]};
   if (source) *source = {0};
   for (size_t k = 0; k + 1 < m; ++k) {
-    // Mirrored phantoms at the ends keep the end tangents along the first and
-    // last chords.
-    const Eigen::Vector2d p0 = k > 0 ? pts[k - 1] : Eigen::Vector2d(2 * pts[0] - pts[1]);
-    const Eigen::Vector2d p3 =
-        k + 2 < m ? pts[k + 2] : Eigen::Vector2d(2 * pts[m - 1] - pts[m - 2]);
+    const Eigen::Vector2d p0 = k > 0 ? pts[k - 1] : Phantom(pts, 0, 1, 2);
+    const Eigen::Vector2d p3 = k + 2 < m ? pts[k + 2] : Phantom(pts, m - 1, m - 2, m - 3);
     const CatmullRomSpan span(p0, pts[k], pts[k + 1], p3);
     // A dense table of arc length against the parameter, inverted to place
     // the samples at equal arc-length steps.
@@ -449,7 +460,9 @@ void Path::BuildBoundaries() {
         out.push_back(samples_[i] + sigma * r * (na + nb) / (1.0 + na.dot(nb)));
       } else {
         // Outer side: the tube's boundary is an arc around the vertex.
-        const int pieces = static_cast<int>(std::ceil(std::abs(turn) / kArcStepRad));
+        // (The margin keeps exact multiples of the step, like 90 degrees, at
+        // their count despite rounding.)
+        const int pieces = static_cast<int>(std::ceil(std::abs(turn) / kArcStepRad - 1e-9));
         const double a0 = std::atan2(sigma * na.y(), sigma * na.x());
         for (int k = 0; k <= pieces; ++k) {
           const double a = a0 + turn * k / pieces;

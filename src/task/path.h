@@ -117,9 +117,11 @@ class Path {
   // each sample; for a polyline, the sample's own index.
   const std::vector<int>& source_point() const { return source_point_; }
 
-  // Boundaries of the region, from the start cap to the end cap, m. Exact for
-  // the polyline's tube: mitred on the inner side of a bend, an arc (every 5
-  // degrees) on the outer side of a bend sharper than 5 degrees.
+  // Boundaries of the region, from the start cap to the end cap, m, for
+  // drawing. On the inner side of a bend the mitre point (exact); on the
+  // outer side an arc in steps of 5 degrees, or for a bend of at most 5
+  // degrees the mitre point, which lies less than 0.1% of the half-width
+  // outside the region.
   const std::vector<Eigen::Vector2d>& left_boundary() const { return left_; }
   const std::vector<Eigen::Vector2d>& right_boundary() const { return right_; }
   // The region's outline as one closed polygon (counter-clockwise for a path
@@ -134,10 +136,13 @@ class Path {
   // The same by checking every segment (reference for tests).
   PathProjection ProjectBruteForce(const Eigen::Vector2d& xy) const;
   // In the allowed region: within width_m / 2 of the centreline and not
-  // beyond the flat caps at the start and the end. Boundary points are inside.
+  // beyond the flat caps at the start and the end. Boundary points are
+  // inside; so are points up to kCapToleranceM beyond a cap, so that a point
+  // built on the cap line (such as a start pose) is not decided by rounding.
+  static constexpr double kCapToleranceM = 1e-9;
   bool Inside(const Eigen::Vector2d& xy) const { return Inside(Project(xy)); }
   bool Inside(const PathProjection& p) const {
-    return p.distance_m <= half_width_m() && p.beyond_end_m <= 0;
+    return p.distance_m <= half_width_m() && p.beyond_end_m <= kCapToleranceM;
   }
 
   // Centreline point and heading (rad) at arc length s_m, clamped to [0, Length()].
@@ -176,7 +181,8 @@ class Path {
 
 // Samples a centripetal Catmull-Rom curve through `points` (>= 2, consecutive
 // points distinct) at spacing at most `resolution_m`; the curve passes
-// through every point, and the ends continue with mirrored phantom points.
+// through every point. At each end the curve keeps bending as its first
+// (last) three points do; three points on a line give a straight end.
 // `source` (optional) receives, per sample, the nearest input point's index.
 std::vector<Eigen::Vector2d> SampleCatmullRom(const std::vector<Eigen::Vector2d>& points,
                                               double resolution_m,
