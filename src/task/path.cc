@@ -399,9 +399,9 @@ void Path::BuildGrid() {
   }
   lo.array() -= w;
   hi.array() += w;
-  // Cells of half the width: a query inside the region finds its segment in
-  // the first two rings.
-  double cell = 0.5 * w;
+  // Cells of a quarter of the width. Half and an eighth of the width were
+  // within timing noise of it on the shipped paths (bench/bench_path.cc).
+  double cell = 0.25 * w;
   const Eigen::Vector2d ext = hi - lo;
   const double cells = std::ceil(ext.x() / cell) * std::ceil(ext.y() / cell);
   if (cells > kMaxGridCells) cell *= std::sqrt(cells / kMaxGridCells);
@@ -551,11 +551,19 @@ PathProjection Path::Project(const Eigen::Vector2d& xy) const {
         if (x1 < grid_nx_ && x1 != x0) visit(x1, y);
       }
     }
-    // Every segment not yet seen lies in ring k + 1 or beyond, at least k
-    // cells away. Strictly closer (with a margin for rounding in the cell
-    // index) means no unseen segment can win or tie.
-    const double bound = k * grid_cell_m_ * (1.0 - 1e-9);
-    if (best_j >= 0 && best < bound * bound) break;
+    // Every segment not yet seen lies outside the square of rings 0..k, at
+    // least as far as the nearest side of that square that has grid cells
+    // beyond it. Strictly closer (with a margin for rounding) means no unseen
+    // segment can win or tie.
+    if (best_j >= 0) {
+      double bound = std::numeric_limits<double>::infinity();
+      if (x0 > 0) bound = std::min(bound, ux - x0);
+      if (x1 < grid_nx_ - 1) bound = std::min(bound, x1 + 1 - ux);
+      if (y0 > 0) bound = std::min(bound, uy - y0);
+      if (y1 < grid_ny_ - 1) bound = std::min(bound, y1 + 1 - uy);
+      bound *= grid_cell_m_ * (1.0 - 1e-9);
+      if (best < bound * bound) break;
+    }
   }
   return Finish(xy, best_j);
 }
