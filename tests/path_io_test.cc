@@ -236,7 +236,9 @@ TEST(PathIo, RegionThatOverlapsOrFolds) {
               "    - [1, 2]\n"
               "    - [1, 0.4]\n"
               "start: {x: 0, y: 0, yaw_deg: 0}\n",
-              8, "centreline.points[4]", "the region overlaps itself");
+              8, "centreline.points[4]",
+              "the region overlaps itself: the centreline at (1.000, 0.400) comes within 0.400 m of "
+              "its part at (1.000, 0.000), 7.60 m before it along the path");
   // A sharp kink of a smooth curve: radius far below half the width.
   ExpectError(Replace(Valid(), "- [2, 0.2]", "- [1.1, 0.3]"), 6, "centreline.control_points[1]",
               "the region folds: radius of curvature");

@@ -308,6 +308,14 @@ std::shared_ptr<const Path> Path::TryCreate(PathSpec spec, PathSpecProblem* prob
   // with the exact far part of every segment nearby, forwards only.
   const double far_m = kPi * r;
   const double probe_m = w / 20.0;
+  // The closest such approach is reported, not the first found, so that the
+  // message shows how far the parts are from the width.
+  struct Approach {
+    double d = kInf;
+    Eigen::Vector2d near, far;
+    int near_sample = -1, far_sample = -1;
+    double along_m = 0;
+  } worst;
   for (int i = 0; i < n; ++i) {
     const double len = P.s_[i + 1] - P.s_[i];
     const int probes = std::max(1, static_cast<int>(std::ceil(len / probe_m)));
@@ -323,9 +331,6 @@ std::shared_ptr<const Path> Path::TryCreate(PathSpec spec, PathSpecProblem* prob
       const int x1 = std::min(P.grid_nx_ - 1, cell(p.x() + w, P.grid_origin_.x()));
       const int y0 = std::max(0, cell(p.y() - w, P.grid_origin_.y()));
       const int y1 = std::min(P.grid_ny_ - 1, cell(p.y() + w, P.grid_origin_.y()));
-      double best = kInf;
-      int best_j = -1;
-      Eigen::Vector2d best_c;
       for (int cy = y0; cy <= y1; ++cy)
         for (int cx = x0; cx <= x1; ++cx) {
           const int c = cy * P.grid_nx_ + cx;
@@ -341,27 +346,27 @@ std::shared_ptr<const Path> Path::TryCreate(PathSpec spec, PathSpecProblem* prob
                     ? Eigen::Vector2d(a + ClosestOnSegment(p, a, b).t * (b - a))
                     : a;
             const double d = (p - cpt).norm();
-            if (d < best || (d == best && j < best_j)) {
-              best = d;
-              best_j = j;
-              best_c = cpt;
+            if (d < w && d < worst.d) {
+              const double s_far = P.s_[j] + (cpt - q[j]).norm();
+              worst.d = d;
+              worst.near = p;
+              worst.far = cpt;
+              worst.near_sample = f < 0.5 ? i : i + 1;
+              worst.far_sample = s_far - P.s_[j] <= P.s_[j + 1] - s_far ? j : j + 1;
+              worst.along_m = s_far - sp;
             }
           }
         }
-      if (best < w) {
-        const double s_far = P.s_[best_j] + (best_c - q[best_j]).norm();
-        const int far_sample = std::abs(s_far - P.s_[best_j]) <= std::abs(s_far - P.s_[best_j + 1])
-                                   ? best_j
-                                   : best_j + 1;
-        const int near_sample = f < 0.5 ? i : i + 1;
-        Fail(problem, "centreline", P.source_point_[far_sample], P.source_point_[near_sample],
-             fmt::format("the region overlaps itself: the centreline at {} comes within {:.3f} m "
-                         "of its part at {}, {:.2f} m before it along the path; parts more than "
-                         "{:.3f} m apart along it must be at least the width ({:g} m) apart",
-                         Xy(best_c), best, Xy(p), s_far - sp, far_m, w));
-        return nullptr;
-      }
     }
+  }
+  if (worst.far_sample >= 0) {
+    Fail(problem, "centreline", P.source_point_[worst.far_sample],
+         P.source_point_[worst.near_sample],
+         fmt::format("the region overlaps itself: the centreline at {} comes within {:.3f} m of "
+                     "its part at {}, {:.2f} m before it along the path; parts more than {:.3f} m "
+                     "apart along it must be at least the width ({:g} m) apart",
+                     Xy(worst.far), worst.d, Xy(worst.near), worst.along_m, far_m, w));
+    return nullptr;
   }
 
   // The start.
