@@ -16,10 +16,11 @@ namespace {
 
 std::string g_path_file = "paths/path1.yaml";
 
-const hrlq::Path& TestPath() {
+const std::shared_ptr<const hrlq::Path>& SharedTestPath() {
   static const auto path = hrlq::LoadPathFile(g_path_file);
-  return *path;
+  return path;
 }
+const hrlq::Path& TestPath() { return *SharedTestPath(); }
 
 // A 100 m sine wave, amplitude 2 m, wavelength 20 m (radius >= 5 m), as a
 // Catmull-Rom curve through points every 0.5 m.
@@ -106,7 +107,7 @@ BENCHMARK(BM_ProjectBruteForce);
 // A robot walking along the centreline at 0.3 m/s, 6 ms steps.
 void BM_PathTaskStep(benchmark::State& state) {
   const auto& path = TestPath();
-  hrlq::PathTask task(path);
+  hrlq::PathTask task(SharedTestPath());
   double s = 0, t = 0;
   for (auto _ : state) {
     s += 0.3 * 0.006;

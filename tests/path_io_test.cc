@@ -149,6 +149,10 @@ TEST(PathIo, MissingFields) {
 TEST(PathIo, WrongTypes) {
   ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: \"0.5\""), 2, "width_m",
               "expected a number, got the string \"0.5\"");
+  ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: !!str 0.5"), 2, "width_m",
+              "expected a number, got the string \"0.5\"");
+  EXPECT_EQ(ParsePathYaml(Replace(Valid(), "width_m: 0.5", "width_m: !!float 0.5"), "ok.yaml")->width_m(),
+            0.5);
   ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: [0.5]"), 2, "width_m",
               "expected a number, got a list");
   ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: wide"), 2, "width_m",

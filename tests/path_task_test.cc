@@ -27,19 +27,19 @@ TEST(PathTask, DefaultOptionsAreValidAndOverridesApply) {
   std::string error;
   EXPECT_TRUE(PathTaskOptions{}.IsValid(&error)) << error;
   auto path = Path1();
-  PathTask plain(*path);
+  PathTask plain(path);
   EXPECT_EQ(plain.goal_radius_m(), path->goal_radius_m());
   EXPECT_EQ(plain.time_limit_s(), path->time_limit_s());
   PathTaskOptions o;
   o.goal_radius_m = 0.1;
   o.time_limit_s = 5;
-  PathTask custom(*path, o);
+  PathTask custom(path, o);
   EXPECT_EQ(custom.goal_radius_m(), 0.1);
   EXPECT_EQ(custom.time_limit_s(), 5);
   o.time_limit_s = -1;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("time_limit_s"), std::string::npos);
-  EXPECT_THROW(PathTask(*path, o), InputError);
+  EXPECT_THROW(PathTask(path, o), InputError);
   o.time_limit_s.reset();
   o.goal_radius_m = std::nan("");
   EXPECT_FALSE(o.IsValid(&error));
@@ -60,7 +60,7 @@ TEST(PathTask, RewardsSumToTheChangeInGoalDistanceAndProgressIsMonotone) {
   auto path = Path1();
   for (uint64_t episode = 0; episode < 5; ++episode) {
     Rng rng(DeriveSeed(11, {episode}));
-    PathTask task(*path);
+    PathTask task(path);
     task.Reset(path->start().xy);
     const Eigen::Vector2d start = path->start().xy;
     // Walking back to the start keeps the robot on the start cap's line, which
@@ -93,7 +93,7 @@ TEST(PathTask, RewardsSumToTheChangeInGoalDistanceAndProgressIsMonotone) {
 
 TEST(PathTask, EachTerminationReason) {
   auto path = Straight(4, 0.5);  // goal (4, 0), goal radius 0.25, time limit 20 s
-  PathTask task(*path);
+  PathTask task(path);
 
   task.Reset({0.1, 0});
   auto st = task.Step({0.2, 0.1}, false, 0.006);
@@ -140,7 +140,7 @@ TEST(PathTask, EachTerminationReason) {
 
 TEST(PathTask, ResetStartsAFreshEpisode) {
   auto path = Straight();
-  PathTask task(*path);
+  PathTask task(path);
   task.Reset({1, 0});
   task.Step({2, 0}, false, 0.1);
   EXPECT_NEAR(task.progress(), 0.5, 1e-15);
@@ -159,7 +159,7 @@ TEST(PathTask, ResetStartsAFreshEpisode) {
 TEST(PathTaskDeathTest, StepAfterTheEndAborts) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
   auto path = Straight();
-  PathTask task(*path);
+  PathTask task(path);
   task.Reset({1, 0});
   task.Step({1, 1}, false, 0.1);
   ASSERT_TRUE(task.done());

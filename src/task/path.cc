@@ -128,16 +128,16 @@ bool CheckPoints(const PathSpec& spec, PathSpecProblem* problem) {
     if (p[a].y() != p[b].y()) return p[a].y() < p[b].y();
     return a < b;
   });
+  // Within a run of equal points the indices ascend: the run's first is the
+  // original, its second the earliest repetition of it.
   int rep = -1, first = -1;
+  size_t run = 0;
   for (size_t k = 1; k < order.size(); ++k) {
-    if (p[order[k]] == p[order[k - 1]]) {
-      // Within a run of equal points the indices ascend; the run's first is the original.
-      size_t k0 = k - 1;
-      while (k0 > 0 && p[order[k0 - 1]] == p[order[k]]) --k0;
-      if (rep < 0 || order[k] < rep) {
-        rep = order[k];
-        first = order[k0];
-      }
+    if (p[order[k]] != p[order[run]]) {
+      run = k;
+    } else if (k == run + 1 && (rep < 0 || order[k] < rep)) {
+      rep = order[k];
+      first = order[run];
     }
   }
   if (rep >= 0)
@@ -300,12 +300,14 @@ std::shared_ptr<const Path> Path::TryCreate(PathSpec spec, PathSpecProblem* prob
   P.BuildGrid();
 
   // Overlap: a point of the centreline must not come within the width of a
-  // part of the centreline more than pi * r further along it. (For a curve
-  // whose radius of curvature is at least r, points less than pi * r apart
-  // along it are never closer than their arc allows: Schur's comparison with
-  // the circle of radius r. So only far parts can make the tubes overlap.)
-  // The near point is probed every w / 20 along each segment and compared
-  // with the exact far part of every segment nearby, forwards only.
+  // part of the centreline more than pi * r further along it. (On a curve
+  // whose radius of curvature is at least r, the chord between two points
+  // less than pi * r apart along it is at least 2 r sin(arc / 2r), which
+  // grows with the arc: Schur's comparison with the circle of radius r. So
+  // nearby parts cannot fold onto each other once the curvature check has
+  // passed, and only farther parts are compared.) The near point is probed
+  // every w / 20 along each segment and compared with the exact far part of
+  // every segment nearby, forwards only.
   const double far_m = kPi * r;
   const double probe_m = w / 20.0;
   // The closest such approach is reported, not the first found, so that the

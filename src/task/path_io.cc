@@ -51,8 +51,9 @@ class Reader {
       case YAML::NodeType::Sequence: return "a list";
       case YAML::NodeType::Map: return "a mapping";
       case YAML::NodeType::Scalar:
-        return n.Tag() == "!" ? fmt::format("the string \"{}\"", n.Scalar())
-                              : fmt::format("'{}'", n.Scalar());
+        return n.Tag() == "!" || n.Tag() == "tag:yaml.org,2002:str"
+                   ? fmt::format("the string \"{}\"", n.Scalar())
+                   : fmt::format("'{}'", n.Scalar());
       default: return "nothing";
     }
   }
@@ -96,7 +97,12 @@ class Reader {
   double Number(const Field& f, const std::string& field) const {
     const YAML::Node& v = f.value;
     const int line = ValueLine(v, f.line);
-    if (!v.IsScalar() || v.Tag() == "!")
+    // Plain scalars have the tag "?", quoted ones "!"; an explicit tag must
+    // be a numeric one.
+    const std::string& tag = v.Tag();
+    const bool numeric_tag =
+        tag == "?" || tag == "tag:yaml.org,2002:float" || tag == "tag:yaml.org,2002:int";
+    if (!v.IsScalar() || !numeric_tag)
       Fail(line, field, fmt::format("expected a number, got {}", Describe(v)));
     std::string text = v.Scalar();
     std::string lower = text;

@@ -38,12 +38,14 @@ bool PathTaskOptions::IsValid(std::string* error) const {
   return true;
 }
 
-PathTask::PathTask(const Path& path, const PathTaskOptions& options) : path_(&path) {
+PathTask::PathTask(std::shared_ptr<const Path> path, const PathTaskOptions& options)
+    : path_(std::move(path)) {
+  HRLQ_CHECK(path_ != nullptr, "PathTask needs a path");
   std::string error;
   if (!options.IsValid(&error)) throw InputError("path task options", 0, "", error);
-  goal_radius_m_ = options.goal_radius_m.value_or(path.goal_radius_m());
-  time_limit_s_ = options.time_limit_s.value_or(path.time_limit_s());
-  Reset(path.start().xy);
+  goal_radius_m_ = options.goal_radius_m.value_or(path_->goal_radius_m());
+  time_limit_s_ = options.time_limit_s.value_or(path_->time_limit_s());
+  Reset(path_->start().xy);
 }
 
 void PathTask::Observe(const Eigen::Vector2d& xy) {

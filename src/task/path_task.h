@@ -16,6 +16,7 @@
 //   kTimeLimit  time_s >= the time limit (to within 1e-9 s)
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -64,9 +65,9 @@ struct PathTaskStep {
 
 class PathTask {
  public:
-  // Keeps a reference to `path`, which must outlive the task. Throws
+  // Shares `path` (non-null). Starts an episode at the path's start. Throws
   // InputError naming the option if `options` is invalid.
-  explicit PathTask(const Path& path, const PathTaskOptions& options = {});
+  explicit PathTask(std::shared_ptr<const Path> path, const PathTaskOptions& options = {});
 
   const Path& path() const { return *path_; }
   double goal_radius_m() const { return goal_radius_m_; }
@@ -93,11 +94,10 @@ class PathTask {
  private:
   void Observe(const Eigen::Vector2d& xy);
 
-  const Path* path_;
+  std::shared_ptr<const Path> path_;
   double goal_radius_m_;
   double time_limit_s_;
   PathTaskState state_;
-  bool reset_ = false;
 };
 
 }  // namespace hrlq
