@@ -68,18 +68,7 @@ void BM_ProjectBruteForceLong(benchmark::State& state) {
 BENCHMARK(BM_ProjectBruteForceLong);
 
 const std::vector<Eigen::Vector2d>& Queries() {
-  static const std::vector<Eigen::Vector2d> q = [] {
-    const auto& path = TestPath();
-    hrlq::Rng rng(1);
-    std::vector<Eigen::Vector2d> out;
-    for (int i = 0; i < 4096; ++i) {
-      const double s = rng.Uniform(0, path.Length());
-      const double h = path.HeadingAt(s);
-      const double lateral = rng.Uniform(-path.half_width_m(), path.half_width_m());
-      out.push_back(path.PointAt(s) + lateral * Eigen::Vector2d(-std::sin(h), std::cos(h)));
-    }
-    return out;
-  }();
+  static const std::vector<Eigen::Vector2d> q = MakeQueries(TestPath());
   return q;
 }
 

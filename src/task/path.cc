@@ -406,8 +406,9 @@ void Path::BuildGrid() {
   }
   lo.array() -= w;
   hi.array() += w;
-  // Cells of a quarter of the width. Half and an eighth of the width were
-  // within timing noise of it on the shipped paths (bench/bench_path.cc).
+  // Cells of a quarter of the width. Half, a quarter and an eighth cost the
+  // same within timing noise on the shipped paths (0.2 to 0.3 us a query,
+  // bench/bench_path.cc); a sixteenth was slower.
   double cell = 0.25 * w;
   const Eigen::Vector2d ext = hi - lo;
   const double cells = std::ceil(ext.x() / cell) * std::ceil(ext.y() / cell);
