@@ -27,7 +27,7 @@ QuadraticProblem QuadraticProblem::Random(int dim, uint64_t seed) {
   Rng rng(DeriveSeed(seed, {1}));
   Eigen::MatrixXd a = Eigen::MatrixXd::Identity(dim, dim);
   for (int i = 0; i < dim; ++i)
-    for (int j = 0; j < dim; ++j) a(i, j) += 0.3 * rng.Normal();
+    for (int j = 0; j < dim; ++j) a(i, j) += 0.3 / std::sqrt(static_cast<double>(dim)) * rng.Normal();
   Eigen::VectorXd optimum(dim);
   for (int i = 0; i < dim; ++i) optimum[i] = rng.Normal();
   return QuadraticProblem(std::move(a), std::move(optimum));
@@ -54,8 +54,9 @@ EpisodeOutcome QuadraticProblem::Evaluate(const Eigen::VectorXd& params, const O
 // Linear-quadratic regulator
 // ---------------------------------------------------------------------------
 
-LqrSystem LqrSystem::DoubleIntegrator(int axes, double dt_s, double r_weight, int horizon_steps) {
-  HRLQ_CHECK(axes >= 1 && dt_s > 0 && r_weight > 0 && horizon_steps >= 1,
+LqrSystem LqrSystem::DoubleIntegrator(int axes, double dt_s, double r_weight, int horizon_steps,
+                                      double damping_per_s) {
+  HRLQ_CHECK(axes >= 1 && dt_s > 0 && r_weight > 0 && horizon_steps >= 1 && damping_per_s >= 0,
              "DoubleIntegrator: bad arguments");
   LqrSystem s;
   const int n = 2 * axes, m = axes;
@@ -65,6 +66,7 @@ LqrSystem LqrSystem::DoubleIntegrator(int axes, double dt_s, double r_weight, in
   s.initial_std = Eigen::VectorXd::Zero(n);
   for (int i = 0; i < axes; ++i) {
     s.a(2 * i, 2 * i + 1) = dt_s;         // position += dt * velocity
+    s.a(2 * i + 1, 2 * i + 1) = 1.0 - damping_per_s * dt_s;
     s.b(2 * i, i) = 0.5 * dt_s * dt_s;    // position += dt^2/2 * force
     s.b(2 * i + 1, i) = dt_s;             // velocity += dt * force
     s.initial_std[2 * i] = 1.0;
@@ -76,7 +78,8 @@ LqrSystem LqrSystem::DoubleIntegrator(int axes, double dt_s, double r_weight, in
   return s;
 }
 
-LqrProblem::LqrProblem(LqrSystem system) : sys_(std::move(system)) {
+LqrProblem::LqrProblem(LqrSystem system, bool with_bias)
+    : sys_(std::move(system)), with_bias_(with_bias) {
   const int n = sys_.n(), m = sys_.m();
   HRLQ_CHECK(sys_.a.cols() == n && sys_.b.rows() == n, "LqrProblem: A is n x n, B is n x m");
   HRLQ_CHECK(sys_.q.rows() == n && sys_.q.cols() == n, "LqrProblem: Q is n x n");
@@ -93,10 +96,11 @@ using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eig
 EpisodeOutcome LqrProblem::Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm,
                                     uint64_t episode_seed, bool collect_obs_stats) const {
   const int n = sys_.n(), m = sys_.m();
-  HRLQ_CHECK(params.size() == Dim(), "LqrProblem: params must have m*n entries");
+  HRLQ_CHECK(params.size() == Dim(), "LqrProblem: params must have Dim() entries");
   HRLQ_CHECK(norm.mean.size() == n && norm.std.size() == n,
              "LqrProblem: normalisation must have n entries");
   const Eigen::MatrixXd w = Eigen::Map<const RowMajorMatrix>(params.data(), m, n);
+  const Eigen::VectorXd c = with_bias_ ? Eigen::VectorXd(params.tail(m)) : Eigen::VectorXd::Zero(m);
   Rng rng(episode_seed);
   Eigen::VectorXd s(n);
   for (int i = 0; i < n; ++i) s[i] = sys_.initial_mean[i] + sys_.initial_std[i] * rng.Normal();
@@ -106,7 +110,7 @@ EpisodeOutcome LqrProblem::Evaluate(const Eigen::VectorXd& params, const ObsNorm
   double cost = 0;
   for (int t = 0; t < sys_.horizon_steps; ++t) {
     if (collect_obs_stats) out.obs_stats.Push(s);
-    const Eigen::VectorXd u = w * ((s - norm.mean).array() / norm.std.array()).matrix();
+    const Eigen::VectorXd u = w * ((s - norm.mean).array() / norm.std.array()).matrix() + c;
     cost += s.dot(sys_.q * s) + u.dot(sys_.r * u);
     s = sys_.a * s + sys_.b * u;
   }
@@ -160,13 +164,22 @@ double LqrProblem::ExpectedReturn(const Eigen::MatrixXd& g, const Eigen::VectorX
   return -cost;
 }
 
+void LqrProblem::AffinePolicy(const Eigen::VectorXd& params, const ObsNormalisation& norm,
+                              Eigen::MatrixXd* g, Eigen::VectorXd* c) const {
+  const int n = sys_.n(), m = sys_.m();
+  HRLQ_CHECK(params.size() == Dim(), "LqrProblem: params must have Dim() entries");
+  const Eigen::MatrixXd w = Eigen::Map<const RowMajorMatrix>(params.data(), m, n);
+  *g = w * norm.std.cwiseInverse().asDiagonal();
+  *c = -*g * norm.mean;
+  if (with_bias_) *c += params.tail(m);
+}
+
 double LqrProblem::ExpectedReturn(const Eigen::VectorXd& params,
                                   const ObsNormalisation& norm) const {
-  const int n = sys_.n(), m = sys_.m();
-  HRLQ_CHECK(params.size() == Dim(), "ExpectedReturn: params must have m*n entries");
-  const Eigen::MatrixXd w = Eigen::Map<const RowMajorMatrix>(params.data(), m, n);
-  const Eigen::MatrixXd g = w * norm.std.cwiseInverse().asDiagonal();
-  return ExpectedReturn(g, -g * norm.mean);
+  Eigen::MatrixXd g;
+  Eigen::VectorXd c;
+  AffinePolicy(params, norm, &g, &c);
+  return ExpectedReturn(g, c);
 }
 
 double LqrProblem::OptimalFiniteHorizonReturn() const {

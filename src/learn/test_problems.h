@@ -24,7 +24,8 @@ class QuadraticProblem : public Problem {
   // drawn from the episode seed (exercises seed handling); 0 = deterministic.
   QuadraticProblem(Eigen::MatrixXd a, Eigen::VectorXd optimum, Eigen::VectorXd free_mask = {},
                    double return_noise_std = 0.0);
-  // A random well-conditioned instance: A = I + 0.3 G (G standard normal),
+  // A random well-conditioned instance: A = I + 0.3 G / sqrt(dim) (G standard
+  // normal; singular values about 0.6 to 1.4),
   // theta* standard normal; from `seed`.
   static QuadraticProblem Random(int dim, uint64_t seed);
 
@@ -61,19 +62,24 @@ struct LqrSystem {
   int m() const { return static_cast<int>(b.cols()); }
 
   // `axes` independent double integrators (position, velocity per axis, force
-  // input), step dt_s, Q = I, R = r_weight I. s_0: position ~ N(0, 1) m,
-  // velocity ~ N(0, 0.3^2) m/s, so the two observation scales differ.
+  // input), step dt_s, Q = I, R = r_weight I, velocity damping
+  // dv/dt = u - damping_per_s v. s_0: position ~ N(0, 1) m, velocity
+  // ~ N(0, 0.3^2) m/s, so the two observation scales differ.
   static LqrSystem DoubleIntegrator(int axes = 1, double dt_s = 0.1, double r_weight = 0.1,
-                                    int horizon_steps = 100);
+                                    int horizon_steps = 100, double damping_per_s = 0.0);
 };
 
-// Parameters: W (m x n) row-major, theta[i * n + j] = W(i, j); the policy is
-// u = W ((s - mean) ./ std) with the normalisation ARS hands over.
+// Parameters: W (m x n) row-major, theta[i * n + j] = W(i, j), then, with
+// `with_bias`, an input offset c (m); the policy is
+// u = W ((s - mean) ./ std) + c with the normalisation ARS hands over.
+// Why the offset: V2's running mean is never exactly zero (it remembers the
+// early, badly controlled episodes), and a policy without offset then cannot
+// express u = -K s; it pays a permanent bias of the order of -K mean.
 class LqrProblem : public Problem {
  public:
-  explicit LqrProblem(LqrSystem system);
+  explicit LqrProblem(LqrSystem system, bool with_bias = false);
 
-  int Dim() const override { return sys_.m() * sys_.n(); }
+  int Dim() const override { return sys_.m() * sys_.n() + (with_bias_ ? sys_.m() : 0); }
   int ObsStatsDim() const override { return sys_.n(); }
   // T steps; observations s_0 .. s_{T-1}; progress and success unused (0).
   EpisodeOutcome Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm,
@@ -88,7 +94,7 @@ class LqrProblem : public Problem {
   // The expected return over T steps of the affine policy u = G s + c (from
   // the Gaussian s_0): propagates the state mean and covariance exactly.
   double ExpectedReturn(const Eigen::MatrixXd& g, const Eigen::VectorXd& c) const;
-  // The expected return of parameters theta under a normalisation.
+  // The expected return of parameters theta under a normalisation (exact).
   double ExpectedReturn(const Eigen::VectorXd& params, const ObsNormalisation& norm) const;
   // The best expected return of any policy over T steps (time-varying
   // finite-horizon Riccati solution): an upper bound for every policy.
@@ -96,7 +102,11 @@ class LqrProblem : public Problem {
 
  private:
   void RiccatiSolve(Eigen::MatrixXd* k, Eigen::MatrixXd* p) const;
+  // u = G s + c of parameters under a normalisation.
+  void AffinePolicy(const Eigen::VectorXd& params, const ObsNormalisation& norm, Eigen::MatrixXd* g,
+                    Eigen::VectorXd* c) const;
   LqrSystem sys_;
+  bool with_bias_;
 };
 
 }  // namespace hrlq
