@@ -251,6 +251,12 @@ TEST(RunArsIteration, MatchesADirectComputationOfTheUpdate) {
   EXPECT_DOUBLE_EQ(r.perturbed_return_max, std::max({rp[0], rp[1], rp[2], rm[0], rm[1], rm[2]}));
   EXPECT_DOUBLE_EQ(r.perturbed_return_min, std::min({rp[0], rp[1], rp[2], rm[0], rm[1], rm[2]}));
   EXPECT_NEAR(r.perturbed_return_mean, (rp[0] + rp[1] + rp[2] + rm[0] + rm[1] + rm[2]) / 6, 1e-14);
+
+  const std::vector<double> row = r.CsvRow();
+  ASSERT_EQ(row.size(), IterationReport::CsvHeader().size());
+  EXPECT_EQ(IterationReport::CsvHeader()[8], "eval_return");
+  EXPECT_EQ(row[8], r.eval_return);
+  EXPECT_EQ(r.ProgressLine().rfind("iter 1  steps 6  eval ", 0), 0u) << r.ProgressLine();
 }
 
 TEST(RunArsIteration, FrozenCoordinatesStayBitForBitUnchanged) {

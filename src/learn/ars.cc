@@ -153,6 +153,14 @@ ArsStep ComputeArsStep(const std::vector<Eigen::VectorXd>& deltas,
   return s;
 }
 
+std::string IterationReport::ProgressLine() const {
+  std::string s = fmt::format("iter {}  steps {}  eval {:.6g}  perturbed {:.6g} [{:.6g}, {:.6g}]  sigma_R {:.3g}  |step| {:.3g}  {:.2f} s",
+                              iteration, env_steps, eval_return, perturbed_return_mean,
+                              perturbed_return_min, perturbed_return_max, sigma_r, step_norm, wall_s);
+  if (update_skipped) s += "  (no update: sigma_R = 0)";
+  return s;
+}
+
 std::vector<std::string> IterationReport::CsvHeader() {
   return {"iteration",          "env_steps",          "episodes",
           "eval_env_steps",     "wall_s",             "perturbed_return_mean",

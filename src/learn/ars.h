@@ -158,6 +158,9 @@ struct IterationReport {
   int directions_used = 0;      // b
   bool update_skipped = false;  // sigma_R was 0 or not finite
 
+  // One human-readable line for progress output, e.g.
+  // "iter 12  steps 19200  eval -27.31  perturbed -30.2 [-41.5, -26.9]  sigma_R 3.1  |step| 0.042  0.01 s"
+  std::string ProgressLine() const;
   // A CSV row with this header (core/csv.h), names with units.
   static std::vector<std::string> CsvHeader();
   std::vector<double> CsvRow() const;
