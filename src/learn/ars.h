@@ -27,6 +27,29 @@
 //     ...
 //   }
 // or, with budgets, checkpoints and resume, see learn/trainer.h.
+//
+// Where this differs from the reference implementation (modestyachts/ARS):
+//  - Directions are N(0, I) drawn from DeriveSeed(seed, iteration, k), not
+//    slices of a 250M-entry shared noise table at indices from a stateful
+//    RNG: no table in memory, no RNG state in checkpoints, the same on every
+//    rank. (The paper says "uniformly on a sphere"; ARS, reference and here
+//    use Gaussian directions.)
+//  - Top-b keeps exactly b directions, ties to the lower index; the
+//    reference's percentile threshold (>=) may keep more on ties.
+//  - sigma_R is the population std of the 2b returns used (as np.std); if it
+//    is 0 or not finite the step is skipped (the reference would divide by 0).
+//  - Normaliser: sample std (n - 1) as the reference, but std < kObsStdFloor
+//    becomes 1 (reference: infinity, i.e. the input is zeroed), no 1e-8 is
+//    added to the std, and with fewer than 2 samples the std is 1. It is
+//    updated from all 2N perturbed episodes (not only the top b, never the
+//    evaluation episodes), merged per episode in a fixed order, and takes
+//    effect from the next iteration, as in the reference.
+//  - Both members of an antithetic pair share an episode seed by default
+//    (pair_shares_episode_seed); reference workers draw a fresh reset each.
+//  - The current policy is evaluated after every iteration (eval_episodes);
+//    the reference evaluates 100 rollouts every 10 iterations.
+//  - No reward `shift` (the reference's survival-bonus offset): the problem
+//    defines its reward. Rollout length is the problem's business too.
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
