@@ -43,7 +43,8 @@ bool SameOnAllRanks(const Eigen::VectorXd& v) {
   MPI_Allgather(v.data(), static_cast<int>(v.size()), MPI_DOUBLE, all.data(),
                 static_cast<int>(v.size()), MPI_DOUBLE, MPI_COMM_WORLD);
   for (int r = 0; r < Size(); ++r)
-    if (std::memcmp(all.data() + r * v.size(), v.data(), sizeof(double) * v.size()) != 0) return false;
+    if (std::memcmp(all.data() + r * v.size(), v.data(), sizeof(double) * v.size()) != 0)
+      return false;
   return true;
 }
 
@@ -112,7 +113,8 @@ TEST(MpiExecutor, GathersEveryRanksOutcomesInJobOrder) {
       }
     }
     // This rank ran its block only.
-    const int64_t share = MpiExecutor::BlockBegin(n, Rank() + 1, 2) - MpiExecutor::BlockBegin(n, Rank(), 2);
+    const int64_t share =
+        MpiExecutor::BlockBegin(n, Rank() + 1, 2) - MpiExecutor::BlockBegin(n, Rank(), 2);
     EXPECT_EQ(p.calls.load(), share) << "batch of " << n;
   }
 }
@@ -153,9 +155,9 @@ TEST(MpiArs, TrainingOnTwoRanksIsBitIdenticalToOneProcess) {
   t.max_iterations = 12;
   t.checkpoint_every = 4;
   t.checkpoint_at_end = true;
-  t.checkpoint_path = fs::temp_directory_path() /
-                      ("hrlq_ars_mpi_test_" + std::to_string(::getpid()) + "_rank" +
-                       std::to_string(Rank()) + ".json");
+  t.checkpoint_path =
+      fs::temp_directory_path() / ("hrlq_ars_mpi_test_" + std::to_string(::getpid()) + "_rank" +
+                                   std::to_string(Rank()) + ".json");
 
   ThreadExecutor one(1);
   TrainerOptions no_checkpoints = t;
@@ -195,8 +197,8 @@ class RankFailurePrinter : public ::testing::EmptyTestEventListener {
   explicit RankFailurePrinter(int rank) : rank_(rank) {}
   void OnTestPartResult(const ::testing::TestPartResult& r) override {
     if (r.failed())
-      std::fprintf(stderr, "[rank %d] %s:%d: failure\n%s\n", rank_, r.file_name() ? r.file_name() : "?",
-                   r.line_number(), r.summary());
+      std::fprintf(stderr, "[rank %d] %s:%d: failure\n%s\n", rank_,
+                   r.file_name() ? r.file_name() : "?", r.line_number(), r.summary());
   }
 
  private:

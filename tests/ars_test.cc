@@ -52,7 +52,8 @@ TEST(ArsOptions, ErrorsNameTheFieldTheValueAndTheConstraint) {
   };
   const Case cases[] = {
       {[](ArsOptions& o) { o.step_size = 0; }, "step_size: must be finite and > 0, got 0"},
-      {[](ArsOptions& o) { o.step_size = std::nan(""); }, "step_size: must be finite and > 0, got nan"},
+      {[](ArsOptions& o) { o.step_size = std::nan(""); },
+       "step_size: must be finite and > 0, got nan"},
       {[](ArsOptions& o) { o.noise_std = -0.5; }, "noise_std: must be finite and > 0, got -0.5"},
       {[](ArsOptions& o) { o.noise_std = HUGE_VAL; }, "noise_std: must be finite and > 0, got inf"},
       {[](ArsOptions& o) { o.num_directions = 0; }, "num_directions: must be >= 1, got 0"},
@@ -61,7 +62,8 @@ TEST(ArsOptions, ErrorsNameTheFieldTheValueAndTheConstraint) {
       {[](ArsOptions& o) { o.top_directions = 0; },
        "top_directions: must be in [1, num_directions = 16], got 0"},
       {[](ArsOptions& o) { o.eval_episodes = -1; }, "eval_episodes: must be >= 0, got -1"},
-      {[](ArsOptions& o) { o.version = static_cast<ArsVersion>(7); }, "version: must be V1 or V2, got 7"},
+      {[](ArsOptions& o) { o.version = static_cast<ArsVersion>(7); },
+       "version: must be V1 or V2, got 7"},
   };
   for (const Case& c : cases) {
     ArsOptions o;
@@ -98,7 +100,8 @@ TEST(ComputeArsStep, MatchesADirectComputationOnTwoDirections) {
   // Returns {3, 1, 1, 2}: mean 7/4, population variance 11/16.
   const double sigma = std::sqrt(11.0 / 16.0);
   EXPECT_DOUBLE_EQ(s.sigma_r, sigma);
-  const Eigen::Vector3d expected = 0.1 / (2 * sigma) * ((3.0 - 1.0) * deltas[0] + (1.0 - 2.0) * deltas[1]);
+  const Eigen::Vector3d expected =
+      0.1 / (2 * sigma) * ((3.0 - 1.0) * deltas[0] + (1.0 - 2.0) * deltas[1]);
   for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(s.step[i], expected[i]) << i;
   EXPECT_EQ(s.used, (std::vector<int>{0, 1}));
   EXPECT_FALSE(s.skipped);
@@ -314,7 +317,8 @@ TEST(RunArsIteration, V2MergesTheObservationsOfAllPerturbedEpisodesOnly) {
   RunningStats expected(2);
   for (int k = 0; k < 5; ++k)
     for (int sign : {+1, -1}) {
-      const Eigen::VectorXd theta = fresh.params + sign * o.noise_std * ArsDirection(o.seed, 0, k, Eigen::Vector2d::Ones());
+      const Eigen::VectorXd theta =
+          fresh.params + sign * o.noise_std * ArsDirection(o.seed, 0, k, Eigen::Vector2d::Ones());
       expected.Merge(p.Evaluate(theta, id, ArsPairEpisodeSeed(o, 0, k, sign), true).obs_stats);
     }
   EXPECT_TRUE(SameBits(state.obs_stats.mean(), expected.mean()));

@@ -21,7 +21,8 @@ class SleepyProblem : public Problem {
   EpisodeOutcome Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm,
                           uint64_t seed, bool collect) const override {
     calls_.fetch_add(1);
-    if (throw_at_ >= 0 && (static_cast<int64_t>(seed) == throw_at_ || static_cast<int64_t>(seed) == throw_at_ + 2))
+    if (throw_at_ >= 0 &&
+        (static_cast<int64_t>(seed) == throw_at_ || static_cast<int64_t>(seed) == throw_at_ + 2))
       throw std::runtime_error("episode " + std::to_string(seed) + " failed");
     std::this_thread::sleep_for(std::chrono::milliseconds(seed < 3 ? 3 * (3 - seed) : 0));
     EpisodeOutcome o;

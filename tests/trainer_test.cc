@@ -150,12 +150,13 @@ TEST_F(TrainerTest, CheckpointsEveryKIterations) {
   t.checkpoint_every = 3;
   t.checkpoint_path = dir_ / "c.json";
   std::vector<int64_t> on_disk;
-  const TrainingSummary s = TrainArs(options_, t, problem_, exec_, InitialArsState(problem_),
-                                     [&](const IterationReport&, const ArsState&) {
-                                       if (fs::exists(t.checkpoint_path))
-                                         on_disk.push_back(LoadArsCheckpoint(t.checkpoint_path).state.iteration);
-                                       return true;
-                                     });
+  const TrainingSummary s =
+      TrainArs(options_, t, problem_, exec_, InitialArsState(problem_),
+               [&](const IterationReport&, const ArsState&) {
+                 if (fs::exists(t.checkpoint_path))
+                   on_disk.push_back(LoadArsCheckpoint(t.checkpoint_path).state.iteration);
+                 return true;
+               });
   EXPECT_EQ(s.checkpoints_written, 2);  // after iterations 3 and 6
   // The callback runs before the checkpoint of its own iteration.
   EXPECT_EQ(on_disk, (std::vector<int64_t>{3, 3, 3, 6}));
@@ -168,7 +169,8 @@ TEST_F(TrainerTest, RejectsAStateOfAnotherProblem) {
     TrainArs(options_, t, problem_, exec_, InitialArsState(other));
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "initial ARS state: params: expected 3 entries (the problem's dimension), got 8");
+    EXPECT_STREQ(e.what(),
+                 "initial ARS state: params: expected 3 entries (the problem's dimension), got 8");
   }
 }
 

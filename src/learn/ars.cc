@@ -88,8 +88,8 @@ ObsNormalisation NormalisationFor(ArsVersion version, const RunningStats& stats,
 
 Eigen::VectorXd ArsDirection(uint64_t seed, int64_t iteration, int k,
                              const Eigen::VectorXd& free_mask) {
-  Rng rng(DeriveSeed(seed, {kTagDirection, static_cast<uint64_t>(iteration),
-                            static_cast<uint64_t>(k)}));
+  Rng rng(DeriveSeed(seed,
+                     {kTagDirection, static_cast<uint64_t>(iteration), static_cast<uint64_t>(k)}));
   Eigen::VectorXd delta(free_mask.size());
   // Draw every entry, then mask, so freezing a block leaves the others' noise unchanged.
   for (Eigen::Index i = 0; i < delta.size(); ++i) {
@@ -106,8 +106,8 @@ uint64_t ArsPairEpisodeSeed(const ArsOptions& o, int64_t iteration, int k, int s
 }
 
 uint64_t ArsEvalEpisodeSeed(const ArsOptions& o, int64_t iteration, int k) {
-  return DeriveSeed(o.seed, {kTagEvalEpisode, static_cast<uint64_t>(iteration),
-                             static_cast<uint64_t>(k)});
+  return DeriveSeed(o.seed,
+                    {kTagEvalEpisode, static_cast<uint64_t>(iteration), static_cast<uint64_t>(k)});
 }
 
 std::vector<int> SelectTopDirections(const std::vector<double>& r_plus,
@@ -130,8 +130,8 @@ std::vector<int> SelectTopDirections(const std::vector<double>& r_plus,
 
 // The ARS update. Kept free of parallel and bookkeeping concerns on purpose.
 ArsStep ComputeArsStep(const std::vector<Eigen::VectorXd>& deltas,
-                       const std::vector<double>& r_plus, const std::vector<double>& r_minus,
-                       int b, double step_size) {
+                       const std::vector<double>& r_plus, const std::vector<double>& r_minus, int b,
+                       double step_size) {
   HRLQ_CHECK(!deltas.empty() && deltas.size() == r_plus.size(), "ComputeArsStep: bad sizes");
   ArsStep s;
   s.used = SelectTopDirections(r_plus, r_minus, b);
@@ -141,7 +141,8 @@ ArsStep ComputeArsStep(const std::vector<Eigen::VectorXd>& deltas,
   for (int k : s.used) mean += r_plus[k] + r_minus[k];
   mean /= 2.0 * b;
   double sq = 0;
-  for (int k : s.used) sq += (r_plus[k] - mean) * (r_plus[k] - mean) + (r_minus[k] - mean) * (r_minus[k] - mean);
+  for (int k : s.used)
+    sq += (r_plus[k] - mean) * (r_plus[k] - mean) + (r_minus[k] - mean) * (r_minus[k] - mean);
   s.sigma_r = std::sqrt(sq / (2.0 * b));
   // All 2b returns equal (no signal) or a non-finite return: no step.
   if (!(s.sigma_r > 0 && std::isfinite(s.sigma_r))) {
@@ -154,29 +155,48 @@ ArsStep ComputeArsStep(const std::vector<Eigen::VectorXd>& deltas,
 }
 
 std::string IterationReport::ProgressLine() const {
-  std::string s = fmt::format("iter {}  steps {}  eval {:.6g}  perturbed {:.6g} [{:.6g}, {:.6g}]  sigma_R {:.3g}  |step| {:.3g}  {:.2f} s",
-                              iteration, env_steps, eval_return, perturbed_return_mean,
-                              perturbed_return_min, perturbed_return_max, sigma_r, step_norm, wall_s);
+  std::string s = fmt::format(
+      "iter {}  steps {}  eval {:.6g}  perturbed {:.6g} [{:.6g}, {:.6g}]  sigma_R {:.3g}  |step| "
+      "{:.3g}  {:.2f} s",
+      iteration, env_steps, eval_return, perturbed_return_mean, perturbed_return_min,
+      perturbed_return_max, sigma_r, step_norm, wall_s);
   if (update_skipped) s += "  (no update: sigma_R = 0)";
   return s;
 }
 
 std::vector<std::string> IterationReport::CsvHeader() {
-  return {"iteration",          "env_steps",          "episodes",
-          "eval_env_steps",     "wall_s",             "perturbed_return_mean",
-          "perturbed_return_max", "perturbed_return_min", "eval_return",
-          "eval_progress",      "eval_success",       "sigma_r",
-          "step_norm",          "directions_used",    "update_skipped"};
+  return {"iteration",
+          "env_steps",
+          "episodes",
+          "eval_env_steps",
+          "wall_s",
+          "perturbed_return_mean",
+          "perturbed_return_max",
+          "perturbed_return_min",
+          "eval_return",
+          "eval_progress",
+          "eval_success",
+          "sigma_r",
+          "step_norm",
+          "directions_used",
+          "update_skipped"};
 }
 
 std::vector<double> IterationReport::CsvRow() const {
-  return {static_cast<double>(iteration), static_cast<double>(env_steps),
-          static_cast<double>(episodes),  static_cast<double>(eval_env_steps),
-          wall_s,                         perturbed_return_mean,
-          perturbed_return_max,           perturbed_return_min,
-          eval_return,                    eval_progress,
-          eval_success,                   sigma_r,
-          step_norm,                      static_cast<double>(directions_used),
+  return {static_cast<double>(iteration),
+          static_cast<double>(env_steps),
+          static_cast<double>(episodes),
+          static_cast<double>(eval_env_steps),
+          wall_s,
+          perturbed_return_mean,
+          perturbed_return_max,
+          perturbed_return_min,
+          eval_return,
+          eval_progress,
+          eval_success,
+          sigma_r,
+          step_norm,
+          static_cast<double>(directions_used),
           update_skipped ? 1.0 : 0.0};
 }
 
@@ -191,7 +211,8 @@ IterationReport RunArsIteration(const ArsOptions& o, const Problem& problem, Exe
   const bool v2 = o.version == ArsVersion::kV2;
   const Eigen::VectorXd free = problem.FreeMask();
   HRLQ_CHECK(free.size() == problem.Dim(), "FreeMask() must have Dim() entries");
-  const ObsNormalisation norm = NormalisationFor(o.version, state->obs_stats, problem.ObsStatsDim());
+  const ObsNormalisation norm =
+      NormalisationFor(o.version, state->obs_stats, problem.ObsStatsDim());
 
   // Perturbed episodes: job 2k is theta + nu delta_k, job 2k + 1 is theta - nu delta_k.
   std::vector<Eigen::VectorXd> deltas(n);

@@ -67,7 +67,7 @@ namespace hrlq {
 // normalised by the running mean and std of every state the perturbed
 // episodes have visited.
 enum class ArsVersion { kV1, kV2 };
-std::string_view ToString(ArsVersion v);                       // "V1", "V2"
+std::string_view ToString(ArsVersion v);  // "V1", "V2"
 std::optional<ArsVersion> ArsVersionFromString(std::string_view s);
 
 struct ArsOptions {
@@ -107,13 +107,13 @@ struct ArsOptions {
 // Everything that changes during training; with the options and the problem
 // it determines the rest of the run.
 struct ArsState {
-  Eigen::VectorXd params;   // theta, Problem::Dim()
+  Eigen::VectorXd params;  // theta, Problem::Dim()
   // Observations seen by all perturbed episodes so far (V2; stays empty for
   // V1), Problem::ObsStatsDim(). The normalisation is computed from it.
   RunningStats obs_stats;
-  int64_t iteration = 0;    // completed iterations
-  int64_t env_steps = 0;    // environment steps of the perturbed (training) episodes
-  int64_t episodes = 0;     // perturbed episodes
+  int64_t iteration = 0;       // completed iterations
+  int64_t env_steps = 0;       // environment steps of the perturbed (training) episodes
+  int64_t episodes = 0;        // perturbed episodes
   int64_t eval_env_steps = 0;  // steps of the evaluation episodes
   int64_t eval_episodes = 0;   // evaluation episodes
 };
@@ -158,16 +158,16 @@ struct ArsStep {
 };
 // The update rule (step 3 above), a pure function.
 ArsStep ComputeArsStep(const std::vector<Eigen::VectorXd>& deltas,
-                       const std::vector<double>& r_plus, const std::vector<double>& r_minus,
-                       int b, double step_size);
+                       const std::vector<double>& r_plus, const std::vector<double>& r_minus, int b,
+                       double step_size);
 
 // What one iteration did; a row of the learning curve.
 struct IterationReport {
-  int64_t iteration = 0;        // iterations completed, this one included (1-based)
-  int64_t env_steps = 0;        // training env steps so far, this iteration included
-  int64_t episodes = 0;         // training episodes so far
-  int64_t eval_env_steps = 0;   // evaluation env steps so far
-  double wall_s = 0;            // wall time of this iteration (not deterministic)
+  int64_t iteration = 0;             // iterations completed, this one included (1-based)
+  int64_t env_steps = 0;             // training env steps so far, this iteration included
+  int64_t episodes = 0;              // training episodes so far
+  int64_t eval_env_steps = 0;        // evaluation env steps so far
+  double wall_s = 0;                 // wall time of this iteration (not deterministic)
   double perturbed_return_mean = 0;  // over the 2N perturbed episodes
   double perturbed_return_max = 0;
   double perturbed_return_min = 0;
@@ -181,8 +181,8 @@ struct IterationReport {
   int directions_used = 0;      // b
   bool update_skipped = false;  // sigma_R was 0 or not finite
 
-  // One human-readable line for progress output, e.g.
-  // "iter 12  steps 19200  eval -27.31  perturbed -30.2 [-41.5, -26.9]  sigma_R 3.1  |step| 0.042  0.01 s"
+  // One human-readable line for progress output, e.g. "iter 12  steps 19200
+  // eval -27.31  perturbed -30.2 [-41.5, -26.9]  sigma_R 3.1  |step| 0.042  0.01 s".
   std::string ProgressLine() const;
   // A CSV row with this header (core/csv.h), names with units.
   static std::vector<std::string> CsvHeader();

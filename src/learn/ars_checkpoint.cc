@@ -60,7 +60,8 @@ const json& Field(const json& j, const char* key, const std::string& source,
 
 template <typename Int>
 Int IntFromJson(const json& j, const std::string& source, const std::string& field) {
-  if (!j.is_number_integer()) throw InputError(source, 0, field, "expected an integer, got " + j.dump());
+  if (!j.is_number_integer())
+    throw InputError(source, 0, field, "expected an integer, got " + j.dump());
   if constexpr (std::is_unsigned_v<Int>) {
     if (!j.is_number_unsigned()) throw InputError(source, 0, field, "expected an integer >= 0");
     return j.get<Int>();
@@ -76,7 +77,8 @@ Int IntFromJson(const json& j, const std::string& source, const std::string& fie
 }
 
 bool BoolFromJson(const json& j, const std::string& source, const std::string& field) {
-  if (!j.is_boolean()) throw InputError(source, 0, field, "expected true or false, got " + j.dump());
+  if (!j.is_boolean())
+    throw InputError(source, 0, field, "expected true or false, got " + j.dump());
   return j.get<bool>();
 }
 }  // namespace
@@ -97,16 +99,22 @@ ArsOptions ArsOptionsFromJson(const json& j, const std::string& source) {
   const std::string p = "options.";
   ArsOptions o;
   const json& version = Field(j, "version", source, p);
-  const auto v = version.is_string() ? ArsVersionFromString(version.get<std::string>()) : std::nullopt;
-  if (!v) throw InputError(source, 0, p + "version", "expected \"V1\" or \"V2\", got " + version.dump());
+  const auto v =
+      version.is_string() ? ArsVersionFromString(version.get<std::string>()) : std::nullopt;
+  if (!v)
+    throw InputError(source, 0, p + "version", "expected \"V1\" or \"V2\", got " + version.dump());
   o.version = *v;
-  o.use_top_directions = BoolFromJson(Field(j, "use_top_directions", source, p), source, p + "use_top_directions");
+  o.use_top_directions =
+      BoolFromJson(Field(j, "use_top_directions", source, p), source, p + "use_top_directions");
   o.step_size = DoubleFromJson(Field(j, "step_size", source, p), source, p + "step_size");
   o.noise_std = DoubleFromJson(Field(j, "noise_std", source, p), source, p + "noise_std");
-  o.num_directions = IntFromJson<int>(Field(j, "num_directions", source, p), source, p + "num_directions");
-  o.top_directions = IntFromJson<int>(Field(j, "top_directions", source, p), source, p + "top_directions");
+  o.num_directions =
+      IntFromJson<int>(Field(j, "num_directions", source, p), source, p + "num_directions");
+  o.top_directions =
+      IntFromJson<int>(Field(j, "top_directions", source, p), source, p + "top_directions");
   o.seed = IntFromJson<uint64_t>(Field(j, "seed", source, p), source, p + "seed");
-  o.eval_episodes = IntFromJson<int>(Field(j, "eval_episodes", source, p), source, p + "eval_episodes");
+  o.eval_episodes =
+      IntFromJson<int>(Field(j, "eval_episodes", source, p), source, p + "eval_episodes");
   o.pair_shares_episode_seed = BoolFromJson(Field(j, "pair_shares_episode_seed", source, p), source,
                                             p + "pair_shares_episode_seed");
   std::string error;
@@ -172,7 +180,8 @@ ArsCheckpoint LoadArsCheckpoint(const std::filesystem::path& path) {
   }
   const json& format = Field(j, "format", source, "");
   if (format != kFormat)
-    throw InputError(source, 0, "format", fmt::format("expected \"{}\", got {}", kFormat, format.dump()));
+    throw InputError(source, 0, "format",
+                     fmt::format("expected \"{}\", got {}", kFormat, format.dump()));
   const json& version = Field(j, "format_version", source, "");
   if (version != kFormatVersion)
     throw InputError(source, 0, "format_version",

@@ -35,7 +35,7 @@ namespace hrlq {
 
 // One episode to run: Problem::Evaluate(params, norm, episode_seed, collect_obs_stats).
 struct EpisodeJob {
-  Eigen::VectorXd params;          // Problem::Dim()
+  Eigen::VectorXd params;  // Problem::Dim()
   uint64_t episode_seed = 0;
   bool collect_obs_stats = false;  // ask for the visited observations (ARS V2)
 };

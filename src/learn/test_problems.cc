@@ -19,7 +19,8 @@ QuadraticProblem::QuadraticProblem(Eigen::MatrixXd a, Eigen::VectorXd optimum,
       free_mask_(free_mask.size() ? std::move(free_mask) : Eigen::VectorXd::Ones(optimum_.size())),
       return_noise_std_(return_noise_std) {
   HRLQ_CHECK(a_.cols() == optimum_.size(), "QuadraticProblem: A must have dim columns");
-  HRLQ_CHECK(free_mask_.size() == optimum_.size(), "QuadraticProblem: free_mask must have dim entries");
+  HRLQ_CHECK(free_mask_.size() == optimum_.size(),
+             "QuadraticProblem: free_mask must have dim entries");
   HRLQ_CHECK(return_noise_std_ >= 0, "QuadraticProblem: return_noise_std must be >= 0");
 }
 
@@ -27,7 +28,8 @@ QuadraticProblem QuadraticProblem::Random(int dim, uint64_t seed) {
   Rng rng(DeriveSeed(seed, {1}));
   Eigen::MatrixXd a = Eigen::MatrixXd::Identity(dim, dim);
   for (int i = 0; i < dim; ++i)
-    for (int j = 0; j < dim; ++j) a(i, j) += 0.3 / std::sqrt(static_cast<double>(dim)) * rng.Normal();
+    for (int j = 0; j < dim; ++j)
+      a(i, j) += 0.3 / std::sqrt(static_cast<double>(dim)) * rng.Normal();
   Eigen::VectorXd optimum(dim);
   for (int i = 0; i < dim; ++i) optimum[i] = rng.Normal();
   return QuadraticProblem(std::move(a), std::move(optimum));
@@ -65,10 +67,10 @@ LqrSystem LqrSystem::DoubleIntegrator(int axes, double dt_s, double r_weight, in
   s.initial_mean = Eigen::VectorXd::Zero(n);
   s.initial_std = Eigen::VectorXd::Zero(n);
   for (int i = 0; i < axes; ++i) {
-    s.a(2 * i, 2 * i + 1) = dt_s;         // position += dt * velocity
+    s.a(2 * i, 2 * i + 1) = dt_s;  // position += dt * velocity
     s.a(2 * i + 1, 2 * i + 1) = 1.0 - damping_per_s * dt_s;
-    s.b(2 * i, i) = 0.5 * dt_s * dt_s;    // position += dt^2/2 * force
-    s.b(2 * i + 1, i) = dt_s;             // velocity += dt * force
+    s.b(2 * i, i) = 0.5 * dt_s * dt_s;  // position += dt^2/2 * force
+    s.b(2 * i + 1, i) = dt_s;           // velocity += dt * force
     s.initial_std[2 * i] = 1.0;
     s.initial_std[2 * i + 1] = 0.3;
   }
@@ -124,7 +126,8 @@ void LqrProblem::RiccatiSolve(Eigen::MatrixXd* k, Eigen::MatrixXd* p) const {
   const auto& b = sys_.b;
   Eigen::MatrixXd pm = sys_.q;
   for (int iter = 0; iter < 1000000; ++iter) {
-    const Eigen::MatrixXd gain = (sys_.r + b.transpose() * pm * b).ldlt().solve(b.transpose() * pm * a);
+    const Eigen::MatrixXd gain =
+        (sys_.r + b.transpose() * pm * b).ldlt().solve(b.transpose() * pm * a);
     const Eigen::MatrixXd next = sys_.q + a.transpose() * pm * (a - b * gain);
     const double change = (next - pm).cwiseAbs().maxCoeff();
     pm = 0.5 * (next + next.transpose());
@@ -188,7 +191,8 @@ double LqrProblem::OptimalFiniteHorizonReturn() const {
   const auto& b = sys_.b;
   Eigen::MatrixXd p = Eigen::MatrixXd::Zero(sys_.n(), sys_.n());
   for (int t = 0; t < sys_.horizon_steps; ++t) {
-    const Eigen::MatrixXd gain = (sys_.r + b.transpose() * p * b).ldlt().solve(b.transpose() * p * a);
+    const Eigen::MatrixXd gain =
+        (sys_.r + b.transpose() * p * b).ldlt().solve(b.transpose() * p * a);
     p = sys_.q + a.transpose() * p * (a - b * gain);
     p = 0.5 * (p + p.transpose());
   }

@@ -50,13 +50,13 @@ class QuadraticProblem : public Problem {
 };
 
 struct LqrSystem {
-  Eigen::MatrixXd a;                // n x n, state transition
-  Eigen::MatrixXd b;                // n x m, input matrix
-  Eigen::MatrixXd q;                // n x n, state cost, symmetric >= 0
-  Eigen::MatrixXd r;                // m x m, input cost, symmetric > 0
-  Eigen::VectorXd initial_mean;     // n, mean of s_0
-  Eigen::VectorXd initial_std;      // n, per-coordinate std of s_0 (independent normals)
-  int horizon_steps = 100;          // T
+  Eigen::MatrixXd a;             // n x n, state transition
+  Eigen::MatrixXd b;             // n x m, input matrix
+  Eigen::MatrixXd q;             // n x n, state cost, symmetric >= 0
+  Eigen::MatrixXd r;             // m x m, input cost, symmetric > 0
+  Eigen::VectorXd initial_mean;  // n, mean of s_0
+  Eigen::VectorXd initial_std;   // n, per-coordinate std of s_0 (independent normals)
+  int horizon_steps = 100;       // T
 
   int n() const { return static_cast<int>(a.rows()); }
   int m() const { return static_cast<int>(b.cols()); }

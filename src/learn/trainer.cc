@@ -29,16 +29,20 @@ bool TrainerOptions::IsValid(std::string* error) const {
 
 std::string_view ToString(TrainingTermination t) {
   switch (t) {
-    case TrainingTermination::kIterationBudget: return "iteration budget";
-    case TrainingTermination::kEnvStepBudget: return "env step budget";
-    case TrainingTermination::kStoppedByCallback: return "stopped by callback";
+    case TrainingTermination::kIterationBudget:
+      return "iteration budget";
+    case TrainingTermination::kEnvStepBudget:
+      return "env step budget";
+    case TrainingTermination::kStoppedByCallback:
+      return "stopped by callback";
   }
   return "?";
 }
 
 std::string TrainingSummary::BriefReport() const {
-  std::string s = fmt::format("ARS: {} ({}); {} iterations, {} env steps, {:.1f} s", ToString(termination),
-                              message, state.iteration, state.env_steps, wall_s);
+  std::string s =
+      fmt::format("ARS: {} ({}); {} iterations, {} env steps, {:.1f} s", ToString(termination),
+                  message, state.iteration, state.env_steps, wall_s);
   if (!iterations.empty()) s += fmt::format(", eval return {:.6g}", iterations.back().eval_return);
   return s;
 }
@@ -80,7 +84,8 @@ TrainingSummary TrainArs(const ArsOptions& options, const TrainerOptions& traine
     }
     summary.iterations.push_back(RunArsIteration(options, problem, executor, &state));
     const bool go_on = !on_iteration || on_iteration(summary.iterations.back(), state);
-    if (trainer.checkpoint_every > 0 && state.iteration % trainer.checkpoint_every == 0) checkpoint();
+    if (trainer.checkpoint_every > 0 && state.iteration % trainer.checkpoint_every == 0)
+      checkpoint();
     if (!go_on) {
       summary.termination = TrainingTermination::kStoppedByCallback;
       summary.message = fmt::format("after iteration {}", state.iteration);
