@@ -1,13 +1,17 @@
 # Path 2: an S, first to the right, then back to the left (the transfer task).
+# The region begins 0.3 m behind the start pose, so that the robot settling
+# or stepping back a little at the start does not end the episode.
 # Control points along a curve that runs straight for 0.4 m, then has a
 # curvature of -0.7 sin(2 pi (s - 0.4) / 3.6) /m: about 45 degrees each way,
 # 1.35 m of lateral shift, smallest radius about 1.3 m. The first three points
 # lie on the x axis, so the path leaves the start heading +x.
 name: path2
-description: 4 m, an S-bend to the right then to the left
+description: 4 m ahead of the start (4.3 m in all), an S-bend to the right then to the left
 width_m: 0.55
 centreline:
   control_points:
+    - [-0.300, 0.000]
+    - [-0.150, 0.000]
     - [0.000, 0.000]
     - [0.200, 0.000]
     - [0.400, 0.000]

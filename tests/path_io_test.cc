@@ -106,7 +106,9 @@ TEST(PathIo, LoadsTheShippedPaths) {
     auto p = LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/" + name + ".yaml");
     EXPECT_EQ(p->name(), name);
     EXPECT_GE(p->Length(), 3.0);
-    EXPECT_LE(p->Length(), 4.2);
+    EXPECT_LE(p->Length(), 4.5);
+    // The region begins behind the start, so that settling cannot end an episode.
+    EXPECT_GE(p->Project(p->start().xy).s_m, 0.2);
     EXPECT_GE(p->width_m(), 0.5);
     EXPECT_LE(p->width_m(), 0.6);
     EXPECT_GE(p->curvature().min_radius_m, 0.8);  // a Minitaur turns slowly

@@ -87,7 +87,7 @@ TEST(PathTask, RewardsSumToTheChangeInGoalDistanceAndProgressIsMonotone) {
     EXPECT_NEAR(task.episode_return(), expected, 1e-12);
     EXPECT_EQ(task.state().steps, steps);
     EXPECT_GT(task.progress(), 0.3);  // the walk made headway
-    EXPECT_NEAR(task.along_path_m(), task.progress() * path->Length(), 1e-12);
+    EXPECT_NEAR(task.along_path_m(), task.progress() * path->Length() - task.state().start_s_m, 1e-12);
   }
 }
 

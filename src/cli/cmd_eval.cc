@@ -49,7 +49,7 @@ void RegisterEval(CLI::App& app) {
     for (int e = 0; e < a->episodes; ++e) {
       ro.noise_seed = DeriveSeed(a->seed, {static_cast<uint64_t>(e)});
       ro.record_trajectory = (e == 0 && !a->trajectory.empty());
-      const RolloutResult r = RunPathEpisode(policy, norm, *path, sim, ro);
+      const RolloutResult r = RunPathEpisode(policy, norm, path, sim, ro);
       sum_return += r.episode_return;
       sum_along += r.along_path_m;
       goals += r.reached_goal;

@@ -43,13 +43,15 @@ TrajectorySample Sample(const MinitaurSim& sim, int64_t step, const PolicyObserv
 }  // namespace
 
 RolloutResult RunPathEpisode(const HierarchicalPolicy& policy, const ObsNormalisation& norm,
-                             const Path& path, MinitaurSim& sim, const RolloutOptions& options) {
+                             std::shared_ptr<const Path> path_ptr, MinitaurSim& sim,
+                             const RolloutOptions& options) {
+  const Path& path = *path_ptr;
   CheckPeriods(policy, sim);
   RolloutResult r;
   if (options.collect_obs_stats) r.obs_stats = RunningStats(policy.ObsStatsDim());
   const Pose2& start = path.start();
   sim.Reset(start.xy.x(), start.xy.y(), start.yaw_rad, options.noise_seed);
-  PathTask task(path, options.task);
+  PathTask task(path_ptr, options.task);
   task.Reset(sim.CenterOfMass().head<2>());
   PolicyState state = policy.NewState(norm);
   Eigen::VectorXd raw(policy.ObsStatsDim());

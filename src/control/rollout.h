@@ -13,6 +13,7 @@
 //   r = task.Step(centre of mass (x, y), fallen, t)
 // The episode ends when the task says so (left the path, fell, goal, time).
 #include <Eigen/Core>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -73,7 +74,7 @@ struct RolloutResult {
 // Runs one path episode. `sim` is reset to the path's start pose. Checks that
 // the policy's PMTG period equals the simulation's control period.
 RolloutResult RunPathEpisode(const HierarchicalPolicy& policy, const ObsNormalisation& norm,
-                             const Path& path, MinitaurSim& sim, const RolloutOptions& options);
+                             std::shared_ptr<const Path> path, MinitaurSim& sim, const RolloutOptions& options);
 
 struct ExpertEpisodeResult {
   double episode_return = 0;
