@@ -33,8 +33,11 @@ void YamlFields::Fail(const char* key, const std::string& problem) const {
 
 YAML::Node YamlFields::Get(const char* key) {
   seen_.emplace_back(key);
-  if (!node_ || !node_.IsMap()) return YAML::Node();
-  YAML::Node n = node_[key];
+  // An absent key gives an undefined node (false in a boolean context); a
+  // default-constructed YAML::Node would be a defined null.
+  if (!node_ || !node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  const YAML::Node& map = node_;
+  YAML::Node n = map[key];
   if (n && n.IsNull()) Fail(key, "value missing");
   return n;
 }
@@ -205,6 +208,10 @@ void YamlFields::Field(const char* key, std::vector<std::string>* v) {
   *v = std::move(out);
 }
 
+YAML::Node YamlFields::Raw(const char* key) { return Get(key); }
+
+void YamlFields::Put(const char* key, const YAML::Node& node) { (*out_)[key] = node; }
+
 void YamlFields::Section(const char* key, const std::function<void(YamlFields&)>& visit) {
   if (!reading()) {
     YAML::Node sub(YAML::NodeType::Map);
@@ -214,7 +221,7 @@ void YamlFields::Section(const char* key, const std::function<void(YamlFields&)>
     return;
   }
   YAML::Node n = Get(key);
-  YamlFields r(n ? n : YAML::Node(), source_, Path(key));
+  YamlFields r(n ? n : YAML::Node(YAML::NodeType::Undefined), source_, Path(key));
   visit(r);
   r.Finish();
 }

@@ -35,6 +35,10 @@ class YamlFields {
   // An enumeration stored as a string.
   template <class E>
   void Enum(const char* key, E* v, const std::vector<std::pair<std::string, E>>& names);
+  // Raw access for fields with their own reader/writer: Raw() marks the key
+  // as known and returns its node (null if absent); Put() writes a node.
+  YAML::Node Raw(const char* key);
+  void Put(const char* key, const YAML::Node& node);
   // A nested mapping handled by `visit`.
   void Section(const char* key, const std::function<void(YamlFields&)>& visit);
 

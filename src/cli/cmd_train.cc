@@ -1,0 +1,47 @@
+// hrl train: one ARS training run from a YAML config into a run folder.
+#include <fmt/format.h>
+
+#include "cli/commands.h"
+#include "core/error.h"
+#include "learn/executor.h"
+#include "learn/training_run.h"
+
+namespace hrlq::cli {
+
+void RegisterTrain(CLI::App& app) {
+  auto* sub = app.add_subcommand("train", "Train one policy with ARS (resumes an interrupted run in --out)");
+  struct Args {
+    std::string config, out;
+    int threads = 0;
+    bool quiet = false, restart = false;
+    int64_t max_iterations = -1;
+  };
+  auto a = std::make_shared<Args>();
+  sub->add_option("config", a->config, "training config (YAML; see bench/EXPERIMENTS.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("--out", a->out, "run folder (default: results/train/<name>)");
+  sub->add_option("--threads", a->threads, "threads per process (default: all cores)")->check(CLI::Range(0, 1024));
+  sub->add_option("--max-iterations", a->max_iterations, "override the config's iteration budget")
+      ->check(CLI::Range(int64_t{1}, int64_t{1} << 40));
+  sub->add_flag("--quiet", a->quiet, "no progress lines");
+  sub->add_flag("--restart", a->restart, "discard a previous run in the folder and start over");
+  AddRunner(sub, [a] {
+    TrainingConfig config = LoadTrainingConfig(a->config);
+    if (a->max_iterations > 0) config.max_iterations = a->max_iterations;
+    const std::string out = a->out.empty() ? "results/train/" + config.name : a->out;
+    MpiSession mpi(nullptr, nullptr);
+    auto executor = MakeExecutor(a->threads);
+    RunOptions ro;
+    ro.quiet = a->quiet;
+    ro.restart = a->restart;
+    const RunOutcome r = RunTraining(config, out, *executor, ro);
+    if (executor->IsRoot())
+      fmt::print("{}: {} ({} iterations, {} env steps), policy {}\n", out,
+                 r.status == RunStatus::kAlreadyFinished ? "already finished" : "finished", r.iterations,
+                 r.env_steps, r.policy_file.string());
+    return 0;
+  });
+}
+
+}  // namespace hrlq::cli
