@@ -1,0 +1,81 @@
+// hrl batch: run an experiment file (bench/EXPERIMENTS.md): every training
+// run, the hyper-parameter selection of each stage, and the aggregated
+// learning curves and summary.
+#include <fmt/format.h>
+
+#include <exception>
+
+#include "cli/commands.h"
+#include "core/error.h"
+#include "learn/batch.h"
+#include "learn/executor.h"
+#include "learn/training_run.h"
+
+namespace hrlq::cli {
+
+void RegisterBatch(CLI::App& app) {
+  auto* sub = app.add_subcommand(
+      "batch",
+      "Run an experiment: its training runs (resuming interrupted ones, skipping finished ones), the selection "
+      "of each stage's hyper-parameters and the aggregated learning curves (see bench/EXPERIMENTS.md)");
+  struct Args {
+    std::string file, results;
+    std::vector<std::string> only;
+    int threads = 0;
+    bool quiet = false, dry_run = false, aggregate_only = false;
+  };
+  auto a = std::make_shared<Args>();
+  // No CLI11 file check: a missing file is reported like every other input
+  // error, one line, exit status 2.
+  sub->add_option("file", a->file, "experiment file (YAML)")->required();
+  auto* dry = sub->add_flag("--dry-run", a->dry_run,
+                            "print the plan (runs, settings, seeds, done / partial / to do) and stop");
+  sub->add_flag("--aggregate-only", a->aggregate_only, "no runs: only the curves and summary of finished stages")
+      ->excludes(dry);
+  sub->add_option("--only", a->only, "run only this stage (repeatable); its dependencies must be finished")
+      ->allow_extra_args(false);
+  sub->add_option("--threads", a->threads, "threads per process (default: all cores)")->check(CLI::Range(0, 1024));
+  sub->add_flag("--quiet", a->quiet, "no per-iteration lines");
+  sub->add_option("--results", a->results, "the experiment's results folder (default: the file's results_dir)");
+  AddRunner(sub, [a] {
+    MpiSession mpi(nullptr, nullptr);
+    try {
+      auto executor = MakeExecutor(a->threads);
+      BatchOptions o;
+      o.only = a->only;
+      o.dry_run = a->dry_run;
+      o.aggregate_only = a->aggregate_only;
+      o.results_dir = a->results;
+      o.is_root = mpi.IsRoot();
+#if defined(HRLQ_HAVE_MPI)
+      if (mpi.size() > 1)
+        o.share_from_root = [](int64_t v) {
+          MPI_Bcast(&v, 1, MPI_INT64_T, 0, MPI_COMM_WORLD);
+          return v;
+        };
+#endif
+      const bool quiet = a->quiet;
+      const RunFunction run = [&executor, quiet](const TrainingConfig& config, const std::filesystem::path& dir) {
+        RunOptions ro;
+        ro.quiet = quiet;
+        // The name without the experiment: stage/setting/seed<k>.
+        const size_t slash = config.name.find('/');
+        ro.label = slash == std::string::npos ? config.name : config.name.substr(slash + 1);
+        return RunTraining(config, dir, *executor, ro);
+      };
+      const BatchResult r = RunBatchFile(a->file, o, run);
+      if (o.is_root && !o.dry_run && !o.aggregate_only)
+        fmt::print("[batch] {} runs trained, {} already finished\n", r.trained, r.already_finished);
+    } catch (const InputError&) {
+      // Every rank stops; only the root reports (main prints the error).
+      if (mpi.IsRoot()) throw;
+      return kExitInputError;
+    } catch (const std::exception&) {
+      if (mpi.IsRoot()) throw;
+      return 1;
+    }
+    return 0;
+  });
+}
+
+}  // namespace hrlq::cli

@@ -1,0 +1,206 @@
+#include "learn/aggregate.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "core/atomic_file.h"
+#include "core/csv.h"
+
+namespace hrlq {
+namespace fs = std::filesystem;
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// For Markdown: a few significant digits; "never" for infinite steps.
+std::string Cell(double x, const char* inf = "never") {
+  if (std::isnan(x)) return "n/a";
+  if (std::isinf(x)) return x > 0 ? inf : "-inf";
+  return fmt::format("{:.4g}", x);
+}
+
+std::string FileSafe(std::string s) {
+  for (char& c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) c = '_';
+  return s;
+}
+}  // namespace
+
+std::string CsvNumber(double x) {
+  if (std::isnan(x)) return "NaN";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  return FormatDouble(x);
+}
+
+StageSummary SummariseStage(const StageRuns& r) {
+  StageSummary s;
+  s.stage = r.stage;
+  s.method = r.method;
+  s.group = r.group;
+  s.setting = r.setting;
+  s.n_seeds = static_cast<int>(r.curves.size());
+  std::vector<double> finals, progress;
+  bool finals_ok = true;
+  for (const auto& c : r.curves) {
+    const double steps = StepsToSuccess(c);
+    s.steps.push_back(steps);
+    s.n_reached += std::isfinite(steps);
+    const double f = FinalEvalReturn(c, 1);
+    finals_ok = finals_ok && std::isfinite(f);
+    finals.push_back(f);
+    // The progress of the same evaluation as the final return.
+    for (size_t i = c.eval_return.size(); i-- > 0;)
+      if (std::isfinite(c.eval_return[i])) {
+        if (std::isfinite(c.eval_progress[i])) progress.push_back(c.eval_progress[i]);
+        break;
+      }
+  }
+  s.steps_median = Quantile(s.steps, 0.5);
+  s.steps_q1 = Quantile(s.steps, 0.25);
+  s.steps_q3 = Quantile(s.steps, 0.75);
+  s.steps_min = Quantile(s.steps, 0);
+  s.steps_max = Quantile(s.steps, 1);
+  // A seed without a finite evaluation leaves the mean undefined rather than
+  // quietly averaging the others.
+  s.final_eval_return_mean = finals_ok ? Mean(finals) : kNaN;
+  s.final_eval_return_se = finals_ok ? StandardError(finals) : kNaN;
+  s.final_eval_progress_mean = progress.size() == r.curves.size() ? Mean(progress) : kNaN;
+  return s;
+}
+
+std::vector<StepsRatio> LatentStepsRatios(const std::vector<StageSummary>& summaries) {
+  std::vector<StepsRatio> out;
+  for (const auto& l : summaries) {
+    if (l.method != "latent") continue;
+    for (const auto& o : summaries) {
+      if (o.group != l.group || o.method == "latent") continue;
+      StepsRatio r;
+      r.group = l.group;
+      r.latent_stage = l.stage;
+      r.other_stage = o.stage;
+      r.other_method = o.method;
+      r.latent_reached = l.n_reached;
+      r.other_reached = o.n_reached;
+      r.latent_seeds = l.n_seeds;
+      r.other_seeds = o.n_seeds;
+      auto ratio = [](double a, double b) { return (std::isinf(a) && std::isinf(b)) ? kNaN : a / b; };
+      r.ratio_of_medians = ratio(l.steps_median, o.steps_median);
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      bool any = false;
+      for (double a : l.steps)
+        for (double b : o.steps) {
+          const double q = ratio(a, b);
+          if (std::isnan(q)) continue;
+          lo = std::min(lo, q);
+          hi = std::max(hi, q);
+          any = true;
+        }
+      r.ratio_min = any ? lo : kNaN;
+      r.ratio_max = any ? hi : kNaN;
+      out.push_back(r);
+    }
+  }
+  return out;
+}
+
+std::string CurvesCsv(const std::vector<StageRuns>& runs) {
+  std::string s = "method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds\n";
+  for (const auto& r : runs)
+    for (const CurvePoint& p : AggregateCurves(r.curves))
+      s += fmt::format("{},{},{},{},{},{},{}\n", r.method, r.stage, CsvNumber(p.env_steps),
+                       CsvNumber(p.mean_eval_return), CsvNumber(p.se_eval_return), CsvNumber(p.mean_eval_progress),
+                       p.n_seeds);
+  return s;
+}
+
+std::string SummaryCsv(const std::vector<StageSummary>& summaries) {
+  std::string s =
+      "path,method,stage,setting,n_seeds,n_reached_goal,steps_to_goal_median,steps_to_goal_q1,"
+      "steps_to_goal_q3,steps_to_goal_min,steps_to_goal_max,final_eval_return_mean,final_eval_return_se,"
+      "final_eval_progress_mean\n";
+  for (const auto& x : summaries)
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", x.group, x.method, x.stage, x.setting, x.n_seeds,
+                     x.n_reached, CsvNumber(x.steps_median), CsvNumber(x.steps_q1), CsvNumber(x.steps_q3),
+                     CsvNumber(x.steps_min), CsvNumber(x.steps_max), CsvNumber(x.final_eval_return_mean),
+                     CsvNumber(x.final_eval_return_se), CsvNumber(x.final_eval_progress_mean));
+  return s;
+}
+
+std::string RatiosCsv(const std::vector<StepsRatio>& ratios) {
+  std::string s =
+      "path,latent_stage,other_stage,other_method,steps_ratio_of_medians,steps_ratio_min,steps_ratio_max,"
+      "latent_reached,latent_seeds,other_reached,other_seeds\n";
+  for (const auto& r : ratios)
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", r.group, r.latent_stage, r.other_stage, r.other_method,
+                     CsvNumber(r.ratio_of_medians), CsvNumber(r.ratio_min), CsvNumber(r.ratio_max),
+                     r.latent_reached, r.latent_seeds, r.other_reached, r.other_seeds);
+  return s;
+}
+
+std::string SummaryMarkdown(const std::string& experiment, const std::vector<StageSummary>& summaries,
+                            const std::vector<StepsRatio>& ratios, const std::vector<std::string>& missing) {
+  std::string md = fmt::format("# {}: summary\n\n", experiment);
+  md +=
+      "Final runs of each stage's selected setting. Steps to goal: training env steps until the first "
+      "evaluation that reached the goal, over seeds; a seed that never did counts as never (infinite), so "
+      "the median is \"never\" when half of the seeds or more never did. Final eval return: the last "
+      "evaluation of each seed, mean and standard error over seeds.\n\n";
+  md +=
+      "| path | method | stage | setting | seeds | reached goal | steps to goal: median | IQR | min - max | "
+      "final eval return |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& x : summaries)
+    md += fmt::format("| {} | {} | {} | `{}` | {} | {}/{} | {} | {} - {} | {} - {} | {} ± {} |\n", x.group, x.method,
+                      x.stage, x.setting, x.n_seeds, x.n_reached, x.n_seeds, Cell(x.steps_median), Cell(x.steps_q1),
+                      Cell(x.steps_q3), Cell(x.steps_min), Cell(x.steps_max), Cell(x.final_eval_return_mean),
+                      Cell(x.final_eval_return_se));
+  if (!ratios.empty()) {
+    md +=
+        "\nSteps to goal of the latent method over each other method on the same path: ratio of the medians, "
+        "and its range over every pairing of a latent seed with a seed of the other method (below 1: the "
+        "latent method completes the path sooner).\n\n"
+        "| path | latent stage | other stage | other method | ratio of medians | range over seed pairs |\n"
+        "|---|---|---|---|---|---|\n";
+    for (const auto& r : ratios)
+      md += fmt::format("| {} | {} | {} | {} | {} | {} - {} |\n", r.group, r.latent_stage, r.other_stage,
+                        r.other_method, Cell(r.ratio_of_medians, "inf"), Cell(r.ratio_min, "inf"),
+                        Cell(r.ratio_max, "inf"));
+  }
+  if (!missing.empty()) {
+    md += "\nNot included (final runs not all finished):";
+    for (const auto& m : missing) md += " " + m;
+    md += "\n";
+  }
+  return md;
+}
+
+std::vector<fs::path> WriteAggregates(const fs::path& dir, const std::string& experiment,
+                                      const std::vector<StageRuns>& runs, const std::vector<std::string>& missing) {
+  std::vector<fs::path> written;
+  std::map<std::string, std::vector<StageRuns>> by_group;
+  std::vector<std::string> groups;  // first appearance order
+  std::vector<StageSummary> summaries;
+  for (const auto& r : runs) {
+    if (!by_group.count(r.group)) groups.push_back(r.group);
+    by_group[r.group].push_back(r);
+    summaries.push_back(SummariseStage(r));
+  }
+  for (const auto& g : groups) {
+    const fs::path f = dir / ("curves_" + FileSafe(g) + ".csv");
+    WriteFileAtomic(f, CurvesCsv(by_group[g]));
+    written.push_back(f);
+  }
+  const std::vector<StepsRatio> ratios = LatentStepsRatios(summaries);
+  for (const auto& [name, text] :
+       {std::pair<std::string, std::string>{"summary.csv", SummaryCsv(summaries)},
+        {"ratios.csv", RatiosCsv(ratios)},
+        {"summary.md", SummaryMarkdown(experiment, summaries, ratios, missing)}}) {
+    WriteFileAtomic(dir / name, text);
+    written.push_back(dir / name);
+  }
+  return written;
+}
+
+}  // namespace hrlq

@@ -1,0 +1,223 @@
+#include "learn/learning_curve.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+namespace hrlq {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string Trim(std::string s) {
+  const char* ws = " \t\r";
+  s.erase(0, s.find_first_not_of(ws));
+  s.erase(s.find_last_not_of(ws) + 1);
+  return s;
+}
+
+std::vector<std::string> SplitComma(const std::string& line) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = line.find(',', start);
+    out.push_back(Trim(line.substr(start, comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+// The last finite value of column `v` at or before row i, as its row; -1 if none.
+struct Hold {
+  const LearningCurve* curve;
+  size_t next = 0;  // rows < next are consumed
+  int last = -1;    // row of the last finite eval_return
+  // Advances to env_steps <= s.
+  void To(double s) {
+    while (next < curve->env_steps.size() && curve->env_steps[next] <= s) {
+      if (std::isfinite(curve->eval_return[next])) last = static_cast<int>(next);
+      ++next;
+    }
+  }
+};
+
+}  // namespace
+
+LearningCurve ParseLearningCurve(const std::string& text, const std::string& source) {
+  LearningCurve c;
+  c.source = source;
+  std::istringstream in(text);
+  std::string line;
+  int lineno = 0;
+  std::vector<std::string> header;
+  int col_steps = -1, col_return = -1, col_progress = -1, col_success = -1;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (Trim(line).empty()) continue;
+    const auto cells = SplitComma(line);
+    if (header.empty()) {
+      header = cells;
+      for (size_t i = 0; i < header.size(); ++i) {
+        if (header[i] == "env_steps") col_steps = static_cast<int>(i);
+        if (header[i] == "eval_return") col_return = static_cast<int>(i);
+        if (header[i] == "eval_progress") col_progress = static_cast<int>(i);
+        if (header[i] == "eval_success") col_success = static_cast<int>(i);
+      }
+      for (auto [name, col] : {std::pair{"env_steps", col_steps}, {"eval_return", col_return},
+                               {"eval_progress", col_progress}, {"eval_success", col_success}})
+        if (col < 0) throw InputError(source, lineno, name, "missing column");
+      continue;
+    }
+    if (cells.size() != header.size())
+      throw InputError(source, lineno, "", fmt::format("expected {} cells, found {}", header.size(), cells.size()));
+    auto number = [&](int col, bool nan_ok) {
+      const std::string& s = cells[col];
+      double v = 0;
+      auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+      if (s.empty() || ec != std::errc() || ptr != s.data() + s.size())
+        throw InputError(source, lineno, header[col], "not a number: '" + s + "'");
+      if (std::isnan(v) && nan_ok) return kNaN;
+      if (!std::isfinite(v)) throw InputError(source, lineno, header[col], "not finite: " + s);
+      return v;
+    };
+    const double steps = number(col_steps, false);
+    if (steps < 0 || (!c.env_steps.empty() && steps < c.env_steps.back()))
+      throw InputError(source, lineno, "env_steps",
+                       fmt::format("must be >= 0 and non-decreasing, got {} after {}", steps,
+                                   c.env_steps.empty() ? 0.0 : c.env_steps.back()));
+    c.env_steps.push_back(steps);
+    c.eval_return.push_back(number(col_return, true));
+    c.eval_progress.push_back(number(col_progress, true));
+    c.eval_success.push_back(number(col_success, true));
+  }
+  if (header.empty()) throw InputError(source, 0, "", "empty file: no header row");
+  return c;
+}
+
+LearningCurve ReadLearningCurve(const std::filesystem::path& progress_csv) {
+  return ParseLearningCurve(ReadFileOrThrow(progress_csv), progress_csv.string());
+}
+
+double FinalEvalReturn(const LearningCurve& c, int last_evals) {
+  double sum = 0;
+  int n = 0;
+  for (size_t i = c.eval_return.size(); i-- > 0 && n < last_evals;)
+    if (std::isfinite(c.eval_return[i])) {
+      sum += c.eval_return[i];
+      ++n;
+    }
+  return n ? sum / n : kNaN;
+}
+
+double AreaUnderCurve(const LearningCurve& c) {
+  double area = 0, span = 0, prev = 0;
+  for (size_t i = 0; i < c.env_steps.size(); ++i) {
+    const double w = c.env_steps[i] - prev;
+    prev = c.env_steps[i];
+    if (!std::isfinite(c.eval_return[i])) continue;
+    area += w * c.eval_return[i];
+    span += w;
+  }
+  if (span > 0) return area / span;
+  // Every evaluated iteration took no steps: fall back to the plain mean.
+  double sum = 0;
+  int n = 0;
+  for (double r : c.eval_return)
+    if (std::isfinite(r)) sum += r, ++n;
+  return n ? sum / n : kNaN;
+}
+
+double StepsToSuccess(const LearningCurve& c) {
+  for (size_t i = 0; i < c.env_steps.size(); ++i)
+    if (c.eval_success[i] > 0) return c.env_steps[i];  // NaN compares false
+  return kInf;
+}
+
+double Mean(std::span<const double> x) {
+  if (x.empty()) return kNaN;
+  double s = 0;
+  for (double v : x) s += v;
+  return s / static_cast<double>(x.size());
+}
+
+double StandardError(std::span<const double> x) {
+  if (x.size() < 2) return kNaN;
+  const double m = Mean(x);
+  double ss = 0;
+  for (double v : x) ss += (v - m) * (v - m);
+  const double n = static_cast<double>(x.size());
+  return std::sqrt(ss / (n - 1)) / std::sqrt(n);
+}
+
+double Quantile(std::vector<double> x, double q) {
+  if (x.empty()) return kNaN;
+  for (double v : x)
+    if (std::isnan(v)) return kNaN;
+  std::sort(x.begin(), x.end());
+  const double h = (static_cast<double>(x.size()) - 1) * std::clamp(q, 0.0, 1.0);
+  const size_t lo = static_cast<size_t>(std::floor(h));
+  const size_t hi = std::min(lo + 1, x.size() - 1);
+  const double frac = h - static_cast<double>(lo);
+  if (frac == 0 || x[lo] == x[hi]) return x[lo];  // also inf == inf
+  return x[lo] + frac * (x[hi] - x[lo]);
+}
+
+std::vector<CurvePoint> AggregateCurves(const std::vector<LearningCurve>& seeds) {
+  std::vector<const LearningCurve*> used;
+  double start = -kInf, end = kInf;
+  for (const auto& c : seeds) {
+    double first = kNaN;
+    for (size_t i = 0; i < c.env_steps.size(); ++i)
+      if (std::isfinite(c.eval_return[i])) {
+        first = c.env_steps[i];
+        break;
+      }
+    if (std::isnan(first)) continue;  // never evaluated
+    used.push_back(&c);
+    start = std::max(start, first);
+    end = std::min(end, c.final_env_steps());
+  }
+  std::vector<CurvePoint> out;
+  if (used.empty() || start > end) return out;
+  std::vector<double> grid;
+  for (const LearningCurve* c : used)
+    for (size_t i = 0; i < c->env_steps.size(); ++i)
+      if (std::isfinite(c->eval_return[i]) && c->env_steps[i] >= start && c->env_steps[i] <= end)
+        grid.push_back(c->env_steps[i]);
+  std::sort(grid.begin(), grid.end());
+  grid.erase(std::unique(grid.begin(), grid.end()), grid.end());
+
+  std::vector<Hold> holds;
+  for (const LearningCurve* c : used) holds.push_back({c});
+  std::vector<double> r, p;
+  for (double s : grid) {
+    r.clear();
+    p.clear();
+    for (Hold& h : holds) {
+      h.To(s);
+      if (h.last < 0) continue;  // cannot happen from `start` on; kept for safety
+      r.push_back(h.curve->eval_return[h.last]);
+      const double prog = h.curve->eval_progress[h.last];
+      if (std::isfinite(prog)) p.push_back(prog);
+    }
+    CurvePoint pt;
+    pt.env_steps = s;
+    pt.n_seeds = static_cast<int>(r.size());
+    pt.mean_eval_return = Mean(r);
+    pt.se_eval_return = StandardError(r);
+    pt.mean_eval_progress = Mean(p);
+    out.push_back(pt);
+  }
+  return out;
+}
+
+}  // namespace hrlq

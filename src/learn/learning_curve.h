@@ -1,0 +1,71 @@
+#pragma once
+// Learning curves: a run's evaluations against training env steps (read from
+// its progress.csv), the scores that compare runs, and the mean and standard
+// error of several seeds' curves on a common grid of env steps.
+//
+// Resampling (AggregateCurves): each seed's curve is a step function that
+// holds its last finite evaluation (eval_return, and eval_progress of the
+// same row) until the next; iterations without an evaluation (NaN, as with
+// ars.eval_episodes = 0) hold the previous value. The grid is every env-step
+// count at which some seed evaluated, from the first count at which every
+// seed has a value to the smallest final env-step count of the seeds: the
+// range all seeds cover, so every point averages the same seeds. Seeds with
+// no finite evaluation at all are left out (n_seeds says how many remain).
+// Env steps are the run's own training steps: a run starting from another
+// run's policy (transfer) counts from 0.
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace hrlq {
+
+struct LearningCurve {
+  std::string source;              // the progress.csv, for messages
+  std::vector<double> env_steps;   // training env steps after each iteration, non-decreasing
+  std::vector<double> eval_return; // per iteration; NaN where none was run
+  std::vector<double> eval_progress;
+  std::vector<double> eval_success;  // fraction of evaluation episodes that reached the goal
+
+  bool empty() const { return env_steps.empty(); }
+  double final_env_steps() const { return env_steps.empty() ? 0 : env_steps.back(); }
+};
+
+// Reads the columns env_steps, eval_return, eval_progress, eval_success of a
+// progress.csv (IterationReport::CsvHeader()). Cells must be numbers; "nan"
+// is accepted in the evaluation columns. Throws InputError naming the file,
+// line and column.
+LearningCurve ReadLearningCurve(const std::filesystem::path& progress_csv);
+LearningCurve ParseLearningCurve(const std::string& text, const std::string& source);
+
+// Scores of one run (see SelectionMetric in learn/experiment.h).
+// Mean of the last `last_evals` finite eval returns; NaN if there are none.
+double FinalEvalReturn(const LearningCurve& c, int last_evals = 1);
+// Mean of the finite eval returns, each weighted by the env steps of its
+// iteration (env_steps[i] - env_steps[i-1], from 0); NaN if there are none.
+double AreaUnderCurve(const LearningCurve& c);
+// Env steps at the first evaluation with eval_success > 0; +infinity if none
+// (never reached the goal within its budget).
+double StepsToSuccess(const LearningCurve& c);
+
+// Statistics over seeds.
+double Mean(std::span<const double> x);           // NaN if empty
+double StandardError(std::span<const double> x);  // sample std / sqrt(n); NaN if n < 2
+// Quantile q in [0, 1] of `x` by linear interpolation between order
+// statistics (R's type 7, numpy's default); +infinity entries sort last.
+// NaN if x is empty or holds a NaN.
+double Quantile(std::vector<double> x, double q);
+
+struct CurvePoint {
+  double env_steps = 0;
+  double mean_eval_return = 0;
+  double se_eval_return = 0;     // NaN with one seed
+  double mean_eval_progress = 0;
+  int n_seeds = 0;
+};
+// The seeds' mean curve and its standard error on the common grid described
+// at the top of this file.
+std::vector<CurvePoint> AggregateCurves(const std::vector<LearningCurve>& seeds);
+
+}  // namespace hrlq
