@@ -41,6 +41,7 @@ StageSummary SummariseStage(const StageRuns& r) {
   s.method = r.method;
   s.group = r.group;
   s.setting = r.setting;
+  s.has_goal = r.has_goal;
   s.n_seeds = static_cast<int>(r.curves.size());
   std::vector<double> finals, progress;
   bool finals_ok = true;
@@ -57,6 +58,10 @@ StageSummary SummariseStage(const StageRuns& r) {
         if (std::isfinite(c.eval_progress[i])) progress.push_back(c.eval_progress[i]);
         break;
       }
+  }
+  if (!s.has_goal) {
+    s.steps.assign(s.steps.size(), kNaN);
+    s.n_reached = 0;
   }
   s.steps_median = Quantile(s.steps, 0.5);
   s.steps_q1 = Quantile(s.steps, 0.25);
@@ -76,7 +81,7 @@ std::vector<StepsRatio> LatentStepsRatios(const std::vector<StageSummary>& summa
   for (const auto& l : summaries) {
     if (l.method != "latent") continue;
     for (const auto& o : summaries) {
-      if (o.group != l.group || o.method == "latent") continue;
+      if (o.group != l.group || o.method == "latent" || !l.has_goal || !o.has_goal) continue;
       StepsRatio r;
       r.group = l.group;
       r.latent_stage = l.stage;
@@ -123,7 +128,7 @@ std::string SummaryCsv(const std::vector<StageSummary>& summaries) {
       "final_eval_progress_mean\n";
   for (const auto& x : summaries)
     s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", x.group, x.method, x.stage, x.setting, x.n_seeds,
-                     x.n_reached, CsvNumber(x.steps_median), CsvNumber(x.steps_q1), CsvNumber(x.steps_q3),
+                     x.has_goal ? std::to_string(x.n_reached) : "NaN", CsvNumber(x.steps_median), CsvNumber(x.steps_q1), CsvNumber(x.steps_q3),
                      CsvNumber(x.steps_min), CsvNumber(x.steps_max), CsvNumber(x.final_eval_return_mean),
                      CsvNumber(x.final_eval_return_se), CsvNumber(x.final_eval_progress_mean));
   return s;
@@ -152,8 +157,9 @@ std::string SummaryMarkdown(const std::string& experiment, const std::vector<Sta
       "| path | method | stage | setting | seeds | reached goal | steps to goal: median | IQR | min - max | "
       "final eval return |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& x : summaries)
-    md += fmt::format("| {} | {} | {} | `{}` | {} | {}/{} | {} | {} - {} | {} - {} | {} ± {} |\n", x.group, x.method,
-                      x.stage, x.setting, x.n_seeds, x.n_reached, x.n_seeds, Cell(x.steps_median), Cell(x.steps_q1),
+    md += fmt::format("| {} | {} | {} | `{}` | {} | {} | {} | {} - {} | {} - {} | {} ± {} |\n", x.group, x.method,
+                      x.stage, x.setting, x.n_seeds,
+                      x.has_goal ? fmt::format("{}/{}", x.n_reached, x.n_seeds) : "n/a", Cell(x.steps_median), Cell(x.steps_q1),
                       Cell(x.steps_q3), Cell(x.steps_min), Cell(x.steps_max), Cell(x.final_eval_return_mean),
                       Cell(x.final_eval_return_se));
   if (!ratios.empty()) {

@@ -11,8 +11,9 @@
 //                      first evaluation that reached the goal) as median,
 //                      quartiles, min and max over seeds, a seed that never
 //                      reached it counting as +infinity (it needed more than
-//                      its budget; "inf" in the file), how many did; the final
-//                      eval return's mean and standard error over seeds.
+//                      its budget; "inf" in the file), how many did (NaN for
+//                      tasks without a goal, e.g. expert_pretrain); the
+//                      final eval return's mean and standard error over seeds.
 //   ratios.csv         per path, the latent method's steps to completion over
 //                      each other method's: the ratio of the medians, and its
 //                      range over every pairing of a latent seed with a seed
@@ -37,12 +38,14 @@ struct StageRuns {
   std::string method;   // flat | expert | latent
   std::string group;    // the path's name (task path) or the task (e.g. expert_pretrain)
   std::string setting;  // the winning setting's id
+  bool has_goal = true;  // a path task; else the steps-to-goal columns are NaN
   std::vector<uint64_t> seeds;
   std::vector<LearningCurve> curves;  // one per seed
 };
 
 struct StageSummary {
   std::string stage, method, group, setting;
+  bool has_goal = true;
   int n_seeds = 0;
   int n_reached = 0;  // seeds whose evaluations reached the goal
   // Env steps to the first evaluation that reached the goal, over all seeds

@@ -112,7 +112,10 @@ class Batch {
   }
 
   const ExperimentStage& Stage(int i) const { return e_.stages[i]; }
-  int Dep(int i) const { return Stage(i).init_from.empty() ? -1 : e_.Find(Stage(i).init_from)->index; }
+  int InitDep(int i) const { return Stage(i).init_from.empty() ? -1 : e_.Find(Stage(i).init_from)->index; }
+  int InheritDep(int i) const {
+    return Stage(i).inherit_from.empty() ? -1 : e_.Find(Stage(i).inherit_from)->index;
+  }
 
   TrainingConfig ConfigOf(int i, const StageSetting& s, uint64_t seed) const {
     return RunConfig(e_, Stage(i), s, seed, results_, st_[i].dep_setting);
@@ -142,20 +145,22 @@ class Batch {
   void ResolveSettings(int i) {
     StageState& s = st_[i];
     if (s.settings_known) return;
-    const int d = Dep(i);
-    if (d < 0) {
-      s.settings = ExpandSettings(e_, Stage(i), nullptr);
-    } else if (st_[d].winner >= 0) {
-      const StageSetting& w = st_[d].settings.settings[st_[d].winner];
-      s.settings = ExpandSettings(e_, Stage(i), &w.config);
-      s.dep_setting = w.id;
-    } else {
-      s.unknown = "its settings depend on the winner of " + Stage(d).name + ", not known yet";
-      const StageSettings guess = ExpandSettings(e_, Stage(i), &st_[d].representative);
+    const int init = InitDep(i), inherit = InheritDep(i);
+    std::string waiting;
+    for (int d : {init, inherit})
+      if (d >= 0 && st_[d].winner < 0 && waiting.find(Stage(d).name) == std::string::npos)
+        waiting += (waiting.empty() ? "" : " and ") + Stage(d).name;
+    if (!waiting.empty()) {
+      s.unknown = "it depends on the winner of " + waiting + ", not known yet";
+      const StageSettings guess =
+          ExpandSettings(e_, Stage(i), inherit >= 0 ? &st_[inherit].representative : nullptr);
       s.estimated_settings = static_cast<int>(guess.settings.size());
       s.representative = guess.settings.front().config;
       return;
     }
+    s.settings = ExpandSettings(
+        e_, Stage(i), inherit >= 0 ? &st_[inherit].settings.settings[st_[inherit].winner].config : nullptr);
+    if (init >= 0) s.dep_setting = st_[init].settings.settings[st_[init].winner].id;
     s.settings_known = true;
     s.unknown.clear();
     s.estimated_settings = static_cast<int>(s.settings.settings.size());
@@ -238,20 +243,25 @@ std::vector<std::string> Batch::PlanLines() {
     const ExperimentStage& st = Stage(i);
     const StageState& s = st_[i];
     const TrainingConfig& c = s.representative;
-    std::string what = c.task == "path" ? "path " + c.path : "task " + c.task;
-    std::string head = fmt::format("stage {}: {} {}", st.name, c.method, what);
-    if (!st.init_from.empty()) head += ", from " + st.init_from;
+    std::string head = fmt::format("stage {}: {} on {}", st.name, c.method,
+                                   c.task == "path" ? "path " + c.path : "task " + c.task);
+    if (!st.init_from.empty()) head += ", from the policies of " + st.init_from;
+    if (!st.inherit_from.empty() && st.inherit_from != st.init_from)
+      head += ", with fields of the winner of " + st.inherit_from;
     if (!s.selected) {
       lines.push_back(head + ": not run (--only)");
       continue;
     }
-    head += fmt::format("; {} setting{}, sweep seeds {}, final seeds {}, select by {}", s.estimated_settings,
-                        s.estimated_settings == 1 ? "" : "s", SeedList(st.sweep_seeds), SeedList(st.seeds),
-                        ToString(st.select.by));
+    const bool single = s.estimated_settings == 1;
+    if (single)
+      head += "; 1 setting on seeds " + SeedList(WinnerSeeds(st));
+    else
+      head += fmt::format("; {} settings compared on sweep seeds {} by {}, the winner run on seeds {}",
+                          s.estimated_settings, SeedList(st.sweep_seeds), ToString(st.select.by), SeedList(st.seeds));
     lines.push_back(head);
     if (!s.settings_known) {
       const int n = PlannedCalls(i);
-      lines.push_back(fmt::format("  {} runs to do ({})", n, s.unknown));
+      lines.push_back(fmt::format("  {} run{} to do ({})", n, n == 1 ? "" : "s", s.unknown));
       todo += n;
       continue;
     }
@@ -262,19 +272,19 @@ std::vector<std::string> Batch::PlanLines() {
       done += state == RunState::kDone;
       partial += state == RunState::kPartial;
       todo += state == RunState::kToDo;
-      std::string line = fmt::format("  {:<6} {}  {}", role, DirOf(i, set, seed).string(), ToString(state));
+      std::string line = fmt::format("  {:<5} {}  {}", role, DirOf(i, set, seed).string(), ToString(state));
       if (state != RunState::kToDo) line += fmt::format(" ({} iterations)", iterations);
       lines.push_back(line);
     };
     for (const auto& set : s.settings.settings)
-      for (uint64_t seed : st.sweep_seeds) run_line(set, seed, "sweep");
+      for (uint64_t seed : st.sweep_seeds) run_line(set, seed, single ? "run" : "sweep");
     const std::vector<uint64_t> extra = ExtraFinalSeeds(st);
     if (s.winner >= 0) {
-      lines.push_back(fmt::format("  winner {}", s.settings.settings[s.winner].id));
-      for (uint64_t seed : extra) run_line(s.settings.settings[s.winner], seed, "final");
+      if (!single) lines.push_back(fmt::format("  winner {}", s.settings.settings[s.winner].id));
+      for (uint64_t seed : extra) run_line(s.settings.settings[s.winner], seed, single ? "run" : "final");
     } else if (!extra.empty()) {
-      lines.push_back(fmt::format("  final  the winner on seeds {}: {} runs to do ({})", SeedList(extra),
-                                  extra.size(), s.unknown));
+      lines.push_back(fmt::format("  final the winner on seeds {}: {} run{} to do ({})", SeedList(extra), extra.size(),
+                                  extra.size() == 1 ? "" : "s", s.unknown));
       todo += static_cast<int>(extra.size());
     }
   }
@@ -287,19 +297,21 @@ void Batch::CheckDependencies() {
   RootDecides([&]() -> int64_t {
     for (int i : e_.order) {
       if (!st_[i].selected) continue;
-      const int d = Dep(i);
-      if (d < 0 || st_[d].selected) continue;
-      auto stop = [&](const std::string& why) {
-        return InputError("--only", 0, "",
-                          fmt::format("stage {} starts from the final policies of {}, which is not selected and "
-                                      "not finished ({}); run it first or add --only {}",
-                                      Stage(i).name, Stage(d).name, why, Stage(d).name));
-      };
-      if (st_[d].winner < 0) throw stop(st_[d].unknown);
-      const StageSetting& w = st_[d].settings.settings[st_[d].winner];
-      for (uint64_t seed : WinnerSeeds(Stage(i)))
-        if (Probe(ConfigOf(d, w, seed), DirOf(d, w, seed)) != RunState::kDone)
-          throw stop("run " + DirOf(d, w, seed).string() + " is not finished");
+      for (int d : {InitDep(i), InheritDep(i)}) {
+        if (d < 0 || st_[d].selected) continue;
+        auto stop = [&](const std::string& why) {
+          return InputError("--only", 0, "",
+                            fmt::format("stage {} depends on {}, which is not selected and not finished ({}); run "
+                                        "it first or add --only {}",
+                                        Stage(i).name, Stage(d).name, why, Stage(d).name));
+        };
+        if (st_[d].winner < 0) throw stop(st_[d].unknown);
+        if (d != InitDep(i)) continue;  // only the winner's config is needed
+        const StageSetting& w = st_[d].settings.settings[st_[d].winner];
+        for (uint64_t seed : WinnerSeeds(Stage(i)))
+          if (Probe(ConfigOf(d, w, seed), DirOf(d, w, seed)) != RunState::kDone)
+            throw stop("run " + DirOf(d, w, seed).string() + " is not finished");
+      }
     }
     return 0;
   });
@@ -410,6 +422,7 @@ void Batch::Aggregate(BatchResult* r) {
       sr.group = it->second;
     } else {
       sr.group = w.config.task;
+      sr.has_goal = false;
     }
     runs.push_back(std::move(sr));
   }

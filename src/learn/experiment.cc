@@ -50,8 +50,9 @@ const ExperimentStage* Experiment::Find(std::string_view stage_name) const {
 namespace {
 
 // Keys of a stage entry that belong to the batch, not to its TrainingConfig.
-const std::set<std::string> kStageKeys = {"name",  "description",           "init_from", "inherit",
-                                          "grid",  "skip_invalid_settings", "seeds",     "sweep_seeds",
+const std::set<std::string> kStageKeys = {"name",    "description", "init_from",
+                                          "inherit", "inherit_from", "grid",
+                                          "skip_invalid_settings", "seeds", "sweep_seeds",
                                           "select"};
 // Config fields hrl batch sets for every run.
 const std::set<std::string> kBatchOwnedFields = {"name", "ars.seed", "init_policy"};
@@ -258,14 +259,16 @@ TrainingConfig RunConfig(const Experiment& e, const ExperimentStage& stage, cons
 }
 
 StageSettings ExpandSettings(const Experiment& e, const ExperimentStage& stage,
-                             const TrainingConfig* dependency_winner) {
-  HRLQ_CHECK(stage.init_from.empty() == (dependency_winner == nullptr),
-             "ExpandSettings: a dependency winner is needed exactly with init_from");
+                             const TrainingConfig* inherit_winner) {
+  HRLQ_CHECK(stage.inherit_from.empty() == (inherit_winner == nullptr),
+             "ExpandSettings: the winner's config is needed exactly with inherit_from");
   const std::string field = StageField(stage);
   YAML::Node node = CopyTree(stage.config_node);
-  if (dependency_winner) {
-    const YAML::Node winner = TrainingConfigToYaml(*dependency_winner);
+  if (inherit_winner) {
+    const YAML::Node winner = TrainingConfigToYaml(*inherit_winner);
     for (const auto& f : stage.inherit) node.reset(Merge(node, DottedNode(f, AtPath(winner, f))));
+  }
+  if (!stage.init_from.empty()) {
     // A placeholder that passes validation (freeze: [low_level] needs an
     // init_policy); RunConfig puts the dependency's policy file here.
     node.reset(Merge(node, DottedNode("init_policy", YAML::Node("(final policy of stage " + stage.init_from + ")"))));
@@ -419,6 +422,7 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
     f.Field("description", &st.description);
     f.Field("init_from", &st.init_from);
     f.Field("inherit", &st.inherit);
+    f.Field("inherit_from", &st.inherit_from);
     const YAML::Node grid = f.Raw("grid");
     f.Field("skip_invalid_settings", &st.skip_invalid_settings);
     const YAML::Node st_seeds = f.Raw("seeds");
@@ -443,8 +447,14 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
     CheckNotBatchOwned(sn, source, field, st.init_from.empty());
     if (sn["init_from"] && st.init_from.empty())
       throw InputError(source, KeyLine(sn, "init_from"), field + ".init_from", "must name a stage");
-    if (sn["inherit"] && st.init_from.empty())
-      throw InputError(source, KeyLine(sn, "inherit"), field + ".inherit", "needs init_from");
+    if (sn["inherit_from"] && st.inherit_from.empty())
+      throw InputError(source, KeyLine(sn, "inherit_from"), field + ".inherit_from", "must name a stage");
+    if (sn["inherit_from"] && !sn["inherit"])
+      throw InputError(source, KeyLine(sn, "inherit_from"), field + ".inherit_from",
+                       "needs inherit: [the fields to copy from its winner]");
+    if (st.inherit_from.empty()) st.inherit_from = st.init_from;
+    if (sn["inherit"] && st.inherit_from.empty())
+      throw InputError(source, KeyLine(sn, "inherit"), field + ".inherit", "needs init_from or inherit_from");
     if (!st.init_from.empty() && !sn["inherit"]) st.inherit = {"latent_dim", "low_level_bias"};
     for (const auto& h : st.inherit) {
       if (!IsConfigLeaf(h) || kBatchOwnedFields.count(h))
@@ -468,7 +478,7 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
 
     // Grid.
     if (grid) {
-      st.grid_line = LineOf(grid);
+      st.grid_line = KeyLine(sn, "grid");
       if (!grid.IsMap() || grid.size() == 0)
         throw InputError(source, st.grid_line, field + ".grid",
                          "expected a mapping of dotted config fields to lists of values");
@@ -483,7 +493,7 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
         if (kBatchOwnedFields.count(axis.field))
           throw InputError(source, axis.line, afield, "set by hrl batch for every run; cannot be a grid axis");
         if (std::find(st.inherit.begin(), st.inherit.end(), axis.field) != st.inherit.end())
-          throw InputError(source, axis.line, afield, "inherited from " + st.init_from + "; cannot be a grid axis");
+          throw InputError(source, axis.line, afield, "inherited from " + st.inherit_from + "; cannot be a grid axis");
         if (AtPath(sn, axis.field).IsDefined())
           throw InputError(source, axis.line, afield, "also set in the stage; drop one");
         const YAML::Node vals = it->second;
@@ -519,77 +529,116 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
     e.stages.push_back(std::move(st));
   }
 
-  // Dependencies: known stages, no cycles; order = dependencies first, else file order.
+  // Dependencies (init_from, inherit_from): known stages, no cycles; order =
+  // dependencies first, else file order.
   const int n = static_cast<int>(e.stages.size());
-  std::vector<int> dep(n, -1);
-  for (int i = 0; i < n; ++i) {
-    const auto& st = e.stages[i];
-    if (st.init_from.empty()) continue;
-    const ExperimentStage* d = e.Find(st.init_from);
+  std::vector<int> init_dep(n, -1), inherit_dep(n, -1);
+  auto find_stage = [&](int i, const std::string& key, const std::string& name) {
+    const ExperimentStage* d = e.Find(name);
     if (!d) {
       std::string names;
       for (const auto& s : e.stages) names += (names.empty() ? "" : ", ") + s.name;
-      throw InputError(source, KeyLine(stage_nodes[i], "init_from"), StageField(st) + ".init_from",
-                       "unknown stage '" + st.init_from + "' (stages: " + names + ")");
+      throw InputError(source, KeyLine(stage_nodes[i], key), StageField(e.stages[i]) + "." + key,
+                       "unknown stage '" + name + "' (stages: " + names + ")");
     }
-    dep[i] = d->index;
-  }
+    return d->index;
+  };
   for (int i = 0; i < n; ++i) {
-    std::vector<int> chain = {i};
-    for (int j = dep[i]; j >= 0; j = dep[j]) {
-      if (j == i) {
-        std::string cycle;
-        for (int k : chain) cycle += e.stages[k].name + " -> ";
-        throw InputError(source, KeyLine(stage_nodes[i], "init_from"), StageField(e.stages[i]) + ".init_from",
-                         "dependency cycle: " + cycle + e.stages[i].name);
+    if (!e.stages[i].init_from.empty()) init_dep[i] = find_stage(i, "init_from", e.stages[i].init_from);
+    const YAML::Node& sn = stage_nodes[i];
+    if (!e.stages[i].inherit_from.empty())
+      inherit_dep[i] = find_stage(i, sn["inherit_from"] ? "inherit_from" : "init_from", e.stages[i].inherit_from);
+  }
+  auto deps = [&](int i) {
+    std::vector<int> d;
+    if (init_dep[i] >= 0) d.push_back(init_dep[i]);
+    if (inherit_dep[i] >= 0 && inherit_dep[i] != init_dep[i]) d.push_back(inherit_dep[i]);
+    return d;
+  };
+  {
+    // Depth-first search; a stage met again on the current chain closes a cycle.
+    std::vector<int> mark(n, 0);  // 0 new, 1 on the chain, 2 finished
+    std::vector<int> chain;
+    std::function<void(int)> visit = [&](int i) {
+      mark[i] = 1;
+      chain.push_back(i);
+      for (int j : deps(i)) {
+        if (mark[j] == 1) {
+          std::string cycle;
+          for (size_t k = std::find(chain.begin(), chain.end(), j) - chain.begin(); k < chain.size(); ++k)
+            cycle += e.stages[chain[k]].name + " -> ";
+          const int at = chain.back();
+          const std::string key = init_dep[at] == j ? "init_from" : "inherit_from";
+          const YAML::Node& at_node = stage_nodes[at];
+          throw InputError(source, KeyLine(at_node, at_node[key] ? key : "init_from"),
+                           StageField(e.stages[at]) + "." + key, "dependency cycle: " + cycle + e.stages[j].name);
+        }
+        if (mark[j] == 0) visit(j);
       }
-      if (static_cast<int>(chain.size()) > n) break;
-      chain.push_back(j);
-    }
+      chain.pop_back();
+      mark[i] = 2;
+    };
+    for (int i = 0; i < n; ++i)
+      if (mark[i] == 0) visit(i);
   }
   std::vector<bool> placed(n, false);
   while (static_cast<int>(e.order.size()) < n)
-    for (int i = 0; i < n; ++i)
-      if (!placed[i] && (dep[i] < 0 || placed[dep[i]])) {
+    for (int i = 0; i < n; ++i) {
+      if (placed[i]) continue;
+      const auto d = deps(i);
+      if (std::all_of(d.begin(), d.end(), [&](int j) { return placed[j]; })) {
         placed[i] = true;
         e.order.push_back(i);
         break;
       }
+    }
 
   // Every config any stage could run: each stage's settings, for every setting
-  // its dependency could select.
+  // its inherit_from stage could select.
   std::vector<std::vector<StageSetting>> possible(n);
   std::map<std::string, bool> files_checked;
   for (int i : e.order) {
     const ExperimentStage& st = e.stages[i];
     const std::string field = StageField(st);
-    if (dep[i] < 0) {
-      possible[i] = ExpandSettings(e, st, nullptr).settings;
+    // Pairs (low-level source setting, setting of this stage) that can occur.
+    std::vector<std::pair<const StageSetting*, StageSetting>> pairs;
+    if (inherit_dep[i] < 0) {
+      for (StageSetting& s : ExpandSettings(e, st, nullptr).settings) pairs.emplace_back(nullptr, std::move(s));
     } else {
-      const ExperimentStage& d = e.stages[dep[i]];
-      std::set<std::string> ids;
-      for (const StageSetting& w : possible[dep[i]]) {
-        for (StageSetting& s : ExpandSettings(e, st, &w.config).settings) {
-          // The low level comes from the dependency: its shape must fit.
-          const TrainingConfig& a = s.config;
-          const TrainingConfig& b = w.config;
-          std::string why;
-          if (a.method != b.method)
-            why = fmt::format("method is {} here, {} there", a.method, b.method);
-          else if (a.method == "latent" && a.latent_dim != b.latent_dim)
-            why = fmt::format("latent_dim is {} here, {} there (inherit it)", a.latent_dim, b.latent_dim);
-          else if (a.low_level_bias != b.low_level_bias)
-            why = "low_level_bias differs (inherit it)";
-          else if (a.sim.control_period_s != b.sim.control_period_s)
-            why = "sim.control_period_s differs";
-          if (!why.empty())
-            throw InputError(source, KeyLine(stage_nodes[i], "init_from"), field + ".init_from",
-                             fmt::format("the low level of {} (setting {}) cannot be reused by setting {}: {}",
-                                         d.name, w.id, s.id, why));
-          if (ids.insert(s.id).second) possible[i].push_back(std::move(s));
-        }
-        if (possible[i].size() > 10000)
+      for (const StageSetting& w : possible[inherit_dep[i]]) {
+        for (StageSetting& s : ExpandSettings(e, st, &w.config).settings) pairs.emplace_back(&w, std::move(s));
+        if (pairs.size() > 10000)
           throw InputError(source, st.line, field, "more than 10000 possible settings; make the grids smaller");
+      }
+    }
+    if (init_dep[i] >= 0) {
+      // The low level comes from init_from's winner: its shape must fit. With
+      // inherit_from = init_from, the setting came from that very winner;
+      // otherwise any of init_from's settings may meet any of these.
+      const ExperimentStage& d = e.stages[init_dep[i]];
+      auto check = [&](const StageSetting& w, const StageSetting& s) {
+        const TrainingConfig& a = s.config;
+        const TrainingConfig& b = w.config;
+        std::string why;
+        if (a.method != b.method)
+          why = fmt::format("method is {} here, {} there", a.method, b.method);
+        else if (a.method == "latent" && a.latent_dim != b.latent_dim)
+          why = fmt::format("latent_dim is {} here, {} there (inherit it)", a.latent_dim, b.latent_dim);
+        else if (a.low_level_bias != b.low_level_bias)
+          why = "low_level_bias differs (inherit it)";
+        else if (a.sim.control_period_s != b.sim.control_period_s)
+          why = "sim.control_period_s differs";
+        if (!why.empty())
+          throw InputError(source, KeyLine(stage_nodes[i], "init_from"), field + ".init_from",
+                           fmt::format("the low level of {} (setting {}) cannot be reused by setting {}: {}", d.name,
+                                       w.id, s.id, why));
+      };
+      for (const auto& [w, s] : pairs) {
+        if (inherit_dep[i] == init_dep[i]) {
+          check(*w, s);
+        } else {
+          for (const StageSetting& x : possible[init_dep[i]]) check(x, s);
+        }
       }
       // Every run needs the dependency's run with the same seed.
       const std::vector<uint64_t> have = WinnerSeeds(d);
@@ -600,6 +649,9 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
                                        "from the policy of the same seed",
                                        s, d.name));
     }
+    std::set<std::string> ids;
+    for (auto& [w, s] : pairs)
+      if (ids.insert(s.id).second) possible[i].push_back(std::move(s));
     // Selection among several settings needs evaluations.
     if (possible[i].size() > 1 || st.grid.size() > 0)
       for (const auto& s : possible[i])

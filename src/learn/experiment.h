@@ -10,8 +10,9 @@
 // rule, and the winning setting is trained on the stage's final seeds (runs
 // already done in the sweep are the same folders, so they are reused). A stage
 // may start its policies from another stage's (`init_from`: the final
-// policy.json of that stage's winning setting, same seed), which orders the
-// stages.
+// policy.json of that stage's winning setting, same seed) and copy fields
+// of another stage's winning config (`inherit_from`, `inherit`), which
+// orders the stages.
 //
 // Loading validates everything that can be known before training: every
 // field of every section, every expanded config (for every setting the
@@ -99,10 +100,13 @@ struct ExperimentStage {
   // "" or the stage whose winning setting's final policies initialise this
   // stage's runs (same seed).
   std::string init_from;
-  // Fields copied from init_from's winning config before the grid applies
-  // (dotted names; default with init_from: latent_dim, low_level_bias, the
-  // fields the shape of a low level depends on).
+  // Fields copied from the winning config of stage `inherit_from` (default:
+  // init_from) before the grid applies: dotted names; default with init_from:
+  // latent_dim, low_level_bias, the fields the shape of a low level depends
+  // on. E.g. a path-2 stage taking its ARS hyper-parameters from the same
+  // method's path-1 winner.
   std::vector<std::string> inherit;
+  std::string inherit_from;  // "" (nothing inherited) or a stage
   std::vector<GridAxis> grid;
   int grid_line = 0;
   bool skip_invalid_settings = false;
@@ -134,12 +138,12 @@ Experiment ParseExperiment(const std::string& text, const std::string& source);
 Experiment LoadExperiment(const std::filesystem::path& file);
 
 // The settings of `stage`: the grid applied to the stage's config, after the
-// inherited fields of `dependency_winner` (the config of init_from's winning
-// setting; nullptr without init_from). Throws InputError for an invalid
+// inherited fields of `inherit_winner` (the config of inherit_from's winning
+// setting; nullptr without inherit_from). Throws InputError for an invalid
 // combination unless the stage skips them. Settings come in expansion order:
 // the first axis varies slowest.
 StageSettings ExpandSettings(const Experiment& experiment, const ExperimentStage& stage,
-                             const TrainingConfig* dependency_winner);
+                             const TrainingConfig* inherit_winner);
 
 // A short, stable, readable name of a config's hyper-parameters: ARS's
 // N (directions), b (directions used by the update), lr (step size), nu

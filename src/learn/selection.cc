@@ -42,12 +42,12 @@ bool Tied(SelectionMetric by, const SettingScores& a, const SettingScores& b) {
 std::string Describe(SelectionMetric by, const SettingScores& s, size_t n_seeds) {
   if (by == SelectionMetric::kStepsToSuccess) {
     if (s.reached == 0)
-      return fmt::format("reached the goal on 0/{} sweep seeds, mean final eval return {}", n_seeds,
-                         Cell(s.mean_final_eval_return));
-    return fmt::format("reached the goal on {}/{} sweep seeds after {} env steps on average", s.reached, n_seeds,
-                       Cell(s.mean));
+      return fmt::format("reached the goal on 0/{} sweep seed{}, mean final eval return {}", n_seeds,
+                         n_seeds == 1 ? "" : "s", Cell(s.mean_final_eval_return));
+    return fmt::format("reached the goal on {}/{} sweep seed{} after {} env steps on average", s.reached, n_seeds,
+                       n_seeds == 1 ? "" : "s", Cell(s.mean));
   }
-  return fmt::format("mean {} {} over {} sweep seeds", ToString(by), Cell(s.mean), n_seeds);
+  return fmt::format("mean {} {} over {} sweep seed{}", ToString(by), Cell(s.mean), n_seeds, n_seeds == 1 ? "" : "s");
 }
 
 }  // namespace
