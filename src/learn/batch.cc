@@ -496,6 +496,13 @@ BatchResult Batch::Run() {
     });
     for (int i : e_.order)
       if (st_[i].selected) ExecuteStage(i, &result);
+    // Stages that were not run may be resolvable now (e.g. --only ran their
+    // dependency); collective, like the rest, before the root aggregates.
+    for (int i : e_.order)
+      if (!st_[i].selected && st_[i].winner < 0) {
+        ResolveSettings(i);
+        ResolveWinner(i);
+      }
   }
   Aggregate(&result);
   return result;

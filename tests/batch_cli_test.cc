@@ -1,0 +1,173 @@
+// Runs the real `hrl batch`: input errors (exit status 2, one line, nothing
+// run or written), the dry run of the shipped smoke experiment, and a tiny
+// experiment end to end, twice: the second run trains nothing and writes the
+// same curves.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+struct HrlRun {
+  int status = -1;
+  std::string out, err;
+};
+
+class BatchCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("hrlq_batch_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string Write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  static std::string Read(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  // Runs hrl from the repository root (the shipped files' paths are relative to it).
+  HrlRun Hrl(const std::string& args) {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string cmd = std::string("cd '") + HRLQ_SOURCE_DIR + "' && '" + HRLQ_HRL_BINARY + "' " + args +
+                            " >'" + out.string() + "' 2>'" + err.string() + "'";
+    const int raw = std::system(cmd.c_str());
+    HrlRun r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.out = Read(out);
+    r.err = Read(err);
+    return r;
+  }
+  static int Lines(const std::string& s) {
+    int n = 0;
+    for (char c : s) n += c == '\n';
+    return n;
+  }
+  std::string Results() const { return (dir_ / "results").string(); }
+
+  fs::path dir_;
+};
+
+const std::string kPath1 = std::string(HRLQ_SOURCE_DIR) + "/paths/path1.yaml";
+const std::string kPath2 = std::string(HRLQ_SOURCE_DIR) + "/paths/path2.yaml";
+
+TEST_F(BatchCli, MalformedFilesExitWith2AndOneLineAndRunNothing) {
+  const std::string head = "experiment: bad\nseeds: [1, 2]\nstages:\n";
+  const std::string stage = "  - name: s\n    method: flat\n    path: " + kPath1 + "\n";
+  struct Case {
+    std::string name, text, expect;
+  } cases[] = {
+      {"unknown.yaml", head + stage + "    ars: {num_directionz: 4}\n", ":7: stages[0].ars.num_directionz: unknown field"},
+      {"bN.yaml", head + stage + "    grid:\n      ars.num_directions: [4, 8]\n      ars.top_directions: [8]\n",
+       ":7: stages[0].grid: setting ars.num_directions=4, ars.top_directions=8: ars.top_directions: must be in"},
+      {"path.yaml", head + "  - name: s\n    method: flat\n    path: " + (dir_ / "nope.yaml").string() + "\n",
+       ":6: stages[0].path: path file: "},
+  };
+  for (const auto& c : cases) {
+    const std::string file = Write(c.name, c.text);
+    const HrlRun r = Hrl("batch '" + file + "' --results '" + Results() + "'");
+    EXPECT_EQ(r.status, 2) << c.name << ": " << r.err;
+    EXPECT_EQ(Lines(r.err), 1) << c.name << ": " << r.err;
+    EXPECT_THAT(r.err, StartsWith("hrl: error: " + file + c.expect)) << c.name;
+    EXPECT_EQ(r.out, "") << c.name;
+    EXPECT_FALSE(fs::exists(Results())) << c.name;
+  }
+  const HrlRun missing = Hrl("batch '" + (dir_ / "absent.yaml").string() + "'");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_EQ(Lines(missing.err), 1) << missing.err;
+  EXPECT_THAT(missing.err, HasSubstr("absent.yaml: cannot open file"));
+  const HrlRun only = Hrl("batch bench/smoke.yaml --only nosuchstage --results '" + Results() + "'");
+  EXPECT_EQ(only.status, 2);
+  EXPECT_EQ(Lines(only.err), 1) << only.err;
+  EXPECT_THAT(only.err, StartsWith("hrl: error: --only: unknown stage 'nosuchstage'"));
+  EXPECT_EQ(Hrl("batch bench/smoke.yaml --dry-run --aggregate-only").status, 2);
+}
+
+TEST_F(BatchCli, DryRunOfTheSmokeExperiment) {
+  const HrlRun r = Hrl("batch bench/smoke.yaml --dry-run --results '" + Results() + "'");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_THAT(r.out, StartsWith("experiment smoke (bench/smoke.yaml) -> " + Results() + "\n"));
+  EXPECT_THAT(r.out, HasSubstr("stage latent_path1: latent on path paths/path1.yaml; 2 settings compared"));
+  EXPECT_THAT(r.out, HasSubstr("total: 15 runs: 0 done, 0 partial, 15 to do\n"));
+  EXPECT_FALSE(fs::exists(Results()));
+}
+
+TEST_F(BatchCli, TinyExperimentEndToEndAndAgain) {
+  const std::string file = Write("tiny.yaml",
+                                 "experiment: tiny\n"
+                                 "seeds: [1, 2]\n"
+                                 "sweep_seeds: [1]\n"
+                                 "defaults:\n"
+                                 "  episode_time_limit_s: 0.5\n"
+                                 "  max_iterations: 2\n"
+                                 "  checkpoint_every: 1\n"
+                                 "  latent_dim: 2\n"
+                                 "  ars: {num_directions: 1, top_directions: 1}\n"
+                                 "stages:\n"
+                                 "  - name: p1\n"
+                                 "    method: latent\n"
+                                 "    path: " + kPath1 + "\n"
+                                 "    grid: {ars.step_size: [0.02, 0.05]}\n"
+                                 "  - name: p2\n"
+                                 "    method: latent\n"
+                                 "    path: " + kPath2 + "\n"
+                                 "    init_from: p1\n"
+                                 "    freeze: [low_level]\n");
+  const std::string args = "batch '" + file + "' --results '" + Results() + "' --threads 2";
+  const HrlRun first = Hrl(args + " --quiet");
+  ASSERT_EQ(first.status, 0) << first.err << first.out;
+  EXPECT_EQ(first.err, "");
+  EXPECT_THAT(first.out, HasSubstr("[batch] 5 runs trained, 0 already finished\n"));
+  EXPECT_EQ(first.out.find("iter "), std::string::npos) << "--quiet prints no iteration lines";
+  const fs::path res = Results();
+  for (const char* f : {"p1/selection.json", "p1/selection.md", "p2/selection.json", "curves_path1.csv",
+                        "curves_path2.csv", "summary.csv", "ratios.csv", "summary.md"})
+    EXPECT_TRUE(fs::exists(res / f)) << f;
+  const std::string winner = Read(res / "p1/selection.json");
+  const std::string curves1 = Read(res / "curves_path1.csv"), curves2 = Read(res / "curves_path2.csv");
+  EXPECT_THAT(curves2, StartsWith("method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds\n"
+                                  "latent,p2,"));
+  // Path 2 starts from path 1's policies of the same seed.
+  bool found = false;
+  for (const auto& d : fs::directory_iterator(res / "p2"))
+    if (d.is_directory()) {
+      EXPECT_THAT(Read(d.path() / "seed2/config.yaml"), HasSubstr("/p1/"));
+      found = true;
+    }
+  EXPECT_TRUE(found);
+  const std::string manifest = Read(res / "p1/N1_b1_lr0.02_nu0.03_k2/seed1/manifest.json");
+
+  const HrlRun second = Hrl(args);
+  ASSERT_EQ(second.status, 0) << second.err;
+  EXPECT_THAT(second.out, HasSubstr("[batch] 0 runs trained, 5 already finished\n"));
+  EXPECT_EQ(Read(res / "curves_path1.csv"), curves1);
+  EXPECT_EQ(Read(res / "curves_path2.csv"), curves2);
+  EXPECT_EQ(Read(res / "p1/selection.json"), winner);
+  EXPECT_EQ(Read(res / "p1/N1_b1_lr0.02_nu0.03_k2/seed1/manifest.json"), manifest);
+
+  const HrlRun dry = Hrl(args + " --dry-run");
+  EXPECT_THAT(dry.out, HasSubstr("total: 5 runs: 5 done, 0 partial, 0 to do\n"));
+}
+
+}  // namespace
