@@ -58,9 +58,13 @@ struct FakeTrainer {
     if (info.status == "running") resumed.push_back(rel);
     if (!write) return out;
     if (rel == crash_in) {
+      // As RunTraining killed in iteration 3: the manifest says where it
+      // started (1, a resume point), progress.csv how far it got.
       crash_in.clear();
       WriteFileAtomic(dir / "manifest.json",
                       nlohmann::json{{"status", "running"}, {"config_hash", hash}, {"iterations", 1}}.dump());
+      WriteFileAtomic(dir / "progress.csv", "iteration,env_steps,eval_return,eval_progress,eval_success\n"
+                                            "1,100,1,1,0\n2,200,1,1,0\n");
       throw std::runtime_error("simulated crash");
     }
     std::string csv = "iteration,env_steps,eval_return,eval_progress,eval_success\n";
@@ -186,7 +190,7 @@ TEST_F(Batch, InterruptedRunIsResumedAndFinishedOnesAreNot) {
   dry.dry_run = true;
   const BatchResult plan = Run(dry);
   EXPECT_THAT(plan.plan, testing::Contains(HasSubstr("p1/" + kLo + "/seed2  done (3 iterations)")));
-  EXPECT_THAT(plan.plan, testing::Contains(HasSubstr("p1/" + kHi + "/seed1  partial (1 iterations)")));
+  EXPECT_THAT(plan.plan, testing::Contains(HasSubstr("p1/" + kHi + "/seed1  partial (2 iterations logged)")));
   EXPECT_THAT(plan.plan, testing::Contains(HasSubstr("p1/" + kHi + "/seed2  to do")));
   EXPECT_THAT(plan.plan, testing::Contains("total: 8 runs: 2 done, 1 partial, 5 to do"));
   fake_.calls.clear();
@@ -195,7 +199,7 @@ TEST_F(Batch, InterruptedRunIsResumedAndFinishedOnesAreNot) {
   EXPECT_EQ(r.already_finished, 2);
   EXPECT_EQ(r.trained, 6);
   EXPECT_EQ(r.runs[2].before, RunState::kPartial);
-  EXPECT_THAT(printed_, testing::Contains(HasSubstr("start p1/" + kHi + "/seed1 (resuming after 1 iterations)")));
+  EXPECT_THAT(printed_, testing::Contains(HasSubstr("start p1/" + kHi + "/seed1 (partial: 2 iterations logged)")));
 }
 
 TEST_F(Batch, DryRunPrintsThePlanAndTouchesNothing) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <fstream>
 #include <optional>
 #include <set>
 
@@ -138,8 +139,16 @@ class Batch {
                                    info.config_hash, TrainingConfigHash(c), e_.source));
     }
     if (info.status == "finished") return RunState::kDone;
-    if (!info.status.empty()) return RunState::kPartial;
-    return RunState::kToDo;
+    if (info.status.empty()) return RunState::kToDo;
+    // An interrupted run's manifest holds the iteration it started from; its
+    // progress file tells how far it got.
+    if (iterations && fs::exists(dir / "progress.csv")) {
+      std::ifstream in(dir / "progress.csv");
+      int64_t rows = -1;  // the header
+      for (std::string line; std::getline(in, line);) rows += !line.empty();
+      *iterations = std::max(*iterations, rows);
+    }
+    return RunState::kPartial;
   }
 
   void ResolveSettings(int i) {
@@ -273,7 +282,8 @@ std::vector<std::string> Batch::PlanLines() {
       partial += state == RunState::kPartial;
       todo += state == RunState::kToDo;
       std::string line = fmt::format("  {:<5} {}  {}", role, DirOf(i, set, seed).string(), ToString(state));
-      if (state != RunState::kToDo) line += fmt::format(" ({} iterations)", iterations);
+      if (state == RunState::kDone) line += fmt::format(" ({} iterations)", iterations);
+      if (state == RunState::kPartial) line += fmt::format(" ({} iterations logged)", iterations);
       lines.push_back(line);
     };
     for (const auto& set : s.settings.settings)
@@ -335,7 +345,7 @@ void Batch::DoRun(int i, const StageSetting& s, uint64_t seed, bool sweep, Batch
     Print(fmt::format("{} {}: already finished", counter, name));
   else
     Print(fmt::format("{} start {}{}", counter, name,
-                      br.before == RunState::kPartial ? fmt::format(" (resuming after {} iterations)", iterations)
+                      br.before == RunState::kPartial ? fmt::format(" (partial: {} iterations logged)", iterations)
                                                       : std::string()));
   br.outcome = run_(config, br.dir);
   Share(0);  // barrier: the root has written this run's files
