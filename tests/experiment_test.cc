@@ -201,6 +201,7 @@ TEST(Experiment, MalformedFilesGiveOneLineNamingFileLineAndField) {
        "exp.yaml:7: stages[0].init_policy: policy file: /nonexistent/policy.json"},
       {"flat from a policy", head + flat + "  - name: b\n    method: flat\n    path: " + kPath1 + "\n    init_from: flat\n",
        "exp.yaml:7: stages[1].init_policy: a flat policy has no low level to transfer"},
+      {"repeated field", head + flat + "    method: latent\n", "exp.yaml:7: stages[0].method: repeated field (first on line 5)"},
       {"self dependency", head + "  - name: a\n    method: latent\n    path: " + kPath1 + "\n    init_from: a\n",
        "exp.yaml:7: stages[0].init_from: dependency cycle: a -> a"},
       {"inherit_from without inherit", head + flat + "  - name: b\n    method: flat\n    path: " + kPath1 +

@@ -182,6 +182,25 @@ std::vector<uint64_t> ReadSeeds(const YAML::Node& n, const std::string& source,
   return seeds;
 }
 
+// yaml-cpp keeps every entry of a repeated key and lookups see the first:
+// reject repeats anywhere in the file.
+void CheckRepeatedKeys(const YAML::Node& n, const std::string& source, const std::string& path) {
+  if (n.IsSequence()) {
+    for (size_t i = 0; i < n.size(); ++i) CheckRepeatedKeys(n[i], source, fmt::format("{}[{}]", path, i));
+    return;
+  }
+  if (!n.IsMap()) return;
+  std::map<std::string, int> seen;
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    const std::string key = it->first.IsScalar() ? it->first.Scalar() : NodeText(it->first);
+    const std::string field = path.empty() ? key : path + "." + key;
+    const auto [at, fresh] = seen.emplace(key, LineOf(it->first));
+    if (!fresh)
+      throw InputError(source, LineOf(it->first), field, fmt::format("repeated field (first on line {})", at->second));
+    CheckRepeatedKeys(it->second, source, field);
+  }
+}
+
 void VisitSelectionRule(YamlFields& f, SelectionRule* r) {
   f.Enum("by", &r->by,
          {{"final_eval_return", SelectionMetric::kFinalEvalReturn},
@@ -368,6 +387,7 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
   if (!root || !root.IsMap())
     throw InputError(source, root ? LineOf(root) : 0, "(top level)",
                      "expected a mapping with experiment, defaults and stages");
+  CheckRepeatedKeys(root, source, "");
   Experiment e;
   e.source = source;
   std::string results_dir;
