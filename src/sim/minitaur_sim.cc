@@ -69,8 +69,8 @@ void MinitaurSim::PhysicsStep(const Vec8& cmd) {
 void MinitaurSim::Record() {
   Sample s;
   const BaseState b = world_->Base();
-  s.rpy = RollPitchYaw(b.orientation);
-  s.body_rate = b.orientation.conjugate() * b.angular_velocity;
+  s.orientation = b.orientation;
+  s.angular_velocity = b.angular_velocity;
   s.q = TrueMotorAngles();
   s.qdot = TrueMotorVelocities();
   head_ = (head_ + 1) % history_.size();
@@ -78,33 +78,52 @@ void MinitaurSim::Record() {
   size_ = std::min(size_ + 1, history_.size());
 }
 
-MinitaurSim::Sample MinitaurSim::Delayed(double latency) const {
+MinitaurSim::Sample MinitaurSim::Delayed(double latency, Imu* imu) const {
   const double dt = options_.physics.time_step_s;
   auto at = [&](size_t ago) -> const Sample& {
     return history_[(head_ + history_.size() - ago) % history_.size()];
   };
-  if (latency <= 0 || size_ == 1) return at(0);
-  const size_t n = static_cast<size_t>(latency / dt);
-  if (n + 1 >= size_) return at(size_ - 1);
-  const double alpha = (latency - n * dt) / dt;
+  auto imu_of = [](const Sample& x) {
+    return Imu{RollPitchYaw(x.orientation), x.orientation.conjugate() * x.angular_velocity};
+  };
+  size_t n = 0;
+  double alpha = 0;
+  if (latency <= 0 || size_ == 1) {
+    n = 0;
+  } else {
+    n = static_cast<size_t>(latency / dt);
+    if (n + 1 >= size_) {
+      n = size_ - 1;
+    } else {
+      alpha = (latency - n * dt) / dt;
+    }
+  }
   const Sample& a = at(n);
+  if (alpha == 0) {
+    if (imu) *imu = imu_of(a);
+    return a;
+  }
   const Sample& b = at(n + 1);
-  Sample s;
+  Sample s = a;
   s.q = (1 - alpha) * a.q + alpha * b.q;
   s.qdot = (1 - alpha) * a.qdot + alpha * b.qdot;
-  s.body_rate = (1 - alpha) * a.body_rate + alpha * b.body_rate;
-  for (int i = 0; i < 3; ++i) s.rpy[i] = WrapPi(a.rpy[i] + alpha * WrapPi(b.rpy[i] - a.rpy[i]));
+  if (imu) {
+    const Imu ia = imu_of(a), ib = imu_of(b);
+    imu->body_rate = (1 - alpha) * ia.body_rate + alpha * ib.body_rate;
+    for (int i = 0; i < 3; ++i) imu->rpy[i] = WrapPi(ia.rpy[i] + alpha * WrapPi(ib.rpy[i] - ia.rpy[i]));
+  }
   return s;
 }
 
 void MinitaurSim::UpdateObservation() {
-  const Sample s = Delayed(options_.sensors.control_latency_s);
+  Imu imu;
+  const Sample s = Delayed(options_.sensors.control_latency_s, &imu);
   const SensorOptions& so = options_.sensors;
   RobotObservation& o = observation_;
-  o.roll = s.rpy[0];
-  o.pitch = s.rpy[1];
-  o.yaw = s.rpy[2];
-  o.body_rate = s.body_rate;
+  o.roll = imu.rpy[0];
+  o.pitch = imu.rpy[1];
+  o.yaw = imu.rpy[2];
+  o.body_rate = imu.body_rate;
   o.motor_angles = s.q;
   o.motor_velocities = s.qdot;
   if (so.noise_rpy_rad > 0) {

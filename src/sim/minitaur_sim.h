@@ -66,14 +66,24 @@ class MinitaurSim {
   bool HasFallen(double min_up_z = 0.85, double min_height_m = 0.13) const;
 
  private:
+  // One physics step's truth. The orientation is kept as a quaternion and
+  // turned into angles only for the policy's (delayed) observation, not at
+  // every physics step.
   struct Sample {
+    Eigen::Quaterniond orientation;
+    Eigen::Vector3d angular_velocity;  // world frame
+    Vec8 q, qdot;
+  };
+  struct Imu {
     Eigen::Vector3d rpy;
     Eigen::Vector3d body_rate;
-    Vec8 q, qdot;
   };
   void PhysicsStep(const Vec8& motor_commands);
   void Record();
-  Sample Delayed(double latency_s) const;
+  // The sample `latency_s` ago, linearly interpolated between physics steps
+  // (as the public environment does); with `imu`, also the delayed angles and
+  // body rates.
+  Sample Delayed(double latency_s, Imu* imu = nullptr) const;
   void UpdateObservation();
 
   std::shared_ptr<const RobotModel> model_;
