@@ -19,6 +19,7 @@
 #include <map>
 
 #include "core/atomic_file.h"
+#include "control/pmtg.h"
 #include "sim/minitaur_sim.h"
 #include "sim/open_loop_gait.h"
 
@@ -40,14 +41,33 @@ struct Scores {
   double sim_seconds = 0;  // simulated time (control steps) of all scenarios
 };
 
-std::vector<SineGaitOptions> Gaits() {
-  std::vector<SineGaitOptions> g(4);
-  g[0].frequency_hz = 1.5;
-  g[1].frequency_hz = 2.0;
-  g[2].frequency_hz = 2.0;
-  g[2].turn_bias = 0.3;
-  g[3].frequency_hz = 2.5;
-  g[3].turn_bias = -0.2;
+// The open-loop gaits of the study: three sine trots of the built-in gait
+// (straight and turning both ways) and three gaits of the PMTG trajectory
+// generators that the policies modulate (their default trot, and steering by a
+// left/right intensity difference), each with fixed generator inputs.
+struct Gait {
+  std::string name;
+  std::function<Vec8(double t, PmtgState* tg)> command;
+};
+
+std::vector<Gait> Gaits(const Pmtg& pmtg) {
+  std::vector<Gait> g;
+  for (auto [f, bias] : std::vector<std::pair<double, double>>{{2.0, 0.0}, {2.0, 0.3}, {2.5, -0.2}}) {
+    SineGaitOptions o;
+    o.frequency_hz = f;
+    o.turn_bias = bias;
+    g.push_back({fmt::format("sine {:g} Hz bias {:g}", f, bias),
+                 [o](double t, PmtgState*) { return SineGaitCommand(o, t); }});
+  }
+  for (double steer : {0.0, 0.5, -0.5}) {
+    Vec16 u = Vec16::Zero();
+    // Outputs 12..15: intensities of legs 0..3 (FL, BL, FR, BR); more
+    // intensity on one side lengthens its strides and turns the robot away.
+    u.segment<2>(12).setConstant(steer);
+    u.segment<2>(14).setConstant(-steer);
+    g.push_back({fmt::format("pmtg steer {:g}", steer),
+                 [&pmtg, u](double, PmtgState* tg) { return pmtg.Step(u, tg).motor_angles; }});
+  }
   return g;
 }
 
@@ -78,15 +98,17 @@ Scores RunAll(const SimOptions& o, double duration_s) {
   s.stand_height = h / std::max(nh, 1);
   s.stand_drift = (sim.TrueBase().position - p0).head<2>().norm();
   // Gaits.
-  for (const auto& g : Gaits()) {
+  const Pmtg pmtg(PmtgOptions{});
+  for (const auto& g : Gaits(pmtg)) {
     sim.Reset();
+    PmtgState tg = pmtg.InitialState();
     GaitResult r;
     const Eigen::Vector2d start = sim.TrueBase().position.head<2>();
     const double yaw0 = sim.TrueRollPitchYaw()[2];
     double yaw_prev = yaw0, unwrapped = 0;
     int n = 0;
     while (sim.time_s() < duration_s - 1e-9) {
-      sim.Step(SineGaitCommand(g, sim.time_s()));
+      sim.Step(g.command(sim.time_s(), &tg));
       const double yaw = sim.TrueRollPitchYaw()[2];
       unwrapped += std::remainder(yaw - yaw_prev, 2 * M_PI);
       yaw_prev = yaw;
@@ -128,46 +150,43 @@ int main(int argc, char** argv) {
   {
     SimOptions o = hf;
     o.physics.time_step_s = 0.0005;
-    cands.push_back({"floor: 0.5 ms, 300 it", o});
-    SimOptions m = hf;
-    m.model.merge_fixed_links = true;
-    cands.push_back({"HF merged", m});
-    SimOptions p = SimOptions::Preset("pybullet");
-    p.control_period_s = 0.006;  // same control as everyone; keeps the comparison about physics
-    p.motor = SimOptions().motor;
-    p.sensors = SimOptions().sensors;
-    cands.push_back({"pybullet build: 26 links, 2 ms, 60 it", p});
+    cands.push_back({"floor: HF at 0.5 ms", o});
   }
-  auto add = [&](double dt, int it, double warm, bool anchors, double loop_erp) {
-    SimOptions o;
+  // One lever at a time, from pybullet's build (26 links, 2 ms, 60 it).
+  SimOptions pyb = SimOptions::Preset("pybullet");
+  pyb.control_period_s = 0.006;  // everyone at the paper's 6 ms control period
+  pyb.motor = SimOptions().motor;
+  pyb.sensors = SimOptions().sensors;
+  cands.push_back({"pybullet build: 26 links, 2 ms, 60 it", pyb});
+  SimOptions lever = pyb;
+  lever.model.merge_fixed_links = true;
+  cands.push_back({"+ merged fixed links (16 links)", lever});
+  lever.physics.friction_anchors = true;
+  cands.push_back({"+ friction anchors", lever});
+  lever.physics.articulated_warmstarting_factor = 0.85;
+  cands.push_back({"+ contact warm start 0.85", lever});
+  lever.physics.planar_loops = true;
+  cands.push_back({"+ planar loop rows", lever});
+  auto add = [&](double dt, int it, double erp) {
+    SimOptions o;  // merged, anchors, warm start, planar loops
     o.physics.time_step_s = dt;
     o.physics.solver_iterations = it;
-    o.physics.articulated_warmstarting_factor = warm;
-    o.physics.friction_anchors = anchors;
-    o.physics.loop_erp = loop_erp;
-    cands.push_back({fmt::format("{:g} ms, {} it{}{}{}", dt * 1e3, it, warm > 0 ? ", warm" : "",
-                                 anchors ? ", anchors" : "",
-                                 loop_erp != 0.2 ? fmt::format(", loop erp {:g}", loop_erp) : ""),
-                     o});
+    o.physics.loop_erp = erp;
+    cands.push_back({fmt::format("{:g} ms, {} it, loop erp {:g}", dt * 1e3, it, erp), o});
   };
-  // Baseline levers without friction anchors (as pybullet).
-  for (double dt : {0.001, 0.002, 0.003, 0.006})
-    for (int it : {10, 30, 60}) add(dt, it, 0.0, false, 0.2);
-  // With friction anchors, warm starting and loop ERP.
-  const std::vector<int> iters = quick ? std::vector<int>{20, 30} : std::vector<int>{15, 20, 30, 40, 60};
+  add(0.001, 20, 0.2);
+  const std::vector<int> iters = quick ? std::vector<int>{15, 30} : std::vector<int>{10, 15, 20, 30, 40};
   for (double dt : {0.002, 0.003})
     for (int it : iters)
-      for (double warm : {0.0, 0.85})
-        for (double erp : {0.2, 0.5}) add(dt, it, warm, true, erp);
-  for (int it : {30, 60}) add(0.006, it, 0.85, true, 0.5);
+      for (double erp : {0.2, 0.5}) add(dt, it, erp);
+  for (int it : {30, 60}) add(0.006, it, 0.5);
   {
     SimOptions o;
-    o.physics.time_step_s = 0.003;
-    o.physics.solver_iterations = 30;
-    o.physics.articulated_warmstarting_factor = 0.85;
-    o.physics.friction_anchors = true;
     o.model.ground_contact = GroundContact::kLowerLegs;
-    cands.push_back({"3 ms, 30 it, warm, anchors, feet-only contact", o});
+    cands.push_back({"defaults, feet-only ground contact", o});
+    SimOptions r;
+    r.physics.soft_contact = false;
+    cands.push_back({"defaults, rigid contact", r});
   }
 
   fmt::print("reference: high fidelity (1 ms, 300 it, residual 1e-9, 26 links)\n");

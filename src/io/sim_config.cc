@@ -27,6 +27,7 @@ void VisitSimOptions(YamlFields& f, SimOptions* o) {
     p.Field("loop_inner_iterations", &x.loop_inner_iterations);
     p.Field("gravity_mps2", &x.gravity_mps2);
     p.Field("body_damping", &x.body_damping);
+    p.Field("planar_loops", &x.planar_loops);
     p.Field("loop_max_impulse", &x.loop_max_impulse);
     p.Field("ground_friction", &x.ground_friction);
     p.Field("ground_restitution", &x.ground_restitution);

@@ -106,6 +106,7 @@ SimOptions SimOptions::Preset(const std::string& name) {
     o.physics.residual_threshold = 1e-9;
     o.physics.articulated_warmstarting_factor = 0;
     o.physics.friction_anchors = false;
+    o.physics.planar_loops = false;
     o.model.merge_fixed_links = false;
     return o;
   }
@@ -114,6 +115,7 @@ SimOptions SimOptions::Preset(const std::string& name) {
     o.physics.solver_iterations = 60;
     o.physics.articulated_warmstarting_factor = 0;
     o.physics.friction_anchors = false;
+    o.physics.planar_loops = false;
     o.model.merge_fixed_links = false;
     o.control_period_s = 0.010;
     o.motor.kd = 0.02;

@@ -43,6 +43,11 @@ struct PhysicsOptions {
   // m_numNonContactInnerIterations; pybullet: 1). They are cheap next to the
   // contacts, and more passes keep the loops closed with fewer iterations.
   int loop_inner_iterations = 1;
+  // Close each knee loop with two in-plane rows instead of pybullet's
+  // three-row point-to-point constraint: the legs' joints all turn about
+  // parallel axes, so the third row is redundant (zero Jacobian) and costs
+  // solver time only.
+  bool planar_loops = true;
   // Maximum impulse of each knee loop-closure constraint (pybullet: 500).
   double loop_max_impulse = 500.0;
   // Ground.

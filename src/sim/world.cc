@@ -37,6 +37,60 @@ Eigen::Isometry3d Eig(const btTransform& t) {
   return r;
 }
 
+// The knee loop closure of one leg in the plane of the leg. All four joints
+// of a Minitaur leg turn about parallel axes, so the loop can only open in
+// the plane normal to them: a point-to-point constraint's third row (along
+// the axis) has a zero Jacobian and only costs solver time. This one has the
+// two in-plane rows.
+ATTRIBUTE_ALIGNED16(class)
+PlanarLoopConstraint : public btMultiBodyConstraint {
+ public:
+  BT_DECLARE_ALIGNED_ALLOCATOR();
+  PlanarLoopConstraint(btMultiBody* body, int link_a, int link_b, const btVector3& pivot_a,
+                       const btVector3& pivot_b, const btVector3& axis_in_a)
+      : btMultiBodyConstraint(body, body, link_a, link_b, 2, false, MULTIBODY_CONSTRAINT_POINT_TO_POINT),
+        pivot_a_(pivot_a),
+        pivot_b_(pivot_b),
+        axis_in_a_(axis_in_a.normalized()) {
+    m_data.resize(2);
+  }
+  void finalizeMultiDof() override {}
+  int getIslandIdA() const override { return IslandOf(m_bodyA, m_linkA); }
+  int getIslandIdB() const override { return IslandOf(m_bodyB, m_linkB); }
+  void debugDraw(btIDebugDraw*) override {}
+  void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
+                            const btContactSolverInfo& info) override {
+    const btVector3 pa = m_bodyA->localPosToWorld(m_linkA, pivot_a_);
+    const btVector3 pb = m_bodyB->localPosToWorld(m_linkB, pivot_b_);
+    const btVector3 axis = m_bodyA->localDirToWorld(m_linkA, axis_in_a_);
+    btVector3 n[2];
+    btPlaneSpace1(axis, n[0], n[1]);
+    for (int i = 0; i < 2; ++i) {
+      btMultiBodySolverConstraint& row = rows.expandNonInitializing();
+      row.m_orgConstraint = this;
+      row.m_orgDofIndex = i;
+      row.m_relpos1CrossNormal.setValue(0, 0, 0);
+      row.m_contactNormal1.setValue(0, 0, 0);
+      row.m_relpos2CrossNormal.setValue(0, 0, 0);
+      row.m_contactNormal2.setValue(0, 0, 0);
+      row.m_angularComponentA.setValue(0, 0, 0);
+      row.m_angularComponentB.setValue(0, 0, 0);
+      row.m_solverBodyIdA = data.m_fixedBodyId;
+      row.m_solverBodyIdB = data.m_fixedBodyId;
+      const btVector3 normal = -n[i];
+      fillMultiBodyConstraint(row, data, nullptr, nullptr, btVector3(0, 0, 0), normal, pa, pb,
+                              (pa - pb).dot(normal), info, -m_maxAppliedImpulse, m_maxAppliedImpulse);
+    }
+  }
+
+ private:
+  static int IslandOf(const btMultiBody* mb, int link) {
+    const btMultiBodyLinkCollider* c = link < 0 ? mb->getBaseCollider() : mb->getLink(link).m_collider;
+    return c ? c->getIslandTag() : -1;
+  }
+  btVector3 pivot_a_, pivot_b_, axis_in_a_;
+};
+
 void SetGlobalsOnce() {
   static std::once_flag once;
   std::call_once(once, [] { gDbvtMargin = btScalar(0); });
@@ -54,7 +108,7 @@ struct World::Impl {
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::unique_ptr<btMultiBody> body;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
-  std::vector<std::unique_ptr<btMultiBodyPoint2Point>> loops;
+  std::vector<std::unique_ptr<btMultiBodyConstraint>> loops;
   std::unique_ptr<btStaticPlaneShape> ground_shape;
   std::unique_ptr<btCollisionObject> ground;
   btAlignedObjectArray<btQuaternion> scratch_q;
@@ -187,8 +241,13 @@ World::World(std::shared_ptr<const RobotModel> model, const PhysicsOptions& opti
 
   // Knee loop closures.
   for (const LoopClosure& lc : model_->loops()) {
-    auto c = std::make_unique<btMultiBodyPoint2Point>(mb, lc.body_a - 1, mb, lc.body_b - 1,
-                                                      Bt(lc.pivot_a), Bt(lc.pivot_b));
+    std::unique_ptr<btMultiBodyConstraint> c;
+    if (options_.planar_loops)
+      c = std::make_unique<PlanarLoopConstraint>(mb, lc.body_a - 1, lc.body_b - 1, Bt(lc.pivot_a),
+                                                 Bt(lc.pivot_b), Bt(model_->bodies()[lc.body_a].axis));
+    else
+      c = std::make_unique<btMultiBodyPoint2Point>(mb, lc.body_a - 1, mb, lc.body_b - 1, Bt(lc.pivot_a),
+                                                   Bt(lc.pivot_b));
     c->setMaxAppliedImpulse(options_.loop_max_impulse);
     w.addMultiBodyConstraint(c.get());
     impl_->loops.push_back(std::move(c));
