@@ -75,7 +75,7 @@ double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-Scores RunAll(const SimOptions& o, double duration_s) {
+Scores RunAll(const SimOptions& o, double duration_s, int starts) {
   Scores s;
   auto model = RobotModel::Create(o.model);
   MinitaurSim sim(model, o);
@@ -97,31 +97,38 @@ Scores RunAll(const SimOptions& o, double duration_s) {
   s.sim_seconds += sim.time_s();
   s.stand_height = h / std::max(nh, 1);
   s.stand_drift = (sim.TrueBase().position - p0).head<2>().norm();
-  // Gaits.
+  // Gaits: each from `starts` start headings a hundredth of a radian apart.
+  // Open-loop gaits are chaotic (a change in the last digit moves a 5 s walk
+  // by centimetres), so a setting is judged by the mean over these starts, in
+  // the robot's start frame: chaos averages out, a systematic bias does not.
   const Pmtg pmtg(PmtgOptions{});
   for (const auto& g : Gaits(pmtg)) {
-    sim.Reset();
-    PmtgState tg = pmtg.InitialState();
     GaitResult r;
-    const Eigen::Vector2d start = sim.TrueBase().position.head<2>();
-    const double yaw0 = sim.TrueRollPitchYaw()[2];
-    double yaw_prev = yaw0, unwrapped = 0;
     int n = 0;
-    while (sim.time_s() < duration_s - 1e-9) {
-      sim.Step(g.command(sim.time_s(), &tg));
-      const double yaw = sim.TrueRollPitchYaw()[2];
-      unwrapped += std::remainder(yaw - yaw_prev, 2 * M_PI);
-      yaw_prev = yaw;
-      const double gap = sim.world().LoopClosureError();
-      r.mean_gap += gap;
-      r.max_gap = std::max(r.max_gap, gap);
-      r.fell |= sim.HasFallen();
-      ++n;
+    for (int k = 0; k < starts; ++k) {
+      const double yaw_start = 0.01 * (k - (starts - 1) / 2.0);
+      sim.Reset(0, 0, yaw_start);
+      PmtgState tg = pmtg.InitialState();
+      const Eigen::Vector2d start = sim.TrueBase().position.head<2>();
+      const double yaw0 = sim.TrueRollPitchYaw()[2];
+      double yaw_prev = yaw0, unwrapped = 0;
+      while (sim.time_s() < duration_s - 1e-9) {
+        sim.Step(g.command(sim.time_s(), &tg));
+        const double yaw = sim.TrueRollPitchYaw()[2];
+        unwrapped += std::remainder(yaw - yaw_prev, 2 * M_PI);
+        yaw_prev = yaw;
+        const double gap = sim.world().LoopClosureError();
+        r.mean_gap += gap;
+        r.max_gap = std::max(r.max_gap, gap);
+        r.fell |= sim.HasFallen();
+        ++n;
+      }
+      s.sim_seconds += sim.time_s();
+      const Eigen::Vector2d d = sim.TrueBase().position.head<2>() - start;
+      r.displacement += Eigen::Rotation2Dd(-yaw0) * d / starts;
+      r.heading_change += unwrapped / starts;
     }
-    s.sim_seconds += sim.time_s();
     r.mean_gap /= n;
-    r.displacement = sim.TrueBase().position.head<2>() - start;
-    r.heading_change = unwrapped;
     s.gaits.push_back(r);
   }
   s.seconds = Now() - t0;
@@ -140,9 +147,11 @@ int main(int argc, char** argv) {
   bool quick = false;
   std::string csv = "results/fidelity_study.csv";
   double duration = 5.0;
+  int starts = 5;
   app.add_flag("--quick", quick, "fewer candidates");
   app.add_option("--csv", csv, "CSV output");
   app.add_option("--duration", duration, "seconds per scenario")->check(CLI::Range(1.0, 60.0));
+  app.add_option("--starts", starts, "start headings per gait")->check(CLI::Range(1, 50));
   CLI11_PARSE(app, argc, argv);
 
   std::vector<Candidate> cands;
@@ -175,7 +184,7 @@ int main(int argc, char** argv) {
     cands.push_back({fmt::format("{:g} ms, {} it, loop erp {:g}", dt * 1e3, it, erp), o});
   };
   add(0.001, 20, 0.2);
-  const std::vector<int> iters = quick ? std::vector<int>{15, 30} : std::vector<int>{10, 15, 20, 30, 40};
+  const std::vector<int> iters = quick ? std::vector<int>{15, 30} : std::vector<int>{10, 15, 20, 30};
   for (double dt : {0.002, 0.003})
     for (int it : iters)
       for (double erp : {0.2, 0.5}) add(dt, it, erp);
@@ -190,7 +199,7 @@ int main(int argc, char** argv) {
   }
 
   fmt::print("reference: high fidelity (1 ms, 300 it, residual 1e-9, 26 links)\n");
-  const Scores ref = RunAll(hf, duration);
+  const Scores ref = RunAll(hf, duration, starts);
   const double ref_rtf = ref.sim_seconds / ref.seconds;
 
   // Errors. Relative for magnitudes; heading judged against 1 rad (a relative
@@ -229,7 +238,7 @@ int main(int argc, char** argv) {
   };
   row("high fidelity (reference)", ref, true);
   (void)ref_rtf;
-  for (const auto& c : cands) row(c.name, RunAll(c.options, duration), false);
+  for (const auto& c : cands) row(c.name, RunAll(c.options, duration, starts), false);
   fmt::print("\n{}", table);
   WriteFileAtomic(csv, out);
   fmt::print("\nwrote {}\n", csv);

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "cli_fixture.h"
 #include "control/policy_io.h"
 #include "core/atomic_file.h"
 
@@ -13,29 +14,15 @@ namespace hrlq {
 namespace {
 namespace fs = std::filesystem;
 
-class PolicyCli : public ::testing::Test {
+// Runs `hrl <args>`; keeps stdout and stderr in out_ and err_.
+class PolicyCli : public hrlq::testing::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) /
-           ("hrlq_policy_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  // Runs `hrl <args>`; returns the exit status, stdout and stderr in out_/err_.
   int Hrl(const std::string& args) {
-    const std::string cmd = std::string(HRLQ_HRL_BINARY) + " " + args + " > " +
-                            (dir_ / "stdout").string() + " 2> " + (dir_ / "stderr").string();
-    const int status = std::system(cmd.c_str());
-    out_ = ReadFileOrThrow(dir_ / "stdout");
-    err_ = ReadFileOrThrow(dir_ / "stderr");
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    const hrlq::testing::HrlRun r = CliTest::Hrl(args);
+    out_ = r.out;
+    err_ = r.err;
+    return r.status;
   }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-
-  fs::path dir_;
   std::string out_, err_;
 };
 

@@ -34,7 +34,7 @@ void RegisterSim(CLI::App& app) {
       ->check(CLI::IsMember(SimOptions::PresetNames()));
   sub->add_option("--sim-config", a->sim_config, "YAML simulation config (overrides --preset)")
       ->check(CLI::ExistingFile);
-  sub->excludes(sub->get_option("--commands")->excludes("--gait"));
+  sub->get_option("--commands")->excludes("--gait");
   AddRunner(sub, [a] {
     if (a->commands.empty() && a->gait.empty()) throw InputError("--commands", 0, "", "give --commands FILE or --gait sine");
     SimOptions options = a->sim_config.empty() ? SimOptions::Preset(a->preset) : LoadSimOptions(a->sim_config);

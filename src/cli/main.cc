@@ -16,9 +16,16 @@ int main(int argc, char** argv) {
   hrlq::cli::RegisterAll(app);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : hrlq::kExitInputError;
+    // One line, like every other input error.
+    std::fprintf(stderr, "hrl: error: %s (see --help)\n", e.what());
+    return hrlq::kExitInputError;
   }
   try {
     return hrlq::cli::RunSelected(app);

@@ -1,0 +1,166 @@
+#include "control/rollout.h"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "core/csv.h"
+#include "core/error.h"
+#include "task/path_io.h"
+
+namespace hrlq {
+namespace {
+
+std::shared_ptr<const Path> Path1() {
+  static const auto p = LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/path1.yaml");
+  return p;
+}
+
+struct Fixture {
+  SimOptions sim_options;
+  std::shared_ptr<const RobotModel> model = RobotModel::Create(sim_options.model);
+  MinitaurSim sim{model, sim_options};
+};
+
+// A latent policy whose high level picks a duration that grows with x:
+// duration output = -1 + 4 x (x in m, unnormalised), so d = 100 at the start
+// and more as the robot walks forward.
+HierarchicalPolicy ScriptedLatent() {
+  PolicySpec spec;
+  spec.method = PolicyMethod::kLatent;
+  spec.latent_dim = 2;
+  spec.high_level_bias = true;
+  HierarchicalPolicy p(spec);
+  PolicyLevel hl = p.high_level();
+  RowMatrixXd w = RowMatrixXd::Zero(3, 4);
+  w(2, 0) = 4.0;  // duration from x
+  w(0, 1) = 1.0;  // latent 0 from y (anything)
+  hl.linear.SetWeights(w);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(3);
+  b(2) = -1.0;
+  hl.linear.SetBias(b);
+  p.SetHighLevel(hl);
+  return p;
+}
+
+TEST(Rollout, HighLevelRunsExactlyWhenAlgorithmOneSays) {
+  Fixture f;
+  const HierarchicalPolicy policy = ScriptedLatent();
+  RolloutOptions ro;
+  ro.task.time_limit_s = 4.0;
+  ro.record_trajectory = true;
+  const RolloutResult r = RunPathEpisode(policy, policy.normalisation(), Path1(), f.sim, ro);
+  ASSERT_GE(r.decisions.size(), 3u);
+  EXPECT_EQ(r.decisions.front().step, 0);  // d = 0 at the start: decide at once
+  EXPECT_LE(r.decisions.front().duration_steps, 102);  // x ~ 0 at the start
+  for (size_t i = 0; i + 1 < r.decisions.size(); ++i) {
+    // The next decision comes exactly d low-level steps later.
+    EXPECT_EQ(r.decisions[i + 1].step, r.decisions[i].step + r.decisions[i].duration_steps) << i;
+    // And the duration is the rescaled, clipped output of what it saw.
+    const double y = -1.0 + 4.0 * r.decisions[i].x_m;
+    EXPECT_EQ(r.decisions[i].duration_steps, DurationFromOutput(y, 100, 700)) << i;
+  }
+  EXPECT_GT(r.decisions.back().duration_steps, 100);  // the durations did change
+  // The trajectory marks the same steps, and holds each command until the next decision.
+  ASSERT_EQ(r.trajectory.size(), static_cast<size_t>(r.steps) + 1);
+  size_t k = 0;
+  for (size_t i = 1; i < r.trajectory.size(); ++i) {
+    const auto& s = r.trajectory[i];
+    const bool expected = k < r.decisions.size() && r.decisions[k].step + 1 == s.step;
+    EXPECT_EQ(s.decided, expected) << "step " << s.step;
+    if (expected) {
+      EXPECT_EQ(s.duration_steps, r.decisions[k].duration_steps);
+      ++k;
+    }
+    EXPECT_EQ(s.command, r.decisions[k - 1].command) << "step " << s.step;
+  }
+  EXPECT_EQ(k, r.decisions.size());
+}
+
+TEST(Rollout, ReturnsAddUpAndTheEpisodeEnds) {
+  Fixture f;
+  const HierarchicalPolicy policy = ScriptedLatent();
+  RolloutOptions ro;
+  ro.task.time_limit_s = 2.0;
+  ro.record_trajectory = true;
+  ro.collect_obs_stats = true;
+  const RolloutResult r = RunPathEpisode(policy, policy.normalisation(), Path1(), f.sim, ro);
+  EXPECT_NE(r.termination, Termination::kRunning);
+  double sum = 0;
+  for (const auto& s : r.trajectory) sum += s.reward;
+  EXPECT_NEAR(sum, r.episode_return, 1e-12);
+  EXPECT_DOUBLE_EQ(r.trajectory.back().episode_return, r.episode_return);
+  EXPECT_EQ(r.obs_stats.count(), r.steps);  // one observation per low-level step
+  EXPECT_EQ(r.obs_stats.dim(), 16);
+  EXPECT_GT(r.episode_return, 0.2);  // the default trot walks toward the goal
+  EXPECT_GT(r.along_path_m, 0.2);
+}
+
+TEST(Rollout, FlatPolicyHasNoDecisionsAndRunsAreDeterministic) {
+  Fixture f;
+  PolicySpec spec;
+  spec.method = PolicyMethod::kFlat;
+  const HierarchicalPolicy flat(spec);
+  RolloutOptions ro;
+  ro.task.time_limit_s = 1.0;
+  ro.record_trajectory = true;
+  const RolloutResult a = RunPathEpisode(flat, flat.normalisation(), Path1(), f.sim, ro);
+  const RolloutResult b = RunPathEpisode(flat, flat.normalisation(), Path1(), f.sim, ro);
+  EXPECT_TRUE(a.decisions.empty());
+  std::ostringstream ca, cb;
+  WriteTrajectoryCsv(a.trajectory, 0, ca);
+  WriteTrajectoryCsv(b.trajectory, 0, cb);
+  EXPECT_EQ(ca.str(), cb.str());
+  const CsvTable t = ParseNumericCsv(ca.str(), "trajectory", {"step", "t", "x", "y", "com_x", "decided", "return"});
+  EXPECT_EQ(t.rows.size(), a.trajectory.size());
+}
+
+TEST(Rollout, SensorNoiseFollowsTheEpisodeSeed) {
+  SimOptions o;
+  o.sensors.noise_rpy_rad = 0.02;
+  auto model = RobotModel::Create(o.model);
+  MinitaurSim sim(model, o);
+  HierarchicalPolicy policy = ScriptedLatent();
+  // The low level reacts to the roll it senses (input 8: roll), so that noise matters.
+  PolicyLevel ll = policy.low_level();
+  RowMatrixXd w = RowMatrixXd::Zero(16, ll.linear.inputs());
+  w(0, 8) = 2.0;
+  ll.linear.SetWeights(w);
+  policy.SetLowLevel(ll);
+  RolloutOptions ro;
+  ro.task.time_limit_s = 0.5;
+  ro.noise_seed = 1;
+  const double r1 = RunPathEpisode(policy, policy.normalisation(), Path1(), sim, ro).episode_return;
+  const double r1b = RunPathEpisode(policy, policy.normalisation(), Path1(), sim, ro).episode_return;
+  ro.noise_seed = 2;
+  const double r2 = RunPathEpisode(policy, policy.normalisation(), Path1(), sim, ro).episode_return;
+  EXPECT_EQ(r1, r1b);
+  EXPECT_NE(r1, r2);
+}
+
+TEST(Rollout, ControlPeriodMismatchIsAnInputError) {
+  Fixture f;
+  PolicySpec spec;
+  spec.pmtg.control_period_s = 0.01;
+  const HierarchicalPolicy p(spec);
+  EXPECT_THROW(RunPathEpisode(p, p.normalisation(), Path1(), f.sim, RolloutOptions{}), InputError);
+}
+
+TEST(Rollout, ExpertEpisodeHoldsTheCommand) {
+  Fixture f;
+  PolicySpec spec;
+  spec.method = PolicyMethod::kExpert;
+  const HierarchicalPolicy p(spec);
+  ExpertRewardOptions eo;
+  eo.episode_steps = 200;
+  const ExpertEpisodeResult r = RunExpertEpisode(p, p.normalisation(), f.sim, eo, 0.5, true, true, 0);
+  EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.steps, 200);
+  EXPECT_EQ(r.obs_stats.count(), 200);
+  ASSERT_EQ(r.trajectory.size(), 201u);
+  for (const auto& s : r.trajectory) EXPECT_DOUBLE_EQ(s.command[0], 0.5);
+  EXPECT_GT(r.forward_m, 0.0);  // the default trot moves forward
+}
+
+}  // namespace
+}  // namespace hrlq
