@@ -5,49 +5,25 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
+
+#include "cli_fixture.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
+using hrlq::testing::HrlRun;
 
-struct HrlRun {
-  int status = -1;
-  std::string out, err;
-};
-
-class BatchCli : public ::testing::Test {
+class BatchCli : public hrlq::testing::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("hrlq_batch_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string Write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
-  static std::string Read(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
-  // Runs hrl from the repository root (the shipped files' paths are relative to it).
-  HrlRun Hrl(const std::string& args) {
+  // Runs hrl from the repository root: the shipped experiments' paths are
+  // relative to it.
+  HrlRun HrlAtRoot(const std::string& args) const {
     const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
     const std::string cmd = std::string("cd '") + HRLQ_SOURCE_DIR + "' && '" + HRLQ_HRL_BINARY + "' " + args +
                             " >'" + out.string() + "' 2>'" + err.string() + "'";
@@ -58,14 +34,7 @@ class BatchCli : public ::testing::Test {
     r.err = Read(err);
     return r;
   }
-  static int Lines(const std::string& s) {
-    int n = 0;
-    for (char c : s) n += c == '\n';
-    return n;
-  }
-  std::string Results() const { return (dir_ / "results").string(); }
-
-  fs::path dir_;
+  std::string Results() const { return Path("results"); }
 };
 
 const std::string kPath1 = std::string(HRLQ_SOURCE_DIR) + "/paths/path1.yaml";
@@ -96,15 +65,17 @@ TEST_F(BatchCli, MalformedFilesExitWith2AndOneLineAndRunNothing) {
   EXPECT_EQ(missing.status, 2);
   EXPECT_EQ(Lines(missing.err), 1) << missing.err;
   EXPECT_THAT(missing.err, HasSubstr("absent.yaml: cannot open file"));
-  const HrlRun only = Hrl("batch bench/smoke.yaml --only nosuchstage --results '" + Results() + "'");
+  const HrlRun only = HrlAtRoot("batch bench/smoke.yaml --only nosuchstage --results '" + Results() + "'");
   EXPECT_EQ(only.status, 2);
   EXPECT_EQ(Lines(only.err), 1) << only.err;
   EXPECT_THAT(only.err, StartsWith("hrl: error: --only: unknown stage 'nosuchstage'"));
-  EXPECT_EQ(Hrl("batch bench/smoke.yaml --dry-run --aggregate-only").status, 2);
+  const HrlRun both = HrlAtRoot("batch bench/smoke.yaml --dry-run --aggregate-only");
+  EXPECT_EQ(both.status, 2);
+  EXPECT_EQ(Lines(both.err), 1) << both.err;
 }
 
 TEST_F(BatchCli, DryRunOfTheSmokeExperiment) {
-  const HrlRun r = Hrl("batch bench/smoke.yaml --dry-run --results '" + Results() + "'");
+  const HrlRun r = HrlAtRoot("batch bench/smoke.yaml --dry-run --results '" + Results() + "'");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "");
   EXPECT_THAT(r.out, StartsWith("experiment smoke (bench/smoke.yaml) -> " + Results() + "\n"));
