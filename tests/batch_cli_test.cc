@@ -15,9 +15,9 @@
 namespace {
 
 namespace fs = std::filesystem;
+using hrlq::testing::HrlRun;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
-using hrlq::testing::HrlRun;
 
 class BatchCli : public hrlq::testing::CliTest {
  protected:
@@ -25,8 +25,8 @@ class BatchCli : public hrlq::testing::CliTest {
   // relative to it.
   HrlRun HrlAtRoot(const std::string& args) const {
     const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = std::string("cd '") + HRLQ_SOURCE_DIR + "' && '" + HRLQ_HRL_BINARY + "' " + args +
-                            " >'" + out.string() + "' 2>'" + err.string() + "'";
+    const std::string cmd = std::string("cd '") + HRLQ_SOURCE_DIR + "' && '" + HRLQ_HRL_BINARY +
+                            "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
     const int raw = std::system(cmd.c_str());
     HrlRun r;
     r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -46,10 +46,15 @@ TEST_F(BatchCli, MalformedFilesExitWith2AndOneLineAndRunNothing) {
   struct Case {
     std::string name, text, expect;
   } cases[] = {
-      {"unknown.yaml", head + stage + "    ars: {num_directionz: 4}\n", ":7: stages[0].ars.num_directionz: unknown field"},
-      {"bN.yaml", head + stage + "    grid:\n      ars.num_directions: [4, 8]\n      ars.top_directions: [8]\n",
-       ":7: stages[0].grid: setting ars.num_directions=4, ars.top_directions=8: ars.top_directions: must be in"},
-      {"path.yaml", head + "  - name: s\n    method: flat\n    path: " + (dir_ / "nope.yaml").string() + "\n",
+      {"unknown.yaml", head + stage + "    ars: {num_directionz: 4}\n",
+       ":7: stages[0].ars.num_directionz: unknown field"},
+      {"bN.yaml",
+       head + stage +
+           "    grid:\n      ars.num_directions: [4, 8]\n      ars.top_directions: [8]\n",
+       ":7: stages[0].grid: setting ars.num_directions=4, ars.top_directions=8: "
+       "ars.top_directions: must be in"},
+      {"path.yaml",
+       head + "  - name: s\n    method: flat\n    path: " + (dir_ / "nope.yaml").string() + "\n",
        ":6: stages[0].path: path file: "},
   };
   for (const auto& c : cases) {
@@ -65,7 +70,8 @@ TEST_F(BatchCli, MalformedFilesExitWith2AndOneLineAndRunNothing) {
   EXPECT_EQ(missing.status, 2);
   EXPECT_EQ(Lines(missing.err), 1) << missing.err;
   EXPECT_THAT(missing.err, HasSubstr("absent.yaml: cannot open file"));
-  const HrlRun only = HrlAtRoot("batch bench/smoke.yaml --only nosuchstage --results '" + Results() + "'");
+  const HrlRun only =
+      HrlAtRoot("batch bench/smoke.yaml --only nosuchstage --results '" + Results() + "'");
   EXPECT_EQ(only.status, 2);
   EXPECT_EQ(Lines(only.err), 1) << only.err;
   EXPECT_THAT(only.err, StartsWith("hrl: error: --only: unknown stage 'nosuchstage'"));
@@ -79,32 +85,36 @@ TEST_F(BatchCli, DryRunOfTheSmokeExperiment) {
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "");
   EXPECT_THAT(r.out, StartsWith("experiment smoke (bench/smoke.yaml) -> " + Results() + "\n"));
-  EXPECT_THAT(r.out, HasSubstr("stage latent_path1: latent on path paths/path1.yaml; 2 settings compared"));
+  EXPECT_THAT(
+      r.out, HasSubstr("stage latent_path1: latent on path paths/path1.yaml; 2 settings compared"));
   EXPECT_THAT(r.out, HasSubstr("total: 15 runs: 0 done, 0 partial, 15 to do\n"));
   EXPECT_FALSE(fs::exists(Results()));
 }
 
 TEST_F(BatchCli, TinyExperimentEndToEndAndAgain) {
-  const std::string file = Write("tiny.yaml",
-                                 "experiment: tiny\n"
-                                 "seeds: [1, 2]\n"
-                                 "sweep_seeds: [1]\n"
-                                 "defaults:\n"
-                                 "  episode_time_limit_s: 0.5\n"
-                                 "  max_iterations: 2\n"
-                                 "  checkpoint_every: 1\n"
-                                 "  latent_dim: 2\n"
-                                 "  ars: {num_directions: 1, top_directions: 1}\n"
-                                 "stages:\n"
-                                 "  - name: p1\n"
-                                 "    method: latent\n"
-                                 "    path: " + kPath1 + "\n"
-                                 "    grid: {ars.step_size: [0.02, 0.05]}\n"
-                                 "  - name: p2\n"
-                                 "    method: latent\n"
-                                 "    path: " + kPath2 + "\n"
-                                 "    init_from: p1\n"
-                                 "    freeze: [low_level]\n");
+  std::string text = R"(experiment: tiny
+seeds: [1, 2]
+sweep_seeds: [1]
+defaults:
+  episode_time_limit_s: 0.5
+  max_iterations: 2
+  checkpoint_every: 1
+  latent_dim: 2
+  ars: {num_directions: 1, top_directions: 1}
+stages:
+  - name: p1
+    method: latent
+    path: PATH1
+    grid: {ars.step_size: [0.02, 0.05]}
+  - name: p2
+    method: latent
+    path: PATH2
+    init_from: p1
+    freeze: [low_level]
+)";
+  text.replace(text.find("PATH1"), 5, kPath1);
+  text.replace(text.find("PATH2"), 5, kPath2);
+  const std::string file = Write("tiny.yaml", text);
   const std::string args = "batch '" + file + "' --results '" + Results() + "' --threads 2";
   const HrlRun first = Hrl(args + " --quiet");
   ASSERT_EQ(first.status, 0) << first.err << first.out;
@@ -112,13 +122,18 @@ TEST_F(BatchCli, TinyExperimentEndToEndAndAgain) {
   EXPECT_THAT(first.out, HasSubstr("[batch] 5 runs trained, 0 already finished\n"));
   EXPECT_EQ(first.out.find("iter "), std::string::npos) << "--quiet prints no iteration lines";
   const fs::path res = Results();
-  for (const char* f : {"p1/selection.json", "p1/selection.md", "p2/selection.json", "curves_path1.csv",
-                        "curves_path2.csv", "summary.csv", "ratios.csv", "summary.md"})
+  for (const char* f :
+       {"p1/selection.json", "p1/selection.md", "p2/selection.json", "curves_path1.csv",
+        "curves_path2.csv", "summary.csv", "ratios.csv", "summary.md"})
     EXPECT_TRUE(fs::exists(res / f)) << f;
   const std::string winner = Read(res / "p1/selection.json");
-  const std::string curves1 = Read(res / "curves_path1.csv"), curves2 = Read(res / "curves_path2.csv");
-  EXPECT_THAT(curves2, StartsWith("method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds\n"
-                                  "latent,p2,"));
+  const std::string curves1 = Read(res / "curves_path1.csv"),
+                    curves2 = Read(res / "curves_path2.csv");
+  EXPECT_THAT(
+      curves2,
+      StartsWith(
+          "method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds\n"
+          "latent,p2,"));
   // Path 2 starts from path 1's policies of the same seed.
   bool found = false;
   for (const auto& d : fs::directory_iterator(res / "p2"))

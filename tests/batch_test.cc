@@ -3,8 +3,8 @@
 // the MPI protocol (a non-root rank follows the root's decisions).
 #include "learn/batch.h"
 
-#include <gmock/gmock.h>
 #include <fmt/format.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -34,12 +34,13 @@ const std::string kPath2 = std::string(HRLQ_SOURCE_DIR) + "/paths/path2.yaml";
 // and resumes "running" ones. Eval return after iteration i:
 // 100 * step_size + i + seed / 100, so the larger step size wins.
 struct FakeTrainer {
-  std::vector<std::string> calls;     // run folders, relative to `root`
-  std::vector<std::string> resumed;   // folders found "running"
-  std::vector<bool> init_existed;     // per call with init_policy: was the file there?
+  std::vector<std::string> calls;    // run folders, relative to `root`
+  std::vector<std::string> resumed;  // folders found "running"
+  std::vector<bool> init_existed;    // per call with init_policy: was the file there?
   fs::path root;
-  std::string crash_in;  // a folder (relative) whose first call leaves a "running" manifest and throws
-  bool write = true;     // false: a non-root rank (writes nothing, as RunTraining)
+  std::string
+      crash_in;       // a folder (relative) whose first call leaves a "running" manifest and throws
+  bool write = true;  // false: a non-root rank (writes nothing, as RunTraining)
   bool nan_every_other = false;
 
   RunOutcome operator()(const TrainingConfig& c, const fs::path& dir) {
@@ -61,16 +62,19 @@ struct FakeTrainer {
       // As RunTraining killed in iteration 3: the manifest says where it
       // started (1, a resume point), progress.csv how far it got.
       crash_in.clear();
-      WriteFileAtomic(dir / "manifest.json",
-                      nlohmann::json{{"status", "running"}, {"config_hash", hash}, {"iterations", 1}}.dump());
-      WriteFileAtomic(dir / "progress.csv", "iteration,env_steps,eval_return,eval_progress,eval_success\n"
-                                            "1,100,1,1,0\n2,200,1,1,0\n");
+      WriteFileAtomic(
+          dir / "manifest.json",
+          nlohmann::json{{"status", "running"}, {"config_hash", hash}, {"iterations", 1}}.dump());
+      WriteFileAtomic(dir / "progress.csv",
+                      "iteration,env_steps,eval_return,eval_progress,eval_success\n"
+                      "1,100,1,1,0\n2,200,1,1,0\n");
       throw std::runtime_error("simulated crash");
     }
     std::string csv = "iteration,env_steps,eval_return,eval_progress,eval_success\n";
     const int64_t n = c.max_iterations;
     for (int64_t i = 1; i <= n; ++i) {
-      const double r = 100 * c.ars.step_size + static_cast<double>(i) + static_cast<double>(c.ars.seed) / 100;
+      const double r =
+          100 * c.ars.step_size + static_cast<double>(i) + static_cast<double>(c.ars.seed) / 100;
       const bool nan = nan_every_other && i % 2 == 0;
       csv += fmt::format("{},{},{},{},{}\n", i, 100 * i * c.ars.num_directions + c.ars.seed,
                          nan ? "nan" : FormatDouble(r), nan ? "nan" : FormatDouble(r / 10),
@@ -78,8 +82,9 @@ struct FakeTrainer {
     }
     WriteFileAtomic(dir / "progress.csv", csv);
     WriteFileAtomic(dir / "policy.json", "{}");
-    WriteFileAtomic(dir / "manifest.json",
-                    nlohmann::json{{"status", "finished"}, {"config_hash", hash}, {"iterations", n}}.dump());
+    WriteFileAtomic(
+        dir / "manifest.json",
+        nlohmann::json{{"status", "finished"}, {"config_hash", hash}, {"iterations", n}}.dump());
     out.iterations = n;
     out.env_steps = 100 * n * c.ars.num_directions;
     out.final_eval_return = 1;
@@ -103,21 +108,28 @@ class Batch : public ::testing::Test {
   // Latent on path 1 over two step sizes (sweep seeds 1, 2), then path 2
   // from its policies (listed first: the order comes from init_from).
   std::string Experiment() const {
-    return "experiment: exp\n"
-           "results_dir: " + (dir_ / "results").string() + "\n"
-           "seeds: [1, 2, 3]\n"
-           "sweep_seeds: [1, 2]\n"
-           "defaults: {max_iterations: 3, ars: {num_directions: 2, top_directions: 1}, latent_dim: 2}\n"
-           "stages:\n"
-           "  - name: p2\n"
-           "    method: latent\n"
-           "    path: " + kPath2 + "\n"
-           "    init_from: p1\n"
-           "    freeze: [low_level]\n"
-           "  - name: p1\n"
-           "    method: latent\n"
-           "    path: " + kPath1 + "\n"
-           "    grid: {ars.step_size: [0.01, 0.05]}\n";
+    std::string text = R"(experiment: exp
+results_dir: RESULTS
+seeds: [1, 2, 3]
+sweep_seeds: [1, 2]
+defaults: {max_iterations: 3, ars: {num_directions: 2, top_directions: 1}, latent_dim: 2}
+stages:
+  - name: p2
+    method: latent
+    path: PATH2
+    init_from: p1
+    freeze: [low_level]
+  - name: p1
+    method: latent
+    path: PATH1
+    grid: {ars.step_size: [0.01, 0.05]}
+)";
+    for (const auto& [from, to] :
+         {std::pair<std::string, std::string>{"RESULTS", (dir_ / "results").string()},
+          {"PATH1", kPath1},
+          {"PATH2", kPath2}})
+      text.replace(text.find(from), from.size(), to);
+    return text;
   }
   fs::path Write(const std::string& name, const std::string& text) {
     const fs::path p = dir_ / name;
@@ -141,36 +153,44 @@ const std::string kP2 = "N2_b1_lr0.02_nu0.03_k2";  // path 2 inherits latent_dim
 
 TEST_F(Batch, RunsSweepThenWinnerThenDependentStage) {
   const BatchResult r = Run();
-  EXPECT_THAT(fake_.calls, ElementsAre("p1/" + kLo + "/seed1", "p1/" + kLo + "/seed2", "p1/" + kHi + "/seed1",
-                                       "p1/" + kHi + "/seed2",
-                                       // the winner on the final seed that was not swept; 1, 2 are reused
-                                       "p1/" + kHi + "/seed3", "p2/" + kP2 + "/seed1", "p2/" + kP2 + "/seed2",
-                                       "p2/" + kP2 + "/seed3"));
+  EXPECT_THAT(fake_.calls,
+              ElementsAre("p1/" + kLo + "/seed1", "p1/" + kLo + "/seed2", "p1/" + kHi + "/seed1",
+                          "p1/" + kHi + "/seed2",
+                          // the winner on the final seed that was not swept; 1, 2 are reused
+                          "p1/" + kHi + "/seed3", "p2/" + kP2 + "/seed1", "p2/" + kP2 + "/seed2",
+                          "p2/" + kP2 + "/seed3"));
   EXPECT_EQ(r.trained, 8);
   EXPECT_EQ(r.winners.at("p1"), kHi);
   // Every path-2 run started from the existing final policy of its seed.
   EXPECT_THAT(fake_.init_existed, ElementsAre(true, true, true));
   const auto sel = nlohmann::json::parse(Read("p1/selection.json"));
   EXPECT_EQ(sel["winner"], kHi);
-  EXPECT_DOUBLE_EQ(sel["settings"][1]["mean"].get<double>(), 8.015);  // 100 * 0.05 + 3 + (0.01 + 0.02) / 2
+  EXPECT_DOUBLE_EQ(sel["settings"][1]["mean"].get<double>(),
+                   8.015);  // 100 * 0.05 + 3 + (0.01 + 0.02) / 2
   EXPECT_THAT(Read("p1/selection.md"), HasSubstr("**Winner: `" + kHi + "`**"));
   // Curves: the winner's seeds 1-3, on the common range of env steps.
   const std::string curves = Read("curves_path1.csv");
-  EXPECT_THAT(curves, HasSubstr("method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds\n"
-                                "latent,p1,203,6.02,"));  // first step with all seeds: 200 + seed 3
+  EXPECT_THAT(
+      curves,
+      HasSubstr(
+          "method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds\n"
+          "latent,p1,203,6.02,"));  // first step with all seeds: 200 + seed 3
   // The last point: seed 1's last step (the smallest); seeds 2, 3 hold their
   // second evaluation: 2 + {3.01, 2.02, 2.03}.
   EXPECT_THAT(Read("curves_path2.csv"), HasSubstr("latent,p2,601,4.353333333333333,"));
   const std::string summary = Read("summary.csv");
-  EXPECT_THAT(summary, HasSubstr("path1,latent,p1," + kHi + ",3,3,402,"));  // success from iteration 2: 400 + seed
+  EXPECT_THAT(summary, HasSubstr("path1,latent,p1," + kHi +
+                                 ",3,3,402,"));  // success from iteration 2: 400 + seed
   EXPECT_THAT(summary, HasSubstr("path2,latent,p2," + kP2 + ",3,3,"));
   EXPECT_THAT(printed_, testing::Contains(HasSubstr("[batch 8/8] done p2/" + kP2 + "/seed3")));
-  EXPECT_THAT(printed_, testing::Contains(HasSubstr("[batch] selection p1: " + kHi + " is best by final_eval_return")));
+  EXPECT_THAT(printed_, testing::Contains(HasSubstr("[batch] selection p1: " + kHi +
+                                                    " is best by final_eval_return")));
 }
 
 TEST_F(Batch, SecondRunTrainsNothingAndWritesTheSameFiles) {
   Run();
-  const std::string curves = Read("curves_path1.csv"), summary = Read("summary.csv"), sel = Read("p1/selection.json");
+  const std::string curves = Read("curves_path1.csv"), summary = Read("summary.csv"),
+                    sel = Read("p1/selection.json");
   fake_.calls.clear();
   const BatchResult r = Run();
   EXPECT_EQ(r.trained, 0);
@@ -190,7 +210,8 @@ TEST_F(Batch, InterruptedRunIsResumedAndFinishedOnesAreNot) {
   dry.dry_run = true;
   const BatchResult plan = Run(dry);
   EXPECT_THAT(plan.plan, testing::Contains(HasSubstr("p1/" + kLo + "/seed2  done (3 iterations)")));
-  EXPECT_THAT(plan.plan, testing::Contains(HasSubstr("p1/" + kHi + "/seed1  partial (2 iterations logged)")));
+  EXPECT_THAT(plan.plan,
+              testing::Contains(HasSubstr("p1/" + kHi + "/seed1  partial (2 iterations logged)")));
   EXPECT_THAT(plan.plan, testing::Contains(HasSubstr("p1/" + kHi + "/seed2  to do")));
   EXPECT_THAT(plan.plan, testing::Contains("total: 8 runs: 2 done, 1 partial, 5 to do"));
   fake_.calls.clear();
@@ -199,7 +220,8 @@ TEST_F(Batch, InterruptedRunIsResumedAndFinishedOnesAreNot) {
   EXPECT_EQ(r.already_finished, 2);
   EXPECT_EQ(r.trained, 6);
   EXPECT_EQ(r.runs[2].before, RunState::kPartial);
-  EXPECT_THAT(printed_, testing::Contains(HasSubstr("start p1/" + kHi + "/seed1 (partial: 2 iterations logged)")));
+  EXPECT_THAT(printed_, testing::Contains(HasSubstr("start p1/" + kHi +
+                                                    "/seed1 (partial: 2 iterations logged)")));
 }
 
 TEST_F(Batch, DryRunPrintsThePlanAndTouchesNothing) {
@@ -209,12 +231,17 @@ TEST_F(Batch, DryRunPrintsThePlanAndTouchesNothing) {
   EXPECT_TRUE(fake_.calls.empty());
   EXPECT_FALSE(fs::exists(dir_ / "results"));
   EXPECT_EQ(printed_, r.plan);
-  EXPECT_THAT(r.plan, testing::Contains(HasSubstr("stage p1: latent on path " + kPath1 +
-                                                  "; 2 settings compared on sweep seeds 1 2 by final_eval_return, "
-                                                  "the winner run on seeds 1 2 3")));
-  EXPECT_THAT(r.plan, testing::Contains(HasSubstr("sweep " + (dir_ / "results/p1" / kLo / "seed1").string() + "  to do")));
+  EXPECT_THAT(
+      r.plan,
+      testing::Contains(HasSubstr("stage p1: latent on path " + kPath1 +
+                                  "; 2 settings compared on sweep seeds 1 2 by final_eval_return, "
+                                  "the winner run on seeds 1 2 3")));
+  EXPECT_THAT(r.plan, testing::Contains(HasSubstr(
+                          "sweep " + (dir_ / "results/p1" / kLo / "seed1").string() + "  to do")));
   EXPECT_THAT(r.plan, testing::Contains(HasSubstr("final the winner on seeds 3: 1 run to do")));
-  EXPECT_THAT(r.plan, testing::Contains(HasSubstr("3 runs to do (it depends on the winner of p1, not known yet)")));
+  EXPECT_THAT(
+      r.plan,
+      testing::Contains(HasSubstr("3 runs to do (it depends on the winner of p1, not known yet)")));
   EXPECT_EQ(r.plan.back(), "total: 8 runs: 0 done, 0 partial, 8 to do");
   // Once the sweep is done the plan names the winner and its runs.
   Run();
@@ -227,12 +254,14 @@ TEST_F(Batch, DryRunPrintsThePlanAndTouchesNothing) {
 TEST_F(Batch, FolderOfAnotherConfigStopsBeforeAnyRun) {
   const fs::path d = dir_ / "results/p1" / kHi / "seed2";
   fs::create_directories(d);
-  WriteFileAtomic(d / "manifest.json", R"({"status": "finished", "config_hash": "0123456789abcdef", "iterations": 3})");
+  WriteFileAtomic(d / "manifest.json",
+                  R"({"status": "finished", "config_hash": "0123456789abcdef", "iterations": 3})");
   try {
     Run();
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_THAT(std::string(e.what()), HasSubstr((d / "manifest.json").string() + ": config_hash: this folder holds a "
+    EXPECT_THAT(std::string(e.what()), HasSubstr((d / "manifest.json").string() +
+                                                 ": config_hash: this folder holds a "
                                                  "run of another config (0123456789abcdef there"));
   }
   EXPECT_TRUE(fake_.calls.empty());
@@ -245,7 +274,9 @@ TEST_F(Batch, OnlyRunsTheListedStagesAndNeedsTheirDependenciesFinished) {
     Run(only_p2);
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_THAT(std::string(e.what()), HasSubstr("--only: stage p2 depends on p1, which is not selected and not finished"));
+    EXPECT_THAT(
+        std::string(e.what()),
+        HasSubstr("--only: stage p2 depends on p1, which is not selected and not finished"));
   }
   BatchOptions unknown;
   unknown.only = {"p3"};
@@ -256,15 +287,19 @@ TEST_F(Batch, OnlyRunsTheListedStagesAndNeedsTheirDependenciesFinished) {
   Run(only_p1);
   EXPECT_EQ(fake_.calls.size(), 5u);
   EXPECT_TRUE(fs::exists(dir_ / "results/curves_path1.csv"));
-  EXPECT_THAT(Read("summary.md"), HasSubstr("Not included (final runs not all finished): p2 (final runs not all finished)"));
+  EXPECT_THAT(
+      Read("summary.md"),
+      HasSubstr("Not included (final runs not all finished): p2 (final runs not all finished)"));
   fake_.calls.clear();
   const BatchResult r = Run(only_p2);
-  EXPECT_THAT(fake_.calls, ElementsAre("p2/" + kP2 + "/seed1", "p2/" + kP2 + "/seed2", "p2/" + kP2 + "/seed3"));
+  EXPECT_THAT(fake_.calls,
+              ElementsAre("p2/" + kP2 + "/seed1", "p2/" + kP2 + "/seed2", "p2/" + kP2 + "/seed3"));
   EXPECT_EQ(r.trained, 3);
 }
 
 TEST_F(Batch, MalformedFilesRunNothing) {
-  const std::string head = "experiment: bad\nresults_dir: " + (dir_ / "results").string() + "\nseeds: [1]\nstages:\n";
+  const std::string head =
+      "experiment: bad\nresults_dir: " + (dir_ / "results").string() + "\nseeds: [1]\nstages:\n";
   const std::string stage = "  - name: s\n    method: flat\n    path: " + kPath1 + "\n";
   const std::string cases[] = {
       head + stage + "    unknown_field: 1\n",

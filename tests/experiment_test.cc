@@ -18,26 +18,34 @@ using ::testing::StartsWith;
 const std::string kPath1 = std::string(HRLQ_SOURCE_DIR) + "/paths/path1.yaml";
 const std::string kPath2 = std::string(HRLQ_SOURCE_DIR) + "/paths/path2.yaml";
 
+std::string Replace(std::string s, const std::string& from, const std::string& to) {
+  for (size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+    s.replace(at, from.size(), to);
+  return s;
+}
+
 // A valid experiment: latent on path 1 over a grid, then path 2 from it.
 std::string Valid() {
-  return "experiment: test\n"                          // 1
-         "seeds: [1, 2, 3]\n"                          // 2
-         "sweep_seeds: [1, 2]\n"                       // 3
-         "defaults:\n"                                 // 4
-         "  max_iterations: 3\n"                       // 5
-         "  ars: {num_directions: 8, top_directions: 4, step_size: 0.02}\n"  // 6
-         "stages:\n"                                   // 7
-         "  - name: latent_path2\n"                    // 8
-         "    method: latent\n"                        // 9
-         "    path: " + kPath2 + "\n"                  // 10
-         "    init_from: latent_path1\n"               // 11
-         "    freeze: [low_level]\n"                   // 12
-         "  - name: latent_path1\n"                    // 13
-         "    method: latent\n"                        // 14
-         "    path: " + kPath1 + "\n"                  // 15
-         "    grid:\n"                                 // 16
-         "      latent_dim: [2, 4]\n"                  // 17
-         "      ars.step_size: [0.02, 0.05]\n";        // 18
+  const std::string text =
+      "experiment: test\n"                                                // 1
+      "seeds: [1, 2, 3]\n"                                                // 2
+      "sweep_seeds: [1, 2]\n"                                             // 3
+      "defaults:\n"                                                       // 4
+      "  max_iterations: 3\n"                                             // 5
+      "  ars: {num_directions: 8, top_directions: 4, step_size: 0.02}\n"  // 6
+      "stages:\n"                                                         // 7
+      "  - name: latent_path2\n"                                          // 8
+      "    method: latent\n"                                              // 9
+      "    path: PATH2\n"                                                 // 10
+      "    init_from: latent_path1\n"                                     // 11
+      "    freeze: [low_level]\n"                                         // 12
+      "  - name: latent_path1\n"                                          // 13
+      "    method: latent\n"                                              // 14
+      "    path: PATH1\n"                                                 // 15
+      "    grid:\n"                                                       // 16
+      "      latent_dim: [2, 4]\n"                                        // 17
+      "      ars.step_size: [0.02, 0.05]\n";                              // 18
+  return Replace(Replace(text, "PATH1", kPath1), "PATH2", kPath2);
 }
 
 std::string ErrorOf(const std::string& text) {
@@ -76,8 +84,8 @@ TEST(Experiment, GridExpandsInOrderWithStableIds) {
     EXPECT_EQ(s.settings[i].id, ids[i]);
     EXPECT_EQ(s.settings[i].index, i);
   }
-  EXPECT_EQ(s.settings[1].values,
-            (std::vector<std::pair<std::string, std::string>>{{"latent_dim", "2"}, {"ars.step_size", "0.05"}}));
+  EXPECT_EQ(s.settings[1].values, (std::vector<std::pair<std::string, std::string>>{
+                                      {"latent_dim", "2"}, {"ars.step_size", "0.05"}}));
   // Defaults, the stage's fields and the grid all arrive in the config.
   const TrainingConfig& c = s.settings[3].config;
   EXPECT_EQ(c.latent_dim, 4);
@@ -114,14 +122,18 @@ TEST(Experiment, SettingIdsForOtherAxes) {
   EXPECT_EQ(SettingId(c, {"ars.use_top_directions"}), "N16_b16_lr0.02_nu0.03");
   c.ars.version = ArsVersion::kV1;
   c.episode_time_limit_s = 2.5;
-  EXPECT_EQ(SettingId(c, {"ars.version", "episode_time_limit_s"}), "N16_b16_lr0.02_nu0.03_versionV1_episode-time-limit-s2.5");
+  EXPECT_EQ(SettingId(c, {"ars.version", "episode_time_limit_s"}),
+            "N16_b16_lr0.02_nu0.03_versionV1_episode-time-limit-s2.5");
 }
 
 TEST(Experiment, InvalidGridSettingsCanBeSkipped) {
-  const std::string base = "experiment: t\nseeds: [1]\nstages:\n  - name: s\n    method: flat\n    path: " + kPath1 +
-                           "\n    grid:\n      ars.num_directions: [2, 8]\n      ars.top_directions: [4]\n";
-  EXPECT_THAT(ErrorOf(base), StartsWith("exp.yaml:7: stages[0].grid: setting ars.num_directions=2, "
-                                        "ars.top_directions=4: ars.top_directions: must be in [1, num_directions"));
+  const std::string base =
+      "experiment: t\nseeds: [1]\nstages:\n  - name: s\n    method: flat\n    path: " + kPath1 +
+      "\n    grid:\n      ars.num_directions: [2, 8]\n      ars.top_directions: [4]\n";
+  EXPECT_THAT(
+      ErrorOf(base),
+      StartsWith("exp.yaml:7: stages[0].grid: setting ars.num_directions=2, "
+                 "ars.top_directions=4: ars.top_directions: must be in [1, num_directions"));
   const Experiment e = ParseExperiment(base + "    skip_invalid_settings: true\n", "exp.yaml");
   const StageSettings s = ExpandSettings(e, e.stages[0], nullptr);
   ASSERT_EQ(s.settings.size(), 1u);
@@ -133,31 +145,38 @@ TEST(Experiment, InvalidGridSettingsCanBeSkipped) {
 
 TEST(Experiment, MalformedFilesGiveOneLineNamingFileLineAndField) {
   const std::string top = "experiment: t\nseeds: [1, 2]\n";
-  const std::string head = top + "stages:\n";                                                   // lines 1-3
-  const std::string flat = "  - name: flat\n    method: flat\n    path: " + kPath1 + "\n";      // lines 4-6
+  const std::string head = top + "stages:\n";  // lines 1-3
+  const std::string flat =
+      "  - name: flat\n    method: flat\n    path: " + kPath1 + "\n";  // lines 4-6
   struct Case {
     std::string name, text, expect;
   } cases[] = {
-      {"unknown top-level field", "experimant: t\nseeds: [1, 2]\nstages:\n" + flat, "exp.yaml:1: experimant: unknown field"},
+      {"unknown top-level field", "experimant: t\nseeds: [1, 2]\nstages:\n" + flat,
+       "exp.yaml:1: experimant: unknown field"},
       {"unknown default field", top + "defaults: {ars: {num_directionz: 3}}\nstages:\n" + flat,
        "exp.yaml:3: defaults.ars.num_directionz: unknown field"},
-      {"unknown stage field", head + flat + "    max_iteration: 3\n", "exp.yaml:7: stages[0].max_iteration: unknown field"},
+      {"unknown stage field", head + flat + "    max_iteration: 3\n",
+       "exp.yaml:7: stages[0].max_iteration: unknown field"},
       {"bad type", head + flat + "    max_iterations: lots\n",
        "exp.yaml:7: stages[0].max_iterations: expected an integer, got 'lots'"},
       {"unknown init_from", head + flat + "    init_from: nowhere\n",
        "exp.yaml:7: stages[0].init_from: unknown stage 'nowhere' (stages: flat)"},
       {"cycle",
-       head + "  - name: a\n    method: latent\n    path: " + kPath1 + "\n    init_from: b\n    freeze: [low_level]\n" +
+       head + "  - name: a\n    method: latent\n    path: " + kPath1 +
+           "\n    init_from: b\n    freeze: [low_level]\n" +
            "  - name: b\n    method: latent\n    path: " + kPath1 + "\n    init_from: a\n",
        "exp.yaml:12: stages[1].init_from: dependency cycle: a -> b -> a"},
-      {"missing path file", head + "  - name: flat\n    method: flat\n    path: /nonexistent/p.yaml\n",
+      {"missing path file",
+       head + "  - name: flat\n    method: flat\n    path: /nonexistent/p.yaml\n",
        "exp.yaml:6: stages[0].path: path file: /nonexistent/p.yaml: cannot open file"},
       {"b > N without grid", head + flat + "    ars: {num_directions: 2, top_directions: 4}\n",
        "exp.yaml:7: stages[0].ars.top_directions: must be in [1, num_directions = 2], got 4"},
-      {"empty seeds", head + flat + "    seeds: []\n", "exp.yaml:7: stages[0].seeds: must not be empty"},
+      {"empty seeds", head + flat + "    seeds: []\n",
+       "exp.yaml:7: stages[0].seeds: must not be empty"},
       {"no seeds", "experiment: t\nstages:\n" + flat.substr(0, flat.size()),
        "exp.yaml:3: stages[0].seeds: no seeds"},
-      {"duplicate seed", head + flat + "    seeds: [1, 1]\n", "exp.yaml:7: stages[0].seeds[1]: seed 1 is listed twice"},
+      {"duplicate seed", head + flat + "    seeds: [1, 1]\n",
+       "exp.yaml:7: stages[0].seeds[1]: seed 1 is listed twice"},
       {"negative seed", head + flat + "    sweep_seeds: [-1]\n",
        "exp.yaml:7: stages[0].sweep_seeds[0]: expected a non-negative integer seed"},
       {"duplicate stage names", head + flat + flat,
@@ -168,7 +187,8 @@ TEST(Experiment, MalformedFilesGiveOneLineNamingFileLineAndField) {
        "exp.yaml:8: stages[0].grid.ars.num_directions[1]: expected an integer, got 'many'"},
       {"repeated grid value", head + flat + "    grid:\n      ars.step_size: [0.1, 0.1]\n",
        "exp.yaml:8: stages[0].grid.ars.step_size[1]: value 0.1 is listed twice"},
-      {"grid axis also set", head + flat + "    ars: {step_size: 0.1}\n    grid: {ars.step_size: [0.2]}\n",
+      {"grid axis also set",
+       head + flat + "    ars: {step_size: 0.1}\n    grid: {ars.step_size: [0.2]}\n",
        "exp.yaml:8: stages[0].grid.ars.step_size: also set in the stage"},
       {"seed set by hand", head + flat + "    ars: {seed: 4}\n",
        "exp.yaml:7: stages[0].ars.seed: set by hrl batch for every run"},
@@ -181,31 +201,42 @@ TEST(Experiment, MalformedFilesGiveOneLineNamingFileLineAndField) {
       {"bad rule", head + flat + "    select: {by: luck}\n",
        "exp.yaml:7: stages[0].select.by: unknown value 'luck' (expected one of: final_eval_return, "
        "area_under_curve, steps_to_success)"},
-      {"selection without evaluations", head + flat + "    ars: {eval_episodes: 0}\n    grid: {ars.step_size: [0.1, 0.2]}\n",
-       "exp.yaml:8: stages[0].ars.eval_episodes: setting N16_b8_lr0.1_nu0.03: selection by final_eval_return needs "
+      {"selection without evaluations",
+       head + flat + "    ars: {eval_episodes: 0}\n    grid: {ars.step_size: [0.1, 0.2]}\n",
+       "exp.yaml:8: stages[0].ars.eval_episodes: setting N16_b8_lr0.1_nu0.03: selection by "
+       "final_eval_return needs "
        "evaluations"},
       {"dependency lacks the seed",
        head + "  - name: a\n    method: latent\n    path: " + kPath1 + "\n    seeds: [1]\n" +
            "  - name: b\n    method: latent\n    path: " + kPath1 + "\n    init_from: a\n",
        "exp.yaml:11: stages[1].init_from: seed 2 has no run in a"},
       {"latent_dim not inherited",
-       head + "  - name: a\n    method: latent\n    path: " + kPath1 + "\n    grid: {latent_dim: [2, 4]}\n" +
-           "  - name: b\n    method: latent\n    path: " + kPath1 + "\n    init_from: a\n    inherit: []\n",
-       "exp.yaml:11: stages[1].init_from: the low level of a (setting N16_b8_lr0.02_nu0.03_k2) cannot be reused by "
+       head + "  - name: a\n    method: latent\n    path: " + kPath1 +
+           "\n    grid: {latent_dim: [2, 4]}\n" + "  - name: b\n    method: latent\n    path: " +
+           kPath1 + "\n    init_from: a\n    inherit: []\n",
+       "exp.yaml:11: stages[1].init_from: the low level of a (setting N16_b8_lr0.02_nu0.03_k2) "
+       "cannot be reused by "
        "setting N16_b8_lr0.02_nu0.03_k4: latent_dim is 4 here, 2 there (inherit it)"},
       {"init_policy with init_from",
-       head + flat + "  - name: b\n    method: latent\n    path: " + kPath1 + "\n    init_from: flat\n    init_policy: x\n",
+       head + flat + "  - name: b\n    method: latent\n    path: " + kPath1 +
+           "\n    init_from: flat\n    init_policy: x\n",
        "exp.yaml:11: stages[1].init_policy: set by hrl batch from init_from"},
-      {"missing init_policy file", head + "  - name: a\n    method: latent\n    path: " + kPath1 +
-                                       "\n    init_policy: /nonexistent/policy.json\n",
+      {"missing init_policy file",
+       head + "  - name: a\n    method: latent\n    path: " + kPath1 +
+           "\n    init_policy: /nonexistent/policy.json\n",
        "exp.yaml:7: stages[0].init_policy: policy file: /nonexistent/policy.json"},
-      {"flat from a policy", head + flat + "  - name: b\n    method: flat\n    path: " + kPath1 + "\n    init_from: flat\n",
+      {"flat from a policy",
+       head + flat + "  - name: b\n    method: flat\n    path: " + kPath1 +
+           "\n    init_from: flat\n",
        "exp.yaml:7: stages[1].init_policy: a flat policy has no low level to transfer"},
-      {"repeated field", head + flat + "    method: latent\n", "exp.yaml:7: stages[0].method: repeated field (first on line 5)"},
-      {"self dependency", head + "  - name: a\n    method: latent\n    path: " + kPath1 + "\n    init_from: a\n",
+      {"repeated field", head + flat + "    method: latent\n",
+       "exp.yaml:7: stages[0].method: repeated field (first on line 5)"},
+      {"self dependency",
+       head + "  - name: a\n    method: latent\n    path: " + kPath1 + "\n    init_from: a\n",
        "exp.yaml:7: stages[0].init_from: dependency cycle: a -> a"},
-      {"inherit_from without inherit", head + flat + "  - name: b\n    method: flat\n    path: " + kPath1 +
-                                           "\n    inherit_from: flat\n",
+      {"inherit_from without inherit",
+       head + flat + "  - name: b\n    method: flat\n    path: " + kPath1 +
+           "\n    inherit_from: flat\n",
        "exp.yaml:10: stages[1].inherit_from: needs inherit"},
       {"inherit without a source", head + flat + "    inherit: [latent_dim]\n",
        "exp.yaml:7: stages[0].inherit: needs init_from or inherit_from"},
@@ -220,8 +251,11 @@ TEST(Experiment, MalformedFilesGiveOneLineNamingFileLineAndField) {
 TEST(Experiment, StageSelectOverridesTheDefaultRule) {
   const Experiment e = ParseExperiment(
       "experiment: t\nseeds: [1]\nselect: {by: area_under_curve, last_evals: 3}\nstages:\n"
-      "  - name: a\n    method: flat\n    path: " + kPath1 + "\n    select: {by: steps_to_success}\n"
-      "  - name: b\n    method: flat\n    path: " + kPath1 + "\n",
+      "  - name: a\n    method: flat\n    path: " +
+          kPath1 +
+          "\n    select: {by: steps_to_success}\n"
+          "  - name: b\n    method: flat\n    path: " +
+          kPath1 + "\n",
       "exp.yaml");
   EXPECT_EQ(e.stages[0].select.by, SelectionMetric::kStepsToSuccess);
   EXPECT_EQ(e.stages[0].select.last_evals, 3);

@@ -14,10 +14,11 @@
 namespace hrlq::cli {
 
 void RegisterBatch(CLI::App& app) {
-  auto* sub = app.add_subcommand(
-      "batch",
-      "Run an experiment: its training runs (resuming interrupted ones, skipping finished ones), the selection "
-      "of each stage's hyper-parameters and the aggregated learning curves (see bench/EXPERIMENTS.md)");
+  auto* sub = app.add_subcommand("batch",
+                                 "Run an experiment: its training runs (resuming interrupted ones, "
+                                 "skipping finished ones), the selection "
+                                 "of each stage's hyper-parameters and the aggregated learning "
+                                 "curves (see bench/EXPERIMENTS.md)");
   struct Args {
     std::string file, results;
     std::vector<std::string> only;
@@ -28,15 +29,20 @@ void RegisterBatch(CLI::App& app) {
   // No CLI11 file check: a missing file is reported like every other input
   // error, one line, exit status 2.
   sub->add_option("file", a->file, "experiment file (YAML)")->required();
-  auto* dry = sub->add_flag("--dry-run", a->dry_run,
-                            "print the plan (runs, settings, seeds, done / partial / to do) and stop");
-  sub->add_flag("--aggregate-only", a->aggregate_only, "no runs: only the curves and summary of finished stages")
+  auto* dry =
+      sub->add_flag("--dry-run", a->dry_run,
+                    "print the plan (runs, settings, seeds, done / partial / to do) and stop");
+  sub->add_flag("--aggregate-only", a->aggregate_only,
+                "no runs: only the curves and summary of finished stages")
       ->excludes(dry);
-  sub->add_option("--only", a->only, "run only this stage (repeatable); its dependencies must be finished")
+  sub->add_option("--only", a->only,
+                  "run only this stage (repeatable); its dependencies must be finished")
       ->allow_extra_args(false);
-  sub->add_option("--threads", a->threads, "threads per process (default: all cores)")->check(CLI::Range(0, 1024));
+  sub->add_option("--threads", a->threads, "threads per process (default: all cores)")
+      ->check(CLI::Range(0, 1024));
   sub->add_flag("--quiet", a->quiet, "no per-iteration lines");
-  sub->add_option("--results", a->results, "the experiment's results folder (default: the file's results_dir)");
+  sub->add_option("--results", a->results,
+                  "the experiment's results folder (default: the file's results_dir)");
   AddRunner(sub, [a] {
     MpiSession mpi(nullptr, nullptr);
     try {
@@ -55,7 +61,8 @@ void RegisterBatch(CLI::App& app) {
         };
 #endif
       const bool quiet = a->quiet;
-      const RunFunction run = [&executor, quiet](const TrainingConfig& config, const std::filesystem::path& dir) {
+      const RunFunction run = [&executor, quiet](const TrainingConfig& config,
+                                                 const std::filesystem::path& dir) {
         RunOptions ro;
         ro.quiet = quiet;
         // The name without the experiment: stage/setting/seed<k>.

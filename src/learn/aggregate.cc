@@ -91,7 +91,9 @@ std::vector<StepsRatio> LatentStepsRatios(const std::vector<StageSummary>& summa
       r.other_reached = o.n_reached;
       r.latent_seeds = l.n_seeds;
       r.other_seeds = o.n_seeds;
-      auto ratio = [](double a, double b) { return (std::isinf(a) && std::isinf(b)) ? kNaN : a / b; };
+      auto ratio = [](double a, double b) {
+        return (std::isinf(a) && std::isinf(b)) ? kNaN : a / b;
+      };
       r.ratio_of_medians = ratio(l.steps_median, o.steps_median);
       double lo = std::numeric_limits<double>::infinity(), hi = -lo;
       bool any = false;
@@ -112,67 +114,83 @@ std::vector<StepsRatio> LatentStepsRatios(const std::vector<StageSummary>& summa
 }
 
 std::string CurvesCsv(const std::vector<StageRuns>& runs) {
-  std::string s = "method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds\n";
+  std::string s =
+      "method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds\n";
   for (const auto& r : runs)
     for (const CurvePoint& p : AggregateCurves(r.curves))
       s += fmt::format("{},{},{},{},{},{},{}\n", r.method, r.stage, CsvNumber(p.env_steps),
-                       CsvNumber(p.mean_eval_return), CsvNumber(p.se_eval_return), CsvNumber(p.mean_eval_progress),
-                       p.n_seeds);
+                       CsvNumber(p.mean_eval_return), CsvNumber(p.se_eval_return),
+                       CsvNumber(p.mean_eval_progress), p.n_seeds);
   return s;
 }
 
 std::string SummaryCsv(const std::vector<StageSummary>& summaries) {
   std::string s =
       "path,method,stage,setting,n_seeds,n_reached_goal,steps_to_goal_median,steps_to_goal_q1,"
-      "steps_to_goal_q3,steps_to_goal_min,steps_to_goal_max,final_eval_return_mean,final_eval_return_se,"
+      "steps_to_goal_q3,steps_to_goal_min,steps_to_goal_max,final_eval_return_mean,final_eval_"
+      "return_se,"
       "final_eval_progress_mean\n";
   for (const auto& x : summaries)
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", x.group, x.method, x.stage, x.setting, x.n_seeds,
-                     x.has_goal ? std::to_string(x.n_reached) : "NaN", CsvNumber(x.steps_median), CsvNumber(x.steps_q1), CsvNumber(x.steps_q3),
-                     CsvNumber(x.steps_min), CsvNumber(x.steps_max), CsvNumber(x.final_eval_return_mean),
-                     CsvNumber(x.final_eval_return_se), CsvNumber(x.final_eval_progress_mean));
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", x.group, x.method, x.stage,
+                     x.setting, x.n_seeds, x.has_goal ? std::to_string(x.n_reached) : "NaN",
+                     CsvNumber(x.steps_median), CsvNumber(x.steps_q1), CsvNumber(x.steps_q3),
+                     CsvNumber(x.steps_min), CsvNumber(x.steps_max),
+                     CsvNumber(x.final_eval_return_mean), CsvNumber(x.final_eval_return_se),
+                     CsvNumber(x.final_eval_progress_mean));
   return s;
 }
 
 std::string RatiosCsv(const std::vector<StepsRatio>& ratios) {
   std::string s =
-      "path,latent_stage,other_stage,other_method,steps_ratio_of_medians,steps_ratio_min,steps_ratio_max,"
+      "path,latent_stage,other_stage,other_method,steps_ratio_of_medians,steps_ratio_min,steps_"
+      "ratio_max,"
       "latent_reached,latent_seeds,other_reached,other_seeds\n";
   for (const auto& r : ratios)
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", r.group, r.latent_stage, r.other_stage, r.other_method,
-                     CsvNumber(r.ratio_of_medians), CsvNumber(r.ratio_min), CsvNumber(r.ratio_max),
-                     r.latent_reached, r.latent_seeds, r.other_reached, r.other_seeds);
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", r.group, r.latent_stage, r.other_stage,
+                     r.other_method, CsvNumber(r.ratio_of_medians), CsvNumber(r.ratio_min),
+                     CsvNumber(r.ratio_max), r.latent_reached, r.latent_seeds, r.other_reached,
+                     r.other_seeds);
   return s;
 }
 
-std::string SummaryMarkdown(const std::string& experiment, const std::vector<StageSummary>& summaries,
-                            const std::vector<StepsRatio>& ratios, const std::vector<std::string>& missing) {
+std::string SummaryMarkdown(const std::string& experiment,
+                            const std::vector<StageSummary>& summaries,
+                            const std::vector<StepsRatio>& ratios,
+                            const std::vector<std::string>& missing) {
   std::string md = fmt::format("# {}: summary\n\n", experiment);
   md +=
-      "Final runs of each stage's selected setting. Steps to goal: training env steps until the first "
-      "evaluation that reached the goal, over seeds; a seed that never did counts as never (infinite), so "
-      "the median is \"never\" when half of the seeds or more never did. Final eval return: the last "
+      "Final runs of each stage's selected setting. Steps to goal: training env steps until the "
+      "first "
+      "evaluation that reached the goal, over seeds; a seed that never did counts as never "
+      "(infinite), so "
+      "the median is \"never\" when half of the seeds or more never did. Final eval return: the "
+      "last "
       "evaluation of each seed, mean and standard error over seeds.\n\n";
   md +=
-      "| path | method | stage | setting | seeds | reached goal | steps to goal: median | IQR | min - max | "
+      "| path | method | stage | setting | seeds | reached goal | steps to goal: median | IQR | "
+      "min - max | "
       "final eval return |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& x : summaries)
-    md += fmt::format("| {} | {} | {} | `{}` | {} | {} | {} | {} - {} | {} - {} | {} ± {} |\n", x.group, x.method,
-                      x.stage, x.setting, x.n_seeds,
-                      x.has_goal ? fmt::format("{}/{}", x.n_reached, x.n_seeds) : "n/a", Cell(x.steps_median), Cell(x.steps_q1),
-                      Cell(x.steps_q3), Cell(x.steps_min), Cell(x.steps_max), Cell(x.final_eval_return_mean),
+    md += fmt::format("| {} | {} | {} | `{}` | {} | {} | {} | {} - {} | {} - {} | {} ± {} |\n",
+                      x.group, x.method, x.stage, x.setting, x.n_seeds,
+                      x.has_goal ? fmt::format("{}/{}", x.n_reached, x.n_seeds) : "n/a",
+                      Cell(x.steps_median), Cell(x.steps_q1), Cell(x.steps_q3), Cell(x.steps_min),
+                      Cell(x.steps_max), Cell(x.final_eval_return_mean),
                       Cell(x.final_eval_return_se));
   if (!ratios.empty()) {
     md +=
-        "\nSteps to goal of the latent method over each other method on the same path: ratio of the medians, "
-        "and its range over every pairing of a latent seed with a seed of the other method (below 1: the "
+        "\nSteps to goal of the latent method over each other method on the same path: ratio of "
+        "the medians, "
+        "and its range over every pairing of a latent seed with a seed of the other method (below "
+        "1: the "
         "latent method completes the path sooner).\n\n"
-        "| path | latent stage | other stage | other method | ratio of medians | range over seed pairs |\n"
+        "| path | latent stage | other stage | other method | ratio of medians | range over seed "
+        "pairs |\n"
         "|---|---|---|---|---|---|\n";
     for (const auto& r : ratios)
-      md += fmt::format("| {} | {} | {} | {} | {} | {} - {} |\n", r.group, r.latent_stage, r.other_stage,
-                        r.other_method, Cell(r.ratio_of_medians, "inf"), Cell(r.ratio_min, "inf"),
-                        Cell(r.ratio_max, "inf"));
+      md += fmt::format("| {} | {} | {} | {} | {} | {} - {} |\n", r.group, r.latent_stage,
+                        r.other_stage, r.other_method, Cell(r.ratio_of_medians, "inf"),
+                        Cell(r.ratio_min, "inf"), Cell(r.ratio_max, "inf"));
   }
   if (!missing.empty()) {
     md += "\nNot included (final runs not all finished):";
@@ -183,7 +201,8 @@ std::string SummaryMarkdown(const std::string& experiment, const std::vector<Sta
 }
 
 std::vector<fs::path> WriteAggregates(const fs::path& dir, const std::string& experiment,
-                                      const std::vector<StageRuns>& runs, const std::vector<std::string>& missing) {
+                                      const std::vector<StageRuns>& runs,
+                                      const std::vector<std::string>& missing) {
   std::vector<fs::path> written;
   std::map<std::string, std::vector<StageRuns>> by_group;
   std::vector<std::string> groups;  // first appearance order

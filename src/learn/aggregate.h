@@ -35,9 +35,9 @@ namespace hrlq {
 // The final runs of one stage.
 struct StageRuns {
   std::string stage;
-  std::string method;   // flat | expert | latent
-  std::string group;    // the path's name (task path) or the task (e.g. expert_pretrain)
-  std::string setting;  // the winning setting's id
+  std::string method;    // flat | expert | latent
+  std::string group;     // the path's name (task path) or the task (e.g. expert_pretrain)
+  std::string setting;   // the winning setting's id
   bool has_goal = true;  // a path task; else the steps-to-goal columns are NaN
   std::vector<uint64_t> seeds;
   std::vector<LearningCurve> curves;  // one per seed
@@ -60,7 +60,7 @@ StageSummary SummariseStage(const StageRuns& runs);
 
 struct StepsRatio {
   std::string group, latent_stage, other_stage, other_method;
-  double ratio_of_medians = 0;  // latent median / other median
+  double ratio_of_medians = 0;          // latent median / other median
   double ratio_min = 0, ratio_max = 0;  // over seed pairings
   int latent_reached = 0, other_reached = 0, latent_seeds = 0, other_seeds = 0;
 };
@@ -72,11 +72,14 @@ std::string CurvesCsv(const std::vector<StageRuns>& runs);
 std::string SummaryCsv(const std::vector<StageSummary>& summaries);
 std::string RatiosCsv(const std::vector<StepsRatio>& ratios);
 // `missing`: stages left out (their final runs are not all finished).
-std::string SummaryMarkdown(const std::string& experiment, const std::vector<StageSummary>& summaries,
-                            const std::vector<StepsRatio>& ratios, const std::vector<std::string>& missing);
+std::string SummaryMarkdown(const std::string& experiment,
+                            const std::vector<StageSummary>& summaries,
+                            const std::vector<StepsRatio>& ratios,
+                            const std::vector<std::string>& missing);
 
 // Writes all of the above into `dir` atomically; returns the files written.
-std::vector<std::filesystem::path> WriteAggregates(const std::filesystem::path& dir, const std::string& experiment,
+std::vector<std::filesystem::path> WriteAggregates(const std::filesystem::path& dir,
+                                                   const std::string& experiment,
                                                    const std::vector<StageRuns>& runs,
                                                    const std::vector<std::string>& missing);
 

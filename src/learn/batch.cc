@@ -20,9 +20,12 @@ namespace fs = std::filesystem;
 
 std::string_view ToString(RunState s) {
   switch (s) {
-    case RunState::kToDo: return "to do";
-    case RunState::kPartial: return "partial";
-    case RunState::kDone: return "done";
+    case RunState::kToDo:
+      return "to do";
+    case RunState::kPartial:
+      return "partial";
+    case RunState::kDone:
+      return "done";
   }
   return "?";
 }
@@ -51,7 +54,9 @@ std::string SeedList(const std::vector<uint64_t>& seeds) {
   return s;
 }
 
-bool Contains(const std::vector<uint64_t>& v, uint64_t x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+bool Contains(const std::vector<uint64_t>& v, uint64_t x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
 
 // Final seeds that are not sweep seeds: the runs added after the selection.
 std::vector<uint64_t> ExtraFinalSeeds(const ExperimentStage& st) {
@@ -63,8 +68,13 @@ std::vector<uint64_t> ExtraFinalSeeds(const ExperimentStage& st) {
 
 class Batch {
  public:
-  Batch(const Experiment& e, const BatchOptions& o, const RunFunction& run, const RunFolderReader& read)
-      : e_(e), o_(o), run_(run), read_(read), results_(o.results_dir.empty() ? e.results_dir : o.results_dir) {}
+  Batch(const Experiment& e, const BatchOptions& o, const RunFunction& run,
+        const RunFolderReader& read)
+      : e_(e),
+        o_(o),
+        run_(run),
+        read_(read),
+        results_(o.results_dir.empty() ? e.results_dir : o.results_dir) {}
 
   BatchResult Run();
 
@@ -73,9 +83,9 @@ class Batch {
     bool selected = true;
     bool settings_known = false;
     StageSettings settings;
-    std::string dep_setting;   // the dependency's winning setting id
-    int winner = -1;           // index into settings.settings; -1: not known yet
-    std::string unknown;       // why the settings or the winner are not known
+    std::string dep_setting;  // the dependency's winning setting id
+    int winner = -1;          // index into settings.settings; -1: not known yet
+    std::string unknown;      // why the settings or the winner are not known
     int estimated_settings = 0;
     TrainingConfig representative;  // a config this stage could run (for estimates)
   };
@@ -113,7 +123,9 @@ class Batch {
   }
 
   const ExperimentStage& Stage(int i) const { return e_.stages[i]; }
-  int InitDep(int i) const { return Stage(i).init_from.empty() ? -1 : e_.Find(Stage(i).init_from)->index; }
+  int InitDep(int i) const {
+    return Stage(i).init_from.empty() ? -1 : e_.Find(Stage(i).init_from)->index;
+  }
   int InheritDep(int i) const {
     return Stage(i).inherit_from.empty() ? -1 : e_.Find(Stage(i).inherit_from)->index;
   }
@@ -133,10 +145,11 @@ class Batch {
     if (iterations) *iterations = info.iterations;
     if (!info.config_hash.empty() && info.config_hash != TrainingConfigHash(c)) {
       if (!strict) return RunState::kToDo;
-      throw InputError((dir / "manifest.json").string(), 0, "config_hash",
-                       fmt::format("this folder holds a run of another config ({} there, {} in {}); move it "
-                                   "away or use another --results",
-                                   info.config_hash, TrainingConfigHash(c), e_.source));
+      throw InputError(
+          (dir / "manifest.json").string(), 0, "config_hash",
+          fmt::format("this folder holds a run of another config ({} there, {} in {}); move it "
+                      "away or use another --results",
+                      info.config_hash, TrainingConfigHash(c), e_.source));
     }
     if (info.status == "finished") return RunState::kDone;
     if (info.status.empty()) return RunState::kToDo;
@@ -168,7 +181,8 @@ class Batch {
       return;
     }
     s.settings = ExpandSettings(
-        e_, Stage(i), inherit >= 0 ? &st_[inherit].settings.settings[st_[inherit].winner].config : nullptr);
+        e_, Stage(i),
+        inherit >= 0 ? &st_[inherit].settings.settings[st_[inherit].winner].config : nullptr);
     if (init >= 0) s.dep_setting = st_[init].settings.settings[st_[init].winner].id;
     s.settings_known = true;
     s.unknown.clear();
@@ -181,7 +195,9 @@ class Batch {
     bool done = true;
     for (const auto& s : st_[i].settings.settings)
       for (uint64_t seed : Stage(i).sweep_seeds)
-        done = Probe(ConfigOf(i, s, seed), DirOf(i, s, seed), nullptr, st_[i].selected) == RunState::kDone && done;
+        done = Probe(ConfigOf(i, s, seed), DirOf(i, s, seed), nullptr, st_[i].selected) ==
+                   RunState::kDone &&
+               done;
     return done;
   }
 
@@ -196,7 +212,8 @@ class Batch {
       sc.values = s.values;
       for (uint64_t seed : stage.sweep_seeds) {
         const LearningCurve c = ReadLearningCurve(DirOf(i, s, seed) / "progress.csv");
-        sc.seeds.push_back({seed, RunScore(stage.select, c), FinalEvalReturn(c, stage.select.last_evals)});
+        sc.seeds.push_back(
+            {seed, RunScore(stage.select, c), FinalEvalReturn(c, stage.select.last_evals)});
       }
       scores.push_back(std::move(sc));
     }
@@ -265,8 +282,10 @@ std::vector<std::string> Batch::PlanLines() {
     if (single)
       head += "; 1 setting on seeds " + SeedList(WinnerSeeds(st));
     else
-      head += fmt::format("; {} settings compared on sweep seeds {} by {}, the winner run on seeds {}",
-                          s.estimated_settings, SeedList(st.sweep_seeds), ToString(st.select.by), SeedList(st.seeds));
+      head +=
+          fmt::format("; {} settings compared on sweep seeds {} by {}, the winner run on seeds {}",
+                      s.estimated_settings, SeedList(st.sweep_seeds), ToString(st.select.by),
+                      SeedList(st.seeds));
     lines.push_back(head);
     if (!s.settings_known) {
       const int n = PlannedCalls(i);
@@ -274,14 +293,16 @@ std::vector<std::string> Batch::PlanLines() {
       todo += n;
       continue;
     }
-    for (const auto& k : s.settings.skipped) lines.push_back("  skipped (invalid): " + k.values + ": " + k.reason);
+    for (const auto& k : s.settings.skipped)
+      lines.push_back("  skipped (invalid): " + k.values + ": " + k.reason);
     auto run_line = [&](const StageSetting& set, uint64_t seed, const char* role) {
       int64_t iterations = 0;
       const RunState state = Probe(ConfigOf(i, set, seed), DirOf(i, set, seed), &iterations);
       done += state == RunState::kDone;
       partial += state == RunState::kPartial;
       todo += state == RunState::kToDo;
-      std::string line = fmt::format("  {:<5} {}  {}", role, DirOf(i, set, seed).string(), ToString(state));
+      std::string line =
+          fmt::format("  {:<5} {}  {}", role, DirOf(i, set, seed).string(), ToString(state));
       if (state == RunState::kDone) line += fmt::format(" ({} iterations)", iterations);
       if (state == RunState::kPartial) line += fmt::format(" ({} iterations logged)", iterations);
       lines.push_back(line);
@@ -291,15 +312,17 @@ std::vector<std::string> Batch::PlanLines() {
     const std::vector<uint64_t> extra = ExtraFinalSeeds(st);
     if (s.winner >= 0) {
       if (!single) lines.push_back(fmt::format("  winner {}", s.settings.settings[s.winner].id));
-      for (uint64_t seed : extra) run_line(s.settings.settings[s.winner], seed, single ? "run" : "final");
+      for (uint64_t seed : extra)
+        run_line(s.settings.settings[s.winner], seed, single ? "run" : "final");
     } else if (!extra.empty()) {
-      lines.push_back(fmt::format("  final the winner on seeds {}: {} run{} to do ({})", SeedList(extra), extra.size(),
-                                  extra.size() == 1 ? "" : "s", s.unknown));
+      lines.push_back(fmt::format("  final the winner on seeds {}: {} run{} to do ({})",
+                                  SeedList(extra), extra.size(), extra.size() == 1 ? "" : "s",
+                                  s.unknown));
       todo += static_cast<int>(extra.size());
     }
   }
-  lines.push_back(fmt::format("total: {} runs: {} done, {} partial, {} to do", done + partial + todo, done, partial,
-                              todo));
+  lines.push_back(fmt::format("total: {} runs: {} done, {} partial, {} to do",
+                              done + partial + todo, done, partial, todo));
   return lines;
 }
 
@@ -310,10 +333,12 @@ void Batch::CheckDependencies() {
       for (int d : {InitDep(i), InheritDep(i)}) {
         if (d < 0 || st_[d].selected) continue;
         auto stop = [&](const std::string& why) {
-          return InputError("--only", 0, "",
-                            fmt::format("stage {} depends on {}, which is not selected and not finished ({}); run "
-                                        "it first or add --only {}",
-                                        Stage(i).name, Stage(d).name, why, Stage(d).name));
+          return InputError(
+              "--only", 0, "",
+              fmt::format(
+                  "stage {} depends on {}, which is not selected and not finished ({}); run "
+                  "it first or add --only {}",
+                  Stage(i).name, Stage(d).name, why, Stage(d).name));
         };
         if (st_[d].winner < 0) throw stop(st_[d].unknown);
         if (d != InitDep(i)) continue;  // only the winner's config is needed
@@ -336,17 +361,19 @@ void Batch::DoRun(int i, const StageSetting& s, uint64_t seed, bool sweep, Batch
   br.dir = DirOf(i, s, seed);
   const TrainingConfig config = ConfigOf(i, s, seed);
   int64_t iterations = 0;
-  br.before = static_cast<RunState>(
-      RootDecides([&]() -> int64_t { return static_cast<int64_t>(Probe(config, br.dir, &iterations)); }));
+  br.before = static_cast<RunState>(RootDecides(
+      [&]() -> int64_t { return static_cast<int64_t>(Probe(config, br.dir, &iterations)); }));
   ++calls_done_;
   const std::string name = fmt::format("{}/{}/seed{}", br.stage, br.setting, seed);
-  const std::string counter = fmt::format("[batch {}/{}]", calls_done_, std::max(calls_total_, calls_done_));
+  const std::string counter =
+      fmt::format("[batch {}/{}]", calls_done_, std::max(calls_total_, calls_done_));
   if (br.before == RunState::kDone)
     Print(fmt::format("{} {}: already finished", counter, name));
   else
     Print(fmt::format("{} start {}{}", counter, name,
-                      br.before == RunState::kPartial ? fmt::format(" (partial: {} iterations logged)", iterations)
-                                                      : std::string()));
+                      br.before == RunState::kPartial
+                          ? fmt::format(" (partial: {} iterations logged)", iterations)
+                          : std::string()));
   br.outcome = run_(config, br.dir);
   Share(0);  // barrier: the root has written this run's files
   if (br.outcome.status == RunStatus::kAlreadyFinished) {
@@ -358,10 +385,13 @@ void Batch::DoRun(int i, const StageSetting& s, uint64_t seed, bool sweep, Batch
   }
   if (br.before != RunState::kDone) {
     work_left_ = std::max(0, work_left_ - 1);
-    const std::string left = trained_ > 0 ? FormatDuration(trained_wall_s_ / trained_ * work_left_) : "?";
-    Print(fmt::format("{} done {}: {} iterations, {} env steps, final eval return {:.4g}, {}; {} run{} left, about {}",
-                      counter, name, br.outcome.iterations, br.outcome.env_steps, br.outcome.final_eval_return,
-                      FormatDuration(br.outcome.wall_s), work_left_, work_left_ == 1 ? "" : "s", left));
+    const std::string left =
+        trained_ > 0 ? FormatDuration(trained_wall_s_ / trained_ * work_left_) : "?";
+    Print(fmt::format(
+        "{} done {}: {} iterations, {} env steps, final eval return {:.4g}, {}; {} run{} left, "
+        "about {}",
+        counter, name, br.outcome.iterations, br.outcome.env_steps, br.outcome.final_eval_return,
+        FormatDuration(br.outcome.wall_s), work_left_, work_left_ == 1 ? "" : "s", left));
   }
   r->runs.push_back(std::move(br));
 }
@@ -428,7 +458,8 @@ void Batch::Aggregate(BatchResult* r) {
     }
     if (w.config.task == "path") {
       auto it = path_names.find(w.config.path);
-      if (it == path_names.end()) it = path_names.emplace(w.config.path, LoadPathFile(w.config.path)->name()).first;
+      if (it == path_names.end())
+        it = path_names.emplace(w.config.path, LoadPathFile(w.config.path)->name()).first;
       sr.group = it->second;
     } else {
       sr.group = w.config.task;
@@ -440,8 +471,8 @@ void Batch::Aggregate(BatchResult* r) {
   r->written.insert(r->written.end(), files.begin(), files.end());
   std::string list;
   for (const auto& f : files) list += (list.empty() ? "" : ", ") + f.filename().string();
-  Print(fmt::format("[batch] aggregated {} stage{} into {}: {}", runs.size(), runs.size() == 1 ? "" : "s",
-                    results_.string(), list));
+  Print(fmt::format("[batch] aggregated {} stage{} into {}: {}", runs.size(),
+                    runs.size() == 1 ? "" : "s", results_.string(), list));
   if (!missing.empty()) {
     std::string m;
     for (const auto& x : missing) m += (m.empty() ? "" : "; ") + x;
@@ -460,7 +491,9 @@ BatchResult Batch::Run() {
       if (!st) {
         std::string names;
         for (const auto& x : e_.stages) names += (names.empty() ? "" : ", ") + x.name;
-        throw InputError("--only", 0, "", "unknown stage '" + name + "' in " + e_.source + " (stages: " + names + ")");
+        throw InputError(
+            "--only", 0, "",
+            "unknown stage '" + name + "' in " + e_.source + " (stages: " + names + ")");
       }
       st_[st->index].selected = true;
     }
@@ -493,15 +526,16 @@ BatchResult Batch::Run() {
         for (const auto& set : st_[i].settings.settings)
           for (uint64_t seed : Stage(i).sweep_seeds)
             work_left_ += Probe(ConfigOf(i, set, seed), DirOf(i, set, seed)) != RunState::kDone;
-        work_left_ += static_cast<int>(ExtraFinalSeeds(Stage(i)).size());  // final runs: counted as to do
+        work_left_ +=
+            static_cast<int>(ExtraFinalSeeds(Stage(i)).size());  // final runs: counted as to do
         if (st_[i].winner >= 0)
           for (uint64_t seed : ExtraFinalSeeds(Stage(i))) {
             const StageSetting& w = st_[i].settings.settings[st_[i].winner];
             work_left_ -= Probe(ConfigOf(i, w, seed), DirOf(i, w, seed)) == RunState::kDone;
           }
       }
-      Print(fmt::format("[batch] {}: {} runs, {} to train, into {}", e_.name, calls_total_, work_left_,
-                        results_.string()));
+      Print(fmt::format("[batch] {}: {} runs, {} to train, into {}", e_.name, calls_total_,
+                        work_left_, results_.string()));
       return 0;
     });
     for (int i : e_.order)
@@ -520,8 +554,8 @@ BatchResult Batch::Run() {
 
 }  // namespace
 
-BatchResult RunBatch(const Experiment& experiment, const BatchOptions& options, const RunFunction& run,
-                     const RunFolderReader& read_folder) {
+BatchResult RunBatch(const Experiment& experiment, const BatchOptions& options,
+                     const RunFunction& run, const RunFolderReader& read_folder) {
   Batch b(experiment, options, run, read_folder);
   return b.Run();
 }

@@ -38,7 +38,8 @@
 
 namespace hrlq {
 
-using RunFunction = std::function<RunOutcome(const TrainingConfig&, const std::filesystem::path& run_dir)>;
+using RunFunction =
+    std::function<RunOutcome(const TrainingConfig&, const std::filesystem::path& run_dir)>;
 using RunFolderReader = std::function<RunFolderInfo(const std::filesystem::path& run_dir)>;
 
 struct BatchOptions {
@@ -73,13 +74,13 @@ struct BatchRun {
   bool sweep = false;  // part of the sweep (else a final seed of the winner)
   std::filesystem::path dir;
   RunState before = RunState::kToDo;  // as found (root's view)
-  RunOutcome outcome;                  // from the RunFunction
+  RunOutcome outcome;                 // from the RunFunction
 };
 
 struct BatchResult {
-  std::vector<BatchRun> runs;  // every RunFunction call, in order
-  int trained = 0;             // calls that trained (RunStatus::kFinished)
-  int already_finished = 0;    // calls that found the run finished
+  std::vector<BatchRun> runs;                   // every RunFunction call, in order
+  int trained = 0;                              // calls that trained (RunStatus::kFinished)
+  int already_finished = 0;                     // calls that found the run finished
   std::map<std::string, Selection> selections;  // by stage (root only)
   std::map<std::string, std::string> winners;   // stage -> winning setting id
   std::vector<std::filesystem::path> written;   // selection and aggregate files (root)
@@ -88,11 +89,12 @@ struct BatchResult {
 
 // Runs the experiment; see the top of this file. Throws InputError for a bad
 // plan (before anything runs) or what the RunFunction throws.
-BatchResult RunBatch(const Experiment& experiment, const BatchOptions& options, const RunFunction& run,
-                     const RunFolderReader& read_folder = ReadRunFolder);
+BatchResult RunBatch(const Experiment& experiment, const BatchOptions& options,
+                     const RunFunction& run, const RunFolderReader& read_folder = ReadRunFolder);
 
 // LoadExperiment(file), then RunBatch: a malformed file runs nothing.
-BatchResult RunBatchFile(const std::filesystem::path& file, const BatchOptions& options, const RunFunction& run,
+BatchResult RunBatchFile(const std::filesystem::path& file, const BatchOptions& options,
+                         const RunFunction& run,
                          const RunFolderReader& read_folder = ReadRunFolder);
 
 // "12s", "7m30s", "2h05m".

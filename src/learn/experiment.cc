@@ -19,9 +19,12 @@ namespace fs = std::filesystem;
 
 std::string_view ToString(SelectionMetric m) {
   switch (m) {
-    case SelectionMetric::kFinalEvalReturn: return "final_eval_return";
-    case SelectionMetric::kAreaUnderCurve: return "area_under_curve";
-    case SelectionMetric::kStepsToSuccess: return "steps_to_success";
+    case SelectionMetric::kFinalEvalReturn:
+      return "final_eval_return";
+    case SelectionMetric::kAreaUnderCurve:
+      return "area_under_curve";
+    case SelectionMetric::kStepsToSuccess:
+      return "steps_to_success";
   }
   return "?";
 }
@@ -50,16 +53,15 @@ const ExperimentStage* Experiment::Find(std::string_view stage_name) const {
 namespace {
 
 // Keys of a stage entry that belong to the batch, not to its TrainingConfig.
-const std::set<std::string> kStageKeys = {"name",    "description", "init_from",
-                                          "inherit", "inherit_from", "grid",
-                                          "skip_invalid_settings", "seeds", "sweep_seeds",
-                                          "select"};
+const std::set<std::string> kStageKeys = {
+    "name", "description",           "init_from", "inherit",     "inherit_from",
+    "grid", "skip_invalid_settings", "seeds",     "sweep_seeds", "select"};
 // Config fields hrl batch sets for every run.
 const std::set<std::string> kBatchOwnedFields = {"name", "ars.seed", "init_policy"};
 // Fields whose values are part of every setting id (SettingId).
-const std::set<std::string> kIdFields = {"ars.num_directions", "ars.top_directions",
-                                         "ars.use_top_directions", "ars.step_size", "ars.noise_std",
-                                         "latent_dim"};
+const std::set<std::string> kIdFields = {"ars.num_directions",     "ars.top_directions",
+                                         "ars.use_top_directions", "ars.step_size",
+                                         "ars.noise_std",          "latent_dim"};
 
 int LineOf(const YAML::Node& n) { return n.Mark().line + 1; }
 
@@ -186,7 +188,8 @@ std::vector<uint64_t> ReadSeeds(const YAML::Node& n, const std::string& source,
 // reject repeats anywhere in the file.
 void CheckRepeatedKeys(const YAML::Node& n, const std::string& source, const std::string& path) {
   if (n.IsSequence()) {
-    for (size_t i = 0; i < n.size(); ++i) CheckRepeatedKeys(n[i], source, fmt::format("{}[{}]", path, i));
+    for (size_t i = 0; i < n.size(); ++i)
+      CheckRepeatedKeys(n[i], source, fmt::format("{}[{}]", path, i));
     return;
   }
   if (!n.IsMap()) return;
@@ -196,7 +199,8 @@ void CheckRepeatedKeys(const YAML::Node& n, const std::string& source, const std
     const std::string field = path.empty() ? key : path + "." + key;
     const auto [at, fresh] = seen.emplace(key, LineOf(it->first));
     if (!fresh)
-      throw InputError(source, LineOf(it->first), field, fmt::format("repeated field (first on line {})", at->second));
+      throw InputError(source, LineOf(it->first), field,
+                       fmt::format("repeated field (first on line {})", at->second));
     CheckRepeatedKeys(it->second, source, field);
   }
 }
@@ -213,7 +217,8 @@ std::string StageField(const ExperimentStage& s) { return fmt::format("stages[{}
 
 // Parses a config node strictly (fields and types only, no cross-field
 // validation); throws InputError with `prefix` on the field path.
-void CheckConfigFields(const YAML::Node& node, const std::string& source, const std::string& prefix) {
+void CheckConfigFields(const YAML::Node& node, const std::string& source,
+                       const std::string& prefix) {
   TrainingConfig scratch;
   YamlFields f(node, source, prefix);
   VisitTrainingConfig(f, &scratch);
@@ -252,8 +257,8 @@ std::string SettingId(const TrainingConfig& c, const std::vector<std::string>& e
   return id;
 }
 
-fs::path RunDir(const fs::path& results_dir, const std::string& stage, const std::string& setting_id,
-                uint64_t seed) {
+fs::path RunDir(const fs::path& results_dir, const std::string& stage,
+                const std::string& setting_id, uint64_t seed) {
   return results_dir / stage / setting_id / fmt::format("seed{}", seed);
 }
 
@@ -264,15 +269,18 @@ std::vector<uint64_t> WinnerSeeds(const ExperimentStage& stage) {
   return out;
 }
 
-TrainingConfig RunConfig(const Experiment& e, const ExperimentStage& stage, const StageSetting& setting,
-                         uint64_t seed, const fs::path& results_dir,
+TrainingConfig RunConfig(const Experiment& e, const ExperimentStage& stage,
+                         const StageSetting& setting, uint64_t seed, const fs::path& results_dir,
                          const std::string& dependency_setting_id) {
   TrainingConfig c = setting.config;
   c.name = fmt::format("{}/{}/{}/seed{}", e.name, stage.name, setting.id, seed);
   c.ars.seed = seed;
   if (!stage.init_from.empty()) {
-    HRLQ_CHECK(!dependency_setting_id.empty(), "RunConfig: a stage with init_from needs the dependency's setting");
-    c.init_policy = (RunDir(results_dir, stage.init_from, dependency_setting_id, seed) / "policy.json").string();
+    HRLQ_CHECK(!dependency_setting_id.empty(),
+               "RunConfig: a stage with init_from needs the dependency's setting");
+    c.init_policy =
+        (RunDir(results_dir, stage.init_from, dependency_setting_id, seed) / "policy.json")
+            .string();
   }
   return c;
 }
@@ -290,7 +298,8 @@ StageSettings ExpandSettings(const Experiment& e, const ExperimentStage& stage,
   if (!stage.init_from.empty()) {
     // A placeholder that passes validation (freeze: [low_level] needs an
     // init_policy); RunConfig puts the dependency's policy file here.
-    node.reset(Merge(node, DottedNode("init_policy", YAML::Node("(final policy of stage " + stage.init_from + ")"))));
+    node.reset(Merge(node, DottedNode("init_policy", YAML::Node("(final policy of stage " +
+                                                                stage.init_from + ")"))));
   }
   std::vector<std::string> axis_fields;
   for (const auto& a : stage.grid) axis_fields.push_back(a.field);
@@ -356,8 +365,8 @@ namespace {
 
 // Where a config field is set for a stage: its grid axis, the stage entry,
 // the defaults; the stage's line otherwise.
-int FieldLine(const ExperimentStage& stage, const YAML::Node& stage_node, const YAML::Node& defaults,
-              const std::string& key) {
+int FieldLine(const ExperimentStage& stage, const YAML::Node& stage_node,
+              const YAML::Node& defaults, const std::string& key) {
   for (const auto& a : stage.grid)
     if (a.field == key) return a.line;
   if (int l = KeyLine(stage_node, key)) return l;
@@ -365,8 +374,8 @@ int FieldLine(const ExperimentStage& stage, const YAML::Node& stage_node, const 
   return stage.line;
 }
 
-void CheckNotBatchOwned(const YAML::Node& node, const std::string& source, const std::string& prefix,
-                        bool init_policy_allowed) {
+void CheckNotBatchOwned(const YAML::Node& node, const std::string& source,
+                        const std::string& prefix, bool init_policy_allowed) {
   if (!node || !node.IsMap()) return;
   const YAML::Node& n = node;
   if (prefix == "defaults" && n["name"])
@@ -403,7 +412,8 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
   const YAML::Node stages = top.Raw("stages");
   top.Finish();
 
-  if (!root["experiment"]) throw InputError(source, 1, "experiment", "required (the experiment's name)");
+  if (!root["experiment"])
+    throw InputError(source, 1, "experiment", "required (the experiment's name)");
   if (!IsSafeName(e.name))
     throw InputError(source, KeyLine(root, "experiment"), "experiment",
                      "'" + e.name + "' must be a folder name: letters, digits, '_', '-', '.'");
@@ -420,7 +430,8 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
       sweep_node ? ReadSeeds(sweep_node, source, "sweep_seeds") : std::vector<uint64_t>{};
 
   if (defaults && !defaults.IsMap())
-    throw InputError(source, LineOf(defaults), "defaults", "expected a mapping of TrainingConfig fields");
+    throw InputError(source, LineOf(defaults), "defaults",
+                     "expected a mapping of TrainingConfig fields");
   CheckConfigFields(defaults, source, "defaults");
   CheckNotBatchOwned(defaults, source, "defaults", true);
 
@@ -435,7 +446,8 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
     st.index = static_cast<int>(i);
     st.line = LineOf(sn);
     const std::string field = StageField(st);
-    if (!sn.IsMap()) throw InputError(source, st.line, field, "expected a mapping (name, fields, ...)");
+    if (!sn.IsMap())
+      throw InputError(source, st.line, field, "expected a mapping (name, fields, ...)");
     st.select = default_rule;
     YamlFields f(sn, source, field);
     f.Field("name", &st.name);
@@ -459,22 +471,25 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
     for (const auto& other : e.stages)
       if (other.name == st.name)
         throw InputError(source, KeyLine(sn, "name"), field + ".name",
-                         fmt::format("duplicate stage name '{}' (also stages[{}], line {})", st.name,
-                                     other.index, other.line));
+                         fmt::format("duplicate stage name '{}' (also stages[{}], line {})",
+                                     st.name, other.index, other.line));
     if (!st.select.IsValid(&err))
-      throw InputError(source, KeyLine(sn, "select"), field + ".select." + err.substr(0, err.find(':')),
+      throw InputError(source, KeyLine(sn, "select"),
+                       field + ".select." + err.substr(0, err.find(':')),
                        err.substr(err.find(':') + 2));
     CheckNotBatchOwned(sn, source, field, st.init_from.empty());
     if (sn["init_from"] && st.init_from.empty())
       throw InputError(source, KeyLine(sn, "init_from"), field + ".init_from", "must name a stage");
     if (sn["inherit_from"] && st.inherit_from.empty())
-      throw InputError(source, KeyLine(sn, "inherit_from"), field + ".inherit_from", "must name a stage");
+      throw InputError(source, KeyLine(sn, "inherit_from"), field + ".inherit_from",
+                       "must name a stage");
     if (sn["inherit_from"] && !sn["inherit"])
       throw InputError(source, KeyLine(sn, "inherit_from"), field + ".inherit_from",
                        "needs inherit: [the fields to copy from its winner]");
     if (st.inherit_from.empty()) st.inherit_from = st.init_from;
     if (sn["inherit"] && st.inherit_from.empty())
-      throw InputError(source, KeyLine(sn, "inherit"), field + ".inherit", "needs init_from or inherit_from");
+      throw InputError(source, KeyLine(sn, "inherit"), field + ".inherit",
+                       "needs init_from or inherit_from");
     if (!st.init_from.empty() && !sn["inherit"]) st.inherit = {"latent_dim", "low_level_bias"};
     for (const auto& h : st.inherit) {
       if (!IsConfigLeaf(h) || kBatchOwnedFields.count(h))
@@ -491,7 +506,8 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
     } else if (!default_seeds.empty()) {
       st.seeds = default_seeds;
     } else {
-      throw InputError(source, st.line, field + ".seeds", "no seeds: give seeds here or at the top level");
+      throw InputError(source, st.line, field + ".seeds",
+                       "no seeds: give seeds here or at the top level");
     }
     st.sweep_seeds = st_sweep ? ReadSeeds(st_sweep, source, field + ".sweep_seeds")
                               : (!default_sweep.empty() ? default_sweep : st.seeds);
@@ -508,12 +524,15 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
         axis.line = LineOf(it->first);
         const std::string afield = field + ".grid." + axis.field;
         if (!IsConfigLeaf(axis.field))
-          throw InputError(source, axis.line, afield,
-                           "not a TrainingConfig field (use dotted names such as ars.num_directions)");
+          throw InputError(
+              source, axis.line, afield,
+              "not a TrainingConfig field (use dotted names such as ars.num_directions)");
         if (kBatchOwnedFields.count(axis.field))
-          throw InputError(source, axis.line, afield, "set by hrl batch for every run; cannot be a grid axis");
+          throw InputError(source, axis.line, afield,
+                           "set by hrl batch for every run; cannot be a grid axis");
         if (std::find(st.inherit.begin(), st.inherit.end(), axis.field) != st.inherit.end())
-          throw InputError(source, axis.line, afield, "inherited from " + st.inherit_from + "; cannot be a grid axis");
+          throw InputError(source, axis.line, afield,
+                           "inherited from " + st.inherit_from + "; cannot be a grid axis");
         if (AtPath(sn, axis.field).IsDefined())
           throw InputError(source, axis.line, afield, "also set in the stage; drop one");
         const YAML::Node vals = it->second;
@@ -529,7 +548,8 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
           const YAML::Node& v = axis.values[j];
           const std::string vfield = fmt::format("{}[{}]", afield, j);
           if (!seen.insert(NodeText(v)).second)
-            throw InputError(source, LineOf(v), vfield, "value " + NodeText(v) + " is listed twice");
+            throw InputError(source, LineOf(v), vfield,
+                             "value " + NodeText(v) + " is listed twice");
           // The value's type, through the config's own reader.
           try {
             CheckConfigFields(DottedNode(axis.field, v), source, "");
@@ -564,10 +584,12 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
     return d->index;
   };
   for (int i = 0; i < n; ++i) {
-    if (!e.stages[i].init_from.empty()) init_dep[i] = find_stage(i, "init_from", e.stages[i].init_from);
+    if (!e.stages[i].init_from.empty())
+      init_dep[i] = find_stage(i, "init_from", e.stages[i].init_from);
     const YAML::Node& sn = stage_nodes[i];
     if (!e.stages[i].inherit_from.empty())
-      inherit_dep[i] = find_stage(i, sn["inherit_from"] ? "inherit_from" : "init_from", e.stages[i].inherit_from);
+      inherit_dep[i] = find_stage(i, sn["inherit_from"] ? "inherit_from" : "init_from",
+                                  e.stages[i].inherit_from);
   }
   auto deps = [&](int i) {
     std::vector<int> d;
@@ -585,13 +607,15 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
       for (int j : deps(i)) {
         if (mark[j] == 1) {
           std::string cycle;
-          for (size_t k = std::find(chain.begin(), chain.end(), j) - chain.begin(); k < chain.size(); ++k)
+          for (size_t k = std::find(chain.begin(), chain.end(), j) - chain.begin();
+               k < chain.size(); ++k)
             cycle += e.stages[chain[k]].name + " -> ";
           const int at = chain.back();
           const std::string key = init_dep[at] == j ? "init_from" : "inherit_from";
           const YAML::Node& at_node = stage_nodes[at];
           throw InputError(source, KeyLine(at_node, at_node[key] ? key : "init_from"),
-                           StageField(e.stages[at]) + "." + key, "dependency cycle: " + cycle + e.stages[j].name);
+                           StageField(e.stages[at]) + "." + key,
+                           "dependency cycle: " + cycle + e.stages[j].name);
         }
         if (mark[j] == 0) visit(j);
       }
@@ -623,12 +647,15 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
     // Pairs (low-level source setting, setting of this stage) that can occur.
     std::vector<std::pair<const StageSetting*, StageSetting>> pairs;
     if (inherit_dep[i] < 0) {
-      for (StageSetting& s : ExpandSettings(e, st, nullptr).settings) pairs.emplace_back(nullptr, std::move(s));
+      for (StageSetting& s : ExpandSettings(e, st, nullptr).settings)
+        pairs.emplace_back(nullptr, std::move(s));
     } else {
       for (const StageSetting& w : possible[inherit_dep[i]]) {
-        for (StageSetting& s : ExpandSettings(e, st, &w.config).settings) pairs.emplace_back(&w, std::move(s));
+        for (StageSetting& s : ExpandSettings(e, st, &w.config).settings)
+          pairs.emplace_back(&w, std::move(s));
         if (pairs.size() > 10000)
-          throw InputError(source, st.line, field, "more than 10000 possible settings; make the grids smaller");
+          throw InputError(source, st.line, field,
+                           "more than 10000 possible settings; make the grids smaller");
       }
     }
     if (init_dep[i] >= 0) {
@@ -643,15 +670,17 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
         if (a.method != b.method)
           why = fmt::format("method is {} here, {} there", a.method, b.method);
         else if (a.method == "latent" && a.latent_dim != b.latent_dim)
-          why = fmt::format("latent_dim is {} here, {} there (inherit it)", a.latent_dim, b.latent_dim);
+          why = fmt::format("latent_dim is {} here, {} there (inherit it)", a.latent_dim,
+                            b.latent_dim);
         else if (a.low_level_bias != b.low_level_bias)
           why = "low_level_bias differs (inherit it)";
         else if (a.sim.control_period_s != b.sim.control_period_s)
           why = "sim.control_period_s differs";
         if (!why.empty())
-          throw InputError(source, KeyLine(stage_nodes[i], "init_from"), field + ".init_from",
-                           fmt::format("the low level of {} (setting {}) cannot be reused by setting {}: {}", d.name,
-                                       w.id, s.id, why));
+          throw InputError(
+              source, KeyLine(stage_nodes[i], "init_from"), field + ".init_from",
+              fmt::format("the low level of {} (setting {}) cannot be reused by setting {}: {}",
+                          d.name, w.id, s.id, why));
       };
       for (const auto& [w, s] : pairs) {
         if (inherit_dep[i] == init_dep[i]) {
@@ -664,10 +693,11 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
       const std::vector<uint64_t> have = WinnerSeeds(d);
       for (uint64_t s : WinnerSeeds(st))
         if (std::find(have.begin(), have.end(), s) == have.end())
-          throw InputError(source, KeyLine(stage_nodes[i], "init_from"), field + ".init_from",
-                           fmt::format("seed {} has no run in {} (its seeds and sweep_seeds); each run starts "
-                                       "from the policy of the same seed",
-                                       s, d.name));
+          throw InputError(
+              source, KeyLine(stage_nodes[i], "init_from"), field + ".init_from",
+              fmt::format("seed {} has no run in {} (its seeds and sweep_seeds); each run starts "
+                          "from the policy of the same seed",
+                          s, d.name));
     }
     std::set<std::string> ids;
     for (auto& [w, s] : pairs)
@@ -676,9 +706,11 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
     if (possible[i].size() > 1 || st.grid.size() > 0)
       for (const auto& s : possible[i])
         if (s.config.ars.eval_episodes < 1)
-          throw InputError(source, st.grid_line ? st.grid_line : st.line, field + ".ars.eval_episodes",
-                           fmt::format("setting {}: selection by {} needs evaluations, but ars.eval_episodes is 0",
-                                       s.id, ToString(st.select.by)));
+          throw InputError(
+              source, st.grid_line ? st.grid_line : st.line, field + ".ars.eval_episodes",
+              fmt::format(
+                  "setting {}: selection by {} needs evaluations, but ars.eval_episodes is 0", s.id,
+                  ToString(st.select.by)));
     // Files the runs read.
     for (const auto& s : possible[i]) {
       const TrainingConfig& c = s.config;
@@ -691,13 +723,14 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
                            "path file: " + std::string(ie.what()));
         }
       }
-      if (st.init_from.empty() && !c.init_policy.empty() && !files_checked.count("policy:" + c.init_policy)) {
+      if (st.init_from.empty() && !c.init_policy.empty() &&
+          !files_checked.count("policy:" + c.init_policy)) {
         files_checked["policy:" + c.init_policy] = true;
         try {
           LoadLowLevel(c.init_policy);
         } catch (const InputError& ie) {
-          throw InputError(source, FieldLine(st, stage_nodes[i], defaults, "init_policy"), field + ".init_policy",
-                           "policy file: " + std::string(ie.what()));
+          throw InputError(source, FieldLine(st, stage_nodes[i], defaults, "init_policy"),
+                           field + ".init_policy", "policy file: " + std::string(ie.what()));
         }
       }
     }
@@ -705,6 +738,8 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
   return e;
 }
 
-Experiment LoadExperiment(const fs::path& file) { return ParseExperiment(ReadFileOrThrow(file), file.string()); }
+Experiment LoadExperiment(const fs::path& file) {
+  return ParseExperiment(ReadFileOrThrow(file), file.string());
+}
 
 }  // namespace hrlq

@@ -72,13 +72,16 @@ LearningCurve ParseLearningCurve(const std::string& text, const std::string& sou
         if (header[i] == "eval_progress") col_progress = static_cast<int>(i);
         if (header[i] == "eval_success") col_success = static_cast<int>(i);
       }
-      for (auto [name, col] : {std::pair{"env_steps", col_steps}, {"eval_return", col_return},
-                               {"eval_progress", col_progress}, {"eval_success", col_success}})
+      for (auto [name, col] : {std::pair{"env_steps", col_steps},
+                               {"eval_return", col_return},
+                               {"eval_progress", col_progress},
+                               {"eval_success", col_success}})
         if (col < 0) throw InputError(source, lineno, name, "missing column");
       continue;
     }
     if (cells.size() != header.size())
-      throw InputError(source, lineno, "", fmt::format("expected {} cells, found {}", header.size(), cells.size()));
+      throw InputError(source, lineno, "",
+                       fmt::format("expected {} cells, found {}", header.size(), cells.size()));
     auto number = [&](int col, bool nan_ok) {
       const std::string& s = cells[col];
       double v = 0;

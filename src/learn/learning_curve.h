@@ -22,9 +22,9 @@
 namespace hrlq {
 
 struct LearningCurve {
-  std::string source;              // the progress.csv, for messages
-  std::vector<double> env_steps;   // training env steps after each iteration, non-decreasing
-  std::vector<double> eval_return; // per iteration; NaN where none was run
+  std::string source;               // the progress.csv, for messages
+  std::vector<double> env_steps;    // training env steps after each iteration, non-decreasing
+  std::vector<double> eval_return;  // per iteration; NaN where none was run
   std::vector<double> eval_progress;
   std::vector<double> eval_success;  // fraction of evaluation episodes that reached the goal
 
@@ -60,7 +60,7 @@ double Quantile(std::vector<double> x, double q);
 struct CurvePoint {
   double env_steps = 0;
   double mean_eval_return = 0;
-  double se_eval_return = 0;     // NaN with one seed
+  double se_eval_return = 0;  // NaN with one seed
   double mean_eval_progress = 0;
   int n_seeds = 0;
 };

@@ -32,11 +32,12 @@ struct SeedScore {
 
 struct SettingScores {
   std::string setting_id;
-  int index = 0;  // grid expansion order
+  int index = 0;                                            // grid expansion order
   std::vector<std::pair<std::string, std::string>> values;  // grid axis -> value
-  std::vector<SeedScore> seeds;  // the sweep seeds, in order
+  std::vector<SeedScore> seeds;                             // the sweep seeds, in order
   // Filled by SelectSetting:
-  double mean = 0;  // mean score (steps_to_success: over the seeds that reached the goal); NaN if none
+  double mean =
+      0;  // mean score (steps_to_success: over the seeds that reached the goal); NaN if none
   int reached = 0;  // steps_to_success: seeds that reached the goal
   double mean_final_eval_return = 0;
   int rank = 0;  // 1 = the winner
