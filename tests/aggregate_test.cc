@@ -110,14 +110,14 @@ TEST(Aggregate, FilesWithNanAndInf) {
   std::vector<StageSummary> sums;
   for (const auto& r : runs) sums.push_back(SummariseStage(r));
   const std::string summary = SummaryCsv(sums);
-  EXPECT_THAT(summary, HasSubstr("path2,flat,flat_path2,N8_b4,2,0,inf,inf,inf,inf,inf,2,1,1\n"));
+  EXPECT_THAT(summary, HasSubstr("path2,flat,flat_path2,N8_b4,2,0,2,inf,inf,inf,inf,inf,2,1,1\n"));
   EXPECT_THAT(summary,
-              HasSubstr("path2,latent,latent_path2,N8_b4,1,1,200,200,200,200,200,3,NaN,1\n"));
+              HasSubstr("path2,latent,latent_path2,N8_b4,1,1,0,200,200,200,200,200,3,NaN,1\n"));
   StageRuns pre = Runs("expert_pretrain", "expert", {Seed(100, 1)});
   pre.group = "expert_pretrain";
   pre.has_goal = false;
   EXPECT_THAT(SummaryCsv({SummariseStage(pre)}),
-              HasSubstr("expert_pretrain,expert,expert_pretrain,N8_b4,1,NaN,NaN,"));
+              HasSubstr("expert_pretrain,expert,expert_pretrain,N8_b4,1,NaN,NaN,NaN,"));
   EXPECT_THAT(RatiosCsv(LatentStepsRatios(sums)),
               HasSubstr("path2,latent_path2,flat_path2,flat,0,0,0,1,1,0,2\n"));
 

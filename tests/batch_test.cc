@@ -180,8 +180,8 @@ TEST_F(Batch, RunsSweepThenWinnerThenDependentStage) {
   EXPECT_THAT(Read("curves_path2.csv"), HasSubstr("latent,p2,601,4.353333333333333,"));
   const std::string summary = Read("summary.csv");
   EXPECT_THAT(summary, HasSubstr("path1,latent,p1," + kHi +
-                                 ",3,3,402,"));  // success from iteration 2: 400 + seed
-  EXPECT_THAT(summary, HasSubstr("path2,latent,p2," + kP2 + ",3,3,"));
+                                 ",3,3,0,402,"));  // success from iteration 2: 400 + seed
+  EXPECT_THAT(summary, HasSubstr("path2,latent,p2," + kP2 + ",3,3,0,"));
   EXPECT_THAT(printed_, testing::Contains(HasSubstr("[batch 8/8] done p2/" + kP2 + "/seed3")));
   EXPECT_THAT(printed_, testing::Contains(HasSubstr("[batch] selection p1: " + kHi +
                                                     " is best by final_eval_return")));

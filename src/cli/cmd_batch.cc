@@ -52,7 +52,7 @@ void RegisterBatch(CLI::App& app) {
       o.dry_run = a->dry_run;
       o.aggregate_only = a->aggregate_only;
       o.results_dir = a->results;
-      o.is_root = mpi.IsRoot();
+      o.is_root = executor->IsRoot();
 #if defined(HRLQ_HAVE_MPI)
       if (mpi.size() > 1)
         o.share_from_root = [](int64_t v) {

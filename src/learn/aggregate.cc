@@ -126,13 +126,15 @@ std::string CurvesCsv(const std::vector<StageRuns>& runs) {
 
 std::string SummaryCsv(const std::vector<StageSummary>& summaries) {
   std::string s =
-      "path,method,stage,setting,n_seeds,n_reached_goal,steps_to_goal_median,steps_to_goal_q1,"
+      "path,method,stage,setting,n_seeds,n_reached_goal,n_never_reached_goal,steps_to_goal_median,"
+      "steps_to_goal_q1,"
       "steps_to_goal_q3,steps_to_goal_min,steps_to_goal_max,final_eval_return_mean,final_eval_"
       "return_se,"
       "final_eval_progress_mean\n";
   for (const auto& x : summaries)
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", x.group, x.method, x.stage,
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", x.group, x.method, x.stage,
                      x.setting, x.n_seeds, x.has_goal ? std::to_string(x.n_reached) : "NaN",
+                     x.has_goal ? std::to_string(x.n_seeds - x.n_reached) : "NaN",
                      CsvNumber(x.steps_median), CsvNumber(x.steps_q1), CsvNumber(x.steps_q3),
                      CsvNumber(x.steps_min), CsvNumber(x.steps_max),
                      CsvNumber(x.final_eval_return_mean), CsvNumber(x.final_eval_return_se),
