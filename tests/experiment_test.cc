@@ -231,6 +231,10 @@ TEST(Experiment, MalformedFilesGiveOneLineNamingFileLineAndField) {
        "exp.yaml:7: stages[1].init_policy: a flat policy has no low level to transfer"},
       {"repeated field", head + flat + "    method: latent\n",
        "exp.yaml:7: stages[0].method: repeated field (first on line 5)"},
+      {"init_from over a default init_policy",
+       top + "defaults: {init_policy: p.json}\nstages:\n" + flat +
+           "  - name: b\n    method: latent\n    path: " + kPath1 + "\n    init_from: flat\n",
+       "exp.yaml:11: stages[1].init_from: would replace defaults.init_policy (line 3)"},
       {"self dependency",
        head + "  - name: a\n    method: latent\n    path: " + kPath1 + "\n    init_from: a\n",
        "exp.yaml:7: stages[0].init_from: dependency cycle: a -> a"},

@@ -478,6 +478,11 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
                        field + ".select." + err.substr(0, err.find(':')),
                        err.substr(err.find(':') + 2));
     CheckNotBatchOwned(sn, source, field, st.init_from.empty());
+    if (!st.init_from.empty() && defaults && defaults.IsMap() && defaults["init_policy"])
+      throw InputError(
+          source, KeyLine(sn, "init_from"), field + ".init_from",
+          fmt::format("would replace defaults.init_policy (line {}); give one or the other",
+                      KeyLine(defaults, "init_policy")));
     if (sn["init_from"] && st.init_from.empty())
       throw InputError(source, KeyLine(sn, "init_from"), field + ".init_from", "must name a stage");
     if (sn["inherit_from"] && st.inherit_from.empty())
