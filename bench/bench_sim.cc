@@ -3,8 +3,10 @@
 //                    threads: the real-time factor (per core with 1 thread)
 //   physics_steps_per_s, control_steps_per_s
 // Benchmarks:
-//   BareWorld/<preset>    World::Step only, holding the standing pose with a
-//                         two-line joint PD (no motor model, sensors or task)
+//   BareWorld/<preset>    World::Step only: the same sine gait and episodes as
+//                         Environment, tracked by a two-line joint PD (no motor
+//                         model, sensors, latency or task), so that the two
+//                         differ only by what the environment adds
 //   Environment/<preset>  MinitaurSim (DC motor model at every physics step,
 //                         sensor history with latency) plus the task's per-step
 //                         work (centre of mass, fall check), driving the sine
@@ -25,14 +27,26 @@ void BareWorld(benchmark::State& state) {
   const SimOptions o = SimOptions::Preset(kPresets[state.range(0)]);
   auto model = RobotModel::Create(o.model);
   World w(model, o.physics);
-  Vec8 target;
-  for (int k = 0; k < 8; ++k) target[k] = MinitaurLayout::kMotorDirection[k] * MinitaurLayout::kResetMotorAngle;
-  int64_t steps = 0;
+  SineGaitOptions g;
+  Vec8 dir;
+  for (int k = 0; k < 8; ++k) dir[k] = MinitaurLayout::kMotorDirection[k];
+  const int substeps = o.substeps();
+  const int64_t settle = std::lround(o.settle_s / o.physics.time_step_s);
+  const int64_t episode = settle + std::lround(5.0 / o.physics.time_step_s);
+  int64_t steps = 0, in_episode = 0;
+  Vec8 target = dir * MinitaurLayout::kResetMotorAngle;
   for (auto _ : state) {
+    if (in_episode == episode) {
+      w.SetResetPose();
+      in_episode = 0;
+    }
+    if (in_episode >= settle && (in_episode - settle) % substeps == 0)
+      target = dir.cwiseProduct(SineGaitCommand(g, (in_episode - settle) * o.physics.time_step_s));
     const Vec8 q = w.MotorJointAngles(), qd = w.MotorJointVelocities();
     w.SetMotorTorques((20.0 * (target - q) - 0.3 * qd).cwiseMax(-3.5).cwiseMin(3.5));
     w.Step();
     ++steps;
+    ++in_episode;
   }
   state.counters["physics_steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
   state.counters["sim_s_per_s"] =

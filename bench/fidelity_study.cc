@@ -226,7 +226,10 @@ int main(int argc, char** argv) {
     pos /= n;
     head /= n;
     gmean /= n;
-    const bool pass = h_err <= 5 && s.stand_drift <= 0.01 && pos <= 5 && head <= 5 && !fell;
+    // Loop closure against the lower leg's 0.2 m: mean gap <= 0.5 % (1 mm),
+    // largest gap <= 5 % (10 mm).
+    const bool pass = h_err <= 5 && s.stand_drift <= 0.01 && pos <= 5 && head <= 5 && !fell && gmean <= 0.001 &&
+                      gmax <= 0.010;
     table += fmt::format("| {} | {:.1f} | {:.2f} | {:.1f} | {:.2f} | {:.1f} | {:.1f} | {:.2f} / {:.2f} | {} | {} |\n", name, rtf,
                          h_err, 1e3 * s.stand_drift, 1e3 * s.stand_gap, pos, head, 1e3 * gmean, 1e3 * gmax, fell ? "yes" : "no",
                          is_ref ? "reference" : (pass ? "yes" : "no"));

@@ -8,7 +8,8 @@ void VisitSimOptions(YamlFields& f, SimOptions* o) {
     m.Enum("inertia", &o->model.inertia,
            {{"collision_shapes", InertiaSource::kCollisionShapes}, {"file", InertiaSource::kFile}});
     m.Enum("ground_contact", &o->model.ground_contact,
-           {{"all", GroundContact::kAll}, {"lower_legs", GroundContact::kLowerLegs}});
+           {{"all", GroundContact::kAll}, {"legs_and_body", GroundContact::kLegsAndBody},
+            {"lower_legs", GroundContact::kLowerLegs}});
     m.Field("urdf_file", &o->model.urdf_file);
   });
   f.Section("physics", [&](YamlFields& p) {

@@ -52,7 +52,7 @@ void MinitaurSim::Step(const Vec8& motor_commands) {
 
 void MinitaurSim::PhysicsStep(const Vec8& cmd) {
   const Sample pd = Delayed(options_.sensors.pd_latency_s);
-  const Vec8 qdot_true = TrueMotorVelocities();
+  const Vec8& qdot_true = history_[head_].qdot;  // the newest sample is now
   const Vec8 dir = Direction();
   Vec8 joint_torque;
   for (int k = 0; k < 8; ++k) {

@@ -207,8 +207,9 @@ std::shared_ptr<const RobotModel> RobotModel::FromDescription(RobotDescription d
     ModelBody& b = m->bodies_[g];
     bool is_lower_leg = false;
     for (int k : m->knee_bodies_) is_lower_leg |= (k == static_cast<int>(g));
-    b.touches_ground = !b.shapes.empty() &&
-                       (options.ground_contact == GroundContact::kAll || is_lower_leg);
+    const bool allowed = options.ground_contact == GroundContact::kAll || is_lower_leg ||
+                         (options.ground_contact == GroundContact::kLegsAndBody && g == 0);
+    b.touches_ground = !b.shapes.empty() && allowed;
   }
   m->description_ = std::move(d);
   return m;

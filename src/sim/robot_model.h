@@ -18,8 +18,10 @@ using Vec8 = Eigen::Matrix<double, 8, 1>;
 
 // Which bodies may touch the ground (the "contact pairs" lever).
 enum class GroundContact {
-  kAll,        // every body with a collision shape
-  kLowerLegs,  // only the 8 lower legs (the feet); body and motors pass through
+  kAll,          // every body with a collision shape (as pybullet)
+  kLegsAndBody,  // the lower legs and the base; the motor housings (which
+                 // only reach the ground after the body) pass through it
+  kLowerLegs,    // only the 8 lower legs (the feet)
 };
 
 struct ModelOptions {
@@ -28,7 +30,9 @@ struct ModelOptions {
   // algorithm; merging takes the Minitaur from 26 links to 16.
   bool merge_fixed_links = true;
   InertiaSource inertia = InertiaSource::kCollisionShapes;
-  GroundContact ground_contact = GroundContact::kAll;
+  // Every body near the ground costs a narrow-phase test per physics step
+  // against the (infinite) ground plane, contact or not.
+  GroundContact ground_contact = GroundContact::kLegsAndBody;
   std::string urdf_file;  // empty: the description compiled into the program
 
   bool IsValid(std::string* error) const;

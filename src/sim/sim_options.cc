@@ -108,6 +108,7 @@ SimOptions SimOptions::Preset(const std::string& name) {
     o.physics.friction_anchors = false;
     o.physics.planar_loops = false;
     o.model.merge_fixed_links = false;
+    o.model.ground_contact = GroundContact::kAll;
     return o;
   }
   if (name == "pybullet") {
@@ -117,6 +118,7 @@ SimOptions SimOptions::Preset(const std::string& name) {
     o.physics.friction_anchors = false;
     o.physics.planar_loops = false;
     o.model.merge_fixed_links = false;
+    o.model.ground_contact = GroundContact::kAll;
     o.control_period_s = 0.010;
     o.motor.kd = 0.02;
     o.sensors.pd_latency_s = 0;
