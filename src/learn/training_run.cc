@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -18,6 +19,7 @@
 #include "hrlq/version.h"
 #include "io/sim_config.h"
 #include "learn/ars_checkpoint.h"
+#include "learn/learning_curve.h"
 #include "learn/locomotion_problem.h"
 #include "task/path_io.h"
 
@@ -240,11 +242,11 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
     outcome.status = RunStatus::kAlreadyFinished;
     outcome.iterations = info.iterations;
     if (fs::exists(progress_csv)) {
-      const CsvTable t = ReadNumericCsv(progress_csv);
-      if (!t.rows.empty()) {
-        outcome.env_steps = static_cast<int64_t>(t.rows.back()[t.Column("env_steps")]);
-        outcome.final_eval_return = t.rows.back()[t.Column("eval_return")];
-        outcome.final_eval_progress = t.rows.back()[t.Column("eval_progress")];
+      const LearningCurve c = ReadLearningCurve(progress_csv);  // accepts NaN evaluations
+      if (!c.empty()) {
+        outcome.env_steps = static_cast<int64_t>(c.env_steps.back());
+        outcome.final_eval_return = c.eval_return.back();
+        outcome.final_eval_progress = c.eval_progress.back();
       }
     }
     print(fmt::format("[{}] already finished ({} iterations)", label, info.iterations));
@@ -304,10 +306,17 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
       std::ostringstream ss;
       CsvWriter w(ss, header);
       if (resumed && fs::exists(progress_csv)) {
-        const CsvTable old = ReadNumericCsv(progress_csv, {"iteration"});
-        const size_t it = old.Column("iteration");
-        for (const auto& row : old.rows)
-          if (row[it] <= static_cast<double>(state.iteration) && row.size() == header.size()) w.Row(row);
+        // Rows are kept as text (evaluation cells may be "nan"): those whose
+        // iteration (first cell) is within the checkpoint.
+        std::istringstream in(ReadFileOrThrow(progress_csv));
+        std::string line;
+        std::getline(in, line);  // header
+        while (std::getline(in, line)) {
+          const std::string first = line.substr(0, line.find(','));
+          int64_t it = 0;
+          const auto [ptr, ec] = std::from_chars(first.data(), first.data() + first.size(), it);
+          if (ec == std::errc() && ptr == first.data() + first.size() && it <= state.iteration) ss << line << '\n';
+        }
       }
       kept = ss.str();
     }

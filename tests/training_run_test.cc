@@ -1,0 +1,176 @@
+#include "learn/training_run.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <fstream>
+#include <cstring>
+#include <thread>
+
+#include "cli_fixture.h"
+#include "control/policy_io.h"
+#include "core/random.h"
+#include "learn/learning_curve.h"
+
+namespace hrlq {
+namespace {
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using TrainingRun = hrlq::testing::CliTest;
+
+TrainingConfig Tiny(const std::string& method) {
+  TrainingConfig c;
+  c.name = "tiny_" + method;
+  c.method = method;
+  c.latent_dim = 2;
+  c.path = std::string(HRLQ_SOURCE_DIR) + "/paths/path1.yaml";
+  c.episode_time_limit_s = 0.3;
+  c.ars.num_directions = 3;
+  c.ars.top_directions = 2;
+  c.ars.seed = 11;
+  c.max_iterations = 3;
+  c.checkpoint_every = 1;
+  return c;
+}
+
+// progress.csv without its wall-clock column.
+std::string Deterministic(const fs::path& progress) {
+  std::ifstream file(progress);
+  std::stringstream text;
+  text << file.rdbuf();
+  std::istringstream in(text.str());
+  std::string out, line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    cells.erase(cells.begin() + 4);  // wall_s
+    for (const auto& c : cells) out += c + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+TEST_F(TrainingRun, OneAndTwoThreadsGiveTheSameCurveAndPolicy) {
+  const TrainingConfig c = Tiny("latent");
+  ThreadExecutor one(1), two(2);
+  RunOptions q;
+  q.quiet = true;
+  RunTraining(c, dir_ / "one", one, q);
+  RunTraining(c, dir_ / "two", two, q);
+  EXPECT_EQ(Deterministic(dir_ / "one/progress.csv"), Deterministic(dir_ / "two/progress.csv"));
+  EXPECT_EQ(Read(dir_ / "one/policy.json"), Read(dir_ / "two/policy.json"));
+  EXPECT_EQ(Read(dir_ / "one/eval_trajectory.csv"), Read(dir_ / "two/eval_trajectory.csv"));
+  // Something was learnt: the policy moved away from zero.
+  EXPECT_GT(LoadPolicy(dir_ / "one/policy.json").GetParameters().norm(), 0.0);
+}
+
+TEST_F(TrainingRun, TransferLeavesTheLowLevelUntouchedBitForBit) {
+  // A low level with random weights and statistics, as if trained on path 1.
+  PolicySpec spec;
+  spec.method = PolicyMethod::kLatent;
+  spec.latent_dim = 2;
+  HierarchicalPolicy source(spec);
+  Eigen::VectorXd params = source.GetParameters();
+  Rng rng(5);
+  for (int i = 0; i < params.size(); ++i) params[i] = 0.1 * rng.Normal();
+  source.SetParameters(params);
+  ObsNormalisation norm = source.normalisation();
+  for (int i = 0; i < norm.mean.size(); ++i) {
+    norm.mean[i] = rng.Normal();
+    norm.std[i] = 0.5 + rng.Uniform();
+  }
+  source.SetNormalisation(norm, 1234);
+  SavePolicy(source, dir_ / "source.json");
+
+  TrainingConfig c = Tiny("latent");
+  c.init_policy = (dir_ / "source.json").string();
+  c.freeze = {"low_level"};
+  ThreadExecutor exec(2);
+  RunOptions q;
+  q.quiet = true;
+  RunTraining(c, dir_ / "transfer", exec, q);
+  const HierarchicalPolicy after = LoadPolicy(dir_ / "transfer/policy.json");
+  const PolicyLevel& a = after.low_level();
+  const PolicyLevel& b = source.low_level();
+  ASSERT_EQ(a.linear.weights().size(), b.linear.weights().size());
+  EXPECT_EQ(std::memcmp(a.linear.weights().data(), b.linear.weights().data(),
+                        sizeof(double) * static_cast<size_t>(b.linear.weights().size())),
+            0);
+  EXPECT_EQ(std::memcmp(a.obs_mean.data(), b.obs_mean.data(), sizeof(double) * b.obs_mean.size()), 0);
+  EXPECT_EQ(std::memcmp(a.obs_std.data(), b.obs_std.data(), sizeof(double) * b.obs_std.size()), 0);
+  // The high level did train.
+  EXPECT_GT(after.high_level().linear.weights().norm(), 0.0);
+}
+
+TEST_F(TrainingRun, AnotherConfigInTheSameFolderIsRefused) {
+  ThreadExecutor exec(1);
+  RunOptions q;
+  q.quiet = true;
+  RunTraining(Tiny("flat"), dir_ / "run", exec, q);
+  TrainingConfig other = Tiny("flat");
+  other.ars.step_size = 0.05;
+  try {
+    RunTraining(other, dir_ / "run", exec, q);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr("manifest.json"));
+    EXPECT_THAT(std::string(e.what()), HasSubstr("another config"));
+  }
+}
+
+// Kill `hrl train` (SIGKILL) after it has checkpointed, run it again, and
+// compare with an uninterrupted run.
+TEST_F(TrainingRun, ResumeAfterAKillGivesTheSameResult) {
+  const std::string cfg = Write("c.yaml", "name: killed\nmethod: latent\nlatent_dim: 2\npath: " +
+                                              Source("paths/path1.yaml") +
+                                              "\nepisode_time_limit_s: 0.5\nars: {num_directions: 3, "
+                                              "top_directions: 2, seed: 4}\nmax_iterations: 8\ncheckpoint_every: 2\n");
+  ASSERT_EQ(Hrl("train " + cfg + " --out " + Path("full") + " --threads 1 --quiet").status, 0);
+  const std::string cmd = "sh -c 'echo $$ > " + Path("pid") + "; exec \"" + HRLQ_HRL_BINARY + "\" train " + cfg +
+                          " --out " + Path("killed") + " --threads 1 --quiet' &";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  // Wait for a checkpoint past the first iterations, then kill.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  bool checkpointed = false;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (fs::exists(Path("killed/checkpoint.json")) && fs::exists(Path("killed/progress.csv")) &&
+        Lines(Read(Path("killed/progress.csv"))) >= 4) {
+      checkpointed = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(checkpointed);
+  const int pid = std::stoi(Read(Path("pid")));
+  ::kill(pid, SIGKILL);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_THAT(Read(Path("killed/manifest.json")), HasSubstr("\"status\": \"running\""));
+  const auto r = Hrl("train " + cfg + " --out " + Path("killed") + " --threads 1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("resuming at iteration"));
+  EXPECT_EQ(Deterministic(Path("full/progress.csv")), Deterministic(Path("killed/progress.csv")));
+  EXPECT_EQ(Read(Path("full/policy.json")), Read(Path("killed/policy.json")));
+  EXPECT_EQ(Read(Path("full/checkpoint.json")), Read(Path("killed/checkpoint.json")));
+}
+
+TEST_F(TrainingRun, ExpertPretrainingRuns) {
+  TrainingConfig c = Tiny("expert");
+  c.task = "expert_pretrain";
+  c.path.clear();
+  c.expert.episode_steps = 60;
+  ThreadExecutor exec(2);
+  RunOptions q;
+  q.quiet = true;
+  const RunOutcome o = RunTraining(c, dir_ / "pre", exec, q);
+  EXPECT_EQ(o.iterations, 3);
+  EXPECT_EQ(o.env_steps, 3 * 6 * 60);  // 2N episodes of 60 steps per iteration (no falls)
+  EXPECT_FALSE(fs::exists(dir_ / "pre/eval_trajectory.csv"));
+  const HierarchicalPolicy p = LoadPolicy(dir_ / "pre/policy.json");
+  EXPECT_EQ(p.method(), PolicyMethod::kExpert);
+}
+
+}  // namespace
+}  // namespace hrlq
