@@ -13,12 +13,11 @@
 # Plan only:                      hrl batch bench/paper.yaml --dry-run
 # Format: bench/EXPERIMENTS.md.
 #
-# BUDGETS ARE PLACEHOLDERS, marked "BUDGET" below: the number of training
-# env steps each run gets. Set them before a real reproduction (hrl batch
-# --dry-run prints the number of runs; a run's cost is about its budget in
-# env steps divided by the simulator's steps per second). Changing a budget
-# changes the runs' configs: finished runs of another budget are refused,
-# not mixed in (use another results_dir).
+# Budgets (training env steps per run, marked BUDGET) are sized for a
+# 2-core machine: about 43 M env steps in all, about 2 hours at ~6,500 env
+# steps per second (bench/README.md records the wall time). Changing a budget
+# changes the runs' configs: finished runs of another budget are refused, not
+# mixed in (use another results_dir).
 experiment: paper
 description: flat vs expert vs latent HRL on path 1, then transfer to path 2
 seeds: [1, 2, 3, 4, 5]      # the 5 statistical runs of the figures
@@ -26,13 +25,13 @@ sweep_seeds: [1, 2]         # hyper-parameters are compared on these
 select: {by: final_eval_return, last_evals: 5}   # mean of the last 5 evaluations
 defaults:
   max_iterations: 0           # no iteration limit: the budget is in env steps
-  max_env_steps: 10000000     # BUDGET: path-1 runs
+  max_env_steps: 1000000      # BUDGET: path-1 runs
   checkpoint_every: 10
   ars:
     version: V2
-    num_directions: 16
-    top_directions: 8
-    step_size: 0.02
+    num_directions: 8
+    top_directions: 4
+    step_size: 0.015
     noise_std: 0.03
     eval_episodes: 1
 stages:
@@ -41,14 +40,13 @@ stages:
   - name: expert_pretrain
     method: expert
     task: expert_pretrain
-    max_env_steps: 5000000    # BUDGET: expert low-level pre-training
+    max_env_steps: 600000     # BUDGET: expert low-level pre-training
   # ---- path 1: every method from scratch (the expert's high level only) ----
   - name: flat_path1
     method: flat
     path: paths/path1.yaml
     grid:
       ars.num_directions: [8, 16]
-      ars.top_directions: [4, 8]
   - name: expert_path1
     method: expert
     path: paths/path1.yaml
@@ -56,25 +54,23 @@ stages:
     freeze: [low_level]
     grid:
       ars.num_directions: [8, 16]
-      ars.top_directions: [4, 8]
   - name: latent_path1
     method: latent
     path: paths/path1.yaml
     grid:
       ars.num_directions: [8, 16]
-      ars.top_directions: [4, 8]
-      latent_dim: [2, 4, 8]
+      latent_dim: [2, 4]
   # ---- path 2: transfer of the low levels; path-1 hyper-parameters ----
   - name: flat_path2
     method: flat
     path: paths/path2.yaml
-    max_env_steps: 5000000    # BUDGET: path-2 runs
+    max_env_steps: 1000000    # BUDGET: path-2 runs
     inherit_from: flat_path1
     inherit: [ars.num_directions, ars.top_directions]
   - name: expert_path2
     method: expert
     path: paths/path2.yaml
-    max_env_steps: 5000000    # BUDGET: path-2 runs
+    max_env_steps: 1000000    # BUDGET: path-2 runs
     init_from: expert_pretrain
     freeze: [low_level]
     inherit_from: expert_path1
@@ -82,7 +78,7 @@ stages:
   - name: latent_path2
     method: latent
     path: paths/path2.yaml
-    max_env_steps: 5000000    # BUDGET: path-2 runs
+    max_env_steps: 1000000    # BUDGET: path-2 runs
     init_from: latent_path1
     freeze: [low_level]
     inherit: [latent_dim, low_level_bias, ars.num_directions, ars.top_directions]
