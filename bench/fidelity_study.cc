@@ -183,16 +183,24 @@ int main(int argc, char** argv) {
     o.physics.loop_erp = erp;
     cands.push_back({fmt::format("{:g} ms, {} it, loop erp {:g}", dt * 1e3, it, erp), o});
   };
-  add(0.001, 20, 0.2);
-  const std::vector<int> iters = quick ? std::vector<int>{15, 30} : std::vector<int>{10, 15, 20, 30};
-  for (double dt : {0.002, 0.003})
-    for (int it : iters)
-      for (double erp : {0.2, 0.5}) add(dt, it, erp);
-  for (int it : {30, 60}) add(0.006, it, 0.5);
+  if (quick) {
+    // The neighbourhood of the defaults (2 ms, 20 it).
+    for (int it : {15, 20, 30}) add(0.002, it, 0.2);
+    for (int it : {20, 30}) add(0.003, it, 0.2);
+  } else {
+    add(0.001, 20, 0.2);
+    for (double dt : {0.002, 0.003})
+      for (int it : {10, 15, 20, 30})
+        for (double erp : {0.2, 0.5}) add(dt, it, erp);
+    for (int it : {30, 60}) add(0.006, it, 0.5);
+  }
   {
     SimOptions o;
     o.model.ground_contact = GroundContact::kLowerLegs;
     cands.push_back({"defaults, feet-only ground contact", o});
+    SimOptions a;
+    a.model.ground_contact = GroundContact::kAll;
+    cands.push_back({"defaults, every body touches the ground", a});
     SimOptions r;
     r.physics.soft_contact = false;
     cands.push_back({"defaults, rigid contact", r});
@@ -233,7 +241,7 @@ int main(int argc, char** argv) {
     table += fmt::format("| {} | {:.1f} | {:.2f} | {:.1f} | {:.2f} | {:.1f} | {:.1f} | {:.2f} / {:.2f} | {} | {} |\n", name, rtf,
                          h_err, 1e3 * s.stand_drift, 1e3 * s.stand_gap, pos, head, 1e3 * gmean, 1e3 * gmax, fell ? "yes" : "no",
                          is_ref ? "reference" : (pass ? "yes" : "no"));
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", name, rtf, h_err, 1e3 * s.stand_drift,
+    out += fmt::format("\"{}\",{},{},{},{},{},{},{},{},{},{}\n", name, rtf, h_err, 1e3 * s.stand_drift,
                        1e3 * s.stand_gap, pos, head, 1e3 * gmean, 1e3 * gmax, fell ? 1 : 0, pass ? 1 : 0);
     fmt::print("  {:<42} RTF {:6.1f}  pos err {:5.1f}%  heading err {:5.1f}%  height err {:.2f}%  drift {:.1f} mm  gap {:.2f} mm  {}\n",
                name, rtf, pos, head, h_err, 1e3 * s.stand_drift, 1e3 * gmax, is_ref ? "" : (pass ? "PASS" : "fail"));
