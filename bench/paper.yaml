@@ -40,7 +40,7 @@ stages:
   - name: expert_pretrain
     method: expert
     task: expert_pretrain
-    max_env_steps: 600000     # BUDGET: expert low-level pre-training
+    max_env_steps: 1000000    # BUDGET: expert low-level pre-training
   # ---- path 1: every method from scratch (the expert's high level only) ----
   - name: flat_path1
     method: flat

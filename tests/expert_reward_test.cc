@@ -74,6 +74,14 @@ TEST(ExpertReward, StraightForwardIsRewardedAlongTheHeadingAndCapped) {
   EXPECT_NEAR(q.Step(0.002, 0.002, M_PI / 2).r_fw, 0.0, 1e-15);
 }
 
+// Options with a maximum turning rate of 1 rad/s, so that a yaw rate in rad/s
+// reads directly as the steering angle theta.
+ExpertRewardOptions UnitRate() {
+  ExpertRewardOptions o;
+  o.max_turn_rate_radps = 1.0;
+  return o;
+}
+
 // Turn at a constant yaw rate for `steps` steps and return the last terms.
 ExpertRewardTerms Turn(ExpertSteeringReward& r, double yaw_rate, int steps, double* yaw) {
   ExpertRewardTerms t;
@@ -87,7 +95,7 @@ ExpertRewardTerms Turn(ExpertSteeringReward& r, double yaw_rate, int steps, doub
 TEST(ExpertReward, SteeringIsCappedByTheCommandAndMirroredForLeft) {
   // Turning right (yaw decreasing) at half the maximum rate: theta = +0.5.
   for (double l : {0.3, 0.8, -0.5, 0.0}) {
-    ExpertSteeringReward r(ExpertRewardOptions{}, l);
+    ExpertSteeringReward r(UnitRate(), l);
     r.Reset(0, 0, 0);
     double yaw = 0;
     const ExpertRewardTerms t = Turn(r, -0.5, 60, &yaw);
@@ -97,7 +105,7 @@ TEST(ExpertReward, SteeringIsCappedByTheCommandAndMirroredForLeft) {
   }
   // Turning left at the same rate mirrors it.
   for (double l : {-0.3, -0.8, 0.5}) {
-    ExpertSteeringReward r(ExpertRewardOptions{}, l);
+    ExpertSteeringReward r(UnitRate(), l);
     r.Reset(0, 0, 0);
     double yaw = 0;
     const ExpertRewardTerms t = Turn(r, 0.5, 60, &yaw);
@@ -108,7 +116,7 @@ TEST(ExpertReward, SteeringIsCappedByTheCommandAndMirroredForLeft) {
 }
 
 TEST(ExpertReward, SteeringIsAveragedOverTheWindowAndClipped) {
-  ExpertSteeringReward r(ExpertRewardOptions{}, 1.0);
+  ExpertSteeringReward r(UnitRate(), 1.0);
   r.Reset(0, 0, 0);
   double yaw = 0;
   EXPECT_NEAR(Turn(r, -0.8, 100, &yaw).steering, 0.8, 1e-9);
@@ -125,7 +133,7 @@ TEST(ExpertReward, SteeringIsAveragedOverTheWindowAndClipped) {
 }
 
 TEST(ExpertReward, YawWrapAroundIsNotATurn) {
-  ExpertSteeringReward r(ExpertRewardOptions{}, 0.5);
+  ExpertSteeringReward r(UnitRate(), 0.5);
   const double start = M_PI - 0.001;
   r.Reset(0, 0, start);
   double yaw = start;

@@ -31,16 +31,21 @@ namespace hrlq {
 
 struct ExpertRewardOptions {
   // Weight of the forward term. With the defaults the capped forward term is
-  // worth alpha * forward_cap_m = 0.6 per step, comparable to the steering
-  // term's maximum of |l|: larger favours speed over turning.
-  double alpha = 200.0;
+  // worth alpha * forward_cap_m = 0.24 per step against the steering term's
+  // maximum of |l|: larger favours speed over turning. Tuned by pre-training
+  // 0.8 M env steps (bench/README.md): at alpha = 200 (forward worth 0.6) the
+  // low level learnt to walk but hardly to steer; at 30 it turned but barely
+  // walked; at 80 it turns left and right on command.
+  double alpha = 80.0;
   // Cap on the forward displacement per step, m (0.003 m per 6 ms = 0.5 m/s,
   // above the default gait's 0.35 m/s), so that speed cannot buy everything.
   double forward_cap_m = 0.003;
   // Averaging window of the steering angle, low-level steps (paper: 50).
   int window_steps = 50;
   // Yaw rate that counts as full steering (theta = +-1), rad/s.
-  double max_turn_rate_radps = 1.0;
+  // 0.6 rad/s: a radius of about 0.6 m at the default trot's 0.35 m/s, about
+  // the tightest turn a linear PMTG policy reaches.
+  double max_turn_rate_radps = 0.6;
   // Low-level control period, s (for the yaw rate).
   double control_period_s = 0.006;
   // Length of a pre-training episode, low-level steps (6 s at 6 ms).
