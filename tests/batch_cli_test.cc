@@ -23,17 +23,7 @@ class BatchCli : public hrlq::testing::CliTest {
  protected:
   // Runs hrl from the repository root: the shipped experiments' paths are
   // relative to it.
-  HrlRun HrlAtRoot(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = std::string("cd '") + HRLQ_SOURCE_DIR + "' && '" + HRLQ_HRL_BINARY +
-                            "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
-    const int raw = std::system(cmd.c_str());
-    HrlRun r;
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = Read(out);
-    r.err = Read(err);
-    return r;
-  }
+  HrlRun HrlAtRoot(const std::string& args) const { return Hrl(args, HRLQ_SOURCE_DIR); }
   std::string Results() const { return Path("results"); }
 };
 

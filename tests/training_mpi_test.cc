@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "learn/executor.h"
+#include "progress_csv.h"
 #include "learn/training_run.h"
 
 namespace hrlq {
@@ -23,19 +24,7 @@ std::string Read(const fs::path& p) {
   return ss.str();
 }
 
-std::string WithoutWallClock(const std::string& csv) {
-  std::istringstream in(csv);
-  std::string out, line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    cells.erase(cells.begin() + 4);  // wall_s
-    for (const auto& c : cells) out += c + ",";
-    out += "\n";
-  }
-  return out;
-}
+using hrlq::testing::ProgressWithoutWallClock;
 
 TEST(TrainingMpi, RanksGiveTheSameRunAsOneProcess) {
   int rank = 0, size = 1;
@@ -70,7 +59,7 @@ TEST(TrainingMpi, RanksGiveTheSameRunAsOneProcess) {
   if (rank == 0) {
     for (int r = 0; r < size; ++r) {
       const fs::path l = fs::path(dir) / ("local" + std::to_string(r));
-      EXPECT_EQ(WithoutWallClock(Read(fs::path(dir) / "mpi/progress.csv")), WithoutWallClock(Read(l / "progress.csv")));
+      EXPECT_EQ(ProgressWithoutWallClock(fs::path(dir) / "mpi/progress.csv"), ProgressWithoutWallClock(l / "progress.csv"));
       EXPECT_EQ(Read(fs::path(dir) / "mpi/policy.json"), Read(l / "policy.json"));
       EXPECT_EQ(Read(fs::path(dir) / "mpi/checkpoint.json"), Read(l / "checkpoint.json"));
     }

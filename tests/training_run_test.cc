@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "cli_fixture.h"
+#include "progress_csv.h"
 #include "control/policy_io.h"
 #include "core/random.h"
 #include "learn/learning_curve.h"
@@ -35,23 +36,7 @@ TrainingConfig Tiny(const std::string& method) {
   return c;
 }
 
-// progress.csv without its wall-clock column.
-std::string Deterministic(const fs::path& progress) {
-  std::ifstream file(progress);
-  std::stringstream text;
-  text << file.rdbuf();
-  std::istringstream in(text.str());
-  std::string out, line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    cells.erase(cells.begin() + 4);  // wall_s
-    for (const auto& c : cells) out += c + ",";
-    out += "\n";
-  }
-  return out;
-}
+using hrlq::testing::ProgressWithoutWallClock;
 
 TEST_F(TrainingRun, OneAndTwoThreadsGiveTheSameCurveAndPolicy) {
   const TrainingConfig c = Tiny("latent");
@@ -60,7 +45,7 @@ TEST_F(TrainingRun, OneAndTwoThreadsGiveTheSameCurveAndPolicy) {
   q.quiet = true;
   RunTraining(c, dir_ / "one", one, q);
   RunTraining(c, dir_ / "two", two, q);
-  EXPECT_EQ(Deterministic(dir_ / "one/progress.csv"), Deterministic(dir_ / "two/progress.csv"));
+  EXPECT_EQ(ProgressWithoutWallClock(dir_ / "one/progress.csv"), ProgressWithoutWallClock(dir_ / "two/progress.csv"));
   EXPECT_EQ(Read(dir_ / "one/policy.json"), Read(dir_ / "two/policy.json"));
   EXPECT_EQ(Read(dir_ / "one/eval_trajectory.csv"), Read(dir_ / "two/eval_trajectory.csv"));
   // Something was learnt: the policy moved away from zero.
@@ -151,7 +136,7 @@ TEST_F(TrainingRun, ResumeAfterAKillGivesTheSameResult) {
   const auto r = Hrl("train " + cfg + " --out " + Path("killed") + " --threads 1");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("resuming at iteration"));
-  EXPECT_EQ(Deterministic(Path("full/progress.csv")), Deterministic(Path("killed/progress.csv")));
+  EXPECT_EQ(ProgressWithoutWallClock(Path("full/progress.csv")), ProgressWithoutWallClock(Path("killed/progress.csv")));
   EXPECT_EQ(Read(Path("full/policy.json")), Read(Path("killed/policy.json")));
   EXPECT_EQ(Read(Path("full/checkpoint.json")), Read(Path("killed/checkpoint.json")));
 }

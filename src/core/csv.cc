@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <sstream>
@@ -61,7 +62,9 @@ std::vector<std::string> SplitComma(const std::string& line) {
 }  // namespace
 
 CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
-                         const std::vector<std::string>& required) {
+                         const std::vector<std::string>& required,
+                         const std::vector<std::string>& nan_allowed) {
+  std::vector<bool> nan_ok;
   CsvTable t;
   t.source = source;
   std::istringstream in(text);
@@ -81,6 +84,8 @@ CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
           if (cells[j] == cells[i]) throw InputError(source, lineno, cells[i], "duplicate column");
       }
       have_header = true;
+      for (const auto& h : t.header)
+        nan_ok.push_back(std::find(nan_allowed.begin(), nan_allowed.end(), h) != nan_allowed.end());
       continue;
     }
     if (cells.size() != t.header.size())
@@ -93,7 +98,8 @@ CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
       auto [ptr, ec] = std::from_chars(c.data(), c.data() + c.size(), v);
       if (c.empty() || ec != std::errc() || ptr != c.data() + c.size())
         throw InputError(source, lineno, t.header[i], "not a number: '" + c + "'");
-      if (!std::isfinite(v)) throw InputError(source, lineno, t.header[i], "not finite: " + c);
+      if (!std::isfinite(v) && !(std::isnan(v) && nan_ok[i]))
+        throw InputError(source, lineno, t.header[i], "not finite: " + c);
       row[i] = v;
     }
     t.rows.push_back(std::move(row));
@@ -104,9 +110,9 @@ CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
   return t;
 }
 
-CsvTable ReadNumericCsv(const std::filesystem::path& path,
-                        const std::vector<std::string>& required) {
-  return ParseNumericCsv(ReadFileOrThrow(path), path.string(), required);
+CsvTable ReadNumericCsv(const std::filesystem::path& path, const std::vector<std::string>& required,
+                        const std::vector<std::string>& nan_allowed) {
+  return ParseNumericCsv(ReadFileOrThrow(path), path.string(), required, nan_allowed);
 }
 
 }  // namespace hrlq

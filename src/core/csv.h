@@ -38,12 +38,15 @@ struct CsvTable {
   bool HasColumn(const std::string& name) const;
 };
 
-// Reads a numeric CSV. `required` columns must exist; other columns are read too
-// and must be numeric unless listed in `ignore_non_numeric` (then skipped, NaN).
+// Reads a numeric CSV. `required` columns must exist; every cell must be a
+// finite number, except that the columns in `nan_allowed` may hold NaN ("nan",
+// as CsvWriter writes a missing value).
 CsvTable ReadNumericCsv(const std::filesystem::path& path,
-                        const std::vector<std::string>& required = {});
+                        const std::vector<std::string>& required = {},
+                        const std::vector<std::string>& nan_allowed = {});
 CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
-                         const std::vector<std::string>& required = {});
+                         const std::vector<std::string>& required = {},
+                         const std::vector<std::string>& nan_allowed = {});
 
 std::string FormatDouble(double v);
 

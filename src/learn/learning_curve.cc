@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/csv.h"
 #include "core/error.h"
 
 namespace hrlq {
@@ -16,25 +17,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::string Trim(std::string s) {
-  const char* ws = " \t\r";
-  s.erase(0, s.find_first_not_of(ws));
-  s.erase(s.find_last_not_of(ws) + 1);
-  return s;
-}
-
-std::vector<std::string> SplitComma(const std::string& line) {
-  std::vector<std::string> out;
-  size_t start = 0;
-  while (true) {
-    const size_t comma = line.find(',', start);
-    out.push_back(Trim(line.substr(start, comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
 
 // The last finite value of column `v` at or before row i, as its row; -1 if none.
 struct Hold {
@@ -53,56 +35,23 @@ struct Hold {
 }  // namespace
 
 LearningCurve ParseLearningCurve(const std::string& text, const std::string& source) {
+  const CsvTable t = ParseNumericCsv(text, source, {"env_steps", "eval_return", "eval_progress", "eval_success"},
+                                     {"eval_return", "eval_progress", "eval_success"});
   LearningCurve c;
   c.source = source;
-  std::istringstream in(text);
-  std::string line;
-  int lineno = 0;
-  std::vector<std::string> header;
-  int col_steps = -1, col_return = -1, col_progress = -1, col_success = -1;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (Trim(line).empty()) continue;
-    const auto cells = SplitComma(line);
-    if (header.empty()) {
-      header = cells;
-      for (size_t i = 0; i < header.size(); ++i) {
-        if (header[i] == "env_steps") col_steps = static_cast<int>(i);
-        if (header[i] == "eval_return") col_return = static_cast<int>(i);
-        if (header[i] == "eval_progress") col_progress = static_cast<int>(i);
-        if (header[i] == "eval_success") col_success = static_cast<int>(i);
-      }
-      for (auto [name, col] : {std::pair{"env_steps", col_steps},
-                               {"eval_return", col_return},
-                               {"eval_progress", col_progress},
-                               {"eval_success", col_success}})
-        if (col < 0) throw InputError(source, lineno, name, "missing column");
-      continue;
-    }
-    if (cells.size() != header.size())
-      throw InputError(source, lineno, "",
-                       fmt::format("expected {} cells, found {}", header.size(), cells.size()));
-    auto number = [&](int col, bool nan_ok) {
-      const std::string& s = cells[col];
-      double v = 0;
-      auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-      if (s.empty() || ec != std::errc() || ptr != s.data() + s.size())
-        throw InputError(source, lineno, header[col], "not a number: '" + s + "'");
-      if (std::isnan(v) && nan_ok) return kNaN;
-      if (!std::isfinite(v)) throw InputError(source, lineno, header[col], "not finite: " + s);
-      return v;
-    };
-    const double steps = number(col_steps, false);
-    if (steps < 0 || (!c.env_steps.empty() && steps < c.env_steps.back()))
-      throw InputError(source, lineno, "env_steps",
-                       fmt::format("must be >= 0 and non-decreasing, got {} after {}", steps,
+  const size_t steps = t.Column("env_steps"), ret = t.Column("eval_return"), prog = t.Column("eval_progress"),
+               succ = t.Column("eval_success");
+  for (size_t r = 0; r < t.rows.size(); ++r) {
+    const auto& row = t.rows[r];
+    if (row[steps] < 0 || (!c.env_steps.empty() && row[steps] < c.env_steps.back()))
+      throw InputError(source, t.line_of_row[r], "env_steps",
+                       fmt::format("must be >= 0 and non-decreasing, got {} after {}", row[steps],
                                    c.env_steps.empty() ? 0.0 : c.env_steps.back()));
-    c.env_steps.push_back(steps);
-    c.eval_return.push_back(number(col_return, true));
-    c.eval_progress.push_back(number(col_progress, true));
-    c.eval_success.push_back(number(col_success, true));
+    c.env_steps.push_back(row[steps]);
+    c.eval_return.push_back(row[ret]);
+    c.eval_progress.push_back(row[prog]);
+    c.eval_success.push_back(row[succ]);
   }
-  if (header.empty()) throw InputError(source, 0, "", "empty file: no header row");
   return c;
 }
 
