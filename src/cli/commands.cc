@@ -1,6 +1,5 @@
 #include "cli/commands.h"
 
-#include <map>
 
 namespace hrlq::cli {
 namespace {
@@ -11,14 +10,6 @@ std::vector<std::pair<CLI::App*, Runner>>& Table() {
 }  // namespace
 
 void AddRunner(CLI::App* sub, Runner run) { Table().emplace_back(sub, std::move(run)); }
-
-// Weak defaults so that subcommands can land one at a time.
-__attribute__((weak)) void RegisterSim(CLI::App&) {}
-__attribute__((weak)) void RegisterPath(CLI::App&) {}
-__attribute__((weak)) void RegisterPolicy(CLI::App&) {}
-__attribute__((weak)) void RegisterEval(CLI::App&) {}
-__attribute__((weak)) void RegisterTrain(CLI::App&) {}
-__attribute__((weak)) void RegisterBatch(CLI::App&) {}
 
 void RegisterAll(CLI::App& app) {
   RegisterSim(app);

@@ -1,7 +1,7 @@
 #pragma once
-// Registration of hrl's subcommands. Each subcommand file defines one
-// Register<Name>(CLI::App&) that adds its subcommand and sets a callback in
-// the Runner table; main() runs the selected one.
+// Registration of hrl's subcommands. Each subcommand file (cmd_<name>.cc)
+// defines one Register<Name>(CLI::App&) that adds its subcommand and attaches
+// its action with AddRunner; main() runs the selected one.
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <vector>
