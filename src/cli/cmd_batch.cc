@@ -44,7 +44,7 @@ void RegisterBatch(CLI::App& app) {
   sub->add_option("--results", a->results,
                   "the experiment's results folder (default: the file's results_dir)");
   AddRunner(sub, [a] {
-    MpiSession mpi(nullptr, nullptr);
+    const auto mpi = MpiIfLaunched();
     try {
       auto executor = MakeExecutor(a->threads);
       BatchOptions o;
@@ -54,7 +54,7 @@ void RegisterBatch(CLI::App& app) {
       o.results_dir = a->results;
       o.is_root = executor->IsRoot();
 #if defined(HRLQ_HAVE_MPI)
-      if (mpi.size() > 1)
+      if (mpi && mpi->size() > 1)
         o.share_from_root = [](int64_t v) {
           MPI_Bcast(&v, 1, MPI_INT64_T, 0, MPI_COMM_WORLD);
           return v;
@@ -75,10 +75,10 @@ void RegisterBatch(CLI::App& app) {
         fmt::print("[batch] {} runs trained, {} already finished\n", r.trained, r.already_finished);
     } catch (const InputError&) {
       // Every rank stops; only the root reports (main prints the error).
-      if (mpi.IsRoot()) throw;
+      if (!mpi || mpi->IsRoot()) throw;
       return kExitInputError;
     } catch (const std::exception&) {
-      if (mpi.IsRoot()) throw;
+      if (!mpi || mpi->IsRoot()) throw;
       return 1;
     }
     return 0;

@@ -30,7 +30,7 @@ void RegisterTrain(CLI::App& app) {
     TrainingConfig config = LoadTrainingConfig(a->config);
     if (a->max_iterations > 0) config.max_iterations = a->max_iterations;
     const std::string out = a->out.empty() ? "results/train/" + config.name : a->out;
-    MpiSession mpi(nullptr, nullptr);
+    const auto mpi = MpiIfLaunched();
     auto executor = MakeExecutor(a->threads);
     RunOptions ro;
     ro.quiet = a->quiet;

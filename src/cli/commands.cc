@@ -1,5 +1,7 @@
 #include "cli/commands.h"
 
+#include <cstdlib>
+
 
 namespace hrlq::cli {
 namespace {
@@ -8,6 +10,12 @@ std::vector<std::pair<CLI::App*, Runner>>& Table() {
   return t;
 }
 }  // namespace
+
+std::unique_ptr<MpiSession> MpiIfLaunched() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"})
+    if (std::getenv(v)) return std::make_unique<MpiSession>(nullptr, nullptr);
+  return nullptr;
+}
 
 void AddRunner(CLI::App* sub, Runner run) { Table().emplace_back(sub, std::move(run)); }
 

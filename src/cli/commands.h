@@ -6,7 +6,17 @@
 #include <functional>
 #include <vector>
 
+#include <memory>
+
+#include "learn/executor.h"
+
 namespace hrlq::cli {
+
+// MPI for the commands that train: initialised only when the program was
+// started by an MPI launcher (mpirun sets OMPI_COMM_WORLD_SIZE, PMI_SIZE or
+// PMIX_RANK), so that a plain `hrl train` neither pays MPI's start-up nor
+// depends on its network setup. Null otherwise.
+std::unique_ptr<MpiSession> MpiIfLaunched();
 
 using Runner = std::function<int()>;
 
