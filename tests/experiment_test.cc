@@ -157,6 +157,8 @@ TEST(Experiment, MalformedFilesGiveOneLineNamingFileLineAndField) {
        "exp.yaml:3: defaults.ars.num_directionz: unknown field"},
       {"unknown stage field", head + flat + "    max_iteration: 3\n",
        "exp.yaml:7: stages[0].max_iteration: unknown field"},
+      {"repeated field", head + flat + "    max_iterations: 3\n    max_iterations: 4\n",
+       "exp.yaml:8: stages[0].max_iterations: repeated field (first on line 7)"},
       {"bad type", head + flat + "    max_iterations: lots\n",
        "exp.yaml:7: stages[0].max_iterations: expected an integer, got 'lots'"},
       {"unknown init_from", head + flat + "    init_from: nowhere\n",

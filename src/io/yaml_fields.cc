@@ -228,8 +228,15 @@ void YamlFields::Section(const char* key, const std::function<void(YamlFields&)>
 
 void YamlFields::Finish() {
   if (!reading() || !node_ || !node_.IsMap()) return;
+  std::vector<std::pair<std::string, int>> keys;  // key, line: yaml-cpp keeps a repeated key's first value silently
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string k = it->first.as<std::string>();
+    const int line = it->first.Mark().line + 1;
+    for (const auto& [prev, prev_line] : keys)
+      if (prev == k)
+        throw InputError(source_, line, Path(k.c_str()),
+                         "repeated field (first on line " + std::to_string(prev_line) + ")");
+    keys.emplace_back(k, line);
     if (std::find(seen_.begin(), seen_.end(), k) == seen_.end()) {
       std::string known;
       for (const auto& s : seen_) known += (known.empty() ? "" : ", ") + s;
