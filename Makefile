@@ -6,7 +6,7 @@ JOBS ?= $(shell nproc)
 DEB_PACKAGES := build-essential cmake pkg-config git \
   libbullet-dev libbullet-extras-dev libeigen3-dev liburdfdom-dev libtinyxml2-dev \
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libspdlog-dev \
-  libgtest-dev libgmock-dev libbenchmark-dev libtbb-dev libopenmpi-dev openmpi-bin \
+  libgtest-dev libgmock-dev libbenchmark-dev libopenmpi-dev openmpi-bin \
   libosmesa6-dev libopencv-dev libceres-dev libplplot-dev plplot-driver-cairo \
   gnuplot-nox fonts-dejavu-core
 
