@@ -144,6 +144,17 @@ stages:
 
   const HrlRun dry = Hrl(args + " --dry-run");
   EXPECT_THAT(dry.out, HasSubstr("total: 5 runs: 5 done, 0 partial, 0 to do\n"));
+
+  // A longer budget for the last stage continues its runs; the others stay.
+  std::string longer = text;
+  longer.replace(longer.find("    freeze: [low_level]\n"), 24, "    freeze: [low_level]\n    max_iterations: 3\n");
+  Write("tiny.yaml", longer);
+  const HrlRun third = Hrl(args + " --quiet");
+  ASSERT_EQ(third.status, 0) << third.err << third.out;
+  EXPECT_THAT(third.out, HasSubstr("[batch] 2 runs trained, 3 already finished\n"));
+  EXPECT_EQ(Read(res / "curves_path1.csv"), curves1);
+  for (const auto& d : fs::directory_iterator(res / "p2"))
+    if (d.is_directory()) EXPECT_EQ(Lines(Read(d.path() / "seed1/progress.csv")), 4) << "header + 3 iterations";
 }
 
 }  // namespace

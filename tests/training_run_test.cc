@@ -106,6 +106,66 @@ TEST_F(TrainingRun, AnotherConfigInTheSameFolderIsRefused) {
   }
 }
 
+TEST_F(TrainingRun, ALongerBudgetContinuesAFinishedRunAsIfItHadHadThatBudget) {
+  ThreadExecutor exec(1);
+  RunOptions q;
+  q.quiet = true;
+  TrainingConfig shorter = Tiny("flat"), longer = Tiny("flat");
+  shorter.max_iterations = 2;
+  longer.max_iterations = 4;
+  shorter.checkpoint_every = longer.checkpoint_every = 3;  // the end checkpoint is the resume point
+  RunTraining(longer, dir_ / "long", exec, q);
+  RunTraining(shorter, dir_ / "extended", exec, q);
+  const RunOutcome r = RunTraining(longer, dir_ / "extended", exec, q);
+  EXPECT_EQ(r.status, RunStatus::kFinished);
+  EXPECT_EQ(r.resumed_from_iteration, 2);
+  EXPECT_EQ(r.iterations, 4);
+  EXPECT_EQ(ProgressWithoutWallClock(dir_ / "long/progress.csv"), ProgressWithoutWallClock(dir_ / "extended/progress.csv"));
+  EXPECT_EQ(Read(dir_ / "long/policy.json"), Read(dir_ / "extended/policy.json"));
+  EXPECT_EQ(Read(dir_ / "long/checkpoint.json"), Read(dir_ / "extended/checkpoint.json"));
+  EXPECT_EQ(Read(dir_ / "long/config.yaml"), Read(dir_ / "extended/config.yaml"));
+  EXPECT_THAT(Read(dir_ / "extended/manifest.json"), HasSubstr("extended_from_config_hash"));
+  // Again with the same budget: nothing to do.
+  EXPECT_EQ(RunTraining(longer, dir_ / "extended", exec, q).status, RunStatus::kAlreadyFinished);
+  // A budget the run already went past is refused, and the folder is kept.
+  const std::string before = Read(dir_ / "extended/progress.csv");
+  try {
+    RunTraining(shorter, dir_ / "extended", exec, q);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr("already went to 4 iterations"));
+  }
+  EXPECT_EQ(Read(dir_ / "extended/progress.csv"), before);
+}
+
+TEST_F(TrainingRun, ARunWhoseInitialPolicyChangedIsRefused) {
+  PolicySpec spec;
+  spec.method = PolicyMethod::kLatent;
+  spec.latent_dim = 2;
+  HierarchicalPolicy source(spec);
+  SavePolicy(source, dir_ / "source.json");
+  TrainingConfig c = Tiny("latent");
+  c.max_iterations = 1;
+  c.init_policy = (dir_ / "source.json").string();
+  c.freeze = {"low_level"};
+  ThreadExecutor exec(1);
+  RunOptions q;
+  q.quiet = true;
+  RunTraining(c, dir_ / "run", exec, q);
+  EXPECT_EQ(RunTraining(c, dir_ / "run", exec, q).status, RunStatus::kAlreadyFinished);
+  // The upstream run was trained further: same file name, other weights.
+  Eigen::VectorXd p = source.GetParameters();
+  p.setConstant(0.01);
+  source.SetParameters(p);
+  SavePolicy(source, dir_ / "source.json");
+  try {
+    RunTraining(c, dir_ / "run", exec, q);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr("source.json has changed since the run was trained"));
+  }
+}
+
 // Kill `hrl train` (SIGKILL) after it has checkpointed, run it again, and
 // compare with an uninterrupted run.
 TEST_F(TrainingRun, ResumeAfterAKillGivesTheSameResult) {

@@ -143,13 +143,17 @@ class Batch {
                  bool strict = true) const {
     const RunFolderInfo info = read_(dir);
     if (iterations) *iterations = info.iterations;
-    if (!info.config_hash.empty() && info.config_hash != TrainingConfigHash(c)) {
+    std::string why;
+    const FolderMatch match = MatchRunFolder(c, info, &why);
+    if (match == FolderMatch::kOther) {
       if (!strict) return RunState::kToDo;
-      throw InputError(
-          (dir / "manifest.json").string(), 0, "config_hash",
-          fmt::format("this folder holds a run of another config ({} there, {} in {}); move it "
-                      "away or use another --results",
-                      info.config_hash, TrainingConfigHash(c), e_.source));
+      throw InputError((dir / "manifest.json").string(), 0, "config_hash",
+                       fmt::format("{} (config of {}); move it away or use another --results", why, e_.source));
+    }
+    // A longer budget continues a finished run from its last checkpoint.
+    if (match == FolderMatch::kLongerBudget) {
+      if (iterations) *iterations = info.checkpoint_iteration;
+      return RunState::kPartial;
     }
     if (info.status == "finished") return RunState::kDone;
     if (info.status.empty()) return RunState::kToDo;

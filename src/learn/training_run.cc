@@ -188,13 +188,32 @@ std::string TrainingConfigText(const TrainingConfig& c) {
   return std::string(e.c_str()) + "\n";
 }
 
-std::string TrainingConfigHash(const TrainingConfig& c) {
+namespace {
+std::string Fnv1a64(const std::string& bytes) {
   uint64_t h = 1469598103934665603ULL;
-  for (unsigned char ch : TrainingConfigText(c)) {
+  for (unsigned char ch : bytes) {
     h ^= ch;
     h *= 1099511628211ULL;
   }
   return fmt::format("{:016x}", h);
+}
+}  // namespace
+
+std::string TrainingConfigHash(const TrainingConfig& c) { return Fnv1a64(TrainingConfigText(c)); }
+
+std::string TrainingConfigBudgetFreeHash(const TrainingConfig& c) {
+  TrainingConfig free = c;
+  free.max_iterations = 0;
+  free.max_env_steps = 0;
+  return Fnv1a64(TrainingConfigText(free));
+}
+
+std::string FileHash(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return "";
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return Fnv1a64(ss.str());
 }
 
 RunFolderInfo ReadRunFolder(const fs::path& run_dir) {
@@ -206,10 +225,53 @@ RunFolderInfo ReadRunFolder(const fs::path& run_dir) {
     info.status = j.value("status", "");
     info.config_hash = j.value("config_hash", "");
     info.iterations = j.value("iterations", int64_t{0});
+    info.init_policy_hash = j.value("init_policy_hash", "");
   } catch (const nlohmann::json::exception& e) {
     throw InputError(m.string(), 0, "", std::string("corrupt manifest: ") + e.what());
   }
+  // The folder's resolved config, for a comparison without budgets (a
+  // folder whose config no longer reads is simply not extensible).
+  try {
+    if (fs::exists(run_dir / "config.yaml"))
+      info.budget_free_hash = TrainingConfigBudgetFreeHash(LoadTrainingConfig((run_dir / "config.yaml").string()));
+  } catch (const std::exception&) {
+    info.budget_free_hash.clear();
+  }
+  try {
+    if (fs::exists(run_dir / "checkpoint.json")) {
+      const ArsCheckpoint cp = LoadArsCheckpoint(run_dir / "checkpoint.json");
+      info.checkpoint_iteration = cp.state.iteration;
+      info.checkpoint_env_steps = cp.state.env_steps;
+    }
+  } catch (const std::exception&) {
+    info.checkpoint_iteration = info.checkpoint_env_steps = -1;
+  }
   return info;
+}
+
+FolderMatch MatchRunFolder(const TrainingConfig& config, const RunFolderInfo& info, std::string* why) {
+  auto other = [&](const std::string& m) {
+    if (why) *why = m;
+    return FolderMatch::kOther;
+  };
+  if (info.config_hash.empty()) return FolderMatch::kEmpty;
+  if (!config.init_policy.empty() && !info.init_policy_hash.empty() &&
+      FileHash(config.init_policy) != info.init_policy_hash)
+    return other(fmt::format("its initial policy {} has changed since the run was trained", config.init_policy));
+  const std::string hash = TrainingConfigHash(config);
+  if (info.config_hash == hash) return FolderMatch::kSame;
+  if (info.budget_free_hash.empty() || info.budget_free_hash != TrainingConfigBudgetFreeHash(config))
+    return other(fmt::format("this folder holds a run of another config ({} there, {} now)", info.config_hash, hash));
+  if (info.checkpoint_iteration < 0)
+    return other("this folder holds a run of the same config with another budget, and no checkpoint to continue from");
+  const bool past = (config.max_iterations > 0 && info.checkpoint_iteration >= config.max_iterations) ||
+                    (config.max_env_steps > 0 && info.checkpoint_env_steps >= config.max_env_steps);
+  if (past)
+    return other(fmt::format(
+        "this folder holds a run of the same config that already went to {} iterations and {} env steps, past the "
+        "budget now asked for (max_iterations {}, max_env_steps {}); a shorter run needs another folder",
+        info.checkpoint_iteration, info.checkpoint_env_steps, config.max_iterations, config.max_env_steps));
+  return FolderMatch::kLongerBudget;
 }
 
 RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Executor& executor,
@@ -233,12 +295,11 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
                  manifest_path = run_dir / "manifest.json";
 
   RunFolderInfo info = ReadRunFolder(run_dir);
-  if (!options.restart && !info.config_hash.empty() && info.config_hash != hash)
-    throw InputError(manifest_path.string(), 0, "config_hash",
-                     fmt::format("this folder holds a run of another config ({} here, {} now); use another "
-                                 "folder or restart",
-                                 info.config_hash, hash));
-  if (!options.restart && info.status == "finished") {
+  std::string why;
+  const FolderMatch match = options.restart ? FolderMatch::kEmpty : MatchRunFolder(config, info, &why);
+  if (match == FolderMatch::kOther)
+    throw InputError(manifest_path.string(), 0, "config_hash", why + "; use another folder or restart");
+  if (match == FolderMatch::kSame && info.status == "finished") {
     outcome.status = RunStatus::kAlreadyFinished;
     outcome.iterations = info.iterations;
     if (fs::exists(progress_csv)) {
@@ -267,7 +328,7 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
   // Start or resume.
   ArsState state;
   bool resumed = false;
-  if (!options.restart && fs::exists(checkpoint) && info.config_hash == hash) {
+  if ((match == FolderMatch::kSame || match == FolderMatch::kLongerBudget) && fs::exists(checkpoint)) {
     ArsCheckpoint cp = LoadArsCheckpoint(checkpoint);
     if (ArsOptionsToJson(cp.options) != ArsOptionsToJson(config.ars))
       throw InputError(checkpoint.string(), 0, "options", "ARS options differ from the config's");
@@ -293,6 +354,8 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
                              {"max_env_steps", config.max_env_steps},
                              {"iterations", state.iteration},
                              {"resumed_from_iteration", resumed ? nlohmann::json(state.iteration) : nlohmann::json()}};
+  if (!config.init_policy.empty()) manifest["init_policy_hash"] = FileHash(config.init_policy);
+  if (match == FolderMatch::kLongerBudget) manifest["extended_from_config_hash"] = info.config_hash;
   std::unique_ptr<std::ofstream> csv_out;
   std::unique_ptr<CsvWriter> csv;
   const std::vector<std::string> header = IterationReport::CsvHeader();
@@ -336,7 +399,10 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
     const ObsNormalisation norm = NormalisationFor(config.ars.version, s.obs_stats, dim);
     SavePolicy(problem.MakePolicy(s.params, norm, s.obs_stats.count()), outcome.policy_file);
   };
-  if (resumed)
+  if (resumed && match == FolderMatch::kLongerBudget)
+    print(fmt::format("[{}] longer budget: continuing at iteration {} ({} env steps)", label, state.iteration,
+                      state.env_steps));
+  else if (resumed)
     print(fmt::format("[{}] resuming at iteration {} ({} env steps)", label, state.iteration, state.env_steps));
   else
     print(fmt::format("[{}] {} on {}, {} parameters ({} free), {}", label, config.method,

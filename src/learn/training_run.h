@@ -17,7 +17,11 @@
 // Resume: a folder whose manifest says finished with the same config hash is
 // left alone; one with a checkpoint of the same config hash continues from it
 // (progress rows past the checkpoint are dropped), giving bit-identical
-// results to an uninterrupted run; a folder of another config is an error.
+// results to an uninterrupted run; a folder of the same config with a
+// smaller budget continues from its last checkpoint (a longer run, identical
+// to one with the longer budget from the start); a folder of another config,
+// or one trained from an initial policy file that has changed since, is an
+// error.
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
@@ -98,13 +102,39 @@ struct RunOutcome {
 RunOutcome RunTraining(const TrainingConfig& config, const std::filesystem::path& run_dir, Executor& executor,
                        const RunOptions& options = {});
 
+// Hash of the config without its budgets (max_iterations, max_env_steps):
+// two configs with the same budget-free hash train the same sequence of
+// iterations, one just stops later.
+std::string TrainingConfigBudgetFreeHash(const TrainingConfig& c);
+// 16 hex digits (FNV-1a 64) of a file's bytes; "" if it cannot be read.
+std::string FileHash(const std::filesystem::path& file);
+
 // Reads a run folder's manifest status ("running", "finished") and config
-// hash; empty strings if there is none.
+// hash; empty strings if there is none. Also what a budget extension needs:
+// the budget-free hash of the folder's config.yaml, the iteration and steps
+// of its checkpoint (-1: none), and the hash of the initial policy it was
+// trained from (manifest; "" for folders written before it was recorded).
 struct RunFolderInfo {
   std::string status;
   std::string config_hash;
   int64_t iterations = 0;
+  std::string budget_free_hash;
+  int64_t checkpoint_iteration = -1;
+  int64_t checkpoint_env_steps = -1;
+  std::string init_policy_hash;
 };
 RunFolderInfo ReadRunFolder(const std::filesystem::path& run_dir);
+
+// How a run folder relates to a config:
+//   kEmpty        no run there;
+//   kSame         a run of this config (finished, or interrupted: resume);
+//   kLongerBudget a run of this config with other budgets whose checkpoint
+//                 is within this config's budget: it continues from the
+//                 checkpoint, with the result a run with this budget from the
+//                 start would have had (a longer run of a finished one);
+//   kOther        anything else (*why says what: another config, a budget
+//                 the run already went past, a changed initial policy).
+enum class FolderMatch { kEmpty, kSame, kLongerBudget, kOther };
+FolderMatch MatchRunFolder(const TrainingConfig& config, const RunFolderInfo& info, std::string* why);
 
 }  // namespace hrlq
