@@ -14,10 +14,13 @@
 # Format: bench/EXPERIMENTS.md.
 #
 # Budgets (training env steps per run, marked BUDGET) are sized for a
-# 2-core machine: about 43 M env steps in all, about 2 hours at ~6,500 env
-# steps per second (bench/README.md records the wall time). Changing a budget
-# changes the runs' configs: finished runs of another budget are refused, not
-# mixed in (use another results_dir).
+# 2-core machine: about 58 M env steps in all, about 2.7 hours at ~6,500 env
+# steps per second (bench/README.md records the wall time). Path-2 runs get
+# twice the path-1 budget (none of the methods completed path 2 reliably in
+# 1 M steps). Raising a budget continues the finished runs from their last
+# checkpoint (the result is the same as a run with that budget from the
+# start); lowering one below what a run already did is refused (use another
+# results_dir).
 experiment: paper
 description: flat vs expert vs latent HRL on path 1, then transfer to path 2
 seeds: [1, 2, 3, 4, 5]      # the 5 statistical runs of the figures
@@ -64,13 +67,13 @@ stages:
   - name: flat_path2
     method: flat
     path: paths/path2.yaml
-    max_env_steps: 1000000    # BUDGET: path-2 runs
+    max_env_steps: 2000000    # BUDGET: path-2 runs
     inherit_from: flat_path1
     inherit: [ars.num_directions, ars.top_directions]
   - name: expert_path2
     method: expert
     path: paths/path2.yaml
-    max_env_steps: 1000000    # BUDGET: path-2 runs
+    max_env_steps: 2000000    # BUDGET: path-2 runs
     init_from: expert_pretrain
     freeze: [low_level]
     inherit_from: expert_path1
@@ -78,7 +81,7 @@ stages:
   - name: latent_path2
     method: latent
     path: paths/path2.yaml
-    max_env_steps: 1000000    # BUDGET: path-2 runs
+    max_env_steps: 2000000    # BUDGET: path-2 runs
     init_from: latent_path1
     freeze: [low_level]
     inherit: [latent_dim, low_level_bias, ars.num_directions, ars.top_directions]
