@@ -186,13 +186,16 @@ std::string SummaryMarkdown(const std::string& experiment,
         "and its range over every pairing of a latent seed with a seed of the other method (below "
         "1: the "
         "latent method completes the path sooner).\n\n"
-        "| path | latent stage | other stage | other method | ratio of medians | range over seed "
-        "pairs |\n"
-        "|---|---|---|---|---|---|\n";
+        "\"never\" counts as infinite: 0 means the other method's median is never, inf the latent "
+        "one's, n/a both.\n\n"
+        "| path | latent stage | other stage | other method | reached goal: latent / other | ratio of "
+        "medians | range over seed pairs |\n"
+        "|---|---|---|---|---|---|---|\n";
     for (const auto& r : ratios)
-      md += fmt::format("| {} | {} | {} | {} | {} | {} - {} |\n", r.group, r.latent_stage,
-                        r.other_stage, r.other_method, Cell(r.ratio_of_medians, "inf"),
-                        Cell(r.ratio_min, "inf"), Cell(r.ratio_max, "inf"));
+      md += fmt::format("| {} | {} | {} | {} | {}/{} / {}/{} | {} | {} - {} |\n", r.group, r.latent_stage,
+                        r.other_stage, r.other_method, r.latent_reached, r.latent_seeds, r.other_reached,
+                        r.other_seeds, Cell(r.ratio_of_medians, "inf"), Cell(r.ratio_min, "inf"),
+                        Cell(r.ratio_max, "inf"));
   }
   if (!missing.empty()) {
     md += "\nNot included (final runs not all finished):";
