@@ -411,6 +411,10 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
   const auto t0 = std::chrono::steady_clock::now();
   const int64_t start_iteration = state.iteration, start_steps = state.env_steps;
   double best_eval = -std::numeric_limits<double>::infinity();
+  if (root && resumed) {  // the best so far includes the rows kept from before the resume point
+    for (double v : ReadLearningCurve(progress_csv).eval_return)
+      if (std::isfinite(v)) best_eval = std::max(best_eval, v);
+  }
   TrainingSummary summary = TrainArs(
       config.ars, to, problem, executor, std::move(state), [&](const IterationReport& r, const ArsState& s) {
         if (root) {
