@@ -42,15 +42,13 @@ if(HRLQ_WITH_MPI)
   endif()
 endif()
 
-find_package(Git QUIET)
-set(HRLQ_GIT_DESCRIBE "unknown")
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty
-                  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                  OUTPUT_VARIABLE HRLQ_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
-                  ERROR_QUIET)
-endif()
-configure_file(src/core/version.h.in ${CMAKE_BINARY_DIR}/generated/hrlq/version.h @ONLY)
+# The version header carries `git describe`, refreshed at every build (not
+# only when CMake configures), so that run manifests name the code they ran.
+set(HRLQ_VERSION_ARGS -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/hrlq/version.h
+    -DPROJECT_VERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/src/core/version.cmake)
+execute_process(COMMAND ${CMAKE_COMMAND} ${HRLQ_VERSION_ARGS})
+add_custom_target(hrlq_version COMMAND ${CMAKE_COMMAND} ${HRLQ_VERSION_ARGS}
+                  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/hrlq/version.h VERBATIM)
 
 # The robot description is compiled into the library so that `hrl` runs from
 # any directory; --robot FILE overrides it.
@@ -67,6 +65,7 @@ file(GLOB HRLQ_LIB_SOURCES CONFIGURE_DEPENDS
 list(FILTER HRLQ_LIB_SOURCES EXCLUDE REGEX ".*_mpi\\.cc$")
 add_library(hrlq STATIC ${HRLQ_LIB_SOURCES} ${CMAKE_BINARY_DIR}/generated/embedded_urdf.cc)
 target_include_directories(hrlq PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
+add_dependencies(hrlq hrlq_version)
 target_link_libraries(hrlq
   PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json yaml-cpp
          OpenMP::OpenMP_CXX
