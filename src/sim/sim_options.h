@@ -110,7 +110,7 @@ struct SimOptions {
   bool IsValid(std::string* error) const;
 
   // Named settings:
-  //  "default"       the project's defaults (fastest within 5% of high_fidelity)
+  //  "default"       the project's defaults (fast; standing and loops within 5% of high_fidelity, open-loop gaits 4-9%: bench/README.md)
   //  "high_fidelity" 1 ms step, 300 iterations, residual 1e-9, links as in the
   //                  URDF, solver as pybullet sets it (no contact warm start, no
   //                  friction anchors)
