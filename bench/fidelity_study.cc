@@ -8,7 +8,7 @@
 // sensors at the 6 ms control period), and marks the settings that meet every
 // criterion (see bench/README.md for the criteria and the table).
 //
-//   fidelity_study [--quick] [--csv results/fidelity_study.csv]
+//   fidelity_study [--quick] [--starts K] [--only TEXT...] [--csv results/fidelity_study.csv]
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -75,7 +75,9 @@ double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-Scores RunAll(const SimOptions& o, double duration_s, int starts) {
+// `start_offset` shifts every start heading (rad): a disjoint set of starts,
+// to measure how much the gait scores move with the sample of starts alone.
+Scores RunAll(const SimOptions& o, double duration_s, int starts, double start_offset = 0) {
   Scores s;
   auto model = RobotModel::Create(o.model);
   MinitaurSim sim(model, o);
@@ -106,7 +108,7 @@ Scores RunAll(const SimOptions& o, double duration_s, int starts) {
     GaitResult r;
     int n = 0;
     for (int k = 0; k < starts; ++k) {
-      const double yaw_start = 0.01 * (k - (starts - 1) / 2.0);
+      const double yaw_start = start_offset + 0.01 * (k - (starts - 1) / 2.0);
       sim.Reset(0, 0, yaw_start);
       PmtgState tg = pmtg.InitialState();
       const Eigen::Vector2d start = sim.TrueBase().position.head<2>();
@@ -138,6 +140,7 @@ Scores RunAll(const SimOptions& o, double duration_s, int starts) {
 struct Candidate {
   std::string name;
   SimOptions options;
+  double start_offset = 0;  // rad, see RunAll
 };
 
 }  // namespace
@@ -148,7 +151,9 @@ int main(int argc, char** argv) {
   std::string csv = "results/fidelity_study.csv";
   double duration = 5.0;
   int starts = 5;
+  std::vector<std::string> only;
   app.add_flag("--quick", quick, "fewer candidates");
+  app.add_option("--only", only, "run only the candidates whose name contains one of these texts (the reference always runs)");
   app.add_option("--csv", csv, "CSV output");
   app.add_option("--duration", duration, "seconds per scenario")->check(CLI::Range(1.0, 60.0));
   app.add_option("--starts", starts, "start headings per gait")->check(CLI::Range(1, 50));
@@ -160,6 +165,9 @@ int main(int argc, char** argv) {
     SimOptions o = hf;
     o.physics.time_step_s = 0.0005;
     cands.push_back({"floor: HF at 0.5 ms", o});
+    // The same physics as the reference from start headings half-way between
+    // its own: the noise of the gait scores from the sample of starts alone.
+    cands.push_back({"noise: HF from other start headings", hf, 0.005});
   }
   // One lever at a time, from pybullet's build (26 links, 2 ms, 60 it).
   SimOptions pyb = SimOptions::Preset("pybullet");
@@ -206,6 +214,21 @@ int main(int argc, char** argv) {
     cands.push_back({"defaults, rigid contact", r});
   }
 
+  if (!only.empty()) {
+    std::vector<Candidate> kept;
+    for (const auto& c : cands)
+      for (const auto& o : only)
+        if (c.name.find(o) != std::string::npos) {
+          kept.push_back(c);
+          break;
+        }
+    if (kept.empty()) {
+      fmt::print(stderr, "fidelity_study: --only: no candidate's name contains any of the texts given\n");
+      return 2;
+    }
+    cands = std::move(kept);
+  }
+
   fmt::print("reference: high fidelity (1 ms, 300 it, residual 1e-9, 26 links)\n");
   const Scores ref = RunAll(hf, duration, starts);
   const double ref_rtf = ref.sim_seconds / ref.seconds;
@@ -249,7 +272,7 @@ int main(int argc, char** argv) {
   };
   row("high fidelity (reference)", ref, true);
   (void)ref_rtf;
-  for (const auto& c : cands) row(c.name, RunAll(c.options, duration, starts), false);
+  for (const auto& c : cands) row(c.name, RunAll(c.options, duration, starts, c.start_offset), false);
   fmt::print("\n{}", table);
   WriteFileAtomic(csv, out);
   fmt::print("\nwrote {}\n", csv);
