@@ -14,10 +14,10 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <filesystem>
-#include <fstream>
-#include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "learn/executor.h"
@@ -68,13 +68,11 @@ int main(int argc, char** argv) {
         ro.quiet = true;
         ro.restart = true;
         const auto t0 = std::chrono::steady_clock::now();
-        const fs::path dir = tmp / fmt::format("t{}", t);
-        const RunOutcome o = RunTraining(c, dir, *exec, ro);
+        const RunOutcome o = RunTraining(c, tmp / fmt::format("t{}", t), *exec, ro);
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         // Training steps are the perturbed rollouts' (the budget's unit);
         // the evaluation rollout of every iteration is simulated too.
-        std::ifstream in(dir / "manifest.json");
-        const int64_t evals = nlohmann::json::parse(in).at("eval_env_steps").get<int64_t>();
+        const int64_t evals = o.eval_env_steps;
         const double rate = static_cast<double>(o.env_steps) / s;
         if (rate > best) {
           best = rate;

@@ -36,13 +36,26 @@ TrainingConfig Tiny(const std::string& method) {
   return c;
 }
 
+RunOptions Quiet() {
+  RunOptions q;
+  q.quiet = true;
+  return q;
+}
+
+// A latent policy of dimension 2 with zero weights, the base of transfer tests.
+HierarchicalPolicy LatentPolicy() {
+  PolicySpec spec;
+  spec.method = PolicyMethod::kLatent;
+  spec.latent_dim = 2;
+  return HierarchicalPolicy(spec);
+}
+
 using hrlq::testing::ProgressWithoutWallClock;
 
 TEST_F(TrainingRun, OneAndTwoThreadsGiveTheSameCurveAndPolicy) {
   const TrainingConfig c = Tiny("latent");
   ThreadExecutor one(1), two(2);
-  RunOptions q;
-  q.quiet = true;
+  const RunOptions q = Quiet();
   RunTraining(c, dir_ / "one", one, q);
   RunTraining(c, dir_ / "two", two, q);
   EXPECT_EQ(ProgressWithoutWallClock(dir_ / "one/progress.csv"), ProgressWithoutWallClock(dir_ / "two/progress.csv"));
@@ -54,10 +67,7 @@ TEST_F(TrainingRun, OneAndTwoThreadsGiveTheSameCurveAndPolicy) {
 
 TEST_F(TrainingRun, TransferLeavesTheLowLevelUntouchedBitForBit) {
   // A low level with random weights and statistics, as if trained on path 1.
-  PolicySpec spec;
-  spec.method = PolicyMethod::kLatent;
-  spec.latent_dim = 2;
-  HierarchicalPolicy source(spec);
+  HierarchicalPolicy source = LatentPolicy();
   Eigen::VectorXd params = source.GetParameters();
   Rng rng(5);
   for (int i = 0; i < params.size(); ++i) params[i] = 0.1 * rng.Normal();
@@ -74,8 +84,7 @@ TEST_F(TrainingRun, TransferLeavesTheLowLevelUntouchedBitForBit) {
   c.init_policy = (dir_ / "source.json").string();
   c.freeze = {"low_level"};
   ThreadExecutor exec(2);
-  RunOptions q;
-  q.quiet = true;
+  const RunOptions q = Quiet();
   RunTraining(c, dir_ / "transfer", exec, q);
   const HierarchicalPolicy after = LoadPolicy(dir_ / "transfer/policy.json");
   const PolicyLevel& a = after.low_level();
@@ -92,8 +101,7 @@ TEST_F(TrainingRun, TransferLeavesTheLowLevelUntouchedBitForBit) {
 
 TEST_F(TrainingRun, AnotherConfigInTheSameFolderIsRefused) {
   ThreadExecutor exec(1);
-  RunOptions q;
-  q.quiet = true;
+  const RunOptions q = Quiet();
   RunTraining(Tiny("flat"), dir_ / "run", exec, q);
   TrainingConfig other = Tiny("flat");
   other.ars.step_size = 0.05;
@@ -108,8 +116,7 @@ TEST_F(TrainingRun, AnotherConfigInTheSameFolderIsRefused) {
 
 TEST_F(TrainingRun, ALongerBudgetContinuesAFinishedRunAsIfItHadHadThatBudget) {
   ThreadExecutor exec(1);
-  RunOptions q;
-  q.quiet = true;
+  const RunOptions q = Quiet();
   TrainingConfig shorter = Tiny("flat"), longer = Tiny("flat");
   shorter.max_iterations = 2;
   longer.max_iterations = 4;
@@ -139,18 +146,14 @@ TEST_F(TrainingRun, ALongerBudgetContinuesAFinishedRunAsIfItHadHadThatBudget) {
 }
 
 TEST_F(TrainingRun, ARunWhoseInitialPolicyChangedIsRefused) {
-  PolicySpec spec;
-  spec.method = PolicyMethod::kLatent;
-  spec.latent_dim = 2;
-  HierarchicalPolicy source(spec);
+  HierarchicalPolicy source = LatentPolicy();
   SavePolicy(source, dir_ / "source.json");
   TrainingConfig c = Tiny("latent");
   c.max_iterations = 1;
   c.init_policy = (dir_ / "source.json").string();
   c.freeze = {"low_level"};
   ThreadExecutor exec(1);
-  RunOptions q;
-  q.quiet = true;
+  const RunOptions q = Quiet();
   RunTraining(c, dir_ / "run", exec, q);
   EXPECT_EQ(RunTraining(c, dir_ / "run", exec, q).status, RunStatus::kAlreadyFinished);
   // The upstream run was trained further: same file name, other weights.
@@ -207,8 +210,7 @@ TEST_F(TrainingRun, ExpertPretrainingRuns) {
   c.path.clear();
   c.expert.episode_steps = 60;
   ThreadExecutor exec(2);
-  RunOptions q;
-  q.quiet = true;
+  const RunOptions q = Quiet();
   const RunOutcome o = RunTraining(c, dir_ / "pre", exec, q);
   EXPECT_EQ(o.iterations, 3);
   EXPECT_EQ(o.env_steps, 3 * 6 * 60);  // 2N episodes of 60 steps per iteration (no falls)

@@ -2,7 +2,6 @@
 
 #include <cstdlib>
 
-
 namespace hrlq::cli {
 namespace {
 std::vector<std::pair<CLI::App*, Runner>>& Table() {

@@ -4,9 +4,8 @@
 // its action with AddRunner; main() runs the selected one.
 #include <CLI/CLI.hpp>
 #include <functional>
-#include <vector>
-
 #include <memory>
+#include <vector>
 
 #include "learn/executor.h"
 

@@ -447,6 +447,7 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
   save_policy(summary.state);
   outcome.iterations = summary.state.iteration;
   outcome.env_steps = summary.state.env_steps;
+  outcome.eval_env_steps = summary.state.eval_env_steps;
   if (!summary.iterations.empty()) {
     outcome.final_eval_return = summary.iterations.back().eval_return;
     outcome.final_eval_progress = summary.iterations.back().eval_progress;
@@ -464,7 +465,7 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
     manifest["finished_at"] = NowIso();
     manifest["iterations"] = outcome.iterations;
     manifest["env_steps"] = outcome.env_steps;
-    manifest["eval_env_steps"] = summary.state.eval_env_steps;
+    manifest["eval_env_steps"] = outcome.eval_env_steps;
     manifest["termination"] = std::string(ToString(summary.termination));
     manifest["wall_s_this_call"] = outcome.wall_s;
     manifest["final_eval_return"] = std::isfinite(outcome.final_eval_return) ? nlohmann::json(outcome.final_eval_return)

@@ -89,7 +89,8 @@ enum class RunStatus { kFinished, kAlreadyFinished };
 struct RunOutcome {
   RunStatus status = RunStatus::kFinished;
   int64_t iterations = 0;
-  int64_t env_steps = 0;
+  int64_t env_steps = 0;       // training (perturbed) episodes' steps
+  int64_t eval_env_steps = 0;  // evaluation episodes' steps
   double final_eval_return = 0;
   double final_eval_progress = 0;
   double wall_s = 0;  // of this call
