@@ -8,14 +8,17 @@ DEB_PACKAGES := build-essential cmake pkg-config git \
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libspdlog-dev \
   libgtest-dev libgmock-dev libbenchmark-dev libopenmpi-dev openmpi-bin \
   libosmesa6-dev libopencv-dev libceres-dev libplplot-dev plplot-driver-cairo \
-  gnuplot-nox fonts-dejavu-core
+  gnuplot-nox fonts-dejavu-core libprotobuf-dev protobuf-compiler
 
 .PHONY: all build deps test test-fast bench clean run format
 
 all: build
 
+# ccache, where installed, makes rebuilds across branches and clean clones cheap.
+CCACHE := $(shell command -v ccache 2>/dev/null)
+
 $(BUILD_DIR)/CMakeCache.txt:
-	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE)
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(if $(CCACHE),-DCMAKE_CXX_COMPILER_LAUNCHER=$(CCACHE))
 
 build: $(BUILD_DIR)/CMakeCache.txt
 	cmake --build $(BUILD_DIR) -j $(JOBS)

@@ -1,6 +1,9 @@
 #include "cli/commands.h"
 
+#include <algorithm>
 #include <cstdlib>
+#include <string>
+#include <utility>
 
 namespace hrlq::cli {
 namespace {
@@ -8,7 +11,16 @@ std::vector<std::pair<CLI::App*, Runner>>& Table() {
   static std::vector<std::pair<CLI::App*, Runner>> t;
   return t;
 }
+using Extension = std::pair<std::string, void (*)(CLI::App&)>;
+std::vector<Extension>& Extensions() {
+  static std::vector<Extension> e;
+  return e;
+}
 }  // namespace
+
+CommandRegistrar::CommandRegistrar(const char* name, void (*register_fn)(CLI::App&)) {
+  Extensions().emplace_back(name, register_fn);
+}
 
 std::unique_ptr<MpiSession> MpiIfLaunched() {
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"})
@@ -25,6 +37,10 @@ void RegisterAll(CLI::App& app) {
   RegisterEval(app);
   RegisterTrain(app);
   RegisterBatch(app);
+  auto extensions = Extensions();
+  std::sort(extensions.begin(), extensions.end(),
+            [](const Extension& a, const Extension& b) { return a.first < b.first; });
+  for (const auto& [name, register_fn] : extensions) register_fn(app);
 }
 
 int RunSelected(CLI::App& /*app*/) {

@@ -29,6 +29,15 @@ void RegisterEval(CLI::App& app);
 void RegisterTrain(CLI::App& app);
 void RegisterBatch(CLI::App& app);
 
+// Subcommands from outside src/ (the analysis tools) register themselves
+// without src/ knowing them: a file linked into the hrl executable defines
+//   static const hrlq::cli::CommandRegistrar kReg{"latent", &RegisterLatent};
+// and RegisterAll adds them after the engine's own, in name order (static
+// initialisation order across files is unspecified; help output must not be).
+struct CommandRegistrar {
+  CommandRegistrar(const char* name, void (*register_fn)(CLI::App&));
+};
+
 void RegisterAll(CLI::App& app);
 int RunSelected(CLI::App& app);
 
