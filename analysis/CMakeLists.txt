@@ -17,6 +17,10 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 find_package(Ceres REQUIRED)
 find_package(Protobuf REQUIRED)
 
+# Figures are built from designated initialisers that leave optional fields
+# (labels, edges) at their defaults; GCC 12 warns about every one of them.
+add_compile_options(-Wno-missing-field-initializers)
+
 file(GLOB HRLQ_ANALYSIS_AREAS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
 foreach(area_cmake ${HRLQ_ANALYSIS_AREAS})
   get_filename_component(area_dir ${area_cmake} DIRECTORY)

@@ -1,0 +1,506 @@
+#include "plot/figure.h"
+
+#include <plplot/plstream.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <limits>
+#include <memory>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+namespace hrlq::plot {
+namespace {
+
+// cmap0 layout: 0 background, 1 axes and text, 2 the colour being drawn,
+// 3.. legend entries (each needs its own index while the legend is drawn).
+constexpr int kAxisColor = 1;
+constexpr int kDrawColor = 2;
+constexpr int kFirstLegendColor = 3;
+constexpr int kMaxLegendEntries = 48;
+
+// PLplot treats '#' as the start of an escape sequence.
+std::string Escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '#') out += "##";
+    else out += c;
+  }
+  return out;
+}
+
+const char* Glyph(MarkerShape shape) {
+  switch (shape) {
+    case MarkerShape::kCircle: return "●";
+    case MarkerShape::kSquare: return "■";
+    case MarkerShape::kTriangle: return "▲";
+    case MarkerShape::kDiamond: return "◆";
+    case MarkerShape::kStar: return "★";
+    case MarkerShape::kCross: return "✕";
+  }
+  return "●";
+}
+
+int PlStyle(LineStyle s) {
+  switch (s) {
+    case LineStyle::kSolid: return 1;
+    case LineStyle::kDashed: return 3;
+    case LineStyle::kDotted: return 2;
+  }
+  return 1;
+}
+
+struct Bounds {
+  double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin;
+  double ymin = xmin, ymax = -xmin;
+  void X(double v) { xmin = std::min(xmin, v), xmax = std::max(xmax, v); }
+  void Y(double v) { ymin = std::min(ymin, v), ymax = std::max(ymax, v); }
+  void Xs(const std::vector<double>& v) { for (double d : v) X(d); }
+  void Ys(const std::vector<double>& v) { for (double d : v) Y(d); }
+};
+
+Bounds DataBounds(const Panel& p) {
+  Bounds b;
+  for (const Element& e : p.elements) {
+    std::visit(
+        [&b](const auto& el) {
+          using T = std::decay_t<decltype(el)>;
+          if constexpr (std::is_same_v<T, Line> || std::is_same_v<T, Polygon> || std::is_same_v<T, Markers>) {
+            b.Xs(el.x), b.Ys(el.y);
+          } else if constexpr (std::is_same_v<T, Band>) {
+            b.Xs(el.x), b.Ys(el.lower), b.Ys(el.upper);
+          } else if constexpr (std::is_same_v<T, Arrow>) {
+            b.X(el.x0), b.X(el.x1), b.Y(el.y0), b.Y(el.y1);
+          } else if constexpr (std::is_same_v<T, Text>) {
+            b.X(el.x), b.Y(el.y);
+          } else if constexpr (std::is_same_v<T, RefLine>) {
+            if (el.horizontal) b.Y(el.value);
+            else b.X(el.value);
+          }
+        },
+        e);
+  }
+  return b;
+}
+
+AxisRange Pad(double lo, double hi) {
+  if (!(lo <= hi)) return {0, 1};  // no data
+  if (hi - lo < 1e-12 * std::max(1.0, std::abs(hi))) return {lo - 0.5, hi + 0.5};
+  const double m = 0.05 * (hi - lo);
+  return {lo - m, hi + m};
+}
+
+bool AllFinite(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double d) { return std::isfinite(d); });
+}
+
+std::string ElementProblem(const Element& e) {
+  return std::visit(
+      [](const auto& el) -> std::string {
+        using T = std::decay_t<decltype(el)>;
+        if constexpr (std::is_same_v<T, Line> || std::is_same_v<T, Polygon>) {
+          if (el.x.size() != el.y.size()) return "x and y differ in size";
+          if (!AllFinite(el.x) || !AllFinite(el.y)) return "a value is not finite";
+        } else if constexpr (std::is_same_v<T, Markers>) {
+          if (el.x.size() != el.y.size()) return "x and y differ in size";
+          if (!el.colors.empty() && el.colors.size() != el.x.size()) return "colors differ in size from x";
+          if (!AllFinite(el.x) || !AllFinite(el.y)) return "a value is not finite";
+        } else if constexpr (std::is_same_v<T, Band>) {
+          if (el.x.size() != el.lower.size() || el.x.size() != el.upper.size())
+            return "x, lower and upper differ in size";
+          if (!AllFinite(el.x) || !AllFinite(el.lower) || !AllFinite(el.upper)) return "a value is not finite";
+        } else if constexpr (std::is_same_v<T, Arrow>) {
+          if (!std::isfinite(el.x0 + el.x1 + el.y0 + el.y1)) return "a value is not finite";
+        } else if constexpr (std::is_same_v<T, Text>) {
+          if (!std::isfinite(el.x + el.y)) return "a value is not finite";
+        } else if constexpr (std::is_same_v<T, RefLine>) {
+          if (!std::isfinite(el.value)) return "a value is not finite";
+        }
+        return "";
+      },
+      e);
+}
+
+class Drawer {
+ public:
+  Drawer(plstream& pls) : pls_(pls) {}
+
+  void SetColor(const Color& c, int index = kDrawColor) {
+    pls_.scol0a(index, c.r, c.g, c.b, c.alpha);
+    pls_.col0(index);
+  }
+
+  void Draw(const Line& l) {
+    if (l.x.size() < 2) return;
+    SetColor(l.color);
+    pls_.width(l.width);
+    pls_.lsty(PlStyle(l.style));
+    pls_.line(static_cast<PLINT>(l.x.size()), l.x.data(), l.y.data());
+    pls_.lsty(1);
+  }
+
+  void Draw(const Band& b) {
+    if (b.x.size() < 2) return;
+    std::vector<double> x(b.x), y(b.upper);
+    x.insert(x.end(), b.x.rbegin(), b.x.rend());
+    y.insert(y.end(), b.lower.rbegin(), b.lower.rend());
+    SetColor(b.color);
+    pls_.fill(static_cast<PLINT>(x.size()), x.data(), y.data());
+  }
+
+  void Draw(const Polygon& p) {
+    if (p.x.size() < 3) return;
+    SetColor(p.fill);
+    pls_.fill(static_cast<PLINT>(p.x.size()), p.x.data(), p.y.data());
+    if (p.edge) {
+      std::vector<double> x(p.x), y(p.y);
+      x.push_back(p.x.front());
+      y.push_back(p.y.front());
+      SetColor(*p.edge);
+      pls_.width(p.edge_width);
+      pls_.line(static_cast<PLINT>(x.size()), x.data(), y.data());
+    }
+  }
+
+  void Draw(const Markers& m, double text_scale) {
+    pls_.schr(0, m.size * text_scale);
+    const char* g = Glyph(m.shape);
+    for (size_t i = 0; i < m.x.size(); ++i) {
+      SetColor(m.colors.empty() ? m.color : m.colors[i]);
+      pls_.string(1, &m.x[i], &m.y[i], g);
+    }
+    pls_.schr(0, text_scale);
+  }
+
+  void Draw(const Arrow& a, double aspect_y_per_x) {
+    const double dx = a.x1 - a.x0, dy = a.y1 - a.y0;
+    // Lengths in "x units", so that heads keep their shape when one data unit
+    // is not as long on both axes.
+    const double dyx = dy / aspect_y_per_x;
+    const double len = std::hypot(dx, dyx);
+    if (len <= 0) return;
+    SetColor(a.color);
+    pls_.width(a.width);
+    const double head = std::min(len, std::max(a.head_fraction * len, a.min_head));
+    const double ux = dx / len, uy = dyx / len;
+    const double bx = a.x1 - ux * head, by = a.y1 - uy * head * aspect_y_per_x;
+    pls_.join(a.x0, a.y0, bx, by);
+    const double hw = 0.45 * head;
+    double hx[3] = {a.x1, bx - uy * hw, bx + uy * hw};
+    double hy[3] = {a.y1, by + ux * hw * aspect_y_per_x, by - ux * hw * aspect_y_per_x};
+    pls_.fill(3, hx, hy);
+  }
+
+  void Draw(const Text& t, double text_scale) {
+    pls_.schr(0, t.size * text_scale);
+    SetColor(t.color);
+    pls_.ptex(t.x, t.y, 1, 0, t.justification, Escape(t.text).c_str());
+    pls_.schr(0, text_scale);
+  }
+
+  void Draw(const RefLine& r, const AxisRange& xr, const AxisRange& yr) {
+    SetColor(r.color);
+    pls_.width(r.width);
+    pls_.lsty(PlStyle(r.style));
+    if (r.horizontal) pls_.join(xr.min, r.value, xr.max, r.value);
+    else pls_.join(r.value, yr.min, r.value, yr.max);
+    pls_.lsty(1);
+  }
+
+ private:
+  plstream& pls_;
+};
+
+struct LegendEntries {
+  std::vector<PLINT> opt, text_colors, box_colors, box_patterns, line_colors, line_styles, symbol_colors,
+      symbol_numbers;
+  std::vector<PLFLT> box_scales, box_line_widths, line_widths, symbol_scales;
+  std::vector<std::string> text, symbols;
+
+  void Add(PLINT kind, const std::string& label, int color_index) {
+    opt.push_back(kind);
+    text.push_back(Escape(label));
+    text_colors.push_back(kAxisColor);
+    box_colors.push_back(color_index);
+    box_patterns.push_back(0);
+    box_scales.push_back(0.8);
+    box_line_widths.push_back(1);
+    line_colors.push_back(color_index);
+    line_styles.push_back(1);
+    line_widths.push_back(2);
+    symbol_colors.push_back(color_index);
+    symbol_scales.push_back(1);
+    symbol_numbers.push_back(1);
+    symbols.push_back("●");
+  }
+  size_t size() const { return opt.size(); }
+};
+
+LegendEntries CollectLegend(plstream& pls, const Panel& p) {
+  LegendEntries L;
+  for (const Element& e : p.elements) {
+    if (static_cast<int>(L.size()) >= kMaxLegendEntries) break;
+    const int idx = kFirstLegendColor + static_cast<int>(L.size());
+    auto color = [&](const Color& c) { pls.scol0a(idx, c.r, c.g, c.b, c.alpha); };
+    std::visit(
+        [&](const auto& el) {
+          using T = std::decay_t<decltype(el)>;
+          if constexpr (std::is_same_v<T, Line>) {
+            if (el.label.empty()) return;
+            color(el.color);
+            L.Add(PL_LEGEND_LINE, el.label, idx);
+            L.line_styles.back() = PlStyle(el.style);
+            L.line_widths.back() = std::max(1.5, el.width);
+          } else if constexpr (std::is_same_v<T, RefLine>) {
+            if (el.label.empty()) return;
+            color(el.color);
+            L.Add(PL_LEGEND_LINE, el.label, idx);
+            L.line_styles.back() = PlStyle(el.style);
+            L.line_widths.back() = std::max(1.5, el.width);
+          } else if constexpr (std::is_same_v<T, Band>) {
+            if (el.label.empty()) return;
+            color(el.color);
+            L.Add(PL_LEGEND_COLOR_BOX, el.label, idx);
+          } else if constexpr (std::is_same_v<T, Polygon>) {
+            if (el.label.empty()) return;
+            color(el.fill.WithAlpha(std::max(el.fill.alpha, 0.6)));
+            L.Add(PL_LEGEND_COLOR_BOX, el.label, idx);
+          } else if constexpr (std::is_same_v<T, Markers>) {
+            if (el.label.empty()) return;
+            color(el.colors.empty() ? el.color : el.colors.front());
+            L.Add(PL_LEGEND_SYMBOL, el.label, idx);
+            L.symbols.back() = Glyph(el.shape);
+            L.symbol_scales.back() = el.size;
+          }
+        },
+        e);
+  }
+  return L;
+}
+
+void DrawLegend(plstream& pls, const Panel& p, double text_scale) {
+  if (p.legend == LegendPosition::kNone) return;
+  LegendEntries L = CollectLegend(pls, p);
+  if (L.size() == 0) return;
+  PLINT position = PL_POSITION_VIEWPORT;
+  switch (p.legend) {
+    case LegendPosition::kTopLeft: position |= PL_POSITION_INSIDE | PL_POSITION_TOP | PL_POSITION_LEFT; break;
+    case LegendPosition::kTopRight: position |= PL_POSITION_INSIDE | PL_POSITION_TOP | PL_POSITION_RIGHT; break;
+    case LegendPosition::kBottomLeft:
+      position |= PL_POSITION_INSIDE | PL_POSITION_BOTTOM | PL_POSITION_LEFT;
+      break;
+    case LegendPosition::kBottomRight:
+      position |= PL_POSITION_INSIDE | PL_POSITION_BOTTOM | PL_POSITION_RIGHT;
+      break;
+    case LegendPosition::kOutsideRight:
+      position |= PL_POSITION_OUTSIDE | PL_POSITION_RIGHT | PL_POSITION_TOP;
+      break;
+    case LegendPosition::kNone: break;
+  }
+  std::vector<const char*> text, symbols;
+  for (auto& s : L.text) text.push_back(s.c_str());
+  for (auto& s : L.symbols) symbols.push_back(s.c_str());
+  const int legend_bg = kFirstLegendColor + static_cast<int>(L.size());
+  pls.scol0a(legend_bg, 255, 255, 255, 0.85);
+  pls.schr(0, 0.85 * text_scale);
+  PLFLT w = 0, h = 0;
+  const double offset = p.legend == LegendPosition::kOutsideRight ? 0.02 : 0.02;
+  pls.legend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, position, offset, offset, 0.06, legend_bg,
+             kAxisColor, 1, 0, 0, static_cast<PLINT>(L.size()), L.opt.data(), 0.8, 1.0, 1.8, 0.0,
+             L.text_colors.data(), text.data(), L.box_colors.data(), L.box_patterns.data(), L.box_scales.data(),
+             L.box_line_widths.data(), L.line_colors.data(), L.line_styles.data(), L.line_widths.data(),
+             L.symbol_colors.data(), L.symbol_scales.data(), L.symbol_numbers.data(), symbols.data());
+  pls.schr(0, text_scale);
+}
+
+size_t LongestLabel(const Panel& p) {
+  size_t n = 0;
+  for (const Element& e : p.elements)
+    std::visit([&n](const auto& el) {
+      if constexpr (requires { el.label; }) n = std::max(n, el.label.size());
+    }, e);
+  return n;
+}
+
+// Draws one panel into the page rectangle [x0, x1] x [y0, y1] (mm).
+PanelPlacement DrawPanel(plstream& pls, const Panel& p, const Figure& f, double x0, double x1, double y0,
+                         double y1) {
+  PLFLT def_mm = 0, ht_mm = 0;
+  pls.gchr(def_mm, ht_mm);
+  // Room for tick labels and axis labels, and the title.
+  double left = x0 + 7.0 * ht_mm, right = x1 - 2.0 * ht_mm;
+  double bottom = y0 + 5.0 * ht_mm, top = y1 - (p.title.empty() ? 1.5 : 3.0) * ht_mm;
+  if (p.legend == LegendPosition::kOutsideRight)
+    right -= std::min(0.45 * (x1 - x0), (0.62 * static_cast<double>(LongestLabel(p)) + 6.0) * ht_mm);
+  const AxisRange xr = ResolvedXRange(p), yr = ResolvedYRange(p);
+  if (p.equal_aspect) {
+    const double w = right - left, h = top - bottom;
+    const double data_aspect = (yr.max - yr.min) / (xr.max - xr.min);
+    if (h / w > data_aspect) {
+      const double nh = w * data_aspect;
+      bottom += 0.5 * (h - nh), top = bottom + nh;
+    } else {
+      const double nw = h / data_aspect;
+      left += 0.5 * (w - nw), right = left + nw;
+    }
+  }
+  pls.svpa(left, right, bottom, top);
+  pls.wind(xr.min, xr.max, yr.min, yr.max);
+
+  Drawer d(pls);
+  d.SetColor(p.background);
+  {
+    double bx[4] = {xr.min, xr.max, xr.max, xr.min}, by[4] = {yr.min, yr.min, yr.max, yr.max};
+    pls.fill(4, bx, by);
+  }
+  // Data units of y per data unit of x that are equally long on the page.
+  const double y_per_x = ((yr.max - yr.min) / (top - bottom)) / ((xr.max - xr.min) / (right - left));
+  for (const Element& e : p.elements) {
+    std::visit(
+        [&](const auto& el) {
+          using T = std::decay_t<decltype(el)>;
+          if constexpr (std::is_same_v<T, Markers> || std::is_same_v<T, Text>) d.Draw(el, f.text_scale);
+          else if constexpr (std::is_same_v<T, Arrow>) d.Draw(el, y_per_x);
+          else if constexpr (std::is_same_v<T, RefLine>) d.Draw(el, xr, yr);
+          else d.Draw(el);
+        },
+        e);
+  }
+  pls.width(1.0);
+  pls.col0(kAxisColor);
+  pls.box(p.grid ? "bcnstg" : "bcnst", 0, 0, p.grid ? "bcnstvg" : "bcnstv", 0, 0);
+  if (!p.x_label.empty()) pls.mtex("b", 2.8, 0.5, 0.5, Escape(p.x_label).c_str());
+  if (!p.y_label.empty()) pls.mtex("l", 4.2, 0.5, 0.5, Escape(p.y_label).c_str());
+  if (!p.title.empty()) pls.mtex("t", 0.9, 0.5, 0.5, Escape(p.title).c_str());
+  DrawLegend(pls, p, f.text_scale);
+
+  PLFLT nx0, nx1, ny0, ny1;
+  pls.gvpd(nx0, nx1, ny0, ny1);
+  PanelPlacement place;
+  place.left_px = nx0 * f.width_px;
+  place.right_px = nx1 * f.width_px;
+  place.top_px = (1.0 - ny1) * f.height_px;
+  place.bottom_px = (1.0 - ny0) * f.height_px;
+  place.x_range = xr;
+  place.y_range = yr;
+  return place;
+}
+
+std::string DeviceFor(const std::filesystem::path& out) {
+  std::string ext = out.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".png") return "pngcairo";
+  if (ext == ".pdf") return "pdfcairo";
+  if (ext == ".svg") return "svgcairo";
+  return "";
+}
+
+}  // namespace
+
+AxisRange ResolvedXRange(const Panel& p) {
+  if (p.x_range) return *p.x_range;
+  const Bounds b = DataBounds(p);
+  return Pad(b.xmin, b.xmax);
+}
+
+AxisRange ResolvedYRange(const Panel& p) {
+  if (p.y_range) return *p.y_range;
+  const Bounds b = DataBounds(p);
+  return Pad(b.ymin, b.ymax);
+}
+
+std::string FigureProblem(const Figure& f) {
+  if (f.panels.empty()) return "no panels";
+  if (f.rows < 1 || f.cols < 1 || static_cast<size_t>(f.rows * f.cols) < f.panels.size())
+    return fmt::format("{} panels do not fit {} x {}", f.panels.size(), f.rows, f.cols);
+  if (f.width_px < 16 || f.height_px < 16) return "image smaller than 16 px";
+  if (!(f.text_scale > 0)) return "text_scale must be > 0";
+  for (size_t i = 0; i < f.panels.size(); ++i) {
+    const Panel& p = f.panels[i];
+    if (p.x_range && !(p.x_range->min < p.x_range->max)) return fmt::format("panel {}: empty x range", i);
+    if (p.y_range && !(p.y_range->min < p.y_range->max)) return fmt::format("panel {}: empty y range", i);
+    for (size_t j = 0; j < p.elements.size(); ++j) {
+      const std::string e = ElementProblem(p.elements[j]);
+      if (!e.empty()) return fmt::format("panel {} element {}: {}", i, j, e);
+    }
+  }
+  return "";
+}
+
+std::vector<PanelPlacement> SaveFigure(const Figure& f, const std::filesystem::path& out) {
+  const std::string problem = FigureProblem(f);
+  HRLQ_CHECK(problem.empty(), problem);
+  const std::string device = DeviceFor(out);
+  if (device.empty())
+    throw InputError(out.string(), 0, "", "unknown figure format (use .png, .pdf or .svg)");
+
+  // PLplot exits the process when it cannot open its file: check first, by
+  // creating the temporary it will write.
+  std::error_code ec;
+  const std::filesystem::path dir = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
+  std::filesystem::create_directories(dir, ec);
+  const std::filesystem::path tmp =
+      dir / fmt::format(".{}.tmp{}{}", out.filename().string(), static_cast<long>(::getpid()), out.extension().string());
+  {
+    std::ofstream probe(tmp);
+    if (!probe) throw InputError(out.string(), 0, "", "cannot write here (the folder is missing or read-only)");
+  }
+
+  std::vector<PanelPlacement> placements;
+  try {
+    auto pls = std::make_unique<plstream>();
+    pls->sdev(device.c_str());
+    pls->sfnam(tmp.string().c_str());
+    pls->spage(0, 0, f.width_px, f.height_px, 0, 0);
+    pls->scmap0n(kFirstLegendColor + kMaxLegendEntries + 1);
+    pls->scolbg(255, 255, 255);
+    pls->scol0(kAxisColor, 0, 0, 0);
+    pls->init();
+    pls->adv(0);
+    pls->schr(0, f.text_scale);
+    pls->vpor(0, 1, 0, 1);
+    PLFLT px0, px1, py0, py1;
+    pls->gspa(px0, px1, py0, py1);
+    PLFLT def_mm = 0, ht_mm = 0;
+    pls->gchr(def_mm, ht_mm);
+    double top = py1;
+    if (!f.title.empty()) {
+      pls->col0(kAxisColor);
+      pls->schr(0, 1.2 * f.text_scale);
+      pls->mtex("t", -1.6, 0.5, 0.5, Escape(f.title).c_str());
+      pls->schr(0, f.text_scale);
+      top -= 2.6 * ht_mm;
+    }
+    const double cell_w = (px1 - px0) / f.cols, cell_h = (top - py0) / f.rows;
+    for (size_t i = 0; i < f.panels.size(); ++i) {
+      const int r = static_cast<int>(i) / f.cols, c = static_cast<int>(i) % f.cols;
+      const double x0 = px0 + c * cell_w, y1 = top - r * cell_h;
+      placements.push_back(DrawPanel(*pls, f.panels[i], f, x0, x0 + cell_w, y1 - cell_h, y1));
+    }
+    pls.reset();  // plend1: flushes and closes the file
+    WriteFileAtomic(out, ReadFileOrThrow(tmp));
+  } catch (...) {
+    std::filesystem::remove(tmp, ec);
+    throw;
+  }
+  std::filesystem::remove(tmp, ec);
+  return placements;
+}
+
+std::vector<std::filesystem::path> SaveFigureAs(const Figure& figure, const std::filesystem::path& stem,
+                                                const std::vector<std::string>& extensions) {
+  std::vector<std::filesystem::path> written;
+  for (const std::string& ext : extensions) {
+    std::filesystem::path p = stem;
+    p += ext;
+    SaveFigure(figure, p);
+    written.push_back(p);
+  }
+  return written;
+}
+
+}  // namespace hrlq::plot

@@ -1,0 +1,168 @@
+#include "plot/figure.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "testing/image_probe.h"
+
+namespace hrlq::plot {
+namespace {
+
+namespace fs = std::filesystem;
+using hrlq::testing::ImageProbe;
+
+fs::path TempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("hrlq_plot_test_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+constexpr Color kDark{40, 40, 40};
+constexpr Color kRed{220, 20, 20};
+constexpr Color kBlue{20, 20, 220};
+
+Panel SquarePanel() {
+  Panel p;
+  p.x_range = AxisRange{0, 10};
+  p.y_range = AxisRange{0, 10};
+  p.Add(Polygon{.x = {1, 4, 4, 1}, .y = {1, 1, 4, 4}, .fill = kDark});
+  p.Add(Line{.x = {6, 9}, .y = {8, 8}, .color = kRed, .width = 6});
+  return p;
+}
+
+TEST(Figure, DrawsWhereTheDataSays) {
+  const fs::path dir = TempDir("where");
+  Figure f;
+  f.width_px = 300, f.height_px = 240;
+  f.panels.push_back(SquarePanel());
+  const auto placement = SaveFigure(f, dir / "f.png");
+  ASSERT_EQ(placement.size(), 1u);
+  const PanelPlacement& pl = placement[0];
+  ImageProbe img(dir / "f.png");
+  EXPECT_EQ(img.width(), 300);
+  EXPECT_EQ(img.height(), 240);
+  // Inside the square: dark; outside it: white background; on the line: red.
+  EXPECT_TRUE(hrlq::testing::Near(img.At(pl.ColumnOf(2.5), pl.RowOf(2.5)), kDark, 10));
+  EXPECT_TRUE(hrlq::testing::Near(img.At(pl.ColumnOf(2.5), pl.RowOf(6.5)), kWhite, 10));
+  EXPECT_TRUE(hrlq::testing::Near(img.At(pl.ColumnOf(7.5), pl.RowOf(8)), kRed, 40));
+  EXPECT_TRUE(hrlq::testing::Near(img.At(pl.ColumnOf(7.5), pl.RowOf(7)), kWhite, 10));
+  // The axes box is black somewhere along the left edge.
+  EXPECT_GT(img.Count(kBlack, 60, pl.left_px - 2, pl.top_px, pl.left_px + 2, pl.bottom_px), 20);
+}
+
+TEST(Figure, EqualAspectMakesSquaresSquare) {
+  const fs::path dir = TempDir("aspect");
+  Figure f;
+  f.width_px = 400, f.height_px = 200;
+  Panel p = SquarePanel();
+  p.equal_aspect = true;
+  f.panels.push_back(p);
+  const PanelPlacement pl = SaveFigure(f, dir / "f.png")[0];
+  const double w = pl.right_px - pl.left_px, h = pl.bottom_px - pl.top_px;
+  EXPECT_NEAR(w / h, 1.0, 0.02);
+}
+
+TEST(Figure, LegendAppearsOnlyWithLabels) {
+  const fs::path dir = TempDir("legend");
+  Figure f;
+  f.width_px = 320, f.height_px = 240;
+  Panel p;
+  p.x_range = AxisRange{0, 1};
+  p.y_range = AxisRange{0, 1};
+  p.legend = LegendPosition::kTopRight;
+  p.Add(Line{.x = {0, 1}, .y = {0.1, 0.1}, .color = kBlue, .width = 3});
+  f.panels = {p};
+  const PanelPlacement pl = SaveFigure(f, dir / "none.png")[0];
+  std::get<Line>(f.panels[0].elements[0]).label = "method A";
+  SaveFigure(f, dir / "labelled.png");
+  ImageProbe none(dir / "none.png"), with(dir / "labelled.png");
+  // The top-right quarter of the axes: empty without a legend; with one, its
+  // box, its text (dark) and its blue sample line.
+  const double c0 = 0.5 * (pl.left_px + pl.right_px), r1 = 0.5 * (pl.top_px + pl.bottom_px);
+  EXPECT_EQ(none.Count(kBlue, 60, c0, pl.top_px + 3, pl.right_px - 3, r1), 0);
+  EXPECT_GT(with.Count(kBlue, 60, c0, pl.top_px + 3, pl.right_px - 3, r1), 10);
+  EXPECT_GT(with.Count(kBlack, 90, c0, pl.top_px + 3, pl.right_px - 3, r1), 20);
+  EXPECT_LT(none.Count(kBlack, 90, c0, pl.top_px + 3, pl.right_px - 3, r1), 5);
+}
+
+TEST(Figure, BandsAreTranslucentAndMarkersDrawn) {
+  const fs::path dir = TempDir("band");
+  Figure f;
+  f.width_px = 300, f.height_px = 240;
+  Panel p;
+  p.x_range = AxisRange{0, 10};
+  p.y_range = AxisRange{0, 10};
+  p.Add(Polygon{.x = {0, 10, 10, 0}, .y = {0, 0, 5, 5}, .fill = kRed});
+  p.Add(Band{.x = {0, 10}, .lower = {3, 3}, .upper = {7, 7}, .color = kBlue.WithAlpha(0.5)});
+  p.Add(Markers{.x = {8}, .y = {9}, .color = kRed, .size = 2.0});
+  f.panels = {p};
+  const PanelPlacement pl = SaveFigure(f, dir / "f.png")[0];
+  ImageProbe img(dir / "f.png");
+  const Color over_red = img.At(pl.ColumnOf(5), pl.RowOf(4));    // band over red
+  const Color over_white = img.At(pl.ColumnOf(5), pl.RowOf(6));  // band over white
+  EXPECT_GT(over_red.r, 80);   // red shows through
+  EXPECT_GT(over_red.b, 80);
+  EXPECT_GT(over_white.b, 180);
+  EXPECT_GT(over_white.r, 80);  // white shows through
+  EXPECT_TRUE(hrlq::testing::Near(img.At(pl.ColumnOf(8), pl.RowOf(9)), kRed, 50));
+}
+
+TEST(Figure, SeveralPanelsAndVectorFormats) {
+  const fs::path dir = TempDir("formats");
+  Figure f;
+  f.width_px = 400, f.height_px = 200;
+  f.cols = 2;
+  f.title = "two panels # with a hash";
+  f.panels = {SquarePanel(), SquarePanel()};
+  f.panels[1].x_label = "x (m)";
+  const auto files = SaveFigureAs(f, dir / "f", {".png", ".pdf", ".svg"});
+  ASSERT_EQ(files.size(), 3u);
+  EXPECT_EQ(ReadFileOrThrow(dir / "f.pdf").substr(0, 4), "%PDF");
+  EXPECT_NE(ReadFileOrThrow(dir / "f.svg").find("<svg"), std::string::npos);
+  const auto pl = SaveFigure(f, dir / "f.png");
+  ASSERT_EQ(pl.size(), 2u);
+  EXPECT_LT(pl[0].right_px, pl[1].left_px);  // side by side
+  ImageProbe img(dir / "f.png");
+  EXPECT_TRUE(hrlq::testing::Near(img.At(pl[1].ColumnOf(2.5), pl[1].RowOf(2.5)), kDark, 10));
+  // No temporary left behind.
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().filename().string().starts_with(".") ? 1 : 0;
+  EXPECT_EQ(n, 0);
+}
+
+TEST(Figure, BadOutputIsAnInputErrorAndKeepsTheOldFile) {
+  const fs::path dir = TempDir("bad");
+  Figure f;
+  f.panels = {SquarePanel()};
+  EXPECT_THROW(SaveFigure(f, dir / "f.bmp"), InputError);
+  std::ofstream(dir / "blocker") << "a file";
+  EXPECT_THROW(SaveFigure(f, dir / "blocker" / "f.png"), InputError);
+  EXPECT_EQ(ReadFileOrThrow(dir / "blocker"), "a file");
+}
+
+TEST(Figure, ProblemsAreNamed) {
+  Figure f;
+  EXPECT_EQ(FigureProblem(f), "no panels");
+  f.panels = {SquarePanel()};
+  EXPECT_EQ(FigureProblem(f), "");
+  f.panels[0].Add(Line{.x = {1, 2}, .y = {1}});
+  EXPECT_NE(FigureProblem(f).find("differ in size"), std::string::npos);
+}
+
+TEST(Figure, ResolvedRangesPadTheData) {
+  Panel p;
+  p.Add(Line{.x = {0, 10}, .y = {5, 5}});
+  const AxisRange x = ResolvedXRange(p), y = ResolvedYRange(p);
+  EXPECT_DOUBLE_EQ(x.min, -0.5);
+  EXPECT_DOUBLE_EQ(x.max, 10.5);
+  EXPECT_DOUBLE_EQ(y.min, 4.5);  // a flat axis gets a unit range
+  EXPECT_DOUBLE_EQ(y.max, 5.5);
+}
+
+}  // namespace
+}  // namespace hrlq::plot
