@@ -164,3 +164,98 @@ TEST(Rollout, ExpertEpisodeHoldsTheCommand) {
 
 }  // namespace
 }  // namespace hrlq
+
+namespace hrlq {
+namespace {
+
+TEST(TrajectoryCsv, RoundTripIsBitExact) {
+  Fixture f;
+  const HierarchicalPolicy policy = ScriptedLatent();
+  RolloutOptions ro;
+  ro.task.time_limit_s = 1.0;
+  ro.record_trajectory = true;
+  const RolloutResult a = RunPathEpisode(policy, policy.normalisation(), Path1(), f.sim, ro);
+  ASSERT_GT(a.trajectory.size(), 10u);
+  std::ostringstream csv;
+  WriteTrajectoryCsv(a.trajectory, 2, csv);
+  const TrajectoryCsv back = ParseTrajectoryCsv(csv.str(), "traj.csv");
+  EXPECT_EQ(back.command_dim, 2);
+  ASSERT_EQ(back.samples.size(), a.trajectory.size());
+  for (size_t i = 0; i < a.trajectory.size(); ++i) {
+    const TrajectorySample &x = a.trajectory[i], &y = back.samples[i];
+    ASSERT_EQ(x.step, y.step);
+    ASSERT_EQ(x.t_s, y.t_s);
+    ASSERT_EQ(x.base, y.base);
+    ASSERT_EQ(x.rpy, y.rpy);
+    ASSERT_EQ(x.com, y.com);
+    ASSERT_EQ(x.imu, y.imu);
+    ASSERT_EQ(x.command, y.command);
+    ASSERT_EQ(x.decided, y.decided);
+    ASSERT_EQ(x.duration_steps, y.duration_steps);
+    ASSERT_EQ(x.motor_command, y.motor_command);
+    ASSERT_EQ(x.reward, y.reward);
+    ASSERT_EQ(x.episode_return, y.episode_return);
+    ASSERT_EQ(x.progress, y.progress);
+  }
+  EXPECT_EQ(back.Decisions().size(), a.decisions.size());
+  // Written again, the same bytes.
+  std::ostringstream again;
+  WriteTrajectoryCsv(back.samples, back.command_dim, again);
+  EXPECT_EQ(again.str(), csv.str());
+}
+
+std::string Header(int k) {
+  std::ostringstream o;
+  WriteTrajectoryCsv({}, k, o);
+  return o.str();
+}
+
+TEST(TrajectoryCsv, BadFilesAreNamed) {
+  try {
+    ParseTrajectoryCsv(Header(2), "empty.csv");
+    FAIL() << "no rows accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.source(), "empty.csv");
+    EXPECT_NE(std::string(e.what()).find("no rows"), std::string::npos);
+  }
+  // A missing column.
+  std::string h = Header(0);
+  const size_t at = h.find(",com_y");
+  std::string no_com = h.substr(0, at) + h.substr(at + 6);
+  try {
+    ParseTrajectoryCsv(no_com, "nocom.csv");
+    FAIL() << "missing column accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("com_y"), std::string::npos) << e.what();
+  }
+  // A gap in the command columns.
+  std::string gap = Header(3);
+  gap.replace(gap.find("cmd_1,"), 6, "cmd_9,");
+  EXPECT_THROW(ParseTrajectoryCsv(gap, "gap.csv"), InputError);
+}
+
+TEST(TrajectoryCsv, ExtraColumnsAreIgnored) {
+  Fixture f;
+  PolicySpec spec;
+  spec.method = PolicyMethod::kFlat;
+  const HierarchicalPolicy flat(spec);
+  RolloutOptions ro;
+  ro.task.time_limit_s = 0.1;
+  ro.record_trajectory = true;
+  const RolloutResult a = RunPathEpisode(flat, flat.normalisation(), Path1(), f.sim, ro);
+  std::ostringstream csv;
+  WriteTrajectoryCsv(a.trajectory, 0, csv);
+  std::istringstream in(csv.str());
+  std::string line, with_extra;
+  bool header = true;
+  while (std::getline(in, line)) {
+    with_extra += line + (header ? ",joint_extra\n" : ",1.5\n");
+    header = false;
+  }
+  const TrajectoryCsv back = ParseTrajectoryCsv(with_extra, "extra.csv");
+  EXPECT_EQ(back.samples.size(), a.trajectory.size());
+  EXPECT_EQ(back.command_dim, 0);
+}
+
+}  // namespace
+}  // namespace hrlq

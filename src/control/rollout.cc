@@ -176,4 +176,88 @@ void WriteTrajectoryCsv(const std::vector<TrajectorySample>& traj, int command_d
   }
 }
 
+namespace {
+
+const std::vector<std::string>& TrajectoryColumns() {
+  static const std::vector<std::string> cols = [] {
+    std::vector<std::string> c = {"step",     "t",         "x",             "y",             "z",
+                                  "roll",     "pitch",     "yaw",           "com_x",         "com_y",
+                                  "imu_roll", "imu_pitch", "imu_roll_rate", "imu_pitch_rate", "decided",
+                                  "duration_steps"};
+    for (int i = 0; i < 8; ++i) c.push_back(fmt::format("motor_cmd_{}", i));
+    c.insert(c.end(), {"reward", "return", "progress"});
+    return c;
+  }();
+  return cols;
+}
+
+TrajectoryCsv FromTable(const CsvTable& t) {
+  TrajectoryCsv out;
+  out.source = t.source;
+  if (t.rows.empty()) throw InputError(t.source, 0, "", "no rows (a trajectory needs at least the state at t = 0)");
+  while (t.HasColumn(fmt::format("cmd_{}", out.command_dim))) ++out.command_dim;
+  for (const std::string& h : t.header) {
+    if (!h.starts_with("cmd_")) continue;
+    bool known = false;
+    for (int i = 0; i < out.command_dim; ++i) known = known || h == fmt::format("cmd_{}", i);
+    if (!known)
+      throw InputError(t.source, 1, h,
+                       fmt::format("command columns must be cmd_0 .. cmd_{{k-1}} without gaps; found {} after cmd_{}",
+                                   h, out.command_dim - 1));
+  }
+  auto col = [&t](const char* name) { return t.Column(name); };
+  const size_t c_step = col("step"), c_t = col("t"), c_x = col("x"), c_y = col("y"), c_z = col("z"),
+               c_roll = col("roll"), c_pitch = col("pitch"), c_yaw = col("yaw"), c_cx = col("com_x"),
+               c_cy = col("com_y"), c_dec = col("decided"), c_dur = col("duration_steps"), c_r = col("reward"),
+               c_ret = col("return"), c_prog = col("progress");
+  const size_t c_imu[4] = {col("imu_roll"), col("imu_pitch"), col("imu_roll_rate"), col("imu_pitch_rate")};
+  size_t c_motor[8];
+  for (int i = 0; i < 8; ++i) c_motor[i] = t.Column(fmt::format("motor_cmd_{}", i));
+  std::vector<size_t> c_cmd(out.command_dim);
+  for (int i = 0; i < out.command_dim; ++i) c_cmd[i] = t.Column(fmt::format("cmd_{}", i));
+  out.samples.reserve(t.rows.size());
+  for (size_t r = 0; r < t.rows.size(); ++r) {
+    const std::vector<double>& v = t.rows[r];
+    TrajectorySample s;
+    s.step = static_cast<int64_t>(v[c_step]);
+    if (static_cast<double>(s.step) != v[c_step] || v[c_dec] != std::round(v[c_dec]) ||
+        v[c_dur] != std::round(v[c_dur]))
+      throw InputError(t.source, t.line_of_row[r], "", "step, decided and duration_steps must be whole numbers");
+    if (r > 0 && s.step <= out.samples.back().step)
+      throw InputError(t.source, t.line_of_row[r], "step", "steps must increase");
+    s.t_s = v[c_t];
+    s.base = {v[c_x], v[c_y], v[c_z]};
+    s.rpy = {v[c_roll], v[c_pitch], v[c_yaw]};
+    s.com = {v[c_cx], v[c_cy]};
+    for (int i = 0; i < 4; ++i) s.imu[i] = v[c_imu[i]];
+    s.command.resize(out.command_dim);
+    for (int i = 0; i < out.command_dim; ++i) s.command[i] = v[c_cmd[i]];
+    s.decided = v[c_dec] != 0;
+    s.duration_steps = static_cast<int>(v[c_dur]);
+    for (int i = 0; i < 8; ++i) s.motor_command[i] = v[c_motor[i]];
+    s.reward = v[c_r];
+    s.episode_return = v[c_ret];
+    s.progress = v[c_prog];
+    out.samples.push_back(std::move(s));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<const TrajectorySample*> TrajectoryCsv::Decisions() const {
+  std::vector<const TrajectorySample*> d;
+  for (const TrajectorySample& s : samples)
+    if (s.decided) d.push_back(&s);
+  return d;
+}
+
+TrajectoryCsv ReadTrajectoryCsv(const std::filesystem::path& path) {
+  return FromTable(ReadNumericCsv(path, TrajectoryColumns()));
+}
+
+TrajectoryCsv ParseTrajectoryCsv(const std::string& text, const std::string& source) {
+  return FromTable(ParseNumericCsv(text, source, TrajectoryColumns()));
+}
+
 }  // namespace hrlq

@@ -13,6 +13,7 @@
 //   r = task.Step(centre of mass (x, y), fallen, t)
 // The episode ends when the task says so (left the path, fell, goal, time).
 #include <Eigen/Core>
+#include <filesystem>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -99,5 +100,23 @@ ExpertEpisodeResult RunExpertEpisode(const HierarchicalPolicy& policy, const Obs
 // imu_pitch_rate, cmd_0 .. cmd_{k-1}, decided, duration_steps,
 // motor_cmd_0 .. motor_cmd_7, reward, return, progress.
 void WriteTrajectoryCsv(const std::vector<TrajectorySample>& trajectory, int command_dim, std::ostream& out);
+
+// A trajectory CSV read back: the samples and the command dimension (the
+// number of cmd_<i> columns, which must run 0 .. k-1 without gaps).
+struct TrajectoryCsv {
+  std::string source;  // file name, for messages
+  int command_dim = 0;
+  std::vector<TrajectorySample> samples;
+  // The rows where the high level decided.
+  std::vector<const TrajectorySample*> Decisions() const;
+};
+
+// Reads what WriteTrajectoryCsv writes (through core/csv.h), bit-exact.
+// Every column the writer writes is required (except the cmd_<i>, of which
+// there may be none); other columns are ignored, so that files with more
+// columns stay readable. Throws InputError naming the file and the missing
+// column, the line of a bad cell, or "no rows".
+TrajectoryCsv ReadTrajectoryCsv(const std::filesystem::path& path);
+TrajectoryCsv ParseTrajectoryCsv(const std::string& text, const std::string& source);
 
 }  // namespace hrlq
