@@ -282,12 +282,39 @@ LegendEntries CollectLegend(plstream& pls, const Panel& p) {
   return L;
 }
 
-void DrawLegend(plstream& pls, const Panel& p, double text_scale) {
+LegendPosition EmptiestCorner(const Panel& p, const AxisRange& xr, const AxisRange& yr) {
+  // Quarters: 0 top left, 1 top right, 2 bottom left, 3 bottom right.
+  int count[4] = {0, 0, 0, 0};
+  const double xm = 0.5 * (xr.min + xr.max), ym = 0.5 * (yr.min + yr.max);
+  auto add = [&](double x, double y) {
+    if (x < xr.min || x > xr.max || y < yr.min || y > yr.max) return;
+    ++count[(y >= ym ? 0 : 2) + (x >= xm ? 1 : 0)];
+  };
+  auto adds = [&](const std::vector<double>& x, const std::vector<double>& y) {
+    for (size_t i = 0; i < x.size() && i < y.size(); ++i) add(x[i], y[i]);
+  };
+  for (const Element& e : p.elements)
+    std::visit([&](const auto& el) {
+      using T = std::decay_t<decltype(el)>;
+      if constexpr (std::is_same_v<T, Line> || std::is_same_v<T, Polygon> || std::is_same_v<T, Markers>) {
+        adds(el.x, el.y);
+      } else if constexpr (std::is_same_v<T, Band>) {
+        adds(el.x, el.lower), adds(el.x, el.upper);
+      }
+    }, e);
+  const int best = static_cast<int>(std::min_element(count, count + 4) - count);
+  constexpr LegendPosition kCorner[4] = {LegendPosition::kTopLeft, LegendPosition::kTopRight,
+                                         LegendPosition::kBottomLeft, LegendPosition::kBottomRight};
+  return kCorner[best];
+}
+
+void DrawLegend(plstream& pls, const Panel& p, double text_scale, const AxisRange& xr, const AxisRange& yr) {
   if (p.legend == LegendPosition::kNone) return;
   LegendEntries L = CollectLegend(pls, p);
   if (L.size() == 0) return;
   PLINT position = PL_POSITION_VIEWPORT;
-  switch (p.legend) {
+  const LegendPosition where = p.legend == LegendPosition::kBest ? EmptiestCorner(p, xr, yr) : p.legend;
+  switch (where) {
     case LegendPosition::kTopLeft: position |= PL_POSITION_INSIDE | PL_POSITION_TOP | PL_POSITION_LEFT; break;
     case LegendPosition::kTopRight: position |= PL_POSITION_INSIDE | PL_POSITION_TOP | PL_POSITION_RIGHT; break;
     case LegendPosition::kBottomLeft:
@@ -297,9 +324,10 @@ void DrawLegend(plstream& pls, const Panel& p, double text_scale) {
       position |= PL_POSITION_INSIDE | PL_POSITION_BOTTOM | PL_POSITION_RIGHT;
       break;
     case LegendPosition::kOutsideRight:
-      position |= PL_POSITION_OUTSIDE | PL_POSITION_RIGHT | PL_POSITION_TOP;
+      position |= PL_POSITION_OUTSIDE | PL_POSITION_RIGHT;
       break;
-    case LegendPosition::kNone: break;
+    case LegendPosition::kNone:
+    case LegendPosition::kBest: break;
   }
   std::vector<const char*> text, symbols;
   for (auto& s : L.text) text.push_back(s.c_str());
@@ -376,7 +404,7 @@ PanelPlacement DrawPanel(plstream& pls, const Panel& p, const Figure& f, double 
   if (!p.x_label.empty()) pls.mtex("b", 2.8, 0.5, 0.5, Escape(p.x_label).c_str());
   if (!p.y_label.empty()) pls.mtex("l", 4.2, 0.5, 0.5, Escape(p.y_label).c_str());
   if (!p.title.empty()) pls.mtex("t", 0.9, 0.5, 0.5, Escape(p.title).c_str());
-  DrawLegend(pls, p, f.text_scale);
+  DrawLegend(pls, p, f.text_scale, xr, yr);
 
   PLFLT nx0, nx1, ny0, ny1;
   pls.gvpd(nx0, nx1, ny0, ny1);
@@ -461,10 +489,15 @@ std::vector<PanelPlacement> SaveFigure(const Figure& f, const std::filesystem::p
     pls->scol0(kAxisColor, 0, 0, 0);
     pls->init();
     pls->adv(0);
-    pls->schr(0, f.text_scale);
     pls->vpor(0, 1, 0, 1);
     PLFLT px0, px1, py0, py1;
     pls->gspa(px0, px1, py0, py1);
+    // PLplot scales text with the page; we want it fixed in pixels.
+    const double mm_per_px = (px1 - px0) / f.width_px;
+    const double text_px = 11.0 * std::clamp(std::min(f.width_px, f.height_px) / 450.0, 0.6, 1.0);
+    pls->schr(text_px * mm_per_px, f.text_scale);
+    pls->smaj(0.6 * text_px * mm_per_px, 1.0);
+    pls->smin(0.3 * text_px * mm_per_px, 1.0);
     PLFLT def_mm = 0, ht_mm = 0;
     pls->gchr(def_mm, ht_mm);
     double top = py1;

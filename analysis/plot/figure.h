@@ -91,7 +91,9 @@ struct RefLine {
 
 using Element = std::variant<Line, Band, Polygon, Markers, Arrow, Text, RefLine>;
 
-enum class LegendPosition { kNone, kTopLeft, kTopRight, kBottomLeft, kBottomRight, kOutsideRight };
+// kBest: the inside corner whose quarter of the axes holds the fewest data
+// points (vertices of lines, polygons, bands, markers).
+enum class LegendPosition { kNone, kTopLeft, kTopRight, kBottomLeft, kBottomRight, kOutsideRight, kBest };
 
 struct AxisRange {
   double min = 0, max = 1;
@@ -121,6 +123,8 @@ struct Figure {
   int rows = 1, cols = 1;               // panels are placed row by row
   std::string title;                    // above all panels; may be empty
   std::vector<Panel> panels;
+  // Text height is 11 px for figures of 450 px (the smaller side) and
+  // more, proportionally less down to 60% for smaller ones; times this.
   double text_scale = 1.0;              // scales every text and marker
 };
 

@@ -1,0 +1,107 @@
+// hrl figure: figures from run folders, trajectory CSVs, policies and an
+// experiment's aggregates. Thin: flags -> figures library -> files.
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "core/error.h"
+#include "figures/figure_inputs.h"
+#include "figures/path_figure.h"
+#include "plot/figure.h"
+#include "task/path_io.h"
+
+namespace hrlq::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+void AddOutputOptions(CLI::App* sub, std::vector<std::string>& outs, int& width, int& height) {
+  sub->add_option("--out", outs, "figure file(s): .png, .pdf or .svg (repeat for several formats)")->required();
+  sub->add_option("--width", width, "width, px (PDF/SVG: pt)")->check(CLI::Range(64, 8000));
+  sub->add_option("--height", height, "height, px (PDF/SVG: pt)")->check(CLI::Range(64, 8000));
+}
+
+void Save(const plot::Figure& f, const std::vector<std::string>& outs) {
+  for (const std::string& o : outs) {
+    plot::SaveFigure(f, o);
+    fmt::print("wrote {}\n", o);
+  }
+}
+
+// "paths/path1.yaml=a.csv,b.csv" -> ("paths/path1.yaml", {"a.csv", "b.csv"}).
+std::pair<std::string, std::vector<std::string>> SplitPanel(const std::string& spec) {
+  const size_t eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size())
+    throw InputError("--panel", 0, "", fmt::format("'{}' is not PATH_FILE=ITEM[,ITEM...]", spec));
+  std::vector<std::string> items;
+  std::string rest = spec.substr(eq + 1);
+  size_t start = 0;
+  while (start <= rest.size()) {
+    const size_t comma = rest.find(',', start);
+    const std::string item = rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (item.empty()) throw InputError("--panel", 0, "", fmt::format("'{}' has an empty item", spec));
+    items.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return {spec.substr(0, eq), items};
+}
+
+void RegisterFigurePath(CLI::App* figure) {
+  auto* sub = figure->add_subcommand(
+      "path", "Top-down rollouts on paths: region, centreline, start, goal, trajectories, high-level decisions");
+  struct Args {
+    std::vector<std::string> panels, labels, outs;
+    std::string title;
+    uint64_t seed = 0;
+    int width = 0, height = 0;
+  };
+  auto a = std::make_shared<Args>();
+  sub->add_option("--panel", a->panels,
+                  "PATH_FILE=ITEM[,ITEM...]: one panel per path; an item is a trajectory CSV, a run folder "
+                  "(its eval_trajectory.csv) or a policy file run on the path (repeat for side-by-side panels)")
+      ->required();
+  sub->add_option("--label", a->labels, "legend labels, in item order over all panels (default: seed<k> or file stem)");
+  sub->add_option("--seed", a->seed, "sensor-noise seed of the episodes run from policy files");
+  sub->add_option("--title", a->title, "figure title");
+  AddOutputOptions(sub, a->outs, a->width, a->height);
+  AddRunner(sub, [a] {
+    plot::Figure f;
+    f.title = a->title;
+    f.cols = static_cast<int>(a->panels.size());
+    f.width_px = a->width > 0 ? a->width : 560 * f.cols;
+    f.height_px = a->height > 0 ? a->height : 480;
+    size_t label_index = 0;
+    for (const std::string& spec : a->panels) {
+      const auto [path_file, items] = SplitPanel(spec);
+      const auto path = LoadPathFile(path_file);
+      std::vector<figures::RolloutTrace> traces;
+      for (const std::string& item : items) {
+        figures::LabelledTrajectory t = figures::LoadTrajectoryItem(item, path, a->seed);
+        const std::string label = label_index < a->labels.size() ? a->labels[label_index] : t.label;
+        ++label_index;
+        traces.push_back(figures::TraceFromTrajectory(t.trajectory, label));
+      }
+      f.panels.push_back(figures::PathPanel(*path, traces));
+    }
+    if (!a->labels.empty() && a->labels.size() != label_index)
+      throw InputError("--label", 0, "", fmt::format("{} labels for {} items", a->labels.size(), label_index));
+    Save(f, a->outs);
+    return 0;
+  });
+}
+
+void RegisterFigure(CLI::App& app) {
+  CLI::App* figure = app.add_subcommand("figure", "Figures: rollouts on paths, timelines, learning curves");
+  figure->require_subcommand(1);
+  RegisterFigurePath(figure);
+}
+
+const CommandRegistrar kRegisterFigure{"figure", &RegisterFigure};
+
+}  // namespace
+}  // namespace hrlq::cli
