@@ -6,13 +6,13 @@
 #
 #   latent_path1     k = 4, N = 16 (paper.yaml's selection), 5 seeds: the
 #                    latent-space sweep over the seeds of a stage (claim 3)
-#   latent2_path1    k = 2, N = 16, 1 seed: the whole 2-D latent square
+#   latent2_path1    k = 2, N = 16, 3 seeds: the whole 2-D latent square
 #   expert_pretrain  the expert's steering low level, 2 seeds
 #   latent_path2     path 2 under latent_path1's frozen low level, 2 seeds at
 #                    half paper.yaml's path-2 budget: both paths with one
 #                    shared low level
 #
-# Run from the repository root:  hrl batch bench/figures.yaml   (about 10 M env steps)
+# Run from the repository root:  hrl batch bench/figures.yaml   (about 12 M env steps)
 experiment: figures
 description: trained policies for the analysis figures
 seeds: [1, 2, 3, 4, 5]
@@ -49,4 +49,4 @@ stages:
     path: paths/path1.yaml
     latent_dim: 2
     ars: {num_directions: 16}
-    seeds: [1]
+    seeds: [1, 2, 3]
