@@ -23,6 +23,9 @@ void RegisterEval(CLI::App& app) {
     double time_limit = -1;
   };
   auto a = std::make_shared<Args>();
+  // Outputs registered from outside src/ (commands.h: EpisodeWriterRegistrar).
+  auto writers = std::make_shared<std::vector<std::pair<EpisodeWriter, std::string>>>();
+  for (const EpisodeWriter& w : EpisodeWriters()) writers->push_back({w, ""});
   sub->add_option("--policy", a->policy, "policy file (JSON)")->required()->check(CLI::ExistingFile);
   sub->add_option("--path", a->path, "path file (YAML)")->required()->check(CLI::ExistingFile);
   sub->add_option("--episodes", a->episodes, "number of episodes")->check(CLI::Range(1, 100000));
@@ -32,7 +35,8 @@ void RegisterEval(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--preset", a->preset, "simulation preset")->check(CLI::IsMember(SimOptions::PresetNames()));
   sub->add_option("--sim-config", a->sim_config, "YAML simulation config")->check(CLI::ExistingFile);
-  AddRunner(sub, [a] {
+  for (auto& [w, file] : *writers) sub->add_option(w.flag, file, w.help + " (first episode)");
+  AddRunner(sub, [a, writers] {
     const HierarchicalPolicy policy = LoadPolicy(a->policy);
     const auto path = LoadPathFile(a->path);
     const SimOptions options = a->sim_config.empty() ? SimOptions::Preset(a->preset) : LoadSimOptions(a->sim_config);
@@ -48,23 +52,30 @@ void RegisterEval(CLI::App& app) {
                "progress", "goal", "decisions", "end");
     for (int e = 0; e < a->episodes; ++e) {
       ro.noise_seed = DeriveSeed(a->seed, {static_cast<uint64_t>(e)});
-      ro.record_trajectory = (e == 0 && !a->trajectory.empty());
+      bool extra_output = false;
+      for (const auto& [w, file] : *writers) extra_output |= !file.empty();
+      ro.record_trajectory = (e == 0 && (!a->trajectory.empty() || extra_output));
       const RolloutResult r = RunPathEpisode(policy, norm, path, sim, ro);
       sum_return += r.episode_return;
       sum_along += r.along_path_m;
       goals += r.reached_goal;
       fmt::print("{:>7} {:>10.4f} {:>12.3f} {:>9.3f} {:>6} {:>10} {:>11}\n", e, r.episode_return, r.along_path_m,
                  r.progress, r.reached_goal ? "yes" : "no", r.decisions.size(), ToString(r.termination));
-      if (ro.record_trajectory) {
+      if (ro.record_trajectory && !a->trajectory.empty()) {
         AtomicOutputFile out(a->trajectory);
         WriteTrajectoryCsv(r.trajectory, policy.spec().CommandDim(), out.stream());
         out.Commit();
       }
+      if (e == 0)
+        for (const auto& [w, file] : *writers)
+          if (!file.empty()) w.write(EpisodeOutput{r, policy, options}, file);
     }
     if (a->episodes > 1)
       fmt::print("mean return {:.4f} m, mean along path {:.3f} m, goal reached in {}/{} episodes\n",
                  sum_return / a->episodes, sum_along / a->episodes, goals, a->episodes);
     if (!a->trajectory.empty()) fmt::print("wrote {}\n", a->trajectory);
+    for (const auto& [w, file] : *writers)
+      if (!file.empty()) fmt::print("wrote {}\n", file);
     return 0;
   });
 }

@@ -16,7 +16,21 @@ std::vector<Extension>& Extensions() {
   static std::vector<Extension> e;
   return e;
 }
+std::vector<EpisodeWriter>& Writers() {
+  static std::vector<EpisodeWriter> w;
+  return w;
+}
 }  // namespace
+
+EpisodeWriterRegistrar::EpisodeWriterRegistrar(const char* flag, const char* help, EpisodeWriterFn write) {
+  Writers().push_back({flag, help, write});
+}
+
+std::vector<EpisodeWriter> EpisodeWriters() {
+  auto w = Writers();
+  std::sort(w.begin(), w.end(), [](const EpisodeWriter& a, const EpisodeWriter& b) { return a.flag < b.flag; });
+  return w;
+}
 
 CommandRegistrar::CommandRegistrar(const char* name, void (*register_fn)(CLI::App&)) {
   Extensions().emplace_back(name, register_fn);

@@ -5,9 +5,16 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "learn/executor.h"
+
+namespace hrlq {
+class HierarchicalPolicy;
+struct RolloutResult;
+struct SimOptions;
+}  // namespace hrlq
 
 namespace hrlq::cli {
 
@@ -37,6 +44,26 @@ void RegisterBatch(CLI::App& app);
 struct CommandRegistrar {
   CommandRegistrar(const char* name, void (*register_fn)(CLI::App&));
 };
+
+// Extra outputs of `hrl eval` in formats src/ does not know (e.g. the robot's
+// protobuf log, written by analysis/logs). Each registers a flag taking a file
+// name; when the flag is given, `hrl eval` records the first episode's
+// trajectory and hands it to `write` (which writes atomically, or throws).
+struct EpisodeOutput {
+  const RolloutResult& result;
+  const HierarchicalPolicy& policy;
+  const SimOptions& sim;
+};
+using EpisodeWriterFn = void (*)(const EpisodeOutput& episode, const std::string& path);
+struct EpisodeWriterRegistrar {
+  EpisodeWriterRegistrar(const char* flag, const char* help, EpisodeWriterFn write);
+};
+struct EpisodeWriter {
+  std::string flag, help;
+  EpisodeWriterFn write;
+};
+// The registered writers, in flag order.
+std::vector<EpisodeWriter> EpisodeWriters();
 
 void RegisterAll(CLI::App& app);
 int RunSelected(CLI::App& app);

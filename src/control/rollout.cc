@@ -37,6 +37,9 @@ TrajectorySample Sample(const MinitaurSim& sim, int64_t step, const PolicyObserv
   s.com = sim.CenterOfMass().head<2>();
   s.imu = o.imu;
   s.command = command;
+  s.motor_angle = sim.TrueMotorAngles();
+  s.motor_velocity = sim.TrueMotorVelocities();
+  s.motor_torque = sim.AppliedTorques();
   return s;
 }
 

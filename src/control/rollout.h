@@ -45,6 +45,10 @@ struct TrajectorySample {
   bool decided = false;                            // the high level decided at this step
   int duration_steps = 0;                          // its duration, when decided
   Vec8 motor_command = Vec8::Zero();               // motor angles sent, rad, motor convention
+  // True motor state after the step (what a robot log records), motor convention.
+  Vec8 motor_angle = Vec8::Zero();                 // rad
+  Vec8 motor_velocity = Vec8::Zero();              // rad/s
+  Vec8 motor_torque = Vec8::Zero();                // applied, N m
   double reward = 0;                               // m
   double episode_return = 0;                       // m
   double progress = 0;                             // fraction of the path, [0, 1]
