@@ -258,6 +258,8 @@ MocapLog ReadMocapCsv(const std::filesystem::path& path, const MocapFormat& decl
 std::string FormatMocapCsv(const MocapLog& log, const MocapFormat& format) {
   HRLQ_CHECK(format.units && format.up, "FormatMocapCsv needs units and up");
   const double scale = *format.units == LengthUnit::kMillimetre ? 1e3 : 1.0;
+  // Micrometres: finer than any capture system resolves.
+  const int digits = *format.units == LengthUnit::kMillimetre ? 3 : 6;
   std::string o = "# hrlq-mocap: 1\n";
   o += fmt::format("# kind: {}\n# units: {}\n# up: {}\n", ToString(log.kind), ToString(*format.units),
                    ToString(*format.up));
@@ -271,7 +273,8 @@ std::string FormatMocapCsv(const MocapLog& log, const MocapFormat& format) {
     for (const auto& f : log.frames)
       for (const auto& m : f.markers) {
         const Eigen::Vector3d p = scale * FromZUp(m.position, *format.up);
-        o += fmt::format("{},{},{},{},{},{}\n", f.t_s, m.id, p.x(), p.y(), p.z(), m.confidence);
+        o += fmt::format("{:.6f},{},{:.{}f},{:.{}f},{:.{}f},{}\n", f.t_s, m.id, p.x(), digits, p.y(), digits, p.z(),
+                         digits, m.confidence);
       }
   } else {
     o += "time_s,x,y,z,q0,q1,q2,q3\n";
@@ -280,9 +283,11 @@ std::string FormatMocapCsv(const MocapLog& log, const MocapFormat& format) {
       const Eigen::Vector3d p = scale * FromZUp(f.position, *format.up);
       const Eigen::Quaterniond q = c.conjugate() * f.orientation;
       if (*format.quaternion == QuaternionOrder::kWxyz)
-        o += fmt::format("{},{},{},{},{},{},{},{}\n", f.t_s, p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z());
+        o += fmt::format("{:.6f},{:.{}f},{:.{}f},{:.{}f},{:.9f},{:.9f},{:.9f},{:.9f}\n", f.t_s, p.x(), digits, p.y(),
+                         digits, p.z(), digits, q.w(), q.x(), q.y(), q.z());
       else
-        o += fmt::format("{},{},{},{},{},{},{},{}\n", f.t_s, p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w());
+        o += fmt::format("{:.6f},{:.{}f},{:.{}f},{:.{}f},{:.9f},{:.9f},{:.9f},{:.9f}\n", f.t_s, p.x(), digits, p.y(),
+                         digits, p.z(), digits, q.x(), q.y(), q.z(), q.w());
     }
   }
   return o;

@@ -66,8 +66,8 @@ TEST(Mocap, RigidBodyRoundTripInEitherQuaternionOrder) {
     const MocapLog back = ParseMocapCsv(FormatMocapCsv(log, fmt_out), "rb.csv");
     ASSERT_EQ(back.frames.size(), 3u);
     for (int i = 0; i < 3; ++i) {
-      EXPECT_TRUE(back.frames[i].position.isApprox(log.frames[i].position, 1e-12));
-      EXPECT_NEAR(back.frames[i].orientation.angularDistance(log.frames[i].orientation), 0, 1e-9);
+      EXPECT_TRUE((back.frames[i].position - log.frames[i].position).norm() < 1e-6);
+      EXPECT_NEAR(back.frames[i].orientation.angularDistance(log.frames[i].orientation), 0, 1e-8);
     }
   }
 }
