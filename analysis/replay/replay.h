@@ -1,0 +1,139 @@
+#pragma once
+// Replay of real runs through the high level, and their comparison with
+// simulated runs of the same policy (the paper's hardware validation).
+//
+// Per real run (a robot log, with or without motion capture):
+//  1. the pose track: with a capture, the marker poses solved per frame
+//     (marker_pose.h), the clocks and frames aligned (align.h), and each pose
+//     mapped to the path frame and the robot's clock; without one, the robot
+//     log's own base pose (simulated logs, e.g. `hrl eval --log-proto`);
+//     then shifted by the segment's offset (the paper's "virtually moved down
+//     the path": runs recorded from the origin, the offset added to the
+//     capture's position);
+//  2. the high level's decisions, reconstructed: the high level runs when its
+//     duration has elapsed (control steps of the policy's period), seeing the
+//     latest pose delivered at `high_level_rate_hz` (0: every sample) and
+//     `latency_s` old; each decision (latent command, duration) is what the
+//     robot received, given the pose stream;
+// Per segment, `sim_runs` simulated runs of the same policy from the
+// segment's start (the path's start pose plus the offset), each with its own
+// seed of the simulation's sensor noise, for the spread; then the metrics.
+//
+// Positions compared are the base's (what the capture tracks), projected on
+// the path's centreline (task/path.h): lateral deviation, arc length.
+#include <Eigen/Core>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "control/hierarchical_policy.h"
+#include "control/rollout.h"
+#include "logs/mocap.h"
+#include "logs/robot_log.h"
+#include "replay/align.h"
+#include "replay/marker_pose.h"
+#include "replay/pose_track.h"
+#include "sim/sim_options.h"
+#include "task/path.h"
+
+namespace hrlq::replay {
+
+struct ReplayOptions {
+  // Rate at which capture poses reach the high level, Hz (the paper: far
+  // below the 6 ms low level); 0: every sample.
+  double high_level_rate_hz = 10;
+  double latency_s = 0.05;  // age of the pose the high level sees, s
+  int sim_runs = 5;
+  uint64_t seed = 0;        // root of the simulated runs' noise seeds
+  SimOptions sim;           // of the simulated runs (noise included)
+  MarkerPoseOptions marker;
+  AlignmentOptions align;   // `start` is set from the path
+
+  bool IsValid(std::string* error) const;
+};
+
+struct RealRunInput {
+  std::string name;
+  logs::RobotLog robot;
+  std::optional<logs::MocapLog> mocap;
+  std::optional<logs::MarkerLayout> layout;  // needed for marker captures
+};
+
+struct SegmentInput {
+  std::string name;
+  Eigen::Vector2d offset_m = Eigen::Vector2d::Zero();
+  std::optional<double> end_m;  // arc length of the segment's end; unset: the real runs' least reach
+  std::vector<RealRunInput> runs;
+};
+
+struct RealRun {
+  std::string name;
+  PoseTrack track;  // path frame (offset applied), robot clock
+  bool from_mocap = false;
+  AlignmentResult alignment;  // when from_mocap
+  MarkerPoseSummary markers;  // when from_mocap
+  std::vector<HighLevelRecord> decisions;  // reconstructed
+};
+
+struct RunMetrics {
+  bool simulated = false;
+  int run = 0;
+  double duration_s = 0;
+  double along_path_m = 0;       // largest arc length reached minus the start's
+  double progress = 0;           // largest arc length reached / path length
+  double mean_abs_lateral_m = 0, max_abs_lateral_m = 0;
+  double time_to_end_s = NAN;    // first time at the segment's end; NaN if never
+  double real_to_sim_m = NAN;    // mean distance to the other kind's runs at equal times
+  Eigen::Vector2d final_xy = Eigen::Vector2d::Zero();
+};
+
+struct SegmentSpread {
+  int real_runs = 0, sim_runs = 0;
+  double common_time_s = 0;  // the shortest run's duration: positions compared there
+  double real_spread_m = NAN, sim_spread_m = NAN;  // RMS distance to the centroid at common_time_s
+  double real_lateral_std_m = NAN, sim_lateral_std_m = NAN;  // of the lateral offset at common_time_s
+  double mean_real_to_sim_m = NAN;
+};
+
+struct SegmentResult {
+  std::string name;
+  Eigen::Vector2d offset_m = Eigen::Vector2d::Zero();
+  double end_m = 0;
+  std::vector<RealRun> real;
+  std::vector<RolloutResult> sims;  // trajectories recorded
+  std::vector<RunMetrics> metrics;  // real runs first, then the simulated ones
+  SegmentSpread spread;
+};
+
+// Step 1 and 2 for one run. Throws InputError naming the run's files for a
+// capture without valid frames in the robot's time span, a marker capture
+// without a layout, a log without position and without capture.
+RealRun ReconstructRealRun(const HierarchicalPolicy& policy, const Path& path, const RealRunInput& input,
+                           const Eigen::Vector2d& offset_m, const ReplayOptions& options,
+                           const std::string& segment_name);
+
+// The high level's decisions over [0, end_s] given a pose track (path frame).
+std::vector<HighLevelRecord> ReconstructDecisions(const HierarchicalPolicy& policy, const PoseTrack& track,
+                                                  double end_s, double rate_hz, double latency_s);
+
+SegmentResult ReplaySegment(const HierarchicalPolicy& policy, std::shared_ptr<const Path> path,
+                            const SegmentInput& segment, int segment_index, const ReplayOptions& options);
+
+// Writes alignment.yaml, decisions.csv, real_trajectories.csv,
+// sim_trajectories.csv, metrics.csv, spread.csv, summary.txt into `dir`
+// (each atomically; documented in analysis/replay/README.md).
+void WriteReplay(const std::vector<SegmentResult>& segments, const Path& path, int command_dim,
+                 const std::filesystem::path& dir);
+
+// A replay file (YAML; README): policy, path, options and segments. Relative
+// file names are relative to the replay file.
+struct ReplayFile {
+  std::filesystem::path policy, path;
+  ReplayOptions options;
+  std::vector<SegmentInput> segments;
+};
+ReplayFile ReadReplayFile(const std::filesystem::path& file, const SimOptions& sim);
+
+}  // namespace hrlq::replay

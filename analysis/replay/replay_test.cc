@@ -1,0 +1,175 @@
+#include "replay/replay.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "cli_fixture.h"
+#include "control/policy_io.h"
+#include "core/csv.h"
+#include "core/error.h"
+#include "core/random.h"
+#include "replay/emulator.h"
+#include "task/path_io.h"
+
+namespace hrlq::replay {
+namespace {
+
+std::shared_ptr<const Path> Path1() { return LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/path1.yaml"); }
+
+// A latent policy with small random weights: the high level's commands and
+// durations vary with the pose, and the low level reacts to the IMU.
+HierarchicalPolicy RandomPolicy(uint64_t seed) {
+  PolicySpec spec;
+  spec.latent_dim = 2;
+  HierarchicalPolicy p(spec);
+  Rng rng(seed);
+  Eigen::VectorXd w(p.NumParameters());
+  for (int i = 0; i < w.size(); ++i) w[i] = 0.05 * rng.Normal();
+  p.SetParameters(w);
+  return p;
+}
+
+ReplayOptions ExactOptions() {
+  ReplayOptions o;
+  o.high_level_rate_hz = 0;
+  o.latency_s = 0;
+  o.sim_runs = 1;
+  o.sim = SimOptions::Preset("default");  // no sensor noise
+  return o;
+}
+
+TEST(Replay, SimulatedLogReplaysToTheSameDecisionsAndTrajectory) {
+  const HierarchicalPolicy policy = RandomPolicy(7);
+  const auto path = Path1();
+  const SimOptions so = SimOptions::Preset("default");
+  MinitaurSim sim(RobotModel::Create(so.model), so);
+  RolloutOptions ro;
+  ro.record_trajectory = true;
+  ro.task.time_limit_s = 4;
+  const RolloutResult eval = RunPathEpisode(policy, policy.normalisation(), path, sim, ro);
+  ASSERT_GE(eval.decisions.size(), 2u);
+  // Through the protobuf format, as `hrl eval --log-proto` writes it.
+  SegmentInput seg;
+  seg.name = "sim";
+  RealRunInput in;
+  in.robot = logs::ParseRobotLog(logs::SerialiseRobotLog(logs::RobotLogFromTrajectory(eval.trajectory)), "sim.pb");
+  seg.runs.push_back(in);
+  const SegmentResult r = ReplaySegment(policy, path, seg, 0, ExactOptions());
+  const auto& dec = r.real[0].decisions;
+  ASSERT_GE(dec.size(), eval.decisions.size());
+  for (size_t i = 0; i < eval.decisions.size(); ++i) {
+    EXPECT_EQ(dec[i].step, eval.decisions[i].step);
+    EXPECT_EQ(dec[i].duration_steps, eval.decisions[i].duration_steps);
+    EXPECT_LT((dec[i].command - eval.decisions[i].command).norm(), 1e-9);
+  }
+  // The re-simulation: the same trajectory, step for step.
+  ASSERT_EQ(r.sims[0].trajectory.size(), eval.trajectory.size());
+  double worst = 0;
+  for (size_t i = 0; i < eval.trajectory.size(); ++i)
+    worst = std::max(worst, (r.sims[0].trajectory[i].base - eval.trajectory[i].base).norm());
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_LT(r.metrics[0].real_to_sim_m, 1e-9);
+  EXPECT_NEAR(r.metrics[0].along_path_m, r.metrics[1].along_path_m, 1e-9);
+}
+
+TEST(Replay, EmulatedRunGivesTheRobotsDecisionsBackFromMotionCapture) {
+  const HierarchicalPolicy policy = RandomPolicy(8);
+  const auto path = Path1();
+  HardwareEmulatorOptions eo;
+  eo.time_limit_s = 4;
+  eo.seed = 5;
+  const EmulatedRun run = EmulateHardware(policy, path, SimOptions::Preset("default"), eo);
+  ASSERT_GE(run.decisions.size(), 2u);
+  SegmentInput seg;
+  RealRunInput in;
+  in.robot = run.robot;
+  in.mocap = run.mocap;
+  in.layout = run.layout;
+  seg.runs.push_back(in);
+  ReplayOptions o = ExactOptions();
+  o.sim_runs = 2;
+  const SegmentResult r = ReplaySegment(policy, path, seg, 0, o);
+  // The capture (1.5 mm marker noise, aligned) gives the poses the robot's
+  // high level saw to a few mm: the same decision times (durations can
+  // round differently only at half steps), commands within 0.02.
+  const auto& dec = r.real[0].decisions;
+  ASSERT_GE(dec.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(dec[i].step, run.decisions[i].step);
+    EXPECT_LT((dec[i].command - run.decisions[i].command).norm(), 0.02);
+    EXPECT_NEAR(dec[i].x_m, run.decisions[i].x_m, 0.01);
+    EXPECT_NEAR(dec[i].y_m, run.decisions[i].y_m, 0.01);
+  }
+  // Real (perturbed: slipping feet, weak motors) against nominal sim: the
+  // runs differ measurably but stay within a path width.
+  ASSERT_EQ(r.metrics.size(), 3u);
+  EXPECT_GT(r.metrics[0].real_to_sim_m, 0.001);
+  EXPECT_LT(r.metrics[0].real_to_sim_m, 0.55);
+}
+
+TEST(Replay, CaptureOutsideTheRobotsTimeIsAnErrorNamingTheFile) {
+  const HierarchicalPolicy policy = RandomPolicy(9);
+  HardwareEmulatorOptions eo;
+  eo.time_limit_s = 1;
+  const EmulatedRun run = EmulateHardware(policy, Path1(), SimOptions::Preset("default"), eo);
+  SegmentInput seg;
+  seg.name = "late";
+  RealRunInput in;
+  in.robot = run.robot;
+  in.mocap = run.mocap;
+  in.mocap->source = "cap.csv";
+  for (auto& f : in.mocap->frames) f.markers.resize(2);  // no frame has enough markers
+  in.layout = run.layout;
+  seg.runs.push_back(in);
+  try {
+    ReplaySegment(policy, Path1(), seg, 0, ExactOptions());
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cap.csv"), std::string::npos) << e.what();
+  }
+}
+
+class ReplayCli : public hrlq::testing::CliTest {};
+
+TEST_F(ReplayCli, EmulateThenReplayAFileOfSegments) {
+  ASSERT_EQ(Hrl("policy init --method latent --latent-dim 2 --out " + Path("p.json")).status, 0);
+  const std::string path = Source("paths/path1.yaml");
+  auto e = Hrl("emulate-hardware --policy " + Path("p.json") + " --path " + path + " --time-limit 2 --out " +
+               Path("emu"));
+  ASSERT_EQ(e.status, 0) << e.err;
+  EXPECT_NE(Read(Path("emu/mocap.csv")).find("# synthetic: SYNTHETIC"), std::string::npos);
+  EXPECT_NE(Read(Path("emu/truth.yaml")).find("SYNTHETIC: made by hrl emulate-hardware"), std::string::npos);
+  Write("replay.yaml", "policy: p.json\npath: " + path +
+                           "\nsim_runs: 2\nsegments:\n"
+                           "  - name: first\n    runs:\n"
+                           "      - {robot_log: emu/robot_log.pb, mocap: emu/mocap.csv, layout: emu/layout.yaml}\n"
+                           "  - name: shifted\n    offset_m: [0.3, 0.0]\n    runs:\n"
+                           "      - {robot_log: emu/robot_log.pb, mocap: emu/mocap.csv, layout: emu/layout.yaml}\n");
+  auto r = Hrl("replay --replay-file " + Path("replay.yaml") + " --out " + Path("out"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string metrics = Read(Path("out/metrics.csv"));
+  EXPECT_EQ(Lines(metrics), 1 + 2 * 3);  // header, 2 segments x (1 real + 2 sim)
+  EXPECT_EQ(Lines(Read(Path("out/spread.csv"))), 3);
+  // The shifted segment's real run starts 0.3 m down the path.
+  const CsvTable t = ParseNumericCsv(Read(Path("out/real_trajectories.csv")), "real");
+  const size_t seg = t.Column("segment"), x = t.Column("x_m");
+  double x0[2] = {NAN, NAN};
+  for (const auto& row : t.rows)
+    if (std::isnan(x0[static_cast<int>(row[seg])])) x0[static_cast<int>(row[seg])] = row[x];
+  EXPECT_NEAR(x0[1] - x0[0], 0.3, 1e-9);
+}
+
+TEST_F(ReplayCli, BadSegmentFileExitsTwoAndWritesNothing) {
+  ASSERT_EQ(Hrl("policy init --method latent --latent-dim 2 --out " + Path("p.json")).status, 0);
+  Write("replay.yaml", "policy: p.json\npath: " + Source("paths/path1.yaml") +
+                           "\nsegments:\n  - name: a\n    runs:\n      - {robot_log: missing.pb}\n");
+  auto r = Hrl("replay --replay-file " + Path("replay.yaml") + " --out " + Path("out"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("missing.pb"), std::string::npos) << r.err;
+  EXPECT_EQ(Lines(r.err), 1);
+  EXPECT_FALSE(std::filesystem::exists(Path("out")));
+}
+
+}  // namespace
+}  // namespace hrlq::replay
