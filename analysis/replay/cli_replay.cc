@@ -7,6 +7,7 @@
 #include "io/sim_config.h"
 #include "logs/log_kind.h"
 #include "replay/replay.h"
+#include "replay/replay_figures.h"
 #include "task/path_io.h"
 
 namespace hrlq::replay {
@@ -21,6 +22,7 @@ void RegisterReplay(CLI::App& app) {
     double rate = 10, latency = 0.05, imu_noise = 0.005, rate_noise = 0.05;
     int sim_runs = 5;
     uint64_t seed = 0;
+    bool no_figures = false, pdf = false;
   };
   auto a = std::make_shared<Args>();
   sub->add_option("--replay-file", a->replay_file, "replay file (YAML): policy, path, segments and their runs")
@@ -44,6 +46,8 @@ void RegisterReplay(CLI::App& app) {
   sub->add_option("--sim-imu-rate-noise", a->rate_noise, "simulated IMU rate noise, rad/s (1 sigma)");
   sub->add_option("--preset", a->preset, "simulation preset")->check(CLI::IsMember(SimOptions::PresetNames()));
   sub->add_option("--sim-config", a->sim_config, "YAML simulation config")->check(CLI::ExistingFile);
+  sub->add_flag("--no-figures", a->no_figures, "skip hardware.png, timeline.png, motors.png");
+  sub->add_flag("--pdf", a->pdf, "also write the figures as PDF");
   cli::AddRunner(sub, [a] {
     SimOptions sim = a->sim_config.empty() ? SimOptions::Preset(a->preset) : LoadSimOptions(a->sim_config);
     sim.sensors.noise_rpy_rad = a->imu_noise;
@@ -97,7 +101,8 @@ void RegisterReplay(CLI::App& app) {
           fmt::print("  {}: pose from the robot log; {} decisions\n", rr.name, rr.decisions.size());
     }
     WriteReplay(results, *path, policy.spec().CommandDim(), a->out);
-    fmt::print("wrote {}/ (metrics.csv, spread.csv, decisions.csv, trajectories, alignment.yaml, summary.txt)\n",
+    if (!a->no_figures) WriteReplayFigures(results, *path, policy.spec().CommandDim(), a->out, a->pdf);
+    fmt::print("wrote {}/ (metrics.csv, spread.csv, decisions.csv, trajectories, alignment.yaml, summary.txt, figures)\n",
                a->out);
     return 0;
   });

@@ -67,6 +67,7 @@ RealRun ReconstructRealRun(const HierarchicalPolicy& policy, const Path& path, c
                            const Eigen::Vector2d& offset, const ReplayOptions& o, const std::string& segment) {
   RealRun run;
   run.name = in.name;
+  run.robot = in.robot;
   double t_end = -INFINITY;
   for (const auto& s : in.robot.steps)
     if (s.valid) t_end = std::max(t_end, s.t_s);

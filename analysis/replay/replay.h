@@ -70,6 +70,7 @@ struct SegmentInput {
 
 struct RealRun {
   std::string name;
+  logs::RobotLog robot;  // as read (motor angles for the figures)
   PoseTrack track;  // path frame (offset applied), robot clock
   bool from_mocap = false;
   AlignmentResult alignment;  // when from_mocap

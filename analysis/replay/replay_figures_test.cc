@@ -1,0 +1,115 @@
+#include "replay/replay_figures.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "figures/path_figure.h"
+#include "testing/image_probe.h"
+
+namespace hrlq::replay {
+namespace {
+
+namespace fs = std::filesystem;
+using hrlq::testing::ImageProbe;
+
+std::shared_ptr<const Path> Straight() {
+  PathSpec s;
+  s.name = "straight";
+  s.kind = CentrelineKind::kPolyline;
+  s.width_m = 0.6;
+  s.points = {{0, 0}, {3, 0}};
+  s.start.xy = {0.05, 0};
+  return Path::Create(s);
+}
+
+fs::path Out(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / "hrlq_replay_figures_test";
+  fs::create_directories(d);
+  return d / name;
+}
+
+// A segment: the real run along y = +0.15, the simulated one along y = -0.15.
+SegmentResult Segment() {
+  SegmentResult s;
+  s.name = "a";
+  RealRun r;
+  r.name = "r";
+  for (int i = 0; i <= 100; ++i) {
+    r.track.t_s.push_back(0.03 * i);
+    Pose3 p;
+    p.position = {0.1 + 0.025 * i, 0.15, 0.2};
+    r.track.poses.push_back(p);
+    logs::RobotLogStep st;
+    st.t_s = 0.03 * i;
+    st.angle = Vec8::Constant(1.0);
+    r.robot.steps.push_back(st);
+  }
+  HighLevelRecord d;
+  d.t_s = 0;
+  d.x_m = 0.1;
+  d.y_m = 0.15;
+  d.command = Eigen::Vector2d(0.5, -0.5);
+  r.decisions.push_back(d);
+  d.t_s = 1.5;
+  d.x_m = 1.35;
+  d.command = Eigen::Vector2d(-0.8, 0.2);
+  r.decisions.push_back(d);
+  s.real.push_back(r);
+  RolloutResult sim;
+  for (int i = 0; i <= 100; ++i) {
+    TrajectorySample t;
+    t.t_s = 0.03 * i;
+    t.base = {0.1 + 0.025 * i, -0.15, 0.2};
+    t.motor_angle = Vec8::Constant(2.0);
+    sim.trajectory.push_back(t);
+  }
+  s.sims.push_back(sim);
+  return s;
+}
+
+TEST(ReplayFigures, RealAndSimulatedRunsWhereTheDataPutsThem) {
+  const auto path = Straight();
+  const plot::Figure f = HardwareFigure({Segment()}, *path, 480, 300);
+  const auto pl = plot::SaveFigure(f, Out("hw.png"))[0];
+  ImageProbe img(Out("hw.png"));
+  auto count = [&](double x, double y, const plot::Color& c) {
+    return img.Count(c, 40, pl.ColumnOf(x) - 2, pl.RowOf(y) - 2, pl.ColumnOf(x) + 3, pl.RowOf(y) + 3);
+  };
+  const plot::Color real = figures::TraceColor(0), sim{120, 150, 200};
+  EXPECT_GT(count(2.0, 0.15, real), 2);
+  EXPECT_EQ(count(2.0, -0.15, real), 0);
+  EXPECT_GT(count(2.0, -0.15, sim), 1);
+  EXPECT_EQ(count(2.0, 0.15, sim), 0);
+}
+
+TEST(ReplayFigures, TimelineHoldsEachCommandUntilTheNextDecision) {
+  const plot::Figure f = TimelineFigure({Segment()}, 2, 480, 240);
+  const auto pl = plot::SaveFigure(f, Out("tl.png"))[0];
+  ImageProbe img(Out("tl.png"));
+  auto count = [&](double x, double y, const plot::Color& c) {
+    return img.Count(c, 40, pl.ColumnOf(x) - 2, pl.RowOf(y) - 2, pl.ColumnOf(x) + 3, pl.RowOf(y) + 3);
+  };
+  const plot::Color c0 = plot::PaletteColor(0), c1 = plot::PaletteColor(1);
+  EXPECT_GT(count(0.75, 0.5, c0), 2);   // l_0 = 0.5 until 1.5 s
+  EXPECT_GT(count(2.2, -0.8, c0), 2);   // then -0.8
+  EXPECT_EQ(count(2.2, 0.5, c0), 0);
+  EXPECT_GT(count(0.75, -0.5, c1), 2);  // l_1 = -0.5
+}
+
+TEST(ReplayFigures, MotorPanelsShowRealAndSimulatedAngles) {
+  const plot::Figure f = MotorFigure(Segment(), 800, 400);
+  const auto pls = plot::SaveFigure(f, Out("m.png"));
+  ASSERT_EQ(pls.size(), 8u);
+  ImageProbe img(Out("m.png"));
+  const auto& pl = pls[5];
+  auto count = [&](double x, double y, const plot::Color& c) {
+    return img.Count(c, 40, pl.ColumnOf(x) - 2, pl.RowOf(y) - 2, pl.ColumnOf(x) + 3, pl.RowOf(y) + 3);
+  };
+  EXPECT_GT(count(1.5, 1.0, figures::TraceColor(0)), 1);
+  EXPECT_GT(count(1.5, 2.0, plot::Color{120, 150, 200}), 1);
+  EXPECT_EQ(count(1.5, 1.5, figures::TraceColor(0)), 0);
+}
+
+}  // namespace
+}  // namespace hrlq::replay
