@@ -23,6 +23,10 @@ bool AlignmentOptions::IsValid(std::string* error) const {
   if (!(huber > 0)) return fail("huber", huber);
   if (!(max_gap_s > 0)) return fail("max_gap_s", max_gap_s);
   if (sample_stride < 1) return fail("sample_stride", sample_stride);
+  if (!(kernel_periods >= 0 && kernel_periods <= 10)) {
+    *error = fmt::format("kernel_periods must be in [0, 10], got {}", kernel_periods);
+    return false;
+  }
   if (offset_min_s && offset_max_s && !(*offset_min_s <= *offset_max_s)) {
     *error = fmt::format("offset range [{}, {}] is empty", *offset_min_s, *offset_max_s);
     return false;
@@ -64,22 +68,42 @@ struct Series {
     return i;
   }
   // out: roll, pitch, yaw, x, y at time tm. False where not covered.
+  // With kernel_s > 0: Gaussian kernel smoothing of that width over the
+  // neighbouring samples, else linear interpolation. Linear interpolation
+  // of a noisy signal has a noise variance that depends on where between two
+  // samples tm falls (half as large half-way), which biases a clock fit by up
+  // to half a sample period; a kernel a sample period wide has nearly
+  // constant variance, and being symmetric it shifts no phase.
   template <class T>
   bool At(const T& tm, T out[5]) const {
     const int i = Bracket(Scalar(tm));
     if (i < 0) return false;
-    const T a = (tm - t[i]) / (t[i + 1] - t[i]);
     const std::vector<double>* v[5] = {&roll, &pitch, &yaw, &x, &y};
-    for (int k = 0; k < 5; ++k) out[k] = (*v[k])[i] + a * ((*v[k])[i + 1] - (*v[k])[i]);
+    if (kernel_s <= 0) {
+      const T a = (tm - t[i]) / (t[i + 1] - t[i]);
+      for (int k = 0; k < 5; ++k) out[k] = (*v[k])[i] + a * ((*v[k])[i + 1] - (*v[k])[i]);
+      return true;
+    }
+    T wsum(0);
+    for (int k = 0; k < 5; ++k) out[k] = T(0);
+    const int n = static_cast<int>(t.size());
+    for (int j = std::max(0, i - 4); j <= std::min(n - 1, i + 5); ++j) {
+      const double d = Scalar(tm) - t[j];
+      if (std::abs(d) > 4 * kernel_s) continue;
+      const T u = (tm - t[j]) / kernel_s;
+      const T w = exp(T(-0.5) * u * u);
+      wsum += w;
+      for (int k = 0; k < 5; ++k) out[k] += w * (*v[k])[j];
+    }
+    for (int k = 0; k < 5; ++k) out[k] /= wsum;
     return true;
   }
+  double kernel_s = 0;
 };
 
-// One capture frame's orientation against the robot log interpolated at the frame's
-// robot time. The robot log is interpolated, not the capture: it is the
-// faster and less noisy signal, and interpolating a noisy signal biases the
-// clock (the interpolated noise is smallest half-way between samples, which
-// pulls the fit towards offsets that put the other signal's samples there).
+// One capture frame's orientation against the robot log resampled at the
+// frame's robot time (the log, not the capture, is resampled: it is the
+// faster and less noisy signal; see Series::At).
 // clock = {offset, drift}; frame = {yaw, shift x, shift y}.
 struct FrameResidual {
   const Series* robot;
@@ -150,6 +174,12 @@ AlignmentResult AlignClocksAndFrames(const logs::RobotLog& robot_log, const std:
   for (const auto& s : robot_log.steps)
     if (s.valid) robot.Push(s.t_s, s.base_rpy, s.base_position.head<2>());
   if (robot.t.size() < 2) throw InputError(robot_log.source, 0, "", "fewer than 2 valid steps: nothing to align");
+  {
+    std::vector<double> dt;
+    for (size_t i = 1; i < robot.t.size(); ++i) dt.push_back(robot.t[i] - robot.t[i - 1]);
+    std::nth_element(dt.begin(), dt.begin() + dt.size() / 2, dt.end());
+    robot.kernel_s = o.kernel_periods * dt[dt.size() / 2];
+  }
   const double tr0 = robot.t.front(), tr1 = robot.t.back(), span = tr1 - tr0;
   const double lo = o.offset_min_s.value_or(ms.t.front() - tr0 - 0.5 * span);
   const double hi = o.offset_max_s.value_or(ms.t.back() - tr1 + 0.5 * span);
@@ -235,7 +265,8 @@ AlignmentResult AlignClocksAndFrames(const logs::RobotLog& robot_log, const std:
     p1.AddResidualBlock(new ceres::AutoDiffCostFunction<FrameResidual, 3, 2, 3>(new FrameResidual(residual(f))),
                         &loss, clock, frame);
   p1.SetManifold(frame, new ceres::SubsetManifold(3, {1, 2}));
-  if (!o.fit_drift) p1.SetManifold(clock, new ceres::SubsetManifold(2, {1}));
+  const bool fit_drift = o.fit_drift && span >= o.min_span_for_drift_s;
+  if (!fit_drift) p1.SetManifold(clock, new ceres::SubsetManifold(2, {1}));
   ceres::Solver::Summary s1;
   ceres::Solve(so, &p1, &s1);
   // Stage 2, the frame (yaw and shift) with the clock held: the yaw residuals
@@ -263,6 +294,7 @@ AlignmentResult AlignClocksAndFrames(const logs::RobotLog& robot_log, const std:
   a.termination = ceres::TerminationTypeToString(s1.termination_type) + std::string(", ") + a.termination;
   a.brief_report = s1.BriefReport() + "; " + summary.BriefReport();
   a.used_position = use_position;
+  a.drift_fitted = fit_drift;
 
   // Residual statistics, unweighted.
   double st = 0, sy = 0, sp = 0;
@@ -289,7 +321,7 @@ AlignmentResult AlignClocksAndFrames(const logs::RobotLog& robot_log, const std:
     ceres::Covariance cov(co);
     const std::vector<std::pair<const double*, const double*>> blocks = {{clock, clock}};
     if (cov.Compute(blocks, &p1)) {
-      const double chi2 = 2 * s1.final_cost / std::max(1, s1.num_residuals_reduced - (o.fit_drift ? 3 : 2));
+      const double chi2 = 2 * s1.final_cost / std::max(1, s1.num_residuals_reduced - (fit_drift ? 3 : 2));
       double cc[4];
       cov.GetCovarianceBlock(clock, clock, cc);
       a.clock_offset_std_s = std::sqrt(chi2 * cc[0]);
@@ -313,7 +345,10 @@ AlignmentResult AlignClocksAndFrames(const logs::RobotLog& robot_log, const std:
 std::string FormatAlignment(const AlignmentResult& a) {
   std::string o;
   o += fmt::format("clock_offset_s: {:.6f}  # +- {:.6f} (1 sigma)\n", a.clock_offset_s, a.clock_offset_std_s);
-  o += fmt::format("clock_drift: {:.3e}  # +- {:.3e}\n", a.clock_drift, a.clock_drift_std);
+  if (a.drift_fitted)
+    o += fmt::format("clock_drift: {:.3e}  # +- {:.3e}\n", a.clock_drift, a.clock_drift_std);
+  else
+    o += "clock_drift: 0  # held: the log is too short to observe it\n";
   o += fmt::format("frame_yaw_rad: {:.6f}  # +- {:.6f}\n", a.frame_yaw_rad, a.frame_yaw_std_rad);
   o += fmt::format("frame_shift_m: [{:.5f}, {:.5f}]  # +- [{:.5f}, {:.5f}]\n", a.frame_shift_m.x(),
                    a.frame_shift_m.y(), a.frame_shift_std_m.x(), a.frame_shift_std_m.y());

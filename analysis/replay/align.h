@@ -12,17 +12,20 @@
 // at the path's start.
 //
 // Residuals, per capture frame with a pose (every `sample_stride`-th), with
-// the robot log interpolated linearly at the frame's robot time (none where
-// the log has a gap longer than max_gap_s), under a Huber loss of scale
+// the robot log resampled at the frame's robot time by a Gaussian kernel a
+// log period wide (none where the log has a gap longer than max_gap_s), under a Huber loss of scale
 // `huber` (whitened units):
 //   tilt (2): (roll, pitch)_mocap - (roll, pitch)_robot   / tilt_sigma_rad
 //             (roll and pitch do not depend on the frame's yaw, so the
 //             gait's body oscillation pins the clock)
 //   yaw (1):  wrap(yaw_mocap + frame_yaw - yaw_robot)      / yaw_sigma_rad
 // and one anchor (2): R p_mocap(t_robot = 0) + shift - p_start / start_sigma_m.
-// The log, not the capture, is interpolated: it is the faster, less noisy
-// signal, and interpolating a noisy one biases the clock (by up to half a
-// sample period: interpolated noise is smallest half-way between samples).
+// The log, not the capture, is resampled: it is the faster, less noisy
+// signal. Linear interpolation of a noisy signal biases the clock (by up to
+// half a sample period: interpolated noise is smallest half-way between
+// samples); so does resampling the noisier capture (seen: 2 to 3 ms at
+// 1.5 mm marker noise); the kernel's noise variance hardly depends on the
+// position between samples.
 //
 // A dead-reckoned position track is not fitted, only compared after the
 // fact (position_rms_m): its error is a random walk, time-correlated, which
@@ -54,12 +57,20 @@ struct AlignmentOptions {
   std::optional<double> offset_min_s, offset_max_s;
   double offset_grid_s = 0.002;  // grid step of the initial search, s
   bool fit_drift = true;         // false: drift held at 0
+  // Drift is fitted only over robot logs at least this long, s: over a few
+  // seconds it is not observable above the offset's noise (200 ppm is 1 ms
+  // in 5 s), and fitting it lets a wrong drift trade against the offset
+  // (seen: -1400 +- 350 ppm over 3 s for a true 200 ppm).
+  double min_span_for_drift_s = 8;
   double tilt_sigma_rad = 0.01;
   double yaw_sigma_rad = 0.02;
   double start_sigma_m = 0.02;
   double huber = 2.0;            // whitened
   double max_gap_s = 0.05;
   int sample_stride = 1;          // use every n-th capture frame
+  // Width of the Gaussian kernel that resamples the robot log, in its
+  // median periods (0: linear interpolation, which biases the clock).
+  double kernel_periods = 1.0;
   Pose2 start;                   // the path's start pose (anchor without a recorded position)
 
   bool IsValid(std::string* error) const;
@@ -74,6 +85,7 @@ struct AlignmentResult {
   int samples = 0;  // capture frames matched to the robot log
   double tilt_rms_rad = 0, yaw_rms_rad = 0;
   double position_rms_m = NAN;  // logged position against the aligned capture (dead-reckoning drift)
+  bool drift_fitted = false;   // see AlignmentOptions::min_span_for_drift_s
   bool used_position = false;  // anchored on the logged position (else the path start)
   // Ceres summary.
   int iterations = 0;
