@@ -108,7 +108,7 @@ TEST(Replay, EmulatedRunGivesTheRobotsDecisionsBackFromMotionCapture) {
   EXPECT_LT(r.metrics[0].real_to_sim_m, 0.55);
 }
 
-TEST(Replay, CaptureOutsideTheRobotsTimeIsAnErrorNamingTheFile) {
+TEST(Replay, CaptureWithoutPosesIsAnErrorNamingTheFile) {
   const HierarchicalPolicy policy = RandomPolicy(9);
   HardwareEmulatorOptions eo;
   eo.time_limit_s = 1;
