@@ -14,3 +14,7 @@ target_compile_definitions(hrlq_replay_tests PRIVATE
   HRLQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}" HRLQ_HRL_BINARY="$<TARGET_FILE:hrl>")
 add_dependencies(hrlq_replay_tests hrl)
 gtest_discover_tests(hrlq_replay_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+
+# Benchmark (never run by ctest): marker pose frames/s, 60 s replay time.
+add_executable(bench_replay bench_replay.cc)
+target_link_libraries(bench_replay PRIVATE hrlq_replay CLI11::CLI11 OpenMP::OpenMP_CXX)

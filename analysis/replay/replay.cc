@@ -235,15 +235,21 @@ SegmentResult ReplaySegment(const HierarchicalPolicy& policy, std::shared_ptr<co
     throw InputError("segment " + seg.name, 0, "offset_m",
                      fmt::format("the shifted start ({:.3f}, {:.3f}) is not a valid start: {}", spec.start.xy.x(),
                                  spec.start.xy.y(), problem.message));
-  MinitaurSim sim(RobotModel::Create(o.sim.model), o.sim);
+  // Independent runs on the available threads (one simulation each); each
+  // run's seed depends only on its index, so results do not depend on the
+  // number of threads.
+  const auto model = RobotModel::Create(o.sim.model);
+  r.sims.resize(o.sim_runs);
+#pragma omp parallel for schedule(dynamic, 1)
   for (int k = 0; k < o.sim_runs; ++k) {
+    MinitaurSim sim(model, o.sim);
     RolloutOptions ro;
     ro.record_trajectory = true;
     ro.task.time_limit_s = spec.time_limit_s;
     ro.noise_seed = DeriveSeed(o.seed, {static_cast<uint64_t>(segment_index), static_cast<uint64_t>(k)});
-    r.sims.push_back(RunPathEpisode(policy, policy.normalisation(), sim_path, sim, ro));
-    sim_xy.push_back(FromTrajectory(r.sims.back().trajectory));
+    r.sims[k] = RunPathEpisode(policy, policy.normalisation(), sim_path, sim, ro);
   }
+  for (const auto& sr : r.sims) sim_xy.push_back(FromTrajectory(sr.trajectory));
 
   // Metrics.
   double common = INFINITY;
