@@ -1,0 +1,208 @@
+#include "replay/sysid.h"
+
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "sim/minitaur_sim.h"
+
+namespace hrlq::replay {
+
+bool SysIdOptions::IsValid(std::string* error) const {
+  for (const auto& p : parameters)
+    if (p != "strength" && p != "kp" && p != "kd" && p != "latency" && p != "friction") {
+      *error = fmt::format("unknown parameter '{}' (strength, kp, kd, latency, friction)", p);
+      return false;
+    }
+  if (parameters.empty()) {
+    *error = "no parameters to fit";
+    return false;
+  }
+  if (!(fit_start_s >= 0 && fit_end_s > fit_start_s && test_end_s > fit_end_s)) {
+    *error = fmt::format("windows must satisfy 0 <= fit start < fit end < test end, got {}, {}, {}", fit_start_s,
+                         fit_end_s, test_end_s);
+    return false;
+  }
+  if (max_iterations < 0 || !(huber_rad > 0)) {
+    *error = "max_iterations must be >= 0 and huber_rad > 0";
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+// Parameter values, in units that make them of order 1 for the solver.
+double Get(const SimOptions& s, const std::string& p) {
+  if (p == "strength") return s.motor.strength_ratio;
+  if (p == "kp") return 1.0;
+  if (p == "kd") return 1.0;
+  if (p == "latency") return s.sensors.pd_latency_s * 1e3;  // ms
+  return s.physics.ground_friction;
+}
+
+SimOptions With(const SimOptions& nominal, const std::vector<std::string>& names, const double* v) {
+  SimOptions s = nominal;
+  for (size_t i = 0; i < names.size(); ++i) {
+    const std::string& p = names[i];
+    // Clamped to its valid range [0, 1]: a central difference at the
+    // nominal 1.0 probes just above it (then sees half the slope).
+    if (p == "strength") s.motor.strength_ratio = std::clamp(v[i], 0.0, 1.0);
+    if (p == "kp") s.motor.kp = nominal.motor.kp * v[i];
+    if (p == "kd") s.motor.kd = nominal.motor.kd * v[i];
+    if (p == "latency") s.sensors.pd_latency_s = std::max(0.0, v[i] * 1e-3);
+    if (p == "friction") s.physics.ground_friction = v[i];
+  }
+  return s;
+}
+
+// Open-loop replay up to t_end; residuals (8 per valid step) in [t0, t1].
+struct Replayer {
+  const logs::RobotLog* log;
+  double t0, t1;
+  int steps_in_window = 0;
+  void Run(const SimOptions& options, double* residuals) const {
+    MinitaurSim sim(RobotModel::Create(options.model), options);
+    const auto& first = log->steps.front();
+    sim.Reset(first.base_position.x(), first.base_position.y(), first.base_rpy.z(), 0);
+    Vec8 cmd = first.action;
+    int r = 0;
+    for (size_t k = 1; k < log->steps.size(); ++k) {
+      const auto& s = log->steps[k];
+      if (s.t_s > t1 + 1e-9 && s.valid) break;
+      if (s.valid) cmd = s.action;
+      sim.Step(cmd);
+      if (!s.valid || s.t_s < t0 - 1e-9) continue;
+      const Vec8 q = sim.TrueMotorAngles();
+      for (int m = 0; m < 8; ++m) residuals[r++] = q[m] - s.angle[m];
+    }
+  }
+  int Count() const {
+    int n = 0;
+    for (size_t k = 1; k < log->steps.size(); ++k) {
+      const auto& s = log->steps[k];
+      if (s.valid && s.t_s > t1 + 1e-9) break;
+      if (s.valid && s.t_s >= t0 - 1e-9) ++n;
+    }
+    return n;
+  }
+};
+
+struct SysIdCost {
+  const logs::RobotLog* log;
+  const SimOptions* nominal;
+  const std::vector<std::string>* names;
+  Replayer rep;
+  bool operator()(const double* const* params, double* residuals) const {
+    SimOptions s = With(*nominal, *names, params[0]);
+    std::string err;
+    if (!s.IsValid(&err)) return false;
+    rep.Run(s, residuals);
+    return true;
+  }
+};
+
+double Rms(const logs::RobotLog& log, const SimOptions& s, double t0, double t1, int* n_out = nullptr) {
+  Replayer rep{&log, t0, t1};
+  const int n = rep.Count();
+  std::vector<double> r(8 * n);
+  rep.Run(s, r.data());
+  double sum = 0;
+  for (double v : r) sum += v * v;
+  if (n_out) *n_out = n;
+  return n ? std::sqrt(sum / r.size()) : NAN;
+}
+
+}  // namespace
+
+SysIdResult IdentifySystem(const logs::RobotLog& log, const SimOptions& nominal, const SysIdOptions& o) {
+  std::string err;
+  if (!o.IsValid(&err)) throw InputError("sysid options", 0, "", err);
+  if (!nominal.IsValid(&err)) throw InputError("sysid options", 0, "", err);
+  double last = 0;
+  for (const auto& s : log.steps)
+    if (s.valid) last = s.t_s;
+  if (o.test_end_s > last + 1e-6)
+    throw InputError(log.source, 0, "",
+                     fmt::format("the held-out window ends at {} s, after the log's last valid step ({:.3f} s)",
+                                 o.test_end_s, last));
+  SysIdResult r;
+  const int n = static_cast<int>(o.parameters.size());
+  std::vector<double> x(n);
+  for (int i = 0; i < n; ++i) x[i] = Get(nominal, o.parameters[i]);
+  Replayer rep{&log, o.fit_start_s, o.fit_end_s};
+  const int steps = rep.Count();
+  if (steps == 0) throw InputError(log.source, 0, "", "no valid step in the fit window");
+  r.residual_steps = steps;
+
+  // Steps of 2% of each value: a simulation's response to changes of 1e-6
+  // (Ceres' default) is below its contact events' granularity.
+  ceres::NumericDiffOptions nd;
+  nd.relative_step_size = 0.02;
+  auto* cost = new ceres::DynamicNumericDiffCostFunction<SysIdCost, ceres::CENTRAL>(
+      new SysIdCost{&log, &nominal, &o.parameters, rep}, ceres::TAKE_OWNERSHIP, nd);
+  cost->AddParameterBlock(n);
+  cost->SetNumResiduals(8 * steps);
+  ceres::Problem problem;
+  problem.AddResidualBlock(cost, new ceres::HuberLoss(o.huber_rad), x.data());
+  for (int i = 0; i < n; ++i) {
+    const std::string& p = o.parameters[i];
+    const double lo = p == "latency" ? 0.0 : 0.05;
+    const double hi = p == "latency" ? 50.0 : p == "friction" ? 3.0 : p == "strength" ? 1.0 : 5.0;
+    problem.SetParameterLowerBound(x.data(), i, lo);
+    problem.SetParameterUpperBound(x.data(), i, hi);
+  }
+  ceres::Solver::Options so;
+  so.max_num_iterations = o.max_iterations;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.logging_type = ceres::SILENT;
+  so.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  r.iterations = static_cast<int>(summary.iterations.size());
+  r.termination = ceres::TerminationTypeToString(summary.termination_type);
+
+  if (!summary.IsSolutionUsable())
+    throw InputError(log.source, 0, "", "system identification failed: " + summary.message);
+  std::vector<double> stds(n, NAN);
+  {
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.null_space_rank = -1;
+    ceres::Covariance cov(co);
+    const std::vector<std::pair<const double*, const double*>> blocks = {{x.data(), x.data()}};
+    if (cov.Compute(blocks, &problem)) {
+      std::vector<double> c(n * n);
+      cov.GetCovarianceBlock(x.data(), x.data(), c.data());
+      const double chi2 = 2 * summary.final_cost / std::max(1, summary.num_residuals - n);
+      for (int i = 0; i < n; ++i) stds[i] = std::sqrt(chi2 * c[i * n + i]);
+    }
+  }
+  r.fitted = With(nominal, o.parameters, x.data());
+  for (int i = 0; i < n; ++i) {
+    const double scale = o.parameters[i] == "latency" ? 1e-3 : 1.0;
+    r.parameters.push_back({o.parameters[i], Get(nominal, o.parameters[i]) * scale, x[i] * scale, stds[i] * scale});
+  }
+  r.fit_rms_nominal_rad = Rms(log, nominal, o.fit_start_s, o.fit_end_s);
+  r.fit_rms_fitted_rad = Rms(log, r.fitted, o.fit_start_s, o.fit_end_s);
+  r.test_rms_nominal_rad = Rms(log, nominal, o.fit_end_s, o.test_end_s);
+  r.test_rms_fitted_rad = Rms(log, r.fitted, o.fit_end_s, o.test_end_s);
+  return r;
+}
+
+std::string FormatSysId(const SysIdResult& r) {
+  std::string o = "parameters:\n";
+  for (const auto& p : r.parameters)
+    o += fmt::format("  {}: {{nominal: {:.6g}, fitted: {:.6g}, std: {:.3g}}}\n", p.name, p.nominal, p.fitted, p.std);
+  o += fmt::format("motor_angle_rms_rad:\n  fit: {{nominal: {:.5f}, fitted: {:.5f}}}\n  held_out: {{nominal: {:.5f}, "
+                   "fitted: {:.5f}}}\n",
+                   r.fit_rms_nominal_rad, r.fit_rms_fitted_rad, r.test_rms_nominal_rad, r.test_rms_fitted_rad);
+  o += fmt::format("fit_steps: {}\nceres: {{iterations: {}, termination: {}}}\n", r.residual_steps, r.iterations,
+                   r.termination);
+  return o;
+}
+
+}  // namespace hrlq::replay

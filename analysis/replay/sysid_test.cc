@@ -1,0 +1,51 @@
+#include "replay/sysid.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "replay/emulator.h"
+#include "task/path_io.h"
+
+namespace hrlq::replay {
+namespace {
+
+TEST(SysId, MovesTowardsTheEmulatorsPerturbationAndClosesTheHeldOutGap) {
+  const auto path = LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/path1.yaml");
+  HardwareEmulatorOptions eo;  // friction 0.6, strength 0.9, PD latency 3 + 4 ms
+  eo.time_limit_s = 1.6;
+  eo.drop_rate_per_s = 0;
+  const EmulatedRun run = EmulateHardware(HierarchicalPolicy{PolicySpec{}}, path, SimOptions::Preset("default"), eo);
+  // Strength alone (each parameter costs simulations per iteration; the
+  // three-parameter fit is in the README's measurements). With the zero
+  // policy's first second, latency and friction are barely observable
+  // (seen: 3.06 ms and 0.96 against truths of 7 ms and 0.6).
+  SysIdOptions o;
+  o.parameters = {"strength"};
+  o.fit_end_s = 1.0;
+  o.test_end_s = 1.5;
+  o.max_iterations = 4;
+  const SysIdResult r = IdentifySystem(run.robot, SimOptions::Preset("default"), o);
+  ASSERT_EQ(r.parameters.size(), 1u);
+  // Strength: nominal 1, truth 0.9 (the latency and friction perturbations
+  // are left unmodelled, so it need not land on 0.9).
+  EXPECT_LT(r.parameters[0].fitted, 0.98) << FormatSysId(r);
+  EXPECT_GT(r.parameters[0].fitted, 0.8) << FormatSysId(r);
+  EXPECT_LT(r.fit_rms_fitted_rad, r.fit_rms_nominal_rad);
+  // The held-out gap shrinks (seen: 0.038 -> 0.031 rad, 19%).
+  EXPECT_LT(r.test_rms_fitted_rad, 0.9 * r.test_rms_nominal_rad) << FormatSysId(r);
+}
+
+TEST(SysId, WindowBeyondTheLogIsAnInputError) {
+  logs::RobotLog log;
+  log.source = "short.pb";
+  for (int i = 0; i < 10; ++i) {
+    logs::RobotLogStep s;
+    s.t_s = 0.006 * i;
+    log.steps.push_back(s);
+  }
+  SysIdOptions o;
+  EXPECT_THROW(IdentifySystem(log, SimOptions::Preset("default"), o), InputError);
+}
+
+}  // namespace
+}  // namespace hrlq::replay
