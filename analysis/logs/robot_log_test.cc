@@ -142,5 +142,20 @@ TEST_F(LogCli, BadLogExitsTwoAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(Path("out.csv")));
 }
 
+TEST_F(LogCli, MocapShowNeedsDeclaredUnitsOrAFlag) {
+  const std::string csv = "# kind: markers\n# up: y\ntime_s,marker_id,x,y,z,confidence\n1,1,0,0,0,1\n";
+  Write("cap.csv", csv);
+  auto r = Hrl("log show " + Path("cap.csv"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("cap.csv: units: not declared"), std::string::npos) << r.err;
+  r = Hrl("log show " + Path("cap.csv") + " --mocap-units mm");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("kind: motion capture, markers (units mm, y up)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("frames: 1"), std::string::npos) << r.out;
+  r = Hrl("log show " + Path("cap.csv") + " --mocap-units inch");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--mocap-units: unknown value 'inch'"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace hrlq::logs

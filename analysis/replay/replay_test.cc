@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <filesystem>
 
 #include "cli_fixture.h"
@@ -128,6 +130,34 @@ TEST(Replay, CaptureWithoutPosesIsAnErrorNamingTheFile) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("cap.csv"), std::string::npos) << e.what();
   }
+}
+
+TEST(Replay, SimulatedRunsDoNotDependOnTheNumberOfThreads) {
+  const HierarchicalPolicy policy = RandomPolicy(10);
+  HardwareEmulatorOptions eo;
+  eo.time_limit_s = 1;
+  const EmulatedRun run = EmulateHardware(policy, Path1(), SimOptions::Preset("default"), eo);
+  SegmentInput seg;
+  RealRunInput in;
+  in.robot = run.robot;
+  in.mocap = run.mocap;
+  in.layout = run.layout;
+  seg.runs.push_back(in);
+  ReplayOptions o = ExactOptions();
+  o.sim_runs = 3;
+  o.sim.sensors.noise_rpy_rad = 0.01;
+  omp_set_num_threads(1);
+  const SegmentResult a = ReplaySegment(policy, Path1(), seg, 0, o);
+  omp_set_num_threads(2);
+  const SegmentResult b = ReplaySegment(policy, Path1(), seg, 0, o);
+  ASSERT_EQ(a.sims.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(a.sims[k].trajectory.size(), b.sims[k].trajectory.size());
+    for (size_t i = 0; i < a.sims[k].trajectory.size(); ++i)
+      ASSERT_EQ(a.sims[k].trajectory[i].base, b.sims[k].trajectory[i].base);
+  }
+  // The noise seeds differ per run: the runs differ.
+  EXPECT_NE(a.sims[0].trajectory.back().base, a.sims[1].trajectory.back().base);
 }
 
 class ReplayCli : public hrlq::testing::CliTest {};
