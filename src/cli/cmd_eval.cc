@@ -4,12 +4,14 @@
 #include <cmath>
 
 #include "cli/commands.h"
+#include "cli/flag_checks.h"
 #include "control/policy_io.h"
 #include "control/rollout.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/random.h"
 #include "io/sim_config.h"
+#include "sim/motor_commands.h"
 #include "task/path_io.h"
 
 namespace hrlq::cli {
@@ -26,13 +28,14 @@ void RegisterEval(CLI::App& app) {
   sub->add_option("--policy", a->policy, "policy file (JSON)")->required()->check(CLI::ExistingFile);
   sub->add_option("--path", a->path, "path file (YAML)")->required()->check(CLI::ExistingFile);
   sub->add_option("--episodes", a->episodes, "number of episodes")->check(CLI::Range(1, 100000));
-  sub->add_option("--seed", a->seed, "root seed of the episodes' sensor noise");
+  sub->add_option("--seed", a->seed, "root seed of the episodes' sensor noise")->check(SeedValue());
   sub->add_option("--trajectory", a->trajectory, "CSV of the first episode, one row per low-level step");
   sub->add_option("--time-limit", a->time_limit, "episode length, s (default: the path file's)")
-      ->check(CLI::PositiveNumber);
+      ->check(PositiveAtMost(kMaxSimDurationS));
   sub->add_option("--preset", a->preset, "simulation preset")->check(CLI::IsMember(SimOptions::PresetNames()));
   sub->add_option("--sim-config", a->sim_config, "YAML simulation config")->check(CLI::ExistingFile);
   AddRunner(sub, [a] {
+    if (!a->trajectory.empty()) CheckOutputPath(a->trajectory);  // before the episodes, not after
     const HierarchicalPolicy policy = LoadPolicy(a->policy);
     const auto path = LoadPathFile(a->path);
     const SimOptions options = a->sim_config.empty() ? SimOptions::Preset(a->preset) : LoadSimOptions(a->sim_config);

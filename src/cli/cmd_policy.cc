@@ -6,6 +6,7 @@
 
 #include "cli/commands.h"
 #include "control/policy_io.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 
 namespace hrlq::cli {
@@ -91,8 +92,7 @@ void RegisterPolicy(CLI::App& app) {
   init->add_flag("--low-level-bias", args->low_level_bias, "Give the low level a bias");
   AddRunner(init, [args, latent] {
     const HierarchicalPolicy p(SpecFromFlags(*args, latent->count() > 0), "flags");
-    if (std::filesystem::is_directory(args->out))
-      throw InputError("--out", 0, "", fmt::format("{} is a directory", args->out));
+    CheckOutputPath(args->out);
     SavePolicy(p, args->out);
     fmt::print("wrote {}: {} policy, {} parameters\n", args->out, MethodName(p.method()),
                p.NumParameters());

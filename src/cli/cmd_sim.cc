@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "cli/commands.h"
+#include "cli/flag_checks.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "io/sim_config.h"
@@ -28,8 +29,8 @@ void RegisterSim(CLI::App& app) {
   sub->add_option("--path", a->path, "path file: start at its start pose")->check(CLI::ExistingFile);
   sub->add_option("--duration", a->duration,
                   "simulated seconds after settling (default: last command time + 1 s; 10 s for a gait)")
-      ->check(CLI::Range(0.0, 3600.0));
-  sub->add_option("--frequency", a->frequency, "sine gait frequency, Hz (default 2)")->check(CLI::Range(0.1, 10.0));
+      ->check(FiniteRange(0.0, kMaxSimDurationS));
+  sub->add_option("--frequency", a->frequency, "sine gait frequency, Hz (default 2)")->check(FiniteRange(0.1, 10.0));
   sub->add_option("--preset", a->preset, "simulation preset: default, high_fidelity, pybullet")
       ->check(CLI::IsMember(SimOptions::PresetNames()));
   sub->add_option("--sim-config", a->sim_config, "YAML simulation config (overrides --preset)")
@@ -37,6 +38,7 @@ void RegisterSim(CLI::App& app) {
   sub->get_option("--commands")->excludes("--gait");
   AddRunner(sub, [a] {
     if (a->commands.empty() && a->gait.empty()) throw InputError("--commands", 0, "", "give --commands FILE or --gait sine");
+    CheckOutputPath(a->out);  // before the simulation, not after
     SimOptions options = a->sim_config.empty() ? SimOptions::Preset(a->preset) : LoadSimOptions(a->sim_config);
     double x = 0, y = 0, yaw = 0;
     if (!a->path.empty()) {

@@ -27,7 +27,7 @@ void RegisterTrain(CLI::App& app) {
   sub->add_flag("--quiet", a->quiet, "no progress lines");
   sub->add_flag("--restart", a->restart, "discard a previous run in the folder and start over");
   AddRunner(sub, [a] {
-    TrainingConfig config = LoadTrainingConfig(a->config);
+    TrainingConfig config = LoadStandaloneTrainingConfig(a->config);
     if (a->max_iterations > 0) config.max_iterations = a->max_iterations;
     const std::string out = a->out.empty() ? "results/train/" + config.name : a->out;
     const auto mpi = MpiIfLaunched();

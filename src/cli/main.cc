@@ -9,11 +9,43 @@
 #include "core/error.h"
 #include "hrlq/version.h"
 
+namespace {
+// CLI11 reports an unknown subcommand as "A subcommand is required": name it
+// and list the known ones instead. Walks the leading words of argv down the
+// subcommand tree.
+bool UnknownSubcommand(CLI::App& app, int argc, char** argv) {
+  CLI::App* cur = &app;
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word.empty() || word[0] == '-') return false;
+    const auto subs = cur->get_subcommands([](CLI::App*) { return true; });
+    if (subs.empty()) return false;
+    CLI::App* next = nullptr;
+    std::string known;
+    for (CLI::App* s : subs) {
+      if (s->check_name(word)) next = s;
+      known += (known.empty() ? "" : ", ") + s->get_name();
+    }
+    if (next) {
+      cur = next;
+      continue;
+    }
+    if (cur->get_require_subcommand_min() == 0) return false;
+    const std::string where = cur == &app ? "hrl" : "hrl " + cur->get_name();
+    std::fprintf(stderr, "hrl: error: unknown subcommand '%s' of %s (known: %s; see --help)\n", word.c_str(),
+                 where.c_str(), known.c_str());
+    return true;
+  }
+  return false;
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"hrl: hierarchical RL for quadruped locomotion (Minitaur, PMTG, ARS)"};
   app.set_version_flag("--version", std::string(hrlq::kVersion) + " (" + hrlq::kGitDescribe + ")");
   app.require_subcommand(1);
   hrlq::cli::RegisterAll(app);
+  if (UnknownSubcommand(app, argc, argv)) return hrlq::kExitInputError;
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -28,8 +28,8 @@ bool ExpertRewardOptions::IsValid(std::string* error) const {
     *e = fmt::format("forward_cap_m: {} must be positive", forward_cap_m);
     return false;
   }
-  if (window_steps < 1) {
-    *e = fmt::format("window_steps: {} must be >= 1", window_steps);
+  if (window_steps < 1 || window_steps > kMaxEpisodeSteps) {
+    *e = fmt::format("window_steps: {} must be in [1, {}]", window_steps, kMaxEpisodeSteps);
     return false;
   }
   if (!std::isfinite(max_turn_rate_radps) || max_turn_rate_radps <= 0) {
@@ -40,8 +40,8 @@ bool ExpertRewardOptions::IsValid(std::string* error) const {
     *e = fmt::format("control_period_s: {} must be positive", control_period_s);
     return false;
   }
-  if (episode_steps < 1) {
-    *e = fmt::format("episode_steps: {} must be >= 1", episode_steps);
+  if (episode_steps < 1 || episode_steps > kMaxEpisodeSteps) {
+    *e = fmt::format("episode_steps: {} must be in [1, {}]", episode_steps, kMaxEpisodeSteps);
     return false;
   }
   return true;

@@ -29,6 +29,10 @@
 
 namespace hrlq {
 
+// Bound of episode_steps and window_steps: 10^6 steps are 100 minutes of
+// simulation at 6 ms; more is a typo, and the window's buffer is allocated.
+inline constexpr int kMaxEpisodeSteps = 1000000;
+
 struct ExpertRewardOptions {
   // Weight of the forward term. With the defaults the capped forward term is
   // worth alpha * forward_cap_m = 0.24 per step against the steering term's

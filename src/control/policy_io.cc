@@ -6,6 +6,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <functional>
+#include <set>
 #include <tuple>
 
 #include "core/atomic_file.h"
@@ -34,9 +36,30 @@ class Reader {
   const Json& Field(const Json& object, const std::string& path, const char* key) const {
     const std::string full = Join(path, key);
     if (!object.is_object()) Fail(path, fmt::format("expected an object, found {}", object.type_name()));
+    Allow(object, key);
     const auto it = object.find(key);
     if (it == object.end()) Fail(full, "missing field");
     return *it;
+  }
+
+  // A key that may be present without being read (ParseLowLevel skips the
+  // high level).
+  void Allow(const Json& object, const std::string& key) const { known_.insert({&object, key}); }
+
+  // After reading: every key of every object read must have been asked for;
+  // an unknown key is a typo or a file of another program, as in the YAML
+  // readers.
+  void CheckNoUnknownKeys(const Json& object, const std::string& path) const {
+    if (!object.is_object()) return;
+    for (auto it = object.begin(); it != object.end(); ++it) {
+      if (!known_.count({&object, it.key()})) {
+        std::string known;
+        for (const auto& [o, k] : known_)
+          if (o == &object) known += (known.empty() ? "" : ", ") + k;
+        Fail(Join(path, it.key()), "unknown field (known: " + known + ")");
+      }
+      if (it->is_object()) CheckNoUnknownKeys(*it, Join(path, it.key()));
+    }
   }
 
   const Json& Object(const Json& parent, const std::string& path, const char* key) const {
@@ -96,11 +119,39 @@ class Reader {
 
  private:
   std::string source_;
+  mutable std::set<std::pair<const Json*, std::string>> known_;
+};
+
+// nlohmann keeps the last of repeated keys silently; the YAML readers refuse
+// them, and so does this: a parse callback sees each object's keys in order.
+class RepeatedKeyCheck {
+ public:
+  explicit RepeatedKeyCheck(const std::string& source) : source_(source) {}
+  bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, Json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    if (event == E::object_start) {
+      objects_.push_back({last_key_, {}});
+    } else if (event == E::object_end) {
+      objects_.pop_back();
+    } else if (event == E::key) {
+      auto& [where, keys] = objects_.back();
+      const std::string key = parsed.get<std::string>();
+      last_key_ = Join(where, key);
+      if (!keys.insert(key).second) throw InputError(source_, 0, last_key_, "repeated field");
+    }
+    return true;
+  }
+
+ private:
+  const std::string& source_;
+  std::vector<std::pair<std::string, std::set<std::string>>> objects_;  // path, keys so far
+  std::string last_key_;
 };
 
 Json ParseJson(const std::string& text, const std::string& source) {
   try {
-    return Json::parse(text);
+    RepeatedKeyCheck check(source);
+    return Json::parse(text, std::ref(check));
   } catch (const Json::parse_error& e) {
     // Keep nlohmann's description, drop its "[json.exception...] parse error
     // at line L, column C: " prefix: we report the position ourselves.
@@ -377,6 +428,7 @@ HierarchicalPolicy ParsePolicy(const std::string& text, const std::string& sourc
   const Json& dims = root["dimensions"];
   r.ExpectInt(r.Integer(dims, "dimensions", "parameters"), policy.NumParameters(),
               "dimensions.parameters", " (the weights and biases of both levels)");
+  r.CheckNoUnknownKeys(root, "");
   if (spec.HasHighLevel()) policy.SetHighLevel(high);
   policy.SetLowLevel(low);
   return policy;
@@ -398,6 +450,11 @@ TransferableLowLevel ParseLowLevel(const std::string& text, const std::string& s
                         out.spec.LowLevelNormalisedInputs(), &bias);
   out.spec.low_level_bias = bias;
   out.spec.high_level_bias = false;
+  // The rest of a hierarchical policy file is there but not needed.
+  for (const char* k : {"high_level", "duration_steps"}) r.Allow(root, k);
+  if (root.contains("dimensions"))
+    for (const char* k : {"high_level_inputs", "high_level_outputs", "parameters"}) r.Allow(root["dimensions"], k);
+  r.CheckNoUnknownKeys(root, "");
   out.source = source;
   return out;
 }

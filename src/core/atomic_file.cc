@@ -1,12 +1,15 @@
 #include "core/atomic_file.h"
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <cerrno>
+#include <charconv>
 #include <cstring>
+#include <mutex>
 #include <sstream>
-#include <stdexcept>
 
 #include "core/error.h"
 
@@ -14,29 +17,161 @@ namespace hrlq {
 namespace fs = std::filesystem;
 
 namespace {
+
+// --- Temporaries removed on SIGINT / SIGTERM ---
+// A fixed table the handler can walk without locks or allocation: a slot is
+// free (0), being filled (1) or holds the path of an open temporary (2).
+constexpr int kSlots = 64;
+constexpr size_t kSlotPath = 4096;
+struct TempSlot {
+  std::atomic<int> state{0};
+  char path[kSlotPath];
+};
+std::array<TempSlot, kSlots> g_slots;
+struct sigaction g_previous[2];
+constexpr int kSignals[2] = {SIGINT, SIGTERM};
+
+extern "C" void RemoveTemporariesAndReraise(int sig) {
+  for (auto& s : g_slots)
+    if (s.state.load() == 2) ::unlink(s.path);
+  // Hand the signal on as if we had never been here: the previous handler
+  // (or the default action, which ends the process).
+  for (int i = 0; i < 2; ++i)
+    if (kSignals[i] == sig) ::sigaction(sig, &g_previous[i], nullptr);
+  ::raise(sig);
+}
+
+void InstallHandlersOnce() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    for (int i = 0; i < 2; ++i) {
+      struct sigaction old {};
+      ::sigaction(kSignals[i], nullptr, &old);
+      // An ignored signal stays ignored (nohup, a shell's background job):
+      // the process goes on and still needs its temporaries.
+      if (!(old.sa_flags & SA_SIGINFO) && old.sa_handler == SIG_IGN) continue;
+      g_previous[i] = old;
+      struct sigaction sa {};
+      sa.sa_handler = RemoveTemporariesAndReraise;
+      sigemptyset(&sa.sa_mask);
+      ::sigaction(kSignals[i], &sa, nullptr);
+    }
+  });
+}
+
+int RegisterTemporary(const fs::path& tmp) {
+  InstallHandlersOnce();
+  const std::string s = tmp.string();
+  if (s.size() + 1 > kSlotPath) return -1;
+  for (int i = 0; i < kSlots; ++i) {
+    int expected = 0;
+    if (g_slots[i].state.compare_exchange_strong(expected, 1)) {
+      std::memcpy(g_slots[i].path, s.c_str(), s.size() + 1);
+      g_slots[i].state.store(2);
+      return i;
+    }
+  }
+  return -1;  // table full: this one is only cleaned by a later write
+}
+
+void UnregisterTemporary(int slot) {
+  if (slot >= 0) g_slots[slot].state.store(0);
+}
+
+// --- Naming and stale temporaries ---
+const std::string& HostTag() {
+  static const std::string tag = [] {
+    char host[256] = {0};
+    if (::gethostname(host, sizeof host - 1) != 0) return std::string("host");
+    std::string h;
+    for (const char* c = host; *c && *c != '.'; ++c)
+      h += std::isalnum(static_cast<unsigned char>(*c)) || *c == '-' ? *c : '_';
+    return h.empty() ? std::string("host") : h;
+  }();
+  return tag;
+}
+
 fs::path TempPathFor(const fs::path& path) {
   static std::atomic<unsigned> counter{0};
-  std::string name = path.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
-                     std::to_string(counter.fetch_add(1));
+  const std::string name = path.filename().string() + ".tmp." + HostTag() + "." +
+                           std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
   return path.parent_path() / name;
 }
-void EnsureParent(const fs::path& path) {
-  if (path.has_parent_path() && !path.parent_path().empty()) {
-    std::error_code ec;
-    fs::create_directories(path.parent_path(), ec);
-    if (ec)
-      throw std::runtime_error("cannot create directory " + path.parent_path().string() + ": " +
-                               ec.message());
+
+bool AllDigits(std::string_view s) {
+  return !s.empty() && s.find_first_not_of("0123456789") == std::string_view::npos;
+}
+
+// Removes <name>.tmp.<this host>.<pid>.<n> of processes that no longer exist
+// (left by SIGKILL or a crash). Best effort: errors are ignored.
+void RemoveStaleTemporaries(const fs::path& path) {
+  const std::string prefix = path.filename().string() + ".tmp." + HostTag() + ".";
+  const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string f = it->path().filename().string();
+    if (f.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string_view rest = std::string_view(f).substr(prefix.size());
+    const size_t dot = rest.find('.');
+    if (dot == std::string_view::npos || !AllDigits(rest.substr(0, dot)) || !AllDigits(rest.substr(dot + 1)))
+      continue;
+    long pid = 0;
+    std::from_chars(rest.data(), rest.data() + dot, pid);
+    if (pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive, or not ours to judge
+    std::error_code rm;
+    fs::remove(it->path(), rm);
   }
+}
+
+[[noreturn]] void OutputFail(const fs::path& path, const std::string& why) {
+  throw InputError(path.string(), 0, "", why);
+}
+
+void EnsureParent(const fs::path& path) {
+  if (!path.has_parent_path() || path.parent_path().empty()) return;
+  std::error_code ec;
+  fs::create_directories(path.parent_path(), ec);
+  if (ec)
+    OutputFail(path, "cannot create its folder " + path.parent_path().string() + ": " + ec.message());
 }
 }  // namespace
 
+void CheckOutputPath(const fs::path& path) {
+  if (path.empty()) throw InputError("''", 0, "", "the output file name is empty");
+  if (!path.has_filename()) OutputFail(path, "names a folder, not a file");
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) OutputFail(path, "cannot write: " + ec.message());
+  const char* what = nullptr;
+  switch (st.type()) {
+    case fs::file_type::not_found:
+    case fs::file_type::regular: return;
+    case fs::file_type::directory: what = "is a directory"; break;
+    case fs::file_type::symlink: what = "is a symbolic link (give the file it points to)"; break;
+    case fs::file_type::block:
+    case fs::file_type::character: what = "is a device"; break;
+    case fs::file_type::fifo: what = "is a FIFO"; break;
+    case fs::file_type::socket: what = "is a socket"; break;
+    default: what = "is not a regular file"; break;
+  }
+  OutputFail(path, std::string(what) + "; an output replaces only a regular file");
+}
+
 AtomicOutputFile::AtomicOutputFile(fs::path path) : path_(std::move(path)) {
+  CheckOutputPath(path_);
   EnsureParent(path_);
+  RemoveStaleTemporaries(path_);
   tmp_ = TempPathFor(path_);
+  slot_ = RegisterTemporary(tmp_);
   out_.open(tmp_, std::ios::out | std::ios::trunc | std::ios::binary);
-  if (!out_)
-    throw std::runtime_error("cannot write " + tmp_.string() + ": " + std::strerror(errno));
+  if (!out_) {
+    const int err = errno;
+    UnregisterTemporary(slot_);
+    slot_ = -1;
+    const fs::path parent = path_.parent_path().empty() ? fs::path(".") : path_.parent_path();
+    OutputFail(path_, "cannot create a file in " + parent.string() + ": " + std::strerror(err));
+  }
 }
 
 AtomicOutputFile::~AtomicOutputFile() {
@@ -45,17 +180,23 @@ AtomicOutputFile::~AtomicOutputFile() {
     std::error_code ec;
     fs::remove(tmp_, ec);
   }
+  UnregisterTemporary(slot_);
 }
 
 void AtomicOutputFile::Commit() {
+  errno = 0;
   out_.flush();
   const bool ok = static_cast<bool>(out_);
   out_.close();
-  if (!ok || out_.fail()) throw std::runtime_error("write failed for " + path_.string());
+  if (!ok || out_.fail())
+    OutputFail(path_, std::string("write failed: ") + (errno ? std::strerror(errno) : "I/O error"));
+  CheckOutputPath(path_);  // what is there now, not at the start
   std::error_code ec;
   fs::rename(tmp_, path_, ec);
-  if (ec) throw std::runtime_error("cannot rename onto " + path_.string() + ": " + ec.message());
+  if (ec) OutputFail(path_, "cannot replace: " + ec.message());
   committed_ = true;
+  UnregisterTemporary(slot_);
+  slot_ = -1;
 }
 
 void WriteFileAtomic(const fs::path& path, std::string_view contents) {
@@ -65,8 +206,12 @@ void WriteFileAtomic(const fs::path& path, std::string_view contents) {
 }
 
 std::string ReadFileOrThrow(const fs::path& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(path.string(), 0, "", "is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), 0, "", "cannot open file");
+  if (!in)
+    throw InputError(path.string(), 0, "",
+                     fs::exists(path, ec) ? std::string("cannot open file: ") + std::strerror(errno) : "cannot open file");
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();

@@ -1,6 +1,15 @@
 #pragma once
 // Atomic file output: write to a temporary file next to the target, then rename.
 // A crash or an error never leaves a partial file in place of a good one.
+//
+// Only a regular file (or nothing) is ever replaced: a directory, device,
+// FIFO, socket or symbolic link at the target is refused with an InputError
+// naming the path the user gave. Every failure to write an output (no such
+// folder, no permission, disk full) is an InputError naming that path and the
+// reason, never the temporary's name. Temporaries are named
+// <name>.tmp.<host>.<pid>.<n>; SIGINT and SIGTERM remove the ones open at the
+// time, and a write removes those of its target left by dead processes of the
+// same host (SIGKILL, power loss).
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -8,8 +17,12 @@
 
 namespace hrlq {
 
+// Throws InputError(path, 0, "", why) if `path` cannot be an output file:
+// empty, or something other than a regular file is there. Nothing is written.
+void CheckOutputPath(const std::filesystem::path& path);
+
 // Writes `contents` to `path` atomically; creates parent directories.
-// Throws std::runtime_error on I/O failure (the old file, if any, is untouched).
+// Throws InputError on failure (the old file, if any, is untouched).
 void WriteFileAtomic(const std::filesystem::path& path, std::string_view contents);
 
 // A stream that becomes `path` only when Commit() succeeds. If destroyed
@@ -23,17 +36,19 @@ class AtomicOutputFile {
 
   std::ostream& stream() { return out_; }
   const std::filesystem::path& path() const { return path_; }
-  // Flushes, closes, renames over the target. Throws on failure.
+  // Flushes, closes, renames over the target. Throws InputError on failure.
   void Commit();
 
  private:
   std::filesystem::path path_;
   std::filesystem::path tmp_;
   std::ofstream out_;
+  int slot_ = -1;  // in the signal handler's registry of open temporaries
   bool committed_ = false;
 };
 
-// Reads a whole file; throws InputError(path, 0, "", "cannot read ...") if absent.
+// Reads a whole file; throws InputError(path, 0, "", why) if it is absent,
+// a directory or unreadable.
 std::string ReadFileOrThrow(const std::filesystem::path& path);
 
 }  // namespace hrlq

@@ -1,9 +1,14 @@
 #include "io/yaml_fields.h"
 
 #include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+
+#include "core/checks.h"
 
 #include "core/atomic_file.h"
 
@@ -246,7 +251,53 @@ void YamlFields::Finish() {
   }
 }
 
+namespace {
+class StrictnessCheck : public YAML::EventHandler {
+ public:
+  explicit StrictnessCheck(const std::string& source) : source_(source) {}
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents_ > 1)
+      throw InputError(source_, mark.line + 1, "", "expected one YAML document, found a second one");
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
+    throw InputError(source_, mark.line + 1, "",
+                     "YAML aliases (*name) are not supported; write the value out");
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string& value) override {
+    const int at = FirstControlCharacter(value);
+    if (at >= 0)
+      throw InputError(source_, mark.line + 1, "",
+                       fmt::format("control character (code {}) in '{}'", static_cast<int>(value[at]),
+                                   value.substr(0, at)));
+  }
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+ private:
+  const std::string& source_;
+  int documents_ = 0;
+};
+}  // namespace
+
+void CheckYamlText(const std::string& text, const std::string& source) {
+  std::istringstream in(text);
+  StrictnessCheck check(source);
+  try {
+    YAML::Parser parser(in);
+    while (parser.HandleNextDocument(check)) {
+    }
+  } catch (const YAML::Exception& e) {
+    throw InputError(source, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
+  }
+}
+
 YAML::Node LoadYamlString(const std::string& text, const std::string& source) {
+  CheckYamlText(text, source);
   try {
     return YAML::Load(text);
   } catch (const YAML::Exception& e) {

@@ -61,7 +61,15 @@ class YamlFields {
   std::vector<std::string> seen_;
 };
 
+// What no YAML file of the project may hold, checked on the parser's events
+// before any tree is built: aliases (*name; their expansion is exponential,
+// "billion laughs"), more than one document (the rest would be silently
+// ignored) and control characters in a scalar (a NUL in a quoted name). Every
+// YAML entry point calls it. Throws InputError naming the file and line.
+void CheckYamlText(const std::string& text, const std::string& source);
+
 // One line for a YAML parse error: "file:line: YAML syntax error: ...".
+// Both call CheckYamlText first.
 YAML::Node LoadYamlFile(const std::string& path);
 YAML::Node LoadYamlString(const std::string& text, const std::string& source);
 

@@ -39,13 +39,13 @@ bool ArsOptions::IsValid(std::string* error) const {
     return fail(fmt::format("step_size: must be finite and > 0, got {}", step_size));
   if (!(std::isfinite(noise_std) && noise_std > 0))
     return fail(fmt::format("noise_std: must be finite and > 0, got {}", noise_std));
-  if (num_directions < 1)
-    return fail(fmt::format("num_directions: must be >= 1, got {}", num_directions));
+  if (num_directions < 1 || num_directions > kMaxArsDirections)
+    return fail(fmt::format("num_directions: must be in [1, {}], got {}", kMaxArsDirections, num_directions));
   if (use_top_directions && (top_directions < 1 || top_directions > num_directions))
     return fail(fmt::format("top_directions: must be in [1, num_directions = {}], got {}",
                             num_directions, top_directions));
-  if (eval_episodes < 0)
-    return fail(fmt::format("eval_episodes: must be >= 0, got {}", eval_episodes));
+  if (eval_episodes < 0 || eval_episodes > kMaxArsDirections)
+    return fail(fmt::format("eval_episodes: must be in [0, {}], got {}", kMaxArsDirections, eval_episodes));
   return true;
 }
 
@@ -240,12 +240,22 @@ IterationReport RunArsIteration(const ArsOptions& o, const Problem& problem, Exe
     state->env_steps += e.env_steps;
   }
   r.perturbed_return_mean /= static_cast<double>(outcomes.size());
+  for (size_t j = 0; j < outcomes.size(); ++j)
+    if (!std::isfinite(outcomes[j].episode_return))
+      throw ArsDiverged(it + 1, "ars.noise_std",
+                        fmt::format("the perturbed episode {} of direction {} returned {}", j % 2 ? "-" : "+",
+                                    j / 2, outcomes[j].episode_return));
   state->episodes += static_cast<int64_t>(outcomes.size());
 
   // Update theta; frozen coordinates are not touched at all (not even +0.0).
   const ArsStep step = ComputeArsStep(deltas, r_plus, r_minus, o.UsedDirections(), o.step_size);
   for (Eigen::Index i = 0; i < state->params.size(); ++i)
     if (free[i] != 0.0) state->params[i] += step.step[i];
+  for (Eigen::Index i = 0; i < state->params.size(); ++i)
+    if (!std::isfinite(state->params[i]))
+      throw ArsDiverged(it + 1, "ars.step_size",
+                        fmt::format("parameter {} is {} after the update (step norm {:.3g})", i,
+                                    state->params[i], step.step.norm()));
   r.sigma_r = step.sigma_r;
   r.step_norm = step.step.norm();
   r.directions_used = static_cast<int>(step.used.size());
@@ -276,6 +286,10 @@ IterationReport RunArsIteration(const ArsOptions& o, const Problem& problem, Exe
       r.eval_success += e.success ? 1.0 : 0.0;
       state->eval_env_steps += e.env_steps;
     }
+    for (const EpisodeOutcome& e : eval)
+      if (!std::isfinite(e.episode_return))
+        throw ArsDiverged(it + 1, "ars.step_size",
+                          fmt::format("an evaluation episode returned {}", e.episode_return));
     r.eval_return /= o.eval_episodes;
     r.eval_progress /= o.eval_episodes;
     r.eval_success /= o.eval_episodes;

@@ -53,6 +53,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -69,6 +70,11 @@ namespace hrlq {
 enum class ArsVersion { kV1, kV2 };
 std::string_view ToString(ArsVersion v);  // "V1", "V2"
 std::optional<ArsVersion> ArsVersionFromString(std::string_view s);
+
+// Bound of num_directions and eval_episodes: each direction holds two
+// parameter vectors and two episodes in memory; 10^4 is far past the paper's
+// settings and fails with a named field instead of std::bad_alloc.
+inline constexpr int kMaxArsDirections = 10000;
 
 struct ArsOptions {
   ArsVersion version = ArsVersion::kV2;
@@ -188,6 +194,19 @@ struct IterationReport {
   static std::vector<std::string> CsvHeader();
   std::vector<double> CsvRow() const;
 };
+
+// Thrown by RunArsIteration in the iteration where training diverges: a
+// perturbed or evaluation return, or a parameter after the update, is not
+// finite. `iteration` is that iteration (1-based, as in progress.csv);
+// `likely_field` the option most likely at fault (ars.step_size, ars.noise_std).
+class ArsDiverged : public std::runtime_error {
+ public:
+  ArsDiverged(int64_t iteration, std::string likely_field, const std::string& what)
+      : std::runtime_error(what), iteration(iteration), likely_field(std::move(likely_field)) {}
+  int64_t iteration;
+  std::string likely_field;
+};
+
 
 // Runs iteration state->iteration (0-based) and advances *state. Collective
 // under MPI: every rank calls it with the same arguments.

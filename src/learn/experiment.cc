@@ -11,6 +11,7 @@
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/checks.h"
 #include "io/yaml_fields.h"
 #include "task/path_io.h"
 
@@ -73,12 +74,7 @@ int KeyLine(const YAML::Node& map, const std::string& key) {
   return 0;
 }
 
-bool IsSafeName(const std::string& s) {
-  if (s.empty() || s == "." || s == ".." || s.size() > 100) return false;
-  return std::all_of(s.begin(), s.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
-  });
-}
+bool IsSafeName(const std::string& s) { return IsFolderName(s); }
 
 // Deep copy of the mapping structure; scalars and sequences are shared, and
 // never modified, so the file's nodes (and their line marks) stay intact.

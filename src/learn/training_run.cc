@@ -14,6 +14,7 @@
 
 #include "control/policy_io.h"
 #include "core/atomic_file.h"
+#include "core/checks.h"
 #include "core/csv.h"
 #include "core/error.h"
 #include "hrlq/version.h"
@@ -173,6 +174,17 @@ TrainingConfig TrainingConfigFromYaml(const YAML::Node& node, const std::string&
 
 TrainingConfig LoadTrainingConfig(const std::string& path) { return TrainingConfigFromYaml(LoadYamlFile(path), path); }
 
+TrainingConfig LoadStandaloneTrainingConfig(const std::string& path) {
+  const YAML::Node node = LoadYamlFile(path);
+  TrainingConfig c = TrainingConfigFromYaml(node, path);
+  std::string why;
+  if (!IsFolderName(c.name, &why)) {
+    YamlFields f(node, path, "");
+    throw InputError(path, f.LineOf("name"), "name", why);
+  }
+  return c;
+}
+
 YAML::Node TrainingConfigToYaml(const TrainingConfig& c) {
   YAML::Node out(YAML::NodeType::Map);
   YamlFields f(&out);
@@ -294,6 +306,18 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
   const fs::path progress_csv = run_dir / "progress.csv", checkpoint = run_dir / "checkpoint.json",
                  manifest_path = run_dir / "manifest.json";
 
+  // The problem first: errors in the config's own files (path, initial
+  // policy) come before any about the folder.
+  LocomotionProblemOptions po;
+  po.task = config.task == "path" ? LearningTask::kPath : LearningTask::kExpertPretrain;
+  po.sim = config.sim;
+  if (po.task == LearningTask::kPath) po.path = LoadPathFile(config.path);
+  if (config.episode_time_limit_s > 0) po.path_task.time_limit_s = config.episode_time_limit_s;
+  po.expert = config.expert;
+  po.expert.control_period_s = config.sim.control_period_s;
+  po.frozen_blocks = config.freeze;
+  const LocomotionProblem problem(BasePolicy(config), po);
+
   RunFolderInfo info = ReadRunFolder(run_dir);
   std::string why;
   const FolderMatch match = options.restart ? FolderMatch::kEmpty : MatchRunFolder(config, info, &why);
@@ -313,17 +337,6 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
     print(fmt::format("[{}] already finished ({} iterations)", label, info.iterations));
     return outcome;
   }
-
-  // The problem.
-  LocomotionProblemOptions po;
-  po.task = config.task == "path" ? LearningTask::kPath : LearningTask::kExpertPretrain;
-  po.sim = config.sim;
-  if (po.task == LearningTask::kPath) po.path = LoadPathFile(config.path);
-  if (config.episode_time_limit_s > 0) po.path_task.time_limit_s = config.episode_time_limit_s;
-  po.expert = config.expert;
-  po.expert.control_period_s = config.sim.control_period_s;
-  po.frozen_blocks = config.freeze;
-  const LocomotionProblem problem(BasePolicy(config), po);
 
   // Start or resume.
   ArsState state;
@@ -360,15 +373,19 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
   std::unique_ptr<CsvWriter> csv;
   const std::vector<std::string> header = IterationReport::CsvHeader();
   if (root) {
-    fs::create_directories(run_dir);
-    WriteFileAtomic(run_dir / "config.yaml", TrainingConfigText(config));
-    WriteFileAtomic(manifest_path, manifest.dump(2) + "\n");
-    // progress.csv: keep the rows up to the resume point, rewritten atomically.
+    // progress.csv: keep the rows up to the resume point (checked before
+    // anything is written), rewritten atomically.
     std::string kept;
     {
       std::ostringstream ss;
       CsvWriter w(ss, header);
-      if (resumed && fs::exists(progress_csv)) {
+      if (resumed && !fs::exists(progress_csv))
+        throw InputError(progress_csv.string(), 0, "",
+                         fmt::format("missing, but the checkpoint is at iteration {}: its rows would be lost "
+                                     "(restore the file, or start over with --restart)",
+                                     state.iteration));
+      int64_t kept_rows = 0;
+      if (resumed) {
         // Rows are kept as text (evaluation cells may be "nan"): those whose
         // iteration (first cell) is within the checkpoint.
         std::istringstream in(ReadFileOrThrow(progress_csv));
@@ -378,11 +395,22 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
           const std::string first = line.substr(0, line.find(','));
           int64_t it = 0;
           const auto [ptr, ec] = std::from_chars(first.data(), first.data() + first.size(), it);
-          if (ec == std::errc() && ptr == first.data() + first.size() && it <= state.iteration) ss << line << '\n';
+          if (ec == std::errc() && ptr == first.data() + first.size() && it <= state.iteration) {
+            ss << line << '\n';
+            ++kept_rows;
+          }
         }
+        if (kept_rows != state.iteration)
+          throw InputError(progress_csv.string(), 0, "",
+                           fmt::format("has {} rows for iterations 1 to {}, the checkpoint's iterations: rows "
+                                       "are missing (restore the file, or start over with --restart)",
+                                       kept_rows, state.iteration));
       }
       kept = ss.str();
     }
+    fs::create_directories(run_dir);
+    WriteFileAtomic(run_dir / "config.yaml", TrainingConfigText(config));
+    WriteFileAtomic(manifest_path, manifest.dump(2) + "\n");
     WriteFileAtomic(progress_csv, kept);
     csv_out = std::make_unique<std::ofstream>(progress_csv, std::ios::app);
   }
@@ -415,7 +443,23 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
     for (double v : ReadLearningCurve(progress_csv).eval_return)
       if (std::isfinite(v)) best_eval = std::max(best_eval, v);
   }
-  TrainingSummary summary = TrainArs(
+  // From here on the manifest says "running": any failure must say "failed"
+  // instead, with the error, so that no folder is left looking alive.
+  auto mark_failed = [&](const std::string& error, int64_t iterations) {
+    if (!root) return;
+    manifest["status"] = "failed";
+    manifest["failed_at"] = NowIso();
+    manifest["error"] = error;
+    if (iterations >= 0) manifest["iterations"] = iterations;
+    try {
+      WriteFileAtomic(manifest_path, manifest.dump(2) + "\n");
+    } catch (const std::exception&) {
+      // The original error is the one to report.
+    }
+  };
+  TrainingSummary summary;
+  try {
+  summary = TrainArs(
       config.ars, to, problem, executor, std::move(state), [&](const IterationReport& r, const ArsState& s) {
         if (root) {
           const std::vector<double> row = r.CsvRow();
@@ -459,6 +503,19 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
     AtomicOutputFile out(run_dir / "eval_trajectory.csv");
     WriteTrajectoryCsv(r.trajectory, final_policy.spec().CommandDim(), out.stream());
     out.Commit();
+  }
+  } catch (const ArsDiverged& d) {
+    const std::string msg =
+        fmt::format("training diverged in iteration {}: {}; {} is likely too large", d.iteration, d.what(),
+                    d.likely_field);
+    mark_failed(msg, d.iteration - 1);
+    throw InputError(fmt::format("run {} ({})", label, run_dir.string()), 0, d.likely_field, msg);
+  } catch (const std::bad_alloc&) {
+    mark_failed("out of memory", -1);
+    throw std::runtime_error(fmt::format("run {} ({}): out of memory", label, run_dir.string()));
+  } catch (const std::exception& e) {
+    mark_failed(e.what(), -1);
+    throw;
   }
   if (root) {
     manifest["status"] = "finished";

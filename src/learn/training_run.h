@@ -70,6 +70,10 @@ void VisitTrainingConfig(YamlFields& f, TrainingConfig* c);
 // Throws InputError naming the file, line and field.
 TrainingConfig TrainingConfigFromYaml(const YAML::Node& node, const std::string& source);
 TrainingConfig LoadTrainingConfig(const std::string& path);
+// A config file given to `hrl train`: as LoadTrainingConfig, and its name
+// must be one folder name (it becomes results/train/<name>; hrl batch names
+// its runs <experiment>/<stage>/<setting>/seed<k> from checked parts).
+TrainingConfig LoadStandaloneTrainingConfig(const std::string& path);
 YAML::Node TrainingConfigToYaml(const TrainingConfig& c);
 std::string TrainingConfigText(const TrainingConfig& c);  // the YAML, as saved
 // 16 hex digits (FNV-1a 64 of TrainingConfigText), identifies a config.

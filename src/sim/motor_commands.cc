@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/atomic_file.h"
+#include "core/checks.h"
 #include "core/csv.h"
 #include "core/error.h"
 
@@ -52,6 +53,10 @@ MotorCommandTable ParseMotorCommands(const std::string& text, const std::string&
     const auto& row = table.rows[r];
     const int line = table.line_of_row[r];
     if (row[tc] < 0) throw InputError(source, line, "t", "time must be >= 0");
+    if (row[tc] + 1.0 > kMaxSimDurationS)
+      throw InputError(source, line, "t",
+                       fmt::format("{} s is too late: a run simulates at most {} s (the last t + 1 s)",
+                                   CompactNumber(row[tc]), CompactNumber(kMaxSimDurationS)));
     if (!out.t_s.empty() && !(row[tc] > out.t_s.back()))
       throw InputError(source, line, "t", fmt::format("times must increase ({} after {})", row[tc], out.t_s.back()));
     Vec8 a;

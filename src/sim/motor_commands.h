@@ -40,6 +40,10 @@ std::vector<std::string> MotorColumnNames();
 // yaw, the 8 motor angles. Position is the base link origin, angles true
 // (not delayed). `on_step` (optional) sees the sim after each step and may stop
 // the run by returning false.
+// The longest open-loop run, s: the bound of `hrl sim --duration` and of a
+// command file's implied duration (its last t + 1 s).
+inline constexpr double kMaxSimDurationS = 3600.0;
+
 void RunOpenLoop(MinitaurSim& sim, const std::function<Vec8(double)>& command, double duration_s,
                  std::ostream& out, const std::function<bool(const MinitaurSim&)>& on_step = {});
 

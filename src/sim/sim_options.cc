@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/checks.h"
 #include "core/error.h"
 
 namespace hrlq {
@@ -16,8 +17,10 @@ bool Finite(double v) { return std::isfinite(v); }
 }  // namespace
 
 bool PhysicsOptions::IsValid(std::string* e) const {
-  if (!(Finite(time_step_s) && time_step_s > 0 && time_step_s <= 0.01))
-    return Fail(e, fmt::format("physics.time_step_s = {}: must be in (0, 0.01]", time_step_s));
+  // Below 10 us a run is thousands of times slower than real time and a
+  // control period's step count overflows: it could not finish.
+  if (!FiniteInRange(time_step_s, 1e-5, 0.01))
+    return Fail(e, fmt::format("physics.time_step_s = {}: must be in [1e-05, 0.01]", CompactNumber(time_step_s)));
   if (solver_iterations < 1 || solver_iterations > 10000)
     return Fail(e, fmt::format("physics.solver_iterations = {}: must be in [1, 10000]", solver_iterations));
   if (!(Finite(residual_threshold) && residual_threshold >= 0))

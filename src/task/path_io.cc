@@ -12,6 +12,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "io/yaml_fields.h"
 
 namespace hrlq {
 namespace {
@@ -195,6 +196,7 @@ class Reader {
 
 PathSpec ReadSpec(std::string_view text, const std::string& source, PathFileLines* lines) {
   const Reader rd(source);
+  CheckYamlText(std::string(text), source);
   std::vector<YAML::Node> docs;
   try {
     docs = YAML::LoadAll(std::string(text));

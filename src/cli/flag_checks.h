@@ -1,0 +1,61 @@
+#pragma once
+// Checks of flag values shared by every subcommand, built on the library's
+// FiniteInRange so that a flag and a file field reject the same values.
+// CLI11's own Range and PositiveNumber let NaN through (every comparison
+// with NaN is false) and print bounds with all their digits.
+#include <CLI/CLI.hpp>
+#include <charconv>
+#include <cstdint>
+#include <string>
+
+#include "core/checks.h"
+
+namespace hrlq::cli {
+
+// A finite number in [lo, hi]; "nan", "inf" and out-of-range values fail.
+inline CLI::Validator FiniteRange(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& s) -> std::string {
+        double x = 0;
+        const char* b = s.data();
+        const char* e = s.data() + s.size();
+        if (b != e && *b == '+') ++b;
+        const auto [ptr, ec] = std::from_chars(b, e, x);
+        if (ec != std::errc() || ptr != e || b == e) return "'" + s + "' is not a number";
+        if (!FiniteInRange(x, lo, hi))
+          return "'" + s + "' is not in [" + CompactNumber(lo) + ", " + CompactNumber(hi) + "]";
+        return "";
+      },
+      "NUMBER in [" + CompactNumber(lo) + ", " + CompactNumber(hi) + "]");
+}
+
+// A positive finite number no larger than hi ((0, hi]).
+inline CLI::Validator PositiveAtMost(double hi) {
+  return CLI::Validator(
+      [hi](std::string& s) -> std::string {
+        std::string copy = s;
+        const std::string range = FiniteRange(0, hi)(copy);
+        if (!range.empty()) return "'" + s + "' is not in (0, " + CompactNumber(hi) + "]";
+        double x = 0;
+        std::from_chars(s.data() + (s[0] == '+'), s.data() + s.size(), x);
+        if (!(x > 0)) return "'" + s + "' is not in (0, " + CompactNumber(hi) + "]";
+        return "";
+      },
+      "NUMBER in (0, " + CompactNumber(hi) + "]");
+}
+
+// A seed: an integer in [0, 2^64). CLI11 would wrap "-1" and saturate
+// overflows to 2^64 - 1.
+inline CLI::Validator SeedValue() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        uint64_t v = 0;
+        const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+        if (s.empty() || ec != std::errc() || ptr != s.data() + s.size())
+          return "'" + s + "' is not an integer in [0, 2^64)";
+        return "";
+      },
+      "UINT64");
+}
+
+}  // namespace hrlq::cli

@@ -1,0 +1,39 @@
+#include "core/checks.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+namespace hrlq {
+
+bool FiniteInRange(double x, double lo, double hi) { return std::isfinite(x) && x >= lo && x <= hi; }
+
+std::string CompactNumber(double x) { return fmt::format("{:.6g}", x); }
+
+bool IsFolderName(std::string_view s, std::string* why) {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (s.empty()) return fail("must not be empty");
+  if (s == "." || s == "..") return fail(fmt::format("'{}' is not a folder name", s));
+  if (s.size() > 100) return fail(fmt::format("is {} characters long; at most 100", s.size()));
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
+      return fail(fmt::format("'{}' must be one folder name: letters, digits, '_', '-', '.' (no '/')",
+                              FirstControlCharacter(s) >= 0 ? std::string("(contains control characters)")
+                                                            : std::string(s)));
+  return true;
+}
+
+int FirstControlCharacter(std::string_view s) {
+  for (size_t i = 0; i < s.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    if ((c < 0x20 && c != '\t' && c != '\n') || c == 0x7f) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+}  // namespace hrlq
