@@ -44,7 +44,7 @@ class Reader {
 
   // A key that may be present without being read (ParseLowLevel skips the
   // high level).
-  void Allow(const Json& object, const std::string& key) const { known_.insert({&object, key}); }
+  void Allow(const Json& object, const std::string& key) const { allowed_.insert({&object, key}); }
 
   // After reading: every key of every object read must have been asked for;
   // an unknown key is a typo or a file of another program, as in the YAML
@@ -52,13 +52,14 @@ class Reader {
   void CheckNoUnknownKeys(const Json& object, const std::string& path) const {
     if (!object.is_object()) return;
     for (auto it = object.begin(); it != object.end(); ++it) {
-      if (!known_.count({&object, it.key()})) {
+      const bool read = known_.count({&object, it.key()}) > 0;
+      if (!read && !allowed_.count({&object, it.key()})) {
         std::string known;
         for (const auto& [o, k] : known_)
           if (o == &object) known += (known.empty() ? "" : ", ") + k;
         Fail(Join(path, it.key()), "unknown field (known: " + known + ")");
       }
-      if (it->is_object()) CheckNoUnknownKeys(*it, Join(path, it.key()));
+      if (read && it->is_object()) CheckNoUnknownKeys(*it, Join(path, it.key()));
     }
   }
 
@@ -119,7 +120,8 @@ class Reader {
 
  private:
   std::string source_;
-  mutable std::set<std::pair<const Json*, std::string>> known_;
+  mutable std::set<std::pair<const Json*, std::string>> known_;    // read
+  mutable std::set<std::pair<const Json*, std::string>> allowed_;  // may be there, unread
 };
 
 // nlohmann keeps the last of repeated keys silently; the YAML readers refuse

@@ -255,32 +255,48 @@ namespace {
 class StrictnessCheck : public YAML::EventHandler {
  public:
   explicit StrictnessCheck(const std::string& source) : source_(source) {}
+  // A second document is reported at its first node (where its content
+  // starts), or its start if it has none.
   void OnDocumentStart(const YAML::Mark& mark) override {
-    if (++documents_ > 1)
-      throw InputError(source_, mark.line + 1, "", "expected one YAML document, found a second one");
+    if (++documents_ > 1) second_start_ = mark;
   }
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnDocumentEnd() override {
+    if (documents_ > 1) SecondDocument(second_start_);
+  }
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark); }
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
     throw InputError(source_, mark.line + 1, "",
                      "YAML aliases (*name) are not supported; write the value out");
   }
   void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
                 const std::string& value) override {
+    Node(mark);
     const int at = FirstControlCharacter(value);
     if (at >= 0)
       throw InputError(source_, mark.line + 1, "",
                        fmt::format("control character (code {}) in '{}'", static_cast<int>(value[at]),
                                    value.substr(0, at)));
   }
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    Node(mark);
+  }
   void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    Node(mark);
+  }
   void OnMapEnd() override {}
 
  private:
+  void Node(const YAML::Mark& mark) const {
+    if (documents_ > 1) SecondDocument(mark);
+  }
+  [[noreturn]] void SecondDocument(const YAML::Mark& mark) const {
+    throw InputError(source_, mark.line + 1, "", "expected one YAML document, got several");
+  }
   const std::string& source_;
   int documents_ = 0;
+  YAML::Mark second_start_;
 };
 }  // namespace
 
