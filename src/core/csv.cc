@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "core/atomic_file.h"
@@ -63,11 +64,13 @@ std::vector<std::string> SplitComma(const std::string& line) {
 
 CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
                          const std::vector<std::string>& required,
-                         const std::vector<std::string>& nan_allowed) {
-  std::vector<bool> nan_ok;
+                         const std::vector<std::string>& nan_allowed,
+                         const std::function<bool(const std::string&)>& wanted) {
+  std::vector<bool> nan_ok, parsed;
   CsvTable t;
   t.source = source;
-  std::istringstream in(text);
+  constexpr std::string_view kBom = "\xEF\xBB\xBF";
+  std::istringstream in(text.compare(0, kBom.size(), kBom) == 0 ? text.substr(kBom.size()) : text);
   std::string line;
   int lineno = 0;
   bool have_header = false;
@@ -84,8 +87,11 @@ CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
           if (cells[j] == cells[i]) throw InputError(source, lineno, cells[i], "duplicate column");
       }
       have_header = true;
-      for (const auto& h : t.header)
+      for (const auto& h : t.header) {
         nan_ok.push_back(std::find(nan_allowed.begin(), nan_allowed.end(), h) != nan_allowed.end());
+        parsed.push_back(!wanted || wanted(h) ||
+                         std::find(required.begin(), required.end(), h) != required.end());
+      }
       continue;
     }
     if (cells.size() != t.header.size())
@@ -94,6 +100,10 @@ CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
     std::vector<double> row(cells.size());
     for (size_t i = 0; i < cells.size(); ++i) {
       const std::string& c = cells[i];
+      if (!parsed[i]) {
+        row[i] = std::numeric_limits<double>::quiet_NaN();
+        continue;
+      }
       double v = 0;
       auto [ptr, ec] = std::from_chars(c.data(), c.data() + c.size(), v);
       if (c.empty() || ec != std::errc() || ptr != c.data() + c.size())

@@ -5,6 +5,7 @@
 // (fmt's "{}"), so a CSV round trip is bit-exact and two runs can be compared
 // with cmp.
 #include <filesystem>
+#include <functional>
 #include <ostream>
 #include <span>
 #include <string>
@@ -40,13 +41,16 @@ struct CsvTable {
 
 // Reads a numeric CSV. `required` columns must exist; every cell must be a
 // finite number, except that the columns in `nan_allowed` may hold NaN ("nan",
-// as CsvWriter writes a missing value).
+// as CsvWriter writes a missing value). A UTF-8 byte order mark (spreadsheet
+// exports) is skipped. With `wanted`, only the columns it accepts are parsed;
+// the others are ignored (their cells read as NaN, whatever they hold).
 CsvTable ReadNumericCsv(const std::filesystem::path& path,
                         const std::vector<std::string>& required = {},
                         const std::vector<std::string>& nan_allowed = {});
 CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
                          const std::vector<std::string>& required = {},
-                         const std::vector<std::string>& nan_allowed = {});
+                         const std::vector<std::string>& nan_allowed = {},
+                         const std::function<bool(const std::string&)>& wanted = nullptr);
 
 std::string FormatDouble(double v);
 

@@ -305,14 +305,20 @@ StageSettings ExpandSettings(const Experiment& e, const ExperimentStage& stage,
   std::vector<size_t> pick(stage.grid.size(), 0);
   int index = 0;
   while (true) {
+    // Each setting on its own copy: yaml-cpp pools the memory of every node
+    // that refers to another, so settings built on the shared tree grow one
+    // pool that every merge copies (quadratic in the number of settings).
+    // Copies lose line marks, which grid settings' errors do not use (they
+    // name the grid's line).
+    const bool own_copy = !stage.grid.empty();
     YAML::Node grid_node(YAML::NodeType::Map);
     std::vector<std::pair<std::string, std::string>> values;
     for (size_t a = 0; a < stage.grid.size(); ++a) {
       const YAML::Node& v = stage.grid[a].values[pick[a]];
-      grid_node.reset(Merge(grid_node, DottedNode(stage.grid[a].field, v)));
+      grid_node.reset(Merge(grid_node, DottedNode(stage.grid[a].field, YAML::Clone(v))));
       values.emplace_back(stage.grid[a].field, NodeText(v));
     }
-    const YAML::Node merged = Merge(node, grid_node);
+    const YAML::Node merged = Merge(own_copy ? YAML::Clone(node) : node, grid_node);
     std::optional<TrainingConfig> config;
     try {
       config = TrainingConfigFromYaml(merged, e.source);
@@ -560,6 +566,15 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
         }
         st.grid.push_back(std::move(axis));
       }
+      // Bounded before any setting is built: a grid's size is the product of
+      // its axes' lengths, and each setting is a config to build and check.
+      double settings = 1;
+      for (const GridAxis& a : st.grid) settings *= static_cast<double>(a.values.size());
+      if (settings > kMaxStageSettings)
+        throw InputError(source, st.grid_line, field + ".grid",
+                         fmt::format("{} settings (the product of the axes' lengths); at most {}: make the "
+                                     "grid smaller",
+                                     CompactNumber(settings), kMaxStageSettings));
     }
 
     YAML::Node own(YAML::NodeType::Map);
@@ -654,9 +669,11 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
       for (const StageSetting& w : possible[inherit_dep[i]]) {
         for (StageSetting& s : ExpandSettings(e, st, &w.config).settings)
           pairs.emplace_back(&w, std::move(s));
-        if (pairs.size() > 10000)
+        if (pairs.size() > static_cast<size_t>(kMaxStageSettings))
           throw InputError(source, st.line, field,
-                           "more than 10000 possible settings; make the grids smaller");
+                           fmt::format("more than {} possible settings (its grid times the settings of {}); "
+                                       "make the grids smaller",
+                                       kMaxStageSettings, st.inherit_from));
       }
     }
     if (init_dep[i] >= 0) {

@@ -92,6 +92,10 @@ struct StageSettings {
   std::vector<SkippedSetting> skipped;
 };
 
+// The most settings a stage may have (its grid, times the settings it may
+// inherit from): each is a config to build and check, and a folder per seed.
+inline constexpr int kMaxStageSettings = 10000;
+
 struct ExperimentStage {
   std::string name;
   std::string description;

@@ -28,8 +28,14 @@ Vec8 MotorCommandTable::At(double t) const {
 }
 
 MotorCommandTable ParseMotorCommands(const std::string& text, const std::string& source) {
-  const CsvTable table = ParseNumericCsv(text, source, {"t"});
   const auto names = MotorColumnNames();
+  // Other columns are ignored, as documented (a log's extra fields, notes).
+  auto motor_column = [&names](const std::string& h) {
+    for (size_t k = 0; k < names.size(); ++k)
+      if (h == names[k] || h == names[k] + "_joint" || h == fmt::format("m{}", k)) return true;
+    return false;
+  };
+  const CsvTable table = ParseNumericCsv(text, source, {"t"}, {}, motor_column);
   std::array<size_t, 8> col{};
   for (int k = 0; k < 8; ++k) {
     const std::vector<std::string> candidates = {names[k], names[k] + "_joint", fmt::format("m{}", k)};
