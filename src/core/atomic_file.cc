@@ -93,8 +93,8 @@ const std::string& HostTag() {
 
 fs::path TempPathFor(const fs::path& path) {
   static std::atomic<unsigned> counter{0};
-  const std::string name = path.filename().string() + ".tmp." + HostTag() + "." +
-                           std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
+  const std::string name =
+      TemporaryNamePrefix(path) + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
   return path.parent_path() / name;
 }
 
@@ -105,7 +105,7 @@ bool AllDigits(std::string_view s) {
 // Removes <name>.tmp.<this host>.<pid>.<n> of processes that no longer exist
 // (left by SIGKILL or a crash). Best effort: errors are ignored.
 void RemoveStaleTemporaries(const fs::path& path) {
-  const std::string prefix = path.filename().string() + ".tmp." + HostTag() + ".";
+  const std::string prefix = TemporaryNamePrefix(path);
   const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
@@ -137,12 +137,18 @@ void EnsureParent(const fs::path& path) {
 }
 }  // namespace
 
+std::string TemporaryNamePrefix(const fs::path& path) {
+  return path.filename().string() + ".tmp." + HostTag() + ".";
+}
+
 void CheckOutputPath(const fs::path& path) {
   if (path.empty()) throw InputError("''", 0, "", "the output file name is empty");
   if (!path.has_filename()) OutputFail(path, "names a folder, not a file");
   std::error_code ec;
   const fs::file_status st = fs::symlink_status(path, ec);
-  if (ec && ec != std::errc::no_such_file_or_directory) OutputFail(path, "cannot write: " + ec.message());
+  // A missing or non-folder parent is reported when its folder is made.
+  if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory)
+    OutputFail(path, "cannot write: " + ec.message());
   const char* what = nullptr;
   switch (st.type()) {
     case fs::file_type::not_found:

@@ -21,6 +21,9 @@ namespace hrlq {
 // empty, or something other than a regular file is there. Nothing is written.
 void CheckOutputPath(const std::filesystem::path& path);
 
+// "<name>.tmp.<host>.": how this host's temporaries for `path` begin.
+std::string TemporaryNamePrefix(const std::filesystem::path& path);
+
 // Writes `contents` to `path` atomically; creates parent directories.
 // Throws InputError on failure (the old file, if any, is untouched).
 void WriteFileAtomic(const std::filesystem::path& path, std::string_view contents);
