@@ -45,11 +45,12 @@ class CliTest : public ::testing::Test {
   }
   static std::string Source(const std::string& relative) { return std::string(HRLQ_SOURCE_DIR) + "/" + relative; }
   // Runs `hrl <args>` (args are passed to the shell as written), in `cwd`
-  // if given.
-  HrlRun Hrl(const std::string& args, const std::string& cwd = "") const {
+  // if given; with `timeout_s`, killed after that long (status 124).
+  HrlRun Hrl(const std::string& args, const std::string& cwd = "", int timeout_s = 0) const {
     const auto out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = (cwd.empty() ? std::string() : "cd '" + cwd + "' && ") + "'" + HRLQ_HRL_BINARY +
-                            "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+    const std::string cmd = (cwd.empty() ? std::string() : "cd '" + cwd + "' && ") +
+                            (timeout_s > 0 ? "timeout " + std::to_string(timeout_s) + " " : std::string()) + "'" +
+                            HRLQ_HRL_BINARY + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
     const int raw = std::system(cmd.c_str());
     HrlRun r;
     r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;

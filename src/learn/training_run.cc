@@ -509,7 +509,7 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
         fmt::format("training diverged in iteration {}: {}; {} is likely too large", d.iteration, d.what(),
                     d.likely_field);
     mark_failed(msg, d.iteration - 1);
-    throw InputError(fmt::format("run {} ({})", label, run_dir.string()), 0, d.likely_field, msg);
+    throw InputError(fmt::format("run {} ({})", label, run_dir.string()), 0, "", msg);
   } catch (const std::bad_alloc&) {
     mark_failed("out of memory", -1);
     throw std::runtime_error(fmt::format("run {} ({}): out of memory", label, run_dir.string()));
