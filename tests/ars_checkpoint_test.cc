@@ -140,7 +140,7 @@ TEST_F(ArsCheckpointTest, ErrorsNameTheFileAndTheField) {
   const fs::path p2 = edited("\"params\": [", "\"params\": [\"x\", ");
   EXPECT_EQ(LoadError(p2), p2.string() + ": state.params[0]: expected a number, got \"x\"");
   const fs::path p3 = edited("\"num_directions\": 16", "\"num_directions\": 0");
-  EXPECT_EQ(LoadError(p3), p3.string() + ": options: num_directions: must be >= 1, got 0");
+  EXPECT_EQ(LoadError(p3), p3.string() + ": options: num_directions: must be in [1, 10000], got 0");
   const fs::path p4 = edited("\"version\": \"V2\"", "\"version\": 2");
   EXPECT_EQ(LoadError(p4), p4.string() + ": options.version: expected \"V1\" or \"V2\", got 2");
   const fs::path p5 = edited("\"seed\": 1", "\"seed\": -1");

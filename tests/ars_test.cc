@@ -1,5 +1,6 @@
 #include "learn/ars.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -56,12 +57,15 @@ TEST(ArsOptions, ErrorsNameTheFieldTheValueAndTheConstraint) {
        "step_size: must be finite and > 0, got nan"},
       {[](ArsOptions& o) { o.noise_std = -0.5; }, "noise_std: must be finite and > 0, got -0.5"},
       {[](ArsOptions& o) { o.noise_std = HUGE_VAL; }, "noise_std: must be finite and > 0, got inf"},
-      {[](ArsOptions& o) { o.num_directions = 0; }, "num_directions: must be >= 1, got 0"},
+      {[](ArsOptions& o) { o.num_directions = 0; }, "num_directions: must be in [1, 10000], got 0"},
+      {[](ArsOptions& o) { o.num_directions = 1000000000; },
+       "num_directions: must be in [1, 10000], got 1000000000"},
       {[](ArsOptions& o) { o.num_directions = 8, o.top_directions = 9; },
        "top_directions: must be in [1, num_directions = 8], got 9"},
       {[](ArsOptions& o) { o.top_directions = 0; },
        "top_directions: must be in [1, num_directions = 16], got 0"},
-      {[](ArsOptions& o) { o.eval_episodes = -1; }, "eval_episodes: must be >= 0, got -1"},
+      {[](ArsOptions& o) { o.eval_episodes = -1; }, "eval_episodes: must be in [0, 10000], got -1"},
+      {[](ArsOptions& o) { o.eval_episodes = 10001; }, "eval_episodes: must be in [0, 10000], got 10001"},
       {[](ArsOptions& o) { o.version = static_cast<ArsVersion>(7); },
        "version: must be V1 or V2, got 7"},
   };
@@ -202,6 +206,30 @@ TEST(NormalisationFor, UsesTheSampleStdWithAFloor) {
 // ---------------------------------------------------------------------------
 // One iteration
 // ---------------------------------------------------------------------------
+
+TEST(RunArsIteration, DivergenceStopsInTheIterationItAppearsNamingTheLikelyField) {
+  // A step so large that the update overflows: the iteration that makes the
+  // parameters infinite throws, naming itself (1-based) and ars.step_size.
+  const QuadraticProblem p = QuadraticProblem::Random(4, 11);
+  ArsOptions o;
+  o.version = ArsVersion::kV1;
+  o.num_directions = 3;
+  o.top_directions = 2;
+  o.seed = 77;
+  o.eval_episodes = 0;
+  ThreadExecutor exec(1);
+  ArsState state = InitialArsState(p, Eigen::Vector4d(0.5, -0.25, 1.0, 0.0));
+  RunArsIteration(o, p, exec, &state);  // a sane first iteration
+  o.step_size = 1e308;
+  try {
+    RunArsIteration(o, p, exec, &state);
+    ADD_FAILURE() << "no divergence detected";
+  } catch (const ArsDiverged& d) {
+    EXPECT_EQ(d.iteration, 2);
+    EXPECT_EQ(d.likely_field, "ars.step_size");
+    EXPECT_THAT(std::string(d.what()), ::testing::HasSubstr("after the update"));
+  }
+}
 
 TEST(RunArsIteration, MatchesADirectComputationOfTheUpdate) {
   const QuadraticProblem p = QuadraticProblem::Random(4, 11);
