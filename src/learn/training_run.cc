@@ -459,51 +459,51 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
   };
   TrainingSummary summary;
   try {
-  summary = TrainArs(
-      config.ars, to, problem, executor, std::move(state), [&](const IterationReport& r, const ArsState& s) {
-        if (root) {
-          const std::vector<double> row = r.CsvRow();
-          std::string line;
-          for (size_t i = 0; i < row.size(); ++i) line += (i ? "," : "") + FormatDouble(row[i]);
-          *csv_out << line << '\n';
-          csv_out->flush();
-          if (config.checkpoint_every > 0 && s.iteration % config.checkpoint_every == 0) save_policy(s);
-        }
-        best_eval = std::max(best_eval, r.eval_return);
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double done_iter = static_cast<double>(r.iteration - start_iteration);
-        const double done_steps = static_cast<double>(r.env_steps - start_steps);
-        double left = std::numeric_limits<double>::quiet_NaN();
-        if (config.max_iterations > 0) left = wall / done_iter * (config.max_iterations - r.iteration);
-        if (config.max_env_steps > 0) {
-          const double by_steps = wall / std::max(1.0, done_steps) * (config.max_env_steps - r.env_steps);
-          left = std::isfinite(left) ? std::min(left, by_steps) : by_steps;
-        }
-        print(fmt::format("[{}] iter {}{} | steps {} | eval {:.3f} (best {:.3f}, progress {:.2f}) | perturbed "
-                          "mean {:.3f} max {:.3f} | {:.0f} steps/s | left {}",
-                          label, r.iteration,
-                          config.max_iterations > 0 ? fmt::format("/{}", config.max_iterations) : std::string(),
-                          r.env_steps, r.eval_return, best_eval, r.eval_progress, r.perturbed_return_mean,
-                          r.perturbed_return_max, done_steps / std::max(wall, 1e-9), FormatDuration(left)));
-        return true;
-      });
-  if (root) csv_out->close();
-  save_policy(summary.state);
-  outcome.iterations = summary.state.iteration;
-  outcome.env_steps = summary.state.env_steps;
-  outcome.eval_env_steps = summary.state.eval_env_steps;
-  if (!summary.iterations.empty()) {
-    outcome.final_eval_return = summary.iterations.back().eval_return;
-    outcome.final_eval_progress = summary.iterations.back().eval_progress;
-  }
-  outcome.wall_s = summary.wall_s;
-  if (root && po.task == LearningTask::kPath) {
-    const HierarchicalPolicy final_policy = LoadPolicy(outcome.policy_file);
-    const RolloutResult r = problem.RecordPathEpisode(final_policy, ArsEvalEpisodeSeed(config.ars, outcome.iterations, 0));
-    AtomicOutputFile out(run_dir / "eval_trajectory.csv");
-    WriteTrajectoryCsv(r.trajectory, final_policy.spec().CommandDim(), out.stream());
-    out.Commit();
-  }
+    summary = TrainArs(
+        config.ars, to, problem, executor, std::move(state), [&](const IterationReport& r, const ArsState& s) {
+          if (root) {
+            const std::vector<double> row = r.CsvRow();
+            std::string line;
+            for (size_t i = 0; i < row.size(); ++i) line += (i ? "," : "") + FormatDouble(row[i]);
+            *csv_out << line << '\n';
+            csv_out->flush();
+            if (config.checkpoint_every > 0 && s.iteration % config.checkpoint_every == 0) save_policy(s);
+          }
+          best_eval = std::max(best_eval, r.eval_return);
+          const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          const double done_iter = static_cast<double>(r.iteration - start_iteration);
+          const double done_steps = static_cast<double>(r.env_steps - start_steps);
+          double left = std::numeric_limits<double>::quiet_NaN();
+          if (config.max_iterations > 0) left = wall / done_iter * (config.max_iterations - r.iteration);
+          if (config.max_env_steps > 0) {
+            const double by_steps = wall / std::max(1.0, done_steps) * (config.max_env_steps - r.env_steps);
+            left = std::isfinite(left) ? std::min(left, by_steps) : by_steps;
+          }
+          print(fmt::format("[{}] iter {}{} | steps {} | eval {:.3f} (best {:.3f}, progress {:.2f}) | perturbed "
+                            "mean {:.3f} max {:.3f} | {:.0f} steps/s | left {}",
+                            label, r.iteration,
+                            config.max_iterations > 0 ? fmt::format("/{}", config.max_iterations) : std::string(),
+                            r.env_steps, r.eval_return, best_eval, r.eval_progress, r.perturbed_return_mean,
+                            r.perturbed_return_max, done_steps / std::max(wall, 1e-9), FormatDuration(left)));
+          return true;
+        });
+    if (root) csv_out->close();
+    save_policy(summary.state);
+    outcome.iterations = summary.state.iteration;
+    outcome.env_steps = summary.state.env_steps;
+    outcome.eval_env_steps = summary.state.eval_env_steps;
+    if (!summary.iterations.empty()) {
+      outcome.final_eval_return = summary.iterations.back().eval_return;
+      outcome.final_eval_progress = summary.iterations.back().eval_progress;
+    }
+    outcome.wall_s = summary.wall_s;
+    if (root && po.task == LearningTask::kPath) {
+      const HierarchicalPolicy final_policy = LoadPolicy(outcome.policy_file);
+      const RolloutResult r = problem.RecordPathEpisode(final_policy, ArsEvalEpisodeSeed(config.ars, outcome.iterations, 0));
+      AtomicOutputFile out(run_dir / "eval_trajectory.csv");
+      WriteTrajectoryCsv(r.trajectory, final_policy.spec().CommandDim(), out.stream());
+      out.Commit();
+    }
   } catch (const ArsDiverged& d) {
     const std::string msg =
         fmt::format("training diverged in iteration {}: {}; {} is likely too large", d.iteration, d.what(),
