@@ -77,6 +77,7 @@ TEST_F(Hardening, OutputsReplaceOnlyRegularFilesAndNameTheUsersPath) {
   ASSERT_EQ(::mkfifo(Path("fifo").c_str(), 0600), 0);
   fs::create_symlink(dir_ / "good.json", dir_ / "link.json");
   fs::create_directories(dir_ / "folder");
+  Write("t.yaml", TrainConfig("t"));
   auto unchanged = [&] {
     EXPECT_TRUE(fs::is_fifo(dir_ / "fifo"));
     EXPECT_TRUE(fs::is_symlink(dir_ / "link.json"));
@@ -95,6 +96,12 @@ TEST_F(Hardening, OutputsReplaceOnlyRegularFilesAndNameTheUsersPath) {
       {"under a file", "policy init --method flat --out {d}/good.json/p.json", 2,
        "{d}/good.json/p.json: cannot create its folder", unchanged},
       {"sim FIFO, before simulating", "sim --gait sine --duration 100 --out {d}/fifo", 2, "is a FIFO", unchanged},
+      {"run folder is a file", "train {d}/t.yaml --out {d}/good.json --quiet", 2, "{d}/good.json: is not a folder",
+       unchanged},
+      {"run folder under a file", "train {d}/t.yaml --out {d}/good.json/run --quiet", 2,
+       "{d}/good.json/run: cannot create it: {d}/good.json is not a folder", unchanged},
+      {"run folder in /proc", "train {d}/t.yaml --out /proc/hrlq_probe_run --quiet", 2,
+       "/proc/hrlq_probe_run: cannot create it", unchanged},
       {"eval trajectory FIFO", "eval --policy {d}/good.json --path " + Source("paths/path1.yaml") +
                                    " --time-limit 0.1 --trajectory {d}/fifo",
        2, "{d}/fifo: is a FIFO", unchanged},

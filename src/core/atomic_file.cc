@@ -141,6 +141,21 @@ std::string TemporaryNamePrefix(const fs::path& path) {
   return path.filename().string() + ".tmp." + HostTag() + ".";
 }
 
+void CreateOutputFolder(const fs::path& dir) {
+  if (dir.empty()) throw InputError("''", 0, "", "the output folder name is empty");
+  std::error_code ec;
+  if (fs::is_directory(dir, ec)) return;
+  if (fs::exists(dir, ec)) OutputFail(dir, "is not a folder");
+  fs::create_directories(dir, ec);
+  if (ec) {
+    // Name the part of the path that is in the way, if it is not a folder.
+    for (fs::path p = dir.parent_path(); !p.empty() && p != p.parent_path(); p = p.parent_path())
+      if (fs::exists(p, ec) && !fs::is_directory(p, ec)) OutputFail(dir, "cannot create it: " + p.string() + " is not a folder");
+    fs::create_directories(dir, ec);
+    if (ec) OutputFail(dir, "cannot create it: " + ec.message());
+  }
+}
+
 void CheckOutputPath(const fs::path& path) {
   if (path.empty()) throw InputError("''", 0, "", "the output file name is empty");
   if (!path.has_filename()) OutputFail(path, "names a folder, not a file");

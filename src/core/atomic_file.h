@@ -24,6 +24,11 @@ void CheckOutputPath(const std::filesystem::path& path);
 // "<name>.tmp.<host>.": how this host's temporaries for `path` begin.
 std::string TemporaryNamePrefix(const std::filesystem::path& path);
 
+// Creates the output folder `dir` (and its parents) if needed; an
+// InputError naming `dir` and the reason if it cannot be (a file is in the
+// way, no permission, an empty name).
+void CreateOutputFolder(const std::filesystem::path& dir);
+
 // Writes `contents` to `path` atomically; creates parent directories.
 // Throws InputError on failure (the old file, if any, is untouched).
 void WriteFileAtomic(const std::filesystem::path& path, std::string_view contents);

@@ -408,7 +408,7 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
       }
       kept = ss.str();
     }
-    fs::create_directories(run_dir);
+    CreateOutputFolder(run_dir);
     WriteFileAtomic(run_dir / "config.yaml", TrainingConfigText(config));
     WriteFileAtomic(manifest_path, manifest.dump(2) + "\n");
     WriteFileAtomic(progress_csv, kept);
