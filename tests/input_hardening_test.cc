@@ -33,8 +33,12 @@ class Hardening : public hrlq::testing::CliTest {
       SCOPED_TRACE(c.what + ": hrl " + D(c.args));
       const auto r = Hrl(D(c.args), cwd, 60);
       EXPECT_EQ(r.status, c.status) << r.err;
-      if (!c.message.empty()) EXPECT_THAT(r.err, HasSubstr(D(c.message)));
-      if (c.status == 2) EXPECT_EQ(Lines(r.err), 1) << "one line: " << r.err;
+      if (!c.message.empty()) {
+        EXPECT_THAT(r.err, HasSubstr(D(c.message)));
+      }
+      if (c.status == 2) {
+        EXPECT_EQ(Lines(r.err), 1) << "one line: " << r.err;
+      }
       if (c.check) c.check();
     }
   }
