@@ -181,6 +181,9 @@ TEST_F(Hardening, YamlAndJsonAreStrictEverywhere) {
   std::string policy = Read(dir_ / "p.json");
   Write("unknown_key.json", "{\n  \"comment\": \"mine\"," + policy.substr(1));
   Write("repeated_key.json", "{\n  \"method\": \"flat\"," + policy.substr(1));
+  std::string nul = policy;
+  nul.replace(nul.find("\"flat\""), 6, "\"fl\\u0000at\"");
+  Write("nul_method.json", nul);
   const std::string zero = "0,0,0,0,0,0,0,0,0\n";
   Write("bom.csv", "\xEF\xBB\xBF" + Commands(zero + "0.1,0,0,0,0,0,0,0,0\n"));
   std::string with_note = "t,note";
@@ -201,6 +204,8 @@ TEST_F(Hardening, YamlAndJsonAreStrictEverywhere) {
       {"NUL in a quoted name", "path check {d}/nul_path.yaml", 2,
        "{d}/nul_path.yaml:1: control character (code 0) in 'ab'"},
       {"policy: unknown key", "policy show {d}/unknown_key.json", 2, "{d}/unknown_key.json: comment: unknown field"},
+      {"policy: NUL in a string", "policy show {d}/nul_method.json", 2,
+       "{d}/nul_method.json: method: control character (code 0) in 'fl'"},
       {"policy: repeated key", "policy show {d}/repeated_key.json", 2, "{d}/repeated_key.json: method: repeated field"},
       {"motor CSV with a byte order mark", "sim --commands {d}/bom.csv --duration 0.1 --out {d}/o.csv", 0, ""},
       {"motor CSV: other columns ignored", "sim --commands {d}/note.csv --duration 0.1 --out {d}/o.csv", 0, ""},

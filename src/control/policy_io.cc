@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "core/atomic_file.h"
+#include "core/checks.h"
 #include "core/error.h"
 
 namespace hrlq {
@@ -140,11 +141,21 @@ class RepeatedKeyCheck {
       const std::string key = parsed.get<std::string>();
       last_key_ = Join(where, key);
       if (!keys.insert(key).second) throw InputError(source_, 0, last_key_, "repeated field");
+      CheckText(key);
+    } else if (event == E::value && parsed.is_string()) {
+      CheckText(parsed.get_ref<const std::string&>());
     }
     return true;
   }
 
  private:
+  // As in the YAML readers: a NUL or escape in a string garbles messages.
+  void CheckText(const std::string& s) const {
+    const int at = FirstControlCharacter(s);
+    if (at >= 0)
+      throw InputError(source_, 0, last_key_,
+                       fmt::format("control character (code {}) in '{}'", static_cast<int>(s[at]), s.substr(0, at)));
+  }
   const std::string& source_;
   std::vector<std::pair<std::string, std::set<std::string>>> objects_;  // path, keys so far
   std::string last_key_;
