@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/atomic_file.h"
+#include "core/checks.h"
 #include "core/csv.h"
 #include "core/error.h"
 
@@ -27,8 +28,14 @@ Vec8 MotorCommandTable::At(double t) const {
 }
 
 MotorCommandTable ParseMotorCommands(const std::string& text, const std::string& source) {
-  const CsvTable table = ParseNumericCsv(text, source, {"t"});
   const auto names = MotorColumnNames();
+  // Other columns are ignored, as documented (a log's extra fields, notes).
+  auto motor_column = [&names](const std::string& h) {
+    for (size_t k = 0; k < names.size(); ++k)
+      if (h == names[k] || h == names[k] + "_joint" || h == fmt::format("m{}", k)) return true;
+    return false;
+  };
+  const CsvTable table = ParseNumericCsv(text, source, {"t"}, {}, motor_column);
   std::array<size_t, 8> col{};
   for (int k = 0; k < 8; ++k) {
     const std::vector<std::string> candidates = {names[k], names[k] + "_joint", fmt::format("m{}", k)};
@@ -52,6 +59,10 @@ MotorCommandTable ParseMotorCommands(const std::string& text, const std::string&
     const auto& row = table.rows[r];
     const int line = table.line_of_row[r];
     if (row[tc] < 0) throw InputError(source, line, "t", "time must be >= 0");
+    if (row[tc] + 1.0 > kMaxSimDurationS)
+      throw InputError(source, line, "t",
+                       fmt::format("{} s is too late: a run simulates at most {} s (the last t + 1 s)",
+                                   CompactNumber(row[tc]), CompactNumber(kMaxSimDurationS)));
     if (!out.t_s.empty() && !(row[tc] > out.t_s.back()))
       throw InputError(source, line, "t", fmt::format("times must increase ({} after {})", row[tc], out.t_s.back()));
     Vec8 a;
