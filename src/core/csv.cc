@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "core/atomic_file.h"
@@ -44,6 +45,12 @@ bool CsvTable::HasColumn(const std::string& name) const {
   return false;
 }
 
+const std::string& CsvTable::Text(size_t row, const std::string& column) const {
+  for (size_t i = 0; i < text_columns.size(); ++i)
+    if (text_columns[i] == column) return text_rows.at(row).at(i);
+  throw InputError(source, 1, column, "missing text column");
+}
+
 namespace {
 std::string Trim(std::string s) {
   const char* ws = " \t\r";
@@ -63,8 +70,10 @@ std::vector<std::string> SplitComma(const std::string& line) {
 
 CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
                          const std::vector<std::string>& required,
-                         const std::vector<std::string>& nan_allowed) {
+                         const std::vector<std::string>& nan_allowed,
+                         const std::vector<std::string>& text_columns) {
   std::vector<bool> nan_ok;
+  std::vector<int> text_slot;  // per column: index into t.text_columns, or -1
   CsvTable t;
   t.source = source;
   std::istringstream in(text);
@@ -84,16 +93,26 @@ CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
           if (cells[j] == cells[i]) throw InputError(source, lineno, cells[i], "duplicate column");
       }
       have_header = true;
-      for (const auto& h : t.header)
+      for (const auto& h : t.header) {
         nan_ok.push_back(std::find(nan_allowed.begin(), nan_allowed.end(), h) != nan_allowed.end());
+        const bool is_text = std::find(text_columns.begin(), text_columns.end(), h) != text_columns.end();
+        text_slot.push_back(is_text ? static_cast<int>(t.text_columns.size()) : -1);
+        if (is_text) t.text_columns.push_back(h);
+      }
       continue;
     }
     if (cells.size() != t.header.size())
       throw InputError(source, lineno, "",
                        fmt::format("expected {} cells, found {}", t.header.size(), cells.size()));
     std::vector<double> row(cells.size());
+    std::vector<std::string> text_row(t.text_columns.size());
     for (size_t i = 0; i < cells.size(); ++i) {
       const std::string& c = cells[i];
+      if (text_slot[i] >= 0) {
+        text_row[text_slot[i]] = c;
+        row[i] = std::numeric_limits<double>::quiet_NaN();
+        continue;
+      }
       double v = 0;
       auto [ptr, ec] = std::from_chars(c.data(), c.data() + c.size(), v);
       if (c.empty() || ec != std::errc() || ptr != c.data() + c.size())
@@ -103,6 +122,7 @@ CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
       row[i] = v;
     }
     t.rows.push_back(std::move(row));
+    t.text_rows.push_back(std::move(text_row));
     t.line_of_row.push_back(lineno);
   }
   if (!have_header) throw InputError(source, 0, "", "empty file: no header row");
@@ -111,8 +131,9 @@ CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
 }
 
 CsvTable ReadNumericCsv(const std::filesystem::path& path, const std::vector<std::string>& required,
-                        const std::vector<std::string>& nan_allowed) {
-  return ParseNumericCsv(ReadFileOrThrow(path), path.string(), required, nan_allowed);
+                        const std::vector<std::string>& nan_allowed,
+                        const std::vector<std::string>& text_columns) {
+  return ParseNumericCsv(ReadFileOrThrow(path), path.string(), required, nan_allowed, text_columns);
 }
 
 }  // namespace hrlq

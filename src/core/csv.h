@@ -33,20 +33,32 @@ struct CsvTable {
   std::vector<std::vector<double>> rows;   // rows x columns
   std::vector<int> line_of_row;            // 1-based file line of each row
 
+  // Columns read as text (ParseNumericCsv's text_columns that the file
+  // has), and per row their cells in that order; their numeric cells are NaN.
+  std::vector<std::string> text_columns;
+  std::vector<std::vector<std::string>> text_rows;
+
   // Index of a column; throws InputError naming the file if absent.
   size_t Column(const std::string& name) const;
   bool HasColumn(const std::string& name) const;
+  // The text of a text column's cell; throws InputError if `column` was not
+  // read as text.
+  const std::string& Text(size_t row, const std::string& column) const;
 };
 
 // Reads a numeric CSV. `required` columns must exist; every cell must be a
 // finite number, except that the columns in `nan_allowed` may hold NaN ("nan",
-// as CsvWriter writes a missing value).
+// as CsvWriter writes a missing value), and the columns in `text_columns`
+// (names such as a method or a stage, e.g. in an experiment's aggregates) are
+// kept as text.
 CsvTable ReadNumericCsv(const std::filesystem::path& path,
                         const std::vector<std::string>& required = {},
-                        const std::vector<std::string>& nan_allowed = {});
+                        const std::vector<std::string>& nan_allowed = {},
+                        const std::vector<std::string>& text_columns = {});
 CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
                          const std::vector<std::string>& required = {},
-                         const std::vector<std::string>& nan_allowed = {});
+                         const std::vector<std::string>& nan_allowed = {},
+                         const std::vector<std::string>& text_columns = {});
 
 std::string FormatDouble(double v);
 
