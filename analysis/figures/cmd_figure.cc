@@ -2,6 +2,7 @@
 // experiment's aggregates. Thin: flags -> figures library -> files.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -10,6 +11,7 @@
 #include "cli/commands.h"
 #include "core/error.h"
 #include "figures/figure_inputs.h"
+#include "figures/learning_curves.h"
 #include "figures/path_figure.h"
 #include "plot/figure.h"
 #include "task/path_io.h"
@@ -95,10 +97,65 @@ void RegisterFigurePath(CLI::App* figure) {
   });
 }
 
+// curves_<group>.csv files of an experiment folder, in name order.
+std::vector<std::string> CurveGroups(const fs::path& dir) {
+  std::vector<std::string> groups;
+  if (!fs::is_directory(dir)) throw InputError(dir.string(), 0, "", "not a folder");
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.starts_with("curves_") && name.ends_with(".csv"))
+      groups.push_back(name.substr(7, name.size() - 11));
+  }
+  std::sort(groups.begin(), groups.end());
+  return groups;
+}
+
+void RegisterFigureCurves(CLI::App* figure) {
+  auto* sub = figure->add_subcommand(
+      "curves", "Learning curves of an experiment: one panel per path, mean over seeds with a standard-error band");
+  struct Args {
+    std::string results, paths_dir = "paths", title;
+    std::vector<std::string> groups, outs;
+    int width = 0, height = 0;
+  };
+  auto a = std::make_shared<Args>();
+  sub->add_option("--results", a->results, "experiment folder holding curves_<path>.csv (hrl batch)")->required();
+  sub->add_option("--group", a->groups, "the paths (or tasks) to draw, one panel each (default: every path)");
+  sub->add_option("--paths-dir", a->paths_dir, "folder of <path>.yaml, for the goal return line");
+  sub->add_option("--title", a->title, "figure title");
+  AddOutputOptions(sub, a->outs, a->width, a->height);
+  AddRunner(sub, [a] {
+    std::vector<std::string> groups = a->groups;
+    if (groups.empty()) {
+      for (const std::string& g : CurveGroups(a->results))
+        if (g != "expert_pretrain") groups.push_back(g);
+      if (groups.empty())
+        throw InputError(a->results, 0, "", "no curves_<path>.csv here (written by hrl batch when stages finish)");
+    }
+    plot::Figure f;
+    f.title = a->title;
+    f.cols = static_cast<int>(groups.size());
+    f.width_px = a->width > 0 ? a->width : 520 * f.cols;
+    f.height_px = a->height > 0 ? a->height : 420;
+    for (const std::string& g : groups) {
+      const fs::path file = fs::path(a->results) / ("curves_" + g + ".csv");
+      if (!fs::exists(file)) throw InputError(file.string(), 0, "", "missing: no learning curves for " + g);
+      figures::CurvePanelOptions o;
+      o.title = g;
+      const fs::path path_file = fs::path(a->paths_dir) / (g + ".yaml");
+      if (fs::exists(path_file)) o.goal_return_m = figures::GoalReturnM(*LoadPathFile(path_file));
+      f.panels.push_back(figures::LearningCurvePanel(figures::ReadCurvesCsv(file), o));
+    }
+    Save(f, a->outs);
+    return 0;
+  });
+}
+
 void RegisterFigure(CLI::App& app) {
   CLI::App* figure = app.add_subcommand("figure", "Figures: rollouts on paths, timelines, learning curves");
   figure->require_subcommand(1);
   RegisterFigurePath(figure);
+  RegisterFigureCurves(figure);
 }
 
 const CommandRegistrar kRegisterFigure{"figure", &RegisterFigure};

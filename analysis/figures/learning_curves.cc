@@ -1,0 +1,90 @@
+#include "figures/learning_curves.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "core/csv.h"
+#include "core/error.h"
+#include "task/path.h"
+
+namespace hrlq::figures {
+
+std::vector<CurveSeries> ReadCurvesCsv(const std::filesystem::path& file) {
+  const CsvTable t = ReadNumericCsv(file, {"method", "stage", "env_steps", "mean_eval_return", "se_eval_return", "n_seeds"},
+                                    {"se_eval_return", "mean_eval_progress"}, {"method", "stage"});
+  if (t.rows.empty()) throw InputError(file.string(), 0, "", "no rows");
+  const size_t c_steps = t.Column("env_steps"), c_mean = t.Column("mean_eval_return"),
+               c_se = t.Column("se_eval_return"), c_n = t.Column("n_seeds");
+  std::vector<CurveSeries> out;
+  for (size_t r = 0; r < t.rows.size(); ++r) {
+    const std::string& stage = t.Text(r, "stage");
+    if (out.empty() || out.back().stage != stage) {
+      for (const CurveSeries& s : out)
+        if (s.stage == stage)
+          throw InputError(file.string(), t.line_of_row[r], "stage", fmt::format("rows of stage {} are not together", stage));
+      out.push_back(CurveSeries{t.Text(r, "method"), stage, {}, {}, {}, 0});
+    }
+    CurveSeries& s = out.back();
+    const double steps = t.rows[r][c_steps];
+    if (!s.env_steps.empty() && steps <= s.env_steps.back())
+      throw InputError(file.string(), t.line_of_row[r], "env_steps", "env steps must increase within a stage");
+    s.env_steps.push_back(steps);
+    s.mean_return_m.push_back(t.rows[r][c_mean]);
+    const double se = t.rows[r][c_se];
+    s.se_return_m.push_back(std::isnan(se) ? 0.0 : se);  // one seed: no band
+    s.n_seeds = std::max(s.n_seeds, static_cast<int>(t.rows[r][c_n]));
+  }
+  return out;
+}
+
+double GoalReturnM(const Path& path) { return (path.start().xy - path.goal()).norm() - path.goal_radius_m(); }
+
+plot::Color MethodColor(const std::string& method) {
+  if (method == "flat") return plot::PaletteColor(1);    // vermillion
+  if (method == "expert") return plot::PaletteColor(2);  // bluish green
+  if (method == "latent") return plot::PaletteColor(0);  // blue
+  return plot::PaletteColor(3);
+}
+
+plot::Panel LearningCurvePanel(const std::vector<CurveSeries>& series, const CurvePanelOptions& o) {
+  plot::Panel p;
+  p.title = o.title;
+  p.x_label = o.millions ? "training env steps (millions)" : "training env steps";
+  p.y_label = "eval return (m)";
+  p.grid = true;
+  p.legend = plot::LegendPosition::kBest;
+  const double scale = o.millions ? 1e-6 : 1.0;
+  for (const CurveSeries& s : series) {
+    plot::Band band;
+    const plot::Color c = MethodColor(s.method);
+    band.color = c.WithAlpha(0.25);
+    for (size_t i = 0; i < s.env_steps.size(); ++i) {
+      band.x.push_back(s.env_steps[i] * scale);
+      band.lower.push_back(s.mean_return_m[i] - s.se_return_m[i]);
+      band.upper.push_back(s.mean_return_m[i] + s.se_return_m[i]);
+    }
+    p.Add(band);
+  }
+  for (const CurveSeries& s : series) {
+    plot::Line line;
+    line.color = MethodColor(s.method);
+    line.width = 2.0;
+    line.label = fmt::format("{} ({} seeds)", s.method, s.n_seeds);
+    for (size_t i = 0; i < s.env_steps.size(); ++i) {
+      line.x.push_back(s.env_steps[i] * scale);
+      line.y.push_back(s.mean_return_m[i]);
+    }
+    p.Add(line);
+  }
+  if (o.goal_return_m) {
+    plot::RefLine goal;
+    goal.value = *o.goal_return_m;
+    goal.color = plot::kBlack;
+    goal.label = fmt::format("goal reached ({:.2f} m)", *o.goal_return_m);
+    p.Add(goal);
+  }
+  return p;
+}
+
+}  // namespace hrlq::figures
