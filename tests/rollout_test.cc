@@ -259,3 +259,36 @@ TEST(TrajectoryCsv, ExtraColumnsAreIgnored) {
 
 }  // namespace
 }  // namespace hrlq
+
+namespace hrlq {
+namespace {
+
+TEST(FixedCommandEpisode, HoldsTheCommandFromTheStartPose) {
+  Fixture f;
+  HierarchicalPolicy policy = ScriptedLatent();
+  // The low level reads latent 0 (input 12) into every output.
+  PolicyLevel ll = policy.low_level();
+  RowMatrixXd w = RowMatrixXd::Zero(16, ll.linear.inputs());
+  for (int o = 0; o < 16; ++o) w(o, 12) = 0.5;
+  ll.linear.SetWeights(w);
+  policy.SetLowLevel(ll);
+  Pose2 start;
+  start.xy = {1.0, -2.0};
+  start.yaw_rad = 0.7;
+  const Eigen::Vector2d plus(1.0, 0.0), minus(-1.0, 0.0);
+  const FixedCommandEpisode a = RunFixedCommandEpisode(policy, policy.normalisation(), f.sim, plus, 150, start, 3);
+  const FixedCommandEpisode b = RunFixedCommandEpisode(policy, policy.normalisation(), f.sim, minus, 150, start, 3);
+  const FixedCommandEpisode a2 = RunFixedCommandEpisode(policy, policy.normalisation(), f.sim, plus, 150, start, 3);
+  ASSERT_EQ(a.trajectory.size(), static_cast<size_t>(a.steps) + 1);
+  EXPECT_NEAR(a.trajectory[0].base.x(), 1.0, 0.01);  // after settling
+  EXPECT_NEAR(a.trajectory[0].base.y(), -2.0, 0.01);
+  EXPECT_NEAR(a.trajectory[0].rpy[2], 0.7, 0.05);
+  for (const TrajectorySample& s : a.trajectory) ASSERT_EQ(s.command, Eigen::VectorXd(plus));
+  for (const TrajectorySample& s : a.trajectory) ASSERT_FALSE(s.decided);
+  // The command matters; the same command repeats exactly.
+  EXPECT_NE(a.trajectory.back().base, b.trajectory.back().base);
+  EXPECT_EQ(a.trajectory.back().base, a2.trajectory.back().base);
+}
+
+}  // namespace
+}  // namespace hrlq

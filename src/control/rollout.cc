@@ -148,6 +148,35 @@ ExpertEpisodeResult RunExpertEpisode(const HierarchicalPolicy& policy, const Obs
   return r;
 }
 
+FixedCommandEpisode RunFixedCommandEpisode(const HierarchicalPolicy& policy, const ObsNormalisation& norm,
+                                           MinitaurSim& sim, const Eigen::Ref<const Eigen::VectorXd>& command,
+                                           int steps, const Pose2& start, uint64_t noise_seed) {
+  HRLQ_CHECK(policy.method() != PolicyMethod::kFlat, "a flat policy has no command");
+  HRLQ_CHECK(command.size() == policy.spec().CommandDim(), "command of the wrong dimension");
+  CheckPeriods(policy, sim);
+  FixedCommandEpisode r;
+  sim.Reset(start.xy.x(), start.xy.y(), start.yaw_rad, noise_seed);
+  PolicyState state = policy.NewState(norm);
+  policy.SetCommand(&state, command);
+  PolicyObservation o = Observe(sim);
+  r.trajectory.reserve(static_cast<size_t>(steps) + 1);
+  r.trajectory.push_back(Sample(sim, 0, o, state.command));
+  for (int i = 0; i < steps; ++i) {
+    const LowLevelAction a = policy.Act(o, &state);
+    sim.Step(a.motor_angles());
+    ++r.steps;
+    TrajectorySample s = Sample(sim, r.steps, o, state.command);
+    s.motor_command = a.motor_angles();
+    r.trajectory.push_back(std::move(s));
+    o = Observe(sim);
+    if (sim.HasFallen()) {
+      r.fell = true;
+      break;
+    }
+  }
+  return r;
+}
+
 void WriteTrajectoryCsv(const std::vector<TrajectorySample>& traj, int command_dim, std::ostream& out) {
   std::vector<std::string> h = {"step",     "t",       "x",         "y",         "z",
                                 "roll",     "pitch",   "yaw",       "com_x",     "com_y",

@@ -95,6 +95,19 @@ ExpertEpisodeResult RunExpertEpisode(const HierarchicalPolicy& policy, const Obs
                                      MinitaurSim& sim, const ExpertRewardOptions& options, double command,
                                      bool collect_obs_stats, bool record_trajectory, uint64_t noise_seed);
 
+// The low level alone under a command held fixed for the whole episode
+// (latent or steering; the high level never runs): the probe behind the
+// latent-space sweep. Starts at (x, y, yaw), runs `steps` low-level steps or
+// until the robot falls; always records the trajectory.
+struct FixedCommandEpisode {
+  int64_t steps = 0;
+  bool fell = false;
+  std::vector<TrajectorySample> trajectory;  // state at t = 0 first
+};
+FixedCommandEpisode RunFixedCommandEpisode(const HierarchicalPolicy& policy, const ObsNormalisation& norm,
+                                           MinitaurSim& sim, const Eigen::Ref<const Eigen::VectorXd>& command,
+                                           int steps, const Pose2& start, uint64_t noise_seed);
+
 // Trajectory CSV (documented in analysis/README.md): step, t, x, y, z, roll,
 // pitch, yaw, com_x, com_y, imu_roll, imu_pitch, imu_roll_rate,
 // imu_pitch_rate, cmd_0 .. cmd_{k-1}, decided, duration_steps,
