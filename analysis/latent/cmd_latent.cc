@@ -1,0 +1,131 @@
+// hrl latent sweep: the low level of a latent policy under fixed latent
+// commands over a grid of the latent space; per-command CSV, figures and the
+// claim-3 summary, for one policy or every seed of a stage.
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "cli/commands.h"
+#include "control/policy_io.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "latent/latent_sweep.h"
+#include "latent/stage_sweep.h"
+#include "latent/sweep_figures.h"
+#include "figures/figure_inputs.h"
+
+namespace hrlq::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+void CheckWritable(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  const fs::path probe = dir / ".hrl_write_probe";
+  {
+    std::ofstream f(probe);
+    if (!f) throw InputError("--out", 0, "", fmt::format("cannot write into {}", dir.string()));
+  }
+  fs::remove(probe, ec);
+}
+
+latent::SweepResult SweepOne(const HierarchicalPolicy& policy, const std::string& name,
+                             const latent::SweepOptions& o, const fs::path& out) {
+  fmt::print("{}: latent policy, k = {}\n", name, policy.spec().CommandDim());
+  latent::SweepResult r = latent::RunLatentSweep(policy, o);
+  WriteFileAtomic(out / "sweep.csv", latent::SweepCsv(r));
+  WriteFileAtomic(out / "tracks.csv", latent::TracksCsv(r));
+  WriteFileAtomic(out / "summary.csv", latent::SummaryCsv(r));
+  const std::string text = latent::SummaryText(r);
+  WriteFileAtomic(out / "summary.txt", text);
+  plot::SaveFigure(latent::SweepFigure(r, latent::SweepSet::kSlice,
+                                       fmt::format("{}: latent slice (axes {}, {})", name, o.axes[0], o.axes[1])),
+                   out / "sweep_slice.png");
+  if (r.latent_dim > 2 && o.cube_samples > 0)
+    plot::SaveFigure(latent::SweepFigure(r, latent::SweepSet::kCube, name + ": sample of the latent cube"),
+                     out / "sweep_cube.png");
+  fmt::print("{}", text);
+  fmt::print("wrote {}/ (sweep.csv, tracks.csv, summary.csv, summary.txt, sweep_*.png)\n", out.string());
+  return r;
+}
+
+void RegisterLatent(CLI::App& app) {
+  CLI::App* latent_app = app.add_subcommand("latent", "Latent-space analysis of latent policies");
+  latent_app->require_subcommand(1);
+  auto* sub = latent_app->add_subcommand(
+      "sweep", "Run the low level alone under fixed latent commands over a grid; arrow field, tracks, summary");
+  struct Args {
+    std::string policy, runs, out, axes = "0,1";
+    latent::SweepOptions o;
+  };
+  auto a = std::make_shared<Args>();
+  auto* pol = sub->add_option("--policy", a->policy, "a latent policy file");
+  auto* runs = sub->add_option("--runs", a->runs,
+                               "a stage's folder (seed<k>/policy.json, or one setting folder holding them): every seed");
+  pol->excludes(runs);
+  sub->add_option("--out", a->out, "output folder")->required();
+  sub->add_option("--grid", a->o.grid, "lattice points per axis");
+  sub->add_option("--steps", a->o.steps, "low-level steps per episode (the paper's 1000)");
+  sub->add_option("--axes", a->axes, "the slice's two latent axes, i,j (k > 2)");
+  sub->add_option("--starts", a->o.starts, "start headings per command");
+  sub->add_option("--samples", a->o.cube_samples, "k > 2: random commands over the whole latent cube");
+  sub->add_option("--seed", a->o.seed, "seed of the cube sample and the sensor noise");
+  sub->add_option("--threads", a->o.threads, "episodes in parallel (results do not depend on it)");
+  AddRunner(sub, [a] {
+    if (a->policy.empty() == a->runs.empty()) throw InputError("--policy", 0, "", "give --policy FILE or --runs DIR");
+    {
+      const size_t comma = a->axes.find(',');
+      try {
+        if (comma == std::string::npos) throw std::invalid_argument("no comma");
+        size_t used = 0;
+        a->o.axes[0] = std::stoi(a->axes.substr(0, comma), &used);
+        a->o.axes[1] = std::stoi(a->axes.substr(comma + 1), &used);
+      } catch (const std::exception&) {
+        throw InputError("--axes", 0, "", fmt::format("'{}' is not i,j", a->axes));
+      }
+    }
+    const fs::path out(a->out);
+    if (!a->policy.empty()) {
+      const HierarchicalPolicy policy = LoadPolicy(a->policy);
+      if (policy.method() != PolicyMethod::kLatent)
+        throw InputError(a->policy, 0, "method",
+                         fmt::format("a {} policy has no latent space; the sweep needs a latent policy",
+                                     MethodName(policy.method())));
+      const std::string problem = a->o.Problem(policy.spec().CommandDim());
+      if (!problem.empty()) throw InputError(a->policy, 0, "", problem);
+      CheckWritable(out);
+      SweepOne(policy, figures::LabelFor(a->policy), a->o, out);
+      return 0;
+    }
+    // Every seed of a stage: load and check them all before running any.
+    const auto files = latent::StagePolicies(a->runs);
+    std::vector<HierarchicalPolicy> policies;
+    for (const auto& f : files) {
+      policies.push_back(LoadPolicy(f));
+      if (policies.back().method() != PolicyMethod::kLatent)
+        throw InputError(f.string(), 0, "method", "not a latent policy");
+      const std::string problem = a->o.Problem(policies.back().spec().CommandDim());
+      if (!problem.empty()) throw InputError(f.string(), 0, "", problem);
+    }
+    CheckWritable(out);
+    std::vector<latent::SeedSummary> seeds;
+    for (size_t i = 0; i < files.size(); ++i) {
+      const std::string name = figures::LabelFor(files[i]);
+      const latent::SweepResult r = SweepOne(policies[i], name, a->o, out / name);
+      for (const auto& s : r.summaries) seeds.push_back({name, s});
+    }
+    WriteFileAtomic(out / "stage_summary.csv", latent::StageSummaryCsv(seeds));
+    const std::string text = latent::StageSummaryText(seeds);
+    WriteFileAtomic(out / "stage_summary.txt", text);
+    fmt::print("{}wrote {}/stage_summary.csv\n", text, out.string());
+    return 0;
+  });
+}
+
+const CommandRegistrar kRegisterLatent{"latent", &RegisterLatent};
+
+}  // namespace
+}  // namespace hrlq::cli

@@ -1,0 +1,110 @@
+#include "latent/sweep_figures.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace hrlq::latent {
+namespace {
+
+std::vector<const SweepPoint*> PointsOf(const SweepResult& r, SweepSet set) {
+  std::vector<const SweepPoint*> out;
+  for (const SweepPoint& p : r.points)
+    if (p.set == set) out.push_back(&p);
+  return out;
+}
+
+std::string AxisName(const SweepResult& r, SweepSet set, int which) {
+  if (set == SweepSet::kCube) return fmt::format("principal direction {} of displacement", which + 1);
+  return fmt::format("latent {}", r.axes[which]);
+}
+
+}  // namespace
+
+plot::Panel ArrowFieldPanel(const SweepResult& r, SweepSet set, const std::string& title) {
+  plot::Panel p;
+  p.title = title;
+  p.x_label = AxisName(r, set, 0);
+  p.y_label = AxisName(r, set, 1);
+  p.equal_aspect = true;
+  p.legend = plot::LegendPosition::kNone;
+  const auto pts = PointsOf(r, set);
+  double umin = -1, umax = 1, vmin = -1, vmax = 1;
+  for (const SweepPoint* q : pts)
+    umin = std::min(umin, q->u), umax = std::max(umax, q->u), vmin = std::min(vmin, q->v), vmax = std::max(vmax, q->v);
+  // The longest arrow spans about one lattice spacing.
+  const int n = std::max(2, static_cast<int>(std::lround(std::sqrt(static_cast<double>(pts.size())))));
+  const double spacing = (umax - umin) / (n - 1);
+  double longest = 0;
+  for (const SweepPoint* q : pts) longest = std::max(longest, std::hypot(q->forward_m, q->left_m));
+  const double scale = longest > 0 ? 0.95 * spacing / longest : 0;
+  const double pad = 0.6 * spacing;
+  p.x_range = plot::AxisRange{umin - pad, umax + pad};
+  p.y_range = plot::AxisRange{vmin - pad, vmax + pad};
+  plot::Markers fallen;
+  fallen.shape = plot::MarkerShape::kCross;
+  fallen.color = plot::kGrey;
+  for (const SweepPoint* q : pts) {
+    if (q->fell_fraction >= 0.5) {
+      fallen.x.push_back(q->u), fallen.y.push_back(q->v);
+      continue;
+    }
+    // Start heading up: forward is +y on the page, left is -x.
+    const double dx = -q->left_m * scale, dy = q->forward_m * scale;
+    plot::Arrow a;
+    a.x0 = q->u - 0.5 * dx, a.y0 = q->v - 0.5 * dy;  // centred on the command
+    a.x1 = q->u + 0.5 * dx, a.y1 = q->v + 0.5 * dy;
+    a.color = plot::LatentColor(std::clamp(q->u, -1.0, 1.0), std::clamp(q->v, -1.0, 1.0));
+    a.width = 2.0;
+    a.head_fraction = 0.35;
+    a.min_head = 0.12 * spacing;
+    p.Add(a);
+  }
+  if (!fallen.x.empty()) {
+    fallen.label = "fell";
+    p.legend = plot::LegendPosition::kOutsideRight;
+    p.Add(fallen);
+  }
+  return p;
+}
+
+plot::Panel TracksPanel(const SweepResult& r, SweepSet set, const std::string& title) {
+  plot::Panel p;
+  p.title = title;
+  p.x_label = "right of the start heading (m)";
+  p.y_label = "ahead of the start (m)";
+  p.equal_aspect = true;
+  p.grid = true;
+  p.legend = plot::LegendPosition::kNone;
+  for (const SweepPoint* q : PointsOf(r, set)) {
+    const plot::Color c = plot::LatentColor(std::clamp(q->u, -1.0, 1.0), std::clamp(q->v, -1.0, 1.0));
+    for (const auto& track : q->tracks) {
+      plot::Line l;
+      l.color = c.WithAlpha(q->tracks.size() > 1 ? 0.7 : 1.0);
+      l.width = 1.5;
+      for (const auto& xy : track) l.x.push_back(-xy.y()), l.y.push_back(xy.x());
+      p.Add(l);
+    }
+  }
+  plot::Markers start;
+  start.x = {0};
+  start.y = {0};
+  start.shape = plot::MarkerShape::kTriangle;
+  start.color = plot::kBlack;
+  start.size = 1.2;
+  p.Add(start);
+  return p;
+}
+
+plot::Figure SweepFigure(const SweepResult& r, SweepSet set, const std::string& title) {
+  plot::Figure f;
+  f.cols = 2;
+  f.width_px = 1100, f.height_px = 520;
+  f.title = title;
+  f.panels = {ArrowFieldPanel(r, set, set == SweepSet::kSlice ? "where each command goes" : "where each command goes (cube sample)"),
+              TracksPanel(r, set, "tracks, same colours")};
+  return f;
+}
+
+}  // namespace hrlq::latent
