@@ -87,6 +87,12 @@ plot::Panel TracksPanel(const SweepResult& r, SweepSet set, const std::string& t
       p.Add(l);
     }
   }
+  // A square view (tracks mostly go ahead; a narrow panel hides the turns).
+  const plot::AxisRange xr = plot::ResolvedXRange(p), yr = plot::ResolvedYRange(p);
+  const double half = 0.5 * std::max(xr.max - xr.min, yr.max - yr.min);
+  const double xc = 0.5 * (xr.min + xr.max), yc = 0.5 * (yr.min + yr.max);
+  p.x_range = plot::AxisRange{xc - half, xc + half};
+  p.y_range = plot::AxisRange{yc - half, yc + half};
   plot::Markers start;
   start.x = {0};
   start.y = {0};

@@ -362,8 +362,11 @@ PanelPlacement DrawPanel(plstream& pls, const Panel& p, const Figure& f, double 
   // Room for tick labels and axis labels, and the title.
   double left = x0 + 7.0 * ht_mm, right = x1 - 2.0 * ht_mm;
   double bottom = y0 + 5.0 * ht_mm, top = y1 - (p.title.empty() ? 1.5 : 3.0) * ht_mm;
-  if (p.legend == LegendPosition::kOutsideRight)
+  if (p.right_margin_chars) {
+    right = x1 - *p.right_margin_chars * ht_mm;
+  } else if (p.legend == LegendPosition::kOutsideRight) {
     right -= std::min(0.45 * (x1 - x0), (0.62 * static_cast<double>(LongestLabel(p)) + 6.0) * ht_mm);
+  }
   const AxisRange xr = ResolvedXRange(p), yr = ResolvedYRange(p);
   if (p.equal_aspect) {
     const double w = right - left, h = top - bottom;

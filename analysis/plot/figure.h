@@ -107,6 +107,9 @@ struct Panel {
   bool grid = false;
   Color background = kWhite;  // inside the axes
   LegendPosition legend = LegendPosition::kTopLeft;  // shown only if an element has a label
+  // Room right of the axes, in text heights; unset: 2, plus the legend's
+  // width for kOutsideRight. Set it equal on stacked panels to align them.
+  std::optional<double> right_margin_chars;
   std::vector<Element> elements;
 
   template <class E>
