@@ -3,14 +3,20 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "cli/commands.h"
+#include "core/csv.h"
 #include "core/error.h"
+#include "control/policy_io.h"
+#include "core/atomic_file.h"
+#include "figures/expert_figure.h"
 #include "figures/figure_inputs.h"
+#include "figures/timeline.h"
 #include "figures/learning_curves.h"
 #include "figures/path_figure.h"
 #include "plot/figure.h"
@@ -151,11 +157,119 @@ void RegisterFigureCurves(CLI::App* figure) {
   });
 }
 
+void RegisterFigureTimeline(CLI::App* figure) {
+  auto* sub = figure->add_subcommand(
+      "timeline", "High-level decisions against time next to the path's curvature; claim 4's rank correlation");
+  struct Args {
+    std::string path, csv, title;
+    std::vector<std::string> items, outs;
+    uint64_t seed = 0;
+    int width = 0, height = 0;
+  };
+  auto a = std::make_shared<Args>();
+  sub->add_option("--path", a->path, "path file (YAML) the rollouts ran on")->required();
+  sub->add_option("--item", a->items,
+                  "a trajectory CSV, run folder or latent policy file; repeat for several seeds (the figure shows "
+                  "the first, the CSV every one)")
+      ->required();
+  sub->add_option("--seed", a->seed, "sensor-noise seed of the episodes run from policy files");
+  sub->add_option("--csv", a->csv, "claim-4 CSV: per item the decisions and the rank correlation");
+  sub->add_option("--title", a->title, "figure title (default: the first item's label)");
+  AddOutputOptions(sub, a->outs, a->width, a->height);
+  AddRunner(sub, [a] {
+    const auto path = LoadPathFile(a->path);
+    std::vector<figures::LabelledTrajectory> items;
+    std::vector<std::vector<figures::DecisionSpan>> spans;
+    for (const std::string& item : a->items) {
+      items.push_back(figures::LoadTrajectoryItem(item, path, a->seed));
+      spans.push_back(figures::DecisionSpans(items.back().trajectory, *path));  // refuses no decisions
+    }
+    plot::Figure f = figures::TimelineFigure(items[0].trajectory, *path,
+                                             a->title.empty() ? items[0].label + " on " + path->name() : a->title);
+    if (a->width > 0) f.width_px = a->width;
+    if (a->height > 0) f.height_px = a->height;
+    std::string csv = "label,source,decisions,mean_duration_steps,duration_curvature_rho\n";
+    std::vector<double> rhos;
+    for (size_t i = 0; i < items.size(); ++i) {
+      const double rho = figures::DurationCurvatureRho(spans[i]);
+      double mean_d = 0;
+      for (const auto& s : spans[i]) mean_d += static_cast<double>(s.duration_steps) / spans[i].size();
+      csv += fmt::format("{},{},{},{},{}\n", items[i].label, items[i].source, spans[i].size(), FormatDouble(mean_d),
+                         std::isnan(rho) ? std::string("NaN") : FormatDouble(rho));
+      fmt::print("{}: {} decisions, mean duration {:.0f} steps, rank correlation duration-curvature {:+.3f}\n",
+                 items[i].label, spans[i].size(), mean_d, rho);
+      if (!std::isnan(rho)) rhos.push_back(rho);
+    }
+    if (rhos.size() > 1) {
+      double m = 0, ss = 0;
+      for (double r : rhos) m += r / rhos.size();
+      for (double r : rhos) ss += (r - m) * (r - m);
+      fmt::print("over {} rollouts: rho {:+.3f} ± {:.3f} (mean ± std; negative: longer durations on straighter stretches)\n",
+                 rhos.size(), m, std::sqrt(ss / (rhos.size() - 1)));
+    }
+    Save(f, a->outs);
+    if (!a->csv.empty()) {
+      WriteFileAtomic(a->csv, csv);
+      fmt::print("wrote {}\n", a->csv);
+    }
+    return 0;
+  });
+}
+
+void RegisterFigureExpert(CLI::App* figure) {
+  auto* sub = figure->add_subcommand(
+      "expert", "The expert baseline: its low level's tracks for steering inputs -1..1, and its pre-training curve");
+  struct Args {
+    std::string policy, results, title;
+    std::vector<std::string> outs;
+    int count = 9, steps = 1000, width = 0, height = 0;
+    uint64_t seed = 0;
+  };
+  auto a = std::make_shared<Args>();
+  sub->add_option("--policy", a->policy, "an expert policy file (its low level is used)")->required();
+  sub->add_option("--results", a->results, "experiment folder with curves_expert_pretrain.csv (adds that panel)");
+  sub->add_option("--count", a->count, "steering inputs over [-1, 1]")->check(CLI::Range(2, 41));
+  sub->add_option("--steps", a->steps, "low-level steps per input")->check(CLI::Range(1, 100000));
+  sub->add_option("--seed", a->seed, "sensor-noise seed");
+  sub->add_option("--title", a->title, "figure title");
+  AddOutputOptions(sub, a->outs, a->width, a->height);
+  AddRunner(sub, [a] {
+    const HierarchicalPolicy policy = LoadPolicy(a->policy);
+    if (policy.method() != PolicyMethod::kExpert)
+      throw InputError(a->policy, 0, "method",
+                       fmt::format("a {} policy has no steering input; this figure needs an expert policy",
+                                   MethodName(policy.method())));
+    std::vector<figures::CurveSeries> curves;
+    if (!a->results.empty()) {
+      const fs::path file = fs::path(a->results) / "curves_expert_pretrain.csv";
+      if (!fs::exists(file)) throw InputError(file.string(), 0, "", "missing: no expert pre-training curves here");
+      curves = figures::ReadCurvesCsv(file);
+    }
+    plot::Figure f;
+    f.title = a->title;
+    const auto tracks = figures::RunSteeringTracks(policy, a->count, a->steps, SimOptions{}, a->seed);
+    f.panels.push_back(figures::SteeringPanel(tracks, "low level under fixed steering inputs"));
+    if (!curves.empty()) {
+      figures::CurvePanelOptions o;
+      o.title = "pre-training (steering reward)";
+      f.panels.push_back(figures::LearningCurvePanel(curves, o));
+      f.panels.back().y_label = "eval return (steering reward)";
+    }
+    f.cols = static_cast<int>(f.panels.size());
+    f.width_px = a->width > 0 ? a->width : 560 * f.cols;
+    f.height_px = a->height > 0 ? a->height : 440;
+    Save(f, a->outs);
+    return 0;
+  });
+}
+
 void RegisterFigure(CLI::App& app) {
   CLI::App* figure = app.add_subcommand("figure", "Figures: rollouts on paths, timelines, learning curves");
   figure->require_subcommand(1);
   RegisterFigurePath(figure);
   RegisterFigureCurves(figure);
+  RegisterFigureTimeline(figure);
+  RegisterFigureExpert(figure);
 }
 
 const CommandRegistrar kRegisterFigure{"figure", &RegisterFigure};

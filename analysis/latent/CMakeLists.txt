@@ -8,7 +8,7 @@ target_link_libraries(hrlq_latent PUBLIC hrlq hrlq_plot)
 target_sources(hrl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cmd_latent.cc)
 target_link_libraries(hrl PRIVATE hrlq_latent hrlq_figures)
 
-add_executable(hrlq_latent_tests latent_sweep_test.cc sweep_figures_test.cc)
+add_executable(hrlq_latent_tests latent_sweep_test.cc sweep_figures_test.cc cmd_latent_test.cc)
 target_link_libraries(hrlq_latent_tests PRIVATE hrlq_latent hrlq_analysis_testing GTest::gtest_main)
 target_compile_definitions(hrlq_latent_tests PRIVATE
   HRLQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}" HRLQ_HRL_BINARY="$<TARGET_FILE:hrl>")

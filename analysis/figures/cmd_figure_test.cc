@@ -1,0 +1,104 @@
+// hrl figure: bad input gets one line naming the file and the problem,
+// exit status 2, and no output.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct HrlRun {
+  int status = -1;
+  std::string err;
+};
+
+HrlRun Hrl(const std::string& args) {
+  const fs::path err = fs::temp_directory_path() / "hrlq_cmd_figure_test.err";
+  const std::string cmd = std::string(HRLQ_HRL_BINARY) + " " + args + " > /dev/null 2> " + err.string();
+  const int rc = std::system(cmd.c_str());
+  HrlRun r;
+  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  std::ifstream in(err);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.err = ss.str();
+  return r;
+}
+
+fs::path Dir() {
+  const fs::path d = fs::temp_directory_path() / "hrlq_cmd_figure_test";
+  fs::create_directories(d);
+  return d;
+}
+
+const std::string kPath1 = std::string(HRLQ_SOURCE_DIR) + "/paths/path1.yaml";
+
+TEST(CmdFigure, TrajectoryWithMissingColumnsOrNoRows) {
+  const fs::path bad = Dir() / "bad.csv";
+  std::ofstream(bad) << "step,t,x,y\n0,0,0,0\n";
+  const fs::path out = Dir() / "never.png";
+  fs::remove(out);
+  HrlRun r = Hrl("figure path --panel " + kPath1 + "=" + bad.string() + " --out " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("bad.csv"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("missing column"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+  EXPECT_FALSE(fs::exists(out));
+  const fs::path empty = Dir() / "empty.csv";
+  std::ofstream(empty) << "step,t,x,y,z,roll,pitch,yaw,com_x,com_y,imu_roll,imu_pitch,imu_roll_rate,imu_pitch_rate,"
+                          "decided,duration_steps,motor_cmd_0,motor_cmd_1,motor_cmd_2,motor_cmd_3,motor_cmd_4,"
+                          "motor_cmd_5,motor_cmd_6,motor_cmd_7,reward,return,progress\n";
+  r = Hrl("figure path --panel " + kPath1 + "=" + empty.string() + " --out " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no rows"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(CmdFigure, ResultsWithoutTheRunsAFigureNeeds) {
+  const fs::path results = Dir() / "results_empty";
+  fs::create_directories(results);
+  const fs::path out = Dir() / "never.png";
+  HrlRun r = Hrl("figure curves --results " + results.string() + " --out " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no curves_<path>.csv"), std::string::npos) << r.err;
+  r = Hrl("figure curves --results " + results.string() + " --group path1 --out " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("curves_path1.csv"), std::string::npos) << r.err;
+  const fs::path run = Dir() / "unfinished_run";
+  fs::create_directories(run);
+  r = Hrl("figure path --panel " + kPath1 + "=" + run.string() + " --out " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("eval_trajectory.csv"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(CmdFigure, UnwritableOutputAndWrongPolicies) {
+  const fs::path pol = Dir() / "latent.json";
+  ASSERT_EQ(Hrl("policy init --method latent --latent-dim 2 --out " + pol.string()).status, 0);
+  std::ofstream(Dir() / "a_file") << "x";
+  HrlRun r = Hrl("figure path --panel " + kPath1 + "=" + pol.string() + " --out " + (Dir() / "a_file" / "f.png").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
+  r = Hrl("figure expert --policy " + pol.string() + " --out " + (Dir() / "e.png").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("expert policy"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(Dir() / "e.png"));
+}
+
+TEST(CmdFigure, CurvesFromTheReferenceAggregates) {
+  const fs::path out = Dir() / "curves.png";
+  fs::remove(out);
+  const HrlRun r = Hrl("figure curves --results " + std::string(HRLQ_SOURCE_DIR) + "/results/reference/paper --paths-dir " +
+                    std::string(HRLQ_SOURCE_DIR) + "/paths --width 600 --height 300 --out " + out.string());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out));
+}
+
+}  // namespace

@@ -1,0 +1,60 @@
+// hrl latent sweep: bad input is one line naming the file or flag, exit 2, no output.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::pair<int, std::string> Hrl(const std::string& args) {
+  const fs::path err = fs::temp_directory_path() / "hrlq_cmd_latent_test.err";
+  const int rc = std::system((std::string(HRLQ_HRL_BINARY) + " " + args + " > /dev/null 2> " + err.string()).c_str());
+  std::ifstream in(err);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, ss.str()};
+}
+
+fs::path Dir() {
+  const fs::path d = fs::temp_directory_path() / "hrlq_cmd_latent_test";
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(CmdLatent, FlatPolicyAxisPastKAndMissingRuns) {
+  const fs::path flat = Dir() / "flat.json", lat = Dir() / "lat.json", out = Dir() / "out";
+  ASSERT_EQ(Hrl("policy init --method flat --out " + flat.string()).first, 0);
+  ASSERT_EQ(Hrl("policy init --method latent --latent-dim 2 --out " + lat.string()).first, 0);
+  fs::remove_all(out);
+  auto [rc, err] = Hrl("latent sweep --policy " + flat.string() + " --out " + out.string());
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(err.find("flat.json"), std::string::npos) << err;
+  EXPECT_NE(err.find("latent policy"), std::string::npos) << err;
+  std::tie(rc, err) = Hrl("latent sweep --policy " + lat.string() + " --axes 0,2 --out " + out.string());
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(err.find("axis 2 is past"), std::string::npos) << err;
+  fs::create_directories(Dir() / "stage");
+  std::tie(rc, err) = Hrl("latent sweep --runs " + (Dir() / "stage").string() + " --out " + out.string());
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(err.find("no seed<k>/policy.json"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(CmdLatent, SmallSweepWritesItsFiles) {
+  const fs::path lat = Dir() / "lat.json", out = Dir() / "small";
+  ASSERT_EQ(Hrl("policy init --method latent --latent-dim 2 --out " + lat.string()).first, 0);
+  fs::remove_all(out);
+  const auto [rc, err] = Hrl("latent sweep --policy " + lat.string() + " --grid 2 --steps 20 --starts 1 --out " +
+                             out.string());
+  ASSERT_EQ(rc, 0) << err;
+  for (const char* f : {"sweep.csv", "tracks.csv", "summary.csv", "summary.txt", "sweep_slice.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+}
+
+}  // namespace
