@@ -196,7 +196,11 @@ TEST(TrajectoryCsv, RoundTripIsBitExact) {
     ASSERT_EQ(x.reward, y.reward);
     ASSERT_EQ(x.episode_return, y.episode_return);
     ASSERT_EQ(x.progress, y.progress);
+    ASSERT_EQ(x.motor_joint, y.motor_joint);
+    ASSERT_EQ(x.knee_joint, y.knee_joint);
   }
+  EXPECT_TRUE(back.has_joint_angles);
+  EXPECT_NE(back.samples.back().knee_joint, Vec8::Zero());
   EXPECT_EQ(back.Decisions().size(), a.decisions.size());
   // Written again, the same bytes.
   std::ostringstream again;
@@ -255,6 +259,18 @@ TEST(TrajectoryCsv, ExtraColumnsAreIgnored) {
   const TrajectoryCsv back = ParseTrajectoryCsv(with_extra, "extra.csv");
   EXPECT_EQ(back.samples.size(), a.trajectory.size());
   EXPECT_EQ(back.command_dim, 0);
+  EXPECT_TRUE(back.has_joint_angles);
+  // A file from before the joint angles (its first 27 columns) still reads.
+  std::istringstream in2(csv.str());
+  std::string older;
+  while (std::getline(in2, line)) {
+    size_t pos = 0;
+    for (int c = 0; c < 27; ++c) pos = line.find(',', pos) + 1;
+    older += line.substr(0, pos - 1) + "\n";
+  }
+  const TrajectoryCsv old = ParseTrajectoryCsv(older, "older.csv");
+  EXPECT_FALSE(old.has_joint_angles);
+  EXPECT_EQ(old.samples.size(), a.trajectory.size());
 }
 
 }  // namespace

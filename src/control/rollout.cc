@@ -37,6 +37,8 @@ TrajectorySample Sample(const MinitaurSim& sim, int64_t step, const PolicyObserv
   s.com = sim.CenterOfMass().head<2>();
   s.imu = o.imu;
   s.command = command;
+  s.motor_joint = sim.world().MotorJointAngles();
+  s.knee_joint = sim.world().KneeJointAngles();
   return s;
 }
 
@@ -188,6 +190,8 @@ void WriteTrajectoryCsv(const std::vector<TrajectorySample>& traj, int command_d
   h.push_back("reward");
   h.push_back("return");
   h.push_back("progress");
+  for (int i = 0; i < 8; ++i) h.push_back(fmt::format("motor_joint_{}", i));
+  for (int i = 0; i < 8; ++i) h.push_back(fmt::format("knee_joint_{}", i));
   CsvWriter w(out, h);
   std::vector<double> row;
   for (const auto& s : traj) {
@@ -201,6 +205,8 @@ void WriteTrajectoryCsv(const std::vector<TrajectorySample>& traj, int command_d
     row.push_back(s.reward);
     row.push_back(s.episode_return);
     row.push_back(s.progress);
+    for (int i = 0; i < 8; ++i) row.push_back(s.motor_joint[i]);
+    for (int i = 0; i < 8; ++i) row.push_back(s.knee_joint[i]);
     w.Row(row);
   }
 }
@@ -242,6 +248,13 @@ TrajectoryCsv FromTable(const CsvTable& t) {
   const size_t c_imu[4] = {col("imu_roll"), col("imu_pitch"), col("imu_roll_rate"), col("imu_pitch_rate")};
   size_t c_motor[8];
   for (int i = 0; i < 8; ++i) c_motor[i] = t.Column(fmt::format("motor_cmd_{}", i));
+  out.has_joint_angles = t.HasColumn("motor_joint_0");
+  size_t c_mj[8] = {}, c_kj[8] = {};
+  if (out.has_joint_angles)
+    for (int i = 0; i < 8; ++i) {
+      c_mj[i] = t.Column(fmt::format("motor_joint_{}", i));
+      c_kj[i] = t.Column(fmt::format("knee_joint_{}", i));
+    }
   std::vector<size_t> c_cmd(out.command_dim);
   for (int i = 0; i < out.command_dim; ++i) c_cmd[i] = t.Column(fmt::format("cmd_{}", i));
   out.samples.reserve(t.rows.size());
@@ -267,6 +280,8 @@ TrajectoryCsv FromTable(const CsvTable& t) {
     s.reward = v[c_r];
     s.episode_return = v[c_ret];
     s.progress = v[c_prog];
+    if (out.has_joint_angles)
+      for (int i = 0; i < 8; ++i) s.motor_joint[i] = v[c_mj[i]], s.knee_joint[i] = v[c_kj[i]];
     out.samples.push_back(std::move(s));
   }
   return out;

@@ -46,6 +46,10 @@ struct TrajectorySample {
   bool decided = false;                            // the high level decided at this step
   int duration_steps = 0;                          // its duration, when decided
   Vec8 motor_command = Vec8::Zero();               // motor angles sent, rad, motor convention
+  // True joint angles after the step (joint convention, motor order), rad:
+  // with the base pose, what a replay needs (World::SetPose) to place every link.
+  Vec8 motor_joint = Vec8::Zero();
+  Vec8 knee_joint = Vec8::Zero();
   double reward = 0;                               // m
   double episode_return = 0;                       // m
   double progress = 0;                             // fraction of the path, [0, 1]
@@ -108,10 +112,12 @@ FixedCommandEpisode RunFixedCommandEpisode(const HierarchicalPolicy& policy, con
                                            MinitaurSim& sim, const Eigen::Ref<const Eigen::VectorXd>& command,
                                            int steps, const Pose2& start, uint64_t noise_seed);
 
-// Trajectory CSV (documented in analysis/README.md): step, t, x, y, z, roll,
+// Trajectory CSV (documented in results/README.md): step, t, x, y, z, roll,
 // pitch, yaw, com_x, com_y, imu_roll, imu_pitch, imu_roll_rate,
 // imu_pitch_rate, cmd_0 .. cmd_{k-1}, decided, duration_steps,
-// motor_cmd_0 .. motor_cmd_7, reward, return, progress.
+// motor_cmd_0 .. motor_cmd_7, reward, return, progress, motor_joint_0 .. 7,
+// knee_joint_0 .. 7 (the last 16 added for replays; readers of older files
+// see has_joint_angles false).
 void WriteTrajectoryCsv(const std::vector<TrajectorySample>& trajectory, int command_dim, std::ostream& out);
 
 // A trajectory CSV read back: the samples and the command dimension (the
@@ -119,6 +125,7 @@ void WriteTrajectoryCsv(const std::vector<TrajectorySample>& trajectory, int com
 struct TrajectoryCsv {
   std::string source;  // file name, for messages
   int command_dim = 0;
+  bool has_joint_angles = false;  // motor_joint_* and knee_joint_* present (else zero)
   std::vector<TrajectorySample> samples;
   // The rows where the high level decided.
   std::vector<const TrajectorySample*> Decisions() const;
