@@ -1,0 +1,107 @@
+// hrl render: replay a trajectory (or re-run a policy from its seed) off
+// screen: PNG frames, a video, a composite still of several poses.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "cli/commands.h"
+#include "core/error.h"
+#include "figures/figure_inputs.h"
+#include "render/frame_output.h"
+#include "render/scene_renderer.h"
+#include "sim/sim_options.h"
+#include "task/path_io.h"
+
+namespace hrlq::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+void RegisterRender(CLI::App& app) {
+  auto* sub = app.add_subcommand(
+      "render", "Off-screen 3-D replay of an episode (OSMesa): PNG frames, video, composite still");
+  struct Args {
+    std::string item, path, out, camera = "follow", video = "render.mp4";
+    uint64_t seed = 0;
+    double fps = 30;
+    int width = 640, height = 480, composite = 6;
+    bool no_frames = false;
+  };
+  auto a = std::make_shared<Args>();
+  sub->add_option("--replay", a->item,
+                  "a trajectory CSV (with joint angles), a run folder (its eval_trajectory.csv), or a policy file "
+                  "re-run on the path from --seed")
+      ->required();
+  sub->add_option("--path", a->path, "path file (YAML)")->required();
+  sub->add_option("--seed", a->seed, "sensor-noise seed when re-running a policy");
+  sub->add_option("--out", a->out, "output folder")->required();
+  sub->add_option("--fps", a->fps, "frames per second of episode time")->check(CLI::Range(1.0, 166.0));
+  sub->add_option("--width", a->width, "frame width, px")->check(CLI::Range(16, 4096));
+  sub->add_option("--height", a->height, "frame height, px")->check(CLI::Range(16, 4096));
+  sub->add_option("--camera", a->camera, "follow | overhead")->check(CLI::IsMember({"follow", "overhead"}));
+  sub->add_option("--video", a->video, "video file name in the output folder (.mp4 or .avi; empty: none)");
+  sub->add_option("--composite", a->composite, "poses on the composite still (overhead; 0: none)")
+      ->check(CLI::Range(0, 50));
+  sub->add_flag("--no-frames", a->no_frames, "do not write PNG frames");
+  AddRunner(sub, [a] {
+    const auto path = LoadPathFile(a->path);
+    const figures::LabelledTrajectory t = figures::LoadTrajectoryItem(a->item, path, a->seed);
+    const auto model = RobotModel::Create(SimOptions{}.model);
+    const double dt = t.trajectory.samples.size() > 1 ? t.trajectory.samples[1].t_s - t.trajectory.samples[0].t_s : 0.006;
+    const int every = std::max(1, static_cast<int>(std::lround(1.0 / (a->fps * dt))));
+    const std::vector<render::RobotPose> poses = render::PosesFromTrajectory(model, t.trajectory, every);
+    const fs::path out(a->out);
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    {
+      std::ofstream probe(out / ".hrl_write_probe");
+      if (!probe) throw InputError("--out", 0, "", fmt::format("cannot write into {}", out.string()));
+    }
+    fs::remove(out / ".hrl_write_probe", ec);
+
+    render::RenderOptions ro;
+    ro.width_px = a->width, ro.height_px = a->height;
+    ro.camera = a->camera == "overhead" ? render::CameraMode::kOverhead : render::CameraMode::kFollow;
+    render::SceneRenderer renderer(model, path, ro);
+    std::unique_ptr<render::VideoFile> video;
+    if (!a->video.empty()) video = std::make_unique<render::VideoFile>(out / a->video, 1.0 / (every * dt), a->width, a->height);
+    const auto t0 = std::chrono::steady_clock::now();
+    for (size_t i = 0; i < poses.size(); ++i) {
+      const auto& img = renderer.Render({poses[i]});
+      if (!a->no_frames) render::SavePng(img, a->width, a->height, out / fmt::format("frame_{:05d}.png", i));
+      if (video) video->Add(img);
+      if (i % 30 == 0 || i + 1 == poses.size()) fmt::print(stderr, "\rrender: frame {}/{}", i + 1, poses.size());
+    }
+    fmt::print(stderr, "\n");
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    fmt::print("{} frames ({:.1f} s of episode at {:.1f} frames/s) in {:.1f} s\n", poses.size(),
+               poses.back().t_s - poses.front().t_s, 1.0 / (every * dt), wall);
+    if (video) {
+      video->Finish();
+      fmt::print("wrote {} (codec {}{})\n", (out / a->video).string(), video->codec(),
+                 video->codec() == "avc1" || video->codec() == "MJPG" ? "" : ", the H.264 encoder is missing here");
+    }
+    if (!a->no_frames) fmt::print("wrote {}/frame_*.png\n", out.string());
+    if (a->composite > 0) {
+      render::RenderOptions co = ro;
+      co.camera = render::CameraMode::kOverhead;
+      co.width_px = std::max(a->width, 960), co.height_px = std::max(a->height, 720);
+      render::SceneRenderer still(model, path, co);
+      std::vector<render::RobotPose> some;
+      for (int k = 0; k < a->composite; ++k)
+        some.push_back(poses[(poses.size() - 1) * k / std::max(1, a->composite - 1)]);
+      render::SavePng(still.Render(some), co.width_px, co.height_px, out / "composite.png");
+      fmt::print("wrote {}\n", (out / "composite.png").string());
+    }
+    return 0;
+  });
+}
+
+const CommandRegistrar kRegisterRender{"render", &RegisterRender};
+
+}  // namespace
+}  // namespace hrlq::cli

@@ -1,0 +1,99 @@
+#include "render/scene_renderer.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/error.h"
+#include "render/frame_output.h"
+#include "sim/minitaur_sim.h"
+#include "task/path_io.h"
+#include "testing/image_probe.h"
+
+namespace hrlq::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::shared_ptr<const RobotModel> Model() {
+  static const auto m = RobotModel::Create(SimOptions{}.model);
+  return m;
+}
+
+RobotPose ResetPose(double x, double y, double yaw) {
+  World w(Model(), SimOptions{}.physics);
+  w.SetResetPose(x, y, yaw);
+  RobotPose p;
+  for (size_t b = 0; b < Model()->bodies().size(); ++b) p.bodies.push_back(w.BodyPose(static_cast<int>(b)));
+  p.base = w.Base().position;
+  p.yaw_rad = yaw;
+  return p;
+}
+
+double Luma(const plot::Color& c) { return 0.299 * c.r + 0.587 * c.g + 0.114 * c.b; }
+
+TEST(SceneRenderer, RobotStandsOutFromTheGroundAndCastsAShadow) {
+  RenderOptions o;
+  o.width_px = 160, o.height_px = 120;
+  SceneRenderer r(Model(), nullptr, o);
+  const auto& empty = r.Render({});
+  const std::vector<uint8_t> ground(empty);
+  const auto& with = r.Render({ResetPose(0, 0, 0)});
+  const fs::path a = fs::temp_directory_path() / "hrlq_render_empty.png", b = fs::temp_directory_path() / "hrlq_render_robot.png";
+  SavePng(ground, 160, 120, a);
+  SavePng(with, 160, 120, b);
+  hrlq::testing::ImageProbe e(a), w(b);
+  // The follow camera looks at the robot: the centre of the image changes,
+  // and many pixels differ strongly from the bare ground.
+  int changed = 0, darker = 0;
+  for (int y = 0; y < 120; ++y)
+    for (int x = 0; x < 160; ++x) {
+      const double d = Luma(w.At(x, y)) - Luma(e.At(x, y));
+      if (std::abs(d) > 40) ++changed;
+      if (d < -25 && y > 60) ++darker;  // shadow and dark housings low in the image
+    }
+  EXPECT_GT(changed, 300);
+  EXPECT_GT(darker, 100);
+  EXPECT_GT(std::abs(Luma(w.At(80, 70)) - Luma(e.At(80, 70))) + std::abs(Luma(w.At(80, 60)) - Luma(e.At(80, 60))), 40);
+  // The orange lower legs are visible.
+  EXPECT_GT(w.Count(plot::Color{242, 140, 38}, 70, 0, 0, 160, 120), 10);
+}
+
+TEST(SceneRenderer, OverheadShowsTheRegionWhereThePathIs) {
+  const auto path = LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/path1.yaml");
+  RenderOptions o;
+  o.width_px = 200, o.height_px = 150;
+  o.camera = CameraMode::kOverhead;
+  SceneRenderer r(Model(), path, o);
+  const auto& img = r.Render({});
+  const fs::path f = fs::temp_directory_path() / "hrlq_render_overhead.png";
+  SavePng(img, 200, 150, f);
+  hrlq::testing::ImageProbe p(f);
+  const int dark = p.Count(plot::Color{56, 56, 61}, 30, 0, 0, 200, 150);
+  EXPECT_GT(dark, 200);          // the region
+  EXPECT_LT(dark, 200 * 150 / 2);  // not everything
+}
+
+TEST(SceneRenderer, PosesNeedJointAngles) {
+  TrajectoryCsv t;
+  t.source = "old.csv";
+  t.samples.resize(2);
+  EXPECT_THROW(PosesFromTrajectory(Model(), t, 1), InputError);
+}
+
+TEST(SceneRenderer, VideoHasItsFrames) {
+  RenderOptions o;
+  o.width_px = 96, o.height_px = 64;
+  SceneRenderer r(Model(), nullptr, o);
+  const fs::path out = fs::temp_directory_path() / "hrlq_render_test.mp4";
+  fs::remove(out);
+  VideoFile v(out, 30, 96, 64);
+  for (int i = 0; i < 5; ++i) v.Add(r.Render({ResetPose(0.05 * i, 0, 0)}));
+  v.Finish();
+  EXPECT_TRUE(v.codec() == "avc1" || v.codec() == "mp4v");
+  EXPECT_GT(fs::file_size(out), 100u);
+  EXPECT_THROW(VideoFile(fs::temp_directory_path() / "x.gif", 30, 96, 64), InputError);
+}
+
+}  // namespace
+}  // namespace hrlq::render
