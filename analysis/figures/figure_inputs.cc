@@ -37,6 +37,7 @@ LabelledTrajectory LoadTrajectoryItem(const std::string& item, const std::shared
     const RolloutResult r = RunPathEpisode(policy, policy.normalisation(), path, sim, ro);
     out.trajectory.source = p.string();
     out.trajectory.command_dim = policy.spec().CommandDim();
+    out.trajectory.has_joint_angles = true;
     out.trajectory.samples = r.trajectory;
     return out;
   }

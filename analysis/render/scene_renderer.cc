@@ -31,7 +31,7 @@ std::vector<RobotPose> PosesFromTrajectory(std::shared_ptr<const RobotModel> mod
                                            int every) {
   if (!tr.has_joint_angles)
     throw InputError(tr.source, 1, "motor_joint_0",
-                     "no joint angles (written before they were recorded): re-run the policy (hrl render --policy)");
+                     "no joint angles (written before they were recorded): re-run its policy (hrl render --replay policy.json)");
   HRLQ_CHECK(every >= 1, "every >= 1");
   World world(model, SimOptions{}.physics);
   std::vector<RobotPose> out;
