@@ -21,7 +21,7 @@ struct SteeringTrack {
 std::vector<SteeringTrack> RunSteeringTracks(const HierarchicalPolicy& expert, int count, int steps,
                                              const SimOptions& sim, uint64_t seed);
 
-// Blue (-1, right) through grey (0) to red (+1, left).
+// Blue (-1) through grey (0) to red (+1).
 plot::Color SteeringColor(double steering);
 plot::Panel SteeringPanel(const std::vector<SteeringTrack>& tracks, const std::string& title);
 

@@ -164,7 +164,7 @@ plot::Figure TimelineFigure(const TrajectoryCsv& tr, const Path& path, const std
     for (plot::Panel* p : {&dur, &cmd, &curv}) p->Add(r);
   }
   curv.Add(k);
-  for (plot::Panel* p : {&dur, &cmd, &curv}) p->right_margin_chars = 9.0;  // aligned time axes
+  for (plot::Panel* p : {&dur, &cmd, &curv}) p->right_margin_chars = 13.0;  // aligned time axes, room for the legend
   f.panels = {dur, cmd, curv};
   return f;
 }
