@@ -64,11 +64,13 @@ void RegisterFigurePath(CLI::App* figure) {
       "path", "Top-down rollouts on paths: region, centreline, start, goal, trajectories, high-level decisions");
   struct Args {
     std::vector<std::string> panels, labels, outs;
-    std::string title;
+    std::string title, legend = "best";
     uint64_t seed = 0;
     int width = 0, height = 0;
   };
   auto a = std::make_shared<Args>();
+  sub->add_option("--legend", a->legend, "best (the emptiest corner) | outside (right of each panel) | none")
+      ->check(CLI::IsMember({"best", "outside", "none"}));
   sub->add_option("--panel", a->panels,
                   "PATH_FILE=ITEM[,ITEM...]: one panel per path; an item is a trajectory CSV, a run folder "
                   "(its eval_trajectory.csv) or a policy file run on the path (repeat for side-by-side panels)")
@@ -94,7 +96,11 @@ void RegisterFigurePath(CLI::App* figure) {
         ++label_index;
         traces.push_back(figures::TraceFromTrajectory(t.trajectory, label));
       }
-      f.panels.push_back(figures::PathPanel(*path, traces));
+      figures::PathPanelOptions po;
+      po.legend = a->legend == "outside" ? plot::LegendPosition::kOutsideRight
+                  : a->legend == "none"  ? plot::LegendPosition::kNone
+                                         : plot::LegendPosition::kBest;
+      f.panels.push_back(figures::PathPanel(*path, traces, po));
     }
     if (!a->labels.empty() && a->labels.size() != label_index)
       throw InputError("--label", 0, "", fmt::format("{} labels for {} items", a->labels.size(), label_index));

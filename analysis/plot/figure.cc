@@ -282,13 +282,21 @@ LegendEntries CollectLegend(plstream& pls, const Panel& p) {
   return L;
 }
 
-LegendPosition EmptiestCorner(const Panel& p, const AxisRange& xr, const AxisRange& yr) {
+// fx, fy: the legend's size as fractions of the axes.
+LegendPosition EmptiestCorner(const Panel& p, const AxisRange& xr, const AxisRange& yr, double fx_frac,
+                              double fy_frac) {
   // Quarters: 0 top left, 1 top right, 2 bottom left, 3 bottom right.
+  // Corner boxes of the legend's size, not quarters: a curve through the
+  // middle of a quarter does not disqualify its corner.
   int count[4] = {0, 0, 0, 0};
-  const double xm = 0.5 * (xr.min + xr.max), ym = 0.5 * (yr.min + yr.max);
+  const double fx = std::clamp(fx_frac, 0.1, 1.0) * (xr.max - xr.min), fy = std::clamp(fy_frac, 0.1, 1.0) * (yr.max - yr.min);
   auto add = [&](double x, double y) {
     if (x < xr.min || x > xr.max || y < yr.min || y > yr.max) return;
-    ++count[(y >= ym ? 0 : 2) + (x >= xm ? 1 : 0)];
+    const bool left = x <= xr.min + fx, right = x >= xr.max - fx, top = y >= yr.max - fy, bottom = y <= yr.min + fy;
+    if (top && left) ++count[0];
+    if (top && right) ++count[1];
+    if (bottom && left) ++count[2];
+    if (bottom && right) ++count[3];
   };
   auto adds = [&](const std::vector<double>& x, const std::vector<double>& y) {
     for (size_t i = 0; i < x.size() && i < y.size(); ++i) add(x[i], y[i]);
@@ -313,7 +321,19 @@ void DrawLegend(plstream& pls, const Panel& p, double text_scale, const AxisRang
   LegendEntries L = CollectLegend(pls, p);
   if (L.size() == 0) return;
   PLINT position = PL_POSITION_VIEWPORT;
-  const LegendPosition where = p.legend == LegendPosition::kBest ? EmptiestCorner(p, xr, yr) : p.legend;
+  LegendPosition where = p.legend;
+  if (where == LegendPosition::kBest) {
+    // The legend's size, estimated from its text, against the axes' size.
+    PLFLT def_mm = 0, ht_mm = 0, sx0, sx1, sy0, sy1, vx0, vx1, vy0, vy1;
+    pls.gchr(def_mm, ht_mm);
+    pls.gspa(sx0, sx1, sy0, sy1);
+    pls.gvpd(vx0, vx1, vy0, vy1);
+    size_t longest = 0;
+    for (const auto& t : L.text) longest = std::max(longest, t.size());
+    const double w_mm = (0.55 * static_cast<double>(longest) + 5.0) * 0.85 * ht_mm;  // ht_mm: the current height
+    const double h_mm = (1.6 * static_cast<double>(L.size()) + 1.0) * 0.85 * ht_mm;  // ht_mm: the current height
+    where = EmptiestCorner(p, xr, yr, w_mm / ((vx1 - vx0) * (sx1 - sx0)), h_mm / ((vy1 - vy0) * (sy1 - sy0)));
+  }
   switch (where) {
     case LegendPosition::kTopLeft: position |= PL_POSITION_INSIDE | PL_POSITION_TOP | PL_POSITION_LEFT; break;
     case LegendPosition::kTopRight: position |= PL_POSITION_INSIDE | PL_POSITION_TOP | PL_POSITION_RIGHT; break;
@@ -365,7 +385,7 @@ PanelPlacement DrawPanel(plstream& pls, const Panel& p, const Figure& f, double 
   if (p.right_margin_chars) {
     right = x1 - *p.right_margin_chars * ht_mm;
   } else if (p.legend == LegendPosition::kOutsideRight) {
-    right -= std::min(0.45 * (x1 - x0), (0.62 * static_cast<double>(LongestLabel(p)) + 6.0) * ht_mm);
+    right -= std::min(0.45 * (x1 - x0), (0.7 * static_cast<double>(LongestLabel(p)) + 6.0) * ht_mm);
   }
   const AxisRange xr = ResolvedXRange(p), yr = ResolvedYRange(p);
   if (p.equal_aspect) {

@@ -91,7 +91,7 @@ struct RefLine {
 
 using Element = std::variant<Line, Band, Polygon, Markers, Arrow, Text, RefLine>;
 
-// kBest: the inside corner whose quarter of the axes holds the fewest data
+// kBest: the inside corner whose box (40% of each axis) holds the fewest data
 // points (vertices of lines, polygons, bands, markers).
 enum class LegendPosition { kNone, kTopLeft, kTopRight, kBottomLeft, kBottomRight, kOutsideRight, kBest };
 
