@@ -74,6 +74,36 @@ TEST(SceneRenderer, OverheadShowsTheRegionWhereThePathIs) {
   EXPECT_LT(dark, 200 * 150 / 2);  // not everything
 }
 
+TEST(SceneRenderer, CompositeDrawsEveryPoseWhereItIs) {
+  const auto path = LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/path1.yaml");
+  RenderOptions o;
+  o.width_px = 240, o.height_px = 180;
+  o.camera = CameraMode::kOverhead;
+  o.shadows = false;
+  SceneRenderer r(Model(), path, o);
+  const std::vector<uint8_t> empty = r.Render({});
+  const std::vector<uint8_t> one = r.Render({ResetPose(0, 0, 0)});
+  const std::vector<uint8_t> two = r.Render({ResetPose(0, 0, 0), ResetPose(path->goal().x(), path->goal().y(), 1.57)});
+  // Pixels changed by the robots: the second pose adds as many again, far
+  // from the first (the composite is not one robot drawn twice in place).
+  auto changed = [&](const std::vector<uint8_t>& a, const std::vector<uint8_t>& b, int* row_sum) {
+    int n = 0;
+    *row_sum = 0;
+    for (size_t i = 0; i < a.size(); i += 3)
+      if (std::abs(a[i] - b[i]) + std::abs(a[i + 1] - b[i + 1]) + std::abs(a[i + 2] - b[i + 2]) > 60) {
+        ++n;
+        *row_sum += static_cast<int>(i / 3 / 240);
+      }
+    return n;
+  };
+  int rows1 = 0, rows2 = 0;
+  const int n1 = changed(empty, one, &rows1), n2 = changed(one, two, &rows2);
+  EXPECT_GT(n1, 30);
+  EXPECT_GT(n2, 30);
+  // The goal is up in the overhead image, the start down.
+  EXPECT_LT(rows2 / n2 + 20, rows1 / n1);
+}
+
 TEST(SceneRenderer, PosesNeedJointAngles) {
   TrajectoryCsv t;
   t.source = "old.csv";
