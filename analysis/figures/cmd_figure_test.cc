@@ -92,6 +92,31 @@ TEST(CmdFigure, UnwritableOutputAndWrongPolicies) {
   EXPECT_FALSE(fs::exists(Dir() / "e.png"));
 }
 
+TEST(CmdFigure, TimelineAndExpertFromPolicies) {
+  const fs::path lat = Dir() / "lat_t.json", exp = Dir() / "exp_t.json", flat = Dir() / "flat_t.json";
+  ASSERT_EQ(Hrl("policy init --method latent --latent-dim 2 --out " + lat.string()).status, 0);
+  ASSERT_EQ(Hrl("policy init --method expert --out " + exp.string()).status, 0);
+  ASSERT_EQ(Hrl("policy init --method flat --out " + flat.string()).status, 0);
+  const fs::path csv = Dir() / "claim4.csv", png = Dir() / "timeline.png";
+  fs::remove(csv);
+  HrlRun r = Hrl("figure timeline --path " + kPath1 + " --item " + lat.string() + " --item " + lat.string() +
+                 " --csv " + csv.string() + " --width 400 --height 400 --out " + png.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(csv);
+  std::string header, row1, row2;
+  std::getline(in, header), std::getline(in, row1), std::getline(in, row2);
+  EXPECT_EQ(header, "label,source,decisions,mean_duration_steps,duration_curvature_rho");
+  EXPECT_EQ(row1, row2);  // the same policy and seed: the same episode
+  // A flat policy has no decisions: named, exit 2.
+  r = Hrl("figure timeline --path " + kPath1 + " --item " + flat.string() + " --out " + (Dir() / "never.png").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no high-level decisions"), std::string::npos) << r.err;
+  r = Hrl("figure expert --policy " + exp.string() + " --count 2 --steps 20 --width 400 --height 300 --out " +
+          (Dir() / "expert.png").string());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(Dir() / "expert.png"));
+}
+
 TEST(CmdFigure, CurvesFromTheReferenceAggregates) {
   const fs::path out = Dir() / "curves.png";
   fs::remove(out);
