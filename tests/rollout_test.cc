@@ -196,7 +196,11 @@ TEST(TrajectoryCsv, RoundTripIsBitExact) {
     ASSERT_EQ(x.reward, y.reward);
     ASSERT_EQ(x.episode_return, y.episode_return);
     ASSERT_EQ(x.progress, y.progress);
+    ASSERT_EQ(x.motor_joint, y.motor_joint);
+    ASSERT_EQ(x.knee_joint, y.knee_joint);
   }
+  EXPECT_TRUE(back.has_joint_angles);
+  EXPECT_NE(back.samples.back().knee_joint, Vec8::Zero());
   EXPECT_EQ(back.Decisions().size(), a.decisions.size());
   // Written again, the same bytes.
   std::ostringstream again;
@@ -255,6 +259,51 @@ TEST(TrajectoryCsv, ExtraColumnsAreIgnored) {
   const TrajectoryCsv back = ParseTrajectoryCsv(with_extra, "extra.csv");
   EXPECT_EQ(back.samples.size(), a.trajectory.size());
   EXPECT_EQ(back.command_dim, 0);
+  EXPECT_TRUE(back.has_joint_angles);
+  // A file from before the joint angles (its first 27 columns) still reads.
+  std::istringstream in2(csv.str());
+  std::string older;
+  while (std::getline(in2, line)) {
+    size_t pos = 0;
+    for (int c = 0; c < 27; ++c) pos = line.find(',', pos) + 1;
+    older += line.substr(0, pos - 1) + "\n";
+  }
+  const TrajectoryCsv old = ParseTrajectoryCsv(older, "older.csv");
+  EXPECT_FALSE(old.has_joint_angles);
+  EXPECT_EQ(old.samples.size(), a.trajectory.size());
+}
+
+}  // namespace
+}  // namespace hrlq
+
+namespace hrlq {
+namespace {
+
+TEST(FixedCommandEpisode, HoldsTheCommandFromTheStartPose) {
+  Fixture f;
+  HierarchicalPolicy policy = ScriptedLatent();
+  // The low level reads latent 0 (input 12) into every output.
+  PolicyLevel ll = policy.low_level();
+  RowMatrixXd w = RowMatrixXd::Zero(16, ll.linear.inputs());
+  for (int o = 0; o < 16; ++o) w(o, 12) = 0.5;
+  ll.linear.SetWeights(w);
+  policy.SetLowLevel(ll);
+  Pose2 start;
+  start.xy = {1.0, -2.0};
+  start.yaw_rad = 0.7;
+  const Eigen::Vector2d plus(1.0, 0.0), minus(-1.0, 0.0);
+  const FixedCommandEpisode a = RunFixedCommandEpisode(policy, policy.normalisation(), f.sim, plus, 150, start, 3);
+  const FixedCommandEpisode b = RunFixedCommandEpisode(policy, policy.normalisation(), f.sim, minus, 150, start, 3);
+  const FixedCommandEpisode a2 = RunFixedCommandEpisode(policy, policy.normalisation(), f.sim, plus, 150, start, 3);
+  ASSERT_EQ(a.trajectory.size(), static_cast<size_t>(a.steps) + 1);
+  EXPECT_NEAR(a.trajectory[0].base.x(), 1.0, 0.01);  // after settling
+  EXPECT_NEAR(a.trajectory[0].base.y(), -2.0, 0.01);
+  EXPECT_NEAR(a.trajectory[0].rpy[2], 0.7, 0.05);
+  for (const TrajectorySample& s : a.trajectory) ASSERT_EQ(s.command, Eigen::VectorXd(plus));
+  for (const TrajectorySample& s : a.trajectory) ASSERT_FALSE(s.decided);
+  // The command matters; the same command repeats exactly.
+  EXPECT_NE(a.trajectory.back().base, b.trajectory.back().base);
+  EXPECT_EQ(a.trajectory.back().base, a2.trajectory.back().base);
 }
 
 }  // namespace

@@ -91,7 +91,7 @@ struct RefLine {
 
 using Element = std::variant<Line, Band, Polygon, Markers, Arrow, Text, RefLine>;
 
-// kBest: the inside corner whose quarter of the axes holds the fewest data
+// kBest: the inside corner whose box (40% of each axis) holds the fewest data
 // points (vertices of lines, polygons, bands, markers).
 enum class LegendPosition { kNone, kTopLeft, kTopRight, kBottomLeft, kBottomRight, kOutsideRight, kBest };
 
@@ -107,6 +107,9 @@ struct Panel {
   bool grid = false;
   Color background = kWhite;  // inside the axes
   LegendPosition legend = LegendPosition::kTopLeft;  // shown only if an element has a label
+  // Room right of the axes, in text heights; unset: 2, plus the legend's
+  // width for kOutsideRight. Set it equal on stacked panels to align them.
+  std::optional<double> right_margin_chars;
   std::vector<Element> elements;
 
   template <class E>

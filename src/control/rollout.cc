@@ -40,6 +40,8 @@ TrajectorySample Sample(const MinitaurSim& sim, int64_t step, const PolicyObserv
   s.motor_angle = sim.TrueMotorAngles();
   s.motor_velocity = sim.TrueMotorVelocities();
   s.motor_torque = sim.AppliedTorques();
+  s.motor_joint = sim.world().MotorJointAngles();
+  s.knee_joint = sim.world().KneeJointAngles();
   return s;
 }
 
@@ -151,6 +153,35 @@ ExpertEpisodeResult RunExpertEpisode(const HierarchicalPolicy& policy, const Obs
   return r;
 }
 
+FixedCommandEpisode RunFixedCommandEpisode(const HierarchicalPolicy& policy, const ObsNormalisation& norm,
+                                           MinitaurSim& sim, const Eigen::Ref<const Eigen::VectorXd>& command,
+                                           int steps, const Pose2& start, uint64_t noise_seed) {
+  HRLQ_CHECK(policy.method() != PolicyMethod::kFlat, "a flat policy has no command");
+  HRLQ_CHECK(command.size() == policy.spec().CommandDim(), "command of the wrong dimension");
+  CheckPeriods(policy, sim);
+  FixedCommandEpisode r;
+  sim.Reset(start.xy.x(), start.xy.y(), start.yaw_rad, noise_seed);
+  PolicyState state = policy.NewState(norm);
+  policy.SetCommand(&state, command);
+  PolicyObservation o = Observe(sim);
+  r.trajectory.reserve(static_cast<size_t>(steps) + 1);
+  r.trajectory.push_back(Sample(sim, 0, o, state.command));
+  for (int i = 0; i < steps; ++i) {
+    const LowLevelAction a = policy.Act(o, &state);
+    sim.Step(a.motor_angles());
+    ++r.steps;
+    TrajectorySample s = Sample(sim, r.steps, o, state.command);
+    s.motor_command = a.motor_angles();
+    r.trajectory.push_back(std::move(s));
+    o = Observe(sim);
+    if (sim.HasFallen()) {
+      r.fell = true;
+      break;
+    }
+  }
+  return r;
+}
+
 void WriteTrajectoryCsv(const std::vector<TrajectorySample>& traj, int command_dim, std::ostream& out) {
   std::vector<std::string> h = {"step",     "t",       "x",         "y",         "z",
                                 "roll",     "pitch",   "yaw",       "com_x",     "com_y",
@@ -162,6 +193,8 @@ void WriteTrajectoryCsv(const std::vector<TrajectorySample>& traj, int command_d
   h.push_back("reward");
   h.push_back("return");
   h.push_back("progress");
+  for (int i = 0; i < 8; ++i) h.push_back(fmt::format("motor_joint_{}", i));
+  for (int i = 0; i < 8; ++i) h.push_back(fmt::format("knee_joint_{}", i));
   CsvWriter w(out, h);
   std::vector<double> row;
   for (const auto& s : traj) {
@@ -175,6 +208,8 @@ void WriteTrajectoryCsv(const std::vector<TrajectorySample>& traj, int command_d
     row.push_back(s.reward);
     row.push_back(s.episode_return);
     row.push_back(s.progress);
+    for (int i = 0; i < 8; ++i) row.push_back(s.motor_joint[i]);
+    for (int i = 0; i < 8; ++i) row.push_back(s.knee_joint[i]);
     w.Row(row);
   }
 }
@@ -216,6 +251,13 @@ TrajectoryCsv FromTable(const CsvTable& t) {
   const size_t c_imu[4] = {col("imu_roll"), col("imu_pitch"), col("imu_roll_rate"), col("imu_pitch_rate")};
   size_t c_motor[8];
   for (int i = 0; i < 8; ++i) c_motor[i] = t.Column(fmt::format("motor_cmd_{}", i));
+  out.has_joint_angles = t.HasColumn("motor_joint_0");
+  size_t c_mj[8] = {}, c_kj[8] = {};
+  if (out.has_joint_angles)
+    for (int i = 0; i < 8; ++i) {
+      c_mj[i] = t.Column(fmt::format("motor_joint_{}", i));
+      c_kj[i] = t.Column(fmt::format("knee_joint_{}", i));
+    }
   std::vector<size_t> c_cmd(out.command_dim);
   for (int i = 0; i < out.command_dim; ++i) c_cmd[i] = t.Column(fmt::format("cmd_{}", i));
   out.samples.reserve(t.rows.size());
@@ -241,6 +283,8 @@ TrajectoryCsv FromTable(const CsvTable& t) {
     s.reward = v[c_r];
     s.episode_return = v[c_ret];
     s.progress = v[c_prog];
+    if (out.has_joint_angles)
+      for (int i = 0; i < 8; ++i) s.motor_joint[i] = v[c_mj[i]], s.knee_joint[i] = v[c_kj[i]];
     out.samples.push_back(std::move(s));
   }
   return out;

@@ -50,6 +50,10 @@ struct TrajectorySample {
   Vec8 motor_angle = Vec8::Zero();                 // rad
   Vec8 motor_velocity = Vec8::Zero();              // rad/s
   Vec8 motor_torque = Vec8::Zero();                // applied, N m
+  // True joint angles after the step (joint convention, motor order), rad:
+  // with the base pose, what a replay needs (World::SetPose) to place every link.
+  Vec8 motor_joint = Vec8::Zero();
+  Vec8 knee_joint = Vec8::Zero();
   double reward = 0;                               // m
   double episode_return = 0;                       // m
   double progress = 0;                             // fraction of the path, [0, 1]
@@ -99,10 +103,25 @@ ExpertEpisodeResult RunExpertEpisode(const HierarchicalPolicy& policy, const Obs
                                      MinitaurSim& sim, const ExpertRewardOptions& options, double command,
                                      bool collect_obs_stats, bool record_trajectory, uint64_t noise_seed);
 
-// Trajectory CSV (documented in analysis/README.md): step, t, x, y, z, roll,
+// The low level alone under a command held fixed for the whole episode
+// (latent or steering; the high level never runs): the probe behind the
+// latent-space sweep. Starts at (x, y, yaw), runs `steps` low-level steps or
+// until the robot falls; always records the trajectory.
+struct FixedCommandEpisode {
+  int64_t steps = 0;
+  bool fell = false;
+  std::vector<TrajectorySample> trajectory;  // state at t = 0 first
+};
+FixedCommandEpisode RunFixedCommandEpisode(const HierarchicalPolicy& policy, const ObsNormalisation& norm,
+                                           MinitaurSim& sim, const Eigen::Ref<const Eigen::VectorXd>& command,
+                                           int steps, const Pose2& start, uint64_t noise_seed);
+
+// Trajectory CSV (documented in results/README.md): step, t, x, y, z, roll,
 // pitch, yaw, com_x, com_y, imu_roll, imu_pitch, imu_roll_rate,
 // imu_pitch_rate, cmd_0 .. cmd_{k-1}, decided, duration_steps,
-// motor_cmd_0 .. motor_cmd_7, reward, return, progress.
+// motor_cmd_0 .. motor_cmd_7, reward, return, progress, motor_joint_0 .. 7,
+// knee_joint_0 .. 7 (the last 16 added for replays; readers of older files
+// see has_joint_angles false).
 void WriteTrajectoryCsv(const std::vector<TrajectorySample>& trajectory, int command_dim, std::ostream& out);
 
 // A trajectory CSV read back: the samples and the command dimension (the
@@ -110,6 +129,7 @@ void WriteTrajectoryCsv(const std::vector<TrajectorySample>& trajectory, int com
 struct TrajectoryCsv {
   std::string source;  // file name, for messages
   int command_dim = 0;
+  bool has_joint_angles = false;  // motor_joint_* and knee_joint_* present (else zero)
   std::vector<TrajectorySample> samples;
   // The rows where the high level decided.
   std::vector<const TrajectorySample*> Decisions() const;

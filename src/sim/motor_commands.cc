@@ -35,7 +35,7 @@ MotorCommandTable ParseMotorCommands(const std::string& text, const std::string&
       if (h == names[k] || h == names[k] + "_joint" || h == fmt::format("m{}", k)) return true;
     return false;
   };
-  const CsvTable table = ParseNumericCsv(text, source, {"t"}, {}, motor_column);
+  const CsvTable table = ParseNumericCsv(text, source, {"t"}, {}, {}, motor_column);
   std::array<size_t, 8> col{};
   for (int k = 0; k < 8; ++k) {
     const std::vector<std::string> candidates = {names[k], names[k] + "_joint", fmt::format("m{}", k)};
