@@ -13,7 +13,13 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-add_compile_options(-Wall -Wextra -ffp-contract=off)
+add_compile_options(-Wall -Wextra -Wshadow -ffp-contract=off)
+# CI builds with warnings as errors (.ci/run); off by default so a newer
+# compiler's new warning does not stop a user's build.
+option(HRLQ_WERROR "Treat compiler warnings as errors" OFF)
+if(HRLQ_WERROR)
+  add_compile_options(-Werror)
+endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 
 option(HRLQ_WITH_MPI "Build MPI support (Open MPI) for multi-machine training" ON)
@@ -57,42 +63,89 @@ configure_file(src/sim/embedded_urdf.cc.in ${CMAKE_BINARY_DIR}/generated/embedde
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS src/sim/minitaur.urdf)
 
 # ---------------------------------------------------------------------------
-# The engine: one library, everything but the CLI. Each folder of src/ is one
-# layer (core, sim, task, control, learn, io).
+# The engine: one static library per layer (each folder of src/), with its
+# sources listed and its dependencies declared. The declared graph is the
+# design (src/../shared GUIDE): core <- sim <- io <- task <- control <- learn
+# <- cli. cmake/check_layers.cmake holds every layer to it: at build time a
+# layer's files may include only its own and its declared layers' headers
+# (a back edge fails the build), and the `layers` test checks every file of
+# src/ belongs to its folder's target and, on the built archives, that no
+# layer needs a symbol only a layer it does not declare defines.
 # ---------------------------------------------------------------------------
-file(GLOB HRLQ_LIB_SOURCES CONFIGURE_DEPENDS
-     src/core/*.cc src/sim/*.cc src/task/*.cc src/control/*.cc src/learn/*.cc src/io/*.cc)
-list(FILTER HRLQ_LIB_SOURCES EXCLUDE REGEX ".*_mpi\\.cc$")
-add_library(hrlq STATIC ${HRLQ_LIB_SOURCES} ${CMAKE_BINARY_DIR}/generated/embedded_urdf.cc)
-target_include_directories(hrlq PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
-add_dependencies(hrlq hrlq_version)
-target_link_libraries(hrlq
-  PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json yaml-cpp
-         OpenMP::OpenMP_CXX
-  PRIVATE PkgConfig::BULLETF64 urdfdom::urdfdom_model tinyxml2::tinyxml2)
-target_compile_definitions(hrlq PUBLIC SPDLOG_FMT_EXTERNAL)
+include(cmake/layers.cmake)
 
-# MPI glue lives in its own small library so the engine builds without MPI.
-file(GLOB HRLQ_MPI_SOURCES CONFIGURE_DEPENDS src/*/*_mpi.cc)
-if(HRLQ_WITH_MPI AND HRLQ_MPI_SOURCES)
-  target_sources(hrlq PRIVATE ${HRLQ_MPI_SOURCES})
-  target_link_libraries(hrlq PUBLIC MPI::MPI_CXX)
-  target_compile_definitions(hrlq PUBLIC HRLQ_HAVE_MPI=1)
+hrlq_layer(core
+  SOURCES atomic_file.cc atomic_file.h csv.cc csv.h error.cc error.h
+          obs_normalisation.h random.h running_stats.h
+  PUBLIC_LIBS Eigen3::Eigen fmt::fmt spdlog::spdlog)
+target_include_directories(hrlq_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
+add_dependencies(hrlq_core hrlq_version)
+target_compile_definitions(hrlq_core PUBLIC SPDLOG_FMT_EXTERNAL)
+
+# Bullet, urdfdom and tinyxml2 are private to sim: no header of src/ names them.
+hrlq_layer(sim DEPENDS core
+  SOURCES leg_model.cc leg_model.h minitaur_sim.cc minitaur_sim.h
+          motor_commands.cc motor_commands.h motor_model.cc motor_model.h
+          open_loop_gait.cc open_loop_gait.h robot_description.cc robot_description.h
+          robot_model.cc robot_model.h sim_options.cc sim_options.h world.cc world.h
+  PRIVATE_LIBS PkgConfig::BULLETF64 urdfdom::urdfdom_model tinyxml2::tinyxml2)
+target_sources(hrlq_sim PRIVATE ${CMAKE_BINARY_DIR}/generated/embedded_urdf.cc)
+
+# The file readers shared by the layers above (strict YAML fields, the
+# simulation config).
+hrlq_layer(io DEPENDS core sim
+  SOURCES sim_config.cc sim_config.h yaml_fields.cc yaml_fields.h
+  PUBLIC_LIBS yaml-cpp)
+
+hrlq_layer(task DEPENDS core io
+  SOURCES path.cc path.h path_io.cc path_io.h path_task.cc path_task.h)
+
+hrlq_layer(control DEPENDS core sim io task
+  SOURCES expert_reward.cc expert_reward.h hierarchical_policy.cc hierarchical_policy.h
+          linear_policy.cc linear_policy.h pmtg.cc pmtg.h policy_io.cc policy_io.h
+          rollout.cc rollout.h
+  PUBLIC_LIBS nlohmann_json::nlohmann_json)
+
+hrlq_layer(learn DEPENDS core sim io task control
+  SOURCES aggregate.cc aggregate.h ars.cc ars.h ars_checkpoint.cc ars_checkpoint.h
+          batch.cc batch.h executor.cc executor.h experiment.cc experiment.h
+          learning_curve.cc learning_curve.h locomotion_problem.cc locomotion_problem.h
+          problem.h selection.cc selection.h trainer.cc trainer.h
+          training_run.cc training_run.h
+  OPTIONAL_SOURCES executor_mpi.cc
+  PUBLIC_LIBS OpenMP::OpenMP_CXX)
+
+# MPI glue is optional: without MPI the executor runs on one machine.
+if(HRLQ_WITH_MPI)
+  target_sources(hrlq_learn PRIVATE src/learn/executor_mpi.cc)
+  target_link_libraries(hrlq_learn PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(hrlq_learn PUBLIC HRLQ_HAVE_MPI=1)
 endif()
 
-file(GLOB HRLQ_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cc)
-add_executable(hrl ${HRLQ_CLI_SOURCES})
-target_link_libraries(hrl PRIVATE hrlq CLI11::CLI11)
+# The umbrella: every engine layer, for the tests, benchmarks and analysis.
+add_library(hrlq INTERFACE)
+target_link_libraries(hrlq INTERFACE hrlq_core hrlq_sim hrlq_io hrlq_task hrlq_control hrlq_learn)
+
+hrlq_layer(cli DEPENDS core sim io task control learn KIND EXECUTABLE TARGET hrl
+  SOURCES cmd_batch.cc cmd_eval.cc cmd_path.cc cmd_policy.cc cmd_sim.cc cmd_train.cc
+          commands.cc commands.h main.cc
+  PRIVATE_LIBS CLI11::CLI11)
 
 # ---------------------------------------------------------------------------
 # Tests: one GoogleTest binary, each test registered with ctest.
 # ---------------------------------------------------------------------------
 enable_testing()
 include(GoogleTest)
+
+# Test-only code (problems with known optima for ARS) stays out of the engine.
+add_library(hrlq_test_support STATIC tests/test_problems.cc tests/test_problems.h)
+target_include_directories(hrlq_test_support PUBLIC ${CMAKE_SOURCE_DIR}/tests)
+target_link_libraries(hrlq_test_support PUBLIC hrlq)
+
 file(GLOB HRLQ_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cc)
 list(FILTER HRLQ_TEST_SOURCES EXCLUDE REGEX ".*_mpi_test\\.cc$")
 add_executable(hrlq_tests ${HRLQ_TEST_SOURCES} tests/test_main.cc)
-target_link_libraries(hrlq_tests PRIVATE hrlq GTest::gtest GTest::gmock)
+target_link_libraries(hrlq_tests PRIVATE hrlq hrlq_test_support GTest::gtest GTest::gmock)
 target_compile_definitions(hrlq_tests PRIVATE
   HRLQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}" HRLQ_HRL_BINARY="$<TARGET_FILE:hrl>")
 add_dependencies(hrlq_tests hrl)
@@ -103,7 +156,7 @@ if(HRLQ_WITH_MPI AND HRLQ_MPI_TEST_SOURCES)
   foreach(src ${HRLQ_MPI_TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE hrlq GTest::gtest)
+    target_link_libraries(${name} PRIVATE hrlq hrlq_test_support GTest::gtest)
     target_compile_definitions(${name} PRIVATE HRLQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     add_test(NAME ${name}
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe
@@ -111,6 +164,24 @@ if(HRLQ_WITH_MPI AND HRLQ_MPI_TEST_SOURCES)
     set_tests_properties(${name} PROPERTIES TIMEOUT 600)
   endforeach()
 endif()
+
+# The layer checks, and proof that they catch a back edge: an include of an
+# undeclared layer, and a symbol needed from one (two tiny fixture archives).
+hrlq_layer_tests()
+add_test(NAME layers_catch_include_back_edge
+  COMMAND ${CMAKE_COMMAND} -DMODE=includes -DLAYER=control -DALLOWED=control,core,sim,io,task
+          -DFILES=${CMAKE_SOURCE_DIR}/tests/layers/back_edge_include.h
+          -P ${CMAKE_SOURCE_DIR}/cmake/check_layers.cmake)
+set_tests_properties(layers_catch_include_back_edge PROPERTIES
+  PASS_REGULAR_EXPRESSION "back_edge_include.h:[0-9]+: layer control may not include learn/")
+add_library(hrlq_layer_fixture_low STATIC tests/layers/low.cc)
+add_library(hrlq_layer_fixture_high STATIC tests/layers/high.cc)
+add_test(NAME layers_catch_link_back_edge
+  COMMAND bash ${CMAKE_SOURCE_DIR}/cmake/check_layer_links.sh ${CMAKE_NM}
+          low:$<TARGET_FILE:hrlq_layer_fixture_low>:
+          high:$<TARGET_FILE:hrlq_layer_fixture_high>:low)
+set_tests_properties(layers_catch_link_back_edge PROPERTIES
+  PASS_REGULAR_EXPRESSION "back edge: layer low needs 1 symbol\\(s\\) of layer high")
 
 # ---------------------------------------------------------------------------
 # Benchmarks (never run by ctest).

@@ -2,6 +2,9 @@
 BUILD_DIR ?= build
 BUILD_TYPE ?= Release
 JOBS ?= $(shell nproc)
+# Extra CMake options, e.g. `make CMAKE_ARGS=-DHRLQ_WERROR=ON` (what CI does);
+# given on an existing build folder, they are applied to it.
+CMAKE_ARGS ?=
 
 DEB_PACKAGES := build-essential cmake pkg-config git \
   libbullet-dev libbullet-extras-dev libeigen3-dev liburdfdom-dev libtinyxml2-dev \
@@ -18,9 +21,10 @@ all: build
 CCACHE := $(shell command -v ccache 2>/dev/null)
 
 $(BUILD_DIR)/CMakeCache.txt:
-	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(if $(CCACHE),-DCMAKE_CXX_COMPILER_LAUNCHER=$(CCACHE))
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(if $(CCACHE),-DCMAKE_CXX_COMPILER_LAUNCHER=$(CCACHE)) $(CMAKE_ARGS)
 
 build: $(BUILD_DIR)/CMakeCache.txt
+	$(if $(strip $(CMAKE_ARGS)),cmake -S . -B $(BUILD_DIR) $(CMAKE_ARGS))
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
 # Idempotent: installs only what is missing; runs apt-get update only then.

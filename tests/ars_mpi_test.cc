@@ -13,7 +13,7 @@
 
 #include "learn/ars.h"
 #include "learn/executor.h"
-#include "learn/test_problems.h"
+#include "test_problems.h"
 #include "learn/trainer.h"
 
 namespace hrlq {

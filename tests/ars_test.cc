@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "learn/executor.h"
-#include "learn/test_problems.h"
+#include "test_problems.h"
 
 namespace hrlq {
 namespace {

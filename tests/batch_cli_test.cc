@@ -153,8 +153,11 @@ stages:
   ASSERT_EQ(third.status, 0) << third.err << third.out;
   EXPECT_THAT(third.out, HasSubstr("[batch] 2 runs trained, 3 already finished\n"));
   EXPECT_EQ(Read(res / "curves_path1.csv"), curves1);
-  for (const auto& d : fs::directory_iterator(res / "p2"))
-    if (d.is_directory()) EXPECT_EQ(Lines(Read(d.path() / "seed1/progress.csv")), 4) << "header + 3 iterations";
+  for (const auto& d : fs::directory_iterator(res / "p2")) {
+    if (d.is_directory()) {
+      EXPECT_EQ(Lines(Read(d.path() / "seed1/progress.csv")), 4) << "header + 3 iterations";
+    }
+  }
 }
 
 }  // namespace

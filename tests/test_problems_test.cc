@@ -1,4 +1,4 @@
-#include "learn/test_problems.h"
+#include "test_problems.h"
 
 #include <gtest/gtest.h>
 

@@ -8,7 +8,7 @@
 
 #include "core/error.h"
 #include "learn/ars_checkpoint.h"
-#include "learn/test_problems.h"
+#include "test_problems.h"
 
 namespace hrlq {
 namespace {

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "cli_fixture.h"
+#include "expect_warnings.h"
 #include "progress_csv.h"
 #include "control/policy_io.h"
 #include "core/random.h"
@@ -97,6 +98,24 @@ TEST_F(TrainingRun, TransferLeavesTheLowLevelUntouchedBitForBit) {
   EXPECT_EQ(std::memcmp(a.obs_std.data(), b.obs_std.data(), sizeof(double) * b.obs_std.size()), 0);
   // The high level did train.
   EXPECT_GT(after.high_level().linear.weights().norm(), 0.0);
+}
+
+// What ReadRunFolder cannot read of a folder it says (a later refusal to
+// extend the run then has its cause) rather than swallowing it.
+TEST_F(TrainingRun, AnUnreadableCheckpointOrConfigIsAWarningNotASilence) {
+  fs::create_directories(dir_ / "run");
+  Write("run/manifest.json", R"({"status": "finished", "config_hash": "abc", "iterations": 3})");
+  Write("run/checkpoint.json", "{ not json");
+  Write("run/config.yaml", "ars: [\n");
+  const hrlq::testing::ExpectWarnings expect;
+  const RunFolderInfo info = ReadRunFolder(dir_ / "run");
+  EXPECT_EQ(info.status, "finished");
+  EXPECT_EQ(info.checkpoint_iteration, -1);
+  EXPECT_EQ(info.budget_free_hash, "");
+  const std::vector<std::string> warnings = expect.messages();
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_THAT(warnings[0], HasSubstr("config.yaml: the run's config no longer reads"));
+  EXPECT_THAT(warnings[1], HasSubstr("checkpoint.json: unreadable checkpoint"));
 }
 
 TEST_F(TrainingRun, AnotherConfigInTheSameFolderIsRefused) {

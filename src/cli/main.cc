@@ -4,12 +4,18 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/spdlog.h>
 
 #include "cli/commands.h"
 #include "core/error.h"
 #include "hrlq/version.h"
 
 int main(int argc, char** argv) {
+  // The library's warnings go to stderr, like errors, so that stdout stays
+  // the command's report.
+  spdlog::set_default_logger(spdlog::stderr_logger_mt("hrl"));
+  spdlog::set_pattern("hrl: %l: %v");
   CLI::App app{"hrl: hierarchical RL for quadruped locomotion (Minitaur, PMTG, ARS)"};
   app.set_version_flag("--version", std::string(hrlq::kVersion) + " (" + hrlq::kGitDescribe + ")");
   app.require_subcommand(1);

@@ -64,7 +64,7 @@
 
 #include "control/linear_policy.h"
 #include "control/pmtg.h"
-#include "learn/problem.h"
+#include "core/obs_normalisation.h"
 
 namespace hrlq {
 

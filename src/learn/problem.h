@@ -7,18 +7,10 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "core/obs_normalisation.h"
 #include "core/running_stats.h"
 
 namespace hrlq {
-
-// Observation normalisation handed to a rollout (ARS V2): the policy computes
-// (o - mean) / std elementwise. All normalised inputs of a policy are
-// concatenated in one vector of ObsStatsDim() entries. For V1 the problem gets
-// mean 0 and std 1.
-struct ObsNormalisation {
-  Eigen::VectorXd mean;  // ObsStatsDim()
-  Eigen::VectorXd std;   // ObsStatsDim(), > 0
-};
 
 struct EpisodeOutcome {
   double episode_return = 0;  // sum of rewards

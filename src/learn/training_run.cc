@@ -9,6 +9,7 @@
 #include <ctime>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
 #include <sstream>
 #include <thread>
 
@@ -234,7 +235,11 @@ RunFolderInfo ReadRunFolder(const fs::path& run_dir) {
   try {
     if (fs::exists(run_dir / "config.yaml"))
       info.budget_free_hash = TrainingConfigBudgetFreeHash(LoadTrainingConfig((run_dir / "config.yaml").string()));
-  } catch (const std::exception&) {
+  } catch (const std::exception& e) {
+    // Not an error here: only a budget extension needs it, and that is then
+    // refused. Said, so that the refusal has its cause.
+    spdlog::warn("{}: the run's config no longer reads, so the run cannot be extended: {}",
+                 (run_dir / "config.yaml").string(), e.what());
     info.budget_free_hash.clear();
   }
   try {
@@ -243,7 +248,9 @@ RunFolderInfo ReadRunFolder(const fs::path& run_dir) {
       info.checkpoint_iteration = cp.state.iteration;
       info.checkpoint_env_steps = cp.state.env_steps;
     }
-  } catch (const std::exception&) {
+  } catch (const std::exception& e) {
+    spdlog::warn("{}: unreadable checkpoint, treated as none when matching the folder: {}", (run_dir / "checkpoint.json").string(),
+                 e.what());
     info.checkpoint_iteration = info.checkpoint_env_steps = -1;
   }
   return info;

@@ -1,5 +1,5 @@
 #pragma once
-// Problems with known answers, for testing and benchmarking ARS
+// Problems with known answers, for testing ARS
 // (src/learn/ars.h) without the robot simulation.
 //
 //  - QuadraticProblem: return -|A (theta - theta*)|^2, optimum theta*; no
