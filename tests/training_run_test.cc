@@ -20,6 +20,7 @@ namespace hrlq {
 namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using TrainingRun = hrlq::testing::CliTest;
 
 TrainingConfig Tiny(const std::string& method) {
@@ -116,6 +117,20 @@ TEST_F(TrainingRun, AnUnreadableCheckpointOrConfigIsAWarningNotASilence) {
   ASSERT_EQ(warnings.size(), 2u);
   EXPECT_THAT(warnings[0], HasSubstr("config.yaml: the run's config no longer reads"));
   EXPECT_THAT(warnings[1], HasSubstr("checkpoint.json: unreadable checkpoint"));
+}
+
+// hrl prints the library's warnings on stderr, keeping stdout the report.
+TEST_F(TrainingRun, HrlPrintsWarningsOnStderr) {
+  const std::string cfg = Write("c.yaml", "name: warned\nmethod: flat\npath: " + Source("paths/path1.yaml") +
+                                              "\nepisode_time_limit_s: 0.3\nars: {num_directions: 2, "
+                                              "top_directions: 1}\nmax_iterations: 1\n");
+  ASSERT_EQ(Hrl("train " + cfg + " --out " + Path("run") + " --threads 1 --quiet").status, 0);
+  Write("run/checkpoint.json", "{ not json");
+  const hrlq::testing::HrlRun again = Hrl("train " + cfg + " --out " + Path("run") + " --threads 1");
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_THAT(again.out, HasSubstr("already finished"));
+  EXPECT_THAT(again.out, Not(HasSubstr("warning")));
+  EXPECT_THAT(again.err, HasSubstr("hrl: warning: " + Path("run/checkpoint.json") + ": unreadable checkpoint"));
 }
 
 TEST_F(TrainingRun, AnotherConfigInTheSameFolderIsRefused) {
