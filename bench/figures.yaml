@@ -33,12 +33,6 @@ stages:
     path: paths/path1.yaml
     latent_dim: 4
     ars: {num_directions: 16}
-  - name: latent2_path1
-    method: latent
-    path: paths/path1.yaml
-    latent_dim: 2
-    ars: {num_directions: 16}
-    seeds: [1, 2, 3]
   - name: expert_pretrain
     method: expert
     task: expert_pretrain
@@ -50,3 +44,9 @@ stages:
     freeze: [low_level]
     inherit: [latent_dim, low_level_bias, ars.num_directions, ars.top_directions]
     seeds: [1, 2]
+  - name: latent2_path1
+    method: latent
+    path: paths/path1.yaml
+    latent_dim: 2
+    ars: {num_directions: 16}
+    seeds: [1, 2, 3]
