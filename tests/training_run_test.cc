@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "cli_fixture.h"
+#include "expect_warnings.h"
 #include "progress_csv.h"
 #include "control/policy_io.h"
 #include "core/random.h"
@@ -19,6 +20,7 @@ namespace hrlq {
 namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using TrainingRun = hrlq::testing::CliTest;
 
 TrainingConfig Tiny(const std::string& method) {
@@ -97,6 +99,38 @@ TEST_F(TrainingRun, TransferLeavesTheLowLevelUntouchedBitForBit) {
   EXPECT_EQ(std::memcmp(a.obs_std.data(), b.obs_std.data(), sizeof(double) * b.obs_std.size()), 0);
   // The high level did train.
   EXPECT_GT(after.high_level().linear.weights().norm(), 0.0);
+}
+
+// What ReadRunFolder cannot read of a folder it says (a later refusal to
+// extend the run then has its cause) rather than swallowing it.
+TEST_F(TrainingRun, AnUnreadableCheckpointOrConfigIsAWarningNotASilence) {
+  fs::create_directories(dir_ / "run");
+  Write("run/manifest.json", R"({"status": "finished", "config_hash": "abc", "iterations": 3})");
+  Write("run/checkpoint.json", "{ not json");
+  Write("run/config.yaml", "ars: [\n");
+  const hrlq::testing::ExpectWarnings expect;
+  const RunFolderInfo info = ReadRunFolder(dir_ / "run");
+  EXPECT_EQ(info.status, "finished");
+  EXPECT_EQ(info.checkpoint_iteration, -1);
+  EXPECT_EQ(info.budget_free_hash, "");
+  const std::vector<std::string> warnings = expect.messages();
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_THAT(warnings[0], HasSubstr("config.yaml: the run's config no longer reads"));
+  EXPECT_THAT(warnings[1], HasSubstr("checkpoint.json: unreadable checkpoint"));
+}
+
+// hrl prints the library's warnings on stderr, keeping stdout the report.
+TEST_F(TrainingRun, HrlPrintsWarningsOnStderr) {
+  const std::string cfg = Write("c.yaml", "name: warned\nmethod: flat\npath: " + Source("paths/path1.yaml") +
+                                              "\nepisode_time_limit_s: 0.3\nars: {num_directions: 2, "
+                                              "top_directions: 1}\nmax_iterations: 1\n");
+  ASSERT_EQ(Hrl("train " + cfg + " --out " + Path("run") + " --threads 1 --quiet").status, 0);
+  Write("run/checkpoint.json", "{ not json");
+  const hrlq::testing::HrlRun again = Hrl("train " + cfg + " --out " + Path("run") + " --threads 1");
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_THAT(again.out, HasSubstr("already finished"));
+  EXPECT_THAT(again.out, Not(HasSubstr("warning")));
+  EXPECT_THAT(again.err, HasSubstr("hrl: warning: " + Path("run/checkpoint.json") + ": unreadable checkpoint"));
 }
 
 TEST_F(TrainingRun, AnotherConfigInTheSameFolderIsRefused) {
