@@ -75,7 +75,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS src/sim/minitaur.
 include(cmake/layers.cmake)
 
 hrlq_layer(core
-  SOURCES atomic_file.cc atomic_file.h csv.cc csv.h error.cc error.h
+  SOURCES atomic_file.cc atomic_file.h checks.cc checks.h csv.cc csv.h error.cc error.h
           obs_normalisation.h random.h running_stats.h
   PUBLIC_LIBS Eigen3::Eigen fmt::fmt spdlog::spdlog)
 target_include_directories(hrlq_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
@@ -128,7 +128,7 @@ target_link_libraries(hrlq INTERFACE hrlq_core hrlq_sim hrlq_io hrlq_task hrlq_c
 
 hrlq_layer(cli DEPENDS core sim io task control learn KIND EXECUTABLE TARGET hrl
   SOURCES cmd_batch.cc cmd_eval.cc cmd_path.cc cmd_policy.cc cmd_sim.cc cmd_train.cc
-          commands.cc commands.h main.cc
+          commands.cc commands.h flag_checks.h main.cc
   PRIVATE_LIBS CLI11::CLI11)
 
 # ---------------------------------------------------------------------------

@@ -201,12 +201,11 @@ struct IterationReport {
 // `likely_field` the option most likely at fault (ars.step_size, ars.noise_std).
 class ArsDiverged : public std::runtime_error {
  public:
-  ArsDiverged(int64_t iteration, std::string likely_field, const std::string& what)
-      : std::runtime_error(what), iteration(iteration), likely_field(std::move(likely_field)) {}
+  ArsDiverged(int64_t at_iteration, std::string field, const std::string& what)
+      : std::runtime_error(what), iteration(at_iteration), likely_field(std::move(field)) {}
   int64_t iteration;
   std::string likely_field;
 };
-
 
 // Runs iteration state->iteration (0-based) and advances *state. Collective
 // under MPI: every rank calls it with the same arguments.
