@@ -71,6 +71,8 @@ figures: build
 	  --title "expert baseline: steering low level (seed 1) and its pre-training" --out analysis/doc/expert.png
 	$(HRL) render --replay $(P1)/seed2/policy.json --path paths/path1.yaml --out results/render_seed2 --composite 6
 	$(HRL) latent sweep --runs $(REF)/latent_path1 --out results/figures_sweep --grid 7 --starts 2 --samples 16 --threads $(JOBS)
+	$(HRL) latent sweep --runs $(REF)/latent2_path1 --out results/figures_sweep_k2 --grid 9 --starts 2 --threads $(JOBS)
+	cp results/figures_sweep_k2/seed1/sweep_slice.png analysis/doc/latent_sweep_square_k2_seed1.png
 
 bench: build
 	@for b in $(BUILD_DIR)/bench_*; do [ -x $$b ] && echo "== $$b" && $$b; done

@@ -1,6 +1,8 @@
 // hrl figure: bad input gets one line naming the file and the problem,
 // exit status 2, and no output.
 #include <gtest/gtest.h>
+
+#include "testing/temp_dir.h"
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -20,7 +22,7 @@ struct HrlRun {
 };
 
 HrlRun Hrl(const std::string& args) {
-  const fs::path err = fs::temp_directory_path() / "hrlq_cmd_figure_test.err";
+  const fs::path err = hrlq::testing::TempDir() / "hrlq_cmd_figure_test.err";
   const std::string cmd = std::string(HRLQ_HRL_BINARY) + " " + args + " > /dev/null 2> " + err.string();
   const int rc = std::system(cmd.c_str());
   HrlRun r;
@@ -33,7 +35,7 @@ HrlRun Hrl(const std::string& args) {
 }
 
 fs::path Dir() {
-  const fs::path d = fs::temp_directory_path() / "hrlq_cmd_figure_test";
+  const fs::path d = hrlq::testing::TempDir() / "hrlq_cmd_figure_test";
   fs::create_directories(d);
   return d;
 }

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/temp_dir.h"
+
 #include <filesystem>
 
 #include "core/error.h"
@@ -36,7 +38,7 @@ TEST(ExpertFigure, ColoursRunBlueGreyRedAndTracksAreDrawn) {
   plot::Figure f;
   f.width_px = 420, f.height_px = 300;
   f.panels = {SteeringPanel(tracks, "")};
-  const auto out = std::filesystem::temp_directory_path() / "hrlq_expert_figure_test.png";
+  const auto out = hrlq::testing::TempDir() / "hrlq_expert_figure_test.png";
   const auto pl = plot::SaveFigure(f, out)[0];
   hrlq::testing::ImageProbe img(out);
   auto count = [&](const plot::Color& c, double x, double y) {

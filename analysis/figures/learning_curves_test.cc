@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/temp_dir.h"
+
 #include <filesystem>
 #include <fstream>
 
@@ -16,7 +18,7 @@ namespace fs = std::filesystem;
 using hrlq::testing::ImageProbe;
 
 fs::path Dir() {
-  const fs::path d = fs::temp_directory_path() / "hrlq_learning_curves_test";
+  const fs::path d = hrlq::testing::TempDir() / "hrlq_learning_curves_test";
   fs::create_directories(d);
   return d;
 }

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/temp_dir.h"
+
 #include <filesystem>
 
 #include "testing/image_probe.h"
@@ -25,7 +27,7 @@ std::shared_ptr<const Path> LPath() {
 }
 
 fs::path Out(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / "hrlq_path_figure_test";
+  const fs::path d = hrlq::testing::TempDir() / "hrlq_path_figure_test";
   fs::create_directories(d);
   return d / name;
 }

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/temp_dir.h"
+
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -94,7 +96,7 @@ TEST(Timeline, FigureDrawsDurationsWhereTheyAre) {
   const auto path = BendPath();
   plot::Figure f = TimelineFigure(Walk(*path, kDurations), *path, "walk");
   f.width_px = 500, f.height_px = 480;
-  const fs::path out = fs::temp_directory_path() / "hrlq_timeline_test.png";
+  const fs::path out = hrlq::testing::TempDir() / "hrlq_timeline_test.png";
   const auto pl = plot::SaveFigure(f, out);
   ASSERT_EQ(pl.size(), 3u);
   hrlq::testing::ImageProbe img(out);

@@ -1,5 +1,7 @@
 // hrl latent sweep: bad input is one line naming the file or flag, exit 2, no output.
 #include <gtest/gtest.h>
+
+#include "testing/temp_dir.h"
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -13,7 +15,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::pair<int, std::string> Hrl(const std::string& args) {
-  const fs::path err = fs::temp_directory_path() / "hrlq_cmd_latent_test.err";
+  const fs::path err = hrlq::testing::TempDir() / "hrlq_cmd_latent_test.err";
   const int rc = std::system((std::string(HRLQ_HRL_BINARY) + " " + args + " > /dev/null 2> " + err.string()).c_str());
   std::ifstream in(err);
   std::stringstream ss;
@@ -22,7 +24,7 @@ std::pair<int, std::string> Hrl(const std::string& args) {
 }
 
 fs::path Dir() {
-  const fs::path d = fs::temp_directory_path() / "hrlq_cmd_latent_test";
+  const fs::path d = hrlq::testing::TempDir() / "hrlq_cmd_latent_test";
   fs::create_directories(d);
   return d;
 }

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/temp_dir.h"
+
 #include <cmath>
 #include <filesystem>
 
@@ -120,7 +122,7 @@ TEST(LatentSweep, SummaryCountsTurnsAndLeavesFallsOut) {
 }
 
 TEST(StageSweep, FindsSeedsDirectlyOrInOneSettingFolder) {
-  const fs::path d = fs::temp_directory_path() / "hrlq_stage_sweep_test";
+  const fs::path d = hrlq::testing::TempDir() / "hrlq_stage_sweep_test";
   fs::remove_all(d);
   fs::create_directories(d / "N16_k4" / "seed2");
   fs::create_directories(d / "N16_k4" / "seed10");

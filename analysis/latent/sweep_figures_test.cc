@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/temp_dir.h"
+
 #include <filesystem>
 
 #include "testing/image_probe.h"
@@ -36,7 +38,7 @@ TEST(SweepFigures, ArrowsPointSeveralWaysInTheirColours) {
   plot::Figure f;
   f.width_px = 360, f.height_px = 320;
   f.panels = {ArrowFieldPanel(r, SweepSet::kSlice, "")};
-  const fs::path out = fs::temp_directory_path() / "hrlq_sweep_arrows.png";
+  const fs::path out = hrlq::testing::TempDir() / "hrlq_sweep_arrows.png";
   const plot::PanelPlacement pl = plot::SaveFigure(f, out)[0];
   ImageProbe img(out);
   // Several hues among the arrows (one per direction around the square).
@@ -61,7 +63,7 @@ TEST(SweepFigures, TracksUseTheArrowColours) {
   plot::Figure f;
   f.width_px = 360, f.height_px = 320;
   f.panels = {TracksPanel(r, SweepSet::kSlice, "")};
-  const fs::path out = fs::temp_directory_path() / "hrlq_sweep_tracks.png";
+  const fs::path out = hrlq::testing::TempDir() / "hrlq_sweep_tracks.png";
   const plot::PanelPlacement pl = plot::SaveFigure(f, out)[0];
   ImageProbe img(out);
   // The track of command (1, 0) ends 1 m to the right (left = -1): page (1, 0).

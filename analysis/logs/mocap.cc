@@ -48,12 +48,7 @@ Eigen::Vector3d FromZUp(const Eigen::Vector3d& p, UpAxis up) {
 
 namespace {
 
-std::string Trim(std::string s) {
-  const char* ws = " \t\r";
-  s.erase(0, s.find_first_not_of(ws));
-  s.erase(s.find_last_not_of(ws) + 1);
-  return s;
-}
+std::string Trim(std::string s) { return TrimCsvSpace(std::move(s)); }
 
 // The rotation taking Y-up coordinates to Z-up ones (ToZUp as a quaternion).
 Eigen::Quaterniond YUpToZUp() {

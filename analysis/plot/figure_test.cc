@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/temp_dir.h"
+
 #include <filesystem>
 #include <fstream>
 
@@ -16,7 +18,7 @@ namespace fs = std::filesystem;
 using hrlq::testing::ImageProbe;
 
 fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("hrlq_plot_test_" + name);
+  const fs::path d = hrlq::testing::TempDir() / ("hrlq_plot_test_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/temp_dir.h"
+
 #include <filesystem>
 
 #include "core/error.h"
@@ -39,7 +41,7 @@ TEST(SceneRenderer, RobotStandsOutFromTheGroundAndCastsAShadow) {
   const auto& empty = r.Render({});
   const std::vector<uint8_t> ground(empty);
   const auto& with = r.Render({ResetPose(0, 0, 0)});
-  const fs::path a = fs::temp_directory_path() / "hrlq_render_empty.png", b = fs::temp_directory_path() / "hrlq_render_robot.png";
+  const fs::path a = hrlq::testing::TempDir() / "hrlq_render_empty.png", b = hrlq::testing::TempDir() / "hrlq_render_robot.png";
   SavePng(ground, 160, 120, a);
   SavePng(with, 160, 120, b);
   hrlq::testing::ImageProbe e(a), w(b);
@@ -66,7 +68,7 @@ TEST(SceneRenderer, OverheadShowsTheRegionWhereThePathIs) {
   o.camera = CameraMode::kOverhead;
   SceneRenderer r(Model(), path, o);
   const auto& img = r.Render({});
-  const fs::path f = fs::temp_directory_path() / "hrlq_render_overhead.png";
+  const fs::path f = hrlq::testing::TempDir() / "hrlq_render_overhead.png";
   SavePng(img, 200, 150, f);
   hrlq::testing::ImageProbe p(f);
   const int dark = p.Count(plot::Color{56, 56, 61}, 30, 0, 0, 200, 150);
@@ -115,14 +117,14 @@ TEST(SceneRenderer, VideoHasItsFrames) {
   RenderOptions o;
   o.width_px = 96, o.height_px = 64;
   SceneRenderer r(Model(), nullptr, o);
-  const fs::path out = fs::temp_directory_path() / "hrlq_render_test.mp4";
+  const fs::path out = hrlq::testing::TempDir() / "hrlq_render_test.mp4";
   fs::remove(out);
   VideoFile v(out, 30, 96, 64);
   for (int i = 0; i < 5; ++i) v.Add(r.Render({ResetPose(0.05 * i, 0, 0)}));
   v.Finish();
   EXPECT_TRUE(v.codec() == "avc1" || v.codec() == "mp4v");
   EXPECT_GT(fs::file_size(out), 100u);
-  EXPECT_THROW(VideoFile(fs::temp_directory_path() / "x.gif", 30, 96, 64), InputError);
+  EXPECT_THROW(VideoFile(hrlq::testing::TempDir() / "x.gif", 30, 96, 64), InputError);
 }
 
 }  // namespace

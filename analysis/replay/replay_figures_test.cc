@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/temp_dir.h"
+
 #include <filesystem>
 
 #include "figures/path_figure.h"
@@ -24,7 +26,7 @@ std::shared_ptr<const Path> Straight() {
 }
 
 fs::path Out(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / "hrlq_replay_figures_test";
+  const fs::path d = hrlq::testing::TempDir() / "hrlq_replay_figures_test";
   fs::create_directories(d);
   return d / name;
 }

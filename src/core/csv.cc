@@ -51,13 +51,15 @@ const std::string& CsvTable::Text(size_t row, const std::string& column) const {
   throw InputError(source, 1, column, "missing text column");
 }
 
-namespace {
-std::string Trim(std::string s) {
+std::string TrimCsvSpace(std::string s) {
   const char* ws = " \t\r";
   s.erase(0, s.find_first_not_of(ws));
   s.erase(s.find_last_not_of(ws) + 1);
   return s;
 }
+
+namespace {
+std::string Trim(std::string s) { return TrimCsvSpace(std::move(s)); }
 std::vector<std::string> SplitComma(const std::string& line) {
   std::vector<std::string> out;
   std::string cell;

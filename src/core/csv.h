@@ -66,4 +66,8 @@ CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
 
 std::string FormatDouble(double v);
 
+// `s` without leading and trailing spaces, tabs and carriage returns (how a
+// cell or a header comment of a CSV is read).
+std::string TrimCsvSpace(std::string s);
+
 }  // namespace hrlq
