@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/flag_checks.h"
 #include "core/csv.h"
 #include "core/error.h"
 #include "control/policy_io.h"
@@ -76,7 +77,7 @@ void RegisterFigurePath(CLI::App* figure) {
                   "(its eval_trajectory.csv) or a policy file run on the path (repeat for side-by-side panels)")
       ->required();
   sub->add_option("--label", a->labels, "legend labels, in item order over all panels (default: seed<k> or file stem)");
-  sub->add_option("--seed", a->seed, "sensor-noise seed of the episodes run from policy files");
+  sub->add_option("--seed", a->seed, "sensor-noise seed of the episodes run from policy files")->check(hrlq::cli::SeedValue());
   sub->add_option("--title", a->title, "figure title");
   AddOutputOptions(sub, a->outs, a->width, a->height);
   AddRunner(sub, [a] {
@@ -178,7 +179,7 @@ void RegisterFigureTimeline(CLI::App* figure) {
                   "a trajectory CSV, run folder or latent policy file; repeat for several seeds (the figure shows "
                   "the first, the CSV every one)")
       ->required();
-  sub->add_option("--seed", a->seed, "sensor-noise seed of the episodes run from policy files");
+  sub->add_option("--seed", a->seed, "sensor-noise seed of the episodes run from policy files")->check(hrlq::cli::SeedValue());
   sub->add_option("--csv", a->csv, "claim-4 CSV: per item the decisions and the rank correlation");
   sub->add_option("--title", a->title, "figure title (default: the first item's label)");
   AddOutputOptions(sub, a->outs, a->width, a->height);
@@ -236,7 +237,7 @@ void RegisterFigureExpert(CLI::App* figure) {
   sub->add_option("--results", a->results, "experiment folder with curves_expert_pretrain.csv (adds that panel)");
   sub->add_option("--count", a->count, "steering inputs over [-1, 1]")->check(CLI::Range(2, 41));
   sub->add_option("--steps", a->steps, "low-level steps per input")->check(CLI::Range(1, 100000));
-  sub->add_option("--seed", a->seed, "sensor-noise seed");
+  sub->add_option("--seed", a->seed, "sensor-noise seed")->check(hrlq::cli::SeedValue());
   sub->add_option("--title", a->title, "figure title");
   AddOutputOptions(sub, a->outs, a->width, a->height);
   AddRunner(sub, [a] {

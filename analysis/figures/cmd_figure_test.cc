@@ -94,6 +94,21 @@ TEST(CmdFigure, UnwritableOutputAndWrongPolicies) {
   EXPECT_FALSE(fs::exists(Dir() / "e.png"));
 }
 
+// Seeds of the analysis commands are checked like the engine's (issue 9):
+// CLI11 alone wraps -1 and saturates overflows to 2^64 - 1.
+TEST(CmdFigure, SeedsOutsideTheirRangeAreRefused) {
+  const fs::path pol = Dir() / "latent_seed.json";
+  ASSERT_EQ(Hrl("policy init --method latent --latent-dim 2 --out " + pol.string()).status, 0);
+  for (const std::string seed : {"-1", "18446744073709551616", "1.5"}) {
+    const fs::path out = Dir() / "seed.png";
+    fs::remove(out);
+    const HrlRun r = Hrl("figure path --seed " + seed + " --panel " + kPath1 + "=" + pol.string() + " --out " + out.string());
+    EXPECT_EQ(r.status, 2) << seed;
+    EXPECT_NE(r.err.find("--seed"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << seed;
+  }
+}
+
 TEST(CmdFigure, TimelineAndExpertFromPolicies) {
   const fs::path lat = Dir() / "lat_t.json", exp = Dir() / "exp_t.json", flat = Dir() / "flat_t.json";
   ASSERT_EQ(Hrl("policy init --method latent --latent-dim 2 --out " + lat.string()).status, 0);

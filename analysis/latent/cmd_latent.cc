@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/flag_checks.h"
 #include "control/policy_io.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -72,7 +73,7 @@ void RegisterLatent(CLI::App& app) {
   sub->add_option("--axes", a->axes, "the slice's two latent axes, i,j (k > 2)");
   sub->add_option("--starts", a->o.starts, "start headings per command");
   sub->add_option("--samples", a->o.cube_samples, "k > 2: random commands over the whole latent cube");
-  sub->add_option("--seed", a->o.seed, "seed of the cube sample and the sensor noise");
+  sub->add_option("--seed", a->o.seed, "seed of the cube sample and the sensor noise")->check(hrlq::cli::SeedValue());
   sub->add_option("--threads", a->o.threads, "episodes in parallel (results do not depend on it)");
   AddRunner(sub, [a] {
     if (a->policy.empty() == a->runs.empty()) throw InputError("--policy", 0, "", "give --policy FILE or --runs DIR");

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/flag_checks.h"
 #include "core/error.h"
 #include "figures/figure_inputs.h"
 #include "render/frame_output.h"
@@ -37,7 +38,7 @@ void RegisterRender(CLI::App& app) {
                   "re-run on the path from --seed")
       ->required();
   sub->add_option("--path", a->path, "path file (YAML)")->required();
-  sub->add_option("--seed", a->seed, "sensor-noise seed when re-running a policy");
+  sub->add_option("--seed", a->seed, "sensor-noise seed when re-running a policy")->check(hrlq::cli::SeedValue());
   sub->add_option("--out", a->out, "output folder")->required();
   sub->add_option("--fps", a->fps, "frames per second of episode time")->check(CLI::Range(1.0, 166.0));
   sub->add_option("--width", a->width, "frame width, px")->check(CLI::Range(16, 4096));

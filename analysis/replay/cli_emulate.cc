@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "cli/commands.h"
+#include "cli/flag_checks.h"
 #include "control/policy_io.h"
 #include "io/sim_config.h"
 #include "replay/emulator.h"
@@ -29,7 +30,7 @@ void RegisterEmulate(CLI::App& app) {
   sub->add_option("--preset", a->preset, "nominal simulation preset")->check(CLI::IsMember(SimOptions::PresetNames()));
   sub->add_option("--sim-config", a->sim_config, "nominal YAML simulation config")->check(CLI::ExistingFile);
   auto& o = a->o;
-  sub->add_option("--seed", o.seed, "seed of the robot's and the capture's noise");
+  sub->add_option("--seed", o.seed, "seed of the robot's and the capture's noise")->check(hrlq::cli::SeedValue());
   sub->add_option("--time-limit", o.time_limit_s, "episode length, s")->check(CLI::PositiveNumber);
   sub->add_option("--ground-friction", o.ground_friction, "ground friction (nominal 1): foot slip");
   sub->add_option("--motor-strength", o.motor_strength_ratio, "motor strength ratio (nominal 1)");

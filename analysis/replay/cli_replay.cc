@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include "cli/commands.h"
+#include "cli/flag_checks.h"
 #include "control/policy_io.h"
 #include "core/error.h"
 #include "io/sim_config.h"
@@ -41,7 +42,7 @@ void RegisterReplay(CLI::App& app) {
   sub->add_option("--rate", a->rate, "rate of poses to the high level, Hz (0: every sample)");
   sub->add_option("--latency", a->latency, "age of the pose the high level sees, s");
   sub->add_option("--sim-runs", a->sim_runs, "simulated runs per segment");
-  sub->add_option("--seed", a->seed, "root seed of the simulated runs' noise");
+  sub->add_option("--seed", a->seed, "root seed of the simulated runs' noise")->check(hrlq::cli::SeedValue());
   sub->add_option("--sim-imu-noise", a->imu_noise, "simulated IMU angle noise, rad (1 sigma)");
   sub->add_option("--sim-imu-rate-noise", a->rate_noise, "simulated IMU rate noise, rad/s (1 sigma)");
   sub->add_option("--preset", a->preset, "simulation preset")->check(CLI::IsMember(SimOptions::PresetNames()));
