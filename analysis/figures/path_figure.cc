@@ -66,9 +66,10 @@ plot::Panel PathPanel(const Path& path, const std::vector<RolloutTrace>& traces,
 
   // The goal disc (where the goal counts as reached), outlined.
   plot::Polygon goal;
-  goal.fill = o.goal.WithAlpha(0.25);
+  goal.fill = o.goal.WithAlpha(0.35);
   goal.edge = o.goal;
   goal.edge_width = 1.5;
+  goal.label = "goal";
   for (int i = 0; i < 48; ++i) {
     const double a = 2 * std::numbers::pi * i / 48;
     goal.x.push_back(path.goal().x() + path.goal_radius_m() * std::cos(a));
@@ -101,7 +102,9 @@ plot::Panel PathPanel(const Path& path, const std::vector<RolloutTrace>& traces,
       rim.x.push_back(q.x()), rim.y.push_back(q.y());
       dot.x.push_back(q.x()), dot.y.push_back(q.y());
     }
-    if (!labelled) dot.label = "high-level decision", labelled = true;
+    // With several traces the dots take each trace's colour: say so.
+    if (!labelled)
+      dot.label = traces.size() > 1 ? "high-level decision (trace colour)" : "high-level decision", labelled = true;
     p.Add(rim);
     p.Add(dot);
   }

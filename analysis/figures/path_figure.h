@@ -38,7 +38,7 @@ struct PathPanelOptions {
   plot::Color outside{255, 255, 255};             // the ground outside it
   plot::Color centreline{170, 170, 170};
   plot::Color start{60, 200, 90};
-  plot::Color goal{250, 250, 250};
+  plot::Color goal{40, 160, 80};                  // the goal disc: visible on the region and off it
   double trace_width = 2.5;
   double decision_dot_size = 1.1;  // relative to the text height; 0: no dots
   plot::LegendPosition legend = plot::LegendPosition::kBest;
