@@ -182,7 +182,11 @@ FixedCommandEpisode RunFixedCommandEpisode(const HierarchicalPolicy& policy, con
   return r;
 }
 
-void WriteTrajectoryCsv(const std::vector<TrajectorySample>& traj, int command_dim, std::ostream& out) {
+namespace {
+// The trajectory CSV's columns, in order: the writer's header, and (without
+// the command and joint-angle columns, which vary or are optional) what the
+// reader requires.
+std::vector<std::string> TrajectoryHeader(int command_dim, bool joint_angles) {
   std::vector<std::string> h = {"step",     "t",       "x",         "y",         "z",
                                 "roll",     "pitch",   "yaw",       "com_x",     "com_y",
                                 "imu_roll", "imu_pitch", "imu_roll_rate", "imu_pitch_rate"};
@@ -193,8 +197,16 @@ void WriteTrajectoryCsv(const std::vector<TrajectorySample>& traj, int command_d
   h.push_back("reward");
   h.push_back("return");
   h.push_back("progress");
-  for (int i = 0; i < 8; ++i) h.push_back(fmt::format("motor_joint_{}", i));
-  for (int i = 0; i < 8; ++i) h.push_back(fmt::format("knee_joint_{}", i));
+  if (joint_angles) {
+    for (int i = 0; i < 8; ++i) h.push_back(fmt::format("motor_joint_{}", i));
+    for (int i = 0; i < 8; ++i) h.push_back(fmt::format("knee_joint_{}", i));
+  }
+  return h;
+}
+}  // namespace
+
+void WriteTrajectoryCsv(const std::vector<TrajectorySample>& traj, int command_dim, std::ostream& out) {
+  const std::vector<std::string> h = TrajectoryHeader(command_dim, /*joint_angles=*/true);
   CsvWriter w(out, h);
   std::vector<double> row;
   for (const auto& s : traj) {
@@ -217,15 +229,7 @@ void WriteTrajectoryCsv(const std::vector<TrajectorySample>& traj, int command_d
 namespace {
 
 const std::vector<std::string>& TrajectoryColumns() {
-  static const std::vector<std::string> cols = [] {
-    std::vector<std::string> c = {"step",     "t",         "x",             "y",             "z",
-                                  "roll",     "pitch",     "yaw",           "com_x",         "com_y",
-                                  "imu_roll", "imu_pitch", "imu_roll_rate", "imu_pitch_rate", "decided",
-                                  "duration_steps"};
-    for (int i = 0; i < 8; ++i) c.push_back(fmt::format("motor_cmd_{}", i));
-    c.insert(c.end(), {"reward", "return", "progress"});
-    return c;
-  }();
+  static const std::vector<std::string> cols = TrajectoryHeader(0, /*joint_angles=*/false);
   return cols;
 }
 
