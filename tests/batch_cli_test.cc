@@ -61,20 +61,20 @@ TEST_F(BatchCli, MalformedFilesExitWith2AndOneLineAndRunNothing) {
   EXPECT_EQ(Lines(missing.err), 1) << missing.err;
   EXPECT_THAT(missing.err, HasSubstr("absent.yaml: cannot open file"));
   const HrlRun only =
-      HrlAtRoot("batch bench/smoke.yaml --only nosuchstage --results '" + Results() + "'");
+      HrlAtRoot("batch bench/experiments/smoke.yaml --only nosuchstage --results '" + Results() + "'");
   EXPECT_EQ(only.status, 2);
   EXPECT_EQ(Lines(only.err), 1) << only.err;
   EXPECT_THAT(only.err, StartsWith("hrl: error: --only: unknown stage 'nosuchstage'"));
-  const HrlRun both = HrlAtRoot("batch bench/smoke.yaml --dry-run --aggregate-only");
+  const HrlRun both = HrlAtRoot("batch bench/experiments/smoke.yaml --dry-run --aggregate-only");
   EXPECT_EQ(both.status, 2);
   EXPECT_EQ(Lines(both.err), 1) << both.err;
 }
 
 TEST_F(BatchCli, DryRunOfTheSmokeExperiment) {
-  const HrlRun r = HrlAtRoot("batch bench/smoke.yaml --dry-run --results '" + Results() + "'");
+  const HrlRun r = HrlAtRoot("batch bench/experiments/smoke.yaml --dry-run --results '" + Results() + "'");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "");
-  EXPECT_THAT(r.out, StartsWith("experiment smoke (bench/smoke.yaml) -> " + Results() + "\n"));
+  EXPECT_THAT(r.out, StartsWith("experiment smoke (bench/experiments/smoke.yaml) -> " + Results() + "\n"));
   EXPECT_THAT(
       r.out, HasSubstr("stage latent_path1: latent on path paths/path1.yaml; 2 settings compared"));
   EXPECT_THAT(r.out, HasSubstr("total: 15 runs: 0 done, 0 partial, 15 to do\n"));

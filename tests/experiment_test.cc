@@ -272,7 +272,7 @@ TEST(Experiment, ShippedExperimentsAreValid) {
   // Relative paths in the shipped files are relative to the repository root.
   const auto cwd = std::filesystem::current_path();
   std::filesystem::current_path(HRLQ_SOURCE_DIR);
-  for (const char* f : {"bench/paper.yaml", "bench/smoke.yaml"}) {
+  for (const char* f : {"bench/experiments/paper.yaml", "bench/experiments/smoke.yaml"}) {
     EXPECT_NO_THROW({
       const Experiment e = LoadExperiment(f);
       EXPECT_EQ(e.stages.size(), 7u) << f;

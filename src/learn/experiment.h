@@ -1,5 +1,5 @@
 #pragma once
-// Experiment files: the paper's comparison as data (bench/*.yaml; the format
+// Experiment files: the paper's comparison as data (bench/experiments/*.yaml; the format
 // is documented in bench/EXPERIMENTS.md).
 //
 // An experiment is a list of stages. A stage trains one method on one task
@@ -20,7 +20,7 @@
 // policy files exist and parse. A malformed file throws one InputError
 // "file:line: field: problem" and nothing runs.
 //
-//   Experiment e = LoadExperiment("bench/paper.yaml");
+//   Experiment e = LoadExperiment("bench/experiments/paper.yaml");
 //   for (int s : e.order) { const ExperimentStage& st = e.stages[s]; ... }
 #include <yaml-cpp/yaml.h>
 

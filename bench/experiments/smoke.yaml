@@ -1,7 +1,7 @@
-# A tiny version of bench/paper.yaml, with the same stages and dependencies:
+# A tiny version of bench/experiments/paper.yaml, with the same stages and dependencies:
 # 2 seeds, 2 ARS iterations of N = 2 directions, 1 s episodes. It checks
 # that the whole pipeline runs (tests and CI); its numbers mean nothing.
-# Run from the repository root:  hrl batch bench/smoke.yaml
+# Run from the repository root:  hrl batch bench/experiments/smoke.yaml
 experiment: smoke
 description: pipeline check; every stage of paper.yaml at a tiny budget
 seeds: [1, 2]

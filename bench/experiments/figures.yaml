@@ -1,5 +1,5 @@
 # Trained policies for the analysis figures (latent-space sweeps, rollout and
-# timeline figures, the expert's steering figure, renders), at bench/paper.yaml's
+# timeline figures, the expert's steering figure, renders), at bench/experiments/paper.yaml's
 # budgets and its selected settings, so that the figures can be drawn on a
 # machine that never ran the 2.5-hour paper experiment. Their final
 # policy.json files are committed under results/reference/figures/.
@@ -12,7 +12,7 @@
 #                    half paper.yaml's path-2 budget: both paths with one
 #                    shared low level
 #
-# Run from the repository root:  hrl batch bench/figures.yaml   (about 12 M env steps)
+# Run from the repository root:  hrl batch bench/experiments/figures.yaml   (about 12 M env steps)
 experiment: figures
 description: trained policies for the analysis figures
 seeds: [1, 2, 3, 4, 5]

@@ -9,8 +9,8 @@
 #     reusing its path-1 low level (frozen); each with its path-1 winner's
 #     hyper-parameters, 5 seeds.
 #
-# Run from the repository root:   hrl batch bench/paper.yaml
-# Plan only:                      hrl batch bench/paper.yaml --dry-run
+# Run from the repository root:   hrl batch bench/experiments/paper.yaml
+# Plan only:                      hrl batch bench/experiments/paper.yaml --dry-run
 # Format: bench/EXPERIMENTS.md.
 #
 # Budgets (training env steps per run, marked BUDGET) are sized for a
