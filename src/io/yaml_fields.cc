@@ -5,20 +5,120 @@
 #include <yaml-cpp/parser.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <map>
 #include <sstream>
 
-#include "core/checks.h"
-
 #include "core/atomic_file.h"
+#include "core/checks.h"
+#include "io/yaml_tree.h"
 
 namespace hrlq {
+
+namespace {
+
+bool IsQuoted(const YAML::Node& n) { return n.Tag() == "!" || n.Tag() == "tag:yaml.org,2002:str"; }
+
+// Plain scalars of a file have the tag "?", quoted ones "!"; an explicit tag
+// must be a numeric one. Nodes built in memory (a config written and merged
+// into an experiment's settings) have none.
+bool HasNumericTag(const YAML::Node& n) {
+  const std::string& tag = n.Tag();
+  return tag == "?" || tag.empty() || tag == "tag:yaml.org,2002:float" || tag == "tag:yaml.org,2002:int";
+}
+
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> d(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) d[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t prev = d[0];
+    d[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t cur = d[j];
+      d[j] = std::min({d[j] + 1, d[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      prev = cur;
+    }
+  }
+  return d[b.size()];
+}
+
+}  // namespace
+
+std::string DescribeYaml(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Null: return "no value";
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a mapping";
+    case YAML::NodeType::Scalar:
+      return IsQuoted(n) ? fmt::format("the string \"{}\"", n.Scalar()) : fmt::format("'{}'", n.Scalar());
+    default: return "nothing";
+  }
+}
+
+std::string UnknownFieldMessage(const std::string& key, const std::vector<std::string>& known) {
+  std::string best;
+  size_t best_d = 3;  // suggest only close spellings
+  for (const auto& k : known) {
+    const size_t d = EditDistance(key, k);
+    if (d < best_d) {
+      best_d = d;
+      best = k;
+    }
+  }
+  std::string msg = "unknown field";
+  if (!best.empty()) msg += fmt::format(" (did you mean '{}'?)", best);
+  std::string list;
+  for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+  return msg + "; known fields: " + list;
+}
+
+double YamlNumber(const YAML::Node& v, const std::string& source, int line, const std::string& field) {
+  auto fail = [&](const std::string& problem) { throw InputError(source, line, field, problem); };
+  if (!v.IsScalar() || !HasNumericTag(v)) fail(fmt::format("expected a number, got {}", DescribeYaml(v)));
+  const std::string& text = v.Scalar();
+  std::string bare = text;
+  std::transform(bare.begin(), bare.end(), bare.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (!bare.empty() && (bare[0] == '+' || bare[0] == '-')) bare.erase(0, 1);
+  if (!bare.empty() && bare[0] == '.') bare.erase(0, 1);
+  if (bare == "nan" || bare == "inf" || bare == "infinity")
+    fail(fmt::format("must be a finite number, got '{}'", text));
+  // YAML allows a leading '+', from_chars does not.
+  const char* b = text.data();
+  const char* e = text.data() + text.size();
+  if (b != e && *b == '+') ++b;
+  double x = 0;
+  const auto [ptr, ec] = std::from_chars(b, e, x);
+  if (ec == std::errc::result_out_of_range) fail(fmt::format("'{}' is out of the range of a double", text));
+  if (ec != std::errc() || ptr != e || b == e) fail(fmt::format("expected a number, got {}", DescribeYaml(v)));
+  if (!std::isfinite(x)) fail(fmt::format("must be a finite number, got '{}'", text));
+  return x;
+}
+
+void CheckNoRepeatedKeys(const YAML::Node& n, const std::string& source, const std::string& path) {
+  if (n.IsSequence()) {
+    for (size_t i = 0; i < n.size(); ++i) CheckNoRepeatedKeys(n[i], source, fmt::format("{}[{}]", path, i));
+    return;
+  }
+  if (!n.IsMap()) return;
+  std::map<std::string, int> seen;
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    const std::string key = NodeText(it->first);
+    const std::string field = path.empty() ? key : path + "." + key;
+    const int line = it->first.Mark().line + 1;
+    const auto [at, fresh] = seen.emplace(key, line);
+    if (!fresh)
+      throw InputError(source, line, field, fmt::format("repeated field (first on line {})", at->second));
+    CheckNoRepeatedKeys(it->second, source, field);
+  }
+}
 
 YamlFields::YamlFields(const YAML::Node& node, std::string source, std::string prefix)
     : node_(node), source_(std::move(source)), prefix_(std::move(prefix)) {
   if (node_ && !node_.IsNull() && !node_.IsMap())
     throw InputError(source_, node_.Mark().line + 1, prefix_.empty() ? "(top level)" : prefix_,
-                     "expected a mapping of key: value");
+                     "expected a mapping of fields, got " + DescribeYaml(node_));
 }
 
 YamlFields::YamlFields(YAML::Node* out) : out_(out) {}
@@ -26,7 +126,7 @@ YamlFields::YamlFields(YAML::Node* out) : out_(out) {}
 int YamlFields::LineOf(const char* key) const {
   if (node_ && node_.IsMap()) {
     for (auto it = node_.begin(); it != node_.end(); ++it)
-      if (it->first.as<std::string>() == key) return it->first.Mark().line + 1;
+      if (it->first.IsScalar() && it->first.Scalar() == key) return it->first.Mark().line + 1;
     return node_.Mark().line + 1;
   }
   return 0;
@@ -36,25 +136,33 @@ void YamlFields::Fail(const char* key, const std::string& problem) const {
   throw InputError(source_, LineOf(key), Path(key), problem);
 }
 
+bool YamlFields::Has(const char* key) const {
+  if (!reading() || !node_ || !node_.IsMap()) return false;
+  const YAML::Node& map = node_;
+  return static_cast<bool>(map[key]);
+}
+
+void YamlFields::Keys(const std::vector<std::string>& required, const std::vector<std::string>& optional) {
+  if (!reading() || !node_ || !node_.IsMap()) return;
+  std::vector<std::string> all = required;
+  all.insert(all.end(), optional.begin(), optional.end());
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    const std::string k = NodeText(it->first);
+    if (std::find(all.begin(), all.end(), k) == all.end())
+      throw InputError(source_, it->first.Mark().line + 1, Path(k.c_str()), UnknownFieldMessage(k, all));
+  }
+  for (const auto& k : required)
+    if (!Has(k.c_str())) throw InputError(source_, node_.Mark().line + 1, Path(k.c_str()), "missing required field");
+}
+
 YAML::Node YamlFields::Get(const char* key) {
   seen_.emplace_back(key);
   // An absent key gives an undefined node (false in a boolean context); a
   // default-constructed YAML::Node would be a defined null.
   if (!node_ || !node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
   const YAML::Node& map = node_;
-  YAML::Node n = map[key];
-  if (n && n.IsNull()) Fail(key, "value missing");
-  return n;
+  return map[key];
 }
-
-namespace {
-bool IsNonFiniteSpelling(const std::string& s) {
-  std::string l = s;
-  std::transform(l.begin(), l.end(), l.begin(), ::tolower);
-  return l == ".nan" || l == ".inf" || l == "-.inf" || l == "+.inf" || l == "nan" || l == "inf" ||
-         l == "-inf" || l == "infinity" || l == "-infinity";
-}
-}  // namespace
 
 void YamlFields::Field(const char* key, double* v) {
   if (!reading()) {
@@ -63,12 +171,13 @@ void YamlFields::Field(const char* key, double* v) {
   }
   YAML::Node n = Get(key);
   if (!n) return;
-  if (!n.IsScalar()) Fail(key, "expected a number");
-  double x;
-  if (!YAML::convert<double>::decode(n, x)) Fail(key, "not a number: '" + n.Scalar() + "'");
-  if (!std::isfinite(x) || IsNonFiniteSpelling(n.Scalar())) Fail(key, "must be finite, got '" + n.Scalar() + "'");
-  *v = x;
+  *v = YamlNumber(n, source_, LineOf(key), Path(key));
 }
+
+namespace {
+// A scalar for an integer or boolean field: plain (or tagged), not quoted.
+bool PlainScalar(const YAML::Node& n) { return n.IsScalar() && HasNumericTag(n); }
+}  // namespace
 
 void YamlFields::Field(const char* key, int* v) {
   if (!reading()) {
@@ -78,7 +187,7 @@ void YamlFields::Field(const char* key, int* v) {
   YAML::Node n = Get(key);
   if (!n) return;
   int x;
-  if (!n.IsScalar() || !YAML::convert<int>::decode(n, x)) Fail(key, "expected an integer, got '" + n.Scalar() + "'");
+  if (!PlainScalar(n) || !YAML::convert<int>::decode(n, x)) Fail(key, "expected an integer, got " + DescribeYaml(n));
   *v = x;
 }
 
@@ -90,8 +199,8 @@ void YamlFields::Field(const char* key, int64_t* v) {
   YAML::Node n = Get(key);
   if (!n) return;
   long long x;
-  if (!n.IsScalar() || !YAML::convert<long long>::decode(n, x))
-    Fail(key, "expected an integer, got '" + n.Scalar() + "'");
+  if (!PlainScalar(n) || !YAML::convert<long long>::decode(n, x))
+    Fail(key, "expected an integer, got " + DescribeYaml(n));
   *v = x;
 }
 
@@ -103,9 +212,9 @@ void YamlFields::Field(const char* key, uint64_t* v) {
   YAML::Node n = Get(key);
   if (!n) return;
   unsigned long long x;
-  if (!n.IsScalar() || (!n.Scalar().empty() && n.Scalar()[0] == '-') ||
+  if (!PlainScalar(n) || (!n.Scalar().empty() && n.Scalar()[0] == '-') ||
       !YAML::convert<unsigned long long>::decode(n, x))
-    Fail(key, "expected a non-negative integer, got '" + n.Scalar() + "'");
+    Fail(key, "expected a non-negative integer, got " + DescribeYaml(n));
   *v = x;
 }
 
@@ -117,7 +226,8 @@ void YamlFields::Field(const char* key, bool* v) {
   YAML::Node n = Get(key);
   if (!n) return;
   bool x;
-  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, x)) Fail(key, "expected true or false, got '" + n.Scalar() + "'");
+  if (!PlainScalar(n) || !YAML::convert<bool>::decode(n, x))
+    Fail(key, "expected true or false, got " + DescribeYaml(n));
   *v = x;
 }
 
@@ -128,7 +238,7 @@ void YamlFields::Field(const char* key, std::string* v) {
   }
   YAML::Node n = Get(key);
   if (!n) return;
-  if (!n.IsScalar()) Fail(key, "expected a string");
+  if (!n.IsScalar()) Fail(key, "expected text, got " + DescribeYaml(n));
   *v = n.Scalar();
 }
 
@@ -143,22 +253,13 @@ void YamlFields::Field(const char* key, std::vector<double>* v) {
   YAML::Node n = Get(key);
   if (!n) return;
   if (n.IsScalar()) {  // a single value stands for a one-element list
-    double x;
-    if (!YAML::convert<double>::decode(n, x) || !std::isfinite(x) || IsNonFiniteSpelling(n.Scalar()))
-      Fail(key, "expected a finite number or a list of them, got '" + n.Scalar() + "'");
-    *v = {x};
+    *v = {YamlNumber(n, source_, LineOf(key), Path(key))};
     return;
   }
-  if (!n.IsSequence()) Fail(key, "expected a list of numbers");
+  if (!n.IsSequence()) Fail(key, "expected a list of numbers, got " + DescribeYaml(n));
   std::vector<double> out;
-  for (size_t i = 0; i < n.size(); ++i) {
-    double x;
-    if (!n[i].IsScalar() || !YAML::convert<double>::decode(n[i], x) || !std::isfinite(x) ||
-        IsNonFiniteSpelling(n[i].Scalar()))
-      throw InputError(source_, n[i].Mark().line + 1, Path(key) + fmt::format("[{}]", i),
-                       "expected a finite number");
-    out.push_back(x);
-  }
+  for (size_t i = 0; i < n.size(); ++i)
+    out.push_back(YamlNumber(n[i], source_, n[i].Mark().line + 1, Path(key) + fmt::format("[{}]", i)));
   *v = std::move(out);
 }
 
@@ -174,16 +275,18 @@ void YamlFields::Field(const char* key, std::vector<int>* v) {
   if (!n) return;
   if (n.IsScalar()) {
     int x;
-    if (!YAML::convert<int>::decode(n, x)) Fail(key, "expected an integer or a list of them");
+    if (!PlainScalar(n) || !YAML::convert<int>::decode(n, x))
+      Fail(key, "expected an integer or a list of them, got " + DescribeYaml(n));
     *v = {x};
     return;
   }
-  if (!n.IsSequence()) Fail(key, "expected a list of integers");
+  if (!n.IsSequence()) Fail(key, "expected a list of integers, got " + DescribeYaml(n));
   std::vector<int> out;
   for (size_t i = 0; i < n.size(); ++i) {
     int x;
-    if (!n[i].IsScalar() || !YAML::convert<int>::decode(n[i], x))
-      throw InputError(source_, n[i].Mark().line + 1, Path(key) + fmt::format("[{}]", i), "expected an integer");
+    if (!PlainScalar(n[i]) || !YAML::convert<int>::decode(n[i], x))
+      throw InputError(source_, n[i].Mark().line + 1, Path(key) + fmt::format("[{}]", i),
+                       "expected an integer, got " + DescribeYaml(n[i]));
     out.push_back(x);
   }
   *v = std::move(out);
@@ -203,17 +306,22 @@ void YamlFields::Field(const char* key, std::vector<std::string>* v) {
     *v = {n.Scalar()};
     return;
   }
-  if (!n.IsSequence()) Fail(key, "expected a list of strings");
+  if (!n.IsSequence()) Fail(key, "expected a list of strings, got " + DescribeYaml(n));
   std::vector<std::string> out;
   for (size_t i = 0; i < n.size(); ++i) {
     if (!n[i].IsScalar())
-      throw InputError(source_, n[i].Mark().line + 1, Path(key) + fmt::format("[{}]", i), "expected a string");
+      throw InputError(source_, n[i].Mark().line + 1, Path(key) + fmt::format("[{}]", i),
+                       "expected text, got " + DescribeYaml(n[i]));
     out.push_back(n[i].Scalar());
   }
   *v = std::move(out);
 }
 
-YAML::Node YamlFields::Raw(const char* key) { return Get(key); }
+YAML::Node YamlFields::Raw(const char* key) {
+  YAML::Node n = Get(key);
+  if (n && n.IsNull()) Fail(key, "value missing");
+  return n;
+}
 
 void YamlFields::Put(const char* key, const YAML::Node& node) { (*out_)[key] = node; }
 
@@ -226,6 +334,7 @@ void YamlFields::Section(const char* key, const std::function<void(YamlFields&)>
     return;
   }
   YAML::Node n = Get(key);
+  if (n && !n.IsMap()) Fail(key, "expected a mapping of fields, got " + DescribeYaml(n));
   YamlFields r(n ? n : YAML::Node(YAML::NodeType::Undefined), source_, Path(key));
   visit(r);
   r.Finish();
@@ -233,21 +342,10 @@ void YamlFields::Section(const char* key, const std::function<void(YamlFields&)>
 
 void YamlFields::Finish() {
   if (!reading() || !node_ || !node_.IsMap()) return;
-  std::vector<std::pair<std::string, int>> keys;  // key, line: yaml-cpp keeps a repeated key's first value silently
   for (auto it = node_.begin(); it != node_.end(); ++it) {
-    const std::string k = it->first.as<std::string>();
-    const int line = it->first.Mark().line + 1;
-    for (const auto& [prev, prev_line] : keys)
-      if (prev == k)
-        throw InputError(source_, line, Path(k.c_str()),
-                         "repeated field (first on line " + std::to_string(prev_line) + ")");
-    keys.emplace_back(k, line);
-    if (std::find(seen_.begin(), seen_.end(), k) == seen_.end()) {
-      std::string known;
-      for (const auto& s : seen_) known += (known.empty() ? "" : ", ") + s;
-      throw InputError(source_, it->first.Mark().line + 1, Path(k.c_str()),
-                       "unknown field (known: " + known + ")");
-    }
+    const std::string k = NodeText(it->first);
+    if (std::find(seen_.begin(), seen_.end(), k) == seen_.end())
+      throw InputError(source_, it->first.Mark().line + 1, Path(k.c_str()), UnknownFieldMessage(k, seen_));
   }
 }
 
@@ -314,11 +412,14 @@ void CheckYamlText(const std::string& text, const std::string& source) {
 
 YAML::Node LoadYamlString(const std::string& text, const std::string& source) {
   CheckYamlText(text, source);
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(source, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
   }
+  CheckNoRepeatedKeys(root, source);
+  return root;
 }
 
 YAML::Node LoadYamlFile(const std::string& path) { return LoadYamlString(ReadFileOrThrow(path), path); }

@@ -1,9 +1,13 @@
 #pragma once
-// Strict reading of YAML mappings into option structs: every key must be
-// known, every value of the right type and finite, and every error names the
-// file, the line and the dotted field path. Writing goes through the same
-// field list, so a resolved config can be saved next to a run's results and
-// read back (Drake's one-visitor idea).
+// The project's one strict field reader: YAML mappings into option structs.
+// Every key must be known (an unknown one is named with the closest known
+// spelling, "did you mean"), none repeated, every value of the right type
+// (a quoted "0.02" is a string, not a number) and finite, and every error is
+// one InputError naming the file, the line and the dotted field path.
+// Writing goes through the same field list, so a resolved config can be saved
+// next to a run's results and read back (Drake's one-visitor idea). The path
+// reader (task/path_io) and the policy JSON reader (control/policy_io) use its
+// number rules and messages too.
 #include <yaml-cpp/yaml.h>
 
 #include <functional>
@@ -42,6 +46,14 @@ class YamlFields {
   // A nested mapping handled by `visit`.
   void Section(const char* key, const std::function<void(YamlFields&)>& visit);
 
+  // Reading: declares the mapping's keys before any value is read, so that
+  // an unknown key (a typo of a required one) is reported before the
+  // required one is missed: throws for an unknown key and then for the first
+  // absent `required` key ("missing required field", at the mapping's line).
+  void Keys(const std::vector<std::string>& required, const std::vector<std::string>& optional);
+  // Whether the mapping has `key` (reading; false when writing).
+  bool Has(const char* key) const;
+
   // Reading: throws InputError for keys not visited. Call after all Field()s.
   void Finish();
 
@@ -61,6 +73,21 @@ class YamlFields {
   std::vector<std::string> seen_;
 };
 
+// The reader's rules, for readers that walk their own nodes (lists of points,
+// JSON objects):
+// A number from a YAML scalar: plain or tagged !!float / !!int, finite, in
+// range; "expected a number, got the string \"0.5\"" for a quoted one.
+double YamlNumber(const YAML::Node& v, const std::string& source, int line, const std::string& field);
+// "the string \"x\"", "'x'", "a list", "a mapping", "no value".
+std::string DescribeYaml(const YAML::Node& n);
+// "unknown field (did you mean 'width_m'?); known fields: a, b" (the
+// suggestion only for a close spelling).
+std::string UnknownFieldMessage(const std::string& key, const std::vector<std::string>& known);
+// Throws InputError for the first key repeated in a mapping anywhere in `n`
+// ("repeated field (first on line 3)"): yaml-cpp keeps both and lookups see
+// the first. LoadYamlString runs it on every file.
+void CheckNoRepeatedKeys(const YAML::Node& n, const std::string& source, const std::string& path = "");
+
 // What no YAML file of the project may hold, checked on the parser's events
 // before any tree is built: aliases (*name; their expansion is exponential,
 // "billion laughs"), more than one document (the rest would be silently
@@ -69,7 +96,7 @@ class YamlFields {
 void CheckYamlText(const std::string& text, const std::string& source);
 
 // One line for a YAML parse error: "file:line: YAML syntax error: ...".
-// Both call CheckYamlText first.
+// Both call CheckYamlText first and CheckNoRepeatedKeys after.
 YAML::Node LoadYamlFile(const std::string& path);
 YAML::Node LoadYamlString(const std::string& text, const std::string& source);
 
