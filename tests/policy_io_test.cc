@@ -313,5 +313,49 @@ TEST_F(PolicyIoTest, LowLevelLoadsAloneAndTransfers) {
   }
 }
 
+
+TEST(PolicyIo, UnknownKeysAreRefusedAtEveryLevel) {
+  // Nested objects were not checked before; a typo there is refused too, with
+  // the closest known spelling.
+  Json j = Valid();
+  j["pmtg"]["walking_heigth"] = 0.3;
+  j["pmtg"].erase("walking_height");
+  EXPECT_EQ(LoadError(j.dump()), "policy.json: pmtg.walking_height: missing field");
+  j = Valid();
+  j["pmtg"]["frequency_hz"]["minn"] = 1;
+  EXPECT_EQ(LoadError(j.dump()),
+            "policy.json: pmtg.frequency_hz.minn: unknown field (did you mean 'min'?); known fields: default, max, min");
+  j = Valid();
+  j["low_level"]["normaliser"]["counts"] = 0;
+  EXPECT_EQ(LoadError(j.dump()),
+            "policy.json: low_level.normaliser.counts: unknown field (did you mean 'count'?); known fields: count, "
+            "mean, std");
+}
+
+TEST(PolicyIo, TransferNamesTheFirstPmtgLeafThatDiffers) {
+  PolicySpec latent;
+  latent.method = PolicyMethod::kLatent;
+  const HierarchicalPolicy p(latent, "mem");
+  const TransferableLowLevel low = ParseLowLevel(SerialisePolicy(p), "low.json");
+  PolicySpec spec = low.spec;
+  spec.pmtg.frequency_hz.default_value = 2;
+  try {
+    TransferLowLevel(low, spec);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "low.json: pmtg.frequency_hz.default: the new policy has 2, the transferred low level 2.5");
+  }
+  spec = low.spec;
+  spec.pmtg.leg_phase_offsets[1] = 0.25;
+  try {
+    TransferLowLevel(low, spec);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "low.json: pmtg.leg_phase_offsets: the new policy has [0, 0.25, 0.5, 0], the transferred low level "
+                 "[0, 0.5, 0.5, 0]");
+  }
+}
+
 }  // namespace
 }  // namespace hrlq

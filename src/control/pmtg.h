@@ -123,6 +123,31 @@ struct PmtgOptions {
   bool IsValid(std::string* error) const;
 };
 
+// The fields of a ParameterRange and of PmtgOptions, in the policy file's
+// order: the one list its reader, writer and comparison go through
+// (control/policy_io.cc). `Fields` has Field(key, double*),
+// Field(key, Eigen::Vector4d*) and Section(key, visit).
+template <class Fields>
+void VisitParameterRange(Fields& f, ParameterRange* r) {
+  f.Field("min", &r->min);
+  f.Field("default", &r->default_value);
+  f.Field("max", &r->max);
+}
+
+template <class Fields>
+void VisitPmtgOptions(Fields& f, PmtgOptions* o) {
+  f.Field("control_period_s", &o->control_period_s);
+  f.Field("leg_phase_offsets", &o->leg_phase_offsets);
+  f.Section("frequency_hz", [&](Fields& r) { VisitParameterRange(r, &o->frequency_hz); });
+  f.Section("intensity", [&](Fields& r) { VisitParameterRange(r, &o->intensity); });
+  f.Field("swing_stance_ratio", &o->swing_stance_ratio);
+  f.Field("walking_height", &o->walking_height);
+  f.Field("swing_amplitude", &o->swing_amplitude);
+  f.Field("lift_amplitude", &o->lift_amplitude);
+  f.Field("stance_amplitude", &o->stance_amplitude);
+  f.Field("residual_range", &o->residual_range);
+}
+
 // Per-rollout state of the four TGs.
 struct PmtgState {
   Eigen::Vector4d phase_rad = Eigen::Vector4d::Zero();  // per leg, [0, 2 pi)

@@ -13,6 +13,7 @@
 #include "core/atomic_file.h"
 #include "core/checks.h"
 #include "core/error.h"
+#include "io/yaml_fields.h"
 
 namespace hrlq {
 namespace {
@@ -37,7 +38,7 @@ class Reader {
   const Json& Field(const Json& object, const std::string& path, const char* key) const {
     const std::string full = Join(path, key);
     if (!object.is_object()) Fail(path, fmt::format("expected an object, found {}", object.type_name()));
-    Allow(object, key);
+    known_.insert({&object, key});
     const auto it = object.find(key);
     if (it == object.end()) Fail(full, "missing field");
     return *it;
@@ -55,10 +56,10 @@ class Reader {
     for (auto it = object.begin(); it != object.end(); ++it) {
       const bool read = known_.count({&object, it.key()}) > 0;
       if (!read && !allowed_.count({&object, it.key()})) {
-        std::string known;
+        std::vector<std::string> known;
         for (const auto& [o, k] : known_)
-          if (o == &object) known += (known.empty() ? "" : ", ") + k;
-        Fail(Join(path, it.key()), "unknown field (known: " + known + ")");
+          if (o == &object) known.push_back(k);
+        Fail(Join(path, it.key()), UnknownFieldMessage(it.key(), known));
       }
       if (read && it->is_object()) CheckNoUnknownKeys(*it, Join(path, it.key()));
     }
@@ -191,29 +192,74 @@ Json ParseJson(const std::string& text, const std::string& source) {
   }
 }
 
-ParameterRange ReadRange(const Reader& r, const Json& parent, const std::string& path,
-                         const char* key) {
-  const Json& o = r.Object(parent, path, key);
-  const std::string p = Join(path, key);
-  return {r.Number(o, p, "min"), r.Number(o, p, "default"), r.Number(o, p, "max")};
+// The visitors of VisitPmtgOptions over a policy file's JSON: reading
+// (strict, through Reader), writing, and listing each leaf as text (to name
+// the first setting two policies differ in).
+class JsonReadFields {
+ public:
+  JsonReadFields(const Reader& r, const Json& object, std::string path) : r_(r), object_(object), path_(std::move(path)) {}
+  void Field(const char* key, double* v) { *v = r_.Number(object_, path_, key); }
+  void Field(const char* key, Eigen::Vector4d* v) {
+    *v = r_.Numbers(r_.Field(object_, path_, key), Join(path_, key), 4);
+  }
+  void Section(const char* key, const std::function<void(JsonReadFields&)>& visit) {
+    JsonReadFields sub(r_, r_.Object(object_, path_, key), Join(path_, key));
+    visit(sub);
+  }
+
+ private:
+  const Reader& r_;
+  const Json& object_;
+  std::string path_;
+};
+
+Json Array(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  Json a = Json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
 }
 
+class JsonWriteFields {
+ public:
+  explicit JsonWriteFields(Json* out) : out_(out) {}
+  void Field(const char* key, double* v) { (*out_)[key] = *v; }
+  void Field(const char* key, Eigen::Vector4d* v) { (*out_)[key] = Array(*v); }
+  void Section(const char* key, const std::function<void(JsonWriteFields&)>& visit) {
+    Json sub = Json::object();
+    JsonWriteFields w(&sub);
+    visit(w);
+    (*out_)[key] = sub;
+  }
+
+ private:
+  Json* out_;
+};
+
+// Each leaf as (dotted name, shortest round-trip text): equal texts mean
+// equal doubles.
+class TextFields {
+ public:
+  explicit TextFields(std::string prefix = "") : prefix_(std::move(prefix)) {}
+  void Field(const char* key, double* v) { leaves_.emplace_back(Join(prefix_, key), fmt::format("{}", *v)); }
+  void Field(const char* key, Eigen::Vector4d* v) {
+    leaves_.emplace_back(Join(prefix_, key), fmt::format("[{}, {}, {}, {}]", (*v)[0], (*v)[1], (*v)[2], (*v)[3]));
+  }
+  void Section(const char* key, const std::function<void(TextFields&)>& visit) {
+    TextFields sub(Join(prefix_, key));
+    visit(sub);
+    leaves_.insert(leaves_.end(), sub.leaves_.begin(), sub.leaves_.end());
+  }
+  const std::vector<std::pair<std::string, std::string>>& leaves() const { return leaves_; }
+
+ private:
+  std::string prefix_;
+  std::vector<std::pair<std::string, std::string>> leaves_;
+};
+
 PmtgOptions ReadPmtg(const Reader& r, const Json& root) {
-  const Json& j = r.Object(root, "", "pmtg");
-  const std::string p = "pmtg";
   PmtgOptions o;
-  o.control_period_s = r.Number(j, p, "control_period_s");
-  const Eigen::VectorXd offsets =
-      r.Numbers(r.Field(j, p, "leg_phase_offsets"), "pmtg.leg_phase_offsets", kNumLegs);
-  o.leg_phase_offsets = offsets;
-  o.frequency_hz = ReadRange(r, j, p, "frequency_hz");
-  o.intensity = ReadRange(r, j, p, "intensity");
-  o.swing_stance_ratio = r.Number(j, p, "swing_stance_ratio");
-  o.walking_height = r.Number(j, p, "walking_height");
-  o.swing_amplitude = r.Number(j, p, "swing_amplitude");
-  o.lift_amplitude = r.Number(j, p, "lift_amplitude");
-  o.stance_amplitude = r.Number(j, p, "stance_amplitude");
-  o.residual_range = r.Number(j, p, "residual_range");
+  JsonReadFields f(r, r.Object(root, "", "pmtg"), "pmtg");
+  VisitPmtgOptions(f, &o);
   std::string error;
   if (!o.IsValid(&error)) {
     const auto colon = error.find(": ");
@@ -331,32 +377,11 @@ void CheckFinite(const Eigen::Ref<const Eigen::VectorXd>& v, const std::string& 
           fmt::format("cannot save policy: {}[{}] is {} (not finite)", field, i, v[i]));
 }
 
-Json Array(const Eigen::Ref<const Eigen::VectorXd>& v) {
-  Json a = Json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
-  return a;
-}
-
-Json RangeJson(const ParameterRange& r) {
-  Json j = Json::object();
-  j["min"] = r.min;
-  j["default"] = r.default_value;
-  j["max"] = r.max;
-  return j;
-}
-
 Json PmtgJson(const PmtgOptions& o) {
   Json j = Json::object();
-  j["control_period_s"] = o.control_period_s;
-  j["leg_phase_offsets"] = Array(o.leg_phase_offsets);
-  j["frequency_hz"] = RangeJson(o.frequency_hz);
-  j["intensity"] = RangeJson(o.intensity);
-  j["swing_stance_ratio"] = o.swing_stance_ratio;
-  j["walking_height"] = o.walking_height;
-  j["swing_amplitude"] = o.swing_amplitude;
-  j["lift_amplitude"] = o.lift_amplitude;
-  j["stance_amplitude"] = o.stance_amplitude;
-  j["residual_range"] = o.residual_range;
+  JsonWriteFields f(&j);
+  PmtgOptions copy = o;
+  VisitPmtgOptions(f, &copy);
   return j;
 }
 
@@ -480,29 +505,15 @@ namespace {
 // The first PMTG setting that differs: its name and both values, or false.
 bool PmtgDiffers(const PmtgOptions& a, const PmtgOptions& b, std::string* field, std::string* va,
                  std::string* vb) {
-  auto range = [](const ParameterRange& r) {
-    return fmt::format("[{}, {}, {}]", r.min, r.default_value, r.max);
-  };
-  auto vec = [](const Eigen::Vector4d& v) {
-    return fmt::format("[{}, {}, {}, {}]", v[0], v[1], v[2], v[3]);
-  };
-  const std::tuple<const char*, std::string, std::string> fields[] = {
-      {"control_period_s", fmt::format("{}", a.control_period_s), fmt::format("{}", b.control_period_s)},
-      {"leg_phase_offsets", vec(a.leg_phase_offsets), vec(b.leg_phase_offsets)},
-      {"frequency_hz", range(a.frequency_hz), range(b.frequency_hz)},
-      {"intensity", range(a.intensity), range(b.intensity)},
-      {"swing_stance_ratio", fmt::format("{}", a.swing_stance_ratio), fmt::format("{}", b.swing_stance_ratio)},
-      {"walking_height", fmt::format("{}", a.walking_height), fmt::format("{}", b.walking_height)},
-      {"swing_amplitude", fmt::format("{}", a.swing_amplitude), fmt::format("{}", b.swing_amplitude)},
-      {"lift_amplitude", fmt::format("{}", a.lift_amplitude), fmt::format("{}", b.lift_amplitude)},
-      {"stance_amplitude", fmt::format("{}", a.stance_amplitude), fmt::format("{}", b.stance_amplitude)},
-      {"residual_range", fmt::format("{}", a.residual_range), fmt::format("{}", b.residual_range)}};
-  // fmt's shortest round-trip formatting: equal strings mean equal doubles.
-  for (const auto& [name, x, y] : fields)
-    if (x != y) {
-      *field = name;
-      *va = x;
-      *vb = y;
+  TextFields ta, tb;
+  PmtgOptions ca = a, cb = b;
+  VisitPmtgOptions(ta, &ca);
+  VisitPmtgOptions(tb, &cb);
+  for (size_t i = 0; i < ta.leaves().size(); ++i)
+    if (ta.leaves()[i].second != tb.leaves()[i].second) {
+      *field = ta.leaves()[i].first;
+      *va = ta.leaves()[i].second;
+      *vb = tb.leaves()[i].second;
       return true;
     }
   return false;
