@@ -17,8 +17,10 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/csv.h"
 #include "control/pmtg.h"
 #include "sim/minitaur_sim.h"
 #include "sim/open_loop_gait.h"
@@ -238,7 +240,12 @@ int main(int argc, char** argv) {
   std::string table =
       "| setting | RTF | height err % | drift mm | stand gap mm | gait pos err % | gait heading err % | gait gap mean/max mm | fell | pass |\n"
       "|---|---|---|---|---|---|---|---|---|---|\n";
-  std::string out = "setting,rtf,height_err_pct,drift_mm,stand_gap_mm,pos_err_pct,heading_err_pct,gap_mean_mm,gap_max_mm,fell,pass\n";
+  std::ostringstream out;
+  // Setting names hold commas ("2 ms, 60 it"): every one is quoted.
+  CsvWriter w(out,
+              {"setting", "rtf", "height_err_pct", "drift_mm", "stand_gap_mm", "pos_err_pct", "heading_err_pct",
+               "gap_mean_mm", "gap_max_mm", "fell", "pass"},
+              CsvWriter::Text::kQuoted);
   auto row = [&](const std::string& name, const Scores& s, bool is_ref) {
     const double rtf = s.sim_seconds / s.seconds;
     const double h_err = 100 * std::abs(s.stand_height - ref.stand_height) / ref.stand_height;
@@ -264,8 +271,8 @@ int main(int argc, char** argv) {
     table += fmt::format("| {} | {:.1f} | {:.2f} | {:.1f} | {:.2f} | {:.1f} | {:.1f} | {:.2f} / {:.2f} | {} | {} |\n", name, rtf,
                          h_err, 1e3 * s.stand_drift, 1e3 * s.stand_gap, pos, head, 1e3 * gmean, 1e3 * gmax, fell ? "yes" : "no",
                          is_ref ? "reference" : (pass ? "yes" : "no"));
-    out += fmt::format("\"{}\",{},{},{},{},{},{},{},{},{},{}\n", name, rtf, h_err, 1e3 * s.stand_drift,
-                       1e3 * s.stand_gap, pos, head, 1e3 * gmean, 1e3 * gmax, fell ? 1 : 0, pass ? 1 : 0);
+    w.Row({name, rtf, h_err, 1e3 * s.stand_drift, 1e3 * s.stand_gap, pos, head, 1e3 * gmean, 1e3 * gmax, fell ? 1 : 0,
+           pass ? 1 : 0});
     fmt::print("  {:<42} RTF {:6.1f}  pos err {:5.1f}%  heading err {:5.1f}%  height err {:.2f}%  drift {:.1f} mm  gap {:.2f} mm  {}\n",
                name, rtf, pos, head, h_err, 1e3 * s.stand_drift, 1e3 * gmax, is_ref ? "" : (pass ? "PASS" : "fail"));
     std::fflush(stdout);
@@ -274,7 +281,7 @@ int main(int argc, char** argv) {
   (void)ref_rtf;
   for (const auto& c : cands) row(c.name, RunAll(c.options, duration, starts, c.start_offset), false);
   fmt::print("\n{}", table);
-  WriteFileAtomic(csv, out);
+  WriteFileAtomic(csv, out.str());
   fmt::print("\nwrote {}\n", csv);
   return 0;
 }

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <sstream>
 
+#include "core/checks.h"
 #include "core/error.h"
 
 namespace hrlq {
@@ -30,6 +33,62 @@ TEST(Csv, TextInANumericColumnStaysAnError) {
     EXPECT_EQ(e.line(), 2);
     EXPECT_EQ(e.field(), "env_steps");
   }
+}
+
+
+TEST(CsvWriter, WritesNumbersIntegersAndTextInOneRow) {
+  std::ostringstream out;
+  CsvWriter w(out, {"method", "env_steps", "mean", "n"});
+  w.Row({"latent", 1200.0, 0.1 + 0.2, 5});
+  w.Row({"flat", 2400.0, std::nan(""), -3});
+  EXPECT_EQ(out.str(), "method,env_steps,mean,n\nlatent,1200,0.30000000000000004,5\nflat,2400,NaN,-3\n");
+  // What it writes reads back: text as text, numbers bit for bit, NaN where allowed.
+  const CsvTable t = ParseNumericCsv(out.str(), "w.csv", {}, {"mean"}, {"method"});
+  EXPECT_EQ(t.Text(0, "method"), "latent");
+  EXPECT_EQ(t.rows[0][t.Column("mean")], 0.1 + 0.2);
+  EXPECT_TRUE(std::isnan(t.rows[1][t.Column("mean")]));
+}
+
+TEST(CsvWriter, NumericRowsSpellNaNAsEveryWriterDoes) {
+  std::ostringstream out;
+  CsvWriter w(out, {"a", "b", "c"});
+  const std::vector<double> row = {1.5, std::nan(""), -std::numeric_limits<double>::infinity()};
+  w.Row(row);
+  EXPECT_EQ(out.str(), "a,b,c\n1.5,NaN,-inf\n");
+  EXPECT_EQ(FormatDouble(std::nan("")), "NaN");
+  EXPECT_EQ(FormatDouble(0.015), "0.015");
+  // Files written before with "nan" still read.
+  EXPECT_TRUE(std::isnan(ParseNumericCsv("a\nnan\n", "old.csv", {}, {"a"}).rows[0][0]));
+}
+
+TEST(CsvWriter, QuotesTextOnlyWhereAskedOrNeeded) {
+  std::ostringstream plain, quoted;
+  CsvWriter p(plain, {"name", "x"});
+  p.Row({"path 1", 1});
+  p.Row({"2 ms, 60 it", 2});
+  p.Row({"say \"hi\"", 3});
+  EXPECT_EQ(plain.str(), "name,x\npath 1,1\n\"2 ms, 60 it\",2\n\"say \"\"hi\"\"\",3\n");
+  CsvWriter q(quoted, {"name", "x"}, CsvWriter::Text::kQuoted);
+  q.Row({"reference", 0.5});
+  EXPECT_EQ(quoted.str(), "name,x\n\"reference\",0.5\n");
+}
+
+TEST(CsvWriter, AppendsWithoutASecondHeader) {
+  std::ostringstream out;
+  out << "a,b\n1,2\n";
+  CsvWriter w(out, {"a", "b"}, CsvWriter::Text::kPlain, /*header_written=*/true);
+  w.Row(std::vector<double>{3, 4});
+  EXPECT_EQ(out.str(), "a,b\n1,2\n3,4\n");
+}
+
+TEST(FormatDuration, RoundsToTheSecondAndNamesTheUnits) {
+  EXPECT_EQ(FormatDuration(0), "0s");
+  EXPECT_EQ(FormatDuration(59.4), "59s");
+  EXPECT_EQ(FormatDuration(59.6), "1m00s");
+  EXPECT_EQ(FormatDuration(450), "7m30s");
+  EXPECT_EQ(FormatDuration(7500), "2h05m");
+  EXPECT_EQ(FormatDuration(-1), "?");
+  EXPECT_EQ(FormatDuration(std::nan("")), "?");
 }
 
 }  // namespace

@@ -12,6 +12,14 @@ bool FiniteInRange(double x, double lo, double hi) { return std::isfinite(x) && 
 
 std::string CompactNumber(double x) { return fmt::format("{:.6g}", x); }
 
+std::string FormatDuration(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  const long long t = std::llround(s);
+  if (t < 60) return fmt::format("{}s", t);
+  if (t < 3600) return fmt::format("{}m{:02}s", t / 60, t % 60);
+  return fmt::format("{}h{:02}m", t / 3600, (t % 3600) / 60);
+}
+
 bool IsFolderName(std::string_view s, std::string* why) {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;

@@ -1,8 +1,8 @@
 #pragma once
 // The checks every reader and flag shares, so that a flag, a YAML field and
 // a JSON field reject the same things with the same words: finite ranges
-// (NaN and infinities fail every range), folder names, compact numbers in
-// messages.
+// (NaN and infinities fail every range), folder names, compact numbers and
+// durations in messages.
 #include <string>
 #include <string_view>
 
@@ -13,6 +13,10 @@ bool FiniteInRange(double x, double lo, double hi);
 
 // Shortest text for a number in a message: "0.1", "1.8e+308", "nan".
 std::string CompactNumber(double x);
+
+// A duration for progress lines, rounded to the second: "12s", "7m30s",
+// "2h05m"; "?" for a negative or unknown one.
+std::string FormatDuration(double seconds);
 
 // A name that becomes one folder (run, experiment, stage): letters, digits,
 // '_', '-', '.', at most 100 characters, not "." or "..". On failure, *why

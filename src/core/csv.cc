@@ -13,10 +13,13 @@
 
 namespace hrlq {
 
-std::string FormatDouble(double v) { return fmt::format("{}", v); }
+std::string FormatDouble(double v) { return std::isnan(v) ? "NaN" : fmt::format("{}", v); }
 
-CsvWriter::CsvWriter(std::ostream& out, std::vector<std::string> header)
-    : out_(out), header_(std::move(header)) {
+CsvCell::CsvCell(double v) : text_(FormatDouble(v)) {}
+
+CsvWriter::CsvWriter(std::ostream& out, std::vector<std::string> header, Text text, bool header_written)
+    : out_(out), header_(std::move(header)), text_(text) {
+  if (header_written) return;
   for (size_t i = 0; i < header_.size(); ++i) out_ << (i ? "," : "") << header_[i];
   out_ << '\n';
 }
@@ -27,7 +30,33 @@ void CsvWriter::Row(std::span<const double> values) {
   line.reserve(values.size() * 12);
   for (size_t i = 0; i < values.size(); ++i) {
     if (i) line.push_back(',');
-    fmt::format_to(std::back_inserter(line), "{}", values[i]);
+    if (std::isnan(values[i]))
+      line += "NaN";
+    else
+      fmt::format_to(std::back_inserter(line), "{}", values[i]);
+  }
+  line.push_back('\n');
+  out_ << line;
+}
+
+void CsvWriter::Row(const std::vector<CsvCell>& cells) {
+  HRLQ_CHECK(cells.size() == header_.size(), "CSV row width differs from header");
+  std::string line;
+  for (size_t i = 0; i < cells.size(); ++i) {
+    if (i) line.push_back(',');
+    const std::string& t = cells[i].text();
+    const bool quote = cells[i].is_text() &&
+                       (text_ == Text::kQuoted || t.find_first_of(",\"\n\r") != std::string::npos);
+    if (quote) {
+      line.push_back('"');
+      for (char c : t) {
+        if (c == '"') line.push_back('"');
+        line.push_back(c);
+      }
+      line.push_back('"');
+    } else {
+      line += t;
+    }
   }
   line.push_back('\n');
   out_ << line;

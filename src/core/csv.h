@@ -3,27 +3,55 @@
 //
 // Numbers are written in the shortest form that reads back to the same double
 // (fmt's "{}"), so a CSV round trip is bit-exact and two runs can be compared
-// with cmp.
+// with cmp. A missing value is "NaN" (the one spelling every writer uses;
+// the reader takes any case, so files written with "nan" still read);
+// infinities are "inf" and "-inf".
 #include <filesystem>
 #include <functional>
 #include <ostream>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace hrlq {
 
+// One cell of a row: a number (FormatDouble), an integer, or text (a name,
+// a method, a stage).
+class CsvCell {
+ public:
+  CsvCell(double v);  // NOLINT(google-explicit-constructor): a row is a list of cells
+  template <class I, std::enable_if_t<std::is_integral_v<I> && !std::is_same_v<I, bool>, int> = 0>
+  CsvCell(I v) : text_(std::to_string(v)) {}  // NOLINT(google-explicit-constructor)
+  CsvCell(std::string text) : text_(std::move(text)), is_text_(true) {}  // NOLINT(google-explicit-constructor)
+  CsvCell(const char* text) : CsvCell(std::string(text)) {}               // NOLINT(google-explicit-constructor)
+  const std::string& text() const { return text_; }
+  bool is_text() const { return is_text_; }
+
+ private:
+  std::string text_;
+  bool is_text_ = false;
+};
+
 class CsvWriter {
  public:
-  CsvWriter(std::ostream& out, std::vector<std::string> header);
+  // How text cells are written: as they are (kPlain), or always between
+  // double quotes (kQuoted, for a table of names that often hold commas). A
+  // text with a comma, a quote or a line break is quoted either way, with ""
+  // for a quote (RFC 4180; ReadNumericCsv does not split such cells).
+  enum class Text { kPlain, kQuoted };
+  // Writes the header row unless `header_written` (appending to a file that
+  // has it).
+  CsvWriter(std::ostream& out, std::vector<std::string> header, Text text = Text::kPlain,
+            bool header_written = false);
   void Row(std::span<const double> values);
-  // A row with a leading non-numeric field (e.g. a method name) is written by
-  // the caller directly; this class is for purely numeric tables.
+  void Row(const std::vector<CsvCell>& cells);
   size_t columns() const { return header_.size(); }
 
  private:
   std::ostream& out_;
   std::vector<std::string> header_;
+  Text text_;
 };
 
 // A numeric CSV table read from a file. Every cell must parse as a finite
@@ -64,6 +92,8 @@ CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
                          const std::vector<std::string>& text_columns = {},
                          const std::function<bool(const std::string&)>& wanted = nullptr);
 
+// A number as every CSV writer spells it: shortest exact form, "NaN", "inf",
+// "-inf".
 std::string FormatDouble(double v);
 
 // `s` without leading and trailing spaces, tabs and carriage returns (how a

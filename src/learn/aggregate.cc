@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <sstream>
 
 #include "core/atomic_file.h"
 #include "core/csv.h"
@@ -28,12 +29,6 @@ std::string FileSafe(std::string s) {
   return s;
 }
 }  // namespace
-
-std::string CsvNumber(double x) {
-  if (std::isnan(x)) return "NaN";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  return FormatDouble(x);
-}
 
 StageSummary SummariseStage(const StageRuns& r) {
   StageSummary s;
@@ -114,45 +109,37 @@ std::vector<StepsRatio> LatentStepsRatios(const std::vector<StageSummary>& summa
 }
 
 std::string CurvesCsv(const std::vector<StageRuns>& runs) {
-  std::string s =
-      "method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds\n";
+  std::ostringstream out;
+  CsvWriter w(out, {"method", "stage", "env_steps", "mean_eval_return", "se_eval_return", "mean_eval_progress",
+                    "n_seeds"});
   for (const auto& r : runs)
     for (const CurvePoint& p : AggregateCurves(r.curves))
-      s += fmt::format("{},{},{},{},{},{},{}\n", r.method, r.stage, CsvNumber(p.env_steps),
-                       CsvNumber(p.mean_eval_return), CsvNumber(p.se_eval_return),
-                       CsvNumber(p.mean_eval_progress), p.n_seeds);
-  return s;
+      w.Row({r.method, r.stage, p.env_steps, p.mean_eval_return, p.se_eval_return, p.mean_eval_progress, p.n_seeds});
+  return out.str();
 }
 
 std::string SummaryCsv(const std::vector<StageSummary>& summaries) {
-  std::string s =
-      "path,method,stage,setting,n_seeds,n_reached_goal,n_never_reached_goal,steps_to_goal_median,"
-      "steps_to_goal_q1,"
-      "steps_to_goal_q3,steps_to_goal_min,steps_to_goal_max,final_eval_return_mean,final_eval_"
-      "return_se,"
-      "final_eval_progress_mean\n";
+  std::ostringstream out;
+  CsvWriter w(out, {"path", "method", "stage", "setting", "n_seeds", "n_reached_goal", "n_never_reached_goal",
+                    "steps_to_goal_median", "steps_to_goal_q1", "steps_to_goal_q3", "steps_to_goal_min",
+                    "steps_to_goal_max", "final_eval_return_mean", "final_eval_return_se",
+                    "final_eval_progress_mean"});
   for (const auto& x : summaries)
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", x.group, x.method, x.stage,
-                     x.setting, x.n_seeds, x.has_goal ? std::to_string(x.n_reached) : "NaN",
-                     x.has_goal ? std::to_string(x.n_seeds - x.n_reached) : "NaN",
-                     CsvNumber(x.steps_median), CsvNumber(x.steps_q1), CsvNumber(x.steps_q3),
-                     CsvNumber(x.steps_min), CsvNumber(x.steps_max),
-                     CsvNumber(x.final_eval_return_mean), CsvNumber(x.final_eval_return_se),
-                     CsvNumber(x.final_eval_progress_mean));
-  return s;
+    w.Row({x.group, x.method, x.stage, x.setting, x.n_seeds, x.has_goal ? CsvCell(x.n_reached) : CsvCell(kNaN),
+           x.has_goal ? CsvCell(x.n_seeds - x.n_reached) : CsvCell(kNaN), x.steps_median, x.steps_q1, x.steps_q3,
+           x.steps_min, x.steps_max, x.final_eval_return_mean, x.final_eval_return_se, x.final_eval_progress_mean});
+  return out.str();
 }
 
 std::string RatiosCsv(const std::vector<StepsRatio>& ratios) {
-  std::string s =
-      "path,latent_stage,other_stage,other_method,steps_ratio_of_medians,steps_ratio_min,steps_"
-      "ratio_max,"
-      "latent_reached,latent_seeds,other_reached,other_seeds\n";
+  std::ostringstream out;
+  CsvWriter w(out, {"path", "latent_stage", "other_stage", "other_method", "steps_ratio_of_medians",
+                    "steps_ratio_min", "steps_ratio_max", "latent_reached", "latent_seeds", "other_reached",
+                    "other_seeds"});
   for (const auto& r : ratios)
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", r.group, r.latent_stage, r.other_stage,
-                     r.other_method, CsvNumber(r.ratio_of_medians), CsvNumber(r.ratio_min),
-                     CsvNumber(r.ratio_max), r.latent_reached, r.latent_seeds, r.other_reached,
-                     r.other_seeds);
-  return s;
+    w.Row({r.group, r.latent_stage, r.other_stage, r.other_method, r.ratio_of_medians, r.ratio_min, r.ratio_max,
+           r.latent_reached, r.latent_seeds, r.other_reached, r.other_seeds});
+  return out.str();
 }
 
 std::string SummaryMarkdown(const std::string& experiment,

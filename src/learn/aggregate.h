@@ -83,7 +83,4 @@ std::vector<std::filesystem::path> WriteAggregates(const std::filesystem::path& 
                                                    const std::vector<StageRuns>& runs,
                                                    const std::vector<std::string>& missing);
 
-// A number for our CSV files: shortest exact form, "NaN", "inf", "-inf".
-std::string CsvNumber(double x);
-
 }  // namespace hrlq
