@@ -94,14 +94,14 @@ target_sources(hrlq_sim PRIVATE ${CMAKE_BINARY_DIR}/generated/embedded_urdf.cc)
 # The file readers shared by the layers above (strict YAML fields, the
 # simulation config).
 hrlq_layer(io DEPENDS core sim
-  SOURCES sim_config.cc sim_config.h yaml_fields.cc yaml_fields.h
+  SOURCES sim_config.cc sim_config.h yaml_fields.cc yaml_fields.h yaml_tree.cc yaml_tree.h
   PUBLIC_LIBS yaml-cpp)
 
 hrlq_layer(task DEPENDS core io
   SOURCES path.cc path.h path_io.cc path_io.h path_task.cc path_task.h)
 
 hrlq_layer(control DEPENDS core sim io task
-  SOURCES expert_reward.cc expert_reward.h hierarchical_policy.cc hierarchical_policy.h
+  SOURCES evaluation.cc evaluation.h expert_reward.cc expert_reward.h hierarchical_policy.cc hierarchical_policy.h
           linear_policy.cc linear_policy.h pmtg.cc pmtg.h policy_io.cc policy_io.h
           rollout.cc rollout.h
   PUBLIC_LIBS nlohmann_json::nlohmann_json)
@@ -109,9 +109,10 @@ hrlq_layer(control DEPENDS core sim io task
 hrlq_layer(learn DEPENDS core sim io task control
   SOURCES aggregate.cc aggregate.h ars.cc ars.h ars_checkpoint.cc ars_checkpoint.h
           batch.cc batch.h executor.cc executor.h experiment.cc experiment.h
+          experiment_check.cc experiment_check.h
           learning_curve.cc learning_curve.h locomotion_problem.cc locomotion_problem.h
-          problem.h selection.cc selection.h trainer.cc trainer.h
-          training_run.cc training_run.h
+          problem.h run_folder.cc run_folder.h selection.cc selection.h stage_graph.cc stage_graph.h
+          trainer.cc trainer.h training_config.cc training_config.h training_run.cc training_run.h
   OPTIONAL_SOURCES executor_mpi.cc
   PUBLIC_LIBS OpenMP::OpenMP_CXX)
 

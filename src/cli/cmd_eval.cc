@@ -1,15 +1,12 @@
 // hrl eval: run a policy on a path and report each episode.
 #include <fmt/format.h>
 
-#include <cmath>
-
 #include "cli/commands.h"
 #include "cli/flag_checks.h"
+#include "control/evaluation.h"
 #include "control/policy_io.h"
-#include "control/rollout.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/random.h"
 #include "io/sim_config.h"
 #include "sim/motor_commands.h"
 #include "task/path_io.h"
@@ -46,39 +43,32 @@ void RegisterEval(CLI::App& app) {
     const HierarchicalPolicy policy = LoadPolicy(a->policy);
     const auto path = LoadPathFile(a->path);
     const SimOptions options = a->sim_config.empty() ? SimOptions::Preset(a->preset) : LoadSimOptions(a->sim_config);
-    MinitaurSim sim(RobotModel::Create(options.model), options);
-    RolloutOptions ro;
-    if (a->time_limit > 0) ro.task.time_limit_s = a->time_limit;
-    const ObsNormalisation norm = policy.normalisation();
-    double sum_return = 0, sum_along = 0;
-    int goals = 0;
+    EvaluationOptions eo;
+    eo.episodes = a->episodes;
+    eo.seed = a->seed;
+    if (a->time_limit > 0) eo.time_limit_s = a->time_limit;
+    bool extra_output = false;
+    for (const auto& [w, file] : *writers) extra_output |= !file.empty();
+    eo.record_first = !a->trajectory.empty() || extra_output;
     fmt::print("{} policy {} on path {} ({:.2f} m)\n", MethodName(policy.method()), a->policy, path->name(),
                path->Length());
     fmt::print("{:>7} {:>10} {:>12} {:>9} {:>6} {:>10} {:>11}\n", "episode", "return_m", "along_path_m",
                "progress", "goal", "decisions", "end");
-    for (int e = 0; e < a->episodes; ++e) {
-      ro.noise_seed = DeriveSeed(a->seed, {static_cast<uint64_t>(e)});
-      bool extra_output = false;
-      for (const auto& [w, file] : *writers) extra_output |= !file.empty();
-      ro.record_trajectory = (e == 0 && (!a->trajectory.empty() || extra_output));
-      const RolloutResult r = RunPathEpisode(policy, norm, path, sim, ro);
-      sum_return += r.episode_return;
-      sum_along += r.along_path_m;
-      goals += r.reached_goal;
+    const EvaluationSummary s = EvaluateOnPath(policy, path, options, eo, [&](int e, const RolloutResult& r) {
       fmt::print("{:>7} {:>10.4f} {:>12.3f} {:>9.3f} {:>6} {:>10} {:>11}\n", e, r.episode_return, r.along_path_m,
                  r.progress, r.reached_goal ? "yes" : "no", r.decisions.size(), ToString(r.termination));
-      if (ro.record_trajectory && !a->trajectory.empty()) {
+      if (e != 0) return;
+      if (!a->trajectory.empty()) {
         AtomicOutputFile out(a->trajectory);
         WriteTrajectoryCsv(r.trajectory, policy.spec().CommandDim(), out.stream());
         out.Commit();
       }
-      if (e == 0)
-        for (const auto& [w, file] : *writers)
-          if (!file.empty()) w.write(EpisodeOutput{r, policy, options}, file);
-    }
-    if (a->episodes > 1)
-      fmt::print("mean return {:.4f} m, mean along path {:.3f} m, goal reached in {}/{} episodes\n",
-                 sum_return / a->episodes, sum_along / a->episodes, goals, a->episodes);
+      for (const auto& [w, file] : *writers)
+        if (!file.empty()) w.write(EpisodeOutput{r, policy, options}, file);
+    });
+    if (s.episodes > 1)
+      fmt::print("mean return {:.4f} m, mean along path {:.3f} m, goal reached in {}/{} episodes\n", s.mean_return,
+                 s.mean_along_path_m, s.goals, s.episodes);
     if (!a->trajectory.empty()) fmt::print("wrote {}\n", a->trajectory);
     for (const auto& [w, file] : *writers)
       if (!file.empty()) fmt::print("wrote {}\n", file);

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "core/atomic_file.h"
+#include "core/checks.h"
 #include "core/error.h"
 #include "learn/aggregate.h"
 #include "learn/learning_curve.h"
@@ -36,14 +37,6 @@ bool BatchOptions::IsValid(std::string* error) const {
     return false;
   }
   return true;
-}
-
-std::string FormatDuration(double s) {
-  if (!std::isfinite(s) || s < 0) return "?";
-  const long long t = std::llround(s);
-  if (t < 60) return fmt::format("{}s", t);
-  if (t < 3600) return fmt::format("{}m{:02}s", t / 60, t % 60);
-  return fmt::format("{}h{:02}m", t / 3600, (t % 3600) / 60);
 }
 
 namespace {
@@ -123,12 +116,8 @@ class Batch {
   }
 
   const ExperimentStage& Stage(int i) const { return e_.stages[i]; }
-  int InitDep(int i) const {
-    return Stage(i).init_from.empty() ? -1 : e_.Find(Stage(i).init_from)->index;
-  }
-  int InheritDep(int i) const {
-    return Stage(i).inherit_from.empty() ? -1 : e_.Find(Stage(i).inherit_from)->index;
-  }
+  int InitDep(int i) const { return Stage(i).init_dep; }
+  int InheritDep(int i) const { return Stage(i).inherit_dep; }
 
   TrainingConfig ConfigOf(int i, const StageSetting& s, uint64_t seed) const {
     return RunConfig(e_, Stage(i), s, seed, results_, st_[i].dep_setting);

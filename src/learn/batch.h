@@ -97,7 +97,4 @@ BatchResult RunBatchFile(const std::filesystem::path& file, const BatchOptions& 
                          const RunFunction& run,
                          const RunFolderReader& read_folder = ReadRunFolder);
 
-// "12s", "7m30s", "2h05m".
-std::string FormatDuration(double seconds);
-
 }  // namespace hrlq

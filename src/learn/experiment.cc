@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <functional>
 #include <map>
 #include <set>
 
@@ -13,6 +12,9 @@
 #include "core/error.h"
 #include "core/checks.h"
 #include "io/yaml_fields.h"
+#include "io/yaml_tree.h"
+#include "learn/experiment_check.h"
+#include "learn/stage_graph.h"
 #include "task/path_io.h"
 
 namespace hrlq {
@@ -66,94 +68,13 @@ const std::set<std::string> kIdFields = {"ars.num_directions",     "ars.top_dire
 
 int LineOf(const YAML::Node& n) { return n.Mark().line + 1; }
 
-// The line of `key` in mapping `map` (its key node), or 0.
-int KeyLine(const YAML::Node& map, const std::string& key) {
-  if (!map || !map.IsMap()) return 0;
-  for (auto it = map.begin(); it != map.end(); ++it)
-    if (it->first.IsScalar() && it->first.Scalar() == key) return LineOf(it->first);
-  return 0;
-}
-
 bool IsSafeName(const std::string& s) { return IsFolderName(s); }
-
-// Deep copy of the mapping structure; scalars and sequences are shared, and
-// never modified, so the file's nodes (and their line marks) stay intact.
-// (Beware: assigning to a YAML::Node that refers to a file's node overwrites
-// that node; rebinding a variable is Node::reset.)
-YAML::Node CopyTree(const YAML::Node& n) {
-  if (!n.IsMap()) return n;
-  YAML::Node out(YAML::NodeType::Map);
-  for (auto it = n.begin(); it != n.end(); ++it) out.force_insert(it->first, CopyTree(it->second));
-  return out;
-}
-
-// `over` overlaid on `base`: mappings merge key by key, anything else in
-// `over` replaces. The overriding key node is kept (its line).
-YAML::Node Merge(const YAML::Node& base, const YAML::Node& over) {
-  if (!over || !over.IsDefined()) return CopyTree(base);
-  if (!base || !base.IsDefined() || !base.IsMap() || !over.IsMap()) return CopyTree(over);
-  YAML::Node out(YAML::NodeType::Map);
-  for (auto it = base.begin(); it != base.end(); ++it)
-    if (!over[it->first.Scalar()]) out.force_insert(it->first, CopyTree(it->second));
-  for (auto it = over.begin(); it != over.end(); ++it) {
-    const YAML::Node b = base[it->first.Scalar()];
-    out.force_insert(it->first, b ? Merge(b, it->second) : CopyTree(it->second));
-  }
-  return out;
-}
-
-std::vector<std::string> SplitDots(const std::string& s) {
-  std::vector<std::string> parts;
-  size_t start = 0;
-  while (true) {
-    const size_t dot = s.find('.', start);
-    parts.push_back(s.substr(start, dot - start));
-    if (dot == std::string::npos) break;
-    start = dot + 1;
-  }
-  return parts;
-}
-
-// {a: {b: {c: value}}} for "a.b.c".
-YAML::Node DottedNode(const std::string& dotted, const YAML::Node& value) {
-  const auto parts = SplitDots(dotted);
-  YAML::Node node = value;
-  for (size_t i = parts.size(); i-- > 0;) {
-    YAML::Node m(YAML::NodeType::Map);
-    m.force_insert(parts[i], node);
-    node.reset(m);
-  }
-  return node;
-}
-
-// The node at a dotted path of `tree`, or an undefined node.
-YAML::Node AtPath(const YAML::Node& tree, const std::string& dotted) {
-  YAML::Node n = CopyTree(tree);  // operator[] on a const copy never inserts
-  for (const auto& p : SplitDots(dotted)) {
-    if (!n.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
-    const YAML::Node& cn = n;
-    const YAML::Node child = cn[p];
-    if (!child) return YAML::Node(YAML::NodeType::Undefined);
-    n.reset(child);
-  }
-  return n;
-}
 
 // Whether `dotted` names a leaf of the TrainingConfig YAML (e.g. "ars.step_size").
 bool IsConfigLeaf(const std::string& dotted) {
   static const YAML::Node defaults = TrainingConfigToYaml(TrainingConfig{});
   const YAML::Node n = AtPath(defaults, dotted);
   return n.IsDefined() && !n.IsMap();
-}
-
-// A value's text for ids and messages.
-std::string NodeText(const YAML::Node& n) {
-  if (n.IsScalar()) return n.Scalar();
-  YAML::Emitter e;
-  e.SetMapFormat(YAML::Flow);
-  e.SetSeqFormat(YAML::Flow);
-  e << n;
-  return e.c_str();
 }
 
 std::vector<uint64_t> ReadSeeds(const YAML::Node& n, const std::string& source,
@@ -180,27 +101,6 @@ std::vector<uint64_t> ReadSeeds(const YAML::Node& n, const std::string& source,
   return seeds;
 }
 
-// yaml-cpp keeps every entry of a repeated key and lookups see the first:
-// reject repeats anywhere in the file.
-void CheckRepeatedKeys(const YAML::Node& n, const std::string& source, const std::string& path) {
-  if (n.IsSequence()) {
-    for (size_t i = 0; i < n.size(); ++i)
-      CheckRepeatedKeys(n[i], source, fmt::format("{}[{}]", path, i));
-    return;
-  }
-  if (!n.IsMap()) return;
-  std::map<std::string, int> seen;
-  for (auto it = n.begin(); it != n.end(); ++it) {
-    const std::string key = it->first.IsScalar() ? it->first.Scalar() : NodeText(it->first);
-    const std::string field = path.empty() ? key : path + "." + key;
-    const auto [at, fresh] = seen.emplace(key, LineOf(it->first));
-    if (!fresh)
-      throw InputError(source, LineOf(it->first), field,
-                       fmt::format("repeated field (first on line {})", at->second));
-    CheckRepeatedKeys(it->second, source, field);
-  }
-}
-
 void VisitSelectionRule(YamlFields& f, SelectionRule* r) {
   f.Enum("by", &r->by,
          {{"final_eval_return", SelectionMetric::kFinalEvalReturn},
@@ -208,8 +108,6 @@ void VisitSelectionRule(YamlFields& f, SelectionRule* r) {
           {"steps_to_success", SelectionMetric::kStepsToSuccess}});
   f.Field("last_evals", &r->last_evals);
 }
-
-std::string StageField(const ExperimentStage& s) { return fmt::format("stages[{}]", s.index); }
 
 // Parses a config node strictly (fields and types only, no cross-field
 // validation); throws InputError with `prefix` on the field path.
@@ -365,17 +263,6 @@ StageSettings ExpandSettings(const Experiment& e, const ExperimentStage& stage,
 
 namespace {
 
-// Where a config field is set for a stage: its grid axis, the stage entry,
-// the defaults; the stage's line otherwise.
-int FieldLine(const ExperimentStage& stage, const YAML::Node& stage_node,
-              const YAML::Node& defaults, const std::string& key) {
-  for (const auto& a : stage.grid)
-    if (a.field == key) return a.line;
-  if (int l = KeyLine(stage_node, key)) return l;
-  if (int l = KeyLine(defaults, key)) return l;
-  return stage.line;
-}
-
 void CheckNotBatchOwned(const YAML::Node& node, const std::string& source,
                         const std::string& prefix, bool init_policy_allowed) {
   if (!node || !node.IsMap()) return;
@@ -394,11 +281,10 @@ void CheckNotBatchOwned(const YAML::Node& node, const std::string& source,
 }  // namespace
 
 Experiment ParseExperiment(const std::string& text, const std::string& source) {
-  const YAML::Node root = LoadYamlString(text, source);
+  const YAML::Node root = LoadYamlString(text, source);  // refuses repeated keys anywhere
   if (!root || !root.IsMap())
     throw InputError(source, root ? LineOf(root) : 0, "(top level)",
                      "expected a mapping with experiment, defaults and stages");
-  CheckRepeatedKeys(root, source, "");
   Experiment e;
   e.source = source;
   std::string results_dir;
@@ -588,171 +474,21 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
   // Dependencies (init_from, inherit_from): known stages, no cycles; order =
   // dependencies first, else file order.
   const int n = static_cast<int>(e.stages.size());
-  std::vector<int> init_dep(n, -1), inherit_dep(n, -1);
-  auto find_stage = [&](int i, const std::string& key, const std::string& name) {
-    const ExperimentStage* d = e.Find(name);
-    if (!d) {
-      std::string names;
-      for (const auto& s : e.stages) names += (names.empty() ? "" : ", ") + s.name;
-      throw InputError(source, KeyLine(stage_nodes[i], key), StageField(e.stages[i]) + "." + key,
-                       "unknown stage '" + name + "' (stages: " + names + ")");
-    }
-    return d->index;
-  };
+  std::vector<StageEdges> edges;
   for (int i = 0; i < n; ++i) {
-    if (!e.stages[i].init_from.empty())
-      init_dep[i] = find_stage(i, "init_from", e.stages[i].init_from);
-    const YAML::Node& sn = stage_nodes[i];
-    if (!e.stages[i].inherit_from.empty())
-      inherit_dep[i] = find_stage(i, sn["inherit_from"] ? "inherit_from" : "init_from",
-                                  e.stages[i].inherit_from);
-  }
-  auto deps = [&](int i) {
-    std::vector<int> d;
-    if (init_dep[i] >= 0) d.push_back(init_dep[i]);
-    if (inherit_dep[i] >= 0 && inherit_dep[i] != init_dep[i]) d.push_back(inherit_dep[i]);
-    return d;
-  };
-  {
-    // Depth-first search; a stage met again on the current chain closes a cycle.
-    std::vector<int> mark(n, 0);  // 0 new, 1 on the chain, 2 finished
-    std::vector<int> chain;
-    std::function<void(int)> visit = [&](int i) {
-      mark[i] = 1;
-      chain.push_back(i);
-      for (int j : deps(i)) {
-        if (mark[j] == 1) {
-          std::string cycle;
-          for (size_t k = std::find(chain.begin(), chain.end(), j) - chain.begin();
-               k < chain.size(); ++k)
-            cycle += e.stages[chain[k]].name + " -> ";
-          const int at = chain.back();
-          const std::string key = init_dep[at] == j ? "init_from" : "inherit_from";
-          const YAML::Node& at_node = stage_nodes[at];
-          throw InputError(source, KeyLine(at_node, at_node[key] ? key : "init_from"),
-                           StageField(e.stages[at]) + "." + key,
-                           "dependency cycle: " + cycle + e.stages[j].name);
-        }
-        if (mark[j] == 0) visit(j);
-      }
-      chain.pop_back();
-      mark[i] = 2;
-    };
-    for (int i = 0; i < n; ++i)
-      if (mark[i] == 0) visit(i);
-  }
-  std::vector<bool> placed(n, false);
-  while (static_cast<int>(e.order.size()) < n)
-    for (int i = 0; i < n; ++i) {
-      if (placed[i]) continue;
-      const auto d = deps(i);
-      if (std::all_of(d.begin(), d.end(), [&](int j) { return placed[j]; })) {
-        placed[i] = true;
-        e.order.push_back(i);
-        break;
-      }
-    }
-
-  // Every config any stage could run: each stage's settings, for every setting
-  // its inherit_from stage could select.
-  std::vector<std::vector<StageSetting>> possible(n);
-  std::map<std::string, bool> files_checked;
-  for (int i : e.order) {
     const ExperimentStage& st = e.stages[i];
-    const std::string field = StageField(st);
-    // Pairs (low-level source setting, setting of this stage) that can occur.
-    std::vector<std::pair<const StageSetting*, StageSetting>> pairs;
-    if (inherit_dep[i] < 0) {
-      for (StageSetting& s : ExpandSettings(e, st, nullptr).settings)
-        pairs.emplace_back(nullptr, std::move(s));
-    } else {
-      for (const StageSetting& w : possible[inherit_dep[i]]) {
-        for (StageSetting& s : ExpandSettings(e, st, &w.config).settings)
-          pairs.emplace_back(&w, std::move(s));
-        if (pairs.size() > static_cast<size_t>(kMaxStageSettings))
-          throw InputError(source, st.line, field,
-                           fmt::format("more than {} possible settings (its grid times the settings of {}); "
-                                       "make the grids smaller",
-                                       kMaxStageSettings, st.inherit_from));
-      }
-    }
-    if (init_dep[i] >= 0) {
-      // The low level comes from init_from's winner: its shape must fit. With
-      // inherit_from = init_from, the setting came from that very winner;
-      // otherwise any of init_from's settings may meet any of these.
-      const ExperimentStage& d = e.stages[init_dep[i]];
-      auto check = [&](const StageSetting& w, const StageSetting& s) {
-        const TrainingConfig& a = s.config;
-        const TrainingConfig& b = w.config;
-        std::string why;
-        if (a.method != b.method)
-          why = fmt::format("method is {} here, {} there", a.method, b.method);
-        else if (a.method == "latent" && a.latent_dim != b.latent_dim)
-          why = fmt::format("latent_dim is {} here, {} there (inherit it)", a.latent_dim,
-                            b.latent_dim);
-        else if (a.low_level_bias != b.low_level_bias)
-          why = "low_level_bias differs (inherit it)";
-        else if (a.sim.control_period_s != b.sim.control_period_s)
-          why = "sim.control_period_s differs";
-        if (!why.empty())
-          throw InputError(
-              source, KeyLine(stage_nodes[i], "init_from"), field + ".init_from",
-              fmt::format("the low level of {} (setting {}) cannot be reused by setting {}: {}",
-                          d.name, w.id, s.id, why));
-      };
-      for (const auto& [w, s] : pairs) {
-        if (inherit_dep[i] == init_dep[i]) {
-          check(*w, s);
-        } else {
-          for (const StageSetting& x : possible[init_dep[i]]) check(x, s);
-        }
-      }
-      // Every run needs the dependency's run with the same seed.
-      const std::vector<uint64_t> have = WinnerSeeds(d);
-      for (uint64_t s : WinnerSeeds(st))
-        if (std::find(have.begin(), have.end(), s) == have.end())
-          throw InputError(
-              source, KeyLine(stage_nodes[i], "init_from"), field + ".init_from",
-              fmt::format("seed {} has no run in {} (its seeds and sweep_seeds); each run starts "
-                          "from the policy of the same seed",
-                          s, d.name));
-    }
-    std::set<std::string> ids;
-    for (auto& [w, s] : pairs)
-      if (ids.insert(s.id).second) possible[i].push_back(std::move(s));
-    // Selection among several settings needs evaluations.
-    if (possible[i].size() > 1 || st.grid.size() > 0)
-      for (const auto& s : possible[i])
-        if (s.config.ars.eval_episodes < 1)
-          throw InputError(
-              source, st.grid_line ? st.grid_line : st.line, field + ".ars.eval_episodes",
-              fmt::format(
-                  "setting {}: selection by {} needs evaluations, but ars.eval_episodes is 0", s.id,
-                  ToString(st.select.by)));
-    // Files the runs read.
-    for (const auto& s : possible[i]) {
-      const TrainingConfig& c = s.config;
-      if (c.task == "path" && !files_checked.count("path:" + c.path)) {
-        files_checked["path:" + c.path] = true;
-        try {
-          LoadPathFile(c.path);
-        } catch (const InputError& ie) {
-          throw InputError(source, FieldLine(st, stage_nodes[i], defaults, "path"), field + ".path",
-                           "path file: " + std::string(ie.what()));
-        }
-      }
-      if (st.init_from.empty() && !c.init_policy.empty() &&
-          !files_checked.count("policy:" + c.init_policy)) {
-        files_checked["policy:" + c.init_policy] = true;
-        try {
-          LoadLowLevel(c.init_policy);
-        } catch (const InputError& ie) {
-          throw InputError(source, FieldLine(st, stage_nodes[i], defaults, "init_policy"),
-                           field + ".init_policy", "policy file: " + std::string(ie.what()));
-        }
-      }
-    }
+    edges.push_back({st.name, StageField(st), st.init_from, st.inherit_from,
+                     KeyLine(stage_nodes[i], "inherit_from") > 0, KeyLine(stage_nodes[i], "init_from"),
+                     KeyLine(stage_nodes[i], "inherit_from")});
   }
+  const StageGraph graph = BuildStageGraph(edges, source);
+  e.order = graph.order;
+  for (int i = 0; i < n; ++i) {
+    e.stages[i].init_dep = graph.init_dep[i];
+    e.stages[i].inherit_dep = graph.inherit_dep[i];
+  }
+
+  CheckStageRuns(e, stage_nodes, defaults);
   return e;
 }
 

@@ -1,17 +1,11 @@
 #include "learn/training_run.h"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
-#include <charconv>
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
-#include <sstream>
-#include <thread>
 
 #include "control/policy_io.h"
 #include "core/atomic_file.h"
@@ -19,7 +13,6 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "hrlq/version.h"
-#include "io/sim_config.h"
 #include "learn/ars_checkpoint.h"
 #include "learn/learning_curve.h"
 #include "learn/locomotion_problem.h"
@@ -29,60 +22,6 @@ namespace hrlq {
 namespace fs = std::filesystem;
 
 namespace {
-
-bool Fail(std::string* e, const std::string& m) {
-  if (e) *e = m;
-  return false;
-}
-
-void VisitArs(YamlFields& f, ArsOptions* a) {
-  f.Enum("version", &a->version, {{"V1", ArsVersion::kV1}, {"V2", ArsVersion::kV2}});
-  f.Field("use_top_directions", &a->use_top_directions);
-  f.Field("step_size", &a->step_size);
-  f.Field("noise_std", &a->noise_std);
-  f.Field("num_directions", &a->num_directions);
-  f.Field("top_directions", &a->top_directions);
-  f.Field("seed", &a->seed);
-  f.Field("eval_episodes", &a->eval_episodes);
-  f.Field("pair_shares_episode_seed", &a->pair_shares_episode_seed);
-}
-
-void VisitExpert(YamlFields& f, ExpertRewardOptions* e) {
-  f.Field("alpha", &e->alpha);
-  f.Field("forward_cap_m", &e->forward_cap_m);
-  f.Field("window_steps", &e->window_steps);
-  f.Field("max_turn_rate_radps", &e->max_turn_rate_radps);
-  f.Field("episode_steps", &e->episode_steps);
-}
-
-std::string NowIso() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
-nlohmann::json Machine() {
-  char host[256] = {0};
-  gethostname(host, sizeof host - 1);
-  std::string cpu;
-  std::ifstream in("/proc/cpuinfo");
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("model name", 0) == 0) {
-      cpu = line.substr(line.find(':') + 2);
-      break;
-    }
-  return {{"hostname", host}, {"cpu", cpu}, {"hardware_threads", std::thread::hardware_concurrency()}};
-}
-
-std::string FormatDuration(double s) {
-  if (!std::isfinite(s) || s < 0) return "?";
-  if (s < 90) return fmt::format("{:.0f}s", s);
-  if (s < 5400) return fmt::format("{:.0f}m", s / 60);
-  return fmt::format("{:.1f}h", s / 3600);
-}
 
 HierarchicalPolicy BasePolicy(const TrainingConfig& c) {
   PolicySpec spec;
@@ -96,202 +35,6 @@ HierarchicalPolicy BasePolicy(const TrainingConfig& c) {
 }
 
 }  // namespace
-
-bool TrainingConfig::IsValid(std::string* e) const {
-  if (name.empty()) return Fail(e, "name: must not be empty");
-  const auto m = ParseMethod(method);
-  if (!m) return Fail(e, fmt::format("method: unknown '{}' (flat, expert, latent)", method));
-  if (*m == PolicyMethod::kLatent && (latent_dim < 1 || latent_dim > kMaxLatentDim))
-    return Fail(e, fmt::format("latent_dim: must be in [1, {}], got {}", kMaxLatentDim, latent_dim));
-  if (task != "path" && task != "expert_pretrain")
-    return Fail(e, fmt::format("task: unknown '{}' (path, expert_pretrain)", task));
-  if (task == "path" && path.empty()) return Fail(e, "path: required for task path");
-  if (task == "expert_pretrain" && *m != PolicyMethod::kExpert)
-    return Fail(e, "task expert_pretrain: needs method expert");
-  if (!(std::isfinite(episode_time_limit_s) && episode_time_limit_s >= 0))
-    return Fail(e, "episode_time_limit_s: must be >= 0 (0: the path file's)");
-  for (const auto& b : freeze) {
-    if (b != "low_level" && b != "high_level")
-      return Fail(e, fmt::format("freeze: unknown block '{}' (low_level, high_level)", b));
-    if (b == "high_level" && *m == PolicyMethod::kFlat) return Fail(e, "freeze: a flat policy has no high level");
-    if (b == "low_level" && init_policy.empty())
-      return Fail(e, "freeze: [low_level] needs init_policy (a frozen zero low level cannot walk)");
-  }
-  if (!init_policy.empty() && *m == PolicyMethod::kFlat)
-    return Fail(e, "init_policy: a flat policy has no low level to transfer");
-  std::string sub;
-  if (!ars.IsValid(&sub)) return Fail(e, "ars." + sub);
-  if (max_iterations < 0 || max_env_steps < 0) return Fail(e, "max_iterations / max_env_steps: must be >= 0");
-  if (max_iterations == 0 && max_env_steps == 0) return Fail(e, "max_iterations, max_env_steps: give at least one budget");
-  if (checkpoint_every < 0) return Fail(e, "checkpoint_every: must be >= 0");
-  if (!sim.IsValid(&sub)) return Fail(e, "sim." + sub);
-  ExpertRewardOptions ex = expert;
-  ex.control_period_s = sim.control_period_s;
-  if (!ex.IsValid(&sub)) return Fail(e, "expert." + sub);
-  return true;
-}
-
-void VisitTrainingConfig(YamlFields& f, TrainingConfig* c) {
-  f.Field("name", &c->name);
-  f.Field("method", &c->method);
-  f.Field("latent_dim", &c->latent_dim);
-  f.Field("high_level_bias", &c->high_level_bias);
-  f.Field("low_level_bias", &c->low_level_bias);
-  f.Field("task", &c->task);
-  f.Field("path", &c->path);
-  f.Field("episode_time_limit_s", &c->episode_time_limit_s);
-  f.Field("init_policy", &c->init_policy);
-  f.Field("freeze", &c->freeze);
-  f.Section("ars", [&](YamlFields& a) { VisitArs(a, &c->ars); });
-  f.Field("max_iterations", &c->max_iterations);
-  f.Field("max_env_steps", &c->max_env_steps);
-  f.Field("checkpoint_every", &c->checkpoint_every);
-  if (f.reading()) {
-    const YAML::Node s = f.Raw("sim");
-    if (s) {
-      // A sim section starts from the defaults (or its preset) and overrides fields.
-      c->sim = SimOptionsFromYaml(s, f.source());
-    }
-  } else {
-    f.Put("sim", SimOptionsToYaml(c->sim));
-  }
-  f.Section("expert", [&](YamlFields& x) { VisitExpert(x, &c->expert); });
-}
-
-TrainingConfig TrainingConfigFromYaml(const YAML::Node& node, const std::string& source) {
-  TrainingConfig c;
-  YamlFields f(node, source, "");
-  VisitTrainingConfig(f, &c);
-  f.Finish();
-  c.expert.control_period_s = c.sim.control_period_s;
-  std::string err;
-  if (!c.IsValid(&err)) {
-    const std::string field = err.substr(0, err.find(':'));
-    const std::string top = field.substr(0, field.find('.'));
-    throw InputError(source, f.LineOf(top.c_str()), field, err.substr(err.find(':') + 2));
-  }
-  return c;
-}
-
-TrainingConfig LoadTrainingConfig(const std::string& path) { return TrainingConfigFromYaml(LoadYamlFile(path), path); }
-
-TrainingConfig LoadStandaloneTrainingConfig(const std::string& path) {
-  const YAML::Node node = LoadYamlFile(path);
-  TrainingConfig c = TrainingConfigFromYaml(node, path);
-  std::string why;
-  if (!IsFolderName(c.name, &why)) {
-    YamlFields f(node, path, "");
-    throw InputError(path, f.LineOf("name"), "name", why);
-  }
-  return c;
-}
-
-YAML::Node TrainingConfigToYaml(const TrainingConfig& c) {
-  YAML::Node out(YAML::NodeType::Map);
-  YamlFields f(&out);
-  TrainingConfig copy = c;
-  VisitTrainingConfig(f, &copy);
-  return out;
-}
-
-std::string TrainingConfigText(const TrainingConfig& c) {
-  YAML::Emitter e;
-  e.SetDoublePrecision(17);
-  e << TrainingConfigToYaml(c);
-  return std::string(e.c_str()) + "\n";
-}
-
-namespace {
-std::string Fnv1a64(const std::string& bytes) {
-  uint64_t h = 1469598103934665603ULL;
-  for (unsigned char ch : bytes) {
-    h ^= ch;
-    h *= 1099511628211ULL;
-  }
-  return fmt::format("{:016x}", h);
-}
-}  // namespace
-
-std::string TrainingConfigHash(const TrainingConfig& c) { return Fnv1a64(TrainingConfigText(c)); }
-
-std::string TrainingConfigBudgetFreeHash(const TrainingConfig& c) {
-  TrainingConfig free = c;
-  free.max_iterations = 0;
-  free.max_env_steps = 0;
-  return Fnv1a64(TrainingConfigText(free));
-}
-
-std::string FileHash(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return "";
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return Fnv1a64(ss.str());
-}
-
-RunFolderInfo ReadRunFolder(const fs::path& run_dir) {
-  RunFolderInfo info;
-  const fs::path m = run_dir / "manifest.json";
-  if (!fs::exists(m)) return info;
-  try {
-    const auto j = nlohmann::json::parse(ReadFileOrThrow(m));
-    info.status = j.value("status", "");
-    info.config_hash = j.value("config_hash", "");
-    info.iterations = j.value("iterations", int64_t{0});
-    info.init_policy_hash = j.value("init_policy_hash", "");
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(m.string(), 0, "", std::string("corrupt manifest: ") + e.what());
-  }
-  // The folder's resolved config, for a comparison without budgets (a
-  // folder whose config no longer reads is simply not extensible).
-  try {
-    if (fs::exists(run_dir / "config.yaml"))
-      info.budget_free_hash = TrainingConfigBudgetFreeHash(LoadTrainingConfig((run_dir / "config.yaml").string()));
-  } catch (const std::exception& e) {
-    // Not an error here: only a budget extension needs it, and that is then
-    // refused. Said, so that the refusal has its cause.
-    spdlog::warn("{}: the run's config no longer reads, so the run cannot be extended: {}",
-                 (run_dir / "config.yaml").string(), e.what());
-    info.budget_free_hash.clear();
-  }
-  try {
-    if (fs::exists(run_dir / "checkpoint.json")) {
-      const ArsCheckpoint cp = LoadArsCheckpoint(run_dir / "checkpoint.json");
-      info.checkpoint_iteration = cp.state.iteration;
-      info.checkpoint_env_steps = cp.state.env_steps;
-    }
-  } catch (const std::exception& e) {
-    spdlog::warn("{}: unreadable checkpoint, treated as none when matching the folder: {}", (run_dir / "checkpoint.json").string(),
-                 e.what());
-    info.checkpoint_iteration = info.checkpoint_env_steps = -1;
-  }
-  return info;
-}
-
-FolderMatch MatchRunFolder(const TrainingConfig& config, const RunFolderInfo& info, std::string* why) {
-  auto other = [&](const std::string& m) {
-    if (why) *why = m;
-    return FolderMatch::kOther;
-  };
-  if (info.config_hash.empty()) return FolderMatch::kEmpty;
-  if (!config.init_policy.empty() && !info.init_policy_hash.empty() &&
-      FileHash(config.init_policy) != info.init_policy_hash)
-    return other(fmt::format("its initial policy {} has changed since the run was trained", config.init_policy));
-  const std::string hash = TrainingConfigHash(config);
-  if (info.config_hash == hash) return FolderMatch::kSame;
-  if (info.budget_free_hash.empty() || info.budget_free_hash != TrainingConfigBudgetFreeHash(config))
-    return other(fmt::format("this folder holds a run of another config ({} there, {} now)", info.config_hash, hash));
-  if (info.checkpoint_iteration < 0)
-    return other("this folder holds a run of the same config with another budget, and no checkpoint to continue from");
-  const bool past = (config.max_iterations > 0 && info.checkpoint_iteration >= config.max_iterations) ||
-                    (config.max_env_steps > 0 && info.checkpoint_env_steps >= config.max_env_steps);
-  if (past)
-    return other(fmt::format(
-        "this folder holds a run of the same config that already went to {} iterations and {} env steps, past the "
-        "budget now asked for (max_iterations {}, max_env_steps {}); a shorter run needs another folder",
-        info.checkpoint_iteration, info.checkpoint_env_steps, config.max_iterations, config.max_env_steps));
-  return FolderMatch::kLongerBudget;
-}
 
 RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Executor& executor,
                        const RunOptions& options) {
@@ -368,7 +111,7 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
                              {"seed", config.ars.seed},
                              {"status", "running"},
                              {"started_at", NowIso()},
-                             {"machine", Machine()},
+                             {"machine", MachineJson()},
                              {"executor", executor.Describe()},
                              {"max_iterations", config.max_iterations},
                              {"max_env_steps", config.max_env_steps},
@@ -382,44 +125,14 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
   if (root) {
     // progress.csv: keep the rows up to the resume point (checked before
     // anything is written), rewritten atomically.
-    std::string kept;
-    {
-      std::ostringstream ss;
-      CsvWriter w(ss, header);
-      if (resumed && !fs::exists(progress_csv))
-        throw InputError(progress_csv.string(), 0, "",
-                         fmt::format("missing, but the checkpoint is at iteration {}: its rows would be lost "
-                                     "(restore the file, or start over with --restart)",
-                                     state.iteration));
-      int64_t kept_rows = 0;
-      if (resumed) {
-        // Rows are kept as text (evaluation cells may be "nan"): those whose
-        // iteration (first cell) is within the checkpoint.
-        std::istringstream in(ReadFileOrThrow(progress_csv));
-        std::string line;
-        std::getline(in, line);  // header
-        while (std::getline(in, line)) {
-          const std::string first = line.substr(0, line.find(','));
-          int64_t it = 0;
-          const auto [ptr, ec] = std::from_chars(first.data(), first.data() + first.size(), it);
-          if (ec == std::errc() && ptr == first.data() + first.size() && it <= state.iteration) {
-            ss << line << '\n';
-            ++kept_rows;
-          }
-        }
-        if (kept_rows != state.iteration)
-          throw InputError(progress_csv.string(), 0, "",
-                           fmt::format("has {} rows for iterations 1 to {}, the checkpoint's iterations: rows "
-                                       "are missing (restore the file, or start over with --restart)",
-                                       kept_rows, state.iteration));
-      }
-      kept = ss.str();
-    }
+    // Checked before anything is written.
+    const std::string kept = KeptProgressRows(progress_csv, header, resumed, state.iteration);
     CreateOutputFolder(run_dir);
     WriteFileAtomic(run_dir / "config.yaml", TrainingConfigText(config));
     WriteFileAtomic(manifest_path, manifest.dump(2) + "\n");
     WriteFileAtomic(progress_csv, kept);
     csv_out = std::make_unique<std::ofstream>(progress_csv, std::ios::app);
+    csv = std::make_unique<CsvWriter>(*csv_out, header, CsvWriter::Text::kPlain, /*header_written=*/true);
   }
 
   TrainerOptions to;
@@ -469,10 +182,7 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
     summary = TrainArs(
         config.ars, to, problem, executor, std::move(state), [&](const IterationReport& r, const ArsState& s) {
           if (root) {
-            const std::vector<double> row = r.CsvRow();
-            std::string line;
-            for (size_t i = 0; i < row.size(); ++i) line += (i ? "," : "") + FormatDouble(row[i]);
-            *csv_out << line << '\n';
+            csv->Row(r.CsvRow());
             csv_out->flush();
             if (config.checkpoint_every > 0 && s.iteration % config.checkpoint_every == 0) save_policy(s);
           }

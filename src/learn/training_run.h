@@ -22,62 +22,16 @@
 // to one with the longer budget from the start); a folder of another config,
 // or one trained from an initial policy file that has changed since, is an
 // error.
-#include <yaml-cpp/yaml.h>
-
 #include <filesystem>
 #include <functional>
 #include <string>
-#include <vector>
 
-#include "control/expert_reward.h"
-#include "io/yaml_fields.h"
-#include "learn/ars.h"
 #include "learn/executor.h"
+#include "learn/run_folder.h"
 #include "learn/trainer.h"
-#include "sim/sim_options.h"
+#include "learn/training_config.h"
 
 namespace hrlq {
-
-struct TrainingConfig {
-  std::string name = "run";
-  // Policy.
-  std::string method = "latent";  // flat | expert | latent
-  int latent_dim = 4;             // latent only
-  bool high_level_bias = false;
-  bool low_level_bias = false;
-  // Task.
-  std::string task = "path";  // path | expert_pretrain
-  std::string path;           // path file (task path)
-  // Episode length for training, s; 0: the path file's time limit.
-  double episode_time_limit_s = 0;
-  // Initialisation: a policy file whose low level is reused under a fresh
-  // high level (transfer, expert high-level training); "" = zeros.
-  std::string init_policy;
-  // Parameter blocks held fixed: [low_level] for transfer.
-  std::vector<std::string> freeze;
-  ArsOptions ars;
-  // Budgets (at least one): iterations, training environment steps.
-  int64_t max_iterations = 100;
-  int64_t max_env_steps = 0;
-  int64_t checkpoint_every = 10;
-  SimOptions sim;
-  ExpertRewardOptions expert;  // task expert_pretrain
-
-  bool IsValid(std::string* error) const;
-};
-
-void VisitTrainingConfig(YamlFields& f, TrainingConfig* c);
-// Throws InputError naming the file, line and field.
-TrainingConfig TrainingConfigFromYaml(const YAML::Node& node, const std::string& source);
-TrainingConfig LoadTrainingConfig(const std::string& path);
-// A config file given to `hrl train`: as LoadTrainingConfig, and its name
-// must be one folder name (it becomes results/train/<name>; hrl batch names
-// its runs <experiment>/<stage>/<setting>/seed<k> from checked parts).
-TrainingConfig LoadStandaloneTrainingConfig(const std::string& path);
-YAML::Node TrainingConfigToYaml(const TrainingConfig& c);
-std::string TrainingConfigText(const TrainingConfig& c);  // the YAML, as saved
-// 16 hex digits (FNV-1a 64 of TrainingConfigText), identifies a config.
-std::string TrainingConfigHash(const TrainingConfig& c);
 
 struct RunOptions {
   bool quiet = false;    // no progress lines
@@ -106,40 +60,5 @@ struct RunOutcome {
 // under MPI: every rank calls it; only the root writes.
 RunOutcome RunTraining(const TrainingConfig& config, const std::filesystem::path& run_dir, Executor& executor,
                        const RunOptions& options = {});
-
-// Hash of the config without its budgets (max_iterations, max_env_steps):
-// two configs with the same budget-free hash train the same sequence of
-// iterations, one just stops later.
-std::string TrainingConfigBudgetFreeHash(const TrainingConfig& c);
-// 16 hex digits (FNV-1a 64) of a file's bytes; "" if it cannot be read.
-std::string FileHash(const std::filesystem::path& file);
-
-// Reads a run folder's manifest status ("running", "finished") and config
-// hash; empty strings if there is none. Also what a budget extension needs:
-// the budget-free hash of the folder's config.yaml, the iteration and steps
-// of its checkpoint (-1: none), and the hash of the initial policy it was
-// trained from (manifest; "" for folders written before it was recorded).
-struct RunFolderInfo {
-  std::string status;
-  std::string config_hash;
-  int64_t iterations = 0;
-  std::string budget_free_hash;
-  int64_t checkpoint_iteration = -1;
-  int64_t checkpoint_env_steps = -1;
-  std::string init_policy_hash;
-};
-RunFolderInfo ReadRunFolder(const std::filesystem::path& run_dir);
-
-// How a run folder relates to a config:
-//   kEmpty        no run there;
-//   kSame         a run of this config (finished, or interrupted: resume);
-//   kLongerBudget a run of this config with other budgets whose checkpoint
-//                 is within this config's budget: it continues from the
-//                 checkpoint, with the result a run with this budget from the
-//                 start would have had (a longer run of a finished one);
-//   kOther        anything else (*why says what: another config, a budget
-//                 the run already went past, a changed initial policy).
-enum class FolderMatch { kEmpty, kSame, kLongerBudget, kOther };
-FolderMatch MatchRunFolder(const TrainingConfig& config, const RunFolderInfo& info, std::string* why);
 
 }  // namespace hrlq

@@ -1,0 +1,140 @@
+#include "learn/run_folder.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <charconv>
+#include <ctime>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "core/atomic_file.h"
+#include "core/csv.h"
+#include "core/error.h"
+#include "learn/ars_checkpoint.h"
+
+namespace hrlq {
+namespace fs = std::filesystem;
+
+std::string NowIso() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+nlohmann::json MachineJson() {
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  std::string cpu;
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("model name", 0) == 0) {
+      cpu = line.substr(line.find(':') + 2);
+      break;
+    }
+  return {{"hostname", host}, {"cpu", cpu}, {"hardware_threads", std::thread::hardware_concurrency()}};
+}
+
+RunFolderInfo ReadRunFolder(const fs::path& run_dir) {
+  RunFolderInfo info;
+  const fs::path m = run_dir / "manifest.json";
+  if (!fs::exists(m)) return info;
+  try {
+    const auto j = nlohmann::json::parse(ReadFileOrThrow(m));
+    info.status = j.value("status", "");
+    info.config_hash = j.value("config_hash", "");
+    info.iterations = j.value("iterations", int64_t{0});
+    info.init_policy_hash = j.value("init_policy_hash", "");
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(m.string(), 0, "", std::string("corrupt manifest: ") + e.what());
+  }
+  // The folder's resolved config, for a comparison without budgets (a
+  // folder whose config no longer reads is simply not extensible).
+  try {
+    if (fs::exists(run_dir / "config.yaml"))
+      info.budget_free_hash = TrainingConfigBudgetFreeHash(LoadTrainingConfig((run_dir / "config.yaml").string()));
+  } catch (const std::exception& e) {
+    // Not an error here: only a budget extension needs it, and that is then
+    // refused. Said, so that the refusal has its cause.
+    spdlog::warn("{}: the run's config no longer reads, so the run cannot be extended: {}",
+                 (run_dir / "config.yaml").string(), e.what());
+    info.budget_free_hash.clear();
+  }
+  try {
+    if (fs::exists(run_dir / "checkpoint.json")) {
+      const ArsCheckpoint cp = LoadArsCheckpoint(run_dir / "checkpoint.json");
+      info.checkpoint_iteration = cp.state.iteration;
+      info.checkpoint_env_steps = cp.state.env_steps;
+    }
+  } catch (const std::exception& e) {
+    spdlog::warn("{}: unreadable checkpoint, treated as none when matching the folder: {}", (run_dir / "checkpoint.json").string(),
+                 e.what());
+    info.checkpoint_iteration = info.checkpoint_env_steps = -1;
+  }
+  return info;
+}
+
+FolderMatch MatchRunFolder(const TrainingConfig& config, const RunFolderInfo& info, std::string* why) {
+  auto other = [&](const std::string& m) {
+    if (why) *why = m;
+    return FolderMatch::kOther;
+  };
+  if (info.config_hash.empty()) return FolderMatch::kEmpty;
+  if (!config.init_policy.empty() && !info.init_policy_hash.empty() &&
+      FileHash(config.init_policy) != info.init_policy_hash)
+    return other(fmt::format("its initial policy {} has changed since the run was trained", config.init_policy));
+  const std::string hash = TrainingConfigHash(config);
+  if (info.config_hash == hash) return FolderMatch::kSame;
+  if (info.budget_free_hash.empty() || info.budget_free_hash != TrainingConfigBudgetFreeHash(config))
+    return other(fmt::format("this folder holds a run of another config ({} there, {} now)", info.config_hash, hash));
+  if (info.checkpoint_iteration < 0)
+    return other("this folder holds a run of the same config with another budget, and no checkpoint to continue from");
+  const bool past = (config.max_iterations > 0 && info.checkpoint_iteration >= config.max_iterations) ||
+                    (config.max_env_steps > 0 && info.checkpoint_env_steps >= config.max_env_steps);
+  if (past)
+    return other(fmt::format(
+        "this folder holds a run of the same config that already went to {} iterations and {} env steps, past the "
+        "budget now asked for (max_iterations {}, max_env_steps {}); a shorter run needs another folder",
+        info.checkpoint_iteration, info.checkpoint_env_steps, config.max_iterations, config.max_env_steps));
+  return FolderMatch::kLongerBudget;
+}
+
+std::string KeptProgressRows(const fs::path& progress_csv, const std::vector<std::string>& header, bool resumed,
+                             int64_t iteration) {
+  std::ostringstream ss;
+  CsvWriter w(ss, header);
+  if (resumed && !fs::exists(progress_csv))
+    throw InputError(progress_csv.string(), 0, "",
+                     fmt::format("missing, but the checkpoint is at iteration {}: its rows would be lost "
+                                 "(restore the file, or start over with --restart)",
+                                 iteration));
+  if (!resumed) return ss.str();
+  // Rows are kept as text (evaluation cells may be NaN): those whose
+  // iteration (first cell) is within the checkpoint.
+  int64_t kept_rows = 0;
+  std::istringstream in(ReadFileOrThrow(progress_csv));
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    const std::string first = line.substr(0, line.find(','));
+    int64_t it = 0;
+    const auto [ptr, ec] = std::from_chars(first.data(), first.data() + first.size(), it);
+    if (ec == std::errc() && ptr == first.data() + first.size() && it <= iteration) {
+      ss << line << '\n';
+      ++kept_rows;
+    }
+  }
+  if (kept_rows != iteration)
+    throw InputError(progress_csv.string(), 0, "",
+                     fmt::format("has {} rows for iterations 1 to {}, the checkpoint's iterations: rows "
+                                 "are missing (restore the file, or start over with --restart)",
+                                 kept_rows, iteration));
+  return ss.str();
+}
+
+}  // namespace hrlq

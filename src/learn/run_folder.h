@@ -1,0 +1,59 @@
+#pragma once
+// A training run's folder (the files are listed in learn/training_run.h): what
+// is there (manifest, config, checkpoint), how it relates to a config (the
+// same run, a longer budget of it, or another), the rows of progress.csv a
+// resume keeps, and the manifest's time and machine entries.
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "learn/training_config.h"
+
+namespace hrlq {
+
+// Reads a run folder's manifest status ("running", "finished") and config
+// hash; empty strings if there is none. Also what a budget extension needs:
+// the budget-free hash of the folder's config.yaml, the iteration and steps
+// of its checkpoint (-1: none), and the hash of the initial policy it was
+// trained from (manifest; "" for folders written before it was recorded).
+struct RunFolderInfo {
+  std::string status;
+  std::string config_hash;
+  int64_t iterations = 0;
+  std::string budget_free_hash;
+  int64_t checkpoint_iteration = -1;
+  int64_t checkpoint_env_steps = -1;
+  std::string init_policy_hash;
+};
+RunFolderInfo ReadRunFolder(const std::filesystem::path& run_dir);
+
+// How a run folder relates to a config:
+//   kEmpty        no run there;
+//   kSame         a run of this config (finished, or interrupted: resume);
+//   kLongerBudget a run of this config with other budgets whose checkpoint
+//                 is within this config's budget: it continues from the
+//                 checkpoint, with the result a run with this budget from the
+//                 start would have had (a longer run of a finished one);
+//   kOther        anything else (*why says what: another config, a budget
+//                 the run already went past, a changed initial policy).
+enum class FolderMatch { kEmpty, kSame, kLongerBudget, kOther };
+FolderMatch MatchRunFolder(const TrainingConfig& config, const RunFolderInfo& info, std::string* why);
+
+
+// The text of progress.csv to keep when resuming at checkpoint iteration
+// `iteration`: the header and the rows of iterations 1..iteration, as they
+// are (evaluation cells may be NaN). Throws InputError, before anything is
+// written, if the file is missing or rows are missing. Not resuming: the
+// header alone.
+std::string KeptProgressRows(const std::filesystem::path& progress_csv, const std::vector<std::string>& header,
+                             bool resumed, int64_t iteration);
+
+// "2026-01-31T12:00:00Z" (UTC, now).
+std::string NowIso();
+// {"hostname", "cpu", "hardware_threads"} of this machine, for manifests.
+nlohmann::json MachineJson();
+
+}  // namespace hrlq

@@ -1,0 +1,178 @@
+#include "learn/training_config.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "control/hierarchical_policy.h"
+#include "core/checks.h"
+#include "core/error.h"
+#include "io/sim_config.h"
+
+namespace hrlq {
+namespace fs = std::filesystem;
+
+namespace {
+
+bool Fail(std::string* e, const std::string& m) {
+  if (e) *e = m;
+  return false;
+}
+
+void VisitArs(YamlFields& f, ArsOptions* a) {
+  f.Enum("version", &a->version, {{"V1", ArsVersion::kV1}, {"V2", ArsVersion::kV2}});
+  f.Field("use_top_directions", &a->use_top_directions);
+  f.Field("step_size", &a->step_size);
+  f.Field("noise_std", &a->noise_std);
+  f.Field("num_directions", &a->num_directions);
+  f.Field("top_directions", &a->top_directions);
+  f.Field("seed", &a->seed);
+  f.Field("eval_episodes", &a->eval_episodes);
+  f.Field("pair_shares_episode_seed", &a->pair_shares_episode_seed);
+}
+
+void VisitExpert(YamlFields& f, ExpertRewardOptions* e) {
+  f.Field("alpha", &e->alpha);
+  f.Field("forward_cap_m", &e->forward_cap_m);
+  f.Field("window_steps", &e->window_steps);
+  f.Field("max_turn_rate_radps", &e->max_turn_rate_radps);
+  f.Field("episode_steps", &e->episode_steps);
+}
+
+}  // namespace
+
+bool TrainingConfig::IsValid(std::string* e) const {
+  if (name.empty()) return Fail(e, "name: must not be empty");
+  const auto m = ParseMethod(method);
+  if (!m) return Fail(e, fmt::format("method: unknown '{}' (flat, expert, latent)", method));
+  if (*m == PolicyMethod::kLatent && (latent_dim < 1 || latent_dim > kMaxLatentDim))
+    return Fail(e, fmt::format("latent_dim: must be in [1, {}], got {}", kMaxLatentDim, latent_dim));
+  if (task != "path" && task != "expert_pretrain")
+    return Fail(e, fmt::format("task: unknown '{}' (path, expert_pretrain)", task));
+  if (task == "path" && path.empty()) return Fail(e, "path: required for task path");
+  if (task == "expert_pretrain" && *m != PolicyMethod::kExpert)
+    return Fail(e, "task expert_pretrain: needs method expert");
+  if (!(std::isfinite(episode_time_limit_s) && episode_time_limit_s >= 0))
+    return Fail(e, "episode_time_limit_s: must be >= 0 (0: the path file's)");
+  for (const auto& b : freeze) {
+    if (b != "low_level" && b != "high_level")
+      return Fail(e, fmt::format("freeze: unknown block '{}' (low_level, high_level)", b));
+    if (b == "high_level" && *m == PolicyMethod::kFlat) return Fail(e, "freeze: a flat policy has no high level");
+    if (b == "low_level" && init_policy.empty())
+      return Fail(e, "freeze: [low_level] needs init_policy (a frozen zero low level cannot walk)");
+  }
+  if (!init_policy.empty() && *m == PolicyMethod::kFlat)
+    return Fail(e, "init_policy: a flat policy has no low level to transfer");
+  std::string sub;
+  if (!ars.IsValid(&sub)) return Fail(e, "ars." + sub);
+  if (max_iterations < 0 || max_env_steps < 0) return Fail(e, "max_iterations / max_env_steps: must be >= 0");
+  if (max_iterations == 0 && max_env_steps == 0) return Fail(e, "max_iterations, max_env_steps: give at least one budget");
+  if (checkpoint_every < 0) return Fail(e, "checkpoint_every: must be >= 0");
+  if (!sim.IsValid(&sub)) return Fail(e, "sim." + sub);
+  ExpertRewardOptions ex = expert;
+  ex.control_period_s = sim.control_period_s;
+  if (!ex.IsValid(&sub)) return Fail(e, "expert." + sub);
+  return true;
+}
+
+void VisitTrainingConfig(YamlFields& f, TrainingConfig* c) {
+  f.Field("name", &c->name);
+  f.Field("method", &c->method);
+  f.Field("latent_dim", &c->latent_dim);
+  f.Field("high_level_bias", &c->high_level_bias);
+  f.Field("low_level_bias", &c->low_level_bias);
+  f.Field("task", &c->task);
+  f.Field("path", &c->path);
+  f.Field("episode_time_limit_s", &c->episode_time_limit_s);
+  f.Field("init_policy", &c->init_policy);
+  f.Field("freeze", &c->freeze);
+  f.Section("ars", [&](YamlFields& a) { VisitArs(a, &c->ars); });
+  f.Field("max_iterations", &c->max_iterations);
+  f.Field("max_env_steps", &c->max_env_steps);
+  f.Field("checkpoint_every", &c->checkpoint_every);
+  if (f.reading()) {
+    const YAML::Node s = f.Raw("sim");
+    if (s) {
+      // A sim section starts from the defaults (or its preset) and overrides fields.
+      c->sim = SimOptionsFromYaml(s, f.source());
+    }
+  } else {
+    f.Put("sim", SimOptionsToYaml(c->sim));
+  }
+  f.Section("expert", [&](YamlFields& x) { VisitExpert(x, &c->expert); });
+}
+
+TrainingConfig TrainingConfigFromYaml(const YAML::Node& node, const std::string& source) {
+  TrainingConfig c;
+  YamlFields f(node, source, "");
+  VisitTrainingConfig(f, &c);
+  f.Finish();
+  c.expert.control_period_s = c.sim.control_period_s;
+  std::string err;
+  if (!c.IsValid(&err)) {
+    const std::string field = err.substr(0, err.find(':'));
+    const std::string top = field.substr(0, field.find('.'));
+    throw InputError(source, f.LineOf(top.c_str()), field, err.substr(err.find(':') + 2));
+  }
+  return c;
+}
+
+TrainingConfig LoadTrainingConfig(const std::string& path) { return TrainingConfigFromYaml(LoadYamlFile(path), path); }
+
+TrainingConfig LoadStandaloneTrainingConfig(const std::string& path) {
+  const YAML::Node node = LoadYamlFile(path);
+  TrainingConfig c = TrainingConfigFromYaml(node, path);
+  std::string why;
+  if (!IsFolderName(c.name, &why)) {
+    YamlFields f(node, path, "");
+    throw InputError(path, f.LineOf("name"), "name", why);
+  }
+  return c;
+}
+
+YAML::Node TrainingConfigToYaml(const TrainingConfig& c) {
+  YAML::Node out(YAML::NodeType::Map);
+  YamlFields f(&out);
+  TrainingConfig copy = c;
+  VisitTrainingConfig(f, &copy);
+  return out;
+}
+
+std::string TrainingConfigText(const TrainingConfig& c) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  e << TrainingConfigToYaml(c);
+  return std::string(e.c_str()) + "\n";
+}
+
+namespace {
+std::string Fnv1a64(const std::string& bytes) {
+  uint64_t h = 1469598103934665603ULL;
+  for (unsigned char ch : bytes) {
+    h ^= ch;
+    h *= 1099511628211ULL;
+  }
+  return fmt::format("{:016x}", h);
+}
+}  // namespace
+
+std::string TrainingConfigHash(const TrainingConfig& c) { return Fnv1a64(TrainingConfigText(c)); }
+
+std::string TrainingConfigBudgetFreeHash(const TrainingConfig& c) {
+  TrainingConfig free = c;
+  free.max_iterations = 0;
+  free.max_env_steps = 0;
+  return Fnv1a64(TrainingConfigText(free));
+}
+
+std::string FileHash(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return "";
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return Fnv1a64(ss.str());
+}
+
+}  // namespace hrlq

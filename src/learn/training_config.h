@@ -1,0 +1,68 @@
+#pragma once
+// A training run's config: the struct, its validation, its one visitor (YAML
+// in and out; the saved text is what the hashes identify), and the hashes
+// that match a run folder to a config. The format is documented in
+// bench/EXPERIMENTS.md.
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "control/expert_reward.h"
+#include "io/yaml_fields.h"
+#include "learn/ars.h"
+#include "sim/sim_options.h"
+
+namespace hrlq {
+
+struct TrainingConfig {
+  std::string name = "run";
+  // Policy.
+  std::string method = "latent";  // flat | expert | latent
+  int latent_dim = 4;             // latent only
+  bool high_level_bias = false;
+  bool low_level_bias = false;
+  // Task.
+  std::string task = "path";  // path | expert_pretrain
+  std::string path;           // path file (task path)
+  // Episode length for training, s; 0: the path file's time limit.
+  double episode_time_limit_s = 0;
+  // Initialisation: a policy file whose low level is reused under a fresh
+  // high level (transfer, expert high-level training); "" = zeros.
+  std::string init_policy;
+  // Parameter blocks held fixed: [low_level] for transfer.
+  std::vector<std::string> freeze;
+  ArsOptions ars;
+  // Budgets (at least one): iterations, training environment steps.
+  int64_t max_iterations = 100;
+  int64_t max_env_steps = 0;
+  int64_t checkpoint_every = 10;
+  SimOptions sim;
+  ExpertRewardOptions expert;  // task expert_pretrain
+
+  bool IsValid(std::string* error) const;
+};
+
+void VisitTrainingConfig(YamlFields& f, TrainingConfig* c);
+// Throws InputError naming the file, line and field.
+TrainingConfig TrainingConfigFromYaml(const YAML::Node& node, const std::string& source);
+TrainingConfig LoadTrainingConfig(const std::string& path);
+// A config file given to `hrl train`: as LoadTrainingConfig, and its name
+// must be one folder name (it becomes results/train/<name>; hrl batch names
+// its runs <experiment>/<stage>/<setting>/seed<k> from checked parts).
+TrainingConfig LoadStandaloneTrainingConfig(const std::string& path);
+YAML::Node TrainingConfigToYaml(const TrainingConfig& c);
+std::string TrainingConfigText(const TrainingConfig& c);  // the YAML, as saved
+// 16 hex digits (FNV-1a 64 of TrainingConfigText), identifies a config.
+std::string TrainingConfigHash(const TrainingConfig& c);
+
+// Hash of the config without its budgets (max_iterations, max_env_steps):
+// two configs with the same budget-free hash train the same sequence of
+// iterations, one just stops later.
+std::string TrainingConfigBudgetFreeHash(const TrainingConfig& c);
+// 16 hex digits (FNV-1a 64) of a file's bytes; "" if it cannot be read.
+std::string FileHash(const std::filesystem::path& file);
+
+}  // namespace hrlq
