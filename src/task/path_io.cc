@@ -58,6 +58,8 @@ PathSpec ReadSpec(std::string_view text, const std::string& source, PathFileLine
   const YAML::Node root = LoadYamlString(std::string(text), source);
   if (!root || root.IsNull())
     throw InputError(source, 0, "", "empty file: expected a mapping with width_m, centreline and start");
+  if (!root.IsMap())
+    throw InputError(source, root.Mark().line + 1, "", "expected a mapping of fields, got " + DescribeYaml(root));
   YamlFields top(root, source, "");
   top.Keys({"width_m", "centreline", "start"}, {"name", "description", "goal_radius_m", "time_limit_s"});
   PathSpec spec;
