@@ -118,7 +118,8 @@ hrlq_layer(learn DEPENDS core sim io task control
 # MPI glue is optional: without MPI the executor runs on one machine.
 if(HRLQ_WITH_MPI)
   target_sources(hrlq_learn PRIVATE src/learn/executor_mpi.cc)
-  target_link_libraries(hrlq_learn PUBLIC MPI::MPI_CXX)
+  # Private: no header of src/ includes <mpi.h> (the handles are in executor_mpi.cc).
+  target_link_libraries(hrlq_learn PRIVATE MPI::MPI_CXX)
   target_compile_definitions(hrlq_learn PUBLIC HRLQ_HAVE_MPI=1)
 endif()
 
@@ -156,7 +157,7 @@ if(HRLQ_WITH_MPI AND HRLQ_MPI_TEST_SOURCES)
   foreach(src ${HRLQ_MPI_TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE hrlq hrlq_test_support GTest::gtest)
+    target_link_libraries(${name} PRIVATE hrlq hrlq_test_support GTest::gtest MPI::MPI_CXX)
     target_compile_definitions(${name} PRIVATE HRLQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     add_test(NAME ${name}
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe
@@ -191,6 +192,9 @@ foreach(src ${HRLQ_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE hrlq benchmark::benchmark CLI11::CLI11 PkgConfig::BULLETF64)
+  if(HRLQ_WITH_MPI)  # bench_train re-launches itself under mpirun
+    target_compile_definitions(${name} PRIVATE HRLQ_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  endif()
 endforeach()
 
 # ---------------------------------------------------------------------------

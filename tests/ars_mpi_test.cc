@@ -191,6 +191,127 @@ TEST(MpiArs, TrainingOnTwoRanksIsBitIdenticalToOneProcess) {
   fs::remove(t.checkpoint_path);
 }
 
+// ---------------------------------------------------------------------------
+// kBalanced: one shared queue on this machine, longest first
+// ---------------------------------------------------------------------------
+
+int SumOverRanks(int v) {
+  int sum = 0;
+  MPI_Allreduce(&v, &sum, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+  return sum;
+}
+
+TEST(MpiExecutor, BalancedSplitWithoutHintsIsTheBlocksAndWithHintsGreedy) {
+  std::vector<EpisodeJob> jobs = Jobs(6);
+  EXPECT_EQ(MpiExecutor::AssignRanks(jobs, 2), (std::vector<int>{0, 0, 0, 1, 1, 1}));
+  // Longest first, each to the least loaded rank: 9 -> 0; 5 -> 1; 4 -> 1;
+  // 3 -> 0 (9 against 9: the lower rank); 2 -> 1 (12 against 9); 1 -> 1.
+  const double hints[] = {3, 9, 1, 5, 4, 2};
+  for (int i = 0; i < 6; ++i) jobs[i].cost_hint = hints[i];
+  EXPECT_EQ(MpiExecutor::AssignRanks(jobs, 2), (std::vector<int>{0, 0, 1, 1, 1, 1}));
+  EXPECT_EQ(MpiExecutor::AssignRanks(jobs, 1), (std::vector<int>(6, 0)));
+}
+
+TEST(MpiExecutor, BalancedSharesOneQueueAndGathersInJobOrder) {
+  ASSERT_EQ(Size(), 2) << "run with mpirun -n 2";
+  const ObsNormalisation norm{Eigen::Vector3d(0, 0.25, 0), Eigen::Vector3d::Ones()};
+  MpiExecutor mpi(2, MpiSchedule::kBalanced);
+  EXPECT_TRUE(mpi.SharesOneQueue());  // ctest runs both ranks on this machine
+  ThreadExecutor local(1);
+  for (int n : {0, 1, 3, 8, 17}) {
+    for (bool hinted : {false, true}) {
+      CountingProblem p, reference;
+      std::vector<EpisodeJob> jobs = Jobs(n);
+      if (hinted)
+        for (int i = 0; i < n; ++i) jobs[i].cost_hint = (i * 7) % 5;  // some unknown (0)
+      const auto got = mpi.Run(p, norm, jobs);
+      const auto want = local.Run(reference, norm, jobs);
+      ASSERT_EQ(got.size(), want.size());
+      for (int i = 0; i < n; ++i) {
+        EXPECT_TRUE(SameBits(got[i].episode_return, want[i].episode_return)) << n << " " << i;
+        EXPECT_EQ(got[i].env_steps, want[i].env_steps);
+        EXPECT_TRUE(SameBits(got[i].progress, want[i].progress));
+        EXPECT_EQ(got[i].success, want[i].success);
+        EXPECT_EQ(got[i].obs_stats.count(), want[i].obs_stats.count());
+        if (want[i].obs_stats.dim()) {
+          EXPECT_TRUE(SameBits(got[i].obs_stats.mean(), want[i].obs_stats.mean()));
+          EXPECT_TRUE(SameBits(got[i].obs_stats.m2(), want[i].obs_stats.m2()));
+        }
+      }
+      // Every job ran exactly once, on some rank.
+      EXPECT_EQ(SumOverRanks(p.calls.load()), n) << n;
+    }
+  }
+}
+
+TEST(MpiExecutor, BalancedFailureThrowsOnEveryRankAndTheQueueRecovers) {
+  CountingProblem p;
+  p.throw_on = 6;
+  MpiExecutor mpi(1, MpiSchedule::kBalanced);
+  const ObsNormalisation norm{Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones()};
+  std::string what;
+  try {
+    mpi.Run(p, norm, Jobs(8));
+    ADD_FAILURE() << "expected an exception";
+  } catch (const std::runtime_error& e) {
+    what = e.what();
+  }
+  // The rank that ran job 6 names it; the other says another rank failed.
+  const std::string prefix = "MPI rank " + std::to_string(Rank()) + ": ";
+  const bool named = what == prefix + "episode 6 failed";
+  EXPECT_TRUE(named || what == prefix + "an episode failed on another rank") << what;
+  EXPECT_EQ(SumOverRanks(named ? 1 : 0), 1);
+  CountingProblem ok;
+  EXPECT_EQ(mpi.Run(ok, norm, Jobs(5)).size(), 5u);
+  EXPECT_EQ(SumOverRanks(ok.calls.load()), 5);
+}
+
+TEST(MpiExecutor, SharesTheRootsValue) {
+  MpiExecutor mpi(1);
+  EXPECT_EQ(mpi.ShareFromRoot(Rank() == 0 ? 42 : 7), 42);
+  MpiExecutor balanced(1, MpiSchedule::kBalanced);
+  EXPECT_EQ(balanced.ShareFromRoot(Rank() == 0 ? -3 : 9), -3);
+}
+
+TEST(MpiArs, OverlappedBalancedTrainingOnTwoRanksIsBitIdenticalToOneThread) {
+  // Uneven episodes, so the queue hands out different shares each batch.
+  const UnevenLqrProblem p(LqrSystem::DoubleIntegrator(2, 0.1, 0.1, 60), /*with_bias=*/true, 1.6);
+  ArsOptions o;
+  o.num_directions = 6;
+  o.top_directions = 3;
+  o.step_size = 0.05;
+  o.eval_episodes = 3;
+  o.seed = 99;
+  TrainerOptions t;
+  t.max_iterations = 0;
+  t.max_env_steps = 4000;
+  ThreadExecutor one(1);
+  std::vector<IterationReport> serial;
+  ArsState s = InitialArsState(p);
+  while (s.env_steps < t.max_env_steps) serial.push_back(RunArsIteration(o, p, one, &s));
+
+  for (int threads : {1, 2}) {
+    const auto exec = MakeExecutor(threads);  // kBalanced
+    const TrainingSummary multi = TrainArs(o, t, p, *exec, InitialArsState(p));
+    ASSERT_EQ(multi.iterations.size(), serial.size());
+    for (size_t i = 0; i < serial.size(); ++i) {
+      const IterationReport& a = serial[i];
+      const IterationReport& b = multi.iterations[i];
+      EXPECT_EQ(a.env_steps, b.env_steps);
+      EXPECT_EQ(a.eval_env_steps, b.eval_env_steps);
+      EXPECT_TRUE(SameBits(a.eval_return, b.eval_return)) << i;
+      EXPECT_TRUE(SameBits(a.perturbed_return_mean, b.perturbed_return_mean)) << i;
+      EXPECT_TRUE(SameBits(a.sigma_r, b.sigma_r)) << i;
+      EXPECT_TRUE(SameBits(a.step_norm, b.step_norm)) << i;
+    }
+    EXPECT_TRUE(SameBits(multi.state.params, s.params));
+    EXPECT_TRUE(SameBits(multi.state.obs_stats.mean(), s.obs_stats.mean()));
+    EXPECT_TRUE(SameBits(multi.state.obs_stats.m2(), s.obs_stats.m2()));
+    EXPECT_EQ(multi.state.eval_env_steps, s.eval_env_steps);
+    EXPECT_TRUE(SameOnAllRanks(multi.state.params));
+  }
+}
+
 // Non-root ranks report only failures, prefixed with their rank.
 class RankFailurePrinter : public ::testing::EmptyTestEventListener {
  public:

@@ -2,6 +2,8 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "core/error.h"
 #include "core/random.h"
@@ -198,6 +200,47 @@ double LqrProblem::OptimalFiniteHorizonReturn() const {
   }
   const Eigen::MatrixXd cov = sys_.initial_std.array().square().matrix().asDiagonal();
   return -((p * cov).trace() + sys_.initial_mean.dot(p * sys_.initial_mean));
+}
+
+// ---------------------------------------------------------------------------
+// Uneven episodes
+// ---------------------------------------------------------------------------
+
+UnevenLqrProblem::UnevenLqrProblem(LqrSystem system, bool with_bias, double bound)
+    : LqrProblem(std::move(system), with_bias), bound_(bound) {}
+
+EpisodeOutcome UnevenLqrProblem::Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm,
+                                          uint64_t episode_seed, bool collect_obs_stats) const {
+  if (episode_seed == throw_seed)
+    throw std::runtime_error("episode " + std::to_string(episode_seed) + " failed");
+  const LqrSystem& sys = system();
+  const int n = sys.n(), m = sys.m();
+  HRLQ_CHECK(params.size() == Dim(), "UnevenLqrProblem: params must have Dim() entries");
+  const Eigen::MatrixXd w = Eigen::Map<const RowMajorMatrix>(params.data(), m, n);
+  const Eigen::VectorXd c = Dim() > m * n ? Eigen::VectorXd(params.tail(m)) : Eigen::VectorXd::Zero(m);
+  Rng rng(episode_seed);
+  Eigen::VectorXd s(n);
+  for (int i = 0; i < n; ++i) s[i] = sys.initial_mean[i] + sys.initial_std[i] * rng.Normal();
+
+  EpisodeOutcome out;
+  if (collect_obs_stats) out.obs_stats = RunningStats(n);
+  double cost = 0;
+  int t = 0;
+  while (t < sys.horizon_steps) {
+    if (collect_obs_stats) out.obs_stats.Push(s);
+    const Eigen::VectorXd u = w * ((s - norm.mean).array() / norm.std.array()).matrix() + c;
+    cost += s.dot(sys.q * s) + u.dot(sys.r * u);
+    s = sys.a * s + sys.b * u;
+    ++t;
+    bool outside = false;
+    for (int i = 0; i < n; i += 2) outside = outside || std::abs(s[i]) > bound_;
+    if (outside) break;
+  }
+  out.episode_return = episode_seed == nan_seed ? std::nan("") : -cost;
+  out.env_steps = t;
+  out.progress = static_cast<double>(t) / sys.horizon_steps;
+  out.success = t == sys.horizon_steps;
+  return out;
 }
 
 }  // namespace hrlq

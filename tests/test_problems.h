@@ -109,4 +109,23 @@ class LqrProblem : public Problem {
   bool with_bias_;
 };
 
+// Episodes of uneven length, as in locomotion (where an episode ends when
+// the robot leaves the path): LqrProblem's system, policy and return, but an
+// episode ends early, after the step where a position (even state
+// coordinate) leaves [-bound, bound]. progress = steps / T, success = all T
+// steps. Failures can be planted by episode seed, to test where they surface.
+class UnevenLqrProblem : public LqrProblem {
+ public:
+  UnevenLqrProblem(LqrSystem system, bool with_bias, double bound);
+  EpisodeOutcome Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm,
+                          uint64_t episode_seed, bool collect_obs_stats) const override;
+  // The episode of this seed returns NaN.
+  uint64_t nan_seed = ~uint64_t{0};
+  // The episode of this seed throws std::runtime_error("episode <seed> failed").
+  uint64_t throw_seed = ~uint64_t{0};
+
+ private:
+  double bound_;
+};
+
 }  // namespace hrlq

@@ -9,7 +9,6 @@
 #include "core/error.h"
 #include "learn/batch.h"
 #include "learn/executor.h"
-#include "learn/training_run.h"
 
 namespace hrlq::cli {
 
@@ -52,26 +51,8 @@ void RegisterBatch(CLI::App& app) {
       o.dry_run = a->dry_run;
       o.aggregate_only = a->aggregate_only;
       o.results_dir = a->results;
-      o.is_root = executor->IsRoot();
-#if defined(HRLQ_HAVE_MPI)
-      if (mpi && mpi->size() > 1)
-        o.share_from_root = [](int64_t v) {
-          MPI_Bcast(&v, 1, MPI_INT64_T, 0, MPI_COMM_WORLD);
-          return v;
-        };
-#endif
-      const bool quiet = a->quiet;
-      const RunFunction run = [&executor, quiet](const TrainingConfig& config,
-                                                 const std::filesystem::path& dir) {
-        RunOptions ro;
-        ro.quiet = quiet;
-        // The name without the experiment: stage/setting/seed<k>.
-        const size_t slash = config.name.find('/');
-        ro.label = slash == std::string::npos ? config.name : config.name.substr(slash + 1);
-        return RunTraining(config, dir, *executor, ro);
-      };
-      const BatchResult r = RunBatchFile(a->file, o, run);
-      if (o.is_root && !o.dry_run && !o.aggregate_only)
+      const BatchResult r = RunBatchFile(a->file, o, *executor, a->quiet);
+      if (executor->IsRoot() && !o.dry_run && !o.aggregate_only)
         fmt::print("[batch] {} runs trained, {} already finished\n", r.trained, r.already_finished);
     } catch (const InputError&) {
       // Every rank stops; only the root reports (main prints the error).

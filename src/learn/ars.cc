@@ -200,30 +200,39 @@ std::vector<double> IterationReport::CsvRow() const {
           update_skipped ? 1.0 : 0.0};
 }
 
-IterationReport RunArsIteration(const ArsOptions& o, const Problem& problem, Executor& executor,
-                                ArsState* state) {
+ObsNormalisation ArsNormalisation(const ArsOptions& o, const Problem& problem, const ArsState& state) {
+  return NormalisationFor(o.version, state.obs_stats, problem.ObsStatsDim());
+}
+
+ArsPerturbation ArsPerturbedJobs(const ArsOptions& o, const Problem& problem, const ArsState& state) {
   std::string error;
   HRLQ_CHECK(o.IsValid(&error), "invalid ArsOptions: " + error);
-  CheckArsStateFits(*state, problem, "ArsState");
-  const auto start = std::chrono::steady_clock::now();
-  const int64_t it = state->iteration;
-  const int n = o.num_directions;
-  const bool v2 = o.version == ArsVersion::kV2;
+  CheckArsStateFits(state, problem, "ArsState");
   const Eigen::VectorXd free = problem.FreeMask();
   HRLQ_CHECK(free.size() == problem.Dim(), "FreeMask() must have Dim() entries");
-  const ObsNormalisation norm =
-      NormalisationFor(o.version, state->obs_stats, problem.ObsStatsDim());
-
-  // Perturbed episodes: job 2k is theta + nu delta_k, job 2k + 1 is theta - nu delta_k.
-  std::vector<Eigen::VectorXd> deltas(n);
-  std::vector<EpisodeJob> jobs;
-  jobs.reserve(2 * n);
+  const int n = o.num_directions;
+  const bool v2 = o.version == ArsVersion::kV2;
+  ArsPerturbation p;
+  p.iteration = state.iteration;
+  p.norm = ArsNormalisation(o, problem, state);
+  p.deltas.resize(n);
+  p.jobs.reserve(2 * n);
   for (int k = 0; k < n; ++k) {
-    deltas[k] = ArsDirection(o.seed, it, k, free);
-    jobs.push_back({state->params + o.noise_std * deltas[k], ArsPairEpisodeSeed(o, it, k, +1), v2});
-    jobs.push_back({state->params - o.noise_std * deltas[k], ArsPairEpisodeSeed(o, it, k, -1), v2});
+    p.deltas[k] = ArsDirection(o.seed, p.iteration, k, free);
+    p.jobs.push_back({state.params + o.noise_std * p.deltas[k], ArsPairEpisodeSeed(o, p.iteration, k, +1), v2});
+    p.jobs.push_back({state.params - o.noise_std * p.deltas[k], ArsPairEpisodeSeed(o, p.iteration, k, -1), v2});
   }
-  const std::vector<EpisodeOutcome> outcomes = executor.Run(problem, norm, jobs);
+  return p;
+}
+
+IterationReport ApplyArsPerturbed(const ArsOptions& o, const Problem& problem, const ArsPerturbation& p,
+                                  const std::vector<EpisodeOutcome>& outcomes, ArsState* state) {
+  const int64_t it = p.iteration;
+  const int n = o.num_directions;
+  HRLQ_CHECK(state->iteration == it, "ApplyArsPerturbed: the state is not at the perturbation's iteration");
+  HRLQ_CHECK(outcomes.size() == p.jobs.size() && p.jobs.size() == 2 * static_cast<size_t>(n),
+             "ApplyArsPerturbed: expected one outcome per perturbed job");
+  const Eigen::VectorXd free = problem.FreeMask();
 
   IterationReport r;
   std::vector<double> r_plus(n), r_minus(n);
@@ -248,7 +257,7 @@ IterationReport RunArsIteration(const ArsOptions& o, const Problem& problem, Exe
   state->episodes += static_cast<int64_t>(outcomes.size());
 
   // Update theta; frozen coordinates are not touched at all (not even +0.0).
-  const ArsStep step = ComputeArsStep(deltas, r_plus, r_minus, o.UsedDirections(), o.step_size);
+  const ArsStep step = ComputeArsStep(p.deltas, r_plus, r_minus, o.UsedDirections(), o.step_size);
   for (Eigen::Index i = 0; i < state->params.size(); ++i)
     if (free[i] != 0.0) state->params[i] += step.step[i];
   for (Eigen::Index i = 0; i < state->params.size(); ++i)
@@ -262,7 +271,7 @@ IterationReport RunArsIteration(const ArsOptions& o, const Problem& problem, Exe
   r.update_skipped = step.skipped;
 
   // V2: the normaliser learns from every perturbed episode, in job order.
-  if (v2)
+  if (o.version == ArsVersion::kV2)
     for (const EpisodeOutcome& e : outcomes) {
       HRLQ_CHECK(e.obs_stats.count() == 0 || e.obs_stats.dim() == problem.ObsStatsDim(),
                  "episode returned observation statistics of the wrong size");
@@ -270,36 +279,56 @@ IterationReport RunArsIteration(const ArsOptions& o, const Problem& problem, Exe
     }
   ++state->iteration;
 
-  // Evaluate the updated policy under the updated normalisation.
   r.eval_return = r.eval_progress = r.eval_success = std::numeric_limits<double>::quiet_NaN();
-  if (o.eval_episodes > 0) {
-    const ObsNormalisation eval_norm =
-        NormalisationFor(o.version, state->obs_stats, problem.ObsStatsDim());
-    std::vector<EpisodeJob> eval_jobs;
-    for (int k = 0; k < o.eval_episodes; ++k)
-      eval_jobs.push_back({state->params, ArsEvalEpisodeSeed(o, it, k), false});
-    const std::vector<EpisodeOutcome> eval = executor.Run(problem, eval_norm, eval_jobs);
-    r.eval_return = r.eval_progress = r.eval_success = 0;
-    for (const EpisodeOutcome& e : eval) {
-      r.eval_return += e.episode_return;
-      r.eval_progress += e.progress;
-      r.eval_success += e.success ? 1.0 : 0.0;
-      state->eval_env_steps += e.env_steps;
-    }
-    for (const EpisodeOutcome& e : eval)
-      if (!std::isfinite(e.episode_return))
-        throw ArsDiverged(it + 1, "ars.step_size",
-                          fmt::format("an evaluation episode returned {}", e.episode_return));
-    r.eval_return /= o.eval_episodes;
-    r.eval_progress /= o.eval_episodes;
-    r.eval_success /= o.eval_episodes;
-    state->eval_episodes += o.eval_episodes;
-  }
-
   r.iteration = state->iteration;
   r.env_steps = state->env_steps;
   r.episodes = state->episodes;
   r.eval_env_steps = state->eval_env_steps;
+  return r;
+}
+
+std::vector<EpisodeJob> ArsEvaluationJobs(const ArsOptions& o, const ArsState& state) {
+  HRLQ_CHECK(state.iteration >= 1, "ArsEvaluationJobs: no iteration completed yet");
+  std::vector<EpisodeJob> jobs;
+  jobs.reserve(static_cast<size_t>(o.eval_episodes));
+  for (int k = 0; k < o.eval_episodes; ++k)
+    jobs.push_back({state.params, ArsEvalEpisodeSeed(o, state.iteration - 1, k), false});
+  return jobs;
+}
+
+void ApplyArsEvaluation(const ArsOptions& o, const std::vector<EpisodeOutcome>& eval, IterationReport* r,
+                        ArsState* state) {
+  HRLQ_CHECK(eval.size() == static_cast<size_t>(o.eval_episodes),
+             "ApplyArsEvaluation: expected one outcome per evaluation episode");
+  HRLQ_CHECK(r->iteration == state->iteration, "ApplyArsEvaluation: the report is not of the state's iteration");
+  if (o.eval_episodes == 0) return;
+  r->eval_return = r->eval_progress = r->eval_success = 0;
+  for (const EpisodeOutcome& e : eval) {
+    r->eval_return += e.episode_return;
+    r->eval_progress += e.progress;
+    r->eval_success += e.success ? 1.0 : 0.0;
+    state->eval_env_steps += e.env_steps;
+  }
+  for (const EpisodeOutcome& e : eval)
+    if (!std::isfinite(e.episode_return))
+      throw ArsDiverged(state->iteration, "ars.step_size",
+                        fmt::format("an evaluation episode returned {}", e.episode_return));
+  r->eval_return /= o.eval_episodes;
+  r->eval_progress /= o.eval_episodes;
+  r->eval_success /= o.eval_episodes;
+  state->eval_episodes += o.eval_episodes;
+  r->eval_env_steps = state->eval_env_steps;
+}
+
+IterationReport RunArsIteration(const ArsOptions& o, const Problem& problem, Executor& executor,
+                                ArsState* state) {
+  const auto start = std::chrono::steady_clock::now();
+  const ArsPerturbation p = ArsPerturbedJobs(o, problem, *state);
+  IterationReport r = ApplyArsPerturbed(o, problem, p, executor.Run(problem, p.norm, p.jobs), state);
+  // Evaluate the updated policy under the updated normalisation.
+  if (o.eval_episodes > 0)
+    ApplyArsEvaluation(o, executor.Run(problem, ArsNormalisation(o, problem, *state), ArsEvaluationJobs(o, *state)),
+                       &r, state);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

@@ -18,7 +18,21 @@
 // the direction / episode index (DeriveSeed), so no RNG state is carried:
 // an iteration is a pure function of (options, problem, ArsState), and a run
 // resumed from a saved ArsState continues bit for bit. The executor
-// (learn/executor.h) only decides where the episodes run.
+// (learn/executor.h) only decides where and in which order the episodes run.
+//
+// Overlap. Step 5 of iteration i and steps 1-2 of iteration i + 1 need the
+// same things: theta_{i+1} and the normalisation of the statistics after
+// step 4 of iteration i. TrainArs (learn/trainer.h) therefore runs them as
+// one executor batch, the evaluation episodes of i first, then the 2N
+// perturbed episodes of i + 1, so that no core waits for a lone evaluation
+// episode. Nothing else changes: each episode is the same function of the
+// same job, the update of i + 1 is applied only after iteration i has been
+// reported (its callback and checkpoint see the state after i), a budget is
+// checked before the episodes of i + 1 are launched (so the last
+// iteration's evaluation runs alone, and the stopping iteration is the
+// same), a callback that stops training discards the episodes of i + 1,
+// and a failing episode re-runs the batch as two, so errors and divergence
+// surface in the iteration and order RunArsIteration has them.
 //
 //   ArsState state = InitialArsState(problem);
 //   ThreadExecutor exec(4);
@@ -207,9 +221,48 @@ class ArsDiverged : public std::runtime_error {
   std::string likely_field;
 };
 
-// Runs iteration state->iteration (0-based) and advances *state. Collective
-// under MPI: every rank calls it with the same arguments.
+// Runs iteration state->iteration (0-based) and advances *state: steps 1-5
+// in two executor batches, the perturbed episodes and then the evaluation.
+// Collective under MPI: every rank calls it with the same arguments.
 IterationReport RunArsIteration(const ArsOptions& options, const Problem& problem,
                                 Executor& executor, ArsState* state);
+
+// The parts of RunArsIteration, for a driver that runs the episodes of an
+// iteration's evaluation and of the next iteration's perturbations in one
+// batch (TrainArs). RunArsIteration is exactly
+//   ArsPerturbation p = ArsPerturbedJobs(o, problem, *state);
+//   IterationReport r = ApplyArsPerturbed(o, problem, p, exec.Run(problem, p.norm, p.jobs), state);
+//   ApplyArsEvaluation(o, exec.Run(problem, ArsNormalisation(o, problem, *state),
+//                                  ArsEvaluationJobs(o, *state)), &r, state);
+
+// Step 1: the directions of iteration state.iteration and the 2N perturbed
+// jobs (job 2k is theta + nu delta_k, job 2k + 1 is theta - nu delta_k)
+// under the iteration's frozen normalisation.
+struct ArsPerturbation {
+  int64_t iteration = 0;  // 0-based
+  std::vector<Eigen::VectorXd> deltas;
+  std::vector<EpisodeJob> jobs;
+  ObsNormalisation norm;
+};
+ArsPerturbation ArsPerturbedJobs(const ArsOptions& options, const Problem& problem,
+                                 const ArsState& state);
+// The normalisation the episodes run under, given the state: that of the
+// perturbed episodes of iteration state.iteration and of the evaluation of
+// iteration state.iteration - 1 (the same statistics).
+ObsNormalisation ArsNormalisation(const ArsOptions& options, const Problem& problem,
+                                  const ArsState& state);
+// Steps 3-4 from the outcomes of `perturbation.jobs` (in job order): the
+// update, the normaliser, ++state->iteration. Throws ArsDiverged (a return or
+// a parameter not finite). The report's eval_* fields are NaN.
+IterationReport ApplyArsPerturbed(const ArsOptions& options, const Problem& problem,
+                                  const ArsPerturbation& perturbation,
+                                  const std::vector<EpisodeOutcome>& outcomes, ArsState* state);
+// Step 5: the evaluation jobs of the iteration just completed
+// (state.iteration - 1, parameters state.params); empty if eval_episodes = 0.
+std::vector<EpisodeJob> ArsEvaluationJobs(const ArsOptions& options, const ArsState& state);
+// Their outcomes into the report of that iteration and the state's counts.
+// Throws ArsDiverged (a return not finite) naming that iteration.
+void ApplyArsEvaluation(const ArsOptions& options, const std::vector<EpisodeOutcome>& outcomes,
+                        IterationReport* report, ArsState* state);
 
 }  // namespace hrlq

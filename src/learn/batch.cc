@@ -569,4 +569,21 @@ BatchResult RunBatchFile(const fs::path& file, const BatchOptions& options, cons
   return RunBatch(LoadExperiment(file), options, run, read_folder);
 }
 
+std::string BatchRunLabel(const std::string& run_name) {
+  const size_t slash = run_name.find('/');
+  return slash == std::string::npos ? run_name : run_name.substr(slash + 1);
+}
+
+BatchResult RunBatchFile(const fs::path& file, BatchOptions options, Executor& executor, bool quiet) {
+  options.is_root = executor.IsRoot();
+  options.share_from_root = [&executor](int64_t v) { return executor.ShareFromRoot(v); };
+  const RunFunction run = [&executor, quiet](const TrainingConfig& config, const fs::path& dir) {
+    RunOptions ro;
+    ro.quiet = quiet;
+    ro.label = BatchRunLabel(config.name);
+    return RunTraining(config, dir, executor, ro);
+  };
+  return RunBatchFile(file, options, run);
+}
+
 }  // namespace hrlq

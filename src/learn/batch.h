@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "learn/executor.h"
 #include "learn/experiment.h"
 #include "learn/selection.h"
 #include "learn/training_run.h"
@@ -96,6 +97,17 @@ BatchResult RunBatch(const Experiment& experiment, const BatchOptions& options,
 BatchResult RunBatchFile(const std::filesystem::path& file, const BatchOptions& options,
                          const RunFunction& run,
                          const RunFolderReader& read_folder = ReadRunFolder);
+
+// The label of a batch run in progress lines: its name without the
+// experiment ("stage/setting/seed<k>" of "experiment/stage/setting/seed<k>").
+std::string BatchRunLabel(const std::string& run_name);
+
+// What `hrl batch` runs: RunBatchFile with each run trained by RunTraining on
+// `executor` (labelled by BatchRunLabel; no per-iteration lines if `quiet`),
+// and options.is_root and options.share_from_root taken from the executor.
+// Collective under MPI.
+BatchResult RunBatchFile(const std::filesystem::path& file, BatchOptions options,
+                         Executor& executor, bool quiet);
 
 // "12s", "7m30s", "2h05m".
 std::string FormatDuration(double seconds);

@@ -13,6 +13,12 @@
 //         return true;  // false stops training after this iteration
 //       });
 //
+// Each executor batch holds the evaluation episodes of one iteration and the
+// perturbed episodes of the next (learn/ars.h, "Overlap"), with cost hints
+// (the length each slot took in the previous batch) so that the executor
+// starts the longest first; the reports, callbacks, checkpoints and stops
+// are those of RunArsIteration called once per iteration, bit for bit.
+//
 // Budgets count from the start of the run (ArsState::iteration, env_steps),
 // not from the start of this call, so a run resumed from a checkpoint stops
 // exactly where the uninterrupted run would, with bit-identical results.
