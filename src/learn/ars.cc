@@ -200,11 +200,13 @@ std::vector<double> IterationReport::CsvRow() const {
           update_skipped ? 1.0 : 0.0};
 }
 
-ObsNormalisation ArsNormalisation(const ArsOptions& o, const Problem& problem, const ArsState& state) {
+ObsNormalisation ArsNormalisation(const ArsOptions& o, const Problem& problem,
+                                  const ArsState& state) {
   return NormalisationFor(o.version, state.obs_stats, problem.ObsStatsDim());
 }
 
-ArsPerturbation ArsPerturbedJobs(const ArsOptions& o, const Problem& problem, const ArsState& state) {
+ArsPerturbation ArsPerturbedJobs(const ArsOptions& o, const Problem& problem,
+                                 const ArsState& state) {
   std::string error;
   HRLQ_CHECK(o.IsValid(&error), "invalid ArsOptions: " + error);
   CheckArsStateFits(state, problem, "ArsState");
@@ -219,17 +221,21 @@ ArsPerturbation ArsPerturbedJobs(const ArsOptions& o, const Problem& problem, co
   p.jobs.reserve(2 * n);
   for (int k = 0; k < n; ++k) {
     p.deltas[k] = ArsDirection(o.seed, p.iteration, k, free);
-    p.jobs.push_back({state.params + o.noise_std * p.deltas[k], ArsPairEpisodeSeed(o, p.iteration, k, +1), v2});
-    p.jobs.push_back({state.params - o.noise_std * p.deltas[k], ArsPairEpisodeSeed(o, p.iteration, k, -1), v2});
+    p.jobs.push_back(
+        {state.params + o.noise_std * p.deltas[k], ArsPairEpisodeSeed(o, p.iteration, k, +1), v2});
+    p.jobs.push_back(
+        {state.params - o.noise_std * p.deltas[k], ArsPairEpisodeSeed(o, p.iteration, k, -1), v2});
   }
   return p;
 }
 
-IterationReport ApplyArsPerturbed(const ArsOptions& o, const Problem& problem, const ArsPerturbation& p,
+IterationReport ApplyArsPerturbed(const ArsOptions& o, const Problem& problem,
+                                  const ArsPerturbation& p,
                                   const std::vector<EpisodeOutcome>& outcomes, ArsState* state) {
   const int64_t it = p.iteration;
   const int n = o.num_directions;
-  HRLQ_CHECK(state->iteration == it, "ApplyArsPerturbed: the state is not at the perturbation's iteration");
+  HRLQ_CHECK(state->iteration == it,
+             "ApplyArsPerturbed: the state is not at the perturbation's iteration");
   HRLQ_CHECK(outcomes.size() == p.jobs.size() && p.jobs.size() == 2 * static_cast<size_t>(n),
              "ApplyArsPerturbed: expected one outcome per perturbed job");
   const Eigen::VectorXd free = problem.FreeMask();
@@ -296,11 +302,12 @@ std::vector<EpisodeJob> ArsEvaluationJobs(const ArsOptions& o, const ArsState& s
   return jobs;
 }
 
-void ApplyArsEvaluation(const ArsOptions& o, const std::vector<EpisodeOutcome>& eval, IterationReport* r,
-                        ArsState* state) {
+void ApplyArsEvaluation(const ArsOptions& o, const std::vector<EpisodeOutcome>& eval,
+                        IterationReport* r, ArsState* state) {
   HRLQ_CHECK(eval.size() == static_cast<size_t>(o.eval_episodes),
              "ApplyArsEvaluation: expected one outcome per evaluation episode");
-  HRLQ_CHECK(r->iteration == state->iteration, "ApplyArsEvaluation: the report is not of the state's iteration");
+  HRLQ_CHECK(r->iteration == state->iteration,
+             "ApplyArsEvaluation: the report is not of the state's iteration");
   if (o.eval_episodes == 0) return;
   r->eval_return = r->eval_progress = r->eval_success = 0;
   for (const EpisodeOutcome& e : eval) {
@@ -324,11 +331,14 @@ IterationReport RunArsIteration(const ArsOptions& o, const Problem& problem, Exe
                                 ArsState* state) {
   const auto start = std::chrono::steady_clock::now();
   const ArsPerturbation p = ArsPerturbedJobs(o, problem, *state);
-  IterationReport r = ApplyArsPerturbed(o, problem, p, executor.Run(problem, p.norm, p.jobs), state);
+  IterationReport r =
+      ApplyArsPerturbed(o, problem, p, executor.Run(problem, p.norm, p.jobs), state);
   // Evaluate the updated policy under the updated normalisation.
   if (o.eval_episodes > 0)
-    ApplyArsEvaluation(o, executor.Run(problem, ArsNormalisation(o, problem, *state), ArsEvaluationJobs(o, *state)),
-                       &r, state);
+    ApplyArsEvaluation(
+        o,
+        executor.Run(problem, ArsNormalisation(o, problem, *state), ArsEvaluationJobs(o, *state)),
+        &r, state);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

@@ -69,8 +69,8 @@ std::vector<EpisodeOutcome> ThreadExecutor::Run(const Problem& problem,
                                                 const ObsNormalisation& norm,
                                                 const std::vector<EpisodeJob>& jobs) {
   std::atomic<int64_t> next{0};
-  std::vector<Done> done = RunQueue(problem, norm, jobs, LongestFirstOrder(jobs),
-                                    [&next] { return next.fetch_add(1); });
+  std::vector<Done> done =
+      RunQueue(problem, norm, jobs, LongestFirstOrder(jobs), [&next] { return next.fetch_add(1); });
   std::vector<EpisodeOutcome> out(jobs.size());
   // Rethrow the first failing job by index, so the error reported does not
   // depend on timing.

@@ -71,8 +71,8 @@ MpiExecutor::MpiExecutor(int num_threads, MpiSchedule schedule)
   MPI_Allreduce(&all_on_one, &agreed, 1, MPI_INT, MPI_MIN, mpi_->comm);
   if (!agreed) return;
   void* base = nullptr;
-  MPI_Win_allocate_shared(rank_ == 0 ? static_cast<MPI_Aint>(sizeof(int64_t)) : 0,
-                          sizeof(int64_t), MPI_INFO_NULL, mpi_->node, &base, &mpi_->window);
+  MPI_Win_allocate_shared(rank_ == 0 ? static_cast<MPI_Aint>(sizeof(int64_t)) : 0, sizeof(int64_t),
+                          MPI_INFO_NULL, mpi_->node, &base, &mpi_->window);
   MPI_Aint bytes = 0;
   int unit = 0;
   void* root_part = nullptr;
@@ -208,7 +208,8 @@ std::vector<EpisodeOutcome> MpiExecutor::Run(const Problem& problem, const ObsNo
     } else {
       rank_of.resize(jobs.size());
       for (int r = 0; r < size_; ++r)
-        for (int64_t i = BlockBegin(n, r, size_); i < BlockBegin(n, r + 1, size_); ++i) rank_of[i] = r;
+        for (int64_t i = BlockBegin(n, r, size_); i < BlockBegin(n, r + 1, size_); ++i)
+          rank_of[i] = r;
     }
     std::vector<int64_t> mine;
     for (int64_t i : LongestFirstOrder(jobs))
@@ -266,7 +267,8 @@ std::vector<EpisodeOutcome> MpiExecutor::Run(const Problem& problem, const ObsNo
   for (int64_t i = 0; i < n; ++i) {
     const double* slot = all.data() + i * record;
     const auto job = static_cast<int64_t>(slot[0]);
-    HRLQ_CHECK(job >= 0 && job < n && !seen[job], "MPI executor: a job was run twice or not at all");
+    HRLQ_CHECK(job >= 0 && job < n && !seen[job],
+               "MPI executor: a job was run twice or not at all");
     seen[job] = 1;
     out[job] = Unpack(slot, obs_dim);
   }

@@ -140,7 +140,8 @@ TrainingSummary TrainArs(const ArsOptions& options, const TrainerOptions& traine
     }
     HintCosts(eval_steps, batch.begin(), batch.begin() + num_eval);
     HintCosts(perturbed_steps, batch.begin() + num_eval, batch.end());
-    const ObsNormalisation norm = next ? perturbation.norm : ArsNormalisation(options, problem, state);
+    const ObsNormalisation norm =
+        next ? perturbation.norm : ArsNormalisation(options, problem, state);
 
     std::vector<EpisodeOutcome> out;
     bool split = false;
