@@ -223,6 +223,8 @@ TEST_F(TrainerOverlap, EnvStepBudgetStopsInTheSameIterationAfterItsEvaluation) {
   t.checkpoint_every = 3;
   t.checkpoint_at_end = true;
   ExpectSameAsSerial(t);
+  t.checkpoint_every = 0;
+  t.checkpoint_at_end = false;
   ThreadExecutor exec(2);
   const TrainingSummary s = TrainArs(options_, t, problem_, exec, InitialArsState(problem_));
   EXPECT_EQ(s.termination, TrainingTermination::kEnvStepBudget);
@@ -275,7 +277,9 @@ TEST_F(TrainerOverlap, OneBatchPerIterationWithTheEvaluationFirstAndLengthHints)
     EXPECT_EQ(rec.batches[b][0].episode_seed, ArsEvalEpisodeSeed(options_, b - 1, 0)) << b;
     EXPECT_EQ(rec.batches[b][1].episode_seed, ArsEvalEpisodeSeed(options_, b - 1, 1)) << b;
     EXPECT_FALSE(rec.batches[b][0].collect_obs_stats);
-    if (b < 4) EXPECT_EQ(rec.batches[b][2].episode_seed, ArsPairEpisodeSeed(options_, b, 0, +1));
+    if (b < 4) {
+      EXPECT_EQ(rec.batches[b][2].episode_seed, ArsPairEpisodeSeed(options_, b, 0, +1));
+    }
   }
   // Hints: no history for the first batch; then each slot's last length.
   for (const EpisodeJob& j : rec.batches[0]) EXPECT_EQ(j.cost_hint, 0.0);
@@ -342,7 +346,9 @@ TEST_F(TrainerOverlap, FailuresSurfaceInTheSameIterationAsSerially) {
     ThreadExecutor one(1);
     const Failure want = TrainUntilFailure(SerialTrainArs, options_, p, one, dir_ / "serial.json");
     EXPECT_EQ(want.reported, (std::vector<int64_t>{1, 2}));
-    if (c.nan) EXPECT_EQ(want.diverged_at, 3);
+    if (c.nan) {
+      EXPECT_EQ(want.diverged_at, 3);
+    }
     EXPECT_FALSE(want.what.empty());
     for (int threads : {1, 2}) {
       ThreadExecutor exec(threads);
