@@ -22,6 +22,19 @@ if(HRLQ_WERROR)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 
+# libFuzzer targets of the parsers (tests/fuzz/; `make fuzz`): clang only.
+# Every file is built with coverage instrumentation and ASan + UBSan, so the
+# fuzz build goes in a folder of its own (build-fuzz/).
+option(HRLQ_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(HRLQ_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HRLQ_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 option(HRLQ_WITH_MPI "Build MPI support (Open MPI) for multi-machine training" ON)
 option(HRLQ_WITH_ANALYSIS "Build the analysis tools (OpenCV, OSMesa, Ceres)" ON)
 
@@ -199,3 +212,9 @@ endforeach()
 if(HRLQ_WITH_ANALYSIS AND EXISTS ${CMAKE_SOURCE_DIR}/analysis/CMakeLists.txt)
   add_subdirectory(analysis)
 endif()
+
+# ---------------------------------------------------------------------------
+# Fuzz targets of the parsers, and the ctest of their committed inputs (after
+# analysis/: the log parsers are fuzzed too).
+# ---------------------------------------------------------------------------
+add_subdirectory(tests/fuzz)

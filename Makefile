@@ -11,9 +11,10 @@ DEB_PACKAGES := build-essential cmake pkg-config git \
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libspdlog-dev \
   libgtest-dev libgmock-dev libbenchmark-dev libopenmpi-dev openmpi-bin \
   libosmesa6-dev libopencv-dev libceres-dev libplplot-dev plplot-driver-cairo \
-  gnuplot-nox fonts-dejavu-core libprotobuf-dev protobuf-compiler
+  gnuplot-nox fonts-dejavu-core libprotobuf-dev protobuf-compiler \
+  clang libclang-rt-dev libomp-dev
 
-.PHONY: all build deps test test-fast bench clean run format figures
+.PHONY: all build deps test test-fast bench clean run format figures sanitize tsan fuzz
 
 all: build
 
@@ -79,6 +80,54 @@ bench: build
 
 format:
 	clang-format -i $$(git ls-files '*.cc' '*.h')
+
+# ---------------------------------------------------------------------------
+# Reliability builds (tests/README.md), each in its own folder so the normal
+# build is untouched; not run by CI (they take longer than its 20 minutes).
+# Run them niced on a shared machine: `nice -n 15 make sanitize JOBS=1`.
+# ---------------------------------------------------------------------------
+SAN_COMMON := -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+  $(if $(CCACHE),-DCMAKE_CXX_COMPILER_LAUNCHER=$(CCACHE))
+ASAN_FLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+TSAN_FLAGS := -fsanitize=thread -fno-omit-frame-pointer
+CTEST_ENV := OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+SAN_SUPP := $(CURDIR)/tests/sanitizers
+
+# The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer (gcc).
+sanitize:
+	cmake -S . -B build-asan $(SAN_COMMON) -DCMAKE_CXX_FLAGS="$(ASAN_FLAGS)" \
+	  -DCMAKE_EXE_LINKER_FLAGS="$(ASAN_FLAGS)" $(CMAKE_ARGS)
+	cmake --build build-asan -j $(JOBS)
+	cd build-asan && $(CTEST_ENV) \
+	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1 \
+	  LSAN_OPTIONS=suppressions=$(SAN_SUPP)/lsan.supp:print_suppressions=0 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --output-on-failure -j $(JOBS) --timeout 1800 $(CTEST_ARGS)
+
+# The threaded tests under ThreadSanitizer. With clang and LLVM's OpenMP
+# runtime (libomp, in clang's packages) and its Archer tool, which tells TSan
+# what OpenMP's barriers and task ends synchronise: GCC's libgomp is not
+# instrumented, and TSan reports every parallel loop over it as a race.
+# TSAN_TESTS (default: tests/sanitizers/tsan_tests.txt) selects the tests.
+ARCHER := $(firstword $(wildcard $(dir $(realpath $(shell command -v clang++ 2>/dev/null)))../lib/libarcher.so))
+TSAN_TESTS ?= $(shell grep -v '^\#' tests/sanitizers/tsan_tests.txt 2>/dev/null | paste -sd'|')
+tsan:
+	@test -n "$(ARCHER)" || { echo "make tsan: no libarcher.so beside clang++ (make deps)"; exit 1; }
+	cmake -S . -B build-tsan $(SAN_COMMON) -DCMAKE_CXX_COMPILER=clang++ -DHRLQ_WITH_MPI=OFF \
+	  -DCMAKE_CXX_FLAGS="$(TSAN_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="$(TSAN_FLAGS)" $(CMAKE_ARGS)
+	cmake --build build-tsan -j $(JOBS)
+	cd build-tsan && $(CTEST_ENV) OMP_TOOL_LIBRARIES=$(ARCHER) \
+	  TSAN_OPTIONS=ignore_noninstrumented_modules=1:halt_on_error=1:second_deadlock_stack=1:suppressions=$(SAN_SUPP)/tsan.supp \
+	  ctest --output-on-failure -j $(JOBS) --timeout 1800 -R '$(TSAN_TESTS)' $(CTEST_ARGS)
+
+# libFuzzer targets of tests/fuzz/ (clang), each run FUZZ_SECONDS on its corpus.
+FUZZ_SECONDS ?= 60
+fuzz:
+	cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCMAKE_CXX_COMPILER=clang++ -DHRLQ_FUZZ=ON -DHRLQ_WITH_MPI=OFF \
+	  $(if $(CCACHE),-DCMAKE_CXX_COMPILER_LAUNCHER=$(CCACHE)) $(CMAKE_ARGS)
+	cmake --build build-fuzz -j $(JOBS) --target hrlq_fuzz
+	tests/fuzz/run_all.sh build-fuzz $(FUZZ_SECONDS)
 
 clean:
 	rm -rf $(BUILD_DIR)
