@@ -268,6 +268,10 @@ TrajectoryCsv FromTable(const CsvTable& t) {
   for (size_t r = 0; r < t.rows.size(); ++r) {
     const std::vector<double>& v = t.rows[r];
     TrajectorySample s;
+    // Range first: converting a double outside the integer's range is undefined.
+    if (!(std::abs(v[c_step]) <= 9.0e15) || !(std::abs(v[c_dur]) <= 1.0e9))
+      throw InputError(t.source, t.line_of_row[r], std::abs(v[c_step]) <= 9.0e15 ? "duration_steps" : "step",
+                       "out of range (at most 9e15 steps, 1e9 for a duration)");
     s.step = static_cast<int64_t>(v[c_step]);
     if (static_cast<double>(s.step) != v[c_step] || v[c_dec] != std::round(v[c_dec]) ||
         v[c_dur] != std::round(v[c_dur]))

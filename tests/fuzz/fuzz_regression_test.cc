@@ -85,6 +85,9 @@ class FuzzInputs : public ::testing::TestWithParam<std::string> {};
 TEST_P(FuzzInputs, RegressionsAndSeedsParseOrFailCleanly) {
   const FuzzTarget* target = FindFuzzTarget(GetParam());
   ASSERT_NE(target, nullptr);
+  // From the repository root, like the fuzzers: experiments name their path
+  // files relative to it (each ctest test is a process of its own).
+  fs::current_path(HRLQ_SOURCE_DIR);
   const auto seeds = Seeds(GetParam());
   EXPECT_FALSE(seeds.empty()) << "no seed of " << GetParam() << " in tests/fuzz/corpus.txt";
   for (const fs::path& f : Regressions(GetParam())) EXPECT_EQ(Check(*target, f), "") << f;

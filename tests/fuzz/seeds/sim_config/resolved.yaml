@@ -1,0 +1,46 @@
+model:
+  merge_fixed_links: false
+  inertia: collision_shapes
+  ground_contact: all
+  urdf_file: ""
+physics:
+  time_step_s: 0.001
+  solver_iterations: 300
+  residual_threshold: 1.0000000000000001e-09
+  erp2: 0.080000000000000002
+  friction_erp: 0.20000000000000001
+  linear_slop: 1.0000000000000001e-05
+  warmstarting_factor: 0.10000000000000001
+  warmstarting: true
+  articulated_warmstarting_factor: 0
+  friction_anchors: false
+  loop_erp: 0.20000000000000001
+  loop_inner_iterations: 1
+  gravity_mps2: 10
+  body_damping: 0
+  planar_loops: false
+  loop_max_impulse: 500
+  ground_friction: 1
+  ground_restitution: 0
+  soft_contact: true
+motor:
+  kp: 1
+  kd: 0.014999999999999999
+  voltage_v: 16
+  resistance_ohm: 0.186
+  torque_constant_nm_per_a: 0.095399999999999999
+  viscous_damping: 0
+  voltage_clip_v: 50
+  observed_torque_limit_nm: 5.7000000000000002
+  current_table_a: [0, 10, 20, 30, 40, 50, 60]
+  torque_table_nm: [0, 1, 1.8999999999999999, 2.4500000000000002, 3, 3.25, 3.5]
+  strength_ratio: 1
+sensors:
+  pd_latency_s: 0.0030000000000000001
+  control_latency_s: 0.02
+  noise_motor_angle_rad: 0
+  noise_motor_velocity_radps: 0
+  noise_rpy_rad: 0
+  noise_rate_radps: 0
+control_period_s: 0.0060000000000000001
+settle_s: 0.5
