@@ -154,7 +154,8 @@ class Reliability : public hrlq::testing::CliTest {
     const auto good = Snapshot(res);
     const HrlRun r = Trapped(trap, res, FigureArgs(res / "curves.png"));
     ExpectOneLineError(r, (res / "curves.png").string());
-    EXPECT_THAT(r.err, HasSubstr(Reason(trap)));
+    // PLplot does not say why it failed; the check of the file it wrote does.
+    EXPECT_THAT(r.err, HasSubstr(trap == Trap::kFullDisk ? "write failed" : "read-only"));
     EXPECT_EQ(Snapshot(res), good);
   }
   // A finished run of 1 iteration, extended to 2 on a full disk or read-only:

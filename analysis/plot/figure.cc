@@ -9,6 +9,8 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <string>
+#include <string_view>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -446,6 +448,19 @@ PanelPlacement DrawPanel(plstream& pls, const Panel& p, const Figure& f, double 
   return place;
 }
 
+// PLplot's cairo drivers ignore write errors: on a full disk the file they
+// leave is empty or cut short. A complete file ends with its format's
+// trailer: PNG's IEND chunk, PDF's %%EOF, SVG's </svg>.
+bool CompleteFigureFile(const std::string& bytes, const std::string& device) {
+  auto tail_has = [&bytes](std::string_view mark, size_t within) {
+    const size_t from = bytes.size() > within ? bytes.size() - within : 0;
+    return bytes.find(mark, from) != std::string::npos;
+  };
+  if (device == "pngcairo") return bytes.size() >= 12 && bytes.compare(bytes.size() - 8, 4, "IEND") == 0;
+  if (device == "pdfcairo") return tail_has("%%EOF", 16);
+  return tail_has("</svg>", 16);
+}
+
 std::string DeviceFor(const std::filesystem::path& out) {
   std::string ext = out.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -543,7 +558,10 @@ std::vector<PanelPlacement> SaveFigure(const Figure& f, const std::filesystem::p
       placements.push_back(DrawPanel(*pls, f.panels[i], f, x0, x0 + cell_w, y1 - cell_h, y1));
     }
     pls.reset();  // plend1: flushes and closes the file
-    WriteFileAtomic(out, ReadFileOrThrow(tmp));
+    const std::string bytes = ReadFileOrThrow(tmp);
+    if (!CompleteFigureFile(bytes, device))
+      throw InputError(out.string(), 0, "", "write failed: the figure came out incomplete (is the disk full?)");
+    WriteFileAtomic(out, bytes);
   } catch (...) {
     std::filesystem::remove(tmp, ec);
     throw;

@@ -223,6 +223,9 @@ void AtomicOutputFile::Commit() {
 void WriteFileAtomic(const fs::path& path, std::string_view contents) {
   AtomicOutputFile f(path);
   f.stream().write(contents.data(), static_cast<std::streamsize>(contents.size()));
+  // A write of 1 KiB or more goes straight to the file: its errno (a full
+  // disk) is known only now, not in Commit().
+  if (!f.stream()) OutputFail(path, std::string("write failed: ") + std::strerror(errno));
   f.Commit();
 }
 
