@@ -227,7 +227,7 @@ TEST_F(Reliability, TrainWithAMissingInput) {
   // A config naming a path file that is not there: the config's line and field.
   const std::string cfg = Write("nopath.yaml", "name: tiny\nmethod: flat\npath: " + Path("absent_path.yaml") + "\n");
   const HrlRun r = Hrl("train " + cfg + " --out '" + (res / "run").string() + "'");
-  ExpectOneLineError(r, cfg + ":3: path");
+  ExpectOneLineError(r, cfg + ":3: path: path file: ");
   EXPECT_THAT(r.err, HasSubstr(Path("absent_path.yaml")));
   EXPECT_EQ(Snapshot(res), good);
 }
@@ -239,7 +239,7 @@ TEST_F(Reliability, BatchWithAMissingInput) {
   ExpectOneLineError(Hrl("batch " + Path("absent.yaml")), Path("absent.yaml"));
   const std::string file = Experiment(res, 2, Path("absent_path.yaml"));
   const HrlRun r = Hrl("batch " + file + " --threads 1 --quiet");
-  ExpectOneLineError(r, file + ":12: stages[0].path");
+  ExpectOneLineError(r, file + ":11: stages[0].path: path file: ");
   EXPECT_THAT(r.err, HasSubstr(Path("absent_path.yaml")));
   EXPECT_EQ(Snapshot(res), good);
 }

@@ -3,8 +3,10 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "io/yaml_fields.h"
 #include "learn/executor.h"
 #include "learn/training_run.h"
+#include "task/path_io.h"
 
 namespace hrlq::cli {
 
@@ -28,6 +30,16 @@ void RegisterTrain(CLI::App& app) {
   sub->add_flag("--restart", a->restart, "discard a previous run in the folder and start over");
   AddRunner(sub, [a] {
     TrainingConfig config = LoadStandaloneTrainingConfig(a->config);
+    // The path file now, so that its error names the config and its line
+    // (as hrl batch's do), not only the path file.
+    if (config.task == "path") {
+      try {
+        LoadPathFile(config.path);
+      } catch (const InputError& e) {
+        YamlFields f(LoadYamlFile(a->config), a->config, "");
+        throw InputError(a->config, f.LineOf("path"), "path", std::string("path file: ") + e.what());
+      }
+    }
     if (a->max_iterations > 0) config.max_iterations = a->max_iterations;
     const std::string out = a->out.empty() ? "results/train/" + config.name : a->out;
     const auto mpi = MpiIfLaunched();
