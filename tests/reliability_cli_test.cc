@@ -32,16 +32,16 @@ using ::testing::StartsWith;
 
 enum class Trap { kFullDisk, kReadOnly };
 
-// Every regular file under `dir`, by relative path, with its bytes.
-std::map<std::string, std::string> Snapshot(const fs::path& dir) {
-  std::map<std::string, std::string> files;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = hrlq::testing::CliTest::Read(e.path());
-  return files;
-}
-
 class Reliability : public hrlq::testing::CliTest {
  protected:
+  // Every regular file under `dir`, by relative path, with its bytes.
+  static std::map<std::string, std::string> Snapshot(const fs::path& dir) {
+    std::map<std::string, std::string> files;
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+      if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = Read(e.path());
+    return files;
+  }
+
   // "" if this process may mount in a private namespace, else why not.
   static const std::string& WhyNoMounts() {
     static const std::string why = [] {
