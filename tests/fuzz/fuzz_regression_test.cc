@@ -101,8 +101,12 @@ INSTANTIATE_TEST_SUITE_P(Fuzz, FuzzInputs, ::testing::ValuesIn(TargetNames()),
 TEST(FuzzInputsFolders, NameTargets) {
   for (const auto& kind : {"regressions", "seeds"}) {
     if (!fs::is_directory(kFuzzDir / kind)) continue;
-    for (const auto& e : fs::directory_iterator(kFuzzDir / kind))
-      EXPECT_NE(FindFuzzTarget(e.path().filename().string()), nullptr) << e.path();
+    for (const auto& e : fs::directory_iterator(kFuzzDir / kind)) {
+      const std::string name = e.path().filename().string();
+      // The log parsers' targets exist only with the analysis tools.
+      if (LogFuzzTargets().empty() && (name == "robot_log" || name == "mocap" || name == "marker_layout")) continue;
+      EXPECT_NE(FindFuzzTarget(name), nullptr) << e.path();
+    }
   }
 }
 
