@@ -55,21 +55,21 @@ P2 := $(REF)/latent_path2/N16_b4_lr0.015_nu0.03_k4
 EX := $(REF)/expert_pretrain/N8_b4_lr0.015_nu0.03
 HRL := $(BUILD_DIR)/hrl
 figures: build
-	$(HRL) figure path --panel paths/path1.yaml=$(P1)/seed1/policy.json,$(P1)/seed2/policy.json,$(P1)/seed3/policy.json,$(P1)/seed4/policy.json,$(P1)/seed5/policy.json \
+	$(HRL) figure path --panel paths/bend_left.yaml=$(P1)/seed1/policy.json,$(P1)/seed2/policy.json,$(P1)/seed3/policy.json,$(P1)/seed4/policy.json,$(P1)/seed5/policy.json \
 	  --title "latent hierarchy (k = 4) on path 1, 5 seeds" --width 760 --height 520 --out analysis/doc/path1_latent_seeds.png
-	$(HRL) figure path --legend outside --panel paths/path1.yaml=$(P1)/seed1/policy.json,$(P1)/seed2/policy.json \
-	  --panel paths/path2.yaml=$(P2)/seed1/policy.json,$(P2)/seed2/policy.json \
+	$(HRL) figure path --legend outside --panel paths/bend_left.yaml=$(P1)/seed1/policy.json,$(P1)/seed2/policy.json \
+	  --panel paths/s_right_left.yaml=$(P2)/seed1/policy.json,$(P2)/seed2/policy.json \
 	  --label seed1 --label seed2 --label "seed1 (low level: path 1 seed1)" --label "seed2 (low level: path 1 seed2)" \
 	  --title "both paths, one low level per seed (path 2: new high level, frozen low level)" \
 	  --width 1400 --height 440 --out analysis/doc/paths_shared_low_level.png
 	$(HRL) figure curves --results results/reference/paper \
 	  --title "Learning curves, bench/paper.yaml (mean over 5 seeds, band: standard error)" --out analysis/doc/learning_curves.png
-	$(HRL) figure timeline --path paths/path1.yaml --item $(P1)/seed2/policy.json --item $(P1)/seed1/policy.json \
+	$(HRL) figure timeline --path paths/bend_left.yaml --item $(P1)/seed2/policy.json --item $(P1)/seed1/policy.json \
 	  --item $(P1)/seed3/policy.json --item $(P1)/seed4/policy.json --item $(P1)/seed5/policy.json \
 	  --csv $(REF)/claim4_latent_path1.csv --out analysis/doc/timeline_latent_path1_seed2.png
 	$(HRL) figure expert --policy $(EX)/seed1/policy.json --results results/reference/paper \
 	  --title "expert baseline: steering low level (seed 1) and its pre-training" --out analysis/doc/expert.png
-	$(HRL) render --replay $(P1)/seed2/policy.json --path paths/path1.yaml --out results/render_seed2 --composite 6
+	$(HRL) render --replay $(P1)/seed2/policy.json --path paths/bend_left.yaml --out results/render_seed2 --composite 6
 	$(HRL) latent sweep --runs $(REF)/latent_path1 --out results/figures_sweep --grid 7 --starts 2 --samples 16 --threads $(JOBS)
 	$(HRL) latent sweep --runs $(REF)/latent2_path1 --out results/figures_sweep_k2 --grid 9 --starts 2 --threads $(JOBS)
 	cp results/figures_sweep_k2/seed1/sweep_slice.png analysis/doc/latent_sweep_square_k2_seed1.png

@@ -30,7 +30,7 @@ defaults:
 stages:
   - name: latent_path1
     method: latent
-    path: paths/path1.yaml
+    path: paths/bend_left.yaml
     latent_dim: 4
     ars: {num_directions: 16}
   - name: expert_pretrain
@@ -39,14 +39,14 @@ stages:
     seeds: [1, 2]
   - name: latent_path2
     method: latent
-    path: paths/path2.yaml
+    path: paths/s_right_left.yaml
     init_from: latent_path1
     freeze: [low_level]
     inherit: [latent_dim, low_level_bias, ars.num_directions, ars.top_directions]
     seeds: [1, 2]
   - name: latent2_path1
     method: latent
-    path: paths/path1.yaml
+    path: paths/bend_left.yaml
     latent_dim: 2
     ars: {num_directions: 16}
     seeds: [1, 2, 3]

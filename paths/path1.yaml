@@ -1,13 +1,16 @@
-# Path 1: one long bend to the left (like the first path of the paper).
+# Path 1: mostly left, as the paper's first path: a long left bend of 90
+# degrees, then a right bend of 50 degrees (the paper: the task "requires the
+# robot to steer left and right at different angles"). Training path of all
+# three methods; its low levels are reused on path 2 and path 3.
 # The region begins 0.3 m behind the start pose, so that the robot settling
 # or stepping back a little at the start does not end the episode.
-# Control points along a curve that runs straight for 0.4 m, then turns with
-# a curvature ramping from 0 to 0.6 /m over 1.4 m, holding 0.6 /m for 1.4 m
-# and easing to 0.2 /m over the last 0.8 m: about 90 degrees of left turn,
-# smallest radius about 1.5 m. The first three points lie on the x axis, so
-# the path leaves the start heading +x.
+# Control points every 0.2 m of arc along a curve of given curvature k(s):
+# straight for 0.3 m; 90 degrees left over 2.6 m (k ramps up over 0.5 m as a
+# half cosine, holds 0.75 /m, ramps down over 0.5 m); straight 0.1 m; 50
+# degrees right over 1.5 m (ramps 0.4 m, holds -0.79 /m); straight 0.1 m.
+# Smallest radius about 1.3 m; 4.6 m of centreline ahead of the start.
 name: path1
-description: 4 m ahead of the start (4.3 m in all), a left bend of about 90 degrees
+description: 4.6 m ahead of the start, 90 degrees left then 50 degrees right
 width_m: 0.55
 centreline:
   control_points:
@@ -16,15 +19,27 @@ centreline:
     - [0.000, 0.000]
     - [0.200, 0.000]
     - [0.400, 0.000]
-    - [0.800, 0.005]
-    - [1.198, 0.037]
-    - [1.589, 0.123]
-    - [1.953, 0.286]
-    - [2.268, 0.531]
-    - [2.516, 0.843]
-    - [2.683, 1.206]
-    - [2.764, 1.597]
-    - [2.781, 1.996]
+    - [0.600, 0.004]
+    - [0.798, 0.028]
+    - [0.991, 0.079]
+    - [1.175, 0.159]
+    - [1.344, 0.266]
+    - [1.495, 0.396]
+    - [1.626, 0.547]
+    - [1.732, 0.717]
+    - [1.812, 0.900]
+    - [1.863, 1.093]
+    - [1.887, 1.291]
+    - [1.891, 1.491]
+    - [1.891, 1.691]
+    - [1.893, 1.891]
+    - [1.910, 2.090]
+    - [1.957, 2.284]
+    - [2.034, 2.469]
+    - [2.140, 2.638]
+    - [2.270, 2.790]
+    - [2.419, 2.923]
+    - [2.572, 3.052]
   resolution_m: 0.02
 start: {x: 0, y: 0, yaw_deg: 0}
 goal_radius_m: 0.275

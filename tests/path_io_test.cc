@@ -102,11 +102,14 @@ TEST(PathIo, DefaultsAndUnits) {
 }
 
 TEST(PathIo, LoadsTheShippedPaths) {
-  for (const char* name : {"path1", "path2"}) {
+  // Paths 1-3 as issue 13 asks for them (the paper: the task "requires the
+  // robot to steer left and right at different angles"); bend_left and
+  // s_right_left are the first design, kept for the results trained on them.
+  for (const char* name : {"path1", "path2", "path3", "bend_left", "s_right_left"}) {
     auto p = LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/" + name + ".yaml");
     EXPECT_EQ(p->name(), name);
     EXPECT_GE(p->Length(), 3.0);
-    EXPECT_LE(p->Length(), 4.5);
+    EXPECT_LE(p->Length(), 5.0);
     // The region begins behind the start, so that settling cannot end an episode.
     EXPECT_GE(p->Project(p->start().xy).s_m, 0.2);
     EXPECT_GE(p->width_m(), 0.5);
@@ -116,13 +119,28 @@ TEST(PathIo, LoadsTheShippedPaths) {
     EXPECT_EQ(p->start().yaw_rad, 0.0);
     EXPECT_NEAR(p->HeadingAt(0), 0.0, 1e-12);  // the path leaves the start heading +x
   }
-  auto p1 = LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/path1.yaml");
-  auto p2 = LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/path2.yaml");
-  // Path 1 turns mostly left; path 2 both ways.
-  EXPECT_GT(p1->curvature().left_turn_deg, 60);
-  EXPECT_LT(p1->curvature().right_turn_deg, 0.1 * p1->curvature().left_turn_deg);
-  EXPECT_GT(p2->curvature().left_turn_deg, 30);
-  EXPECT_GT(p2->curvature().right_turn_deg, 30);
+  auto load = [](const char* name) { return LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/" + name + ".yaml"); };
+  auto p1 = load("path1"), p2 = load("path2"), p3 = load("path3");
+  // Each at least 4 m of centreline ahead of the start, with a left and a
+  // right turn of 45 degrees or more.
+  for (const auto& p : {p1, p2, p3}) {
+    EXPECT_GE(p->Length() - p->Project(p->start().xy).s_m, 4.0) << p->name();
+    EXPECT_GE(p->curvature().left_turn_deg, 45) << p->name();
+    EXPECT_GE(p->curvature().right_turn_deg, 45) << p->name();
+  }
+  // Path 1 mostly left and turning left first; path 2 right first (so not a
+  // piece of path 1) with other angles than path 1's mirror (90 right, 50 left).
+  EXPECT_GT(p1->curvature().left_turn_deg, p1->curvature().right_turn_deg + 30);
+  auto first_turn_sign = [](const Path& p) {
+    for (double k : p.sample_curvature())
+      if (std::abs(k) > 0.3) return k > 0 ? 1 : -1;
+    return 0;
+  };
+  EXPECT_EQ(first_turn_sign(*p1), 1);
+  EXPECT_EQ(first_turn_sign(*p2), -1);
+  EXPECT_GT(std::abs(p2->curvature().right_turn_deg - p1->curvature().left_turn_deg), 20);
+  EXPECT_EQ(first_turn_sign(*p3), 1);
+  EXPECT_GT(p3->curvature().right_turn_deg, p3->curvature().left_turn_deg + 30);
 }
 
 TEST(PathIo, UnknownFields) {

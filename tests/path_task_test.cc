@@ -48,8 +48,9 @@ TEST(PathTask, DefaultOptionsAreValidAndOverridesApply) {
 
 TEST(PathTask, TerminationNamesRoundTrip) {
   for (Termination t : {Termination::kRunning, Termination::kLeftPath, Termination::kFell,
-                        Termination::kGoal, Termination::kTimeLimit})
+                        Termination::kGoal, Termination::kTimeLimit, Termination::kNoProgress})
     EXPECT_EQ(TerminationFromString(ToString(t)), t);
+  EXPECT_STREQ(ToString(Termination::kNoProgress), "no_progress");
   EXPECT_STREQ(ToString(Termination::kLeftPath), "left_path");
   EXPECT_FALSE(TerminationFromString("left path").has_value());
 }
@@ -136,6 +137,63 @@ TEST(PathTask, EachTerminationReason) {
   // 20 s at 6 ms is 3333.3 steps: the first step at or after 20 s ends it.
   EXPECT_EQ(steps, 3334);
   EXPECT_EQ(task.episode_return(), 0.0);
+}
+
+// The optional no-progress rule: off by default (the paper's rule); on, an
+// episode ends when the best arc length has not grown by no_progress_m for
+// no_progress_s, and steps that make progress restart the clock.
+TEST(PathTask, NoProgressEndsAStalledEpisodeOnlyWhenAsked) {
+  auto path = Straight(10);
+  auto run = [&](const PathTaskOptions& o, auto position_at) {
+    PathTask task(path, o);
+    task.Reset({1, 0});
+    double time = 0;
+    PathTaskStep st;
+    do {
+      time += 0.006;
+      st = task.Step(position_at(time), false, time);
+    } while (!st.done);
+    return std::make_pair(st.termination, task.state().time_s);
+  };
+  auto standing = [](double) { return Eigen::Vector2d(1, 0); };
+  PathTaskOptions off;
+  EXPECT_EQ(run(off, standing).first, Termination::kTimeLimit);
+  PathTaskOptions on;
+  on.no_progress_s = 2;
+  on.no_progress_m = 0.1;
+  auto [t, when] = run(on, standing);
+  EXPECT_EQ(t, Termination::kNoProgress);
+  EXPECT_NEAR(when, 2.0, 0.006 + 1e-9);
+  // Walking at 0.1 m/s, then standing from t = 5 s: progress marks at every
+  // 0.1 m (about each second), so the episode ends 2 s after the last mark
+  // (5.0-5.03 s: each mark can be late by one 0.6 mm step).
+  auto walk_then_stand = [](double time) { return Eigen::Vector2d(1 + 0.1 * std::min(time, 5.05), 0); };
+  std::tie(t, when) = run(on, walk_then_stand);
+  EXPECT_EQ(t, Termination::kNoProgress);
+  EXPECT_NEAR(when, 7.0, 0.05);
+  // Creeping at 0.04 m/s is not progress at 0.1 m per 2 s.
+  auto creep = [](double time) { return Eigen::Vector2d(1 + 0.04 * time, 0); };
+  std::tie(t, when) = run(on, creep);
+  EXPECT_EQ(t, Termination::kNoProgress);
+  EXPECT_NEAR(when, 2.0, 0.01);
+  // Walking back and forth does not count: only the best arc length.
+  auto pace = [](double time) { return Eigen::Vector2d(1 + 0.3 * std::sin(time), 0); };
+  std::tie(t, when) = run(on, pace);
+  EXPECT_EQ(t, Termination::kNoProgress);
+  EXPECT_LT(when, 6.0);
+  // A steady walk reaches the time limit.
+  auto walk = [](double time) { return Eigen::Vector2d(1 + 0.2 * time, 0); };
+  EXPECT_EQ(run(on, walk).first, Termination::kTimeLimit);
+  // Validation.
+  std::string error;
+  PathTaskOptions bad = on;
+  bad.no_progress_s = -1;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("no_progress_s"), std::string::npos);
+  bad = on;
+  bad.no_progress_m = 0;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("no_progress_m"), std::string::npos);
 }
 
 TEST(PathTask, ResetStartsAFreshEpisode) {

@@ -113,7 +113,7 @@ TEST(Path, CornerTurningAndLateralSign) {
 TEST(Path, ProjectionMatchesBruteForceOnRandomPoints) {
   Rng rng(DeriveSeed(7, {1}));
   std::vector<std::shared_ptr<const Path>> paths = {
-      ShippedPath("path1.yaml"), ShippedPath("path2.yaml"),
+      ShippedPath("path1.yaml"), ShippedPath("path2.yaml"), ShippedPath("path3.yaml"), ShippedPath("bend_left.yaml"),
       Path::Create(Polyline({{0, 0}, {1, 0}, {1.5, 0.8}, {3, 1}, {3.2, -1}, {4, -1}}, 0.3))};
   for (const auto& path : paths) {
     Eigen::Vector2d lo = path->samples()[0], hi = lo;
@@ -214,7 +214,7 @@ TEST(Path, CatmullRomPassesThroughControlPointsAtTheResolution) {
 
 TEST(Path, BoundariesLieAtHalfTheWidth) {
   std::vector<std::shared_ptr<const Path>> paths = {
-      ShippedPath("path1.yaml"), ShippedPath("path2.yaml"),
+      ShippedPath("path1.yaml"), ShippedPath("path2.yaml"), ShippedPath("path3.yaml"), ShippedPath("bend_left.yaml"),
       Path::Create(Polyline({{0, 0}, {1, 0}, {1.5, 0.8}, {3, 1}, {3.2, -1}, {4, -1}}, 0.3))};
   for (const auto& path : paths) {
     const double r = path->half_width_m();

@@ -35,7 +35,10 @@ void CheckWritable(const fs::path& dir) {
 
 latent::SweepResult SweepOne(const HierarchicalPolicy& policy, const std::string& name,
                              const latent::SweepOptions& o, const fs::path& out) {
-  fmt::print("{}: latent policy, k = {}\n", name, policy.spec().CommandDim());
+  if (policy.method() == PolicyMethod::kExpert)
+    fmt::print("{}: expert policy, steering input swept over [-1, 1]\n", name);
+  else
+    fmt::print("{}: latent policy, k = {}\n", name, policy.spec().CommandDim());
   latent::SweepResult r = latent::RunLatentSweep(policy, o);
   WriteFileAtomic(out / "sweep.csv", latent::SweepCsv(r));
   WriteFileAtomic(out / "tracks.csv", latent::TracksCsv(r));
@@ -43,7 +46,8 @@ latent::SweepResult SweepOne(const HierarchicalPolicy& policy, const std::string
   const std::string text = latent::SummaryText(r);
   WriteFileAtomic(out / "summary.txt", text);
   plot::SaveFigure(latent::SweepFigure(r, latent::SweepSet::kSlice,
-                                       fmt::format("{}: latent slice (axes {}, {})", name, o.axes[0], o.axes[1])),
+                                       r.latent_dim == 1 ? name + ": expert steering input -1 (left) .. 1"
+                                                         : fmt::format("{}: latent slice (axes {}, {})", name, o.axes[0], o.axes[1])),
                    out / "sweep_slice.png");
   if (r.latent_dim > 2 && o.cube_samples > 0)
     plot::SaveFigure(latent::SweepFigure(r, latent::SweepSet::kCube, name + ": sample of the latent cube"),
@@ -54,7 +58,7 @@ latent::SweepResult SweepOne(const HierarchicalPolicy& policy, const std::string
 }
 
 void RegisterLatent(CLI::App& app) {
-  CLI::App* latent_app = app.add_subcommand("latent", "Latent-space analysis of latent policies");
+  CLI::App* latent_app = app.add_subcommand("latent", "Latent-space analysis of latent policies (and the expert's steering input)");
   latent_app->require_subcommand(1);
   auto* sub = latent_app->add_subcommand(
       "sweep", "Run the low level alone under fixed latent commands over a grid; arrow field, tracks, summary");
@@ -63,7 +67,7 @@ void RegisterLatent(CLI::App& app) {
     latent::SweepOptions o;
   };
   auto a = std::make_shared<Args>();
-  auto* pol = sub->add_option("--policy", a->policy, "a latent policy file");
+  auto* pol = sub->add_option("--policy", a->policy, "a latent policy file (or an expert one: its steering input, k = 1)");
   auto* runs = sub->add_option("--runs", a->runs,
                                "a stage's folder (seed<k>/policy.json, or one setting folder holding them): every seed");
   pol->excludes(runs);
@@ -91,9 +95,9 @@ void RegisterLatent(CLI::App& app) {
     const fs::path out(a->out);
     if (!a->policy.empty()) {
       const HierarchicalPolicy policy = LoadPolicy(a->policy);
-      if (policy.method() != PolicyMethod::kLatent)
+      if (policy.method() != PolicyMethod::kLatent && policy.method() != PolicyMethod::kExpert)
         throw InputError(a->policy, 0, "method",
-                         fmt::format("a {} policy has no latent space; the sweep needs a latent policy",
+                         fmt::format("a {} policy has no low-level command; the sweep needs a latent or expert policy",
                                      MethodName(policy.method())));
       const std::string problem = a->o.Problem(policy.spec().CommandDim());
       if (!problem.empty()) throw InputError(a->policy, 0, "", problem);
@@ -106,8 +110,8 @@ void RegisterLatent(CLI::App& app) {
     std::vector<HierarchicalPolicy> policies;
     for (const auto& f : files) {
       policies.push_back(LoadPolicy(f));
-      if (policies.back().method() != PolicyMethod::kLatent)
-        throw InputError(f.string(), 0, "method", "not a latent policy");
+      if (policies.back().method() != PolicyMethod::kLatent && policies.back().method() != PolicyMethod::kExpert)
+        throw InputError(f.string(), 0, "method", "not a latent or expert policy");
       const std::string problem = a->o.Problem(policies.back().spec().CommandDim());
       if (!problem.empty()) throw InputError(f.string(), 0, "", problem);
     }

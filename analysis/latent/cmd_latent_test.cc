@@ -29,6 +29,27 @@ fs::path Dir() {
   return d;
 }
 
+// The expert's steering input is a 1-D command: the sweep runs it as one row
+// of inputs -1 .. 1 (how the expert baseline's turning rates per input are
+// measured, issue 13).
+TEST(CmdLatent, ExpertPolicySweepsItsSteeringInput) {
+  const fs::path ex = Dir() / "expert.json", out = Dir() / "expert_out";
+  ASSERT_EQ(Hrl("policy init --method expert --out " + ex.string()).first, 0);
+  fs::remove_all(out);
+  auto [rc, err] = Hrl("latent sweep --policy " + ex.string() + " --grid 3 --steps 20 --starts 1 --out " + out.string());
+  ASSERT_EQ(rc, 0) << err;
+  std::ifstream f(out / "sweep.csv");
+  std::string header, line;
+  std::getline(f, header);
+  EXPECT_NE(header.find("latent_0"), std::string::npos) << header;
+  EXPECT_EQ(header.find("latent_1"), std::string::npos) << header;
+  int rows = 0;
+  while (std::getline(f, line)) ++rows;
+  EXPECT_EQ(rows, 3);
+  EXPECT_TRUE(fs::exists(out / "summary.txt"));
+  EXPECT_TRUE(fs::exists(out / "sweep_slice.png"));
+}
+
 TEST(CmdLatent, FlatPolicyAxisPastKAndMissingRuns) {
   const fs::path flat = Dir() / "flat.json", lat = Dir() / "lat.json", out = Dir() / "out";
   ASSERT_EQ(Hrl("policy init --method flat --out " + flat.string()).first, 0);
@@ -37,7 +58,7 @@ TEST(CmdLatent, FlatPolicyAxisPastKAndMissingRuns) {
   auto [rc, err] = Hrl("latent sweep --policy " + flat.string() + " --out " + out.string());
   EXPECT_EQ(rc, 2);
   EXPECT_NE(err.find("flat.json"), std::string::npos) << err;
-  EXPECT_NE(err.find("latent policy"), std::string::npos) << err;
+  EXPECT_NE(err.find("latent or expert policy"), std::string::npos) << err;
   std::tie(rc, err) = Hrl("latent sweep --policy " + lat.string() + " --axes 0,2 --out " + out.string());
   EXPECT_EQ(rc, 2);
   EXPECT_NE(err.find("axis 2 is past"), std::string::npos) << err;

@@ -95,16 +95,17 @@ std::string SweepOptions::Problem(int k) const {
   if (cube_samples < 0) return "--samples: must be >= 0";
   if (trajectory_every < 1) return "trajectory_every must be >= 1";
   for (int a : axes)
-    if (a < 0 || a >= k)
+    if (k > 1 && (a < 0 || a >= k))
       return fmt::format("--axes: axis {} is past the policy's latent dimension k = {} (axes are 0 .. {})", a, k, k - 1);
-  if (axes[0] == axes[1]) return fmt::format("--axes: {},{} are not two different axes", axes[0], axes[1]);
+  if (k > 1 && axes[0] == axes[1]) return fmt::format("--axes: {},{} are not two different axes", axes[0], axes[1]);
   return "";
 }
 
 SweepResult RunLatentSweep(const HierarchicalPolicy& policy, const SweepOptions& o) {
-  if (policy.method() != PolicyMethod::kLatent)
+  if (policy.method() != PolicyMethod::kLatent && policy.method() != PolicyMethod::kExpert)
     throw InputError("--policy", 0, "method",
-                     fmt::format("a {} policy has no latent space; the sweep needs a latent policy", MethodName(policy.method())));
+                     fmt::format("a {} policy has no low-level command; the sweep needs a latent or expert policy",
+                                 MethodName(policy.method())));
   const int k = policy.spec().CommandDim();
   const std::string problem = o.Problem(k);
   if (!problem.empty()) throw InputError(problem.substr(0, problem.find(':')), 0, "", problem.substr(problem.find(':') + 2));
@@ -112,15 +113,20 @@ SweepResult RunLatentSweep(const HierarchicalPolicy& policy, const SweepOptions&
   SweepResult r;
   r.latent_dim = k;
   r.axes = o.axes;
-  for (int j = 0; j < o.grid; ++j)  // rows: v from -1 up; columns: u from -1 right
+  // k = 1 (the expert's steering input): one row, u = the input, v = 0.
+  for (int j = 0; j < (k == 1 ? 1 : o.grid); ++j)  // rows: v from -1 up; columns: u from -1 right
     for (int i = 0; i < o.grid; ++i) {
       SweepPoint p;
       p.set = SweepSet::kSlice;
       p.u = -1.0 + 2.0 * i / (o.grid - 1);
-      p.v = -1.0 + 2.0 * j / (o.grid - 1);
+      p.v = k == 1 ? 0.0 : -1.0 + 2.0 * j / (o.grid - 1);
       p.latent = Eigen::VectorXd::Zero(k);
-      p.latent[o.axes[0]] = p.u;
-      p.latent[o.axes[1]] = p.v;
+      if (k == 1) {
+        p.latent[0] = p.u;
+      } else {
+        p.latent[o.axes[0]] = p.u;
+        p.latent[o.axes[1]] = p.v;
+      }
       r.points.push_back(std::move(p));
     }
   if (k > 2) {

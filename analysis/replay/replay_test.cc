@@ -17,7 +17,7 @@
 namespace hrlq::replay {
 namespace {
 
-std::shared_ptr<const Path> Path1() { return LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/path1.yaml"); }
+std::shared_ptr<const Path> Path1() { return LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/bend_left.yaml"); }
 
 // A latent policy with small random weights: the high level's commands and
 // durations vary with the pose, and the low level reacts to the IMU.
@@ -164,7 +164,7 @@ class ReplayCli : public hrlq::testing::CliTest {};
 
 TEST_F(ReplayCli, EmulateThenReplayAFileOfSegments) {
   ASSERT_EQ(Hrl("policy init --method latent --latent-dim 2 --out " + Path("p.json")).status, 0);
-  const std::string path = Source("paths/path1.yaml");
+  const std::string path = Source("paths/bend_left.yaml");
   auto e = Hrl("emulate-hardware --policy " + Path("p.json") + " --path " + path + " --time-limit 2 --out " +
                Path("emu"));
   ASSERT_EQ(e.status, 0) << e.err;
@@ -192,7 +192,7 @@ TEST_F(ReplayCli, EmulateThenReplayAFileOfSegments) {
 
 TEST_F(ReplayCli, BadSegmentFileExitsTwoAndWritesNothing) {
   ASSERT_EQ(Hrl("policy init --method latent --latent-dim 2 --out " + Path("p.json")).status, 0);
-  Write("replay.yaml", "policy: p.json\npath: " + Source("paths/path1.yaml") +
+  Write("replay.yaml", "policy: p.json\npath: " + Source("paths/bend_left.yaml") +
                            "\nsegments:\n  - name: a\n    runs:\n      - {robot_log: missing.pb}\n");
   auto r = Hrl("replay --replay-file " + Path("replay.yaml") + " --out " + Path("out"));
   EXPECT_EQ(r.status, 2);

@@ -25,7 +25,7 @@ TEST(Samples, ShippedRunAlignsToItsTruth) {
   EXPECT_GT(robot.preallocated_unused, 0);    // trailing unused steps
   const YAML::Node truth = YAML::LoadFile(kDir + "truth.yaml");
   AlignmentOptions ao;
-  ao.start = LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/path1.yaml")->start();
+  ao.start = LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/bend_left.yaml")->start();
   const AlignmentResult a = AlignClocksAndFrames(robot, SolveMarkerPoses(mocap, &layout, {}), "mocap.csv", ao);
   // 3 s: drift held, which moves the offset by drift x mid time (0.3 ms).
   EXPECT_NEAR(a.clock_offset_s, truth["clock_offset_s"].as<double>(), 0.002) << FormatAlignment(a);
@@ -35,7 +35,7 @@ TEST(Samples, ShippedRunAlignsToItsTruth) {
 }
 
 TEST(Samples, EmulatorIsDeterministic) {
-  const auto path = LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/path1.yaml");
+  const auto path = LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/bend_left.yaml");
   const HierarchicalPolicy policy{PolicySpec{}};
   HardwareEmulatorOptions o;
   o.time_limit_s = 0.5;

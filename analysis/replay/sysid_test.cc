@@ -10,7 +10,7 @@ namespace hrlq::replay {
 namespace {
 
 TEST(SysId, MovesTowardsTheEmulatorsPerturbationAndClosesTheHeldOutGap) {
-  const auto path = LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/path1.yaml");
+  const auto path = LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/bend_left.yaml");
   HardwareEmulatorOptions eo;  // friction 0.6, strength 0.9, PD latency 3 + 4 ms
   eo.time_limit_s = 1.6;
   eo.drop_rate_per_s = 0;

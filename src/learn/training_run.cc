@@ -110,6 +110,10 @@ bool TrainingConfig::IsValid(std::string* e) const {
     return Fail(e, "task expert_pretrain: needs method expert");
   if (!(std::isfinite(episode_time_limit_s) && episode_time_limit_s >= 0))
     return Fail(e, "episode_time_limit_s: must be >= 0 (0: the path file's)");
+  if (!(std::isfinite(no_progress_s) && no_progress_s >= 0 && no_progress_s <= 3600))
+    return Fail(e, "no_progress_s: must be in [0, 3600] (0: off)");
+  if (!(std::isfinite(no_progress_m) && no_progress_m > 0 && no_progress_m <= 1000))
+    return Fail(e, "no_progress_m: must be in (0, 1000]");
   for (const auto& b : freeze) {
     if (b != "low_level" && b != "high_level")
       return Fail(e, fmt::format("freeze: unknown block '{}' (low_level, high_level)", b));
@@ -140,6 +144,8 @@ void VisitTrainingConfig(YamlFields& f, TrainingConfig* c) {
   f.Field("task", &c->task);
   f.Field("path", &c->path);
   f.Field("episode_time_limit_s", &c->episode_time_limit_s);
+  f.Field("no_progress_s", &c->no_progress_s);
+  f.Field("no_progress_m", &c->no_progress_m);
   f.Field("init_policy", &c->init_policy);
   f.Field("freeze", &c->freeze);
   f.Section("ars", [&](YamlFields& a) { VisitArs(a, &c->ars); });
@@ -320,6 +326,8 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
   po.sim = config.sim;
   if (po.task == LearningTask::kPath) po.path = LoadPathFile(config.path);
   if (config.episode_time_limit_s > 0) po.path_task.time_limit_s = config.episode_time_limit_s;
+  po.path_task.no_progress_s = config.no_progress_s;
+  po.path_task.no_progress_m = config.no_progress_m;
   po.expert = config.expert;
   po.expert.control_period_s = config.sim.control_period_s;
   po.frozen_blocks = config.freeze;

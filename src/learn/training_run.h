@@ -50,6 +50,11 @@ struct TrainingConfig {
   std::string path;           // path file (task path)
   // Episode length for training, s; 0: the path file's time limit.
   double episode_time_limit_s = 0;
+  // End an episode (training and evaluation) that has not advanced
+  // no_progress_m along the path for no_progress_s seconds (0: never, the
+  // paper's rule). See PathTaskOptions.
+  double no_progress_s = 0;
+  double no_progress_m = 0.1;
   // Initialisation: a policy file whose low level is reused under a fresh
   // high level (transfer, expert high-level training); "" = zeros.
   std::string init_policy;

@@ -15,13 +15,14 @@ const char* ToString(Termination t) {
     case Termination::kFell: return "fell";
     case Termination::kGoal: return "goal";
     case Termination::kTimeLimit: return "time_limit";
+    case Termination::kNoProgress: return "no_progress";
   }
   return "unknown";
 }
 
 std::optional<Termination> TerminationFromString(std::string_view s) {
   for (Termination t : {Termination::kRunning, Termination::kLeftPath, Termination::kFell,
-                        Termination::kGoal, Termination::kTimeLimit})
+                        Termination::kGoal, Termination::kTimeLimit, Termination::kNoProgress})
     if (s == ToString(t)) return t;
   return std::nullopt;
 }
@@ -35,6 +36,14 @@ bool PathTaskOptions::IsValid(std::string* error) const {
     if (error) *error = fmt::format("time_limit_s = {}: must be a finite number > 0", *time_limit_s);
     return false;
   }
+  if (!(std::isfinite(no_progress_s) && no_progress_s >= 0)) {
+    if (error) *error = fmt::format("no_progress_s = {}: must be a finite number >= 0 (0: off)", no_progress_s);
+    return false;
+  }
+  if (!(std::isfinite(no_progress_m) && no_progress_m > 0)) {
+    if (error) *error = fmt::format("no_progress_m = {}: must be a finite number > 0", no_progress_m);
+    return false;
+  }
   return true;
 }
 
@@ -45,6 +54,8 @@ PathTask::PathTask(std::shared_ptr<const Path> path, const PathTaskOptions& opti
   if (!options.IsValid(&error)) throw InputError("path task options", 0, "", error);
   goal_radius_m_ = options.goal_radius_m.value_or(path_->goal_radius_m());
   time_limit_s_ = options.time_limit_s.value_or(path_->time_limit_s());
+  no_progress_s_ = options.no_progress_s;
+  no_progress_m_ = options.no_progress_m;
   Reset(path_->start().xy);
 }
 
@@ -61,6 +72,7 @@ void PathTask::Reset(const Eigen::Vector2d& xy) {
   Observe(xy);
   state_.start_s_m = state_.projection.s_m;
   state_.max_s_m = state_.projection.s_m;
+  state_.progress_mark_s_m = state_.max_s_m;
 }
 
 PathTaskStep PathTask::Step(const Eigen::Vector2d& xy, bool fallen, double time_s) {
@@ -77,6 +89,10 @@ PathTaskStep PathTask::Step(const Eigen::Vector2d& xy, bool fallen, double time_
   // The arc length of a point off the region means nothing (it may project
   // onto another part of the path), so only positions inside count.
   if (state_.inside) state_.max_s_m = std::max(state_.max_s_m, state_.projection.s_m);
+  if (state_.max_s_m >= state_.progress_mark_s_m + no_progress_m_) {
+    state_.progress_mark_s_m = state_.max_s_m;
+    state_.progress_mark_time_s = time_s;
+  }
 
   Termination t = Termination::kRunning;
   if (fallen)
@@ -87,6 +103,8 @@ PathTaskStep PathTask::Step(const Eigen::Vector2d& xy, bool fallen, double time_
     t = Termination::kLeftPath;
   else if (time_s >= time_limit_s_ - 1e-9)
     t = Termination::kTimeLimit;
+  else if (no_progress_s_ > 0 && time_s - state_.progress_mark_time_s >= no_progress_s_ - 1e-9)
+    t = Termination::kNoProgress;
   state_.termination = t;
   out.termination = t;
   out.done = t != Termination::kRunning;

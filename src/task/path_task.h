@@ -14,6 +14,14 @@
 //   kGoal       x within the goal radius of the goal
 //   kLeftPath   x outside the allowed region (Path::Inside)
 //   kTimeLimit  time_s >= the time limit (to within 1e-9 s)
+//   kNoProgress (only with PathTaskOptions::no_progress_s > 0) the largest
+//               arc length reached has not grown by no_progress_m in the
+//               last no_progress_s seconds: the robot stands, circles or
+//               creeps inside the region. Not the paper's rule: a training
+//               economy (bench/README.md, "Learning budget"). It never
+//               changes the steps an episode shares with the paper's rules,
+//               only where it stops, so an episode that reaches the goal
+//               under it reaches it under the paper's rules too.
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
@@ -25,8 +33,8 @@
 
 namespace hrlq {
 
-enum class Termination { kRunning, kLeftPath, kFell, kGoal, kTimeLimit };
-// "running", "left_path", "fell", "goal", "time_limit".
+enum class Termination { kRunning, kLeftPath, kFell, kGoal, kTimeLimit, kNoProgress };
+// "running", "left_path", "fell", "goal", "time_limit", "no_progress".
 const char* ToString(Termination t);
 // The inverse of ToString; nullopt for any other text.
 std::optional<Termination> TerminationFromString(std::string_view s);
@@ -37,6 +45,11 @@ struct PathTaskOptions {
   // Episode length, s (> 0). Unset: the path file's time_limit_s. Training
   // may shorten episodes to save time; evaluation should use the file's.
   std::optional<double> time_limit_s;
+  // End an episode whose progress along the path (the largest arc length
+  // reached inside the region) has not grown by no_progress_m (m, > 0) for
+  // no_progress_s seconds (0: never; the paper's rule).
+  double no_progress_s = 0;
+  double no_progress_m = 0.1;
 
   bool IsValid(std::string* error) const;
 };
@@ -53,6 +66,8 @@ struct PathTaskState {
   double episode_return = 0;     // sum of rewards so far, m
   int64_t steps = 0;             // Step calls since Reset
   double time_s = 0;             // time of the last step, s
+  double progress_mark_s_m = 0;  // max_s_m when progress was last made, m
+  double progress_mark_time_s = 0;  // and when, s
   Termination termination = Termination::kRunning;
 };
 
@@ -72,6 +87,8 @@ class PathTask {
   const Path& path() const { return *path_; }
   double goal_radius_m() const { return goal_radius_m_; }
   double time_limit_s() const { return time_limit_s_; }
+  double no_progress_s() const { return no_progress_s_; }
+  double no_progress_m() const { return no_progress_m_; }
 
   // Starts an episode with the robot at xy (m), time 0. xy need not be
   // inside the region (then the first Step ends the episode with kLeftPath).
@@ -97,6 +114,8 @@ class PathTask {
   std::shared_ptr<const Path> path_;
   double goal_radius_m_;
   double time_limit_s_;
+  double no_progress_s_ = 0;
+  double no_progress_m_ = 0;
   PathTaskState state_;
 };
 

@@ -2,7 +2,7 @@
 # run replayed as two segments, the second "virtually moved down the path"
 # by 0.4 m as in the paper's hardware validation.
 policy: policy.json
-path: ../../../../paths/path1.yaml
+path: ../../../../paths/bend_left.yaml
 high_level_rate_hz: 10
 latency_s: 0.05
 sim_runs: 3
