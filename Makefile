@@ -55,6 +55,11 @@ P2 := $(REF)/latent_path2/N16_b4_lr0.015_nu0.03_k4
 EX := $(REF)/expert_pretrain/N8_b4_lr0.015_nu0.03
 HRL := $(BUILD_DIR)/hrl
 figures: build
+	$(HRL) policy init --method latent --out results/zero_latent.json
+	$(HRL) figure path --legend none --panel paths/path1.yaml=results/zero_latent.json --panel paths/path2.yaml=results/zero_latent.json \
+	  --panel paths/path3.yaml=results/zero_latent.json --label "zero policy" --label "zero policy" --label "zero policy" \
+	  --title "paths 1, 2, 3 (dark: allowed region; green: goal; orange: the zero policy's default trot, straight ahead until it leaves)" \
+	  --width 1500 --height 520 --out analysis/doc/paths.png
 	$(HRL) figure path --panel paths/bend_left.yaml=$(P1)/seed1/policy.json,$(P1)/seed2/policy.json,$(P1)/seed3/policy.json,$(P1)/seed4/policy.json,$(P1)/seed5/policy.json \
 	  --title "latent hierarchy (k = 4) on path 1, 5 seeds" --width 760 --height 520 --out analysis/doc/path1_latent_seeds.png
 	$(HRL) figure path --legend outside --panel paths/bend_left.yaml=$(P1)/seed1/policy.json,$(P1)/seed2/policy.json \

@@ -7,17 +7,21 @@
 #     setting picked on 2 sweep seeds and run on 5 seeds;
 #   path 2: flat from scratch, expert reusing its pre-trained low level, latent
 #     reusing its path-1 low level (frozen); each with its path-1 winner's
-#     hyper-parameters, 5 seeds.
+#     hyper-parameters, 5 seeds;
+#   path 3 (not in the paper): as path 2, a check of generalisation that is
+#     never used to choose anything.
 #
 # Run from the repository root:   hrl batch bench/paper.yaml
 # Plan only:                      hrl batch bench/paper.yaml --dry-run
 # Format: bench/EXPERIMENTS.md.
 #
-# Budgets (training env steps per run, marked BUDGET) are sized for a
-# 2-core machine: about 58 M env steps in all, about 2.7 hours at ~6,500 env
-# steps per second (bench/README.md records the wall time). Path-2 runs get
-# twice the path-1 budget (none of the methods completed path 2 reliably in
-# 1 M steps). Raising a budget continues the finished runs from their last
+# Budgets (training env steps per run, marked BUDGET): about 88 M env steps
+# in all (60 runs; path 3 added 30 M to the 58 M that ran in 2.7 hours at
+# ~6,500 env steps per second on the first design's paths, bench/README.md).
+# Path-2 and path-3 runs get twice the path-1 budget (on the first design,
+# none of the methods completed path 2 reliably in 1 M steps). The results in
+# results/reference/paper/ are of the first design (paths bend_left and
+# s_right_left, no path 3). Raising a budget continues the finished runs from their last
 # checkpoint (the result is the same as a run with that budget from the
 # start); lowering one below what a run already did is refused (use another
 # results_dir).
@@ -82,6 +86,28 @@ stages:
     method: latent
     path: paths/path2.yaml
     max_env_steps: 2000000    # BUDGET: path-2 runs
+    init_from: latent_path1
+    freeze: [low_level]
+    inherit: [latent_dim, low_level_bias, ars.num_directions, ars.top_directions]
+  # ---- path 3: generalisation only (never used to choose anything) ----
+  - name: flat_path3
+    method: flat
+    path: paths/path3.yaml
+    max_env_steps: 2000000    # BUDGET: path-3 runs
+    inherit_from: flat_path1
+    inherit: [ars.num_directions, ars.top_directions]
+  - name: expert_path3
+    method: expert
+    path: paths/path3.yaml
+    max_env_steps: 2000000    # BUDGET: path-3 runs
+    init_from: expert_pretrain
+    freeze: [low_level]
+    inherit_from: expert_path1
+    inherit: [ars.num_directions, ars.top_directions]
+  - name: latent_path3
+    method: latent
+    path: paths/path3.yaml
+    max_env_steps: 2000000    # BUDGET: path-3 runs
     init_from: latent_path1
     freeze: [low_level]
     inherit: [latent_dim, low_level_bias, ars.num_directions, ars.top_directions]
