@@ -12,7 +12,7 @@ sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
   max_iterations: 0
-  max_env_steps: 1000000
+  max_env_steps: 600000      # BUDGET (this machine runs ~750 env steps/s per core)
   checkpoint_every: 10
   ars:
     version: V2
@@ -27,15 +27,20 @@ stages:
     latent_dim: 4
     path: paths/path1.yaml
     grid:
-      no_progress_s: [0, 2]
+      no_progress_s: [2, 0]
+  # The expert's low level with the steering term weighted twice as much as
+  # in paper.yaml (alpha 40 against 80): at 80, the seed-2 low level of
+  # bench/figures.yaml (1 M steps) turns right for every input (bench/README.md).
+  - name: expert_pretrain
+    method: expert
+    task: expert_pretrain
+    max_env_steps: 1000000    # BUDGET: as paper.yaml
+    expert: {alpha: 40}
   - name: flat_path1
     method: flat
     path: paths/path1.yaml
     grid:
       no_progress_s: [0, 2]
-  - name: expert_pretrain
-    method: expert
-    task: expert_pretrain
   - name: expert_path1
     method: expert
     path: paths/path1.yaml
