@@ -272,14 +272,17 @@ TEST(Experiment, ShippedExperimentsAreValid) {
   // Relative paths in the shipped files are relative to the repository root.
   const auto cwd = std::filesystem::current_path();
   std::filesystem::current_path(HRLQ_SOURCE_DIR);
-  for (const char* f : {"bench/paper.yaml", "bench/smoke.yaml"}) {
+  const std::vector<std::pair<const char*, size_t>> files = {
+      {"bench/paper.yaml", 10}, {"bench/smoke.yaml", 7}, {"bench/experiments/quick.yaml", 10}};
+  for (const auto& [f, stages] : files) {
     EXPECT_NO_THROW({
       const Experiment e = LoadExperiment(f);
-      EXPECT_EQ(e.stages.size(), 7u) << f;
+      EXPECT_EQ(e.stages.size(), stages) << f;
       EXPECT_EQ(e.Find("latent_path2")->init_from, "latent_path1") << f;
       EXPECT_EQ(e.Find("expert_path2")->init_from, "expert_pretrain") << f;
     }) << f;
   }
+  EXPECT_NO_THROW(LoadExperiment("bench/experiments/study_stall.yaml"));
   std::filesystem::current_path(cwd);
 }
 
