@@ -56,6 +56,10 @@ bool TrainingConfig::IsValid(std::string* e) const {
     return Fail(e, "task expert_pretrain: needs method expert");
   if (!(std::isfinite(episode_time_limit_s) && episode_time_limit_s >= 0))
     return Fail(e, "episode_time_limit_s: must be >= 0 (0: the path file's)");
+  if (!(std::isfinite(no_progress_s) && no_progress_s >= 0 && no_progress_s <= 3600))
+    return Fail(e, "no_progress_s: must be in [0, 3600] (0: off)");
+  if (!(std::isfinite(no_progress_m) && no_progress_m > 0 && no_progress_m <= 1000))
+    return Fail(e, "no_progress_m: must be in (0, 1000]");
   for (const auto& b : freeze) {
     if (b != "low_level" && b != "high_level")
       return Fail(e, fmt::format("freeze: unknown block '{}' (low_level, high_level)", b));
@@ -86,6 +90,8 @@ void VisitTrainingConfig(YamlFields& f, TrainingConfig* c) {
   f.Field("task", &c->task);
   f.Field("path", &c->path);
   f.Field("episode_time_limit_s", &c->episode_time_limit_s);
+  f.Field("no_progress_s", &c->no_progress_s);
+  f.Field("no_progress_m", &c->no_progress_m);
   f.Field("init_policy", &c->init_policy);
   f.Field("freeze", &c->freeze);
   f.Section("ars", [&](YamlFields& a) { VisitArs(a, &c->ars); });
