@@ -24,7 +24,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
     std::exit(1);
   }
   // Experiments name path and policy files relative to the repository root
-  // (bench/*.yaml), as `hrl batch` run from there reads them.
+  // (bench/experiments/*.yaml), as `hrl batch` run from there reads them.
   if (::chdir(HRLQ_SOURCE_DIR) != 0) std::perror(HRLQ_SOURCE_DIR);
   return 0;
 }
