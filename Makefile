@@ -68,8 +68,8 @@ figures: build
 	  --label seed1 --label seed2 --label "seed1 (low level: path 1 seed1)" --label "seed2 (low level: path 1 seed2)" \
 	  --title "both paths, one low level per seed (path 2: new high level, frozen low level)" \
 	  --width 1400 --height 440 --out analysis/doc/paths_shared_low_level.png
-	$(HRL) figure curves --results results/reference/paper \
-	  --title "Learning curves, bench/experiments/paper.yaml (mean over 5 seeds, band: standard error)" --out analysis/doc/learning_curves.png
+	$(HRL) figure curves --results results/reference/paper --paths-dir results/reference/paper/paths \
+	  --title "Learning curves, bench/experiments/paper.yaml, first-design paths (mean over 5 seeds, band: standard error)" --out analysis/doc/learning_curves.png
 	$(HRL) figure timeline --path paths/bend_left.yaml --item $(P1)/seed2/policy.json --item $(P1)/seed1/policy.json \
 	  --item $(P1)/seed3/policy.json --item $(P1)/seed4/policy.json --item $(P1)/seed5/policy.json \
 	  --csv $(REF)/claim4_latent_path1.csv --out analysis/doc/timeline_latent_path1_seed2.png
