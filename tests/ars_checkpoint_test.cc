@@ -12,15 +12,13 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/random.h"
+#include "bit_equality.h"
 
 namespace hrlq {
 namespace {
 namespace fs = std::filesystem;
 
-bool SameBits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  return a.size() == b.size() &&
-         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<size_t>(a.size())) == 0;
-}
+using hrlq::testing::SameBits;
 
 class ArsCheckpointTest : public ::testing::Test {
  protected:

@@ -13,6 +13,7 @@
 
 #include "learn/ars.h"
 #include "learn/executor.h"
+#include "bit_equality.h"
 #include "test_problems.h"
 #include "learn/trainer.h"
 
@@ -31,11 +32,7 @@ int Size() {
   return s;
 }
 
-bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-bool SameBits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  return a.size() == b.size() &&
-         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<size_t>(a.size())) == 0;
-}
+using hrlq::testing::SameBits;
 
 // Whether every rank holds bitwise the same vector.
 bool SameOnAllRanks(const Eigen::VectorXd& v) {

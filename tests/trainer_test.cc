@@ -8,17 +8,14 @@
 
 #include "core/error.h"
 #include "learn/ars_checkpoint.h"
+#include "bit_equality.h"
 #include "test_problems.h"
 
 namespace hrlq {
 namespace {
 namespace fs = std::filesystem;
 
-bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-bool SameBits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  return a.size() == b.size() &&
-         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<size_t>(a.size())) == 0;
-}
+using hrlq::testing::SameBits;
 
 class TrainerTest : public ::testing::Test {
  protected:
