@@ -14,7 +14,7 @@ DEB_PACKAGES := build-essential cmake pkg-config git \
   gnuplot-nox fonts-dejavu-core libprotobuf-dev protobuf-compiler \
   clang libclang-rt-dev libomp-dev
 
-.PHONY: all build deps test test-fast bench clean run format figures sanitize tsan fuzz
+.PHONY: all build deps test test-fast bench clean run format figures sanitize tsan fuzz reproduce-all pipeline compare
 
 all: build
 
@@ -79,6 +79,149 @@ figures: build
 	$(HRL) latent sweep --runs $(REF)/latent_path1 --out results/figures_sweep --grid 7 --starts 2 --samples 16 --threads $(JOBS)
 	$(HRL) latent sweep --runs $(REF)/latent2_path1 --out results/figures_sweep_k2 --grid 9 --starts 2 --threads $(JOBS)
 	cp results/figures_sweep_k2/seed1/sweep_slice.png analysis/doc/latent_sweep_square_k2_seed1.png
+
+# ---------------------------------------------------------------------------
+# make reproduce-all [SCALE=smoke|quick|paper] [MPI_RANKS=N] [THREADS=T]
+# Every result from one command (README.md, "Reproducing the results"). Each
+# stage is a target of its own under results/<scale>/.pipeline/ whose
+# prerequisites are its inputs (the experiment file, the path files, the built
+# hrl, the outputs of earlier stages): an interrupted run picks up where it
+# stopped (hrl batch resumes its runs itself), and a changed input reruns only
+# what depends on it. The training's stamp (train.sum) is rewritten only when
+# its outputs change, so rerunning a finished batch reruns nothing after it.
+# ---------------------------------------------------------------------------
+SCALE ?= quick
+EXPERIMENT_smoke := bench/experiments/smoke_all.yaml
+EXPERIMENT_quick := bench/experiments/quick.yaml
+EXPERIMENT_paper := bench/experiments/paper.yaml
+EXPERIMENT := $(EXPERIMENT_$(SCALE))
+OUT := results/$(SCALE)
+ST := $(OUT)/.pipeline
+# Episodes in parallel per process; under MPI, one thread per rank by default.
+THREADS ?= $(if $(MPI_RANKS),1,$(JOBS))
+MPIRUN ?= mpirun
+MPIRUN_FLAGS ?=
+BATCH_LAUNCH := $(if $(MPI_RANKS),$(MPIRUN) -np $(MPI_RANKS) $(MPIRUN_FLAGS))
+# The path files the experiment trains on (its `path:` fields) and their names.
+EXP_PATHS := $(if $(EXPERIMENT),$(sort $(shell sed -n 's/^[[:space:]]*path:[[:space:]]*\([^[:space:]#]*\).*/\1/p' $(EXPERIMENT))))
+EXP_PATH_NAMES := $(basename $(notdir $(EXP_PATHS)))
+# Sizes of the analysis stages per scale: smoke is a pipeline check in minutes;
+# quick and paper use the analysis tools' own defaults (analysis/README.md).
+SWEEP_ARGS_smoke := --grid 3 --starts 1 --samples 4 --steps 200
+RENDER_ARGS_smoke := --fps 10 --width 320 --height 240
+EXPERT_ARGS_smoke := --count 5 --steps 300
+SWEEP_ARGS := $(SWEEP_ARGS_$(SCALE))
+RENDER_ARGS := $(RENDER_ARGS_$(SCALE))
+EXPERT_ARGS := $(EXPERT_ARGS_$(SCALE))
+REPLAY_SAMPLE := analysis/replay/samples/synthetic_run
+REPLAY_INPUTS := $(wildcard $(REPLAY_SAMPLE)/*) paths/bend_left.yaml
+
+PIPE := bench/pipeline/pipeline.sh
+PIPE_STAGES := train curves sweeps figures render replay index
+PIPELINE_T0 ?= $(shell date +%s)
+export PIPELINE_T0
+export PIPELINE_SCALE := $(SCALE)
+export PIPELINE_STAGES := $(PIPE_STAGES)
+N_STAGES := $(words $(PIPE_STAGES))
+stage_k = $(words $(wordlist 1,$(shell echo $(PIPE_STAGES) | tr ' ' '\n' | grep -nx $(1) | cut -d: -f1),$(PIPE_STAGES)))
+BEGIN = @$(PIPE) begin $(ST) $(call stage_k,$(1)) $(N_STAGES) $(1)
+END = @$(PIPE) end $(ST) $(call stage_k,$(1)) $(N_STAGES) $(1) && touch $@
+RUN = $(PIPE) run $(ST)
+
+# Build first (its own make), then the stages against the built hrl's date.
+reproduce-all:
+	@test -n "$(EXPERIMENT)" || { echo "make reproduce-all: SCALE must be smoke, quick or paper, got '$(SCALE)'"; exit 2; }
+	@$(MAKE) --no-print-directory build
+	@$(MAKE) --no-print-directory pipeline SCALE=$(SCALE) PIPELINE_T0=$(PIPELINE_T0)
+	@echo "reproduce-all SCALE=$(SCALE): done in $$(( $$(date +%s) - $(PIPELINE_T0) )) s; index: $(OUT)/README.md"
+
+pipeline: $(ST)/index.done
+	@test -n "$(EXPERIMENT)" || { echo "make pipeline: SCALE must be smoke, quick or paper, got '$(SCALE)'"; exit 2; }
+
+# 1. Training of every stage of the experiment, its selections, learning-curve
+#    CSVs and summary tables (hrl batch; it skips finished runs and resumes
+#    interrupted ones).
+$(ST)/train.done: $(EXPERIMENT) $(EXP_PATHS) $(HRL) $(PIPE)
+	$(call BEGIN,train)
+	@$(RUN) train $(BATCH_LAUNCH) $(HRL) batch $(EXPERIMENT) --results $(OUT) --threads $(THREADS) --quiet
+	@$(PIPE) stamp $(ST) $(OUT)
+	$(call END,train)
+$(ST)/train.sum: $(ST)/train.done ;
+
+# 2. Learning-curve figure of the paths (the CSVs and tables come from stage 1).
+$(ST)/curves.done: $(ST)/train.sum $(EXP_PATHS) $(HRL)
+	$(call BEGIN,curves)
+	@mkdir -p $(OUT)/curves
+	@$(RUN) curves $(HRL) figure curves --results $(OUT) $(foreach p,$(EXP_PATH_NAMES),--group $(p)) \
+	  --title "Learning curves, $(EXPERIMENT) (mean over seeds, band: standard error)" --out $(OUT)/curves/learning_curves.png
+	@$(RUN) curves $(HRL) figure curves --results $(OUT) --group expert_pretrain \
+	  --title "Expert pre-training, $(EXPERIMENT) (steering reward)" --out $(OUT)/curves/expert_pretrain.png
+	$(call END,curves)
+
+# 3. Latent-space sweeps: the 2-D latent setting of latent_path1 and its
+#    selected setting (the same one when k = 2 wins).
+$(ST)/sweeps.done: $(ST)/train.sum $(HRL)
+	$(call BEGIN,sweeps)
+	@set -e; K2=$$($(PIPE) setting $(OUT) latent_path1 _k2); W=$$($(PIPE) winner $(OUT) latent_path1); \
+	  $(RUN) sweeps $(HRL) latent sweep --runs $$K2 --out $(OUT)/sweeps/latent_path1_k2 $(SWEEP_ARGS) --threads $(THREADS); \
+	  if [ "$$W" != "$$K2" ]; then \
+	    $(RUN) sweeps $(HRL) latent sweep --runs $$W --out $(OUT)/sweeps/latent_path1_selected $(SWEEP_ARGS) --threads $(THREADS); \
+	  else rm -rf $(OUT)/sweeps/latent_path1_selected; echo "latent_path1 selected k = 2: one sweep"; fi
+	$(call END,sweeps)
+
+# 4. Rollouts on the paths (every method; every latent seed), the high-level
+#    timeline with claim 4's CSV, the expert's steering figure. The run
+#    folders are looked up first (set -e: a missing stage stops the stage).
+$(ST)/figures.done: $(ST)/train.sum $(EXP_PATHS) $(HRL)
+	$(call BEGIN,figures)
+	@mkdir -p $(OUT)/figures
+	@set -e; $(foreach p,$(EXP_PATH_NAMES),$(foreach m,flat expert latent,$(m)_$(p)=$$($(PIPE) first $(OUT) $(m)_$(p)); )) \
+	  $(RUN) figures $(HRL) figure path --legend outside \
+	  $(foreach p,$(EXP_PATH_NAMES),--panel paths/$(p).yaml=$$flat_$(p),$$expert_$(p),$$latent_$(p)) \
+	  $(foreach p,$(EXP_PATH_NAMES),--label "flat $(p)" --label "expert $(p)" --label "latent $(p)") \
+	  --title "every method on every path, first seed (its final evaluation episode)" --width 1500 --height 520 \
+	  --out $(OUT)/figures/paths_methods.png
+	@set -e; $(foreach p,$(EXP_PATH_NAMES),runs_$(p)=$$($(PIPE) runs $(OUT) latent_$(p)); ) \
+	  $(RUN) figures $(HRL) figure path $(foreach p,$(EXP_PATH_NAMES),--panel paths/$(p).yaml=$$runs_$(p)) \
+	  --title "latent hierarchy, every seed (final evaluation episode)" --width 1500 --height 520 \
+	  --out $(OUT)/figures/paths_latent_seeds.png
+	@set -e; items=$$($(PIPE) runs $(OUT) latent_path1 | tr ',' '\n' | sed 's/^/--item /'); \
+	  $(RUN) figures $(HRL) figure timeline --path paths/path1.yaml $$items \
+	  --csv $(OUT)/figures/claim4_latent_path1.csv --out $(OUT)/figures/timeline_latent_path1.png
+	@set -e; ex=$$($(PIPE) first $(OUT) expert_pretrain); \
+	  $(RUN) figures $(HRL) figure expert --policy $$ex/policy.json --results $(OUT) $(EXPERT_ARGS) \
+	  --title "expert baseline: steering low level (first seed) and its pre-training" --out $(OUT)/figures/expert.png
+	$(call END,figures)
+
+# 5. 3-D render of latent_path1's first seed on path 1 (its final evaluation
+#    episode): frames, video, composite still.
+$(ST)/render.done: $(ST)/train.sum paths/path1.yaml $(HRL)
+	$(call BEGIN,render)
+	@set -e; run=$$($(PIPE) first $(OUT) latent_path1); \
+	  $(RUN) render $(HRL) render --replay $$run --path paths/path1.yaml --out $(OUT)/render \
+	  --video render.mp4 --composite 6 $(RENDER_ARGS)
+	$(call END,render)
+
+# 6. The hardware-replay comparison on the shipped SYNTHETIC sample logs
+#    (analysis/replay/README.md); independent of the training.
+$(ST)/replay.done: $(REPLAY_INPUTS) $(HRL)
+	$(call BEGIN,replay)
+	@$(RUN) replay $(HRL) replay --replay-file $(REPLAY_SAMPLE)/replay.yaml --out $(OUT)/replay
+	$(call END,replay)
+
+# 7. The index page results/<scale>/README.md.
+$(ST)/index.done: $(ST)/train.done $(ST)/curves.done $(ST)/sweeps.done $(ST)/figures.done $(ST)/render.done $(ST)/replay.done $(PIPE)
+	$(call BEGIN,index)
+	@$(RUN) index $(PIPE) index $(OUT) $(SCALE) $(EXPERIMENT) $(ST)
+	$(call END,index)
+
+# hrl compare of a scale's results against a reference (default: the
+# committed one, results/reference/<scale>); exit 1 when a claim that held in
+# the reference no longer holds. CLAIM_PATH: the path of claim 1.
+REFERENCE ?= results/reference/$(SCALE)
+CLAIM_PATH ?= path1
+compare: build
+	$(HRL) compare $(OUT) $(REFERENCE) --train-path $(CLAIM_PATH) --out $(OUT)/compare.txt
 
 bench: build
 	@for b in $(BUILD_DIR)/bench_*; do [ -x $$b ] && echo "== $$b" && $$b; done

@@ -1,0 +1,221 @@
+#!/usr/bin/env bash
+# Helpers of `make reproduce-all` (the Makefile's "reproduce-all" part): stage
+# progress and timing, the commands each stage ran, the training's content
+# stamp, the runs a figure uses, and the index page results/<scale>/README.md.
+# Run from the repository root. Every subcommand's arguments are positional:
+#
+#   pipeline.sh begin STATE K N NAME     a stage starts: "stage K of N", time spent, estimate left
+#   pipeline.sh end STATE K N NAME       it finished: its wall time and its command list are kept
+#   pipeline.sh run STATE NAME CMD...    run one command of a stage, recording it for the index
+#   pipeline.sh stamp STATE OUT          rewrite STATE/train.sum only if the training's outputs changed
+#   pipeline.sh winner OUT STAGE         the folder of STAGE's selected setting
+#   pipeline.sh setting OUT STAGE SUFFIX the folder of STAGE's setting whose id ends in SUFFIX (e.g. _k2)
+#   pipeline.sh runs OUT STAGE           the selected setting's run folders, comma-separated
+#   pipeline.sh first OUT STAGE          the first of them (lowest seed)
+#   pipeline.sh index OUT SCALE EXPERIMENT STATE   write OUT/README.md
+#
+# STATE is results/<scale>/.pipeline; the environment gives PIPELINE_T0 (the
+# pipeline's start, seconds since the epoch) and PIPELINE_STAGES (the stage
+# names in order) for the estimate.
+set -euo pipefail
+
+die() { echo "pipeline.sh: $*" >&2; exit 2; }
+
+fmt_s() {  # seconds -> "1h02m03s" / "4m05s" / "6s"
+  local s=$1
+  if ((s >= 3600)); then printf '%dh%02dm%02ds' $((s / 3600)) $((s % 3600 / 60)) $((s % 60))
+  elif ((s >= 60)); then printf '%dm%02ds' $((s / 60)) $((s % 60))
+  else printf '%ds' "$s"; fi
+}
+
+cmd_begin() {
+  local state=$1 k=$2 n=$3 name=$4 now t0 left=0 unknown=() i=0
+  mkdir -p "$state"
+  now=$(date +%s)
+  t0=${PIPELINE_T0:-$now}
+  echo "$now" > "$state/$name.start"
+  : > "$state/$name.cmds.tmp"
+  # Estimate: the stages from this one on, at their wall time of the last
+  # time they ran to the end (kept in STATE/<stage>.time).
+  for s in ${PIPELINE_STAGES:-$name}; do
+    i=$((i + 1))
+    ((i < k)) && continue
+    if [[ -f $state/$s.time ]]; then left=$((left + $(cat "$state/$s.time")))
+    else unknown+=("$s"); fi
+  done
+  local est="about $(fmt_s "$left") (the stages' last wall times)"
+  if ((${#unknown[@]})); then
+    est="at least $(fmt_s "$left"); no earlier wall time of: ${unknown[*]}"
+  fi
+  printf '\n==== [reproduce-all %s] stage %d of %d: %s; %s spent; left: %s\n' \
+    "${PIPELINE_SCALE:-?}" "$k" "$n" "$name" "$(fmt_s $((now - t0)))" "$est"
+}
+
+cmd_end() {
+  local state=$1 k=$2 n=$3 name=$4 now start
+  now=$(date +%s)
+  start=$(cat "$state/$name.start")
+  echo $((now - start)) > "$state/$name.time"
+  mv "$state/$name.cmds.tmp" "$state/$name.cmds"
+  date -u +%Y-%m-%dT%H:%M:%SZ > "$state/$name.finished"
+  printf '==== [reproduce-all %s] stage %d of %d: %s done in %s (%s since the start)\n' \
+    "${PIPELINE_SCALE:-?}" "$k" "$n" "$name" "$(fmt_s $((now - start)))" "$(fmt_s $((now - ${PIPELINE_T0:-$start})))"
+}
+
+cmd_run() {
+  local state=$1 name=$2
+  shift 2
+  local line
+  line=$(printf '%q ' "$@")
+  line=${line% }
+  echo "$line" >> "$state/$name.cmds.tmp"
+  echo "+ $line"
+  "$@"
+}
+
+cmd_stamp() {
+  local state=$1 out=$2 tmp
+  tmp=$state/train.sum.tmp
+  # What later stages read: the aggregates, the selections, the final policies
+  # and evaluation trajectories.
+  (cd "$out" && find . -path ./.pipeline -prune -o -type f \( -name 'curves_*.csv' -o -name summary.csv \
+      -o -name ratios.csv -o -name summary.md -o -name 'selection.*' -o -name policy.json \
+      -o -name eval_trajectory.csv \) -print | LC_ALL=C sort | xargs -r sha256sum) > "$tmp"
+  [[ -s $tmp ]] || die "$out: no training outputs (summary.csv, policies) to stamp"
+  if cmp -s "$tmp" "$state/train.sum"; then rm -f "$tmp"; else mv "$tmp" "$state/train.sum"; fi
+}
+
+cmd_winner() {
+  local out=$1 stage=$2 w
+  [[ -f $out/$stage/selection.json ]] || die "$out/$stage/selection.json: missing (stage $stage not trained)"
+  w=$(sed -n 's/.*"winner": *"\([^"]*\)".*/\1/p' "$out/$stage/selection.json" | head -n 1)
+  [[ -n $w && -d $out/$stage/$w ]] || die "$out/$stage/selection.json: winner: no such setting folder '$w'"
+  echo "$out/$stage/$w"
+}
+
+cmd_setting() {
+  local out=$1 stage=$2 suffix=$3 d
+  d=$(ls -d "$out/$stage"/*"$suffix" 2>/dev/null | head -n 1 || true)
+  [[ -n $d ]] || die "$out/$stage: no setting whose id ends in $suffix"
+  echo "$d"
+}
+
+cmd_first() {
+  local runs
+  runs=$(cmd_runs "$1" "$2")
+  echo "${runs%%,*}"
+}
+
+cmd_runs() {
+  local w
+  w=$(cmd_winner "$1" "$2")
+  ls -d "$w"/seed* | sort -V | paste -sd, -
+}
+
+# --- the index page ----------------------------------------------------------
+
+md_images() {  # every PNG under a folder (relative to OUT), as Markdown images
+  local out=$1 dir=$2 max=${3:-1000}
+  [[ -d $out/$dir ]] || return 0
+  (cd "$out" && find "$dir" -name '*.png' ! -name 'frame_*' | LC_ALL=C sort -V | head -n "$max") |
+    while read -r f; do printf '![%s](%s)\n\n' "$f" "$f"; done
+}
+
+md_stage() {  # a stage's heading, wall time, commands
+  local state=$1 name=$2 title=$3
+  printf '## %s\n\n' "$title"
+  if [[ -f $state/$name.cmds ]]; then
+    printf 'Stage `%s`, %s wall time, finished %s. Commands (from the repository root):\n\n```\n' \
+      "$name" "$(fmt_s "$(cat "$state/$name.time")")" "$(cat "$state/$name.finished")"
+    cat "$state/$name.cmds"
+    printf '```\n\n'
+  else
+    printf 'Stage `%s` has not run to the end.\n\n' "$name"
+  fi
+}
+
+cmd_index() {
+  local out=$1 scale=$2 exp=$3 state=$4 total=0 commit dirty host cpu tmp
+  commit=$(git rev-parse HEAD 2>/dev/null || echo unknown)
+  dirty=$(git status --porcelain --untracked-files=no 2>/dev/null | head -c 1)
+  host=$(hostname 2>/dev/null || echo unknown)
+  cpu=$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo 2>/dev/null | head -n 1)
+  tmp=$out/README.md.tmp.$$
+  trap 'rm -f "$tmp"' EXIT
+  for s in ${PIPELINE_STAGES:-}; do [[ -f $state/$s.time ]] && total=$((total + $(cat "$state/$s.time"))); done
+  {
+    printf '# Results of `make reproduce-all SCALE=%s`\n\n' "$scale"
+    printf 'Written by `bench/pipeline/pipeline.sh index` (the last stage); every figure and table below names\n'
+    printf 'the command that made it. Experiment file: [`%s`](../../%s) (its runs'"'"' configs: `<stage>/<setting>/seed<k>/config.yaml`).\n\n' "$exp" "$exp"
+    printf '## Manifest\n\n| | |\n|---|---|\n'
+    printf '| commit | `%s`%s |\n' "$commit" "${dirty:+ (with uncommitted changes)}"
+    printf '| date (UTC) | %s |\n' "$(date -u +%Y-%m-%dT%H:%M:%SZ)"
+    printf '| machine | %s: %s, %s cores, %s |\n' "$host" "${cpu:-unknown CPU}" "$(nproc)" "$(uname -sr)"
+    printf '| experiment file | `%s`, sha256 `%s` |\n' "$exp" "$(sha256sum "$exp" | cut -c1-16)"
+    printf '| wall time | %s: the sum of the stages'"'"' last complete runs (below) |\n\n' "$(fmt_s "$total")"
+    printf '| stage | wall time | finished (UTC) |\n|---|---|---|\n'
+    for s in ${PIPELINE_STAGES:-}; do
+      [[ $s == index ]] && continue
+      if [[ -f $state/$s.time ]]; then
+        printf '| %s | %s | %s |\n' "$s" "$(fmt_s "$(cat "$state/$s.time")")" "$(cat "$state/$s.finished")"
+      else printf '| %s | not run to the end | |\n' "$s"; fi
+    done
+    printf '\n'
+    md_stage "$state" train "Training and summary tables (\`hrl batch\`)"
+    printf 'Every stage'"'"'s selection: '
+    for d in "$out"/*/selection.md; do
+      [[ -f $d ]] || continue
+      local st; st=$(basename "$(dirname "$d")")
+      printf '[%s](%s/selection.md) ' "$st" "$st"
+    done
+    printf '\n\nLearning curves as CSV: '
+    for f in "$out"/curves_*.csv; do [[ -f $f ]] && printf '[%s](%s) ' "$(basename "$f")" "$(basename "$f")"; done
+    printf '; tables as CSV: [summary.csv](summary.csv), [ratios.csv](ratios.csv).\n\n'
+    if [[ -f $out/summary.md ]]; then sed -e '1s/^# /### /' "$out/summary.md"; printf '\n'; fi
+    md_stage "$state" curves "Learning curves (\`hrl figure curves\`)"
+    md_images "$out" curves
+    md_stage "$state" sweeps "Latent-space sweeps (\`hrl latent sweep\`): a 2-D latent policy and the selected one"
+    for d in "$out"/sweeps/*/; do
+      [[ -f $d/stage_summary.txt ]] || continue
+      printf '### %s\n\n```\n' "$(basename "$d")"
+      cat "$d/stage_summary.txt"
+      printf '```\n\n'
+      md_images "$out" "sweeps/$(basename "$d")" 4
+    done
+    md_stage "$state" figures "Rollouts on the paths, the high-level timeline (claim 4), the expert (\`hrl figure\`)"
+    if [[ -f $out/figures/claim4_latent_path1.csv ]]; then
+      printf 'Claim 4 per seed: [figures/claim4_latent_path1.csv](figures/claim4_latent_path1.csv)\n\n'
+    fi
+    md_images "$out" figures
+    md_stage "$state" render "3-D render, composite still and video (\`hrl render\`)"
+    if [[ -d $out/render ]]; then
+      for v in "$out"/render/*.mp4; do [[ -f $v ]] && printf 'Video: [render/%s](render/%s)\n\n' "$(basename "$v")" "$(basename "$v")"; done
+      md_images "$out" render
+      local first; first=$(cd "$out" && ls render/frame_*.png 2>/dev/null | head -n 1 || true)
+      [[ -n $first ]] && printf 'First frame of %s: ![%s](%s)\n\n' "$(ls "$out"/render/frame_*.png | wc -l)" "$first" "$first"
+    fi
+    md_stage "$state" replay "Hardware replay on the SYNTHETIC sample logs (\`hrl replay\`)"
+    for f in "$out"/replay/*.csv; do [[ -f $f ]] && printf '[replay/%s](replay/%s) ' "$(basename "$f")" "$(basename "$f")"; done
+    printf '\n\n'
+    md_images "$out" replay
+  } > "$tmp"
+  mv "$tmp" "$out/README.md"
+  trap - EXIT
+  echo "wrote $out/README.md"
+}
+
+[[ $# -ge 1 ]] || die "usage: pipeline.sh begin|end|run|stamp|winner|setting|runs|index ..."
+sub=$1
+shift
+case $sub in
+  begin) [[ $# -eq 4 ]] || die "begin STATE K N NAME"; cmd_begin "$@" ;;
+  end) [[ $# -eq 4 ]] || die "end STATE K N NAME"; cmd_end "$@" ;;
+  run) [[ $# -ge 3 ]] || die "run STATE NAME CMD..."; cmd_run "$@" ;;
+  stamp) [[ $# -eq 2 ]] || die "stamp STATE OUT"; cmd_stamp "$@" ;;
+  winner) [[ $# -eq 2 ]] || die "winner OUT STAGE"; cmd_winner "$@" ;;
+  setting) [[ $# -eq 3 ]] || die "setting OUT STAGE SUFFIX"; cmd_setting "$@" ;;
+  first) [[ $# -eq 2 ]] || die "first OUT STAGE"; cmd_first "$@" ;;
+  runs) [[ $# -eq 2 ]] || die "runs OUT STAGE"; cmd_runs "$@" ;;
+  index) [[ $# -eq 4 ]] || die "index OUT SCALE EXPERIMENT STATE"; cmd_index "$@" ;;
+  *) die "unknown subcommand '$sub'" ;;
+esac
