@@ -133,7 +133,8 @@ reproduce-all:
 	@test -n "$(EXPERIMENT)" || { echo "make reproduce-all: SCALE must be smoke, quick or paper, got '$(SCALE)'"; exit 2; }
 	@$(MAKE) --no-print-directory build
 	@$(MAKE) --no-print-directory pipeline SCALE=$(SCALE) PIPELINE_T0=$(PIPELINE_T0)
-	@echo "reproduce-all SCALE=$(SCALE): done in $$(( $$(date +%s) - $(PIPELINE_T0) )) s; index: $(OUT)/README.md"
+	@$(PIPE) report $(ST) $(PIPELINE_T0)
+	@echo "index: $(OUT)/README.md"
 
 pipeline: $(ST)/index.done
 	@test -n "$(EXPERIMENT)" || { echo "make pipeline: SCALE must be smoke, quick or paper, got '$(SCALE)'"; exit 2; }
@@ -176,7 +177,7 @@ $(ST)/figures.done: $(ST)/train.sum $(EXP_PATHS) $(HRL)
 	$(call BEGIN,figures)
 	@mkdir -p $(OUT)/figures
 	@set -e; $(foreach p,$(EXP_PATH_NAMES),$(foreach m,flat expert latent,$(m)_$(p)=$$($(PIPE) first $(OUT) $(m)_$(p)); )) \
-	  $(RUN) figures $(HRL) figure path --legend outside \
+	  $(RUN) figures $(HRL) figure path \
 	  $(foreach p,$(EXP_PATH_NAMES),--panel paths/$(p).yaml=$$flat_$(p),$$expert_$(p),$$latent_$(p)) \
 	  $(foreach p,$(EXP_PATH_NAMES),--label "flat $(p)" --label "expert $(p)" --label "latent $(p)") \
 	  --title "every method on every path, first seed (its final evaluation episode)" --width 1500 --height 520 \

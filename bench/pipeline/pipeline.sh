@@ -7,6 +7,7 @@
 #   pipeline.sh begin STATE K N NAME     a stage starts: "stage K of N", time spent, estimate left
 #   pipeline.sh end STATE K N NAME       it finished: its wall time and its command list are kept
 #   pipeline.sh run STATE NAME CMD...    run one command of a stage, recording it for the index
+#   pipeline.sh report STATE T0          which stages ran since T0 and which were up to date
 #   pipeline.sh stamp STATE OUT          rewrite STATE/train.sum only if the training's outputs changed
 #   pipeline.sh winner OUT STAGE         the folder of STAGE's selected setting
 #   pipeline.sh setting OUT STAGE SUFFIX the folder of STAGE's setting whose id ends in SUFFIX (e.g. _k2)
@@ -44,8 +45,10 @@ cmd_begin() {
     else unknown+=("$s"); fi
   done
   local est="about $(fmt_s "$left") (the stages' last wall times)"
-  if ((${#unknown[@]})); then
-    est="at least $(fmt_s "$left"); no earlier wall time of: ${unknown[*]}"
+  if ((${#unknown[@]})) && ((left == 0)); then
+    est="unknown (no earlier wall time of: ${unknown[*]})"
+  elif ((${#unknown[@]})); then
+    est="at least $(fmt_s "$left") (no earlier wall time of: ${unknown[*]})"
   fi
   printf '\n==== [reproduce-all %s] stage %d of %d: %s; %s spent; left: %s\n' \
     "${PIPELINE_SCALE:-?}" "$k" "$n" "$name" "$(fmt_s $((now - t0)))" "$est"
@@ -56,21 +59,51 @@ cmd_end() {
   now=$(date +%s)
   start=$(cat "$state/$name.start")
   echo $((now - start)) > "$state/$name.time"
+  # The sum over the invocations that finished the stage: for the training,
+  # which resumes, the wall time its results cost (a rerun that finds every
+  # run done adds its seconds of checking).
+  echo $(( $(cat "$state/$name.total" 2>/dev/null || echo 0) + now - start )) > "$state/$name.total"
   mv "$state/$name.cmds.tmp" "$state/$name.cmds"
   date -u +%Y-%m-%dT%H:%M:%SZ > "$state/$name.finished"
   printf '==== [reproduce-all %s] stage %d of %d: %s done in %s (%s since the start)\n' \
     "${PIPELINE_SCALE:-?}" "$k" "$n" "$name" "$(fmt_s $((now - start)))" "$(fmt_s $((now - ${PIPELINE_T0:-$start})))"
 }
 
+quote() {  # a command line as one would type it: plain words bare, others in single quotes
+  local out="" a
+  for a in "$@"; do
+    if [[ $a =~ ^[A-Za-z0-9_./=,:+@%-]+$ ]]; then out+="$a "
+    else out+="'${a//\'/\'\\\'\'}' "; fi
+  done
+  echo "${out% }"
+}
+
 cmd_run() {
   local state=$1 name=$2
   shift 2
   local line
-  line=$(printf '%q ' "$@")
-  line=${line% }
+  line=$(quote "$@")
   echo "$line" >> "$state/$name.cmds.tmp"
   echo "+ $line"
   "$@"
+}
+
+cmd_report() {  # after the stages: which ran in this invocation, which were up to date
+  local state=$1 t0=$2 k=0 n now
+  n=$(wc -w <<< "${PIPELINE_STAGES:-}")
+  now=$(date +%s)
+  printf '\n==== [reproduce-all %s] %s in all:\n' "${PIPELINE_SCALE:-?}" "$(fmt_s $((now - t0)))"
+  for s in ${PIPELINE_STAGES:-}; do
+    k=$((k + 1))
+    if [[ -f $state/$s.start && $(cat "$state/$s.start") -ge $t0 && -f $state/$s.time ]]; then
+      printf '  stage %d of %d  %-8s ran, %s\n' "$k" "$n" "$s" "$(fmt_s "$(cat "$state/$s.time")")"
+    elif [[ -f $state/$s.done ]]; then
+      printf '  stage %d of %d  %-8s up to date (last run %s, %s)\n' "$k" "$n" "$s" "$(cat "$state/$s.finished")" \
+        "$(fmt_s "$(cat "$state/$s.time")")"
+    else
+      printf '  stage %d of %d  %-8s not done\n' "$k" "$n" "$s"
+    fi
+  done
 }
 
 cmd_stamp() {
@@ -142,7 +175,11 @@ cmd_index() {
   cpu=$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo 2>/dev/null | head -n 1)
   tmp=$out/README.md.tmp.$$
   trap 'rm -f "$tmp"' EXIT
-  for s in ${PIPELINE_STAGES:-}; do [[ -f $state/$s.time ]] && total=$((total + $(cat "$state/$s.time"))); done
+  for s in ${PIPELINE_STAGES:-}; do
+    [[ $s == index || ! -f $state/$s.time ]] && continue
+    if [[ $s == train && -f $state/train.total ]]; then total=$((total + $(cat "$state/train.total")))
+    else total=$((total + $(cat "$state/$s.time"))); fi
+  done
   {
     printf '# Results of `make reproduce-all SCALE=%s`\n\n' "$scale"
     printf 'Written by `bench/pipeline/pipeline.sh index` (the last stage); every figure and table below names\n'
@@ -152,13 +189,14 @@ cmd_index() {
     printf '| date (UTC) | %s |\n' "$(date -u +%Y-%m-%dT%H:%M:%SZ)"
     printf '| machine | %s: %s, %s cores, %s |\n' "$host" "${cpu:-unknown CPU}" "$(nproc)" "$(uname -sr)"
     printf '| experiment file | `%s`, sha256 `%s` |\n' "$exp" "$(sha256sum "$exp" | cut -c1-16)"
-    printf '| wall time | %s: the sum of the stages'"'"' last complete runs (below) |\n\n' "$(fmt_s "$total")"
-    printf '| stage | wall time | finished (UTC) |\n|---|---|---|\n'
+    printf '| wall time | %s: the sum of the stages'"'"' last complete runs (below; training: every invocation that finished it) |\n\n' "$(fmt_s "$total")"
+    printf '| stage | wall time, last run | all runs that finished | finished (UTC) |\n|---|---|---|---|\n'
     for s in ${PIPELINE_STAGES:-}; do
       [[ $s == index ]] && continue
       if [[ -f $state/$s.time ]]; then
-        printf '| %s | %s | %s |\n' "$s" "$(fmt_s "$(cat "$state/$s.time")")" "$(cat "$state/$s.finished")"
-      else printf '| %s | not run to the end | |\n' "$s"; fi
+        printf '| %s | %s | %s | %s |\n' "$s" "$(fmt_s "$(cat "$state/$s.time")")" \
+          "$(fmt_s "$(cat "$state/$s.total" 2>/dev/null || cat "$state/$s.time")")" "$(cat "$state/$s.finished")"
+      else printf '| %s | not run to the end | | |\n' "$s"; fi
     done
     printf '\n'
     md_stage "$state" train "Training and summary tables (\`hrl batch\`)"
@@ -211,6 +249,7 @@ case $sub in
   begin) [[ $# -eq 4 ]] || die "begin STATE K N NAME"; cmd_begin "$@" ;;
   end) [[ $# -eq 4 ]] || die "end STATE K N NAME"; cmd_end "$@" ;;
   run) [[ $# -ge 3 ]] || die "run STATE NAME CMD..."; cmd_run "$@" ;;
+  report) [[ $# -eq 2 ]] || die "report STATE T0"; cmd_report "$@" ;;
   stamp) [[ $# -eq 2 ]] || die "stamp STATE OUT"; cmd_stamp "$@" ;;
   winner) [[ $# -eq 2 ]] || die "winner OUT STAGE"; cmd_winner "$@" ;;
   setting) [[ $# -eq 3 ]] || die "setting OUT STAGE SUFFIX"; cmd_setting "$@" ;;
