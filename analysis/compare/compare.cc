@@ -71,6 +71,10 @@ std::string Num(double v) {
   return fmt::format("{:.4g}", v);
 }
 
+// A steps ratio as ratios.csv means it: inf when only the latent stage never
+// reached the goal, n/a when neither did.
+std::string Ratio(double v) { return std::isnan(v) ? "n/a" : FormatDouble(v); }
+
 std::string Fraction(double reached, double seeds) {
   if (std::isnan(reached)) return "n/a";
   return fmt::format("{}/{}", FormatDouble(reached), FormatDouble(seeds));
@@ -223,8 +227,8 @@ std::vector<Claim> EvaluateClaims(const Results& r, const ClaimOptions& o) {
       const double q = x.steps_ratio_of_medians;
       c.holds = c.holds && !std::isnan(q) && q <= o.max_steps_ratio;
       parts.push_back(fmt::format("vs {}: ratio of medians {} (range over seed pairs {} - {}; reached {} / {})",
-                                  x.other_stage, std::isnan(q) ? "n/a" : FormatDouble(q), FormatDouble(x.steps_ratio_min),
-                                  FormatDouble(x.steps_ratio_max), Fraction(x.latent_reached, x.latent_seeds),
+                                  x.other_stage, std::isnan(q) ? "n/a" : FormatDouble(q), Ratio(x.steps_ratio_min),
+                                  Ratio(x.steps_ratio_max), Fraction(x.latent_reached, x.latent_seeds),
                                   Fraction(x.other_reached, x.other_seeds)));
     }
     if (others == 0) {
