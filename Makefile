@@ -106,8 +106,10 @@ BATCH_LAUNCH := $(if $(MPI_RANKS),$(MPIRUN) -np $(MPI_RANKS) $(MPIRUN_FLAGS))
 EXP_PATHS := $(if $(EXPERIMENT),$(sort $(shell sed -n 's/^[[:space:]]*path:[[:space:]]*\([^[:space:]#]*\).*/\1/p' $(EXPERIMENT))))
 EXP_PATH_NAMES := $(basename $(notdir $(EXP_PATHS)))
 # Sizes of the analysis stages per scale: smoke is a pipeline check in minutes;
-# quick and paper use the analysis tools' own defaults (analysis/README.md).
+# quick sweeps as the committed reference sweeps (`make figures`); paper uses
+# the tools' own defaults (analysis/README.md).
 SWEEP_ARGS_smoke := --grid 3 --starts 1 --samples 4 --steps 200
+SWEEP_ARGS_quick := --grid 7 --starts 2 --samples 16
 RENDER_ARGS_smoke := --fps 10 --width 320 --height 240
 EXPERT_ARGS_smoke := --count 5 --steps 300
 SWEEP_ARGS := $(SWEEP_ARGS_$(SCALE))
