@@ -99,6 +99,8 @@ OUT := results/$(SCALE)
 ST := $(OUT)/.pipeline
 # Episodes in parallel per process; under MPI, one thread per rank by default.
 THREADS ?= $(if $(MPI_RANKS),1,$(JOBS))
+# The path of claim 1 (hrl compare --train-path); claim 2 is on the others.
+CLAIM_PATH ?= path1
 MPIRUN ?= mpirun
 MPIRUN_FLAGS ?=
 BATCH_LAUNCH := $(if $(MPI_RANKS),$(MPIRUN) -np $(MPI_RANKS) $(MPIRUN_FLAGS))
@@ -143,10 +145,11 @@ pipeline: $(ST)/index.done
 
 # 1. Training of every stage of the experiment, its selections, learning-curve
 #    CSVs and summary tables (hrl batch; it skips finished runs and resumes
-#    interrupted ones).
+#    interrupted ones), and the claims' verdicts with their numbers.
 $(ST)/train.done: $(EXPERIMENT) $(EXP_PATHS) $(HRL) $(PIPE)
 	$(call BEGIN,train)
 	@$(RUN) train $(BATCH_LAUNCH) $(HRL) batch $(EXPERIMENT) --results $(OUT) --threads $(THREADS) --quiet
+	@$(RUN) train $(HRL) compare $(OUT) --train-path $(CLAIM_PATH) --out $(OUT)/claims.txt
 	@$(PIPE) stamp $(ST) $(OUT)
 	$(call END,train)
 $(ST)/train.sum: $(ST)/train.done ;
@@ -222,7 +225,6 @@ $(ST)/index.done: $(ST)/train.done $(ST)/curves.done $(ST)/sweeps.done $(ST)/fig
 # committed one, results/reference/<scale>); exit 1 when a claim that held in
 # the reference no longer holds. CLAIM_PATH: the path of claim 1.
 REFERENCE ?= results/reference/$(SCALE)
-CLAIM_PATH ?= path1
 compare: build
 	$(HRL) compare $(OUT) $(REFERENCE) --train-path $(CLAIM_PATH) --out $(OUT)/compare.txt
 

@@ -1,5 +1,6 @@
 // hrl compare NEW REFERENCE: what moved between two experiments' aggregates,
-// and the claims that held in the reference and no longer hold (exit 1).
+// and the claims that held in the reference and no longer hold (exit 1);
+// hrl compare NEW: the claims of one folder.
 // Thin: flags -> compare library -> report.
 #include <fmt/format.h>
 
@@ -25,7 +26,7 @@ void RegisterCompare(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   sub->add_option("NEW_RESULTS", a->fresh, "the new experiment folder (summary.csv, ratios.csv, curves_*.csv)")->required();
-  sub->add_option("REFERENCE", a->reference, "the reference experiment folder")->required();
+  sub->add_option("REFERENCE", a->reference, "the reference experiment folder (without: only NEW_RESULTS' claims)");
   sub->add_option("--train-path", a->claims.train_path,
                   "the path of claim 1 (every method reaches the goal); claim 2 is checked on every other path");
   sub->add_option("--out", a->out, "also write the report to this file");
@@ -33,8 +34,9 @@ void RegisterCompare(CLI::App& app) {
     if (a->claims.train_path.empty()) throw InputError("--train-path", 0, "", "empty path name");
     if (!a->out.empty()) CheckOutputPath(a->out);
     const compare::Results fresh = compare::LoadResults(a->fresh);
-    const compare::Results reference = compare::LoadResults(a->reference);
-    const compare::Report report = compare::MakeReport(fresh, reference, a->claims);
+    const compare::Report report =
+        a->reference.empty() ? compare::ClaimsReport(fresh, a->claims)
+                             : compare::MakeReport(fresh, compare::LoadResults(a->reference), a->claims);
     fmt::print("{}", report.text);
     if (!a->out.empty()) {
       WriteFileAtomic(a->out, report.text);

@@ -385,4 +385,14 @@ Report MakeReport(const Results& fresh, const Results& ref, const ClaimOptions& 
   return rep;
 }
 
+Report ClaimsReport(const Results& r, const ClaimOptions& o) {
+  Report rep;
+  rep.text = fmt::format("claims (issue 13) in {}:\n", r.dir.string());
+  for (const Claim& c : EvaluateClaims(r, o)) {
+    rep.text += fmt::format("  {:13} {}: {}\n", c.evaluable ? (c.holds ? "holds" : "fails") : "not evaluable", c.id, c.text);
+    rep.text += fmt::format("                {}\n", c.evidence);
+  }
+  return rep;
+}
+
 }  // namespace hrlq::compare

@@ -100,5 +100,8 @@ struct Report {
   int exit_code = 0;  // 1 when a claim that held in the reference no longer holds
 };
 Report MakeReport(const Results& fresh, const Results& reference, const ClaimOptions& options);
+// The claims of one folder alone, with their numbers (the index page of
+// make reproduce-all); exit_code 0.
+Report ClaimsReport(const Results& r, const ClaimOptions& options);
 
 }  // namespace hrlq::compare

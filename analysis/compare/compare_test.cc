@@ -149,6 +149,15 @@ TEST(Compare, ClaimThatHeldAndNoLongerHoldsExitsOne) {
   EXPECT_TRUE(claims[1].holds) << claims[1].evidence;
 }
 
+TEST(Compare, ClaimsOfOneFolderWithTheirNumbers) {
+  const Report rep = ClaimsReport(LoadResults(Folder("alone", {5, 3, 5}, 0.4, 1.0)), {});
+  EXPECT_EQ(rep.exit_code, 0);
+  EXPECT_THAT(rep.text, HasSubstr("fails         claim1 path1"));
+  EXPECT_THAT(rep.text, HasSubstr("expert_path1 3/5"));
+  EXPECT_THAT(rep.text, HasSubstr("holds         claim2 path2"));
+  EXPECT_THAT(rep.text, HasSubstr("vs flat_path2: ratio of medians 0.4 (range over seed pairs 0 - inf"));
+}
+
 TEST(Compare, ClaimOneNeedsEveryMethodAndTheTrainPathIsAnOption) {
   const fs::path d = Folder("two_methods", {5, 5, 5}, 0.4, 1.0);
   std::string summary = kSummaryHeader;

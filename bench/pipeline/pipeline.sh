@@ -209,6 +209,7 @@ cmd_index() {
     printf '\n\nLearning curves as CSV: '
     for f in "$out"/curves_*.csv; do [[ -f $f ]] && printf '[%s](%s) ' "$(basename "$f")" "$(basename "$f")"; done
     printf '; tables as CSV: [summary.csv](summary.csv), [ratios.csv](ratios.csv).\n\n'
+    if [[ -f $out/claims.txt ]]; then printf '### Claims\n\n```\n'; cat "$out/claims.txt"; printf '```\n\n'; fi
     if [[ -f $out/summary.md ]]; then sed -e '1s/^# /### /' "$out/summary.md"; printf '\n'; fi
     md_stage "$state" curves "Learning curves (\`hrl figure curves\`)"
     md_images "$out" curves
