@@ -126,6 +126,7 @@ PIPELINE_T0 ?= $(shell date +%s)
 export PIPELINE_T0
 export PIPELINE_SCALE := $(SCALE)
 export PIPELINE_STAGES := $(PIPE_STAGES)
+export PIPELINE_HRL := $(HRL)
 N_STAGES := $(words $(PIPE_STAGES))
 stage_k = $(words $(wordlist 1,$(shell echo $(PIPE_STAGES) | tr ' ' '\n' | grep -nx $(1) | cut -d: -f1),$(PIPE_STAGES)))
 BEGIN = @$(PIPE) begin $(ST) $(call stage_k,$(1)) $(N_STAGES) $(1)

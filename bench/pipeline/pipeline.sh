@@ -65,6 +65,8 @@ cmd_end() {
   echo $(( $(cat "$state/$name.total" 2>/dev/null || echo 0) + now - start )) > "$state/$name.total"
   mv "$state/$name.cmds.tmp" "$state/$name.cmds"
   date -u +%Y-%m-%dT%H:%M:%SZ > "$state/$name.finished"
+  # The hrl that ran the stage (its version names the commit it was built from).
+  if [[ -n ${PIPELINE_HRL:-} && -x $PIPELINE_HRL ]]; then "$PIPELINE_HRL" --version > "$state/$name.version" 2>/dev/null || true; fi
   printf '==== [reproduce-all %s] stage %d of %d: %s done in %s (%s since the start)\n' \
     "${PIPELINE_SCALE:-?}" "$k" "$n" "$name" "$(fmt_s $((now - start)))" "$(fmt_s $((now - ${PIPELINE_T0:-$start})))"
 }
@@ -185,18 +187,19 @@ cmd_index() {
     printf 'Written by `bench/pipeline/pipeline.sh index` (the last stage); every figure and table below names\n'
     printf 'the command that made it. Experiment file: [`%s`](../../%s) (its runs'"'"' configs: `<stage>/<setting>/seed<k>/config.yaml`).\n\n' "$exp" "$exp"
     printf '## Manifest\n\n| | |\n|---|---|\n'
-    printf '| commit | `%s`%s |\n' "$commit" "${dirty:+ (with uncommitted changes)}"
+    printf '| commit | `%s`%s (the checkout at indexing; each stage'"'"'s hrl below) |\n' "$commit" "${dirty:+ with uncommitted changes}"
     printf '| date (UTC) | %s |\n' "$(date -u +%Y-%m-%dT%H:%M:%SZ)"
     printf '| machine | %s: %s, %s cores, %s |\n' "$host" "${cpu:-unknown CPU}" "$(nproc)" "$(uname -sr)"
     printf '| experiment file | `%s`, sha256 `%s` |\n' "$exp" "$(sha256sum "$exp" | cut -c1-16)"
     printf '| wall time | %s: the sum of the stages'"'"' last complete runs (below; training: every invocation that finished it) |\n\n' "$(fmt_s "$total")"
-    printf '| stage | wall time, last run | all runs that finished | finished (UTC) |\n|---|---|---|---|\n'
+    printf '| stage | wall time, last run | all runs that finished | finished (UTC) | hrl version (commit) |\n|---|---|---|---|---|\n'
     for s in ${PIPELINE_STAGES:-}; do
       [[ $s == index ]] && continue
       if [[ -f $state/$s.time ]]; then
-        printf '| %s | %s | %s | %s |\n' "$s" "$(fmt_s "$(cat "$state/$s.time")")" \
-          "$(fmt_s "$(cat "$state/$s.total" 2>/dev/null || cat "$state/$s.time")")" "$(cat "$state/$s.finished")"
-      else printf '| %s | not run to the end | | |\n' "$s"; fi
+        printf '| %s | %s | %s | %s | %s |\n' "$s" "$(fmt_s "$(cat "$state/$s.time")")" \
+          "$(fmt_s "$(cat "$state/$s.total" 2>/dev/null || cat "$state/$s.time")")" "$(cat "$state/$s.finished")" \
+          "$(cat "$state/$s.version" 2>/dev/null || echo unknown)"
+      else printf '| %s | not run to the end | | | |\n' "$s"; fi
     done
     printf '\n'
     md_stage "$state" train "Training and summary tables (\`hrl batch\`)"
