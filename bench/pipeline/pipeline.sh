@@ -61,8 +61,10 @@ cmd_end() {
   echo $((now - start)) > "$state/$name.time"
   # The sum over the invocations that finished the stage: for the training,
   # which resumes, the wall time its results cost (a rerun that finds every
-  # run done adds its seconds of checking).
-  echo $(( $(cat "$state/$name.total" 2>/dev/null || echo 0) + now - start )) > "$state/$name.total"
+  # run done adds its seconds of checking; an interrupted one adds nothing).
+  if [[ $name == train ]]; then
+    echo $(( $(cat "$state/$name.total" 2>/dev/null || echo 0) + now - start )) > "$state/$name.total"
+  fi
   mv "$state/$name.cmds.tmp" "$state/$name.cmds"
   date -u +%Y-%m-%dT%H:%M:%SZ > "$state/$name.finished"
   # The hrl that ran the stage (its version names the commit it was built from).
@@ -192,14 +194,16 @@ cmd_index() {
     printf '| machine | %s: %s, %s cores, %s |\n' "$host" "${cpu:-unknown CPU}" "$(nproc)" "$(uname -sr)"
     printf '| experiment file | `%s`, sha256 `%s` |\n' "$exp" "$(sha256sum "$exp" | cut -c1-16)"
     printf '| wall time | %s: the sum of the stages'"'"' last complete runs (below; training: every invocation that finished it) |\n\n' "$(fmt_s "$total")"
-    printf '| stage | wall time, last run | all runs that finished | finished (UTC) | hrl version (commit) |\n|---|---|---|---|---|\n'
+    printf '| stage | wall time | finished (UTC) | hrl version (commit) |\n|---|---|---|---|\n'
     for s in ${PIPELINE_STAGES:-}; do
       [[ $s == index ]] && continue
       if [[ -f $state/$s.time ]]; then
-        printf '| %s | %s | %s | %s | %s |\n' "$s" "$(fmt_s "$(cat "$state/$s.time")")" \
-          "$(fmt_s "$(cat "$state/$s.total" 2>/dev/null || cat "$state/$s.time")")" "$(cat "$state/$s.finished")" \
+        local wall; wall=$(fmt_s "$(cat "$state/$s.time")")
+        [[ $s == train && -f $state/train.total ]] &&
+          wall="$(fmt_s "$(cat "$state/train.total")") over the invocations that finished it (the last: $wall)"
+        printf '| %s | %s | %s | %s |\n' "$s" "$wall" "$(cat "$state/$s.finished")" \
           "$(cat "$state/$s.version" 2>/dev/null || echo unknown)"
-      else printf '| %s | not run to the end | | | |\n' "$s"; fi
+      else printf '| %s | not run to the end | | |\n' "$s"; fi
     done
     printf '\n'
     md_stage "$state" train "Training and summary tables (\`hrl batch\`)"
