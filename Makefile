@@ -136,6 +136,8 @@ RUN = $(PIPE) run $(ST)
 # Build first (its own make), then the stages against the built hrl's date.
 reproduce-all:
 	@test -n "$(EXPERIMENT)" || { echo "make reproduce-all: SCALE must be smoke, quick or paper, got '$(SCALE)'"; exit 2; }
+	@case "$(MPI_RANKS)" in "") ;; *[!0-9]*|0*) echo "make reproduce-all: MPI_RANKS must be a positive integer, got '$(MPI_RANKS)'"; exit 2;; esac
+	@case "$(THREADS)" in *[!0-9]*|0*|"") echo "make reproduce-all: THREADS must be a positive integer, got '$(THREADS)'"; exit 2;; esac
 	@$(MAKE) --no-print-directory build
 	@$(MAKE) --no-print-directory pipeline SCALE=$(SCALE) PIPELINE_T0=$(PIPELINE_T0)
 	@$(PIPE) report $(ST) $(PIPELINE_T0)
