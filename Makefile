@@ -121,7 +121,7 @@ REPLAY_SAMPLE := analysis/replay/samples/synthetic_run
 REPLAY_INPUTS := $(wildcard $(REPLAY_SAMPLE)/*) paths/bend_left.yaml
 
 PIPE := bench/pipeline/pipeline.sh
-PIPE_STAGES := train curves sweeps figures render replay index
+PIPE_STAGES := train curves sweeps figures render replay compare index
 PIPELINE_T0 ?= $(shell date +%s)
 export PIPELINE_T0
 export PIPELINE_SCALE := $(SCALE)
@@ -141,6 +141,8 @@ reproduce-all:
 	@$(MAKE) --no-print-directory build
 	@$(MAKE) --no-print-directory pipeline SCALE=$(SCALE) PIPELINE_T0=$(PIPELINE_T0)
 	@$(PIPE) report $(ST) $(PIPELINE_T0)
+	@if [ "$$(cat $(ST)/compare.status 2>/dev/null)" = 1 ]; then \
+	  echo "WARNING: a claim that held in $(REFERENCE) no longer holds: $(OUT)/compare.txt"; fi
 	@echo "index: $(OUT)/README.md"
 
 pipeline: $(ST)/index.done
@@ -218,8 +220,23 @@ $(ST)/replay.done: $(REPLAY_INPUTS) $(HRL)
 	@$(RUN) replay $(HRL) replay --replay-file $(REPLAY_SAMPLE)/replay.yaml --out $(OUT)/replay
 	$(call END,replay)
 
-# 7. The index page results/<scale>/README.md.
-$(ST)/index.done: $(ST)/train.done $(ST)/curves.done $(ST)/sweeps.done $(ST)/figures.done $(ST)/render.done $(ST)/replay.done $(PIPE)
+# 7. What changed against the reference results of the scale, when there are
+#    any (REFERENCE, default results/reference/<scale>): hrl compare's report
+#    in compare.txt. A lost claim does not stop the pipeline; it is reported
+#    at the end and on the index page (make compare exits 1 for it).
+REFERENCE ?= results/reference/$(SCALE)
+REFERENCE_FILES := $(wildcard $(REFERENCE)/summary.csv $(REFERENCE)/ratios.csv $(REFERENCE)/curves_*.csv)
+$(ST)/compare.done: $(ST)/train.sum $(REFERENCE_FILES) $(HRL)
+	$(call BEGIN,compare)
+	@if [ -f $(REFERENCE)/summary.csv ]; then \
+	  $(RUN) compare $(HRL) compare $(OUT) $(REFERENCE) --train-path $(CLAIM_PATH) --out $(OUT)/compare.txt > /dev/null; \
+	  rc=$$?; [ $$rc -le 1 ] || exit $$rc; echo $$rc > $(ST)/compare.status; tail -n 1 $(OUT)/compare.txt; \
+	else echo "no reference results in $(REFERENCE)/ (summary.csv): nothing to compare"; rm -f $(OUT)/compare.txt $(ST)/compare.status; fi
+	$(call END,compare)
+
+# 8. The index page results/<scale>/README.md.
+$(ST)/index.done: $(ST)/train.done $(ST)/curves.done $(ST)/sweeps.done $(ST)/figures.done $(ST)/render.done $(ST)/replay.done \
+  $(ST)/compare.done $(PIPE)
 	$(call BEGIN,index)
 	@$(RUN) index $(PIPE) index $(OUT) $(SCALE) $(EXPERIMENT) $(ST)
 	$(call END,index)
@@ -227,7 +244,6 @@ $(ST)/index.done: $(ST)/train.done $(ST)/curves.done $(ST)/sweeps.done $(ST)/fig
 # hrl compare of a scale's results against a reference (default: the
 # committed one, results/reference/<scale>); exit 1 when a claim that held in
 # the reference no longer holds. CLAIM_PATH: the path of claim 1.
-REFERENCE ?= results/reference/$(SCALE)
 compare: build
 	$(HRL) compare $(OUT) $(REFERENCE) --train-path $(CLAIM_PATH) --out $(OUT)/compare.txt
 

@@ -206,6 +206,15 @@ cmd_index() {
       else printf '| %s | not run to the end | | |\n' "$s"; fi
     done
     printf '\n'
+    if [[ -f $out/compare.txt ]]; then
+      printf '## Against the reference results\n\n'
+      if [[ $(cat "$state/compare.status" 2>/dev/null) == 1 ]]; then
+        printf '**A claim that held in the reference no longer holds.** '
+      fi
+      printf 'Full report: [compare.txt](compare.txt) (`%s`).\n\n```\n' "$(cat "$state/compare.cmds" 2>/dev/null)"
+      sed -n '/^Claims/,$p' "$out/compare.txt"
+      printf '```\n\n'
+    fi
     md_stage "$state" train "Training and summary tables (\`hrl batch\`)"
     printf 'Every stage'"'"'s selection: '
     for d in "$out"/*/selection.md; do
