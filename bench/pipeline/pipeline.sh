@@ -174,7 +174,7 @@ md_stage() {  # a stage's heading, wall time, commands
 cmd_index() {
   local out=$1 scale=$2 exp=$3 state=$4 total=0 commit dirty host cpu tmp
   commit=$(git rev-parse HEAD 2>/dev/null || echo unknown)
-  dirty=$(git status --porcelain --untracked-files=no 2>/dev/null | head -c 1)
+  dirty=$( (git status --porcelain --untracked-files=no 2>/dev/null || true) | head -c 1)
   host=$(hostname 2>/dev/null || echo unknown)
   cpu=$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo 2>/dev/null | head -n 1)
   tmp=$out/README.md.tmp.$$
