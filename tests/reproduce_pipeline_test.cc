@@ -120,6 +120,12 @@ TEST_F(PipelineScript, FindsTheSelectedSettingsRunsAndRefusesAMissingOne) {
             "r/latent_path1/N2_k4/seed1,r/latent_path1/N2_k4/seed2,r/latent_path1/N2_k4/seed10\n");
   EXPECT_EQ(Pipe("first r latent_path1").out, "r/latent_path1/N2_k4/seed1\n");
   EXPECT_EQ(Pipe("setting r latent_path1 _k2").out, "r/latent_path1/N2_k2\n");
+  // Of several k = 2 settings, the one with the selected setting's other values.
+  fs::create_directories(dir_ / "r/latent_path1/N1_k2/seed1");
+  fs::create_directories(dir_ / "r/latent_path1/N3_k2/seed1");
+  EXPECT_EQ(Pipe("setting r latent_path1 _k2").out, "r/latent_path1/N2_k2\n");
+  fs::remove_all(dir_ / "r/latent_path1/N2_k2");
+  EXPECT_EQ(Pipe("setting r latent_path1 _k2").out, "r/latent_path1/N1_k2\n");
 
   const ShellRun missing = Pipe("runs r flat_path1");
   EXPECT_EQ(missing.status, 2);

@@ -10,7 +10,8 @@
 #   pipeline.sh report STATE T0          which stages ran since T0 and which were up to date
 #   pipeline.sh stamp STATE OUT          rewrite STATE/train.sum only if the training's outputs changed
 #   pipeline.sh winner OUT STAGE         the folder of STAGE's selected setting
-#   pipeline.sh setting OUT STAGE SUFFIX the folder of STAGE's setting whose id ends in SUFFIX (e.g. _k2)
+#   pipeline.sh setting OUT STAGE SUFFIX the folder of STAGE's setting whose id ends in SUFFIX (e.g. _k2):
+#                                        the selected one's with its last part replaced, if it was run
 #   pipeline.sh runs OUT STAGE           the selected setting's run folders, comma-separated
 #   pipeline.sh first OUT STAGE          the first of them (lowest seed)
 #   pipeline.sh index OUT SCALE EXPERIMENT STATE   write OUT/README.md
@@ -131,8 +132,12 @@ cmd_winner() {
 }
 
 cmd_setting() {
-  local out=$1 stage=$2 suffix=$3 d
-  d=$(ls -d "$out/$stage"/*"$suffix" 2>/dev/null | head -n 1 || true)
+  local out=$1 stage=$2 suffix=$3 d w
+  # The selected setting's hyper-parameters with the id's last part replaced
+  # (N16_b4_lr0.015_nu0.03_k4 -> ..._k2), else the first setting ending so.
+  w=$(cmd_winner "$out" "$stage")
+  d=${w%_*}$suffix
+  [[ -d $d ]] || d=$(ls -d "$out/$stage"/*"$suffix" 2>/dev/null | head -n 1 || true)
   [[ -n $d ]] || die "$out/$stage: no setting whose id ends in $suffix"
   echo "$d"
 }
