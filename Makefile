@@ -122,7 +122,10 @@ REPLAY_INPUTS := $(wildcard $(REPLAY_SAMPLE)/*) paths/bend_left.yaml
 
 PIPE := bench/pipeline/pipeline.sh
 PIPE_STAGES := train curves sweeps figures render replay compare index
-PIPELINE_T0 ?= $(shell date +%s)
+# The pipeline's start, once (a sub-make gets it on its command line).
+ifndef PIPELINE_T0
+PIPELINE_T0 := $(shell date +%s)
+endif
 export PIPELINE_T0
 export PIPELINE_SCALE := $(SCALE)
 export PIPELINE_STAGES := $(PIPE_STAGES)

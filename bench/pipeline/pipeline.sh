@@ -45,7 +45,7 @@ cmd_begin() {
     if [[ -f $state/$s.time ]]; then left=$((left + $(cat "$state/$s.time")))
     else unknown+=("$s"); fi
   done
-  local est="about $(fmt_s "$left") (the stages' last wall times)"
+  local est="about $(fmt_s "$left") (this stage and the later ones at their last wall times)"
   if ((${#unknown[@]})) && ((left == 0)); then
     est="unknown (no earlier wall time of: ${unknown[*]})"
   elif ((${#unknown[@]})); then
