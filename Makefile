@@ -95,6 +95,11 @@ EXPERIMENT_smoke := bench/experiments/smoke_all.yaml
 EXPERIMENT_quick := bench/experiments/quick.yaml
 EXPERIMENT_paper := bench/experiments/paper.yaml
 EXPERIMENT := $(EXPERIMENT_$(SCALE))
+ifneq ($(filter reproduce-all pipeline compare,$(MAKECMDGOALS)),)
+ifeq ($(EXPERIMENT),)
+$(error SCALE must be smoke, quick or paper, got '$(SCALE)')
+endif
+endif
 OUT := results/$(SCALE)
 ST := $(OUT)/.pipeline
 # Episodes in parallel per process; under MPI, one thread per rank by default.
@@ -138,7 +143,6 @@ RUN = $(PIPE) run $(ST)
 
 # Build first (its own make), then the stages against the built hrl's date.
 reproduce-all:
-	@test -n "$(EXPERIMENT)" || { echo "make reproduce-all: SCALE must be smoke, quick or paper, got '$(SCALE)'"; exit 2; }
 	@case "$(MPI_RANKS)" in "") ;; *[!0-9]*|0*) echo "make reproduce-all: MPI_RANKS must be a positive integer, got '$(MPI_RANKS)'"; exit 2;; esac
 	@case "$(THREADS)" in *[!0-9]*|0*|"") echo "make reproduce-all: THREADS must be a positive integer, got '$(THREADS)'"; exit 2;; esac
 	@$(MAKE) --no-print-directory build
@@ -149,7 +153,6 @@ reproduce-all:
 	@echo "index: $(OUT)/README.md"
 
 pipeline: $(ST)/index.done
-	@test -n "$(EXPERIMENT)" || { echo "make pipeline: SCALE must be smoke, quick or paper, got '$(SCALE)'"; exit 2; }
 
 # 1. Training of every stage of the experiment, its selections, learning-curve
 #    CSVs and summary tables (hrl batch; it skips finished runs and resumes
