@@ -328,6 +328,9 @@ std::vector<Change> CompareResults(const Results& fresh, const Results& ref) {
       out.push_back({"summary", b.path, b.stage, "only in the reference", true});
       continue;
     }
+    if (a->setting != b.setting)
+      out.push_back({"selected_setting", b.path, b.stage,
+                     fmt::format("{} -> {}", b.setting, a->setting), true});
     out.push_back({"final_eval_return", b.path, b.stage,
                    fmt::format("{} ± {} -> {} ± {}", Num(b.final_eval_return_mean),
                                Num(b.final_eval_return_se), Num(a->final_eval_return_mean),

@@ -80,7 +80,8 @@ std::vector<Claim> EvaluateClaims(const Results& r, const ClaimOptions& options)
 
 // A value in both folders and whether it moved beyond its standard error.
 struct Change {
-  std::string kind;   // "curve", "final_eval_return", "reached_goal", "steps_to_goal_median"
+  std::string kind;   // "curve", "selected_setting", "final_eval_return", "reached_goal",
+                      // "steps_to_goal_median"
   std::string group;  // curves group or summary path
   std::string stage;
   std::string detail;  // one line for the report
@@ -93,8 +94,9 @@ struct Change {
 // |new - ref| > sqrt(se_new^2 + se_ref^2) (with one seed both are 0: any
 // difference). The curve moved when its last common point did; the detail
 // counts the points that moved. Curves in only one folder are reported.
-// Per summary row: the final evaluation return the same way, and the seeds
-// that reached the goal and the median steps to goal when they changed.
+// Per summary row: the final evaluation return the same way; the selected
+// setting, the seeds that reached the goal and the median steps to goal when
+// they changed.
 std::vector<Change> CompareResults(const Results& fresh, const Results& reference);
 
 struct Report {

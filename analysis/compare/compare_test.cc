@@ -40,6 +40,13 @@ void Write(const fs::path& f, const std::string& text) {
   std::ofstream(f) << text;
 }
 
+std::string ReadText(const fs::path& f) {
+  std::ifstream in(f);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 std::string SummaryRowText(const std::string& path, const std::string& method, int reached,
                            const std::string& median, double ret, double se) {
   std::ostringstream s;
@@ -117,6 +124,22 @@ TEST(Compare, CurveMovesOnlyBeyondTheCombinedStandardError) {
   EXPECT_FALSE(Find(changes, "curve", "flat_path1")->moved);
 }
 
+TEST(Compare, AnotherSelectedSettingIsReported) {
+  const fs::path ref_dir = Folder("ref_setting", {5, 5, 5}, 0.4, 1.0);
+  const fs::path new_dir = Folder("new_setting", {5, 5, 5}, 0.4, 1.0);
+  std::string summary = ReadText(new_dir / "summary.csv");
+  const std::string from = "latent_path1,N8_b4_lr0.015_nu0.03";
+  ASSERT_NE(summary.find(from), std::string::npos);
+  summary.replace(summary.find(from), from.size(), "latent_path1,N8_b4_lr0.015_nu0.03_k2");
+  Write(new_dir / "summary.csv", summary);
+  const auto changes = CompareResults(LoadResults(new_dir), LoadResults(ref_dir));
+  const Change* c = Find(changes, "selected_setting", "latent_path1");
+  ASSERT_NE(c, nullptr);
+  EXPECT_TRUE(c->moved);
+  EXPECT_EQ(c->detail, "N8_b4_lr0.015_nu0.03 -> N8_b4_lr0.015_nu0.03_k2");
+  EXPECT_EQ(Find(changes, "selected_setting", "flat_path1"), nullptr);
+}
+
 TEST(Compare, ShorterNewCurveIsComparedWhereBothExist) {
   const fs::path ref_dir = Folder("ref_long", {5, 5, 5}, 0.4, 1.0);
   const fs::path new_dir = Folder("new_short", {5, 5, 5}, 0.4, 1.0);
@@ -143,6 +166,7 @@ TEST(Compare, ClaimThatHeldAndNoLongerHoldsExitsOne) {
   EXPECT_EQ(r1.exit_code, 1) << r1.text;
   EXPECT_THAT(r1.text, HasSubstr("LOST   claim1 path1"));
   EXPECT_THAT(r1.text, HasSubstr("MOVED  path1 flat_path1 reached_goal: 5/5 -> 3/5"));
+  EXPECT_THAT(r1.text, Not(HasSubstr("selected_setting")));
   // The other way round, the claim is gained: not a failure.
   const Report r2 = MakeReport(ref, lost1, {});
   EXPECT_EQ(r2.exit_code, 0) << r2.text;
