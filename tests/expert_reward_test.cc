@@ -145,6 +145,34 @@ TEST(ExpertReward, YawWrapAroundIsNotATurn) {
   EXPECT_NEAR(t.steering, -0.2, 1e-9);
 }
 
+TEST(ExpertReward, AntitheticCommandIsNegatedForTheSecondHalf) {
+  ExpertRewardOptions o;
+  o.episode_steps = 101;
+  for (int step : {0, 49, 50, 100}) EXPECT_EQ(ExpertCommandAt(o, 0.4, step), 0.4) << step;
+  o.antithetic_command = true;
+  EXPECT_EQ(ExpertCommandAt(o, 0.4, 0), 0.4);
+  EXPECT_EQ(ExpertCommandAt(o, 0.4, 49), 0.4);
+  EXPECT_EQ(ExpertCommandAt(o, 0.4, 50), -0.4);
+  EXPECT_EQ(ExpertCommandAt(o, -0.7, 100), 0.7);
+}
+
+TEST(ExpertReward, SetCommandMirrorsTheSteeringReward) {
+  // A steady left turn earns the full steering reward under l = -0.5 and the
+  // wrong-way penalty once the command becomes +0.5.
+  ExpertSteeringReward r(ExpertRewardOptions{}, -0.5);
+  r.Reset(0, 0, 0);
+  double yaw = 0;
+  ExpertRewardTerms t;
+  for (int k = 0; k < 60; ++k) t = r.Step(0, 0, yaw += 0.6 * kDt);
+  EXPECT_NEAR(t.r_steer, 0.5, 1e-9);
+  r.SetCommand(0.5);
+  EXPECT_EQ(r.command(), 0.5);
+  t = r.Step(0, 0, yaw += 0.6 * kDt);
+  EXPECT_NEAR(t.r_steer, -1.0, 1e-9);
+  EXPECT_THROW(r.SetCommand(1.5), InputError);
+  EXPECT_THROW(r.SetCommand(std::nan("")), InputError);
+}
+
 TEST(ExpertReward, SameTrajectorySameRewardsBitForBit) {
   auto run = [] {
     ExpertSteeringReward r(ExpertRewardOptions{}, SampleSteeringCommand(5));

@@ -162,6 +162,23 @@ TEST(Rollout, ExpertEpisodeHoldsTheCommand) {
   EXPECT_GT(r.forward_m, 0.0);  // the default trot moves forward
 }
 
+TEST(Rollout, AntitheticExpertEpisodeNegatesTheCommandHalfway) {
+  Fixture f;
+  PolicySpec spec;
+  spec.method = PolicyMethod::kExpert;
+  const HierarchicalPolicy p(spec);
+  ExpertRewardOptions eo;
+  eo.episode_steps = 200;
+  eo.antithetic_command = true;
+  const ExpertEpisodeResult r = RunExpertEpisode(p, p.normalisation(), f.sim, eo, 0.5, false, true, 0);
+  ASSERT_EQ(r.steps, 200);
+  EXPECT_EQ(r.command, 0.5);
+  // Sample k holds the command of step k - 1 (sample 0: the start).
+  ASSERT_EQ(r.trajectory.size(), 201u);
+  for (size_t k = 0; k < r.trajectory.size(); ++k)
+    EXPECT_DOUBLE_EQ(r.trajectory[k].command[0], k <= 100 ? 0.5 : -0.5) << k;
+}
+
 }  // namespace
 }  // namespace hrlq
 

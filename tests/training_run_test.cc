@@ -148,6 +148,31 @@ TEST_F(TrainingRun, AnotherConfigInTheSameFolderIsRefused) {
   }
 }
 
+// A run trained before a config field existed (its saved config.yaml and
+// its manifest's hash lack it) still matches its config: the field reads as
+// its default, which is the behaviour the run was trained with.
+TEST_F(TrainingRun, ARunSavedBeforeAFieldExistedStillMatchesItsConfig) {
+  ThreadExecutor exec(1);
+  const RunOptions q = Quiet();
+  const TrainingConfig c = Tiny("flat");
+  RunTraining(c, dir_ / "run", exec, q);
+  std::string text = Read(dir_ / "run/config.yaml");
+  const std::string field = "  antithetic_command: false\n";
+  ASSERT_NE(text.find(field), std::string::npos);
+  text.erase(text.find(field), field.size());
+  Write("run/config.yaml", text);
+  std::string manifest = Read(dir_ / "run/manifest.json");
+  const std::string hash = TrainingConfigHash(c);
+  ASSERT_NE(manifest.find(hash), std::string::npos);
+  manifest.replace(manifest.find(hash), hash.size(), "0123456789abcdef");  // the older text's hash
+  Write("run/manifest.json", manifest);
+  EXPECT_EQ(RunTraining(c, dir_ / "run", exec, q).status, RunStatus::kAlreadyFinished);
+  // Another config is still another config.
+  TrainingConfig other = c;
+  other.ars.step_size = 0.05;
+  EXPECT_THROW(RunTraining(other, dir_ / "run", exec, q), InputError);
+}
+
 TEST_F(TrainingRun, ALongerBudgetContinuesAFinishedRunAsIfItHadHadThatBudget) {
   ThreadExecutor exec(1);
   const RunOptions q = Quiet();

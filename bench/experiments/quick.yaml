@@ -12,12 +12,16 @@
 #                              with their path-1 low levels frozen
 #   {flat,expert,latent}_path3 the same on path 3 (never used to choose)
 #
-# 52 runs, 52 M env steps: about 1.9 h on 2 cores at the ~4,000 env steps/s
-# per core of the machine bench/README.md's training table was measured on;
-# about 9.5 h on a machine 5 times slower (the one of 2026-12-16,
-# bench/README.md). PROVISIONAL: the study has only measured the no-progress
-# rule and the expert's steering weight so far; N, b, step size, noise and
-# the evaluation episodes are still paper.yaml's.
+# 52 runs, 17.5 M env steps, sized to the issue's 2.5 hours on the 2-core
+# machine of 2026-12-16 (about 2,000 training env steps/s on 2 threads:
+# bench/README.md, "Learning budget"): 0.5 M per path-1 run, 0.6 M per expert
+# pre-training, 0.2 M per transfer run. That is half of what the study found
+# not enough: at 1 M env steps no latent setting reached the goal of the new
+# path 1 on either sweep seed (bench/README.md), so at this scale the claims
+# are expected to fail; bench/experiments/paper.yaml has the budgets of a
+# cluster. Hyper-parameters: the study's best (N 8, b 4, step 0.015, noise
+# 0.03, V2-t, the no-progress rule at 2 s); the expert's low level with
+# antithetic commands (bench/README.md, "A fair expert baseline").
 #
 # Run from the repository root:   hrl batch bench/experiments/quick.yaml
 experiment: quick
@@ -27,7 +31,7 @@ sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
   max_iterations: 0
-  max_env_steps: 1000000      # BUDGET: every run
+  max_env_steps: 500000       # BUDGET: path-1 runs
   checkpoint_every: 5
   no_progress_s: 2            # the study: fewer steps per update, same goal criterion
   no_progress_m: 0.1
@@ -42,8 +46,9 @@ stages:
   - name: expert_pretrain
     method: expert
     task: expert_pretrain
+    max_env_steps: 600000     # BUDGET: expert pre-training
     no_progress_s: 0          # no path: the rule does not apply
-    expert: {alpha: 40}
+    expert: {antithetic_command: true}
   - name: flat_path1
     method: flat
     path: paths/path1.yaml
@@ -58,28 +63,34 @@ stages:
     grid:
       latent_dim: [2, 4]
   - name: flat_path2
+    max_env_steps: 200000     # BUDGET: transfer runs
     method: flat
     path: paths/path2.yaml
   - name: expert_path2
+    max_env_steps: 200000     # BUDGET: transfer runs
     method: expert
     path: paths/path2.yaml
     init_from: expert_pretrain
     freeze: [low_level]
   - name: latent_path2
+    max_env_steps: 200000     # BUDGET: transfer runs
     method: latent
     path: paths/path2.yaml
     init_from: latent_path1
     freeze: [low_level]
     inherit: [latent_dim, low_level_bias]
   - name: flat_path3
+    max_env_steps: 200000     # BUDGET: transfer runs
     method: flat
     path: paths/path3.yaml
   - name: expert_path3
+    max_env_steps: 200000     # BUDGET: transfer runs
     method: expert
     path: paths/path3.yaml
     init_from: expert_pretrain
     freeze: [low_level]
   - name: latent_path3
+    max_env_steps: 200000     # BUDGET: transfer runs
     method: latent
     path: paths/path3.yaml
     init_from: latent_path1

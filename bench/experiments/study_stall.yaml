@@ -12,7 +12,7 @@ sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
   max_iterations: 0
-  max_env_steps: 600000      # BUDGET (this machine runs ~750 env steps/s per core)
+  max_env_steps: 1000000     # BUDGET (part 1 ran to 600000; raised to 1 M, its runs continued)
   checkpoint_every: 10
   ars:
     version: V2

@@ -56,17 +56,26 @@ ExpertEpisode MakeExpertEpisode(const ExpertRewardOptions& options, uint64_t epi
   return {SampleSteeringCommand(episode_seed), options.episode_steps};
 }
 
+double ExpertCommandAt(const ExpertRewardOptions& options, double command, int step) {
+  return options.antithetic_command && step >= options.episode_steps / 2 ? -command : command;
+}
+
 ExpertSteeringReward::ExpertSteeringReward(const ExpertRewardOptions& options, double command)
-    : options_(options), command_(command) {
+    : options_(options) {
   std::string error;
   if (!options_.IsValid(&error)) {
     const auto colon = error.find(": ");
     throw InputError("expert reward options", 0, error.substr(0, colon), error.substr(colon + 2));
   }
+  SetCommand(command);
+  yaw_rate_.assign(options_.window_steps, 0.0);
+}
+
+void ExpertSteeringReward::SetCommand(double command) {
   if (!(command >= -1.0 && command <= 1.0))
     throw InputError("expert reward options", 0, "command",
                      fmt::format("{} is not in [-1, 1]", command));
-  yaw_rate_.assign(options_.window_steps, 0.0);
+  command_ = command;
 }
 
 void ExpertSteeringReward::Reset(double x, double y, double yaw) {

@@ -54,6 +54,16 @@ struct ExpertRewardOptions {
   double control_period_s = 0.006;
   // Length of a pre-training episode, low-level steps (6 s at 6 ms).
   int episode_steps = 1000;
+  // false (the paper): one command l for the whole episode. true: l for the
+  // first half of the episode and -l for the second (antithetic commands), so
+  // that every episode, and so both returns of every ARS direction, ask for
+  // the same turn both ways. With one command per episode a direction's
+  // return mostly says which way its episode asked to turn, and a seed can
+  // settle on one turning direction (bench/README.md, "A fair expert
+  // baseline"). The reward is the same formula; the steering window carries
+  // over the switch, so the first window_steps steps after it also reward
+  // turning around quickly.
+  bool antithetic_command = false;
 
   bool IsValid(std::string* error) const;
 };
@@ -75,6 +85,10 @@ struct ExpertRewardTerms {
   double reward = 0;       // r_steer + alpha r_fw
 };
 
+// The command of a pre-training episode at low-level step `step` (0-based):
+// `command`, negated from step episode_steps / 2 on under antithetic_command.
+double ExpertCommandAt(const ExpertRewardOptions& options, double command, int step);
+
 // Per-episode reward state: a ring buffer of yaw rates and the last pose.
 class ExpertSteeringReward {
  public:
@@ -85,6 +99,9 @@ class ExpertSteeringReward {
   void Reset(double x_m, double y_m, double yaw_rad);
   // After each low-level step, with the pose reached.
   ExpertRewardTerms Step(double x_m, double y_m, double yaw_rad);
+  // A new command from the next step on (antithetic_command); the window of
+  // yaw rates and the pose carry over. Throws InputError outside [-1, 1].
+  void SetCommand(double command);
 
   double command() const { return command_; }
   const ExpertRewardOptions& options() const { return options_; }

@@ -124,6 +124,11 @@ ExpertEpisodeResult RunExpertEpisode(const HierarchicalPolicy& policy, const Obs
   Eigen::VectorXd raw(policy.ObsStatsDim());
   if (record_trajectory) r.trajectory.push_back(Sample(sim, 0, o, state.command));
   for (int i = 0; i < options.episode_steps; ++i) {
+    const double l = ExpertCommandAt(options, command, i);
+    if (l != reward.command()) {  // antithetic_command: the second half
+      policy.SetCommand(&state, Eigen::VectorXd::Constant(1, l));
+      reward.SetCommand(l);
+    }
     if (collect_obs_stats) {
       policy.RawObservation(o, state, raw);
       r.obs_stats.Push(raw);

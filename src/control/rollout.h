@@ -97,8 +97,10 @@ struct ExpertEpisodeResult {
 };
 
 // The expert's low-level pre-training episode: a fixed steering command for
-// the whole episode, reward of control/expert_reward.h, start at the origin;
-// ends after options.episode_steps or when the robot falls.
+// the whole episode (under options.antithetic_command, its negation for the
+// second half: ExpertCommandAt), reward of control/expert_reward.h, start at
+// the origin; ends after options.episode_steps or when the robot falls.
+// `command` of the result is the first half's.
 ExpertEpisodeResult RunExpertEpisode(const HierarchicalPolicy& policy, const ObsNormalisation& norm,
                                      MinitaurSim& sim, const ExpertRewardOptions& options, double command,
                                      bool collect_obs_stats, bool record_trajectory, uint64_t noise_seed);

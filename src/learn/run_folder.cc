@@ -56,14 +56,18 @@ RunFolderInfo ReadRunFolder(const fs::path& run_dir) {
   // The folder's resolved config, for a comparison without budgets (a
   // folder whose config no longer reads is simply not extensible).
   try {
-    if (fs::exists(run_dir / "config.yaml"))
-      info.budget_free_hash = TrainingConfigBudgetFreeHash(LoadTrainingConfig((run_dir / "config.yaml").string()));
+    if (fs::exists(run_dir / "config.yaml")) {
+      const TrainingConfig saved = LoadTrainingConfig((run_dir / "config.yaml").string());
+      info.budget_free_hash = TrainingConfigBudgetFreeHash(saved);
+      info.resolved_hash = TrainingConfigHash(saved);
+    }
   } catch (const std::exception& e) {
     // Not an error here: only a budget extension needs it, and that is then
     // refused. Said, so that the refusal has its cause.
     spdlog::warn("{}: the run's config no longer reads, so the run cannot be extended: {}",
                  (run_dir / "config.yaml").string(), e.what());
     info.budget_free_hash.clear();
+    info.resolved_hash.clear();
   }
   try {
     if (fs::exists(run_dir / "checkpoint.json")) {
@@ -89,7 +93,8 @@ FolderMatch MatchRunFolder(const TrainingConfig& config, const RunFolderInfo& in
       FileHash(config.init_policy) != info.init_policy_hash)
     return other(fmt::format("its initial policy {} has changed since the run was trained", config.init_policy));
   const std::string hash = TrainingConfigHash(config);
-  if (info.config_hash == hash) return FolderMatch::kSame;
+  if (info.config_hash == hash || (!info.resolved_hash.empty() && info.resolved_hash == hash))
+    return FolderMatch::kSame;
   if (info.budget_free_hash.empty() || info.budget_free_hash != TrainingConfigBudgetFreeHash(config))
     return other(fmt::format("this folder holds a run of another config ({} there, {} now)", info.config_hash, hash));
   if (info.checkpoint_iteration < 0)

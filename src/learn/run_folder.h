@@ -24,6 +24,11 @@ struct RunFolderInfo {
   std::string config_hash;
   int64_t iterations = 0;
   std::string budget_free_hash;
+  // TrainingConfigHash of the folder's config.yaml as today's reader resolves
+  // it: a field added since the run was trained reads as its default (the old
+  // behaviour), so the run still matches the config it was trained with
+  // although the saved text, and so config_hash, lack the field.
+  std::string resolved_hash;
   int64_t checkpoint_iteration = -1;
   int64_t checkpoint_env_steps = -1;
   std::string init_policy_hash;

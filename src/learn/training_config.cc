@@ -39,6 +39,7 @@ void VisitExpert(YamlFields& f, ExpertRewardOptions* e) {
   f.Field("window_steps", &e->window_steps);
   f.Field("max_turn_rate_radps", &e->max_turn_rate_radps);
   f.Field("episode_steps", &e->episode_steps);
+  f.Field("antithetic_command", &e->antithetic_command);
 }
 
 }  // namespace
