@@ -21,7 +21,7 @@ ars:
   eval_episodes: 1
   pair_shares_episode_seed: true
 max_iterations: 0
-max_env_steps: 600000
+max_env_steps: 1000000
 checkpoint_every: 10
 sim:
   model:
