@@ -199,12 +199,16 @@ set_tests_properties(layers_catch_link_back_edge PROPERTIES
   PASS_REGULAR_EXPRESSION "back edge: layer low needs 1 symbol\\(s\\) of layer high")
 
 # ---------------------------------------------------------------------------
-# Benchmarks (never run by ctest).
+# Benchmarks (never run by ctest) and the fidelity study: not part of the
+# default build (tests do not need them; `make bench` builds them all, or
+# `cmake --build build --target <name>` one).
 # ---------------------------------------------------------------------------
+add_custom_target(hrlq_benchmarks)
 file(GLOB HRLQ_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cc)
 foreach(src ${HRLQ_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
+  add_executable(${name} EXCLUDE_FROM_ALL ${src})
+  add_dependencies(hrlq_benchmarks ${name})
   target_link_libraries(${name} PRIVATE hrlq benchmark::benchmark CLI11::CLI11 PkgConfig::BULLETF64)
   if(HRLQ_WITH_MPI)  # bench_train re-launches itself under mpirun
     target_compile_definitions(${name} PRIVATE HRLQ_MPIEXEC="${MPIEXEC_EXECUTABLE}")

@@ -253,7 +253,9 @@ $(ST)/index.done: $(ST)/train.done $(ST)/curves.done $(ST)/sweeps.done $(ST)/fig
 compare: build
 	$(HRL) compare $(OUT) $(REFERENCE) --train-path $(CLAIM_PATH) --out $(OUT)/compare.txt
 
+# Benchmarks are not part of `make` (tests do not need them): built here.
 bench: build
+	cmake --build $(BUILD_DIR) --target hrlq_benchmarks -j $(JOBS)
 	@for b in $(BUILD_DIR)/bench_*; do [ -x $$b ] && echo "== $$b" && $$b; done
 
 format:

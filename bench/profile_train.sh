@@ -12,7 +12,7 @@
 # time outside physics.
 set -euo pipefail
 bin=build/bench_train
-[[ -x $bin ]] || { echo "profile_train.sh: $bin not found: run make first" >&2; exit 2; }
+[[ -x $bin ]] || { echo "profile_train.sh: $bin not found: run make bench first" >&2; exit 2; }
 command -v perf >/dev/null || { echo "profile_train.sh: perf not found (apt-get install linux-perf)" >&2; exit 2; }
 data=$(mktemp /tmp/hrlq_perf.XXXXXX)
 trap 'rm -f "$data"' EXIT

@@ -15,6 +15,7 @@ target_compile_definitions(hrlq_render_tests PRIVATE HRLQ_SOURCE_DIR="${CMAKE_SO
 gtest_discover_tests(hrlq_render_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
 # The benchmark lives with the others in bench/ and lands beside them.
-add_executable(bench_render ${CMAKE_SOURCE_DIR}/bench/render/bench_render.cc)
+add_executable(bench_render EXCLUDE_FROM_ALL ${CMAKE_SOURCE_DIR}/bench/render/bench_render.cc)
 target_link_libraries(bench_render PRIVATE hrlq_render CLI11::CLI11)
 set_target_properties(bench_render PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+add_dependencies(hrlq_benchmarks bench_render)

@@ -17,5 +17,6 @@ add_dependencies(hrlq_replay_tests hrl)
 gtest_discover_tests(hrlq_replay_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
 # Benchmark (never run by ctest): marker pose frames/s, 60 s replay time.
-add_executable(bench_replay bench_replay.cc)
+add_executable(bench_replay EXCLUDE_FROM_ALL bench_replay.cc)
 target_link_libraries(bench_replay PRIVATE hrlq_replay CLI11::CLI11 OpenMP::OpenMP_CXX)
+add_dependencies(hrlq_benchmarks bench_replay)
