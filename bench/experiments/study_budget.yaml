@@ -54,3 +54,11 @@ stages:
     path: paths/path1.yaml
     init_from: expert_pretrain
     freeze: [low_level]
+  # Antithetic commands with the steering term weighted twice as much (alpha
+  # 40): at alpha 80 both antithetic seeds walk fast (0.34-0.60 m/s) and drift
+  # right at input 0, and seed 2 still turns right for every input.
+  - name: expert_pretrain_a40
+    method: expert
+    task: expert_pretrain
+    no_progress_s: 0
+    expert: {antithetic_command: true, alpha: 40}
