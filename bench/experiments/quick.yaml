@@ -20,8 +20,8 @@
 # path 1 on either sweep seed (bench/README.md), so at this scale the claims
 # are expected to fail; bench/experiments/paper.yaml has the budgets of a
 # cluster. Hyper-parameters: the study's best (N 8, b 4, step 0.015, noise
-# 0.03, V2-t, the no-progress rule at 2 s); the expert's low level with
-# antithetic commands (bench/README.md, "A fair expert baseline").
+# 0.03, V2-t, the no-progress rule at 2 s); the expert's low level on the
+# paper's reward (bench/README.md, "A fair expert baseline": not fair yet).
 #
 # Run from the repository root:   hrl batch bench/experiments/quick.yaml
 experiment: quick
@@ -48,7 +48,9 @@ stages:
     task: expert_pretrain
     max_env_steps: 600000     # BUDGET: expert pre-training
     no_progress_s: 0          # no path: the rule does not apply
-    expert: {antithetic_command: true}
+    # The paper's reward (alpha 80, one command per episode): of the four
+    # pre-trainings of the study, the only one with a seed that steers both
+    # ways (bench/README.md, "A fair expert baseline"; still not fair).
   - name: flat_path1
     method: flat
     path: paths/path1.yaml
