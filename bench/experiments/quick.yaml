@@ -13,8 +13,9 @@
 #   {flat,expert,latent}_path3 the same on path 3 (never used to choose)
 #
 # 52 runs, 17.5 M env steps, sized to the issue's 2.5 hours on the 2-core
-# machine of 2026-12-16 (about 2,000 training env steps/s on 2 threads:
-# bench/README.md, "Learning budget"): 0.5 M per path-1 run, 0.6 M per expert
+# machine of 2026-12-16: about 2.4 h at 2,000 training env steps/s on 2
+# threads, 2.9 h at the 1,500-1,800/s measured there while builds shared the
+# cores (bench/README.md, "Learning budget"): 0.5 M per path-1 run, 0.6 M per expert
 # pre-training, 0.2 M per transfer run. That is half of what the study found
 # not enough: at 1 M env steps no latent setting reached the goal of the new
 # path 1 on either sweep seed (bench/README.md), so at this scale the claims
