@@ -146,14 +146,21 @@ TEST(Rollout, ControlPeriodMismatchIsAnInputError) {
   EXPECT_THROW(RunPathEpisode(p, p.normalisation(), Path1(), f.sim, RolloutOptions{}), InputError);
 }
 
-TEST(Rollout, ExpertEpisodeHoldsTheCommand) {
+// A 200-step pre-training episode of the zero expert policy under command 0.5,
+// recorded, with observation statistics.
+ExpertEpisodeResult ZeroExpertEpisode(bool antithetic_command) {
   Fixture f;
   PolicySpec spec;
   spec.method = PolicyMethod::kExpert;
   const HierarchicalPolicy p(spec);
   ExpertRewardOptions eo;
   eo.episode_steps = 200;
-  const ExpertEpisodeResult r = RunExpertEpisode(p, p.normalisation(), f.sim, eo, 0.5, true, true, 0);
+  eo.antithetic_command = antithetic_command;
+  return RunExpertEpisode(p, p.normalisation(), f.sim, eo, 0.5, true, true, 0);
+}
+
+TEST(Rollout, ExpertEpisodeHoldsTheCommand) {
+  const ExpertEpisodeResult r = ZeroExpertEpisode(false);
   EXPECT_FALSE(r.fell);
   EXPECT_EQ(r.steps, 200);
   EXPECT_EQ(r.obs_stats.count(), 200);
@@ -163,14 +170,7 @@ TEST(Rollout, ExpertEpisodeHoldsTheCommand) {
 }
 
 TEST(Rollout, AntitheticExpertEpisodeNegatesTheCommandHalfway) {
-  Fixture f;
-  PolicySpec spec;
-  spec.method = PolicyMethod::kExpert;
-  const HierarchicalPolicy p(spec);
-  ExpertRewardOptions eo;
-  eo.episode_steps = 200;
-  eo.antithetic_command = true;
-  const ExpertEpisodeResult r = RunExpertEpisode(p, p.normalisation(), f.sim, eo, 0.5, false, true, 0);
+  const ExpertEpisodeResult r = ZeroExpertEpisode(true);
   ASSERT_EQ(r.steps, 200);
   EXPECT_EQ(r.command, 0.5);
   // Sample k holds the command of step k - 1 (sample 0: the start).
