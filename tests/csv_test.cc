@@ -61,6 +61,37 @@ TEST(CsvWriter, NumericRowsSpellNaNAsEveryWriterDoes) {
   EXPECT_TRUE(std::isnan(ParseNumericCsv("a\nnan\n", "old.csv", {}, {"a"}).rows[0][0]));
 }
 
+TEST(CsvReader, InfinitiesReadBackOnlyInTheColumnsThatMayHoldThem) {
+  std::ostringstream out;
+  CsvWriter w(out, {"stage", "steps_to_goal_median", "mean"});
+  w.Row({"flat_path1", std::numeric_limits<double>::infinity(), 1.5});
+  w.Row({"latent_path1", -std::numeric_limits<double>::infinity(), std::nan("")});
+  w.Row({"expert_path1", std::nan(""), 2.0});
+  CsvSchema schema;
+  schema.text = {"stage"};
+  schema.inf_allowed = {"steps_to_goal_median"};
+  schema.nan_allowed = {"mean"};
+  const CsvTable t = ParseNumericCsv(out.str(), "summary.csv", schema);
+  const size_t s = t.Column("steps_to_goal_median");
+  EXPECT_EQ(t.rows[0][s], std::numeric_limits<double>::infinity());
+  EXPECT_EQ(t.rows[1][s], -std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(std::isnan(t.rows[2][s]));  // a column that may be infinite may be missing too
+  EXPECT_TRUE(std::isnan(t.rows[1][t.Column("mean")]));
+  // NaN allowed is not inf allowed: the same file with "inf" under mean fails,
+  // naming the file, the line and the column.
+  schema.inf_allowed.clear();
+  schema.nan_allowed = {"mean", "steps_to_goal_median"};
+  try {
+    ParseNumericCsv(out.str(), "summary.csv", schema);
+    FAIL() << "inf accepted in a NaN-only column";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.source(), "summary.csv");
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_EQ(e.field(), "steps_to_goal_median");
+    EXPECT_EQ(e.problem(), "not finite: inf");
+  }
+}
+
 TEST(CsvWriter, QuotesTextOnlyWhereAskedOrNeeded) {
   std::ostringstream plain, quoted;
   CsvWriter p(plain, {"name", "x"});

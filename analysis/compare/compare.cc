@@ -3,12 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <set>
 
-#include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
 
@@ -20,42 +18,23 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The columns a reader needs: text ones (names), numbers (finite or NaN),
 // and numbers that may also be infinite ("inf", as the aggregates write a
-// seed that never reached the goal). ReadNumericCsv refuses infinities, so
-// those columns are read as text and each cell is converted here.
+// seed that never reached the goal).
 struct Columns {
   std::vector<std::string> text, numbers, extended;
 };
 
 struct Table {
   CsvTable t;
-  std::vector<std::string> extended;
-  // A number of row r: finite or NaN for `numbers`, anything for `extended`.
-  double Get(size_t r, const std::string& column) const {
-    if (std::find(extended.begin(), extended.end(), column) == extended.end())
-      return t.rows[r][t.Column(column)];
-    const std::string& cell = t.Text(r, column);
-    double v = 0;
-    const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
-    if (cell.empty() || ec != std::errc() || ptr != cell.data() + cell.size())
-      throw InputError(t.source, t.line_of_row[r], column, fmt::format("not a number: '{}'", cell));
-    return v;
-  }
+  double Get(size_t r, const std::string& column) const { return t.rows[r][t.Column(column)]; }
 };
 
 Table ReadTable(const fs::path& file, const Columns& c) {
-  std::vector<std::string> required = c.text, text = c.text;
+  std::vector<std::string> required = c.text;
   required.insert(required.end(), c.numbers.begin(), c.numbers.end());
   required.insert(required.end(), c.extended.begin(), c.extended.end());
-  text.insert(text.end(), c.extended.begin(), c.extended.end());
   const std::set<std::string> wanted(required.begin(), required.end());
-  Table out{ParseNumericCsv(ReadFileOrThrow(file), file.string(), required, c.numbers, text,
-                            [&](const std::string& h) { return wanted.count(h) > 0; }),
-            c.extended};
-  // Every extended cell must be a number: check them all now, so that an
-  // error names the file whatever the comparison reads later.
-  for (size_t r = 0; r < out.t.rows.size(); ++r)
-    for (const std::string& col : c.extended) out.Get(r, col);
-  return out;
+  return {ReadNumericCsv(file, CsvSchema{required, c.numbers, c.extended, c.text,
+                                         [&](const std::string& h) { return wanted.count(h) > 0; }})};
 }
 
 double NonNegativeCount(const Table& tb, size_t r, const std::string& column, bool nan_ok) {

@@ -12,17 +12,18 @@
 #                              with their path-1 low levels frozen
 #   {flat,expert,latent}_path3 the same on path 3 (never used to choose)
 #
-# 52 runs, 17.5 M env steps, sized to the issue's 2.5 hours on the 2-core
-# machine of 2026-12-16: about 2.4 h at 2,000 training env steps/s on 2
-# threads, 2.9 h at the 1,500-1,800/s measured there while builds shared the
-# cores (bench/README.md, "Learning budget"): 0.5 M per path-1 run, 0.6 M per expert
-# pre-training, 0.2 M per transfer run. That is half of what the study found
-# not enough: at 1 M env steps no latent setting reached the goal of the new
-# path 1 on either sweep seed (bench/README.md), so at this scale the claims
-# are expected to fail; bench/experiments/paper.yaml has the budgets of a
-# cluster. Hyper-parameters: the study's best (N 8, b 4, step 0.015, noise
-# 0.03, V2-t, the no-progress rule at 2 s); the expert's low level on the
-# paper's reward (bench/README.md, "A fair expert baseline": not fair yet).
+# 52 runs, 19.5 M env steps: 1 M per expert pre-training, 0.5 M per path-1
+# run, 0.2 M per transfer run. Within the issue's 2.5 hours on the AMD EPYC
+# of 2026-12-17 (5,000-5,300 training env steps/s on 2 threads: about 65
+# minutes), not on the slowest 2-core machine this suite has run on (an Intel
+# Xeon at 2.0 GHz, 1,500-2,000 env steps/s: 2.7-3.6 h). 0.5 M per path-1 run is half
+# of what the study found not enough: at 1 M env steps no latent setting
+# reached the goal of the new path 1 on either sweep seed, so at this scale
+# the claims are expected to fail; bench/experiments/paper.yaml has the
+# budgets of a cluster. Hyper-parameters: the study's best (N 8, b 4, step
+# 0.015, noise 0.03, V2-t, the no-progress rule at 2 s); the expert's low
+# level on the paper's reward with b = N (bench/README.md, "A fair expert
+# baseline").
 #
 # Run from the repository root:   hrl batch bench/experiments/quick.yaml
 experiment: quick
@@ -47,11 +48,14 @@ stages:
   - name: expert_pretrain
     method: expert
     task: expert_pretrain
-    max_env_steps: 600000     # BUDGET: expert pre-training
+    max_env_steps: 1000000    # BUDGET: expert pre-training
     no_progress_s: 0          # no path: the rule does not apply
-    # The paper's reward (alpha 80, one command per episode): of the four
-    # pre-trainings of the study, the only one with a seed that steers both
-    # ways (bench/README.md, "A fair expert baseline"; still not fair).
+    # The paper's reward (alpha 80, one command per episode) with every
+    # direction in the update (b = N): the top-b rule ranks directions by how
+    # easy their episode's command is, and under it one of two seeds learnt
+    # no left turn; with b = N both sweep seeds steer both ways
+    # (bench/README.md, "A fair expert baseline").
+    ars: {top_directions: 8}
   - name: flat_path1
     method: flat
     path: paths/path1.yaml

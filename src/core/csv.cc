@@ -104,7 +104,15 @@ CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
                          const std::vector<std::string>& nan_allowed,
                          const std::vector<std::string>& text_columns,
                          const std::function<bool(const std::string&)>& wanted) {
-  std::vector<bool> nan_ok, parsed;
+  return ParseNumericCsv(text, source, CsvSchema{required, nan_allowed, {}, text_columns, wanted});
+}
+
+CsvTable ParseNumericCsv(const std::string& text, const std::string& source, const CsvSchema& schema) {
+  const auto& [required, nan_allowed, inf_allowed, text_columns, wanted] = schema;
+  const auto listed = [](const std::vector<std::string>& names, const std::string& h) {
+    return std::find(names.begin(), names.end(), h) != names.end();
+  };
+  std::vector<bool> nan_ok, inf_ok, parsed;
   std::vector<int> text_slot;  // per column: index into t.text_columns, or -1
   CsvTable t;
   t.source = source;
@@ -127,10 +135,10 @@ CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
       }
       have_header = true;
       for (const auto& h : t.header) {
-        nan_ok.push_back(std::find(nan_allowed.begin(), nan_allowed.end(), h) != nan_allowed.end());
-        parsed.push_back(!wanted || wanted(h) ||
-                         std::find(required.begin(), required.end(), h) != required.end());
-        const bool is_text = std::find(text_columns.begin(), text_columns.end(), h) != text_columns.end();
+        inf_ok.push_back(listed(inf_allowed, h));
+        nan_ok.push_back(inf_ok.back() || listed(nan_allowed, h));
+        parsed.push_back(!wanted || wanted(h) || listed(required, h) || inf_ok.back());
+        const bool is_text = listed(text_columns, h);
         text_slot.push_back(is_text ? static_cast<int>(t.text_columns.size()) : -1);
         if (is_text) t.text_columns.push_back(h);
       }
@@ -156,7 +164,7 @@ CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
       auto [ptr, ec] = std::from_chars(c.data(), c.data() + c.size(), v);
       if (c.empty() || ec != std::errc() || ptr != c.data() + c.size())
         throw InputError(source, lineno, t.header[i], "not a number: '" + c + "'");
-      if (!std::isfinite(v) && !(std::isnan(v) && nan_ok[i]))
+      if (!std::isfinite(v) && !(std::isnan(v) ? nan_ok[i] : inf_ok[i]))
         throw InputError(source, lineno, t.header[i], "not finite: " + c);
       row[i] = v;
     }
@@ -173,6 +181,10 @@ CsvTable ReadNumericCsv(const std::filesystem::path& path, const std::vector<std
                         const std::vector<std::string>& nan_allowed,
                         const std::vector<std::string>& text_columns) {
   return ParseNumericCsv(ReadFileOrThrow(path), path.string(), required, nan_allowed, text_columns);
+}
+
+CsvTable ReadNumericCsv(const std::filesystem::path& path, const CsvSchema& schema) {
+  return ParseNumericCsv(ReadFileOrThrow(path), path.string(), schema);
 }
 
 }  // namespace hrlq

@@ -75,6 +75,20 @@ struct CsvTable {
   const std::string& Text(size_t row, const std::string& column) const;
 };
 
+// What a numeric CSV reader expects of a file's columns.
+struct CsvSchema {
+  std::vector<std::string> required;     // must exist
+  std::vector<std::string> nan_allowed;  // may hold NaN (a missing value)
+  // May hold NaN and +-inf ("inf", as the aggregates write a seed that never
+  // reached the goal).
+  std::vector<std::string> inf_allowed;
+  // Kept as text (names such as a method or a stage); their numeric cells are NaN.
+  std::vector<std::string> text;
+  // When set, only the columns it accepts (and the required and text ones)
+  // are parsed; the others are ignored (their cells read as NaN, whatever they hold).
+  std::function<bool(const std::string&)> wanted;
+};
+
 // Reads a numeric CSV. `required` columns must exist; every cell must be a
 // finite number, except that the columns in `nan_allowed` may hold NaN ("nan",
 // as CsvWriter writes a missing value), and the columns in `text_columns`
@@ -82,6 +96,7 @@ struct CsvTable {
 // kept as text. A UTF-8 byte order mark (spreadsheet exports) is skipped.
 // With `wanted`, only the columns it accepts (and the required and text ones)
 // are parsed; the others are ignored (their cells read as NaN, whatever they hold).
+// The CsvSchema forms add columns that may be infinite.
 CsvTable ReadNumericCsv(const std::filesystem::path& path,
                         const std::vector<std::string>& required = {},
                         const std::vector<std::string>& nan_allowed = {},
@@ -91,6 +106,8 @@ CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
                          const std::vector<std::string>& nan_allowed = {},
                          const std::vector<std::string>& text_columns = {},
                          const std::function<bool(const std::string&)>& wanted = nullptr);
+CsvTable ParseNumericCsv(const std::string& text, const std::string& source, const CsvSchema& schema);
+CsvTable ReadNumericCsv(const std::filesystem::path& path, const CsvSchema& schema);
 
 // A number as every CSV writer spells it: shortest exact form, "NaN", "inf",
 // "-inf".

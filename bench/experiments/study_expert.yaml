@@ -1,0 +1,44 @@
+# Learning-budget study, part 3 (issue 13): a fair expert baseline, one whose
+# pre-trained low level steers both ways for every seed. Paper's reward
+# (alpha 80, one command per episode) unless a stage says otherwise; sweep
+# seeds 1, 2; results: bench/README.md, "A fair expert baseline".
+#
+# The hypothesis behind top_directions = num_directions: every direction of an
+# iteration is measured on its own steering command, so the top-b rule ranks
+# directions mostly by how easy their command is for the current policy (a
+# right-drifting policy scores highest on right turns) and the update then
+# improves the turn it already makes. With b = N every direction counts.
+#
+# Run from the repository root:   hrl batch bench/experiments/study_expert.yaml
+experiment: study_expert
+description: expert pre-training levers (top-b selection, antithetic commands, budget), sweep seeds
+seeds: [1, 2]
+sweep_seeds: [1, 2]
+select: {by: final_eval_return, last_evals: 5}
+defaults:
+  method: expert
+  task: expert_pretrain
+  max_iterations: 0
+  max_env_steps: 1000000      # BUDGET: every run
+  checkpoint_every: 5
+  ars:
+    version: V2
+    num_directions: 8
+    top_directions: 4
+    step_size: 0.015
+    noise_std: 0.03
+    eval_episodes: 1
+stages:
+  # Every direction in the update (b = N = 8).
+  - name: pre_allb
+    ars: {top_directions: 8}
+  # b = N with antithetic commands (l for the first half, -l for the second).
+  - name: pre_allb_anti
+    ars: {top_directions: 8}
+    expert: {antithetic_command: true}
+  # The paper's settings, three times the budget.
+  # Seed 2 first: the one that learnt no left turn at 1 M (seed 1 did).
+  - name: pre_long
+    max_env_steps: 3000000    # BUDGET
+    seeds: [2]
+    sweep_seeds: [2]
