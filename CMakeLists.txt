@@ -104,11 +104,11 @@ hrlq_layer(sim DEPENDS core
   PRIVATE_LIBS PkgConfig::BULLETF64 urdfdom::urdfdom_model tinyxml2::tinyxml2)
 target_sources(hrlq_sim PRIVATE ${CMAKE_BINARY_DIR}/generated/embedded_urdf.cc)
 
-# The file readers shared by the layers above (strict YAML fields, the
-# simulation config).
+# The file readers shared by the layers above (strict YAML and JSON fields,
+# the simulation config).
 hrlq_layer(io DEPENDS core sim
-  SOURCES sim_config.cc sim_config.h yaml_fields.cc yaml_fields.h yaml_tree.cc yaml_tree.h
-  PUBLIC_LIBS yaml-cpp)
+  SOURCES json_fields.h sim_config.cc sim_config.h yaml_fields.cc yaml_fields.h yaml_tree.cc yaml_tree.h
+  PUBLIC_LIBS yaml-cpp nlohmann_json::nlohmann_json)
 
 hrlq_layer(task DEPENDS core io
   SOURCES path.cc path.h path_io.cc path_io.h path_task.cc path_task.h)

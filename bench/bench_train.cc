@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
   try {
     TrainingConfig c;
     c.name = "bench_train";
-    c.method = method;
+    c.method = *ParseMethod(method);
     c.path = path;
     c.ars.num_directions = directions;
     c.ars.top_directions = std::min(4, directions);

@@ -37,7 +37,7 @@ StageRuns Runs(const std::string& stage, const std::string& method,
                std::vector<LearningCurve> curves) {
   StageRuns r;
   r.stage = stage;
-  r.method = method;
+  r.method = *ParseMethod(method);
   r.group = "path2";
   r.setting = "N8_b4";
   for (size_t i = 0; i < curves.size(); ++i) r.seeds.push_back(i + 1);

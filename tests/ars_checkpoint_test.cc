@@ -109,17 +109,47 @@ TEST_F(ArsCheckpointTest, NanSurvivesAsNan) {
   EXPECT_TRUE(std::isnan(back.params[0]));
 }
 
+// The checkpoints committed with the study runs were written before the
+// options went through the shared visitor: read and written again, they
+// must come out byte for byte (the format did not change).
+TEST_F(ArsCheckpointTest, CommittedCheckpointsReadAndWriteBackByteForByte) {
+  const fs::path runs = fs::path(HRLQ_SOURCE_DIR) / "results/reference/study_budget";
+  int checked = 0;
+  for (const auto& e : fs::recursive_directory_iterator(runs)) {
+    if (e.path().filename() != "checkpoint.json") continue;
+    const ArsCheckpoint c = LoadArsCheckpoint(e.path());
+    SaveArsCheckpoint(dir_ / "again.json", c);
+    EXPECT_EQ(ReadFileOrThrow(dir_ / "again.json"), ReadFileOrThrow(e.path())) << e.path();
+    ++checked;
+  }
+  EXPECT_GE(checked, 4);
+}
+
+TEST_F(ArsCheckpointTest, RepeatedKeysAreRefused) {
+  ArsCheckpoint c;
+  c.state.params = Eigen::Vector2d(1, 2);
+  c.state.obs_stats = RunningStats(0);
+  SaveArsCheckpoint(dir_ / "good.json", c);
+  std::string text = ReadFileOrThrow(dir_ / "good.json");
+  // A second "iteration" key in state: nlohmann alone would keep the last.
+  const size_t at = text.find("\"iteration\": 0");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at, "\"iteration\": 7,\n  ");
+  const fs::path twice = Write("twice.json", text);
+  EXPECT_EQ(LoadError(twice), twice.string() + ": state.iteration: repeated field");
+}
+
 TEST_F(ArsCheckpointTest, ErrorsNameTheFileAndTheField) {
   EXPECT_EQ(LoadError(dir_ / "absent.json"),
             (dir_ / "absent.json").string() + ": cannot open file");
   const fs::path bad = Write("bad.json", "{\"format\": ");
-  EXPECT_NE(LoadError(bad).find(bad.string() + ": not valid JSON"), std::string::npos)
+  EXPECT_NE(LoadError(bad).find(bad.string() + ":1: invalid JSON"), std::string::npos)
       << LoadError(bad);
   const fs::path foreign =
       Write("foreign.json", R"({"format": "something-else", "format_version": 1})");
   EXPECT_EQ(
       LoadError(foreign),
-      foreign.string() + ": format: expected \"hrlq-ars-checkpoint\", got \"something-else\"");
+      foreign.string() + ": format: expected \"hrlq-ars-checkpoint\", found \"something-else\"");
 
   ArsCheckpoint c;
   c.state.params = Eigen::Vector2d(1, 2);
@@ -136,11 +166,11 @@ TEST_F(ArsCheckpointTest, ErrorsNameTheFileAndTheField) {
   const fs::path p1 = edited("\"iteration\"", "\"iterations\"");
   EXPECT_EQ(LoadError(p1), p1.string() + ": state.iteration: missing field");
   const fs::path p2 = edited("\"params\": [", "\"params\": [\"x\", ");
-  EXPECT_EQ(LoadError(p2), p2.string() + ": state.params[0]: expected a number, got \"x\"");
+  EXPECT_EQ(LoadError(p2), p2.string() + ": state.params[0]: expected a number, found \"x\"");
   const fs::path p3 = edited("\"num_directions\": 16", "\"num_directions\": 0");
   EXPECT_EQ(LoadError(p3), p3.string() + ": options: num_directions: must be in [1, 10000], got 0");
   const fs::path p4 = edited("\"version\": \"V2\"", "\"version\": 2");
-  EXPECT_EQ(LoadError(p4), p4.string() + ": options.version: expected \"V1\" or \"V2\", got 2");
+  EXPECT_EQ(LoadError(p4), p4.string() + ": options.version: unknown value 2 (expected one of: V1, V2)");
   const fs::path p5 = edited("\"seed\": 1", "\"seed\": -1");
   EXPECT_EQ(LoadError(p5), p5.string() + ": options.seed: expected an integer >= 0");
   const fs::path p6 = edited("\"eval_episodes\": 1", "\"eval_episodes\": 4294967296");

@@ -114,7 +114,7 @@ TEST(Experiment, DependentStageInheritsTheWinnersLatentDim) {
 
 TEST(Experiment, SettingIdsForOtherAxes) {
   TrainingConfig c;
-  c.method = "flat";
+  c.method = PolicyMethod::kFlat;
   c.ars.num_directions = 16;
   c.ars.top_directions = 8;
   EXPECT_EQ(SettingId(c, {}), "N16_b8_lr0.02_nu0.03");

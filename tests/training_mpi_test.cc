@@ -33,7 +33,7 @@ TEST(TrainingMpi, RanksGiveTheSameRunAsOneProcess) {
   ASSERT_EQ(size, 2) << "run with mpirun -n 2";
   TrainingConfig c;
   c.name = "mpi";
-  c.method = "latent";
+  c.method = PolicyMethod::kLatent;
   c.latent_dim = 2;
   c.path = std::string(HRLQ_SOURCE_DIR) + "/paths/path1.yaml";
   c.episode_time_limit_s = 0.3;

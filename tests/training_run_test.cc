@@ -26,7 +26,7 @@ using TrainingRun = hrlq::testing::CliTest;
 TrainingConfig Tiny(const std::string& method) {
   TrainingConfig c;
   c.name = "tiny_" + method;
-  c.method = method;
+  c.method = *ParseMethod(method);
   c.latent_dim = 2;
   c.path = std::string(HRLQ_SOURCE_DIR) + "/paths/path1.yaml";
   c.episode_time_limit_s = 0.3;
@@ -265,7 +265,7 @@ TEST_F(TrainingRun, ResumeAfterAKillGivesTheSameResult) {
 
 TEST_F(TrainingRun, ExpertPretrainingRuns) {
   TrainingConfig c = Tiny("expert");
-  c.task = "expert_pretrain";
+  c.task = LearningTask::kExpertPretrain;
   c.path.clear();
   c.expert.episode_steps = 60;
   ThreadExecutor exec(2);

@@ -32,7 +32,7 @@ void RegisterTrain(CLI::App& app) {
     TrainingConfig config = LoadStandaloneTrainingConfig(a->config);
     // The path file now, so that its error names the config and its line
     // (as hrl batch's do), not only the path file.
-    if (config.task == "path") {
+    if (config.task == LearningTask::kPath) {
       try {
         LoadPathFile(config.path);
       } catch (const InputError& e) {

@@ -58,6 +58,12 @@ const char* MethodName(PolicyMethod m) {
   return "?";
 }
 
+const std::vector<std::pair<std::string, PolicyMethod>>& MethodNames() {
+  static const std::vector<std::pair<std::string, PolicyMethod>> names = {
+      {"flat", PolicyMethod::kFlat}, {"expert", PolicyMethod::kExpert}, {"latent", PolicyMethod::kLatent}};
+  return names;
+}
+
 std::optional<PolicyMethod> ParseMethod(const std::string& name) {
   if (name == "flat") return PolicyMethod::kFlat;
   if (name == "expert") return PolicyMethod::kExpert;

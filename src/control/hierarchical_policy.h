@@ -61,6 +61,8 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "control/linear_policy.h"
 #include "control/pmtg.h"
@@ -71,6 +73,8 @@ namespace hrlq {
 enum class PolicyMethod { kFlat, kExpert, kLatent };
 
 const char* MethodName(PolicyMethod m);  // "flat", "expert", "latent"
+// Every method with its name, in that order (for readers of configs).
+const std::vector<std::pair<std::string, PolicyMethod>>& MethodNames();
 std::optional<PolicyMethod> ParseMethod(const std::string& name);
 
 inline constexpr int kHighLevelObsDim = 4;  // x, y, cos yaw, sin yaw

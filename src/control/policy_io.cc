@@ -13,6 +13,7 @@
 #include "core/atomic_file.h"
 #include "core/checks.h"
 #include "core/error.h"
+#include "io/json_fields.h"
 #include "io/yaml_fields.h"
 
 namespace hrlq {
@@ -21,219 +22,24 @@ namespace {
 using Json = nlohmann::ordered_json;
 constexpr const char* kFormatName = "hrlq-policy";
 
-std::string Join(const std::string& parent, const std::string& key) {
-  return parent.empty() ? key : parent + "." + key;
-}
+using Reader = JsonReader<Json>;
+using ReadFields = JsonReadFields<Json>;
+using WriteFields = JsonWriteFields<Json>;
 
-// Reads fields of a parsed policy, turning every problem into one InputError
-// naming the field's path.
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void Fail(const std::string& field, const std::string& problem) const {
-    throw InputError(source_, 0, field, problem);
-  }
-
-  const Json& Field(const Json& object, const std::string& path, const char* key) const {
-    const std::string full = Join(path, key);
-    if (!object.is_object()) Fail(path, fmt::format("expected an object, found {}", object.type_name()));
-    known_.insert({&object, key});
-    const auto it = object.find(key);
-    if (it == object.end()) Fail(full, "missing field");
-    return *it;
-  }
-
-  // A key that may be present without being read (ParseLowLevel skips the
-  // high level).
-  void Allow(const Json& object, const std::string& key) const { allowed_.insert({&object, key}); }
-
-  // After reading: every key of every object read must have been asked for;
-  // an unknown key is a typo or a file of another program, as in the YAML
-  // readers.
-  void CheckNoUnknownKeys(const Json& object, const std::string& path) const {
-    if (!object.is_object()) return;
-    for (auto it = object.begin(); it != object.end(); ++it) {
-      const bool read = known_.count({&object, it.key()}) > 0;
-      if (!read && !allowed_.count({&object, it.key()})) {
-        std::vector<std::string> known;
-        for (const auto& [o, k] : known_)
-          if (o == &object) known.push_back(k);
-        Fail(Join(path, it.key()), UnknownFieldMessage(it.key(), known));
-      }
-      if (read && it->is_object()) CheckNoUnknownKeys(*it, Join(path, it.key()));
-    }
-  }
-
-  const Json& Object(const Json& parent, const std::string& path, const char* key) const {
-    const Json& v = Field(parent, path, key);
-    if (!v.is_object()) Fail(Join(path, key), fmt::format("expected an object, found {}", v.type_name()));
-    return v;
-  }
-
-  double Number(const Json& v, const std::string& field) const {
-    if (v.is_null()) Fail(field, "expected a number, found null (NaN and missing values are not allowed)");
-    if (!v.is_number()) Fail(field, fmt::format("expected a number, found {}", v.type_name()));
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) Fail(field, fmt::format("{} is not finite", d));
-    return d;
-  }
-  double Number(const Json& parent, const std::string& path, const char* key) const {
-    return Number(Field(parent, path, key), Join(path, key));
-  }
-
-  int64_t Integer(const Json& parent, const std::string& path, const char* key) const {
-    const Json& v = Field(parent, path, key);
-    const std::string field = Join(path, key);
-    if (!v.is_number_integer())
-      Fail(field, fmt::format("expected an integer, found {}",
-                              v.is_number() ? fmt::format("{}", v.get<double>()) : v.type_name()));
-    if (v.is_number_unsigned() && v.get<uint64_t>() > uint64_t{INT64_MAX})
-      Fail(field, "integer out of range");
-    return v.get<int64_t>();
-  }
-
-  std::string String(const Json& parent, const std::string& path, const char* key) const {
-    const Json& v = Field(parent, path, key);
-    if (!v.is_string()) Fail(Join(path, key), fmt::format("expected a string, found {}", v.type_name()));
-    return v.get<std::string>();
-  }
-
-  // An array of exactly `expected` finite numbers. `what` overrides the
-  // count message (used for weights, "expected 16 x 20 = 320 values").
-  Eigen::VectorXd Numbers(const Json& v, const std::string& field, int expected,
-                          const std::string& what = "") const {
-    if (!v.is_array()) Fail(field, fmt::format("expected an array, found {}", v.type_name()));
-    if (static_cast<int64_t>(v.size()) != expected)
-      Fail(field, fmt::format("expected {} values, found {}",
-                              what.empty() ? fmt::format("{}", expected) : what, v.size()));
-    Eigen::VectorXd out(expected);
-    for (int i = 0; i < expected; ++i) out[i] = Number(v[i], fmt::format("{}[{}]", field, i));
-    return out;
-  }
-
-  void ExpectInt(int64_t found, int64_t expected, const std::string& field,
-                 const std::string& because) const {
-    if (found != expected)
-      Fail(field, fmt::format("expected {}{}, found {}", expected, because, found));
-  }
-
-  const std::string& source() const { return source_; }
-
- private:
-  std::string source_;
-  mutable std::set<std::pair<const Json*, std::string>> known_;    // read
-  mutable std::set<std::pair<const Json*, std::string>> allowed_;  // may be there, unread
-};
-
-// nlohmann keeps the last of repeated keys silently; the YAML readers refuse
-// them, and so does this: a parse callback sees each object's keys in order.
-class RepeatedKeyCheck {
- public:
-  explicit RepeatedKeyCheck(const std::string& source) : source_(source) {}
-  bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, Json& parsed) {
-    using E = nlohmann::json::parse_event_t;
-    if (event == E::object_start) {
-      objects_.push_back({last_key_, {}});
-    } else if (event == E::object_end) {
-      objects_.pop_back();
-    } else if (event == E::key) {
-      auto& [where, keys] = objects_.back();
-      const std::string key = parsed.get<std::string>();
-      last_key_ = Join(where, key);
-      if (!keys.insert(key).second) throw InputError(source_, 0, last_key_, "repeated field");
-      CheckText(key);
-    } else if (event == E::value && parsed.is_string()) {
-      CheckText(parsed.get_ref<const std::string&>());
-    }
-    return true;
-  }
-
- private:
-  // As in the YAML readers: a NUL or escape in a string garbles messages.
-  void CheckText(const std::string& s) const {
-    const int at = FirstControlCharacter(s);
-    if (at >= 0)
-      throw InputError(source_, 0, last_key_,
-                       fmt::format("control character (code {}) in '{}'", static_cast<int>(s[at]), s.substr(0, at)));
-  }
-  const std::string& source_;
-  std::vector<std::pair<std::string, std::set<std::string>>> objects_;  // path, keys so far
-  std::string last_key_;
-};
+std::string Join(const std::string& parent, const std::string& key) { return JoinField(parent, key); }
 
 Json ParseJson(const std::string& text, const std::string& source) {
-  try {
-    RepeatedKeyCheck check(source);
-    return Json::parse(text, std::ref(check));
-  } catch (const Json::parse_error& e) {
-    // Keep nlohmann's description, drop its "[json.exception...] parse error
-    // at line L, column C: " prefix: we report the position ourselves.
-    std::string what = e.what();
-    const auto col = what.find("column ");
-    if (col != std::string::npos) {
-      const auto colon = what.find(": ", col);
-      if (colon != std::string::npos) what = what.substr(colon + 2);
-    }
-    const size_t byte = std::min<size_t>(e.byte, text.size() + 1);
-    const int line =
-        1 + static_cast<int>(std::count(text.begin(), text.begin() + (byte > 0 ? byte - 1 : 0), '\n'));
-    const std::string problem =
-        text.empty() ? "empty file, expected a JSON policy"
-                     : fmt::format("invalid JSON at byte {}: {}", e.byte, what);
-    throw InputError(source, line, "", problem);
-  } catch (const Json::exception& e) {
-    // E.g. out_of_range.406, "number overflow parsing '1e999'": the number
-    // would be infinite.
-    std::string what = e.what();
-    const auto bracket = what.find("] ");
-    if (bracket != std::string::npos) what = what.substr(bracket + 2);
-    throw InputError(source, 0, "", "invalid JSON: " + what);
-  }
+  return ParseStrictJson<Json>(text, source, "a JSON policy");
 }
 
 // The visitors of VisitPmtgOptions over a policy file's JSON: reading
-// (strict, through Reader), writing, and listing each leaf as text (to name
-// the first setting two policies differ in).
-class JsonReadFields {
- public:
-  JsonReadFields(const Reader& r, const Json& object, std::string path) : r_(r), object_(object), path_(std::move(path)) {}
-  void Field(const char* key, double* v) { *v = r_.Number(object_, path_, key); }
-  void Field(const char* key, Eigen::Vector4d* v) {
-    *v = r_.Numbers(r_.Field(object_, path_, key), Join(path_, key), 4);
-  }
-  void Section(const char* key, const std::function<void(JsonReadFields&)>& visit) {
-    JsonReadFields sub(r_, r_.Object(object_, path_, key), Join(path_, key));
-    visit(sub);
-  }
-
- private:
-  const Reader& r_;
-  const Json& object_;
-  std::string path_;
-};
-
+// (strict, through Reader) and writing (io/json_fields.h), and listing each
+// leaf as text (to name the first setting two policies differ in).
 Json Array(const Eigen::Ref<const Eigen::VectorXd>& v) {
   Json a = Json::array();
   for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
   return a;
 }
-
-class JsonWriteFields {
- public:
-  explicit JsonWriteFields(Json* out) : out_(out) {}
-  void Field(const char* key, double* v) { (*out_)[key] = *v; }
-  void Field(const char* key, Eigen::Vector4d* v) { (*out_)[key] = Array(*v); }
-  void Section(const char* key, const std::function<void(JsonWriteFields&)>& visit) {
-    Json sub = Json::object();
-    JsonWriteFields w(&sub);
-    visit(w);
-    (*out_)[key] = sub;
-  }
-
- private:
-  Json* out_;
-};
 
 // Each leaf as (dotted name, shortest round-trip text): equal texts mean
 // equal doubles.
@@ -258,7 +64,7 @@ class TextFields {
 
 PmtgOptions ReadPmtg(const Reader& r, const Json& root) {
   PmtgOptions o;
-  JsonReadFields f(r, r.Object(root, "", "pmtg"), "pmtg");
+  ReadFields f(r, r.Object(root, "", "pmtg"), "pmtg");
   VisitPmtgOptions(f, &o);
   std::string error;
   if (!o.IsValid(&error)) {
@@ -379,7 +185,7 @@ void CheckFinite(const Eigen::Ref<const Eigen::VectorXd>& v, const std::string& 
 
 Json PmtgJson(const PmtgOptions& o) {
   Json j = Json::object();
-  JsonWriteFields f(&j);
+  WriteFields f(&j);
   PmtgOptions copy = o;
   VisitPmtgOptions(f, &copy);
   return j;

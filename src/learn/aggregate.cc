@@ -74,9 +74,9 @@ StageSummary SummariseStage(const StageRuns& r) {
 std::vector<StepsRatio> LatentStepsRatios(const std::vector<StageSummary>& summaries) {
   std::vector<StepsRatio> out;
   for (const auto& l : summaries) {
-    if (l.method != "latent") continue;
+    if (l.method != PolicyMethod::kLatent) continue;
     for (const auto& o : summaries) {
-      if (o.group != l.group || o.method == "latent" || !l.has_goal || !o.has_goal) continue;
+      if (o.group != l.group || o.method == PolicyMethod::kLatent || !l.has_goal || !o.has_goal) continue;
       StepsRatio r;
       r.group = l.group;
       r.latent_stage = l.stage;
@@ -114,7 +114,7 @@ std::string CurvesCsv(const std::vector<StageRuns>& runs) {
                     "n_seeds"});
   for (const auto& r : runs)
     for (const CurvePoint& p : AggregateCurves(r.curves))
-      w.Row({r.method, r.stage, p.env_steps, p.mean_eval_return, p.se_eval_return, p.mean_eval_progress, p.n_seeds});
+      w.Row({MethodName(r.method), r.stage, p.env_steps, p.mean_eval_return, p.se_eval_return, p.mean_eval_progress, p.n_seeds});
   return out.str();
 }
 
@@ -125,7 +125,7 @@ std::string SummaryCsv(const std::vector<StageSummary>& summaries) {
                     "steps_to_goal_max", "final_eval_return_mean", "final_eval_return_se",
                     "final_eval_progress_mean"});
   for (const auto& x : summaries)
-    w.Row({x.group, x.method, x.stage, x.setting, x.n_seeds, x.has_goal ? CsvCell(x.n_reached) : CsvCell(kNaN),
+    w.Row({x.group, MethodName(x.method), x.stage, x.setting, x.n_seeds, x.has_goal ? CsvCell(x.n_reached) : CsvCell(kNaN),
            x.has_goal ? CsvCell(x.n_seeds - x.n_reached) : CsvCell(kNaN), x.steps_median, x.steps_q1, x.steps_q3,
            x.steps_min, x.steps_max, x.final_eval_return_mean, x.final_eval_return_se, x.final_eval_progress_mean});
   return out.str();
@@ -137,7 +137,7 @@ std::string RatiosCsv(const std::vector<StepsRatio>& ratios) {
                     "steps_ratio_min", "steps_ratio_max", "latent_reached", "latent_seeds", "other_reached",
                     "other_seeds"});
   for (const auto& r : ratios)
-    w.Row({r.group, r.latent_stage, r.other_stage, r.other_method, r.ratio_of_medians, r.ratio_min, r.ratio_max,
+    w.Row({r.group, r.latent_stage, r.other_stage, MethodName(r.other_method), r.ratio_of_medians, r.ratio_min, r.ratio_max,
            r.latent_reached, r.latent_seeds, r.other_reached, r.other_seeds});
   return out.str();
 }
@@ -161,7 +161,7 @@ std::string SummaryMarkdown(const std::string& experiment,
       "final eval return |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& x : summaries)
     md += fmt::format("| {} | {} | {} | `{}` | {} | {} | {} | {} - {} | {} - {} | {} ± {} |\n",
-                      x.group, x.method, x.stage, x.setting, x.n_seeds,
+                      x.group, MethodName(x.method), x.stage, x.setting, x.n_seeds,
                       x.has_goal ? fmt::format("{}/{}", x.n_reached, x.n_seeds) : "n/a",
                       Cell(x.steps_median), Cell(x.steps_q1), Cell(x.steps_q3), Cell(x.steps_min),
                       Cell(x.steps_max), Cell(x.final_eval_return_mean),
@@ -180,7 +180,7 @@ std::string SummaryMarkdown(const std::string& experiment,
         "|---|---|---|---|---|---|---|\n";
     for (const auto& r : ratios)
       md += fmt::format("| {} | {} | {} | {} | {}/{} / {}/{} | {} | {} - {} |\n", r.group, r.latent_stage,
-                        r.other_stage, r.other_method, r.latent_reached, r.latent_seeds, r.other_reached,
+                        r.other_stage, MethodName(r.other_method), r.latent_reached, r.latent_seeds, r.other_reached,
                         r.other_seeds, Cell(r.ratio_of_medians, "inf"), Cell(r.ratio_min, "inf"),
                         Cell(r.ratio_max, "inf"));
   }

@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "control/hierarchical_policy.h"
 #include "learn/learning_curve.h"
 
 namespace hrlq {
@@ -35,7 +36,7 @@ namespace hrlq {
 // The final runs of one stage.
 struct StageRuns {
   std::string stage;
-  std::string method;    // flat | expert | latent
+  PolicyMethod method = PolicyMethod::kLatent;
   std::string group;     // the path's name (task path) or the task (e.g. expert_pretrain)
   std::string setting;   // the winning setting's id
   bool has_goal = true;  // a path task; else the steps-to-goal columns are NaN
@@ -44,7 +45,9 @@ struct StageRuns {
 };
 
 struct StageSummary {
-  std::string stage, method, group, setting;
+  std::string stage;
+  PolicyMethod method = PolicyMethod::kLatent;
+  std::string group, setting;
   bool has_goal = true;
   int n_seeds = 0;
   int n_reached = 0;  // seeds whose evaluations reached the goal
@@ -59,7 +62,8 @@ struct StageSummary {
 StageSummary SummariseStage(const StageRuns& runs);
 
 struct StepsRatio {
-  std::string group, latent_stage, other_stage, other_method;
+  std::string group, latent_stage, other_stage;
+  PolicyMethod other_method = PolicyMethod::kFlat;
   double ratio_of_medians = 0;          // latent median / other median
   double ratio_min = 0, ratio_max = 0;  // over seed pairings
   int latent_reached = 0, other_reached = 0, latent_seeds = 0, other_seeds = 0;

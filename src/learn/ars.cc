@@ -22,6 +22,12 @@ constexpr uint64_t kTagEvalEpisode = 3;
 
 std::string_view ToString(ArsVersion v) { return v == ArsVersion::kV1 ? "V1" : "V2"; }
 
+const std::vector<std::pair<std::string, ArsVersion>>& ArsVersionNames() {
+  static const std::vector<std::pair<std::string, ArsVersion>> names = {{"V1", ArsVersion::kV1},
+                                                                          {"V2", ArsVersion::kV2}};
+  return names;
+}
+
 std::optional<ArsVersion> ArsVersionFromString(std::string_view s) {
   if (s == "V1" || s == "v1") return ArsVersion::kV1;
   if (s == "V2" || s == "v2") return ArsVersion::kV2;

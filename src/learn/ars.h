@@ -70,6 +70,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/running_stats.h"
@@ -123,6 +124,26 @@ struct ArsOptions {
   // e.g. "top_directions: must be in [1, num_directions = 8], got 9".
   bool IsValid(std::string* error) const;
 };
+
+// Both versions with their names (for readers of configs and checkpoints).
+const std::vector<std::pair<std::string, ArsVersion>>& ArsVersionNames();
+
+// The options' one field list, for every reader and writer: a training
+// config's `ars` section (YAML, io/yaml_fields.h) and a checkpoint's
+// `options` (JSON, io/json_fields.h). A visitor has Field(key, T*) for each
+// field type and Enum(key, E*, names).
+template <class Fields>
+void VisitArsOptions(Fields& f, ArsOptions* a) {
+  f.Enum("version", &a->version, ArsVersionNames());
+  f.Field("use_top_directions", &a->use_top_directions);
+  f.Field("step_size", &a->step_size);
+  f.Field("noise_std", &a->noise_std);
+  f.Field("num_directions", &a->num_directions);
+  f.Field("top_directions", &a->top_directions);
+  f.Field("seed", &a->seed);
+  f.Field("eval_episodes", &a->eval_episodes);
+  f.Field("pair_shares_episode_seed", &a->pair_shares_episode_seed);
+}
 
 // Everything that changes during training; with the options and the problem
 // it determines the rest of the run.

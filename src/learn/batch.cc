@@ -262,8 +262,9 @@ std::vector<std::string> Batch::PlanLines() {
     const ExperimentStage& st = Stage(i);
     const StageState& s = st_[i];
     const TrainingConfig& c = s.representative;
-    std::string head = fmt::format("stage {}: {} on {}", st.name, c.method,
-                                   c.task == "path" ? "path " + c.path : "task " + c.task);
+    std::string head = fmt::format("stage {}: {} on {}", st.name, MethodName(c.method),
+                                   c.task == LearningTask::kPath ? "path " + c.path
+                                                                 : std::string("task ") + TaskName(c.task));
     if (!st.init_from.empty()) head += ", from the policies of " + st.init_from;
     if (!st.inherit_from.empty() && st.inherit_from != st.init_from)
       head += ", with fields of the winner of " + st.inherit_from;
@@ -449,13 +450,13 @@ void Batch::Aggregate(BatchResult* r) {
       missing.push_back(st.name + " (final runs not all finished)");
       continue;
     }
-    if (w.config.task == "path") {
+    if (w.config.task == LearningTask::kPath) {
       auto it = path_names.find(w.config.path);
       if (it == path_names.end())
         it = path_names.emplace(w.config.path, LoadPathFile(w.config.path)->name()).first;
       sr.group = it->second;
     } else {
-      sr.group = w.config.task;
+      sr.group = TaskName(w.config.task);
       sr.has_goal = false;
     }
     runs.push_back(std::move(sr));

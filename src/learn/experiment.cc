@@ -136,7 +136,7 @@ std::string Sanitise(std::string s) {
 std::string SettingId(const TrainingConfig& c, const std::vector<std::string>& extra_fields) {
   std::string id = fmt::format("N{}_b{}_lr{}_nu{}", c.ars.num_directions, c.ars.UsedDirections(),
                                FormatDouble(c.ars.step_size), FormatDouble(c.ars.noise_std));
-  if (c.method == "latent") id += fmt::format("_k{}", c.latent_dim);
+  if (c.method == PolicyMethod::kLatent) id += fmt::format("_k{}", c.latent_dim);
   if (extra_fields.empty()) return id;
   const YAML::Node tree = TrainingConfigToYaml(c);
   // Last name components, unless two extra fields share one.

@@ -66,8 +66,8 @@ void CheckStageRuns(const Experiment& e, const std::vector<YAML::Node>& stage_no
         const TrainingConfig& b = w.config;
         std::string why;
         if (a.method != b.method)
-          why = fmt::format("method is {} here, {} there", a.method, b.method);
-        else if (a.method == "latent" && a.latent_dim != b.latent_dim)
+          why = fmt::format("method is {} here, {} there", MethodName(a.method), MethodName(b.method));
+        else if (a.method == PolicyMethod::kLatent && a.latent_dim != b.latent_dim)
           why = fmt::format("latent_dim is {} here, {} there (inherit it)", a.latent_dim,
                             b.latent_dim);
         else if (a.low_level_bias != b.low_level_bias)
@@ -112,7 +112,7 @@ void CheckStageRuns(const Experiment& e, const std::vector<YAML::Node>& stage_no
     // Files the runs read.
     for (const auto& s : possible[i]) {
       const TrainingConfig& c = s.config;
-      if (c.task == "path" && !files_checked.count("path:" + c.path)) {
+      if (c.task == LearningTask::kPath && !files_checked.count("path:" + c.path)) {
         files_checked["path:" + c.path] = true;
         try {
           LoadPathFile(c.path);

@@ -6,6 +6,20 @@
 
 namespace hrlq {
 
+const char* TaskName(LearningTask t) {
+  switch (t) {
+    case LearningTask::kPath: return "path";
+    case LearningTask::kExpertPretrain: return "expert_pretrain";
+  }
+  return "?";
+}
+
+const std::vector<std::pair<std::string, LearningTask>>& TaskNames() {
+  static const std::vector<std::pair<std::string, LearningTask>> names = {
+      {"path", LearningTask::kPath}, {"expert_pretrain", LearningTask::kExpertPretrain}};
+  return names;
+}
+
 bool LocomotionProblemOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& m) {
     if (error) *error = m;

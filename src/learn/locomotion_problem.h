@@ -10,6 +10,7 @@
 // ARS's running statistics say.
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "control/expert_reward.h"
@@ -25,6 +26,10 @@ enum class LearningTask {
   kPath,            // follow a path: the paper's task
   kExpertPretrain,  // the expert's low level: steering reward, no path
 };
+
+const char* TaskName(LearningTask t);  // "path", "expert_pretrain"
+// Every task with its name (for readers of configs).
+const std::vector<std::pair<std::string, LearningTask>>& TaskNames();
 
 struct LocomotionProblemOptions {
   LearningTask task = LearningTask::kPath;

@@ -21,18 +21,6 @@ bool Fail(std::string* e, const std::string& m) {
   return false;
 }
 
-void VisitArs(YamlFields& f, ArsOptions* a) {
-  f.Enum("version", &a->version, {{"V1", ArsVersion::kV1}, {"V2", ArsVersion::kV2}});
-  f.Field("use_top_directions", &a->use_top_directions);
-  f.Field("step_size", &a->step_size);
-  f.Field("noise_std", &a->noise_std);
-  f.Field("num_directions", &a->num_directions);
-  f.Field("top_directions", &a->top_directions);
-  f.Field("seed", &a->seed);
-  f.Field("eval_episodes", &a->eval_episodes);
-  f.Field("pair_shares_episode_seed", &a->pair_shares_episode_seed);
-}
-
 void VisitExpert(YamlFields& f, ExpertRewardOptions* e) {
   f.Field("alpha", &e->alpha);
   f.Field("forward_cap_m", &e->forward_cap_m);
@@ -46,14 +34,10 @@ void VisitExpert(YamlFields& f, ExpertRewardOptions* e) {
 
 bool TrainingConfig::IsValid(std::string* e) const {
   if (name.empty()) return Fail(e, "name: must not be empty");
-  const auto m = ParseMethod(method);
-  if (!m) return Fail(e, fmt::format("method: unknown '{}' (flat, expert, latent)", method));
-  if (*m == PolicyMethod::kLatent && (latent_dim < 1 || latent_dim > kMaxLatentDim))
+  if (method == PolicyMethod::kLatent && (latent_dim < 1 || latent_dim > kMaxLatentDim))
     return Fail(e, fmt::format("latent_dim: must be in [1, {}], got {}", kMaxLatentDim, latent_dim));
-  if (task != "path" && task != "expert_pretrain")
-    return Fail(e, fmt::format("task: unknown '{}' (path, expert_pretrain)", task));
-  if (task == "path" && path.empty()) return Fail(e, "path: required for task path");
-  if (task == "expert_pretrain" && *m != PolicyMethod::kExpert)
+  if (task == LearningTask::kPath && path.empty()) return Fail(e, "path: required for task path");
+  if (task == LearningTask::kExpertPretrain && method != PolicyMethod::kExpert)
     return Fail(e, "task expert_pretrain: needs method expert");
   if (!(std::isfinite(episode_time_limit_s) && episode_time_limit_s >= 0))
     return Fail(e, "episode_time_limit_s: must be >= 0 (0: the path file's)");
@@ -64,11 +48,11 @@ bool TrainingConfig::IsValid(std::string* e) const {
   for (const auto& b : freeze) {
     if (b != "low_level" && b != "high_level")
       return Fail(e, fmt::format("freeze: unknown block '{}' (low_level, high_level)", b));
-    if (b == "high_level" && *m == PolicyMethod::kFlat) return Fail(e, "freeze: a flat policy has no high level");
+    if (b == "high_level" && method == PolicyMethod::kFlat) return Fail(e, "freeze: a flat policy has no high level");
     if (b == "low_level" && init_policy.empty())
       return Fail(e, "freeze: [low_level] needs init_policy (a frozen zero low level cannot walk)");
   }
-  if (!init_policy.empty() && *m == PolicyMethod::kFlat)
+  if (!init_policy.empty() && method == PolicyMethod::kFlat)
     return Fail(e, "init_policy: a flat policy has no low level to transfer");
   std::string sub;
   if (!ars.IsValid(&sub)) return Fail(e, "ars." + sub);
@@ -84,18 +68,18 @@ bool TrainingConfig::IsValid(std::string* e) const {
 
 void VisitTrainingConfig(YamlFields& f, TrainingConfig* c) {
   f.Field("name", &c->name);
-  f.Field("method", &c->method);
+  f.Enum("method", &c->method, MethodNames());
   f.Field("latent_dim", &c->latent_dim);
   f.Field("high_level_bias", &c->high_level_bias);
   f.Field("low_level_bias", &c->low_level_bias);
-  f.Field("task", &c->task);
+  f.Enum("task", &c->task, TaskNames());
   f.Field("path", &c->path);
   f.Field("episode_time_limit_s", &c->episode_time_limit_s);
   f.Field("no_progress_s", &c->no_progress_s);
   f.Field("no_progress_m", &c->no_progress_m);
   f.Field("init_policy", &c->init_policy);
   f.Field("freeze", &c->freeze);
-  f.Section("ars", [&](YamlFields& a) { VisitArs(a, &c->ars); });
+  f.Section("ars", [&](YamlFields& a) { VisitArsOptions(a, &c->ars); });
   f.Field("max_iterations", &c->max_iterations);
   f.Field("max_env_steps", &c->max_env_steps);
   f.Field("checkpoint_every", &c->checkpoint_every);

@@ -12,7 +12,9 @@
 
 #include "control/expert_reward.h"
 #include "io/yaml_fields.h"
+#include "control/hierarchical_policy.h"
 #include "learn/ars.h"
+#include "learn/locomotion_problem.h"
 #include "sim/sim_options.h"
 
 namespace hrlq {
@@ -20,13 +22,13 @@ namespace hrlq {
 struct TrainingConfig {
   std::string name = "run";
   // Policy.
-  std::string method = "latent";  // flat | expert | latent
-  int latent_dim = 4;             // latent only
+  PolicyMethod method = PolicyMethod::kLatent;  // "flat" | "expert" | "latent"
+  int latent_dim = 4;                           // latent only
   bool high_level_bias = false;
   bool low_level_bias = false;
   // Task.
-  std::string task = "path";  // path | expert_pretrain
-  std::string path;           // path file (task path)
+  LearningTask task = LearningTask::kPath;  // "path" | "expert_pretrain"
+  std::string path;                         // path file (task path)
   // Episode length for training, s; 0: the path file's time limit.
   double episode_time_limit_s = 0;
   // End an episode (training and evaluation) that has not advanced

@@ -25,7 +25,7 @@ namespace {
 
 HierarchicalPolicy BasePolicy(const TrainingConfig& c) {
   PolicySpec spec;
-  spec.method = *ParseMethod(c.method);
+  spec.method = c.method;
   if (spec.method == PolicyMethod::kLatent) spec.latent_dim = c.latent_dim;
   spec.high_level_bias = c.high_level_bias && spec.HasHighLevel();
   spec.low_level_bias = c.low_level_bias;
@@ -59,7 +59,7 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
   // The problem first: errors in the config's own files (path, initial
   // policy) come before any about the folder.
   LocomotionProblemOptions po;
-  po.task = config.task == "path" ? LearningTask::kPath : LearningTask::kExpertPretrain;
+  po.task = config.task;
   po.sim = config.sim;
   if (po.task == LearningTask::kPath) po.path = LoadPathFile(config.path);
   if (config.episode_time_limit_s > 0) po.path_task.time_limit_s = config.episode_time_limit_s;
@@ -155,8 +155,8 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
   else if (resumed)
     print(fmt::format("[{}] resuming at iteration {} ({} env steps)", label, state.iteration, state.env_steps));
   else
-    print(fmt::format("[{}] {} on {}, {} parameters ({} free), {}", label, config.method,
-                      config.task == "path" ? config.path : std::string("expert pre-training"), problem.Dim(),
+    print(fmt::format("[{}] {} on {}, {} parameters ({} free), {}", label, MethodName(config.method),
+                      config.task == LearningTask::kPath ? config.path : std::string("expert pre-training"), problem.Dim(),
                       static_cast<int>(problem.FreeMask().sum()), executor.Describe()));
   const auto t0 = std::chrono::steady_clock::now();
   const int64_t start_iteration = state.iteration, start_steps = state.env_steps;
