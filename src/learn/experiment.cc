@@ -278,6 +278,165 @@ void CheckNotBatchOwned(const YAML::Node& node, const std::string& source,
                      "set by hrl batch from init_from; give one or the other");
 }
 
+// A stage's grid: each axis a TrainingConfig leaf that the stage neither
+// sets nor inherits, each value typed by the config's own reader, and the
+// product of the axes' lengths bounded.
+void ParseGrid(const YAML::Node& grid, const YAML::Node& sn, const std::string& source, const std::string& field,
+               ExperimentStage* stage) {
+  ExperimentStage& st = *stage;
+  st.grid_line = KeyLine(sn, "grid");
+  if (!grid.IsMap() || grid.size() == 0)
+    throw InputError(source, st.grid_line, field + ".grid",
+                     "expected a mapping of dotted config fields to lists of values");
+  for (auto it = grid.begin(); it != grid.end(); ++it) {
+    GridAxis axis;
+    axis.field = it->first.Scalar();
+    axis.line = LineOf(it->first);
+    const std::string afield = field + ".grid." + axis.field;
+    if (!IsConfigLeaf(axis.field))
+      throw InputError(
+          source, axis.line, afield,
+          "not a TrainingConfig field (use dotted names such as ars.num_directions)");
+    if (kBatchOwnedFields.count(axis.field))
+      throw InputError(source, axis.line, afield,
+                       "set by hrl batch for every run; cannot be a grid axis");
+    if (std::find(st.inherit.begin(), st.inherit.end(), axis.field) != st.inherit.end())
+      throw InputError(source, axis.line, afield,
+                       "inherited from " + st.inherit_from + "; cannot be a grid axis");
+    if (AtPath(sn, axis.field).IsDefined())
+      throw InputError(source, axis.line, afield, "also set in the stage; drop one");
+    const YAML::Node vals = it->second;
+    if (vals.IsSequence()) {
+      for (size_t j = 0; j < vals.size(); ++j) axis.values.push_back(vals[j]);
+    } else if (vals.IsScalar()) {
+      axis.values.push_back(vals);
+    }
+    if (axis.values.empty())
+      throw InputError(source, axis.line, afield, "expected a non-empty list of values");
+    std::set<std::string> seen;
+    for (size_t j = 0; j < axis.values.size(); ++j) {
+      const YAML::Node& v = axis.values[j];
+      const std::string vfield = fmt::format("{}[{}]", afield, j);
+      if (!seen.insert(NodeText(v)).second)
+        throw InputError(source, LineOf(v), vfield,
+                         "value " + NodeText(v) + " is listed twice");
+      // The value's type, through the config's own reader.
+      try {
+        CheckConfigFields(DottedNode(axis.field, v), source, "");
+      } catch (const InputError& ie) {
+        throw InputError(source, LineOf(v), vfield, ie.problem());
+      }
+    }
+    st.grid.push_back(std::move(axis));
+  }
+  // Bounded before any setting is built: a grid's size is the product of
+  // its axes' lengths, and each setting is a config to build and check.
+  double settings = 1;
+  for (const GridAxis& a : st.grid) settings *= static_cast<double>(a.values.size());
+  if (settings > kMaxStageSettings)
+    throw InputError(source, st.grid_line, field + ".grid",
+                     fmt::format("{} settings (the product of the axes' lengths); at most {}: make the "
+                                 "grid smaller",
+                                 CompactNumber(settings), kMaxStageSettings));
+}
+
+// What the top level gives every stage.
+struct StageDefaults {
+  SelectionRule rule;
+  std::vector<uint64_t> seeds, sweep_seeds;
+  YAML::Node defaults;  // the defaults mapping (may be null)
+};
+
+// One stage of the list: its own fields, checked against the stages before
+// it (names), with its config node (the defaults overlaid with its fields).
+ExperimentStage ParseStage(const YAML::Node& sn, int index, const std::string& source, const StageDefaults& top,
+                           const std::vector<ExperimentStage>& earlier) {
+  const YAML::Node& defaults = top.defaults;
+  std::string err;
+  ExperimentStage st;
+  st.index = index;
+  st.line = LineOf(sn);
+  const std::string field = StageField(st);
+  if (!sn.IsMap())
+    throw InputError(source, st.line, field, "expected a mapping (name, fields, ...)");
+  st.select = top.rule;
+  YamlFields f(sn, source, field);
+  f.Field("name", &st.name);
+  f.Field("description", &st.description);
+  f.Field("init_from", &st.init_from);
+  f.Field("inherit", &st.inherit);
+  f.Field("inherit_from", &st.inherit_from);
+  const YAML::Node grid = f.Raw("grid");
+  f.Field("skip_invalid_settings", &st.skip_invalid_settings);
+  const YAML::Node st_seeds = f.Raw("seeds");
+  const YAML::Node st_sweep = f.Raw("sweep_seeds");
+  f.Section("select", [&](YamlFields& s) { VisitSelectionRule(s, &st.select); });
+  TrainingConfig scratch;
+  VisitTrainingConfig(f, &scratch);  // the stage's config fields: known, typed
+  f.Finish();
+
+  if (!sn["name"]) throw InputError(source, st.line, field + ".name", "required");
+  if (!IsSafeName(st.name))
+    throw InputError(source, KeyLine(sn, "name"), field + ".name",
+                     "'" + st.name + "' must be a folder name: letters, digits, '_', '-', '.'");
+  for (const auto& other : earlier)
+    if (other.name == st.name)
+      throw InputError(source, KeyLine(sn, "name"), field + ".name",
+                       fmt::format("duplicate stage name '{}' (also stages[{}], line {})",
+                                   st.name, other.index, other.line));
+  if (!st.select.IsValid(&err))
+    throw InputError(source, KeyLine(sn, "select"),
+                     field + ".select." + err.substr(0, err.find(':')),
+                     err.substr(err.find(':') + 2));
+  CheckNotBatchOwned(sn, source, field, st.init_from.empty());
+  if (!st.init_from.empty() && defaults && defaults.IsMap() && defaults["init_policy"])
+    throw InputError(
+        source, KeyLine(sn, "init_from"), field + ".init_from",
+        fmt::format("would replace defaults.init_policy (line {}); give one or the other",
+                    KeyLine(defaults, "init_policy")));
+  if (sn["init_from"] && st.init_from.empty())
+    throw InputError(source, KeyLine(sn, "init_from"), field + ".init_from", "must name a stage");
+  if (sn["inherit_from"] && st.inherit_from.empty())
+    throw InputError(source, KeyLine(sn, "inherit_from"), field + ".inherit_from",
+                     "must name a stage");
+  if (sn["inherit_from"] && !sn["inherit"])
+    throw InputError(source, KeyLine(sn, "inherit_from"), field + ".inherit_from",
+                     "needs inherit: [the fields to copy from its winner]");
+  if (st.inherit_from.empty()) st.inherit_from = st.init_from;
+  if (sn["inherit"] && st.inherit_from.empty())
+    throw InputError(source, KeyLine(sn, "inherit"), field + ".inherit",
+                     "needs init_from or inherit_from");
+  if (!st.init_from.empty() && !sn["inherit"]) st.inherit = {"latent_dim", "low_level_bias"};
+  for (const auto& h : st.inherit) {
+    if (!IsConfigLeaf(h) || kBatchOwnedFields.count(h))
+      throw InputError(source, KeyLine(sn, "inherit"), field + ".inherit",
+                       "'" + h + "' is not a TrainingConfig field that can be inherited");
+    if (AtPath(sn, h).IsDefined())
+      throw InputError(source, KeyLine(sn, "inherit"), field + ".inherit",
+                       "'" + h + "' is both inherited and set in the stage; drop one");
+  }
+
+  // Seeds.
+  if (st_seeds) {
+    st.seeds = ReadSeeds(st_seeds, source, field + ".seeds");
+  } else if (!top.seeds.empty()) {
+    st.seeds = top.seeds;
+  } else {
+    throw InputError(source, st.line, field + ".seeds",
+                     "no seeds: give seeds here or at the top level");
+  }
+  st.sweep_seeds = st_sweep ? ReadSeeds(st_sweep, source, field + ".sweep_seeds")
+                            : (!top.sweep_seeds.empty() ? top.sweep_seeds : st.seeds);
+
+  if (grid) ParseGrid(grid, sn, source, field, &st);
+
+  YAML::Node own(YAML::NodeType::Map);
+  for (auto it = sn.begin(); it != sn.end(); ++it)
+    if (!kStageKeys.count(it->first.Scalar())) own.force_insert(it->first, it->second);
+  st.config_node.reset(Merge(defaults, own));
+  return st;
+}
+
 }  // namespace
 
 Experiment ParseExperiment(const std::string& text, const std::string& source) {
@@ -327,148 +486,11 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
   if (!stages.IsSequence() || stages.size() == 0)
     throw InputError(source, LineOf(stages), "stages", "expected a non-empty list of stages");
 
+  const StageDefaults top_defaults{default_rule, default_seeds, default_sweep, defaults};
   std::vector<YAML::Node> stage_nodes;
   for (size_t i = 0; i < stages.size(); ++i) {
-    const YAML::Node sn = stages[i];
-    ExperimentStage st;
-    st.index = static_cast<int>(i);
-    st.line = LineOf(sn);
-    const std::string field = StageField(st);
-    if (!sn.IsMap())
-      throw InputError(source, st.line, field, "expected a mapping (name, fields, ...)");
-    st.select = default_rule;
-    YamlFields f(sn, source, field);
-    f.Field("name", &st.name);
-    f.Field("description", &st.description);
-    f.Field("init_from", &st.init_from);
-    f.Field("inherit", &st.inherit);
-    f.Field("inherit_from", &st.inherit_from);
-    const YAML::Node grid = f.Raw("grid");
-    f.Field("skip_invalid_settings", &st.skip_invalid_settings);
-    const YAML::Node st_seeds = f.Raw("seeds");
-    const YAML::Node st_sweep = f.Raw("sweep_seeds");
-    f.Section("select", [&](YamlFields& s) { VisitSelectionRule(s, &st.select); });
-    TrainingConfig scratch;
-    VisitTrainingConfig(f, &scratch);  // the stage's config fields: known, typed
-    f.Finish();
-
-    if (!sn["name"]) throw InputError(source, st.line, field + ".name", "required");
-    if (!IsSafeName(st.name))
-      throw InputError(source, KeyLine(sn, "name"), field + ".name",
-                       "'" + st.name + "' must be a folder name: letters, digits, '_', '-', '.'");
-    for (const auto& other : e.stages)
-      if (other.name == st.name)
-        throw InputError(source, KeyLine(sn, "name"), field + ".name",
-                         fmt::format("duplicate stage name '{}' (also stages[{}], line {})",
-                                     st.name, other.index, other.line));
-    if (!st.select.IsValid(&err))
-      throw InputError(source, KeyLine(sn, "select"),
-                       field + ".select." + err.substr(0, err.find(':')),
-                       err.substr(err.find(':') + 2));
-    CheckNotBatchOwned(sn, source, field, st.init_from.empty());
-    if (!st.init_from.empty() && defaults && defaults.IsMap() && defaults["init_policy"])
-      throw InputError(
-          source, KeyLine(sn, "init_from"), field + ".init_from",
-          fmt::format("would replace defaults.init_policy (line {}); give one or the other",
-                      KeyLine(defaults, "init_policy")));
-    if (sn["init_from"] && st.init_from.empty())
-      throw InputError(source, KeyLine(sn, "init_from"), field + ".init_from", "must name a stage");
-    if (sn["inherit_from"] && st.inherit_from.empty())
-      throw InputError(source, KeyLine(sn, "inherit_from"), field + ".inherit_from",
-                       "must name a stage");
-    if (sn["inherit_from"] && !sn["inherit"])
-      throw InputError(source, KeyLine(sn, "inherit_from"), field + ".inherit_from",
-                       "needs inherit: [the fields to copy from its winner]");
-    if (st.inherit_from.empty()) st.inherit_from = st.init_from;
-    if (sn["inherit"] && st.inherit_from.empty())
-      throw InputError(source, KeyLine(sn, "inherit"), field + ".inherit",
-                       "needs init_from or inherit_from");
-    if (!st.init_from.empty() && !sn["inherit"]) st.inherit = {"latent_dim", "low_level_bias"};
-    for (const auto& h : st.inherit) {
-      if (!IsConfigLeaf(h) || kBatchOwnedFields.count(h))
-        throw InputError(source, KeyLine(sn, "inherit"), field + ".inherit",
-                         "'" + h + "' is not a TrainingConfig field that can be inherited");
-      if (AtPath(sn, h).IsDefined())
-        throw InputError(source, KeyLine(sn, "inherit"), field + ".inherit",
-                         "'" + h + "' is both inherited and set in the stage; drop one");
-    }
-
-    // Seeds.
-    if (st_seeds) {
-      st.seeds = ReadSeeds(st_seeds, source, field + ".seeds");
-    } else if (!default_seeds.empty()) {
-      st.seeds = default_seeds;
-    } else {
-      throw InputError(source, st.line, field + ".seeds",
-                       "no seeds: give seeds here or at the top level");
-    }
-    st.sweep_seeds = st_sweep ? ReadSeeds(st_sweep, source, field + ".sweep_seeds")
-                              : (!default_sweep.empty() ? default_sweep : st.seeds);
-
-    // Grid.
-    if (grid) {
-      st.grid_line = KeyLine(sn, "grid");
-      if (!grid.IsMap() || grid.size() == 0)
-        throw InputError(source, st.grid_line, field + ".grid",
-                         "expected a mapping of dotted config fields to lists of values");
-      for (auto it = grid.begin(); it != grid.end(); ++it) {
-        GridAxis axis;
-        axis.field = it->first.Scalar();
-        axis.line = LineOf(it->first);
-        const std::string afield = field + ".grid." + axis.field;
-        if (!IsConfigLeaf(axis.field))
-          throw InputError(
-              source, axis.line, afield,
-              "not a TrainingConfig field (use dotted names such as ars.num_directions)");
-        if (kBatchOwnedFields.count(axis.field))
-          throw InputError(source, axis.line, afield,
-                           "set by hrl batch for every run; cannot be a grid axis");
-        if (std::find(st.inherit.begin(), st.inherit.end(), axis.field) != st.inherit.end())
-          throw InputError(source, axis.line, afield,
-                           "inherited from " + st.inherit_from + "; cannot be a grid axis");
-        if (AtPath(sn, axis.field).IsDefined())
-          throw InputError(source, axis.line, afield, "also set in the stage; drop one");
-        const YAML::Node vals = it->second;
-        if (vals.IsSequence()) {
-          for (size_t j = 0; j < vals.size(); ++j) axis.values.push_back(vals[j]);
-        } else if (vals.IsScalar()) {
-          axis.values.push_back(vals);
-        }
-        if (axis.values.empty())
-          throw InputError(source, axis.line, afield, "expected a non-empty list of values");
-        std::set<std::string> seen;
-        for (size_t j = 0; j < axis.values.size(); ++j) {
-          const YAML::Node& v = axis.values[j];
-          const std::string vfield = fmt::format("{}[{}]", afield, j);
-          if (!seen.insert(NodeText(v)).second)
-            throw InputError(source, LineOf(v), vfield,
-                             "value " + NodeText(v) + " is listed twice");
-          // The value's type, through the config's own reader.
-          try {
-            CheckConfigFields(DottedNode(axis.field, v), source, "");
-          } catch (const InputError& ie) {
-            throw InputError(source, LineOf(v), vfield, ie.problem());
-          }
-        }
-        st.grid.push_back(std::move(axis));
-      }
-      // Bounded before any setting is built: a grid's size is the product of
-      // its axes' lengths, and each setting is a config to build and check.
-      double settings = 1;
-      for (const GridAxis& a : st.grid) settings *= static_cast<double>(a.values.size());
-      if (settings > kMaxStageSettings)
-        throw InputError(source, st.grid_line, field + ".grid",
-                         fmt::format("{} settings (the product of the axes' lengths); at most {}: make the "
-                                     "grid smaller",
-                                     CompactNumber(settings), kMaxStageSettings));
-    }
-
-    YAML::Node own(YAML::NodeType::Map);
-    for (auto it = sn.begin(); it != sn.end(); ++it)
-      if (!kStageKeys.count(it->first.Scalar())) own.force_insert(it->first, it->second);
-    st.config_node.reset(Merge(defaults, own));
-    stage_nodes.push_back(sn);
-    e.stages.push_back(std::move(st));
+    e.stages.push_back(ParseStage(stages[i], static_cast<int>(i), source, top_defaults, e.stages));
+    stage_nodes.push_back(stages[i]);
   }
 
   // Dependencies (init_from, inherit_from): known stages, no cycles; order =
