@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/random.h"
 #include "bit_equality.h"
+#include "temp_dir_test.h"
 
 namespace hrlq {
 namespace {
@@ -20,20 +21,8 @@ namespace fs = std::filesystem;
 
 using hrlq::testing::SameBits;
 
-class ArsCheckpointTest : public ::testing::Test {
+class ArsCheckpointTest : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           (std::string("hrlq_ars_checkpoint_test_") + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path Write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
   std::string LoadError(const fs::path& path) {
     try {
       LoadArsCheckpoint(path);
@@ -42,7 +31,6 @@ class ArsCheckpointTest : public ::testing::Test {
     }
     return "(no error)";
   }
-  fs::path dir_;
 };
 
 ArsState TrickyState() {

@@ -12,28 +12,15 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "temp_dir_test.h"
 
 namespace hrlq {
 namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-class AtomicFile : public ::testing::Test {
+class AtomicFile : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("hrlq_atomic_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  static std::string Read(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
   // Names of temporaries (".tmp." in the name) in `dir`.
   static std::vector<std::string> Temporaries(const fs::path& dir) {
     std::vector<std::string> out;
@@ -42,7 +29,6 @@ class AtomicFile : public ::testing::Test {
         out.push_back(e.path().filename().string());
     return out;
   }
-  fs::path dir_;
 };
 
 TEST_F(AtomicFile, ReplacesARegularFileOrNothing) {

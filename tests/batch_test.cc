@@ -17,6 +17,7 @@
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "temp_dir_test.h"
 
 namespace hrlq {
 namespace {
@@ -93,17 +94,12 @@ struct FakeTrainer {
   }
 };
 
-class Batch : public ::testing::Test {
+class Batch : public testing::TempDirTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("hrlq_batch_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    TempDirTest::SetUp();
     fake_.root = dir_ / "results";
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   // Latent on path 1 over two step sizes (sweep seeds 1, 2), then path 2
   // from its policies (listed first: the order comes from init_from).
@@ -131,11 +127,6 @@ stages:
       text.replace(text.find(from), from.size(), to);
     return text;
   }
-  fs::path Write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p;
-  }
   BatchResult Run(BatchOptions o = {}, const std::string& text = "") {
     if (!o.print) o.print = [this](const std::string& l) { printed_.push_back(l); };
     return RunBatchFile(Write("exp.yaml", text.empty() ? Experiment() : text), o,
@@ -143,7 +134,6 @@ stages:
   }
   std::string Read(const std::string& rel) const { return ReadFileOrThrow(dir_ / "results" / rel); }
 
-  fs::path dir_;
   FakeTrainer fake_;
   std::vector<std::string> printed_;
 };
@@ -182,8 +172,8 @@ TEST_F(Batch, RunsSweepThenWinnerThenDependentStage) {
   EXPECT_THAT(summary, HasSubstr("path1,latent,p1," + kHi +
                                  ",3,3,0,402,"));  // success from iteration 2: 400 + seed
   EXPECT_THAT(summary, HasSubstr("path2,latent,p2," + kP2 + ",3,3,0,"));
-  EXPECT_THAT(printed_, testing::Contains(HasSubstr("[batch 8/8] done p2/" + kP2 + "/seed3")));
-  EXPECT_THAT(printed_, testing::Contains(HasSubstr("[batch] selection p1: " + kHi +
+  EXPECT_THAT(printed_, ::testing::Contains(HasSubstr("[batch 8/8] done p2/" + kP2 + "/seed3")));
+  EXPECT_THAT(printed_, ::testing::Contains(HasSubstr("[batch] selection p1: " + kHi +
                                                     " is best by final_eval_return")));
 }
 
@@ -209,18 +199,18 @@ TEST_F(Batch, InterruptedRunIsResumedAndFinishedOnesAreNot) {
   BatchOptions dry;
   dry.dry_run = true;
   const BatchResult plan = Run(dry);
-  EXPECT_THAT(plan.plan, testing::Contains(HasSubstr("p1/" + kLo + "/seed2  done (3 iterations)")));
+  EXPECT_THAT(plan.plan, ::testing::Contains(HasSubstr("p1/" + kLo + "/seed2  done (3 iterations)")));
   EXPECT_THAT(plan.plan,
-              testing::Contains(HasSubstr("p1/" + kHi + "/seed1  partial (2 iterations logged)")));
-  EXPECT_THAT(plan.plan, testing::Contains(HasSubstr("p1/" + kHi + "/seed2  to do")));
-  EXPECT_THAT(plan.plan, testing::Contains("total: 8 runs: 2 done, 1 partial, 5 to do"));
+              ::testing::Contains(HasSubstr("p1/" + kHi + "/seed1  partial (2 iterations logged)")));
+  EXPECT_THAT(plan.plan, ::testing::Contains(HasSubstr("p1/" + kHi + "/seed2  to do")));
+  EXPECT_THAT(plan.plan, ::testing::Contains("total: 8 runs: 2 done, 1 partial, 5 to do"));
   fake_.calls.clear();
   const BatchResult r = Run();
   EXPECT_THAT(fake_.resumed, ElementsAre("p1/" + kHi + "/seed1"));
   EXPECT_EQ(r.already_finished, 2);
   EXPECT_EQ(r.trained, 6);
   EXPECT_EQ(r.runs[2].before, RunState::kPartial);
-  EXPECT_THAT(printed_, testing::Contains(HasSubstr("start p1/" + kHi +
+  EXPECT_THAT(printed_, ::testing::Contains(HasSubstr("start p1/" + kHi +
                                                     "/seed1 (partial: 2 iterations logged)")));
 }
 
@@ -233,21 +223,21 @@ TEST_F(Batch, DryRunPrintsThePlanAndTouchesNothing) {
   EXPECT_EQ(printed_, r.plan);
   EXPECT_THAT(
       r.plan,
-      testing::Contains(HasSubstr("stage p1: latent on path " + kPath1 +
+      ::testing::Contains(HasSubstr("stage p1: latent on path " + kPath1 +
                                   "; 2 settings compared on sweep seeds 1 2 by final_eval_return, "
                                   "the winner run on seeds 1 2 3")));
-  EXPECT_THAT(r.plan, testing::Contains(HasSubstr(
+  EXPECT_THAT(r.plan, ::testing::Contains(HasSubstr(
                           "sweep " + (dir_ / "results/p1" / kLo / "seed1").string() + "  to do")));
-  EXPECT_THAT(r.plan, testing::Contains(HasSubstr("final the winner on seeds 3: 1 run to do")));
+  EXPECT_THAT(r.plan, ::testing::Contains(HasSubstr("final the winner on seeds 3: 1 run to do")));
   EXPECT_THAT(
       r.plan,
-      testing::Contains(HasSubstr("3 runs to do (it depends on the winner of p1, not known yet)")));
+      ::testing::Contains(HasSubstr("3 runs to do (it depends on the winner of p1, not known yet)")));
   EXPECT_EQ(r.plan.back(), "total: 8 runs: 0 done, 0 partial, 8 to do");
   // Once the sweep is done the plan names the winner and its runs.
   Run();
   printed_.clear();
   const BatchResult after = Run(o);
-  EXPECT_THAT(after.plan, testing::Contains("  winner " + kHi));
+  EXPECT_THAT(after.plan, ::testing::Contains("  winner " + kHi));
   EXPECT_EQ(after.plan.back(), "total: 8 runs: 8 done, 0 partial, 0 to do");
 }
 

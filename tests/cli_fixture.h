@@ -1,6 +1,6 @@
 #pragma once
 // A test fixture that runs the real `hrl` program (HRLQ_HRL_BINARY) as a user
-// would, in a fresh temporary directory per test.
+// would, in a fresh temporary directory per test (TempDirTest).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string>
 
+#include "temp_dir_test.h"
+
 namespace hrlq::testing {
 
 struct HrlRun {
@@ -18,31 +20,8 @@ struct HrlRun {
   std::string out, err;
 };
 
-class CliTest : public ::testing::Test {
+class CliTest : public TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("hrlq_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->test_suite_name() + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  // A file in the test directory; returns its path.
-  std::string Write(const std::string& name, const std::string& text) const {
-    const auto p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  static std::string Read(const std::filesystem::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
   static std::string Source(const std::string& relative) { return std::string(HRLQ_SOURCE_DIR) + "/" + relative; }
   // Runs `hrl <args>` (args are passed to the shell as written), in `cwd`
   // if given; with `timeout_s`, killed after that long (status 124).
@@ -63,8 +42,6 @@ class CliTest : public ::testing::Test {
     for (char c : s) n += c == '\n';
     return n;
   }
-
-  std::filesystem::path dir_;
 };
 
 }  // namespace hrlq::testing

@@ -12,23 +12,15 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/random.h"
+#include "temp_dir_test.h"
 
 namespace hrlq {
 namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
-class PolicyIoTest : public ::testing::Test {
+class PolicyIoTest : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) /
-           ("hrlq_policy_io_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
 };
 
 HierarchicalPolicy RandomPolicy(PolicyMethod m, int k, bool bias, uint64_t seed) {

@@ -17,6 +17,7 @@
 
 #include "learn/experiment.h"
 #include "learn/training_config.h"
+#include "temp_dir_test.h"
 
 namespace hrlq {
 namespace {
@@ -78,26 +79,8 @@ struct ShellRun {
   std::string out, err;
 };
 
-class PipelineScript : public ::testing::Test {
+class PipelineScript : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("hrlq_pipeline_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  static std::string Read(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
-  void Write(const fs::path& relative, const std::string& text) const {
-    fs::create_directories((dir_ / relative).parent_path());
-    std::ofstream(dir_ / relative) << text;
-  }
   // bench/pipeline/pipeline.sh ARGS, run in the test folder.
   ShellRun Pipe(const std::string& args, const std::string& env = "") const {
     const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
@@ -107,7 +90,6 @@ class PipelineScript : public ::testing::Test {
     const int raw = std::system(cmd.c_str());
     return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, Read(out), Read(err)};
   }
-  fs::path dir_;
 };
 
 TEST_F(PipelineScript, FindsTheSelectedSettingsRunsAndRefusesAMissingOne) {

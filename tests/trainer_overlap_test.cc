@@ -18,6 +18,7 @@
 #include "learn/trainer.h"
 #include "bit_equality.h"
 #include "test_problems.h"
+#include "temp_dir_test.h"
 
 namespace hrlq {
 namespace {
@@ -108,7 +109,7 @@ class RecordingExecutor : public Executor {
   ThreadExecutor inner_;
 };
 
-class TrainerOverlap : public ::testing::Test {
+class TrainerOverlap : public testing::TempDirTest {
  protected:
   TrainerOverlap()
       : problem_(LqrSystem::DoubleIntegrator(2, 0.1, 0.1, 60), /*with_bias=*/true, /*bound=*/1.6) {
@@ -119,14 +120,6 @@ class TrainerOverlap : public ::testing::Test {
     options_.pair_shares_episode_seed = false;
     options_.seed = 31;
   }
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           (std::string("hrlq_trainer_overlap_") + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
 
   // Trains with `train` (TrainArs or SerialTrainArs) into its own folder;
   // returns what the callbacks saw, and the summary.
@@ -174,7 +167,6 @@ class TrainerOverlap : public ::testing::Test {
 
   UnevenLqrProblem problem_;
   ArsOptions options_;
-  fs::path dir_;
 };
 
 TEST_F(TrainerOverlap, TheProblemHasUnevenEpisodes) {
