@@ -68,6 +68,19 @@ struct ExpertRewardOptions {
   bool IsValid(std::string* error) const;
 };
 
+// The options' one field list for readers and writers of configs (a training
+// config's `expert` section). control_period_s is not a field: it is the
+// simulation's control period, set by whoever builds the options.
+template <class Fields>
+void VisitExpertRewardOptions(Fields& f, ExpertRewardOptions* e) {
+  f.Field("alpha", &e->alpha);
+  f.Field("forward_cap_m", &e->forward_cap_m);
+  f.Field("window_steps", &e->window_steps);
+  f.Field("max_turn_rate_radps", &e->max_turn_rate_radps);
+  f.Field("episode_steps", &e->episode_steps);
+  f.Field("antithetic_command", &e->antithetic_command);
+}
+
 // The command l of a pre-training episode: uniform in [-1, 1), drawn from the
 // episode seed alone (core/random.h), so the same seed gives the same l.
 double SampleSteeringCommand(uint64_t episode_seed);

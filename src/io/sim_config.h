@@ -11,8 +11,6 @@
 
 namespace hrlq {
 
-void VisitSimOptions(YamlFields& f, SimOptions* o);
-
 // Reads a simulation config (a mapping; null = defaults). Validates with
 // IsValid(); errors name the file, line and field.
 SimOptions SimOptionsFromYaml(const YAML::Node& node, const std::string& source);

@@ -21,15 +21,6 @@ bool Fail(std::string* e, const std::string& m) {
   return false;
 }
 
-void VisitExpert(YamlFields& f, ExpertRewardOptions* e) {
-  f.Field("alpha", &e->alpha);
-  f.Field("forward_cap_m", &e->forward_cap_m);
-  f.Field("window_steps", &e->window_steps);
-  f.Field("max_turn_rate_radps", &e->max_turn_rate_radps);
-  f.Field("episode_steps", &e->episode_steps);
-  f.Field("antithetic_command", &e->antithetic_command);
-}
-
 }  // namespace
 
 bool TrainingConfig::IsValid(std::string* e) const {
@@ -92,7 +83,7 @@ void VisitTrainingConfig(YamlFields& f, TrainingConfig* c) {
   } else {
     f.Put("sim", SimOptionsToYaml(c->sim));
   }
-  f.Section("expert", [&](YamlFields& x) { VisitExpert(x, &c->expert); });
+  f.Section("expert", [&](YamlFields& x) { VisitExpertRewardOptions(x, &c->expert); });
 }
 
 TrainingConfig TrainingConfigFromYaml(const YAML::Node& node, const std::string& source) {
