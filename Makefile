@@ -172,7 +172,7 @@ $(ST)/curves.done: $(ST)/train.sum $(EXP_PATHS) $(HRL)
 	@$(RUN) curves $(HRL) figure curves --results $(OUT) $(foreach p,$(EXP_PATH_NAMES),--group $(p)) \
 	  --title "Learning curves, $(EXPERIMENT) (mean over seeds, band: standard error)" --out $(OUT)/curves/learning_curves.png
 	@$(RUN) curves $(HRL) figure curves --results $(OUT) --group expert_pretrain \
-	  --title "Expert pre-training, $(EXPERIMENT) (steering reward)" --out $(OUT)/curves/expert_pretrain.png
+	  --title "Expert pre-training, $(EXPERIMENT)" --width 640 --out $(OUT)/curves/expert_pretrain.png
 	$(call END,curves)
 
 # 3. Latent-space sweeps: the 2-D latent setting of latent_path1 and its

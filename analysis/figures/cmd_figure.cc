@@ -158,6 +158,9 @@ void RegisterFigureCurves(CLI::App* figure) {
       const fs::path path_file = fs::path(a->paths_dir) / (g + ".yaml");
       if (fs::exists(path_file)) o.goal_return_m = figures::GoalReturnM(*LoadPathFile(path_file));
       f.panels.push_back(figures::LearningCurvePanel(figures::ReadCurvesCsv(file), o));
+      // A path's return is metres along it; the pre-training's is its reward.
+      if (g == "expert_pretrain") f.panels.back().y_label = "eval return (steering reward)";
+      else if (!fs::exists(path_file)) f.panels.back().y_label = "eval return";
     }
     Save(f, a->outs);
     return 0;

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "control/rollout.h"
 #include "core/error.h"
 #include "core/random.h"
@@ -57,6 +59,19 @@ plot::Panel SteeringPanel(const std::vector<SteeringTrack>& tracks, const std::s
   start.y = {0};
   start.shape = plot::MarkerShape::kTriangle;
   p.Add(start);
+  // Tracks run mostly along x: with equal axes a data-fitted y range would
+  // squash the panel into a strip. Hold y to at least 0.6 of the x span,
+  // centred on the tracks, so that the turns stay readable.
+  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  for (const SteeringTrack& t : tracks)
+    for (const auto& q : t.com_xy) {
+      x0 = std::min(x0, q.x()), x1 = std::max(x1, q.x());
+      y0 = std::min(y0, q.y()), y1 = std::max(y1, q.y());
+    }
+  const double margin = 0.05 * std::max(x1 - x0, 1e-3);
+  const double height = std::max(y1 - y0, 0.6 * (x1 - x0)) + 2 * margin, mid = 0.5 * (y0 + y1);
+  p.x_range = plot::AxisRange{x0 - margin, x1 + margin};
+  p.y_range = plot::AxisRange{mid - 0.5 * height, mid + 0.5 * height};
   return p;
 }
 
