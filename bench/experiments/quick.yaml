@@ -14,8 +14,8 @@
 #
 # 52 runs, 19.5 M env steps: 1 M per expert pre-training, 0.5 M per path-1
 # run, 0.2 M per transfer run. Within the issue's 2.5 hours on the AMD EPYC
-# of 2026-12-17 (5,000-5,300 training env steps/s on 2 threads: about 65
-# minutes), not on the slowest 2-core machine this suite has run on (an Intel
+# of 2026-12-17 (5,000-6,000 training env steps/s on 2 threads: 69 minutes
+# measured, with builds sharing the cores part of the time), not on the slowest 2-core machine this suite has run on (an Intel
 # Xeon at 2.0 GHz, 1,500-2,000 env steps/s: 2.7-3.6 h). 0.5 M per path-1 run is half
 # of what the study found not enough: at 1 M env steps no latent setting
 # reached the goal of the new path 1 on either sweep seed, so at this scale
