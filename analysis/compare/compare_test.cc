@@ -113,7 +113,9 @@ TEST(Compare, CurveMovesOnlyBeyondTheCombinedStandardError) {
   // sqrt(0.1^2 + 0.1^2) = 0.141: +0.1 is within, +0.2 beyond.
   const Results within = LoadResults(Folder("within", {5, 5, 5}, 0.4, 1.1, 0.1));
   const Results beyond = LoadResults(Folder("beyond", {5, 5, 5}, 0.4, 1.2, 0.1));
-  const Change* w = Find(CompareResults(within, ref), "curve", "latent_path1");
+  // The changes are kept: Find points into them.
+  const auto within_changes = CompareResults(within, ref);
+  const Change* w = Find(within_changes, "curve", "latent_path1");
   ASSERT_NE(w, nullptr);
   EXPECT_FALSE(w->moved) << w->detail;
   const auto changes = CompareResults(beyond, ref);
