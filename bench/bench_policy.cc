@@ -22,8 +22,7 @@ HierarchicalPolicy RandomLatentPolicy(int k) {
 }
 
 ObsNormalisation SomeNormalisation() {
-  ObsNormalisation n{Eigen::VectorXd::Constant(kObsStatsDim, 0.1),
-                     Eigen::VectorXd::Constant(kObsStatsDim, 0.7)};
+  ObsNormalisation n{Eigen::VectorXd::Constant(kObsStatsDim, 0.1), Eigen::VectorXd::Constant(kObsStatsDim, 0.7)};
   return n;
 }
 

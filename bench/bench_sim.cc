@@ -49,8 +49,7 @@ void BareWorld(benchmark::State& state) {
     ++in_episode;
   }
   state.counters["physics_steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
-  state.counters["sim_s_per_s"] =
-      benchmark::Counter(steps * o.physics.time_step_s, benchmark::Counter::kIsRate);
+  state.counters["sim_s_per_s"] = benchmark::Counter(steps * o.physics.time_step_s, benchmark::Counter::kIsRate);
   state.SetLabel(kPresets[state.range(0)]);
 }
 

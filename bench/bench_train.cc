@@ -17,8 +17,8 @@
 // bench_train --mpi-child ...`, printed with the results); --mpi-ranks 0
 // skips it. The fraction of time outside physics is measured with perf on
 // the same workload: bench/profile_train.sh.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <stdio.h>
 #include <unistd.h>
@@ -126,8 +126,8 @@ int main(int argc, char** argv) {
     const int configs = threads_max + (mpi_command.empty() ? 0 : 1);
     std::vector<std::optional<Measurement>> best(configs);
     std::vector<std::string> load(configs);
-    fmt::print("{} on {}, N = {}, {} training env steps per measurement, best of {}\n", method, path, directions,
-               steps, repeat);
+    fmt::print("{} on {}, N = {}, {} training env steps per measurement, best of {}\n", method, path, directions, steps,
+               repeat);
     for (int r = 0; r < repeat; ++r) {
       for (int k = 0; k < configs; ++k) {
         const std::string before = LoadAverage();
@@ -158,10 +158,10 @@ int main(int argc, char** argv) {
                "wall s", "train steps/s", "all steps/s", "speed-up", "load average before (1, 5, 15 min)");
     for (int k = 0; k < configs; ++k) {
       const Measurement& m = *best[k];
-      const std::string name = k < threads_max ? fmt::format("{} thread{}", k + 1, k ? "s" : "")
-                                               : fmt::format("{} ranks x 1", ranks);
-      fmt::print("{:>16} {:>12} {:>12} {:>10.2f} {:>14.0f} {:>14.0f} {:>9.2f}x  {}\n", name, m.env_steps,
-                 m.eval_steps, m.wall_s, m.Rate(), m.AllRate(), m.Rate() / best[0]->Rate(), load[k]);
+      const std::string name =
+          k < threads_max ? fmt::format("{} thread{}", k + 1, k ? "s" : "") : fmt::format("{} ranks x 1", ranks);
+      fmt::print("{:>16} {:>12} {:>12} {:>10.2f} {:>14.0f} {:>14.0f} {:>9.2f}x  {}\n", name, m.env_steps, m.eval_steps,
+                 m.wall_s, m.Rate(), m.AllRate(), m.Rate() / best[0]->Rate(), load[k]);
     }
     if (!mpi_command.empty()) fmt::print("MPI measurement: {}\n", mpi_command);
     fs::remove_all(tmp);

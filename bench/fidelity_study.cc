@@ -9,8 +9,8 @@
 // criterion (see bench/README.md for the criteria and the table).
 //
 //   fidelity_study [--quick] [--starts K] [--only TEXT...] [--csv results/fidelity_study.csv]
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -19,9 +19,9 @@
 #include <map>
 #include <sstream>
 
+#include "control/pmtg.h"
 #include "core/atomic_file.h"
 #include "core/csv.h"
-#include "control/pmtg.h"
 #include "sim/minitaur_sim.h"
 #include "sim/open_loop_gait.h"
 
@@ -58,8 +58,8 @@ std::vector<Gait> Gaits(const Pmtg& pmtg) {
     SineGaitOptions o;
     o.frequency_hz = f;
     o.turn_bias = bias;
-    g.push_back({fmt::format("sine {:g} Hz bias {:g}", f, bias),
-                 [o](double t, PmtgState*) { return SineGaitCommand(o, t); }});
+    g.push_back(
+        {fmt::format("sine {:g} Hz bias {:g}", f, bias), [o](double t, PmtgState*) { return SineGaitCommand(o, t); }});
   }
   for (double steer : {0.0, 0.5, -0.5}) {
     Vec16 u = Vec16::Zero();
@@ -73,9 +73,7 @@ std::vector<Gait> Gaits(const Pmtg& pmtg) {
   return g;
 }
 
-double Now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double Now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 // `start_offset` shifts every start heading (rad): a disjoint set of starts,
 // to measure how much the gait scores move with the sample of starts alone.
@@ -155,7 +153,8 @@ int main(int argc, char** argv) {
   int starts = 5;
   std::vector<std::string> only;
   app.add_flag("--quick", quick, "fewer candidates");
-  app.add_option("--only", only, "run only the candidates whose name contains one of these texts (the reference always runs)");
+  app.add_option("--only", only,
+                 "run only the candidates whose name contains one of these texts (the reference always runs)");
   app.add_option("--csv", csv, "CSV output");
   app.add_option("--duration", duration, "seconds per scenario")->check(CLI::Range(1.0, 60.0));
   app.add_option("--starts", starts, "start headings per gait")->check(CLI::Range(1, 50));
@@ -238,7 +237,8 @@ int main(int argc, char** argv) {
   // Errors. Relative for magnitudes; heading judged against 1 rad (a relative
   // error on a near-zero heading change means nothing); drift against 1 cm.
   std::string table =
-      "| setting | RTF | height err % | drift mm | stand gap mm | gait pos err % | gait heading err % | gait gap mean/max mm | fell | pass |\n"
+      "| setting | RTF | height err % | drift mm | stand gap mm | gait pos err % | gait heading err % | gait gap "
+      "mean/max mm | fell | pass |\n"
       "|---|---|---|---|---|---|---|---|---|---|\n";
   std::ostringstream out;
   // Setting names hold commas ("2 ms, 60 it"): every one is quoted.
@@ -266,15 +266,17 @@ int main(int argc, char** argv) {
     gmean /= n;
     // Loop closure against the lower leg's 0.2 m: mean gap <= 0.5 % (1 mm),
     // largest gap <= 5 % (10 mm).
-    const bool pass = h_err <= 5 && s.stand_drift <= 0.01 && pos <= 5 && head <= 5 && !fell && gmean <= 0.001 &&
-                      gmax <= 0.010;
-    table += fmt::format("| {} | {:.1f} | {:.2f} | {:.1f} | {:.2f} | {:.1f} | {:.1f} | {:.2f} / {:.2f} | {} | {} |\n", name, rtf,
-                         h_err, 1e3 * s.stand_drift, 1e3 * s.stand_gap, pos, head, 1e3 * gmean, 1e3 * gmax, fell ? "yes" : "no",
-                         is_ref ? "reference" : (pass ? "yes" : "no"));
+    const bool pass =
+        h_err <= 5 && s.stand_drift <= 0.01 && pos <= 5 && head <= 5 && !fell && gmean <= 0.001 && gmax <= 0.010;
+    table += fmt::format("| {} | {:.1f} | {:.2f} | {:.1f} | {:.2f} | {:.1f} | {:.1f} | {:.2f} / {:.2f} | {} | {} |\n",
+                         name, rtf, h_err, 1e3 * s.stand_drift, 1e3 * s.stand_gap, pos, head, 1e3 * gmean, 1e3 * gmax,
+                         fell ? "yes" : "no", is_ref ? "reference" : (pass ? "yes" : "no"));
     w.Row({name, rtf, h_err, 1e3 * s.stand_drift, 1e3 * s.stand_gap, pos, head, 1e3 * gmean, 1e3 * gmax, fell ? 1 : 0,
            pass ? 1 : 0});
-    fmt::print("  {:<42} RTF {:6.1f}  pos err {:5.1f}%  heading err {:5.1f}%  height err {:.2f}%  drift {:.1f} mm  gap {:.2f} mm  {}\n",
-               name, rtf, pos, head, h_err, 1e3 * s.stand_drift, 1e3 * gmax, is_ref ? "" : (pass ? "PASS" : "fail"));
+    fmt::print(
+        "  {:<42} RTF {:6.1f}  pos err {:5.1f}%  heading err {:5.1f}%  height err {:.2f}%  drift {:.1f} mm  gap {:.2f} "
+        "mm  {}\n",
+        name, rtf, pos, head, h_err, 1e3 * s.stand_drift, 1e3 * gmax, is_ref ? "" : (pass ? "PASS" : "fail"));
     std::fflush(stdout);
   };
   row("high fidelity (reference)", ref, true);

@@ -33,8 +33,7 @@ LearningCurve Seed(double success_at, double final_return) {
   return c;
 }
 
-StageRuns Runs(const std::string& stage, const std::string& method,
-               std::vector<LearningCurve> curves) {
+StageRuns Runs(const std::string& stage, const std::string& method, std::vector<LearningCurve> curves) {
   StageRuns r;
   r.stage = stage;
   r.method = *ParseMethod(method);
@@ -46,8 +45,7 @@ StageRuns Runs(const std::string& stage, const std::string& method,
 }
 
 TEST(Aggregate, SummaryCountsNeverReachedSeedsAsInfinite) {
-  const StageSummary s =
-      SummariseStage(Runs("flat_path2", "flat", {Seed(200, 5), Seed(400, 7), Seed(0, 9)}));
+  const StageSummary s = SummariseStage(Runs("flat_path2", "flat", {Seed(200, 5), Seed(400, 7), Seed(0, 9)}));
   EXPECT_EQ(s.n_seeds, 3);
   EXPECT_EQ(s.n_reached, 2);
   EXPECT_EQ(s.steps, (std::vector<double>{200, 400, kInf}));
@@ -90,8 +88,8 @@ TEST(Aggregate, LatentRatiosPerPath) {
   EXPECT_EQ(r[1].ratio_min, 100.0 / 400);
   EXPECT_EQ(r[1].ratio_max, 300.0 / 200);
   // Both never: undefined.
-  const auto both = LatentStepsRatios({SummariseStage(Runs("l", "latent", {Seed(0, 1)})),
-                                       SummariseStage(Runs("f", "flat", {Seed(0, 1)}))});
+  const auto both = LatentStepsRatios(
+      {SummariseStage(Runs("l", "latent", {Seed(0, 1)})), SummariseStage(Runs("f", "flat", {Seed(0, 1)}))});
   ASSERT_EQ(both.size(), 1u);
   EXPECT_TRUE(std::isnan(both[0].ratio_of_medians));
   EXPECT_TRUE(std::isnan(both[0].ratio_min));
@@ -101,30 +99,24 @@ TEST(Aggregate, FilesWithNanAndInf) {
   const std::vector<StageRuns> runs = {Runs("latent_path2", "latent", {Seed(200, 3)}),
                                        Runs("flat_path2", "flat", {Seed(0, 1), Seed(0, 3)})};
   const std::string curves = CurvesCsv(runs);
-  EXPECT_THAT(
-      curves,
-      HasSubstr(
-          "method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds\n"
-          "latent,latent_path2,100,1,NaN,0.25,1\n"));
+  EXPECT_THAT(curves, HasSubstr("method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds\n"
+                                "latent,latent_path2,100,1,NaN,0.25,1\n"));
   EXPECT_THAT(curves, HasSubstr("flat,flat_path2,400,2,1,1,2\n"));
   std::vector<StageSummary> sums;
   for (const auto& r : runs) sums.push_back(SummariseStage(r));
   const std::string summary = SummaryCsv(sums);
   EXPECT_THAT(summary, HasSubstr("path2,flat,flat_path2,N8_b4,2,0,2,inf,inf,inf,inf,inf,2,1,1\n"));
-  EXPECT_THAT(summary,
-              HasSubstr("path2,latent,latent_path2,N8_b4,1,1,0,200,200,200,200,200,3,NaN,1\n"));
+  EXPECT_THAT(summary, HasSubstr("path2,latent,latent_path2,N8_b4,1,1,0,200,200,200,200,200,3,NaN,1\n"));
   StageRuns pre = Runs("expert_pretrain", "expert", {Seed(100, 1)});
   pre.group = "expert_pretrain";
   pre.has_goal = false;
   EXPECT_THAT(SummaryCsv({SummariseStage(pre)}),
               HasSubstr("expert_pretrain,expert,expert_pretrain,N8_b4,1,NaN,NaN,NaN,"));
-  EXPECT_THAT(RatiosCsv(LatentStepsRatios(sums)),
-              HasSubstr("path2,latent_path2,flat_path2,flat,0,0,0,1,1,0,2\n"));
+  EXPECT_THAT(RatiosCsv(LatentStepsRatios(sums)), HasSubstr("path2,latent_path2,flat_path2,flat,0,0,0,1,1,0,2\n"));
 
   const fs::path dir = fs::temp_directory_path() / ("hrlq_aggregate_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  const auto files =
-      WriteAggregates(dir, "exp", runs, {"latent_path1 (final runs not all finished)"});
+  const auto files = WriteAggregates(dir, "exp", runs, {"latent_path1 (final runs not all finished)"});
   EXPECT_EQ(files.size(), 4u);  // curves_path2.csv, summary.csv, ratios.csv, summary.md
   EXPECT_EQ(ReadFileOrThrow(dir / "curves_path2.csv"), curves);
   const std::string md = ReadFileOrThrow(dir / "summary.md");

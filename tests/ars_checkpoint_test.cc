@@ -9,10 +9,10 @@
 #include <fstream>
 #include <limits>
 
+#include "bit_equality.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/random.h"
-#include "bit_equality.h"
 #include "temp_dir_test.h"
 
 namespace hrlq {
@@ -44,12 +44,11 @@ ArsState TrickyState() {
     params[i] = std::isfinite(v) ? v : rng.Normal();
   }
   params.tail(10) << -0.0, 0.1, 1.0 / 3.0, std::numeric_limits<double>::denorm_min(),
-      std::numeric_limits<double>::max(), -std::numeric_limits<double>::min(), 1e300,
-      std::nextafter(1.0, 2.0), HUGE_VAL, -HUGE_VAL;
+      std::numeric_limits<double>::max(), -std::numeric_limits<double>::min(), 1e300, std::nextafter(1.0, 2.0),
+      HUGE_VAL, -HUGE_VAL;
   ArsState s;
   s.params = params;
-  s.obs_stats.Set(123456789012, Eigen::Vector3d(0.1, -2.5e-7, 3.0),
-                  Eigen::Vector3d(1e9, 0.2, 7.0 / 9.0));
+  s.obs_stats.Set(123456789012, Eigen::Vector3d(0.1, -2.5e-7, 3.0), Eigen::Vector3d(1e9, 0.2, 7.0 / 9.0));
   s.iteration = 17;
   s.env_steps = (int64_t{1} << 40) + 3;
   s.episodes = 544;
@@ -128,16 +127,12 @@ TEST_F(ArsCheckpointTest, RepeatedKeysAreRefused) {
 }
 
 TEST_F(ArsCheckpointTest, ErrorsNameTheFileAndTheField) {
-  EXPECT_EQ(LoadError(dir_ / "absent.json"),
-            (dir_ / "absent.json").string() + ": cannot open file");
+  EXPECT_EQ(LoadError(dir_ / "absent.json"), (dir_ / "absent.json").string() + ": cannot open file");
   const fs::path bad = Write("bad.json", "{\"format\": ");
-  EXPECT_NE(LoadError(bad).find(bad.string() + ":1: invalid JSON"), std::string::npos)
-      << LoadError(bad);
-  const fs::path foreign =
-      Write("foreign.json", R"({"format": "something-else", "format_version": 1})");
-  EXPECT_EQ(
-      LoadError(foreign),
-      foreign.string() + ": format: expected \"hrlq-ars-checkpoint\", found \"something-else\"");
+  EXPECT_NE(LoadError(bad).find(bad.string() + ":1: invalid JSON"), std::string::npos) << LoadError(bad);
+  const fs::path foreign = Write("foreign.json", R"({"format": "something-else", "format_version": 1})");
+  EXPECT_EQ(LoadError(foreign),
+            foreign.string() + ": format: expected \"hrlq-ars-checkpoint\", found \"something-else\"");
 
   ArsCheckpoint c;
   c.state.params = Eigen::Vector2d(1, 2);
@@ -162,8 +157,7 @@ TEST_F(ArsCheckpointTest, ErrorsNameTheFileAndTheField) {
   const fs::path p5 = edited("\"seed\": 1", "\"seed\": -1");
   EXPECT_EQ(LoadError(p5), p5.string() + ": options.seed: expected an integer >= 0");
   const fs::path p6 = edited("\"eval_episodes\": 1", "\"eval_episodes\": 4294967296");
-  EXPECT_EQ(LoadError(p6),
-            p6.string() + ": options.eval_episodes: integer out of range: 4294967296");
+  EXPECT_EQ(LoadError(p6), p6.string() + ": options.eval_episodes: integer out of range: 4294967296");
 }
 
 }  // namespace

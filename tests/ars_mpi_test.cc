@@ -11,11 +11,11 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "bit_equality.h"
 #include "learn/ars.h"
 #include "learn/executor.h"
-#include "bit_equality.h"
-#include "test_problems.h"
 #include "learn/trainer.h"
+#include "test_problems.h"
 
 namespace hrlq {
 namespace {
@@ -37,11 +37,10 @@ using hrlq::testing::SameBits;
 // Whether every rank holds bitwise the same vector.
 bool SameOnAllRanks(const Eigen::VectorXd& v) {
   std::vector<double> all(v.size() * Size());
-  MPI_Allgather(v.data(), static_cast<int>(v.size()), MPI_DOUBLE, all.data(),
-                static_cast<int>(v.size()), MPI_DOUBLE, MPI_COMM_WORLD);
+  MPI_Allgather(v.data(), static_cast<int>(v.size()), MPI_DOUBLE, all.data(), static_cast<int>(v.size()), MPI_DOUBLE,
+                MPI_COMM_WORLD);
   for (int r = 0; r < Size(); ++r)
-    if (std::memcmp(all.data() + r * v.size(), v.data(), sizeof(double) * v.size()) != 0)
-      return false;
+    if (std::memcmp(all.data() + r * v.size(), v.data(), sizeof(double) * v.size()) != 0) return false;
   return true;
 }
 
@@ -50,8 +49,8 @@ class CountingProblem : public Problem {
  public:
   int Dim() const override { return 2; }
   int ObsStatsDim() const override { return 3; }
-  EpisodeOutcome Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm,
-                          uint64_t seed, bool collect) const override {
+  EpisodeOutcome Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm, uint64_t seed,
+                          bool collect) const override {
     calls.fetch_add(1);
     if (seed == throw_on) throw std::runtime_error("episode " + std::to_string(seed) + " failed");
     EpisodeOutcome o;
@@ -110,8 +109,7 @@ TEST(MpiExecutor, GathersEveryRanksOutcomesInJobOrder) {
       }
     }
     // This rank ran its block only.
-    const int64_t share =
-        MpiExecutor::BlockBegin(n, Rank() + 1, 2) - MpiExecutor::BlockBegin(n, Rank(), 2);
+    const int64_t share = MpiExecutor::BlockBegin(n, Rank() + 1, 2) - MpiExecutor::BlockBegin(n, Rank(), 2);
     EXPECT_EQ(p.calls.load(), share) << "batch of " << n;
   }
 }
@@ -125,8 +123,8 @@ TEST(MpiExecutor, AFailureOnOneRankThrowsOnEveryRank) {
     mpi.Run(p, norm, Jobs(8));
     ADD_FAILURE() << "expected an exception";
   } catch (const std::runtime_error& e) {
-    EXPECT_STREQ(e.what(), Rank() == 1 ? "MPI rank 1: episode 6 failed"
-                                       : "MPI rank 0: an episode failed on another rank");
+    EXPECT_STREQ(e.what(),
+                 Rank() == 1 ? "MPI rank 1: episode 6 failed" : "MPI rank 0: an episode failed on another rank");
   }
   // And the communicator is still usable afterwards.
   CountingProblem ok;
@@ -152,9 +150,8 @@ TEST(MpiArs, TrainingOnTwoRanksIsBitIdenticalToOneProcess) {
   t.max_iterations = 12;
   t.checkpoint_every = 4;
   t.checkpoint_at_end = true;
-  t.checkpoint_path =
-      fs::temp_directory_path() / ("hrlq_ars_mpi_test_" + std::to_string(::getpid()) + "_rank" +
-                                   std::to_string(Rank()) + ".json");
+  t.checkpoint_path = fs::temp_directory_path() /
+                      ("hrlq_ars_mpi_test_" + std::to_string(::getpid()) + "_rank" + std::to_string(Rank()) + ".json");
 
   ThreadExecutor one(1);
   TrainerOptions no_checkpoints = t;
@@ -315,8 +312,8 @@ class RankFailurePrinter : public ::testing::EmptyTestEventListener {
   explicit RankFailurePrinter(int rank) : rank_(rank) {}
   void OnTestPartResult(const ::testing::TestPartResult& r) override {
     if (r.failed())
-      std::fprintf(stderr, "[rank %d] %s:%d: failure\n%s\n", rank_,
-                   r.file_name() ? r.file_name() : "?", r.line_number(), r.summary());
+      std::fprintf(stderr, "[rank %d] %s:%d: failure\n%s\n", rank_, r.file_name() ? r.file_name() : "?",
+                   r.line_number(), r.summary());
   }
 
  private:

@@ -7,16 +7,15 @@
 #include <cstring>
 #include <limits>
 
-#include "learn/executor.h"
 #include "bit_equality.h"
+#include "learn/executor.h"
 #include "test_problems.h"
 
 namespace hrlq {
 namespace {
 
-using hrlq::testing::SameBits;
 using hrlq::testing::ExpectSameReport;
-
+using hrlq::testing::SameBits;
 
 // ---------------------------------------------------------------------------
 // Options
@@ -34,21 +33,17 @@ TEST(ArsOptions, ErrorsNameTheFieldTheValueAndTheConstraint) {
   };
   const Case cases[] = {
       {[](ArsOptions& o) { o.step_size = 0; }, "step_size: must be finite and > 0, got 0"},
-      {[](ArsOptions& o) { o.step_size = std::nan(""); },
-       "step_size: must be finite and > 0, got nan"},
+      {[](ArsOptions& o) { o.step_size = std::nan(""); }, "step_size: must be finite and > 0, got nan"},
       {[](ArsOptions& o) { o.noise_std = -0.5; }, "noise_std: must be finite and > 0, got -0.5"},
       {[](ArsOptions& o) { o.noise_std = HUGE_VAL; }, "noise_std: must be finite and > 0, got inf"},
       {[](ArsOptions& o) { o.num_directions = 0; }, "num_directions: must be in [1, 10000], got 0"},
-      {[](ArsOptions& o) { o.num_directions = 1000000000; },
-       "num_directions: must be in [1, 10000], got 1000000000"},
+      {[](ArsOptions& o) { o.num_directions = 1000000000; }, "num_directions: must be in [1, 10000], got 1000000000"},
       {[](ArsOptions& o) { o.num_directions = 8, o.top_directions = 9; },
        "top_directions: must be in [1, num_directions = 8], got 9"},
-      {[](ArsOptions& o) { o.top_directions = 0; },
-       "top_directions: must be in [1, num_directions = 16], got 0"},
+      {[](ArsOptions& o) { o.top_directions = 0; }, "top_directions: must be in [1, num_directions = 16], got 0"},
       {[](ArsOptions& o) { o.eval_episodes = -1; }, "eval_episodes: must be in [0, 10000], got -1"},
       {[](ArsOptions& o) { o.eval_episodes = 10001; }, "eval_episodes: must be in [0, 10000], got 10001"},
-      {[](ArsOptions& o) { o.version = static_cast<ArsVersion>(7); },
-       "version: must be V1 or V2, got 7"},
+      {[](ArsOptions& o) { o.version = static_cast<ArsVersion>(7); }, "version: must be V1 or V2, got 7"},
   };
   for (const Case& c : cases) {
     ArsOptions o;
@@ -85,16 +80,14 @@ TEST(ComputeArsStep, MatchesADirectComputationOnTwoDirections) {
   // Returns {3, 1, 1, 2}: mean 7/4, population variance 11/16.
   const double sigma = std::sqrt(11.0 / 16.0);
   EXPECT_DOUBLE_EQ(s.sigma_r, sigma);
-  const Eigen::Vector3d expected =
-      0.1 / (2 * sigma) * ((3.0 - 1.0) * deltas[0] + (1.0 - 2.0) * deltas[1]);
+  const Eigen::Vector3d expected = 0.1 / (2 * sigma) * ((3.0 - 1.0) * deltas[0] + (1.0 - 2.0) * deltas[1]);
   for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(s.step[i], expected[i]) << i;
   EXPECT_EQ(s.used, (std::vector<int>{0, 1}));
   EXPECT_FALSE(s.skipped);
 }
 
 TEST(ComputeArsStep, UsesOnlyTheTopDirectionsForStepAndSigma) {
-  const std::vector<Eigen::VectorXd> deltas = {Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1),
-                                               Eigen::Vector2d(1, 1)};
+  const std::vector<Eigen::VectorXd> deltas = {Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1), Eigen::Vector2d(1, 1)};
   // max(r+, r-) = {0.5, 4, 3}: the top 2 are directions 1 and 2.
   const std::vector<double> rp = {0.5, 4, -1}, rm = {0, 2, 3};
   const ArsStep s = ComputeArsStep(deltas, rp, rm, 2, 1.0);
@@ -171,7 +164,7 @@ TEST(NormalisationFor, UsesTheSampleStdWithAFloor) {
   EXPECT_DOUBLE_EQ(v2.mean[0], 7.0 / 3.0);
   EXPECT_DOUBLE_EQ(v2.mean[1], 10.0);
   EXPECT_DOUBLE_EQ(v2.std[0], std::sqrt((16.0 + 1.0 + 25.0) / 9.0 / 2.0));  // n - 1 = 2
-  EXPECT_EQ(v2.std[1], 1.0);  // constant coordinate: centred only
+  EXPECT_EQ(v2.std[1], 1.0);                                                // constant coordinate: centred only
   EXPECT_DOUBLE_EQ(v2.std[2], 2.0);
   // No data yet, or one sample: identity scale.
   const ObsNormalisation empty = NormalisationFor(ArsVersion::kV2, RunningStats(3), 3);

@@ -25,8 +25,7 @@ class AtomicFile : public testing::TempDirTest {
   static std::vector<std::string> Temporaries(const fs::path& dir) {
     std::vector<std::string> out;
     for (const auto& e : fs::directory_iterator(dir))
-      if (e.path().filename().string().find(".tmp.") != std::string::npos)
-        out.push_back(e.path().filename().string());
+      if (e.path().filename().string().find(".tmp.") != std::string::npos) out.push_back(e.path().filename().string());
     return out;
   }
 };
@@ -62,8 +61,7 @@ TEST_F(AtomicFile, RefusesWhatIsNotARegularFileAndNamesTheUsersPath) {
       {(dir_ / "a_fifo").string(), "is a FIFO", [&] { return fs::is_fifo(dir_ / "a_fifo"); }},
       {(dir_ / "a_link").string(), "is a symbolic link",
        [&] { return fs::is_symlink(dir_ / "a_link") && Read(elsewhere) == "keep"; }},
-      {(dir_ / "a_file" / "x.txt").string(), "cannot create its folder",
-       [&] { return Read(dir_ / "a_file") == "x"; }},
+      {(dir_ / "a_file" / "x.txt").string(), "cannot create its folder", [&] { return Read(dir_ / "a_file") == "x"; }},
       {"/proc/hrlq_test_output.txt", "cannot create a file in /proc", [] { return true; }},
   };
   for (const Case& c : cases) {
@@ -122,8 +120,8 @@ TEST_F(AtomicFile, TheNextWriteRemovesTemporariesOfDeadProcessesOnly) {
   const std::string stale = prefix + std::to_string(dead) + ".0";
   const std::string alive = prefix + std::to_string(::getppid()) + ".0";  // our parent is running
   const std::string other_host = "out.txt.tmp.some-other-host." + std::to_string(dead) + ".0";
-  const std::string other_file = "other.txt.tmp." + prefix.substr(std::string("out.txt.tmp.").size()) +
-                                 std::to_string(dead) + ".0";
+  const std::string other_file =
+      "other.txt.tmp." + prefix.substr(std::string("out.txt.tmp.").size()) + std::to_string(dead) + ".0";
   for (const auto& n : {stale, alive, other_host, other_file}) std::ofstream(dir_ / n) << "left";
   WriteFileAtomic(p, "new");
   EXPECT_EQ(Read(p), "new");

@@ -38,13 +38,10 @@ TEST_F(BatchCli, MalformedFilesExitWith2AndOneLineAndRunNothing) {
   } cases[] = {
       {"unknown.yaml", head + stage + "    ars: {num_directionz: 4}\n",
        ":7: stages[0].ars.num_directionz: unknown field"},
-      {"bN.yaml",
-       head + stage +
-           "    grid:\n      ars.num_directions: [4, 8]\n      ars.top_directions: [8]\n",
+      {"bN.yaml", head + stage + "    grid:\n      ars.num_directions: [4, 8]\n      ars.top_directions: [8]\n",
        ":7: stages[0].grid: setting ars.num_directions=4, ars.top_directions=8: "
        "ars.top_directions: must be in"},
-      {"path.yaml",
-       head + "  - name: s\n    method: flat\n    path: " + (dir_ / "nope.yaml").string() + "\n",
+      {"path.yaml", head + "  - name: s\n    method: flat\n    path: " + (dir_ / "nope.yaml").string() + "\n",
        ":6: stages[0].path: path file: "},
   };
   for (const auto& c : cases) {
@@ -60,8 +57,7 @@ TEST_F(BatchCli, MalformedFilesExitWith2AndOneLineAndRunNothing) {
   EXPECT_EQ(missing.status, 2);
   EXPECT_EQ(Lines(missing.err), 1) << missing.err;
   EXPECT_THAT(missing.err, HasSubstr("absent.yaml: cannot open file"));
-  const HrlRun only =
-      HrlAtRoot("batch bench/experiments/smoke.yaml --only nosuchstage --results '" + Results() + "'");
+  const HrlRun only = HrlAtRoot("batch bench/experiments/smoke.yaml --only nosuchstage --results '" + Results() + "'");
   EXPECT_EQ(only.status, 2);
   EXPECT_EQ(Lines(only.err), 1) << only.err;
   EXPECT_THAT(only.err, StartsWith("hrl: error: --only: unknown stage 'nosuchstage'"));
@@ -75,8 +71,7 @@ TEST_F(BatchCli, DryRunOfTheSmokeExperiment) {
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "");
   EXPECT_THAT(r.out, StartsWith("experiment smoke (bench/experiments/smoke.yaml) -> " + Results() + "\n"));
-  EXPECT_THAT(
-      r.out, HasSubstr("stage latent_path1: latent on path paths/path1.yaml; 2 settings compared"));
+  EXPECT_THAT(r.out, HasSubstr("stage latent_path1: latent on path paths/path1.yaml; 2 settings compared"));
   EXPECT_THAT(r.out, HasSubstr("total: 15 runs: 0 done, 0 partial, 15 to do\n"));
   EXPECT_FALSE(fs::exists(Results()));
 }
@@ -112,18 +107,13 @@ stages:
   EXPECT_THAT(first.out, HasSubstr("[batch] 5 runs trained, 0 already finished\n"));
   EXPECT_EQ(first.out.find("iter "), std::string::npos) << "--quiet prints no iteration lines";
   const fs::path res = Results();
-  for (const char* f :
-       {"p1/selection.json", "p1/selection.md", "p2/selection.json", "curves_path1.csv",
-        "curves_path2.csv", "summary.csv", "ratios.csv", "summary.md"})
+  for (const char* f : {"p1/selection.json", "p1/selection.md", "p2/selection.json", "curves_path1.csv",
+                        "curves_path2.csv", "summary.csv", "ratios.csv", "summary.md"})
     EXPECT_TRUE(fs::exists(res / f)) << f;
   const std::string winner = Read(res / "p1/selection.json");
-  const std::string curves1 = Read(res / "curves_path1.csv"),
-                    curves2 = Read(res / "curves_path2.csv");
-  EXPECT_THAT(
-      curves2,
-      StartsWith(
-          "method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds\n"
-          "latent,p2,"));
+  const std::string curves1 = Read(res / "curves_path1.csv"), curves2 = Read(res / "curves_path2.csv");
+  EXPECT_THAT(curves2, StartsWith("method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds\n"
+                                  "latent,p2,"));
   // Path 2 starts from path 1's policies of the same seed.
   bool found = false;
   for (const auto& d : fs::directory_iterator(res / "p2"))

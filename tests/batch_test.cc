@@ -39,9 +39,8 @@ struct FakeTrainer {
   std::vector<std::string> resumed;  // folders found "running"
   std::vector<bool> init_existed;    // per call with init_policy: was the file there?
   fs::path root;
-  std::string
-      crash_in;       // a folder (relative) whose first call leaves a "running" manifest and throws
-  bool write = true;  // false: a non-root rank (writes nothing, as RunTraining)
+  std::string crash_in;  // a folder (relative) whose first call leaves a "running" manifest and throws
+  bool write = true;     // false: a non-root rank (writes nothing, as RunTraining)
   bool nan_every_other = false;
 
   RunOutcome operator()(const TrainingConfig& c, const fs::path& dir) {
@@ -63,9 +62,8 @@ struct FakeTrainer {
       // As RunTraining killed in iteration 3: the manifest says where it
       // started (1, a resume point), progress.csv how far it got.
       crash_in.clear();
-      WriteFileAtomic(
-          dir / "manifest.json",
-          nlohmann::json{{"status", "running"}, {"config_hash", hash}, {"iterations", 1}}.dump());
+      WriteFileAtomic(dir / "manifest.json",
+                      nlohmann::json{{"status", "running"}, {"config_hash", hash}, {"iterations", 1}}.dump());
       WriteFileAtomic(dir / "progress.csv",
                       "iteration,env_steps,eval_return,eval_progress,eval_success\n"
                       "1,100,1,1,0\n2,200,1,1,0\n");
@@ -74,18 +72,16 @@ struct FakeTrainer {
     std::string csv = "iteration,env_steps,eval_return,eval_progress,eval_success\n";
     const int64_t n = c.max_iterations;
     for (int64_t i = 1; i <= n; ++i) {
-      const double r =
-          100 * c.ars.step_size + static_cast<double>(i) + static_cast<double>(c.ars.seed) / 100;
+      const double r = 100 * c.ars.step_size + static_cast<double>(i) + static_cast<double>(c.ars.seed) / 100;
       const bool nan = nan_every_other && i % 2 == 0;
-      csv += fmt::format("{},{},{},{},{}\n", i, 100 * i * c.ars.num_directions + c.ars.seed,
-                         nan ? "nan" : FormatDouble(r), nan ? "nan" : FormatDouble(r / 10),
-                         nan ? "nan" : (i >= 2 ? "1" : "0"));
+      csv +=
+          fmt::format("{},{},{},{},{}\n", i, 100 * i * c.ars.num_directions + c.ars.seed, nan ? "nan" : FormatDouble(r),
+                      nan ? "nan" : FormatDouble(r / 10), nan ? "nan" : (i >= 2 ? "1" : "0"));
     }
     WriteFileAtomic(dir / "progress.csv", csv);
     WriteFileAtomic(dir / "policy.json", "{}");
-    WriteFileAtomic(
-        dir / "manifest.json",
-        nlohmann::json{{"status", "finished"}, {"config_hash", hash}, {"iterations", n}}.dump());
+    WriteFileAtomic(dir / "manifest.json",
+                    nlohmann::json{{"status", "finished"}, {"config_hash", hash}, {"iterations", n}}.dump());
     out.iterations = n;
     out.env_steps = 100 * n * c.ars.num_directions;
     out.final_eval_return = 1;
@@ -120,10 +116,9 @@ stages:
     path: PATH1
     grid: {ars.step_size: [0.01, 0.05]}
 )";
-    for (const auto& [from, to] :
-         {std::pair<std::string, std::string>{"RESULTS", (dir_ / "results").string()},
-          {"PATH1", kPath1},
-          {"PATH2", kPath2}})
+    for (const auto& [from, to] : {std::pair<std::string, std::string>{"RESULTS", (dir_ / "results").string()},
+                                   {"PATH1", kPath1},
+                                   {"PATH2", kPath2}})
       text.replace(text.find(from), from.size(), to);
     return text;
   }
@@ -143,12 +138,11 @@ const std::string kP2 = "N2_b1_lr0.02_nu0.03_k2";  // path 2 inherits latent_dim
 
 TEST_F(Batch, RunsSweepThenWinnerThenDependentStage) {
   const BatchResult r = Run();
-  EXPECT_THAT(fake_.calls,
-              ElementsAre("p1/" + kLo + "/seed1", "p1/" + kLo + "/seed2", "p1/" + kHi + "/seed1",
-                          "p1/" + kHi + "/seed2",
-                          // the winner on the final seed that was not swept; 1, 2 are reused
-                          "p1/" + kHi + "/seed3", "p2/" + kP2 + "/seed1", "p2/" + kP2 + "/seed2",
-                          "p2/" + kP2 + "/seed3"));
+  EXPECT_THAT(
+      fake_.calls,
+      ElementsAre("p1/" + kLo + "/seed1", "p1/" + kLo + "/seed2", "p1/" + kHi + "/seed1", "p1/" + kHi + "/seed2",
+                  // the winner on the final seed that was not swept; 1, 2 are reused
+                  "p1/" + kHi + "/seed3", "p2/" + kP2 + "/seed1", "p2/" + kP2 + "/seed2", "p2/" + kP2 + "/seed3"));
   EXPECT_EQ(r.trained, 8);
   EXPECT_EQ(r.winners.at("p1"), kHi);
   // Every path-2 run started from the existing final policy of its seed.
@@ -160,27 +154,23 @@ TEST_F(Batch, RunsSweepThenWinnerThenDependentStage) {
   EXPECT_THAT(Read("p1/selection.md"), HasSubstr("**Winner: `" + kHi + "`**"));
   // Curves: the winner's seeds 1-3, on the common range of env steps.
   const std::string curves = Read("curves_path1.csv");
-  EXPECT_THAT(
-      curves,
-      HasSubstr(
-          "method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds\n"
-          "latent,p1,203,6.02,"));  // first step with all seeds: 200 + seed 3
+  EXPECT_THAT(curves,
+              HasSubstr("method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds\n"
+                        "latent,p1,203,6.02,"));  // first step with all seeds: 200 + seed 3
   // The last point: seed 1's last step (the smallest); seeds 2, 3 hold their
   // second evaluation: 2 + {3.01, 2.02, 2.03}.
   EXPECT_THAT(Read("curves_path2.csv"), HasSubstr("latent,p2,601,4.353333333333333,"));
   const std::string summary = Read("summary.csv");
-  EXPECT_THAT(summary, HasSubstr("path1,latent,p1," + kHi +
-                                 ",3,3,0,402,"));  // success from iteration 2: 400 + seed
+  EXPECT_THAT(summary, HasSubstr("path1,latent,p1," + kHi + ",3,3,0,402,"));  // success from iteration 2: 400 + seed
   EXPECT_THAT(summary, HasSubstr("path2,latent,p2," + kP2 + ",3,3,0,"));
   EXPECT_THAT(printed_, ::testing::Contains(HasSubstr("[batch 8/8] done p2/" + kP2 + "/seed3")));
-  EXPECT_THAT(printed_, ::testing::Contains(HasSubstr("[batch] selection p1: " + kHi +
-                                                    " is best by final_eval_return")));
+  EXPECT_THAT(printed_,
+              ::testing::Contains(HasSubstr("[batch] selection p1: " + kHi + " is best by final_eval_return")));
 }
 
 TEST_F(Batch, SecondRunTrainsNothingAndWritesTheSameFiles) {
   Run();
-  const std::string curves = Read("curves_path1.csv"), summary = Read("summary.csv"),
-                    sel = Read("p1/selection.json");
+  const std::string curves = Read("curves_path1.csv"), summary = Read("summary.csv"), sel = Read("p1/selection.json");
   fake_.calls.clear();
   const BatchResult r = Run();
   EXPECT_EQ(r.trained, 0);
@@ -200,8 +190,7 @@ TEST_F(Batch, InterruptedRunIsResumedAndFinishedOnesAreNot) {
   dry.dry_run = true;
   const BatchResult plan = Run(dry);
   EXPECT_THAT(plan.plan, ::testing::Contains(HasSubstr("p1/" + kLo + "/seed2  done (3 iterations)")));
-  EXPECT_THAT(plan.plan,
-              ::testing::Contains(HasSubstr("p1/" + kHi + "/seed1  partial (2 iterations logged)")));
+  EXPECT_THAT(plan.plan, ::testing::Contains(HasSubstr("p1/" + kHi + "/seed1  partial (2 iterations logged)")));
   EXPECT_THAT(plan.plan, ::testing::Contains(HasSubstr("p1/" + kHi + "/seed2  to do")));
   EXPECT_THAT(plan.plan, ::testing::Contains("total: 8 runs: 2 done, 1 partial, 5 to do"));
   fake_.calls.clear();
@@ -210,8 +199,7 @@ TEST_F(Batch, InterruptedRunIsResumedAndFinishedOnesAreNot) {
   EXPECT_EQ(r.already_finished, 2);
   EXPECT_EQ(r.trained, 6);
   EXPECT_EQ(r.runs[2].before, RunState::kPartial);
-  EXPECT_THAT(printed_, ::testing::Contains(HasSubstr("start p1/" + kHi +
-                                                    "/seed1 (partial: 2 iterations logged)")));
+  EXPECT_THAT(printed_, ::testing::Contains(HasSubstr("start p1/" + kHi + "/seed1 (partial: 2 iterations logged)")));
 }
 
 TEST_F(Batch, DryRunPrintsThePlanAndTouchesNothing) {
@@ -221,17 +209,13 @@ TEST_F(Batch, DryRunPrintsThePlanAndTouchesNothing) {
   EXPECT_TRUE(fake_.calls.empty());
   EXPECT_FALSE(fs::exists(dir_ / "results"));
   EXPECT_EQ(printed_, r.plan);
-  EXPECT_THAT(
-      r.plan,
-      ::testing::Contains(HasSubstr("stage p1: latent on path " + kPath1 +
-                                  "; 2 settings compared on sweep seeds 1 2 by final_eval_return, "
-                                  "the winner run on seeds 1 2 3")));
-  EXPECT_THAT(r.plan, ::testing::Contains(HasSubstr(
-                          "sweep " + (dir_ / "results/p1" / kLo / "seed1").string() + "  to do")));
+  EXPECT_THAT(r.plan, ::testing::Contains(HasSubstr("stage p1: latent on path " + kPath1 +
+                                                    "; 2 settings compared on sweep seeds 1 2 by final_eval_return, "
+                                                    "the winner run on seeds 1 2 3")));
+  EXPECT_THAT(r.plan,
+              ::testing::Contains(HasSubstr("sweep " + (dir_ / "results/p1" / kLo / "seed1").string() + "  to do")));
   EXPECT_THAT(r.plan, ::testing::Contains(HasSubstr("final the winner on seeds 3: 1 run to do")));
-  EXPECT_THAT(
-      r.plan,
-      ::testing::Contains(HasSubstr("3 runs to do (it depends on the winner of p1, not known yet)")));
+  EXPECT_THAT(r.plan, ::testing::Contains(HasSubstr("3 runs to do (it depends on the winner of p1, not known yet)")));
   EXPECT_EQ(r.plan.back(), "total: 8 runs: 0 done, 0 partial, 8 to do");
   // Once the sweep is done the plan names the winner and its runs.
   Run();
@@ -244,15 +228,14 @@ TEST_F(Batch, DryRunPrintsThePlanAndTouchesNothing) {
 TEST_F(Batch, FolderOfAnotherConfigStopsBeforeAnyRun) {
   const fs::path d = dir_ / "results/p1" / kHi / "seed2";
   fs::create_directories(d);
-  WriteFileAtomic(d / "manifest.json",
-                  R"({"status": "finished", "config_hash": "0123456789abcdef", "iterations": 3})");
+  WriteFileAtomic(d / "manifest.json", R"({"status": "finished", "config_hash": "0123456789abcdef", "iterations": 3})");
   try {
     Run();
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_THAT(std::string(e.what()), HasSubstr((d / "manifest.json").string() +
-                                                 ": config_hash: this folder holds a "
-                                                 "run of another config (0123456789abcdef there"));
+    EXPECT_THAT(std::string(e.what()),
+                HasSubstr((d / "manifest.json").string() + ": config_hash: this folder holds a "
+                                                           "run of another config (0123456789abcdef there"));
   }
   EXPECT_TRUE(fake_.calls.empty());
 }
@@ -264,9 +247,8 @@ TEST_F(Batch, OnlyRunsTheListedStagesAndNeedsTheirDependenciesFinished) {
     Run(only_p2);
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_THAT(
-        std::string(e.what()),
-        HasSubstr("--only: stage p2 depends on p1, which is not selected and not finished"));
+    EXPECT_THAT(std::string(e.what()),
+                HasSubstr("--only: stage p2 depends on p1, which is not selected and not finished"));
   }
   BatchOptions unknown;
   unknown.only = {"p3"};
@@ -277,19 +259,16 @@ TEST_F(Batch, OnlyRunsTheListedStagesAndNeedsTheirDependenciesFinished) {
   Run(only_p1);
   EXPECT_EQ(fake_.calls.size(), 5u);
   EXPECT_TRUE(fs::exists(dir_ / "results/curves_path1.csv"));
-  EXPECT_THAT(
-      Read("summary.md"),
-      HasSubstr("Not included (final runs not all finished): p2 (final runs not all finished)"));
+  EXPECT_THAT(Read("summary.md"),
+              HasSubstr("Not included (final runs not all finished): p2 (final runs not all finished)"));
   fake_.calls.clear();
   const BatchResult r = Run(only_p2);
-  EXPECT_THAT(fake_.calls,
-              ElementsAre("p2/" + kP2 + "/seed1", "p2/" + kP2 + "/seed2", "p2/" + kP2 + "/seed3"));
+  EXPECT_THAT(fake_.calls, ElementsAre("p2/" + kP2 + "/seed1", "p2/" + kP2 + "/seed2", "p2/" + kP2 + "/seed3"));
   EXPECT_EQ(r.trained, 3);
 }
 
 TEST_F(Batch, MalformedFilesRunNothing) {
-  const std::string head =
-      "experiment: bad\nresults_dir: " + (dir_ / "results").string() + "\nseeds: [1]\nstages:\n";
+  const std::string head = "experiment: bad\nresults_dir: " + (dir_ / "results").string() + "\nseeds: [1]\nstages:\n";
   const std::string stage = "  - name: s\n    method: flat\n    path: " + kPath1 + "\n";
   const std::string cases[] = {
       head + stage + "    unknown_field: 1\n",

@@ -23,7 +23,8 @@ std::string CommandsHeader() {
 }
 
 TEST_F(SimCli, GaitWritesTheDocumentedLog) {
-  const auto r = Hrl("sim --gait sine --duration 0.6 --path " + Source("paths/path1.yaml") + " --out " + Path("log.csv"));
+  const auto r =
+      Hrl("sim --gait sine --duration 0.6 --path " + Source("paths/path1.yaml") + " --out " + Path("log.csv"));
   ASSERT_EQ(r.status, 0) << r.err;
   const CsvTable t = ReadNumericCsv(Path("log.csv"));
   std::vector<std::string> expected = {"t", "x", "y", "z", "roll", "pitch", "yaw"};
@@ -46,7 +47,7 @@ TEST_F(SimCli, CommandFileIsReplayedWithZeroOrderHold) {
   const CsvTable t = ReadNumericCsv(Path("log.csv"));
   EXPECT_EQ(t.rows.size(), static_cast<size_t>(std::llround(1.3 / 0.006)) + 1);  // default duration: last + 1 s
   const size_t m0 = t.Column(MotorColumnNames()[0]);
-  EXPECT_LT(t.rows[40][m0], 1.6);   // t = 0.24 s: still holding about pi/2 (it sags under load)
+  EXPECT_LT(t.rows[40][m0], 1.6);     // t = 0.24 s: still holding about pi/2 (it sags under load)
   EXPECT_GT(t.rows.back()[m0], 1.8);  // long after 0.3 s: moved toward 2.0
   // The same replay in process gives the same file, bit for bit.
   const MotorCommandTable table = ParseMotorCommands(text, "cmds.csv");
@@ -54,7 +55,8 @@ TEST_F(SimCli, CommandFileIsReplayedWithZeroOrderHold) {
   MinitaurSim sim(RobotModel::Create(o.model), o);
   sim.Reset();
   std::ostringstream expected;
-  RunOpenLoop(sim, [&](double time) { return table.At(time); }, 1.3, expected);
+  RunOpenLoop(
+      sim, [&](double time) { return table.At(time); }, 1.3, expected);
   EXPECT_EQ(Read(Path("log.csv")), expected.str());
 }
 
@@ -95,10 +97,10 @@ TEST_F(EvalCli, BadPolicyExitsWith2AndWritesNothing) {
 }
 
 TEST_F(TrainCli, TrainsResumesAndRefusesBadConfigs) {
-  const std::string cfg = Write("c.yaml",
-                                "name: tiny\nmethod: flat\npath: " + Source("paths/path1.yaml") +
-                                    "\nepisode_time_limit_s: 0.3\nars: {num_directions: 2, top_directions: 1}\n"
-                                    "max_iterations: 2\ncheckpoint_every: 1\n");
+  const std::string cfg =
+      Write("c.yaml", "name: tiny\nmethod: flat\npath: " + Source("paths/path1.yaml") +
+                          "\nepisode_time_limit_s: 0.3\nars: {num_directions: 2, top_directions: 1}\n"
+                          "max_iterations: 2\ncheckpoint_every: 1\n");
   auto r = Hrl("train " + cfg + " --out " + Path("run") + " --threads 1 --quiet");
   ASSERT_EQ(r.status, 0) << r.err;
   for (const char* f : {"config.yaml", "manifest.json", "progress.csv", "checkpoint.json", "policy.json"})

@@ -35,7 +35,6 @@ TEST(Csv, TextInANumericColumnStaysAnError) {
   }
 }
 
-
 TEST(CsvWriter, WritesNumbersIntegersAndTextInOneRow) {
   std::ostringstream out;
   CsvWriter w(out, {"method", "env_steps", "mean", "n"});

@@ -18,11 +18,10 @@ class SleepyProblem : public Problem {
   explicit SleepyProblem(int64_t throw_at = -1) : throw_at_(throw_at) {}
   int Dim() const override { return 1; }
   int ObsStatsDim() const override { return 1; }
-  EpisodeOutcome Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm,
-                          uint64_t seed, bool collect) const override {
+  EpisodeOutcome Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm, uint64_t seed,
+                          bool collect) const override {
     calls_.fetch_add(1);
-    if (throw_at_ >= 0 &&
-        (static_cast<int64_t>(seed) == throw_at_ || static_cast<int64_t>(seed) == throw_at_ + 2))
+    if (throw_at_ >= 0 && (static_cast<int64_t>(seed) == throw_at_ || static_cast<int64_t>(seed) == throw_at_ + 2))
       throw std::runtime_error("episode " + std::to_string(seed) + " failed");
     std::this_thread::sleep_for(std::chrono::milliseconds(seed < 3 ? 3 * (3 - seed) : 0));
     EpisodeOutcome o;
@@ -43,8 +42,7 @@ class SleepyProblem : public Problem {
 
 std::vector<EpisodeJob> Jobs(int n) {
   std::vector<EpisodeJob> jobs;
-  for (int i = 0; i < n; ++i)
-    jobs.push_back({Eigen::VectorXd::Constant(1, 0.5), static_cast<uint64_t>(i), i % 3 == 0});
+  for (int i = 0; i < n; ++i) jobs.push_back({Eigen::VectorXd::Constant(1, 0.5), static_cast<uint64_t>(i), i % 3 == 0});
   return jobs;
 }
 

@@ -84,8 +84,8 @@ TEST(Experiment, GridExpandsInOrderWithStableIds) {
     EXPECT_EQ(s.settings[i].id, ids[i]);
     EXPECT_EQ(s.settings[i].index, i);
   }
-  EXPECT_EQ(s.settings[1].values, (std::vector<std::pair<std::string, std::string>>{
-                                      {"latent_dim", "2"}, {"ars.step_size", "0.05"}}));
+  EXPECT_EQ(s.settings[1].values,
+            (std::vector<std::pair<std::string, std::string>>{{"latent_dim", "2"}, {"ars.step_size", "0.05"}}));
   // Defaults, the stage's fields and the grid all arrive in the config.
   const TrainingConfig& c = s.settings[3].config;
   EXPECT_EQ(c.latent_dim, 4);
@@ -127,13 +127,10 @@ TEST(Experiment, SettingIdsForOtherAxes) {
 }
 
 TEST(Experiment, InvalidGridSettingsCanBeSkipped) {
-  const std::string base =
-      "experiment: t\nseeds: [1]\nstages:\n  - name: s\n    method: flat\n    path: " + kPath1 +
-      "\n    grid:\n      ars.num_directions: [2, 8]\n      ars.top_directions: [4]\n";
-  EXPECT_THAT(
-      ErrorOf(base),
-      StartsWith("exp.yaml:7: stages[0].grid: setting ars.num_directions=2, "
-                 "ars.top_directions=4: ars.top_directions: must be in [1, num_directions"));
+  const std::string base = "experiment: t\nseeds: [1]\nstages:\n  - name: s\n    method: flat\n    path: " + kPath1 +
+                           "\n    grid:\n      ars.num_directions: [2, 8]\n      ars.top_directions: [4]\n";
+  EXPECT_THAT(ErrorOf(base), StartsWith("exp.yaml:7: stages[0].grid: setting ars.num_directions=2, "
+                                        "ars.top_directions=4: ars.top_directions: must be in [1, num_directions"));
   const Experiment e = ParseExperiment(base + "    skip_invalid_settings: true\n", "exp.yaml");
   const StageSettings s = ExpandSettings(e, e.stages[0], nullptr);
   ASSERT_EQ(s.settings.size(), 1u);
@@ -145,9 +142,8 @@ TEST(Experiment, InvalidGridSettingsCanBeSkipped) {
 
 TEST(Experiment, MalformedFilesGiveOneLineNamingFileLineAndField) {
   const std::string top = "experiment: t\nseeds: [1, 2]\n";
-  const std::string head = top + "stages:\n";  // lines 1-3
-  const std::string flat =
-      "  - name: flat\n    method: flat\n    path: " + kPath1 + "\n";  // lines 4-6
+  const std::string head = top + "stages:\n";                                               // lines 1-3
+  const std::string flat = "  - name: flat\n    method: flat\n    path: " + kPath1 + "\n";  // lines 4-6
   struct Case {
     std::string name, text, expect;
   } cases[] = {
@@ -164,21 +160,16 @@ TEST(Experiment, MalformedFilesGiveOneLineNamingFileLineAndField) {
       {"unknown init_from", head + flat + "    init_from: nowhere\n",
        "exp.yaml:7: stages[0].init_from: unknown stage 'nowhere' (stages: flat)"},
       {"cycle",
-       head + "  - name: a\n    method: latent\n    path: " + kPath1 +
-           "\n    init_from: b\n    freeze: [low_level]\n" +
+       head + "  - name: a\n    method: latent\n    path: " + kPath1 + "\n    init_from: b\n    freeze: [low_level]\n" +
            "  - name: b\n    method: latent\n    path: " + kPath1 + "\n    init_from: a\n",
        "exp.yaml:12: stages[1].init_from: dependency cycle: a -> b -> a"},
-      {"missing path file",
-       head + "  - name: flat\n    method: flat\n    path: /nonexistent/p.yaml\n",
+      {"missing path file", head + "  - name: flat\n    method: flat\n    path: /nonexistent/p.yaml\n",
        "exp.yaml:6: stages[0].path: path file: /nonexistent/p.yaml: cannot open file"},
       {"b > N without grid", head + flat + "    ars: {num_directions: 2, top_directions: 4}\n",
        "exp.yaml:7: stages[0].ars.top_directions: must be in [1, num_directions = 2], got 4"},
-      {"empty seeds", head + flat + "    seeds: []\n",
-       "exp.yaml:7: stages[0].seeds: must not be empty"},
-      {"no seeds", "experiment: t\nstages:\n" + flat.substr(0, flat.size()),
-       "exp.yaml:3: stages[0].seeds: no seeds"},
-      {"duplicate seed", head + flat + "    seeds: [1, 1]\n",
-       "exp.yaml:7: stages[0].seeds[1]: seed 1 is listed twice"},
+      {"empty seeds", head + flat + "    seeds: []\n", "exp.yaml:7: stages[0].seeds: must not be empty"},
+      {"no seeds", "experiment: t\nstages:\n" + flat.substr(0, flat.size()), "exp.yaml:3: stages[0].seeds: no seeds"},
+      {"duplicate seed", head + flat + "    seeds: [1, 1]\n", "exp.yaml:7: stages[0].seeds[1]: seed 1 is listed twice"},
       {"negative seed", head + flat + "    sweep_seeds: [-1]\n",
        "exp.yaml:7: stages[0].sweep_seeds[0]: expected a non-negative integer seed"},
       {"duplicate stage names", head + flat + flat,
@@ -189,8 +180,7 @@ TEST(Experiment, MalformedFilesGiveOneLineNamingFileLineAndField) {
        "exp.yaml:8: stages[0].grid.ars.num_directions[1]: expected an integer, got 'many'"},
       {"repeated grid value", head + flat + "    grid:\n      ars.step_size: [0.1, 0.1]\n",
        "exp.yaml:8: stages[0].grid.ars.step_size[1]: value 0.1 is listed twice"},
-      {"grid axis also set",
-       head + flat + "    ars: {step_size: 0.1}\n    grid: {ars.step_size: [0.2]}\n",
+      {"grid axis also set", head + flat + "    ars: {step_size: 0.1}\n    grid: {ars.step_size: [0.2]}\n",
        "exp.yaml:8: stages[0].grid.ars.step_size: also set in the stage"},
       {"seed set by hand", head + flat + "    ars: {seed: 4}\n",
        "exp.yaml:7: stages[0].ars.seed: set by hrl batch for every run"},
@@ -213,9 +203,8 @@ TEST(Experiment, MalformedFilesGiveOneLineNamingFileLineAndField) {
            "  - name: b\n    method: latent\n    path: " + kPath1 + "\n    init_from: a\n",
        "exp.yaml:11: stages[1].init_from: seed 2 has no run in a"},
       {"latent_dim not inherited",
-       head + "  - name: a\n    method: latent\n    path: " + kPath1 +
-           "\n    grid: {latent_dim: [2, 4]}\n" + "  - name: b\n    method: latent\n    path: " +
-           kPath1 + "\n    init_from: a\n    inherit: []\n",
+       head + "  - name: a\n    method: latent\n    path: " + kPath1 + "\n    grid: {latent_dim: [2, 4]}\n" +
+           "  - name: b\n    method: latent\n    path: " + kPath1 + "\n    init_from: a\n    inherit: []\n",
        "exp.yaml:11: stages[1].init_from: the low level of a (setting N16_b8_lr0.02_nu0.03_k2) "
        "cannot be reused by "
        "setting N16_b8_lr0.02_nu0.03_k4: latent_dim is 4 here, 2 there (inherit it)"},
@@ -224,12 +213,10 @@ TEST(Experiment, MalformedFilesGiveOneLineNamingFileLineAndField) {
            "\n    init_from: flat\n    init_policy: x\n",
        "exp.yaml:11: stages[1].init_policy: set by hrl batch from init_from"},
       {"missing init_policy file",
-       head + "  - name: a\n    method: latent\n    path: " + kPath1 +
-           "\n    init_policy: /nonexistent/policy.json\n",
+       head + "  - name: a\n    method: latent\n    path: " + kPath1 + "\n    init_policy: /nonexistent/policy.json\n",
        "exp.yaml:7: stages[0].init_policy: policy file: /nonexistent/policy.json"},
       {"flat from a policy",
-       head + flat + "  - name: b\n    method: flat\n    path: " + kPath1 +
-           "\n    init_from: flat\n",
+       head + flat + "  - name: b\n    method: flat\n    path: " + kPath1 + "\n    init_from: flat\n",
        "exp.yaml:7: stages[1].init_policy: a flat policy has no low level to transfer"},
       {"repeated field", head + flat + "    method: latent\n",
        "exp.yaml:7: stages[0].method: repeated field (first on line 5)"},
@@ -237,12 +224,10 @@ TEST(Experiment, MalformedFilesGiveOneLineNamingFileLineAndField) {
        top + "defaults: {init_policy: p.json}\nstages:\n" + flat +
            "  - name: b\n    method: latent\n    path: " + kPath1 + "\n    init_from: flat\n",
        "exp.yaml:11: stages[1].init_from: would replace defaults.init_policy (line 3)"},
-      {"self dependency",
-       head + "  - name: a\n    method: latent\n    path: " + kPath1 + "\n    init_from: a\n",
+      {"self dependency", head + "  - name: a\n    method: latent\n    path: " + kPath1 + "\n    init_from: a\n",
        "exp.yaml:7: stages[0].init_from: dependency cycle: a -> a"},
       {"inherit_from without inherit",
-       head + flat + "  - name: b\n    method: flat\n    path: " + kPath1 +
-           "\n    inherit_from: flat\n",
+       head + flat + "  - name: b\n    method: flat\n    path: " + kPath1 + "\n    inherit_from: flat\n",
        "exp.yaml:10: stages[1].inherit_from: needs inherit"},
       {"inherit without a source", head + flat + "    inherit: [latent_dim]\n",
        "exp.yaml:7: stages[0].inherit: needs init_from or inherit_from"},

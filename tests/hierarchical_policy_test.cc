@@ -29,9 +29,7 @@ Eigen::VectorXd RandomVector(int n, uint64_t seed, double scale = 1.0) {
   return v;
 }
 
-ObsNormalisation Identity() {
-  return {Eigen::VectorXd::Zero(kObsStatsDim), Eigen::VectorXd::Ones(kObsStatsDim)};
-}
+ObsNormalisation Identity() { return {Eigen::VectorXd::Zero(kObsStatsDim), Eigen::VectorXd::Ones(kObsStatsDim)}; }
 
 ObsNormalisation RandomNormalisation(uint64_t seed) {
   ObsNormalisation n;
@@ -79,8 +77,7 @@ TEST(PolicySpec, DimensionsOfTheThreeMethods) {
   EXPECT_EQ(HierarchicalPolicy(latent).NumParameters(), 5 * 4 + 16 * 16);
   EXPECT_EQ(HierarchicalPolicy(expert).NumParameters(), 2 * 4 + 16 * 13);
   EXPECT_EQ(HierarchicalPolicy(flat).NumParameters(), 16 * 16);
-  EXPECT_EQ(HierarchicalPolicy(Spec(PolicyMethod::kLatent, 4, true, true)).NumParameters(),
-            5 * 4 + 5 + 16 * 16 + 16);
+  EXPECT_EQ(HierarchicalPolicy(Spec(PolicyMethod::kLatent, 4, true, true)).NumParameters(), 5 * 4 + 5 + 16 * 16 + 16);
 }
 
 TEST(PolicySpec, InvalidSpecThrowsNamingTheField) {
@@ -219,8 +216,7 @@ TEST(HierarchicalPolicy, LowLevelNormalisesItsSensorsButNotTheCommand) {
   const PolicyObservation o = RandomObservation(rng);
   const Eigen::VectorXd raw = p.RawObservation(o, s);
   const LowLevelAction a = p.Act(o, &s);
-  for (int i = 0; i < 12; ++i)
-    EXPECT_EQ(a.outputs[i], (raw[4 + i] - norm.mean[4 + i]) / norm.std[4 + i]) << i;
+  for (int i = 0; i < 12; ++i) EXPECT_EQ(a.outputs[i], (raw[4 + i] - norm.mean[4 + i]) / norm.std[4 + i]) << i;
   for (int i = 0; i < 4; ++i) EXPECT_EQ(a.outputs[12 + i], command[i]);
 }
 

@@ -19,9 +19,9 @@ using ::testing::HasSubstr;
 
 struct Case {
   std::string what;
-  std::string args;      // "{d}" stands for the test directory
-  int status;            // expected exit status
-  std::string message;   // expected in stderr ("" for none)
+  std::string args;                       // "{d}" stands for the test directory
+  int status;                             // expected exit status
+  std::string message;                    // expected in stderr ("" for none)
   std::function<void()> check = nullptr;  // more expectations after the run
 };
 
@@ -106,8 +106,8 @@ TEST_F(Hardening, OutputsReplaceOnlyRegularFilesAndNameTheUsersPath) {
        "{d}/good.json/run: cannot create it: {d}/good.json is not a folder", unchanged},
       {"run folder in /proc", "train {d}/t.yaml --out /proc/hrlq_probe_run --quiet", 2,
        "/proc/hrlq_probe_run: cannot create it", unchanged},
-      {"eval trajectory FIFO", "eval --policy {d}/good.json --path " + Source("paths/path1.yaml") +
-                                   " --time-limit 0.1 --trajectory {d}/fifo",
+      {"eval trajectory FIFO",
+       "eval --policy {d}/good.json --path " + Source("paths/path1.yaml") + " --time-limit 0.1 --trajectory {d}/fifo",
        2, "{d}/fifo: is a FIFO", unchanged},
   });
 }
@@ -124,8 +124,10 @@ TEST_F(Hardening, NumbersNaNInfinitiesSeedsSizesDivergenceDurations) {
   Write("nines_seed.yaml", TrainConfig("nines_seed", "seed: 99999999999999999999"));
   Write("diverges.yaml", TrainConfig("diverges", "step_size: 1e308", "", 3));
   Write("window.yaml", TrainConfig("window", "", "expert: {window_steps: 2000000000}\n"));
-  std::string grid = "experiment: big\nseeds: [1]\ndefaults: {episode_time_limit_s: 0.2}\nstages:\n"
-                     "  - name: s\n    method: flat\n    path: " + Source("paths/path1.yaml") + "\n    grid:\n";
+  std::string grid =
+      "experiment: big\nseeds: [1]\ndefaults: {episode_time_limit_s: 0.2}\nstages:\n"
+      "  - name: s\n    method: flat\n    path: " +
+      Source("paths/path1.yaml") + "\n    grid:\n";
   for (const char* axis : {"ars.step_size", "ars.noise_std", "max_iterations"}) {
     grid += std::string("      ") + axis + ": [";
     for (int i = 1; i <= 40; ++i) grid += (i > 1 ? ", " : "") + std::to_string(i);
@@ -133,7 +135,8 @@ TEST_F(Hardening, NumbersNaNInfinitiesSeedsSizesDivergenceDurations) {
   }
   Write("grid.yaml", grid);
   const std::string eval = "eval --policy {d}/p.json --path " + Source("paths/path1.yaml") + " --time-limit ";
-  const std::string seed = "eval --policy {d}/p.json --path " + Source("paths/path1.yaml") + " --time-limit 0.1 --seed ";
+  const std::string seed =
+      "eval --policy {d}/p.json --path " + Source("paths/path1.yaml") + " --time-limit 0.1 --seed ";
   RunTable({
       {"duration nan", "sim --gait sine --duration nan --out {d}/o.csv", 2, "--duration: 'nan' is not in [0, 3600]"},
       {"duration inf", "sim --gait sine --duration inf --out {d}/o.csv", 2, "--duration: 'inf' is not in [0, 3600]"},
@@ -144,11 +147,11 @@ TEST_F(Hardening, NumbersNaNInfinitiesSeedsSizesDivergenceDurations) {
       {"seed 2^64", seed + "18446744073709551616", 2, "is not an integer in [0, 2^64)"},
       {"seed 20 nines", seed + "99999999999999999999", 2, "is not an integer in [0, 2^64)"},
       {"file seed -1", "train {d}/neg_seed.yaml --out {d}/r1 --quiet", 2, "ars.seed: expected a non-negative integer"},
-      {"file seed 2^64", "train {d}/big_seed.yaml --out {d}/r2 --quiet", 2, "ars.seed: expected a non-negative integer"},
+      {"file seed 2^64", "train {d}/big_seed.yaml --out {d}/r2 --quiet", 2,
+       "ars.seed: expected a non-negative integer"},
       {"file seed nines", "train {d}/nines_seed.yaml --out {d}/r3 --quiet", 2, "ars.seed"},
       {"num_directions 1e9", "train {d}/huge_n.yaml --out {d}/r4 --quiet", 2,
-       "ars.num_directions: must be in [1, 10000], got 1000000000",
-       [&] { EXPECT_FALSE(fs::exists(dir_ / "r4")); }},
+       "ars.num_directions: must be in [1, 10000], got 1000000000", [&] { EXPECT_FALSE(fs::exists(dir_ / "r4")); }},
       {"window_steps 2e9", "train {d}/window.yaml --out {d}/r5 --quiet", 2, "expert.window_steps"},
       {"step size 1e308 diverges", "train {d}/diverges.yaml --out {d}/div --quiet", 2,
        "run diverges ({d}/div): training diverged in iteration 1: parameter 0 is inf after the update",
@@ -175,8 +178,9 @@ TEST_F(Hardening, YamlAndJsonAreStrictEverywhere) {
   Write("two_docs_sim.yaml", "settle_s: 0.5\n---\nsettle_s: 1\n");
   Write("two_docs_exp.yaml", "experiment: e\nseeds: [1]\nstages:\n  - name: s\n    method: flat\n    path: " +
                                  Source("paths/path1.yaml") + "\n---\nexperiment: f\n");
-  Write("nul_path.yaml", "name: \"ab\\0cd\"\nwidth_m: 0.5\ncentreline: {points: [[0, 0], [2, 0]]}\n"
-                         "start: {x: 0, y: 0, yaw_deg: 0}\n");
+  Write("nul_path.yaml",
+        "name: \"ab\\0cd\"\nwidth_m: 0.5\ncentreline: {points: [[0, 0], [2, 0]]}\n"
+        "start: {x: 0, y: 0, yaw_deg: 0}\n");
   WritePolicy("p.json");
   std::string policy = Read(dir_ / "p.json");
   Write("unknown_key.json", "{\n  \"comment\": \"mine\"," + policy.substr(1));
@@ -223,15 +227,17 @@ TEST_F(Hardening, RunNamesAreFolderNamesAndResumeNeverLosesRows) {
   Write("other_bad_path.yaml", other);
   ASSERT_EQ(Hrl("train " + Path("short.yaml") + " --out " + Path("run") + " --quiet --threads 1").status, 0);
   const std::string rows = Read(dir_ / "run/progress.csv");
-  RunTable({
-      {"name climbing out", "train {d}/escape.yaml --quiet", 2,
-       "{d}/escape.yaml:1: name: '../../../escaped_run' must be one folder name",
-       [&] {
-         EXPECT_FALSE(fs::exists(dir_ / "escaped_run"));
-         EXPECT_FALSE(fs::exists(dir_ / "w/results"));
-       }},
-      {"name with a slash", "train {d}/slash.yaml --quiet", 2, "name: 'a/b' must be one folder name"},
-  }, (dir_ / "w/x/y").string());
+  RunTable(
+      {
+          {"name climbing out", "train {d}/escape.yaml --quiet", 2,
+           "{d}/escape.yaml:1: name: '../../../escaped_run' must be one folder name",
+           [&] {
+             EXPECT_FALSE(fs::exists(dir_ / "escaped_run"));
+             EXPECT_FALSE(fs::exists(dir_ / "w/results"));
+           }},
+          {"name with a slash", "train {d}/slash.yaml --quiet", 2, "name: 'a/b' must be one folder name"},
+      },
+      (dir_ / "w/x/y").string());
   fs::remove(dir_ / "run/progress.csv");
   RunTable({
       {"resume without progress.csv", "train {d}/longer.yaml --out {d}/run --quiet --threads 1", 2,
@@ -263,8 +269,7 @@ TEST_F(Hardening, MessagesNameWhatIsWrong) {
       {"a directory for a policy", "policy show {d}/a_dir", 2, "{d}/a_dir: is a directory, not a file"},
       {"bad urdf_file names the config", "sim --gait sine --sim-config {d}/bad_urdf.yaml --out {d}/o.csv", 2,
        "{d}/bad_urdf.yaml:1: model.urdf_file: URDF {d}/absent.urdf: cannot open file"},
-      {"range bounds compact", eval + " --time-limit -1e300", 2,
-       "--time-limit: '-1e300' is not in (0, 3600]"},
+      {"range bounds compact", eval + " --time-limit -1e300", 2, "--time-limit: '-1e300' is not in (0, 3600]"},
   });
   const auto r = Hrl(D(eval + " --time-limit -1e300"));
   EXPECT_LT(r.err.size(), 120u) << r.err;

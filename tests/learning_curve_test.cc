@@ -17,8 +17,8 @@ using ::testing::HasSubstr;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-LearningCurve Curve(std::vector<double> steps, std::vector<double> ret,
-                    std::vector<double> success = {}, std::vector<double> progress = {}) {
+LearningCurve Curve(std::vector<double> steps, std::vector<double> ret, std::vector<double> success = {},
+                    std::vector<double> progress = {}) {
   LearningCurve c;
   c.env_steps = steps;
   c.eval_return = ret;
@@ -51,16 +51,14 @@ TEST(LearningCurve, RejectsMalformedFilesWithFileLineAndColumn) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(error("env_steps,eval_return,eval_progress\n1,2,3\n"),
-            "p.csv:1: eval_success: missing column");
+  EXPECT_EQ(error("env_steps,eval_return,eval_progress\n1,2,3\n"), "p.csv:1: eval_success: missing column");
   EXPECT_EQ(error("env_steps,eval_return,eval_progress,eval_success\n1,x,3,0\n"),
             "p.csv:2: eval_return: not a number: 'x'");
   EXPECT_EQ(error("env_steps,eval_return,eval_progress,eval_success\nnan,1,3,0\n"),
             "p.csv:2: env_steps: not finite: nan");
   EXPECT_THAT(error("env_steps,eval_return,eval_progress,eval_success\n5,1,3,0\n4,1,3,0\n"),
               HasSubstr("p.csv:3: env_steps: must be >= 0 and non-decreasing"));
-  EXPECT_EQ(error("env_steps,eval_return,eval_progress,eval_success\n5,1,3\n"),
-            "p.csv:2: expected 4 cells, found 3");
+  EXPECT_EQ(error("env_steps,eval_return,eval_progress,eval_success\n5,1,3\n"), "p.csv:2: expected 4 cells, found 3");
   EXPECT_EQ(error(""), "p.csv: empty file: no header row");
 }
 

@@ -54,8 +54,7 @@ TEST(LinearPolicy, WithoutBiasHasOnlyWeights) {
 
 TEST(LinearPolicy, NormaliseObservation) {
   Eigen::VectorXd z(3);
-  NormaliseObservation(Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1, 0, -1), Eigen::Vector3d(2, 4, 0.5),
-                       z);
+  NormaliseObservation(Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1, 0, -1), Eigen::Vector3d(2, 4, 0.5), z);
   EXPECT_EQ(z, Eigen::Vector3d(0, 0.5, 8));
 }
 

@@ -12,13 +12,12 @@
 namespace hrlq {
 namespace {
 
-std::shared_ptr<const RobotModel> Model(const SimOptions& o = SimOptions()) {
-  return RobotModel::Create(o.model);
-}
+std::shared_ptr<const RobotModel> Model(const SimOptions& o = SimOptions()) { return RobotModel::Create(o.model); }
 
 TEST(SimOptions, DefaultsAndPresetsAreValid) {
   std::string err;
-  for (const auto& name : SimOptions::PresetNames()) EXPECT_TRUE(SimOptions::Preset(name).IsValid(&err)) << name << ": " << err;
+  for (const auto& name : SimOptions::PresetNames())
+    EXPECT_TRUE(SimOptions::Preset(name).IsValid(&err)) << name << ": " << err;
   EXPECT_EQ(SimOptions().substeps(), 3);  // 6 ms control period of 2 ms physics steps
 }
 
@@ -72,7 +71,8 @@ std::string RunGait(const SimOptions& o, std::shared_ptr<const RobotModel> model
   sim.Reset();
   SineGaitOptions g;
   std::ostringstream out;
-  RunOpenLoop(sim, [&](double t) { return SineGaitCommand(g, t); }, duration, out);
+  RunOpenLoop(
+      sim, [&](double t) { return SineGaitCommand(g, t); }, duration, out);
   return out.str();
 }
 
@@ -100,7 +100,8 @@ TEST(MinitaurSim, ResetStartsAFreshEpisode) {
   SineGaitOptions g;
   auto run = [&] {
     std::ostringstream out;
-    RunOpenLoop(sim, [&](double t) { return SineGaitCommand(g, t); }, 0.6, out);
+    RunOpenLoop(
+        sim, [&](double t) { return SineGaitCommand(g, t); }, 0.6, out);
     return out.str();
   };
   sim.Reset();

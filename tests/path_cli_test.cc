@@ -2,9 +2,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "cli_fixture.h"
 #include <sys/wait.h>
 #include <unistd.h>
+#include "cli_fixture.h"
 
 #include <cstdlib>
 #include <filesystem>
@@ -27,9 +27,8 @@ TEST_F(PathCli, ShippedPathsPass) {
     EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(r.err, "");
     EXPECT_THAT(r.out, HasSubstr(std::string("name: ") + name + "\n"));
-    for (const char* key : {"length_m: ", "width_m: ", "start: x 0.000 m, y 0.000 m, yaw 0.0 deg",
-                            "goal: ", "goal_radius_m: ", "time_limit_s: ", "samples: ",
-                            "min_radius_m: ", "turning_deg: left "})
+    for (const char* key : {"length_m: ", "width_m: ", "start: x 0.000 m, y 0.000 m, yaw 0.0 deg", "goal: ",
+                            "goal_radius_m: ", "time_limit_s: ", "samples: ", "min_radius_m: ", "turning_deg: left "})
       EXPECT_THAT(r.out, HasSubstr(key));
   }
 }
@@ -39,15 +38,15 @@ TEST_F(PathCli, BadFilesExitWithStatus2AndOneLine) {
   struct Case {
     std::string name, text, expect;  // expect: what follows "hrl: error: FILE"
   } cases[] = {
-      {"syntax.yaml", "width_m: [0.5\ncentreline: {points: [[0, 0], [1, 0]]}\n" + ok_start,
-       ":2: YAML syntax error"},
+      {"syntax.yaml", "width_m: [0.5\ncentreline: {points: [[0, 0], [1, 0]]}\n" + ok_start, ":2: YAML syntax error"},
       {"unknown.yaml", "width_m: 0.5\nwidth: 1\ncentreline: {points: [[0, 0], [1, 0]]}\n" + ok_start,
        ":2: width: unknown field"},
       {"nan.yaml", "width_m: .nan\ncentreline: {points: [[0, 0], [1, 0]]}\n" + ok_start,
        ":1: width_m: must be a finite number"},
       {"overlap.yaml",
        "width_m: 0.5\ncentreline:\n  points:\n    - [0, 0]\n    - [3, 0]\n    - [3, 2]\n"
-       "    - [1, 2]\n    - [1, 0.4]\n" + ok_start,
+       "    - [1, 2]\n    - [1, 0.4]\n" +
+           ok_start,
        ":8: centreline.points[4]: the region overlaps itself"},
       {"start.yaml", "width_m: 0.5\ncentreline: {points: [[0, 0], [1, 0]]}\nstart: {x: 0.5, y: 1, yaw_deg: 0}\n",
        ":3: start: (0.500, 1.000) is outside the path region"},

@@ -63,15 +63,13 @@ InputError ErrorOf(const std::string& text) {
 }
 
 // The error names the file, the line, the field, and says what is wrong.
-void ExpectError(const std::string& text, int line, const std::string& field,
-                 const std::string& problem) {
+void ExpectError(const std::string& text, int line, const std::string& field, const std::string& problem) {
   const InputError e = ErrorOf(text);
   EXPECT_EQ(e.line(), line) << e.what();
   EXPECT_EQ(e.field(), field) << e.what();
   EXPECT_THAT(e.problem(), HasSubstr(problem)) << e.what();
-  const std::string prefix =
-      "bad.yaml" + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " +
-      (field.empty() ? std::string() : field + ": ");
+  const std::string prefix = "bad.yaml" + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " +
+                             (field.empty() ? std::string() : field + ": ");
   EXPECT_THAT(std::string(e.what()), StartsWith(prefix));
 }
 
@@ -87,10 +85,11 @@ TEST(PathIo, ReadsAValidFile) {
 }
 
 TEST(PathIo, DefaultsAndUnits) {
-  auto p = ParsePathYaml("width_m: 0.6\n"
-                         "centreline: {points: [[0, 0], [2, 0], [3, 1]]}\n"
-                         "start: {x: 0.1, y: -0.05, yaw_deg: 90}\n",
-                         "dir/my_path.yaml");
+  auto p = ParsePathYaml(
+      "width_m: 0.6\n"
+      "centreline: {points: [[0, 0], [2, 0], [3, 1]]}\n"
+      "start: {x: 0.1, y: -0.05, yaw_deg: 90}\n",
+      "dir/my_path.yaml");
   EXPECT_EQ(p->name(), "my_path");  // the file's stem
   EXPECT_EQ(p->spec().kind, CentrelineKind::kPolyline);
   EXPECT_EQ(p->samples().size(), 3u);  // a polyline is used as given
@@ -147,23 +146,23 @@ TEST(PathIo, UnknownFields) {
   ExpectError(Replace(Valid(), "centreline:", "centerline:"), 3, "centerline",
               "unknown field (did you mean 'centreline'?)");
   ExpectError(Replace(Valid(), "yaw_deg: 0", "yaw_deg: 0, z: 1"), 10, "start.z", "unknown field");
-  ExpectError(Replace(Valid(), "  resolution_m", "  smoothing: 1\n  resolution_m"), 9,
-              "centreline.smoothing", "unknown field");
+  ExpectError(Replace(Valid(), "  resolution_m", "  smoothing: 1\n  resolution_m"), 9, "centreline.smoothing",
+              "unknown field");
   ExpectError(Valid() + "width_m: 0.6\n", 13, "width_m", "repeated field (first on line 2)");
 }
 
 TEST(PathIo, MissingFields) {
   ExpectError(Replace(Valid(), "width_m: 0.5\n", ""), 1, "width_m", "missing required field");
-  ExpectError(Replace(Valid(), "start: {x: 0, y: 0, yaw_deg: 0}\n", ""), 1, "start",
-              "missing required field");
+  ExpectError(Replace(Valid(), "start: {x: 0, y: 0, yaw_deg: 0}\n", ""), 1, "start", "missing required field");
   ExpectError(Replace(Valid(), ", yaw_deg: 0", ""), 10, "start.yaw_deg", "missing required field");
-  ExpectError("width_m: 0.5\ncentreline: {resolution_m: 0.02}\nstart: {x: 0, y: 0, yaw_deg: 0}\n",
-              2, "centreline", "points (a polyline) or control_points");
+  ExpectError("width_m: 0.5\ncentreline: {resolution_m: 0.02}\nstart: {x: 0, y: 0, yaw_deg: 0}\n", 2, "centreline",
+              "points (a polyline) or control_points");
   ExpectError("width_m: 0.5\ncentreline:\nstart: {x: 0, y: 0, yaw_deg: 0}\n", 2, "centreline",
               "expected a mapping of fields, got no value");
-  ExpectError("width_m: 0.5\ncentreline: {points: [[0, 0], [1, 0]], control_points: [[0, 0], [1, 0]]}\n"
-              "start: {x: 0, y: 0, yaw_deg: 0}\n",
-              2, "centreline", "not both");
+  ExpectError(
+      "width_m: 0.5\ncentreline: {points: [[0, 0], [1, 0]], control_points: [[0, 0], [1, 0]]}\n"
+      "start: {x: 0, y: 0, yaw_deg: 0}\n",
+      2, "centreline", "not both");
 }
 
 TEST(PathIo, WrongTypes) {
@@ -171,40 +170,29 @@ TEST(PathIo, WrongTypes) {
               "expected a number, got the string \"0.5\"");
   ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: !!str 0.5"), 2, "width_m",
               "expected a number, got the string \"0.5\"");
-  EXPECT_EQ(ParsePathYaml(Replace(Valid(), "width_m: 0.5", "width_m: !!float 0.5"), "ok.yaml")->width_m(),
-            0.5);
-  ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: [0.5]"), 2, "width_m",
-              "expected a number, got a list");
-  ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: wide"), 2, "width_m",
-              "expected a number, got 'wide'");
-  ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: true"), 2, "width_m",
-              "expected a number, got 'true'");
-  ExpectError(Replace(Valid(), "width_m: 0.5", "width_m:"), 2, "width_m",
-              "expected a number, got no value");
-  ExpectError(Replace(Valid(), "- [2, 0.2]", "- 2"), 7, "centreline.control_points[2]",
-              "expected a point [x, y]");
-  ExpectError(Replace(Valid(), "- [2, 0.2]", "- [2, 0.2, 0]"), 7, "centreline.control_points[2]",
-              "of 3 items");
-  ExpectError(Replace(Valid(), "- [2, 0.2]", "- [2, a]"), 7, "centreline.control_points[2][1]",
-              "expected a number");
+  EXPECT_EQ(ParsePathYaml(Replace(Valid(), "width_m: 0.5", "width_m: !!float 0.5"), "ok.yaml")->width_m(), 0.5);
+  ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: [0.5]"), 2, "width_m", "expected a number, got a list");
+  ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: wide"), 2, "width_m", "expected a number, got 'wide'");
+  ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: true"), 2, "width_m", "expected a number, got 'true'");
+  ExpectError(Replace(Valid(), "width_m: 0.5", "width_m:"), 2, "width_m", "expected a number, got no value");
+  ExpectError(Replace(Valid(), "- [2, 0.2]", "- 2"), 7, "centreline.control_points[2]", "expected a point [x, y]");
+  ExpectError(Replace(Valid(), "- [2, 0.2]", "- [2, 0.2, 0]"), 7, "centreline.control_points[2]", "of 3 items");
+  ExpectError(Replace(Valid(), "- [2, 0.2]", "- [2, a]"), 7, "centreline.control_points[2][1]", "expected a number");
   ExpectError(Replace(Valid(), "name: test path", "name: [a, b]"), 1, "name", "expected text");
   ExpectError(Replace(Valid(), "start: {x: 0, y: 0, yaw_deg: 0}", "start: [0, 0, 0]"), 10, "start",
               "expected a mapping of fields, got a list");
-  ExpectError(Replace(Valid(), "  control_points:\n", "  control_points: 3\n"), 4,
-              "centreline.control_points", "expected a list of [x, y] points");
+  ExpectError(Replace(Valid(), "  control_points:\n", "  control_points: 3\n"), 4, "centreline.control_points",
+              "expected a list of [x, y] points");
 }
 
 TEST(PathIo, NonFiniteNumbers) {
-  ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: .nan"), 2, "width_m",
-              "must be a finite number, got '.nan'");
+  ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: .nan"), 2, "width_m", "must be a finite number, got '.nan'");
   ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: .inf"), 2, "width_m", "must be a finite number");
   ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: -.Inf"), 2, "width_m", "must be a finite number");
   ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: nan"), 2, "width_m", "must be a finite number");
-  ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: infinity"), 2, "width_m",
-              "must be a finite number");
+  ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: infinity"), 2, "width_m", "must be a finite number");
   ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: 1e999"), 2, "width_m", "out of the range");
-  ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: \"inf\""), 2, "width_m",
-              "expected a number, got the string");
+  ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: \"inf\""), 2, "width_m", "expected a number, got the string");
   ExpectError(Replace(Valid(), "- [2, 0.2]", "- [.nan, 0.2]"), 7, "centreline.control_points[2][0]",
               "must be a finite number");
   ExpectError(Replace(Valid(), "x: 0, y: 0", "x: 0, y: -.inf"), 10, "start.y", "must be a finite number");
@@ -215,35 +203,35 @@ TEST(PathIo, NonFiniteNumbers) {
 TEST(PathIo, ValueRanges) {
   ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: 0"), 2, "width_m", "must be in (0, 1000] m");
   ExpectError(Replace(Valid(), "width_m: 0.5", "width_m: -0.5"), 2, "width_m", "must be in (0, 1000] m");
-  ExpectError(Replace(Valid(), "resolution_m: 0.02", "resolution_m: 0.2"), 9,
-              "centreline.resolution_m", "must be in [0.0001, width_m / 4");
+  ExpectError(Replace(Valid(), "resolution_m: 0.02", "resolution_m: 0.2"), 9, "centreline.resolution_m",
+              "must be in [0.0001, width_m / 4");
   ExpectError(Replace(Valid(), "time_limit_s: 15", "time_limit_s: 0"), 12, "time_limit_s",
               "must be a finite number > 0");
   ExpectError(Replace(Valid(), "goal_radius_m: 0.3", "goal_radius_m: -1"), 11, "goal_radius_m",
               "must be a finite number > 0");
   ExpectError(Replace(Valid(), "goal_radius_m: 0.3", "goal_radius_m: 5"), 11, "goal_radius_m",
               "within the goal radius");
-  ExpectError(Replace(Valid(), "yaw_deg: 0", "yaw_deg: 400"), 10, "start.yaw_deg",
-              "must be in [-360, 360] degrees");
-  ExpectError("width_m: 0.5\ncentreline: {points: [[0, 0], [1, 0]], resolution_m: 0.01}\n"
-              "start: {x: 0, y: 0, yaw_deg: 0}\n",
-              2, "centreline.resolution_m", "applies only to control_points");
+  ExpectError(Replace(Valid(), "yaw_deg: 0", "yaw_deg: 400"), 10, "start.yaw_deg", "must be in [-360, 360] degrees");
+  ExpectError(
+      "width_m: 0.5\ncentreline: {points: [[0, 0], [1, 0]], resolution_m: 0.01}\n"
+      "start: {x: 0, y: 0, yaw_deg: 0}\n",
+      2, "centreline.resolution_m", "applies only to control_points");
 }
 
 TEST(PathIo, TooFewPoints) {
-  ExpectError(Replace(Valid(), "    - [1, 0]\n    - [2, 0.2]\n    - [3, 0.6]\n", ""), 4,
-              "centreline.control_points", "needs at least 2 points, got 1");
-  ExpectError("width_m: 0.5\ncentreline: {points: []}\nstart: {x: 0, y: 0, yaw_deg: 0}\n", 2,
-              "centreline.points", "needs at least 2 points, got 0");
+  ExpectError(Replace(Valid(), "    - [1, 0]\n    - [2, 0.2]\n    - [3, 0.6]\n", ""), 4, "centreline.control_points",
+              "needs at least 2 points, got 1");
+  ExpectError("width_m: 0.5\ncentreline: {points: []}\nstart: {x: 0, y: 0, yaw_deg: 0}\n", 2, "centreline.points",
+              "needs at least 2 points, got 0");
 }
 
 TEST(PathIo, RepeatedPoints) {
   // Consecutive.
-  ExpectError(Replace(Valid(), "    - [2, 0.2]\n", "    - [1, 0]\n    - [2, 0.2]\n"), 7,
-              "centreline.control_points[2]", "repeats point 1 at (1.000, 0.000) (point 1 is on line 6)");
+  ExpectError(Replace(Valid(), "    - [2, 0.2]\n", "    - [1, 0]\n    - [2, 0.2]\n"), 7, "centreline.control_points[2]",
+              "repeats point 1 at (1.000, 0.000) (point 1 is on line 6)");
   // Any two: the curve returns to an earlier point.
-  ExpectError(Replace(Valid(), "    - [3, 0.6]\n", "    - [3, 0.6]\n    - [1, 0]\n"), 9,
-              "centreline.control_points[4]", "repeats point 1");
+  ExpectError(Replace(Valid(), "    - [3, 0.6]\n", "    - [3, 0.6]\n    - [1, 0]\n"), 9, "centreline.control_points[4]",
+              "repeats point 1");
   // Practically equal.
   ExpectError(Replace(Valid(), "    - [2, 0.2]\n", "    - [1.0000001, 0]\n    - [2, 0.2]\n"), 7,
               "centreline.control_points[2]", "consecutive points must be at least 1e-06 m apart");
@@ -251,30 +239,29 @@ TEST(PathIo, RepeatedPoints) {
 
 TEST(PathIo, RegionThatOverlapsOrFolds) {
   // The centreline comes back within 0.4 m of its start (width 0.5 m).
-  ExpectError("width_m: 0.5\n"
-              "centreline:\n"
-              "  points:\n"
-              "    - [0, 0]\n"
-              "    - [3, 0]\n"
-              "    - [3, 2]\n"
-              "    - [1, 2]\n"
-              "    - [1, 0.4]\n"
-              "start: {x: 0, y: 0, yaw_deg: 0}\n",
-              8, "centreline.points[4]",
-              "the region overlaps itself: the centreline at (1.000, 0.400) comes within 0.400 m of "
-              "its part at (1.000, 0.000), 7.60 m before it along the path");
+  ExpectError(
+      "width_m: 0.5\n"
+      "centreline:\n"
+      "  points:\n"
+      "    - [0, 0]\n"
+      "    - [3, 0]\n"
+      "    - [3, 2]\n"
+      "    - [1, 2]\n"
+      "    - [1, 0.4]\n"
+      "start: {x: 0, y: 0, yaw_deg: 0}\n",
+      8, "centreline.points[4]",
+      "the region overlaps itself: the centreline at (1.000, 0.400) comes within 0.400 m of "
+      "its part at (1.000, 0.000), 7.60 m before it along the path");
   // A sharp kink of a smooth curve: radius far below half the width.
   ExpectError(Replace(Valid(), "- [2, 0.2]", "- [1.1, 0.3]"), 6, "centreline.control_points[1]",
               "the region folds: radius of curvature");
 }
 
 TEST(PathIo, StartOutsideTheRegion) {
-  ExpectError(Replace(Valid(), "x: 0, y: 0", "x: 0.5, y: 0.3"), 10, "start",
-              "is outside the path region: it is 0.3");
+  ExpectError(Replace(Valid(), "x: 0, y: 0", "x: 0.5, y: 0.3"), 10, "start", "is outside the path region: it is 0.3");
   ExpectError(Replace(Valid(), "x: 0, y: 0", "x: 0.5, y: 0.3"), 10, "start",
               "m from the centreline, more than half the width (0.25 m)");
-  ExpectError(Replace(Valid(), "x: 0, y: 0", "x: -0.1, y: 0"), 10, "start",
-              "beyond the flat cap at the start");
+  ExpectError(Replace(Valid(), "x: 0, y: 0", "x: -0.1, y: 0"), 10, "start", "beyond the flat cap at the start");
 }
 
 TEST(PathIo, SyntaxAndFileErrors) {

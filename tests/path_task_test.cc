@@ -11,9 +11,7 @@
 namespace hrlq {
 namespace {
 
-std::shared_ptr<const Path> Path1() {
-  return LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/path1.yaml");
-}
+std::shared_ptr<const Path> Path1() { return LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/path1.yaml"); }
 
 std::shared_ptr<const Path> Straight(double length_m = 4, double width_m = 0.5) {
   PathSpec s;
@@ -47,8 +45,8 @@ TEST(PathTask, DefaultOptionsAreValidAndOverridesApply) {
 }
 
 TEST(PathTask, TerminationNamesRoundTrip) {
-  for (Termination t : {Termination::kRunning, Termination::kLeftPath, Termination::kFell,
-                        Termination::kGoal, Termination::kTimeLimit, Termination::kNoProgress})
+  for (Termination t : {Termination::kRunning, Termination::kLeftPath, Termination::kFell, Termination::kGoal,
+                        Termination::kTimeLimit, Termination::kNoProgress})
     EXPECT_EQ(TerminationFromString(ToString(t)), t);
   EXPECT_STREQ(ToString(Termination::kNoProgress), "no_progress");
   EXPECT_STREQ(ToString(Termination::kLeftPath), "left_path");

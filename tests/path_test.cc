@@ -70,10 +70,10 @@ TEST(Path, StraightPolylineGeometry) {
   EXPECT_EQ(p.beyond_end_m, 0.0);
   EXPECT_DOUBLE_EQ(path->Project({1, -0.25}).lateral_m, -0.25);
 
-  EXPECT_TRUE(path->Inside({1, 0.3}));     // on the boundary
+  EXPECT_TRUE(path->Inside({1, 0.3}));  // on the boundary
   EXPECT_FALSE(path->Inside({1, 0.3001}));
-  EXPECT_TRUE(path->Inside({0, 0.29}));    // on the start cap
-  EXPECT_FALSE(path->Inside({-0.001, 0}));  // beyond the start cap
+  EXPECT_TRUE(path->Inside({0, 0.29}));       // on the start cap
+  EXPECT_FALSE(path->Inside({-0.001, 0}));    // beyond the start cap
   EXPECT_TRUE(path->Inside({-0.5e-9, 0.1}));  // on the cap line, give or take rounding
   EXPECT_FALSE(path->Inside({-2e-9, 0.1}));
   EXPECT_FALSE(path->Inside({4.001, 0.1}));  // beyond the end cap
@@ -156,8 +156,7 @@ TEST(Path, InsideMatchesTheRegionDefinition) {
   int inside = 0, outside = 0;
   for (int i = 0; i < 3000; ++i) {
     const double s = rng.Uniform(-0.4, path->Length() + 0.4);
-    const Eigen::Vector2d q =
-        path->PointAt(s) + Eigen::Vector2d(rng.Uniform(-0.4, 0.4), rng.Uniform(-0.4, 0.4));
+    const Eigen::Vector2d q = path->PointAt(s) + Eigen::Vector2d(rng.Uniform(-0.4, 0.4), rng.Uniform(-0.4, 0.4));
     const double d = DistanceToPolyline(c, q);
     if (std::abs(d - path->half_width_m()) < 1e-9) continue;
     // Beyond a cap: in the half-disc behind the start or past the end (the
@@ -233,8 +232,7 @@ TEST(Path, BoundariesLieAtHalfTheWidth) {
         EXPECT_TRUE(path->Inside(just_inside)) << path->name() << " " << just_inside.transpose();
       }
     }
-    EXPECT_EQ(path->RegionOutline().size(),
-              path->left_boundary().size() + path->right_boundary().size());
+    EXPECT_EQ(path->RegionOutline().size(), path->left_boundary().size() + path->right_boundary().size());
   }
   // A sharp polyline corner gets an arc on its outer side, none on the inner.
   auto corner = Path::Create(Polyline({{0, 0}, {2, 0}, {2, 2}}, 0.5));
@@ -273,8 +271,7 @@ TEST(Path, TryCreateNamesTheProblem) {
     Path::Create(spec, "my path");
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("my path: centreline.points[3]: repeats point 1", 0), 0u)
-        << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("my path: centreline.points[3]: repeats point 1", 0), 0u) << e.what();
   }
 }
 

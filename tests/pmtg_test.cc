@@ -57,8 +57,8 @@ TEST(Pmtg, MapUnitToRangeIsPiecewiseLinearAroundTheDefault) {
   EXPECT_EQ(MapUnitToRange(1, r), 3.0);
   EXPECT_DOUBLE_EQ(MapUnitToRange(0.5, r), 2.75);
   EXPECT_DOUBLE_EQ(MapUnitToRange(-0.5, r), 1.25);
-  EXPECT_EQ(MapUnitToRange(7, r), 3.0);    // clipped
-  EXPECT_EQ(MapUnitToRange(-7, r), 0.0);   // clipped
+  EXPECT_EQ(MapUnitToRange(7, r), 3.0);   // clipped
+  EXPECT_EQ(MapUnitToRange(-7, r), 0.0);  // clipped
   EXPECT_EQ(MapUnitToRange(std::nan(""), r), 2.5);
 }
 

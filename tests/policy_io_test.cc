@@ -102,8 +102,7 @@ TEST_F(PolicyIoTest, RoundTripIsBitExactForEveryMethod) {
 TEST_F(PolicyIoTest, WrongDimensionSaysWhatDoesNotMatch) {
   Json j = Valid();
   j["low_level"]["weights"]["values"].erase(0);
-  EXPECT_EQ(LoadError(j.dump()),
-            "policy.json: low_level.weights: expected 16 x 16 = 256 values, found 255");
+  EXPECT_EQ(LoadError(j.dump()), "policy.json: low_level.weights: expected 16 x 16 = 256 values, found 255");
 
   j = Valid();
   j["dimensions"]["low_level_inputs"] = 17;
@@ -121,8 +120,7 @@ TEST_F(PolicyIoTest, WrongDimensionSaysWhatDoesNotMatch) {
 
   j = Valid(PolicyMethod::kExpert);
   j["dimensions"]["command_dim"] = 2;
-  EXPECT_EQ(LoadError(j.dump()),
-            "policy.json: dimensions.command_dim: expected 1 for method expert, found 2");
+  EXPECT_EQ(LoadError(j.dump()), "policy.json: dimensions.command_dim: expected 1 for method expert, found 2");
 
   j = Valid();
   j["dimensions"]["parameters"] = 1;
@@ -144,8 +142,7 @@ TEST_F(PolicyIoTest, MissingFieldAndWrongType) {
 
   j = Valid();
   j["low_level"]["weights"]["rows"] = "16";
-  EXPECT_EQ(LoadError(j.dump()),
-            "policy.json: low_level.weights.rows: expected an integer, found string");
+  EXPECT_EQ(LoadError(j.dump()), "policy.json: low_level.weights.rows: expected an integer, found string");
 
   j = Valid();
   j["pmtg"]["frequency_hz"] = 2.5;
@@ -172,10 +169,8 @@ TEST_F(PolicyIoTest, NonFiniteWeightsAreRejected) {
   std::string text = Valid().dump();
   const std::string key = "\"values\":[";
   const auto at = text.find(key) + key.size();
-  EXPECT_NE(LoadError(text.substr(0, at) + "1e999," + text.substr(at)).find("number overflow"),
-            std::string::npos);
-  EXPECT_NE(LoadError(text.substr(0, at) + "NaN," + text.substr(at)).find("invalid JSON"),
-            std::string::npos);
+  EXPECT_NE(LoadError(text.substr(0, at) + "1e999," + text.substr(at)).find("number overflow"), std::string::npos);
+  EXPECT_NE(LoadError(text.substr(0, at) + "NaN," + text.substr(at)).find("invalid JSON"), std::string::npos);
 }
 
 TEST_F(PolicyIoTest, TruncatedFileGivesLineAndByte) {
@@ -200,8 +195,7 @@ TEST_F(PolicyIoTest, UnknownMethodAndFormat) {
             "policy.json: method: unknown method 'hierarchical' (expected flat, expert or latent)");
   j = Valid();
   j["format_version"] = 2;
-  EXPECT_EQ(LoadError(j.dump()),
-            "policy.json: format_version: 2 is not supported (this program reads version 1)");
+  EXPECT_EQ(LoadError(j.dump()), "policy.json: format_version: 2 is not supported (this program reads version 1)");
   j = Valid();
   j["format"] = "ars";
   EXPECT_EQ(LoadError(j.dump()), "policy.json: format: 'ars' is not 'hrlq-policy'");
@@ -210,9 +204,7 @@ TEST_F(PolicyIoTest, UnknownMethodAndFormat) {
   EXPECT_EQ(LoadError(j.dump()), "policy.json: high_level: a flat policy has no high level");
 }
 
-TEST_F(PolicyIoTest, MissingFileIsAnInputError) {
-  EXPECT_THROW(LoadPolicy(dir_ / "absent.json"), InputError);
-}
+TEST_F(PolicyIoTest, MissingFileIsAnInputError) { EXPECT_THROW(LoadPolicy(dir_ / "absent.json"), InputError); }
 
 TEST_F(PolicyIoTest, SavingANonFinitePolicyWritesNothing) {
   HierarchicalPolicy p = RandomPolicy(PolicyMethod::kLatent, 4, false, 3);
@@ -224,8 +216,7 @@ TEST_F(PolicyIoTest, SavingANonFinitePolicyWritesNothing) {
     SavePolicy(p, fresh);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("low_level.weights.values[20]"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("low_level.weights.values[20]"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(fresh));
 
@@ -268,8 +259,7 @@ TEST_F(PolicyIoTest, LowLevelLoadsAloneAndTransfers) {
   transferred.SetCommand(&s2, command);
   PolicyObservation o;
   o.imu << 0.01, -0.02, 0.3, -0.1;
-  for (int t = 0; t < 20; ++t)
-    ASSERT_EQ(original.Act(o, &s1).motor_angles(), transferred.Act(o, &s2).motor_angles());
+  for (int t = 0; t < 20; ++t) ASSERT_EQ(original.Act(o, &s1).motor_angles(), transferred.Act(o, &s2).motor_angles());
 
   // New high-level settings are allowed; a different latent dimension is not.
   PolicySpec spec = low.spec;
@@ -290,8 +280,7 @@ TEST_F(PolicyIoTest, LowLevelLoadsAloneAndTransfers) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()),
-              file.string() +
-                  ": pmtg.residual_range: the new policy has 0.2, the transferred low level 0.15");
+              file.string() + ": pmtg.residual_range: the new policy has 0.2, the transferred low level 0.15");
   }
 
   // A flat policy has no low level to transfer.
@@ -305,7 +294,6 @@ TEST_F(PolicyIoTest, LowLevelLoadsAloneAndTransfers) {
   }
 }
 
-
 TEST(PolicyIo, UnknownKeysAreRefusedAtEveryLevel) {
   // Nested objects were not checked before; a typo there is refused too, with
   // the closest known spelling.
@@ -315,8 +303,9 @@ TEST(PolicyIo, UnknownKeysAreRefusedAtEveryLevel) {
   EXPECT_EQ(LoadError(j.dump()), "policy.json: pmtg.walking_height: missing field");
   j = Valid();
   j["pmtg"]["frequency_hz"]["minn"] = 1;
-  EXPECT_EQ(LoadError(j.dump()),
-            "policy.json: pmtg.frequency_hz.minn: unknown field (did you mean 'min'?); known fields: default, max, min");
+  EXPECT_EQ(
+      LoadError(j.dump()),
+      "policy.json: pmtg.frequency_hz.minn: unknown field (did you mean 'min'?); known fields: default, max, min");
   j = Valid();
   j["low_level"]["normaliser"]["counts"] = 0;
   EXPECT_EQ(LoadError(j.dump()),

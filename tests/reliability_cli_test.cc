@@ -47,8 +47,8 @@ class Reliability : public hrlq::testing::CliTest {
     static const std::string why = [] {
       const fs::path probe = fs::temp_directory_path() / ("hrlq_mount_probe_" + std::to_string(::getpid()));
       fs::create_directories(probe);
-      const std::string cmd = "unshare -m sh -c 'mount -t tmpfs -o size=64k hrlq_probe \"" + probe.string() +
-                              "\"' >/dev/null 2>&1";
+      const std::string cmd =
+          "unshare -m sh -c 'mount -t tmpfs -o size=64k hrlq_probe \"" + probe.string() + "\"' >/dev/null 2>&1";
       const int raw = std::system(cmd.c_str());
       fs::remove_all(probe);
       return WIFEXITED(raw) && WEXITSTATUS(raw) == 0
@@ -68,14 +68,13 @@ class Reliability : public hrlq::testing::CliTest {
     std::string script = "set -e\n";
     if (trap == Trap::kFullDisk) {
       // A tmpfs over the folder with its files copied in, then filled up.
-      script += "cp -a " + d + " " + d + ".before\n" + "mount -t tmpfs -o size=4m hrlq_full " + d + "\n" +
-                "cp -a " + d + ".before/. " + d + "/\n" + "dd if=/dev/zero of=" + d +
-                "/.fill bs=4096 >/dev/null 2>&1 || true\n";
+      script += "cp -a " + d + " " + d + ".before\n" + "mount -t tmpfs -o size=4m hrlq_full " + d + "\n" + "cp -a " +
+                d + ".before/. " + d + "/\n" + "dd if=/dev/zero of=" + d + "/.fill bs=4096 >/dev/null 2>&1 || true\n";
     } else {
       script += "mount --bind " + d + " " + d + "\nmount -o remount,bind,ro " + d + "\n";
     }
-    script += "set +e\n'" + std::string(HRLQ_HRL_BINARY) + "' " + args + " >'" + out.string() + "' 2>'" +
-              err.string() + "'\necho $? >'" + status.string() + "'\n";
+    script += "set +e\n'" + std::string(HRLQ_HRL_BINARY) + "' " + args + " >'" + out.string() + "' 2>'" + err.string() +
+              "'\necho $? >'" + status.string() + "'\n";
     if (trap == Trap::kFullDisk)
       script += "rm -f " + d + "/.fill\nmkdir '" + after.string() + "'\ncp -a " + d + "/. '" + after.string() + "'/\n";
     const fs::path script_file = dir_ / "trapped.sh";
@@ -101,7 +100,9 @@ class Reliability : public hrlq::testing::CliTest {
     EXPECT_THAT(r.err, StartsWith("hrl: error: "));
     EXPECT_THAT(r.err, HasSubstr(what));
   }
-  static const char* Reason(Trap t) { return t == Trap::kFullDisk ? "No space left on device" : "Read-only file system"; }
+  static const char* Reason(Trap t) {
+    return t == Trap::kFullDisk ? "No space left on device" : "Read-only file system";
+  }
 
   // A policy and a trajectory of it, the good outputs of `hrl eval`.
   void MakeEvalOutputs(const fs::path& results) {
@@ -110,15 +111,16 @@ class Reliability : public hrlq::testing::CliTest {
     ASSERT_EQ(Hrl(EvalArgs(results / "traj.csv")).status, 0);
   }
   std::string EvalArgs(const fs::path& trajectory, const std::string& policy = "") const {
-    return "eval --policy '" + (policy.empty() ? Path("p.json") : policy) + "' --path " +
-           Source("paths/path1.yaml") + " --episodes 1 --time-limit 0.2 --trajectory '" + trajectory.string() + "'";
+    return "eval --policy '" + (policy.empty() ? Path("p.json") : policy) + "' --path " + Source("paths/path1.yaml") +
+           " --episodes 1 --time-limit 0.2 --trajectory '" + trajectory.string() + "'";
   }
 
   // A training config of a fraction of a second.
   std::string TrainConfig(int iterations) const {
     return Write("c.yaml", "name: tiny\nmethod: flat\npath: " + Source("paths/path1.yaml") +
                                "\nepisode_time_limit_s: 0.2\nars: {num_directions: 1, top_directions: 1}\n"
-                               "max_iterations: " + std::to_string(iterations) + "\ncheckpoint_every: 1\n");
+                               "max_iterations: " +
+                               std::to_string(iterations) + "\ncheckpoint_every: 1\n");
   }
 
   // A one-stage, one-run experiment whose results go to `results`.
@@ -166,8 +168,8 @@ class Reliability : public hrlq::testing::CliTest {
     const std::string cfg = TrainConfig(1);
     ASSERT_EQ(Hrl("train " + cfg + " --out '" + (res / "run").string() + "' --threads 1 --quiet").status, 0);
     const auto good = Snapshot(res);
-    const HrlRun r =
-        Trapped(trap, res, "train " + cfg + " --out '" + (res / "run").string() + "' --threads 1 --quiet --max-iterations 2");
+    const HrlRun r = Trapped(
+        trap, res, "train " + cfg + " --out '" + (res / "run").string() + "' --threads 1 --quiet --max-iterations 2");
     ExpectOneLineError(r, (res / "run").string());
     EXPECT_THAT(r.err, HasSubstr(Reason(trap)));
     EXPECT_EQ(Snapshot(res), good);

@@ -41,8 +41,7 @@ StageSettings Settings(const Experiment& e, const ExperimentStage& s) {
 
 std::vector<std::string> SettingHashes(const Experiment& e, const ExperimentStage& s) {
   std::vector<std::string> out;
-  for (const StageSetting& st : Settings(e, s).settings)
-    out.push_back(st.id + " " + TrainingConfigHash(st.config));
+  for (const StageSetting& st : Settings(e, s).settings) out.push_back(st.id + " " + TrainingConfigHash(st.config));
   return out;
 }
 
@@ -85,16 +84,15 @@ class PipelineScript : public testing::TempDirTest {
   ShellRun Pipe(const std::string& args, const std::string& env = "") const {
     const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
     const std::string cmd = "cd '" + dir_.string() + "' && " + env + " '" + HRLQ_SOURCE_DIR +
-                            "/bench/pipeline/pipeline.sh' " + args + " >'" + out.string() +
-                            "' 2>'" + err.string() + "'";
+                            "/bench/pipeline/pipeline.sh' " + args + " >'" + out.string() + "' 2>'" + err.string() +
+                            "'";
     const int raw = std::system(cmd.c_str());
     return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, Read(out), Read(err)};
   }
 };
 
 TEST_F(PipelineScript, FindsTheSelectedSettingsRunsAndRefusesAMissingOne) {
-  Write("r/latent_path1/selection.json",
-        "{\"stage\": \"latent_path1\", \"winner\": \"N2_k4\", \"settings\": []}\n");
+  Write("r/latent_path1/selection.json", "{\"stage\": \"latent_path1\", \"winner\": \"N2_k4\", \"settings\": []}\n");
   for (const char* d : {"N2_k4/seed1", "N2_k4/seed10", "N2_k4/seed2", "N2_k2/seed1"})
     fs::create_directories(dir_ / "r/latent_path1" / d);
   EXPECT_EQ(Pipe("winner r latent_path1").out, "r/latent_path1/N2_k4\n");
@@ -144,8 +142,7 @@ TEST_F(PipelineScript, TrainingStampChangesOnlyWithTheOutputs) {
 }
 
 TEST_F(PipelineScript, StagesRecordTheirCommandsAndTheIndexShowsThem) {
-  const std::string env =
-      "PIPELINE_STAGES='figures index' PIPELINE_SCALE=smoke PIPELINE_T0=$(date +%s)";
+  const std::string env = "PIPELINE_STAGES='figures index' PIPELINE_SCALE=smoke PIPELINE_T0=$(date +%s)";
   Write("exp.yaml", "experiment: x\n");
   const ShellRun begin = Pipe("begin r/.pipeline 1 2 figures", env);
   ASSERT_EQ(begin.status, 0) << begin.err;
@@ -156,11 +153,9 @@ TEST_F(PipelineScript, StagesRecordTheirCommandsAndTheIndexShowsThem) {
   // A failing command fails the stage and is still recorded.
   EXPECT_NE(Pipe("run r/.pipeline figures false", env).status, 0);
   ASSERT_EQ(Pipe("end r/.pipeline 1 2 figures", env).status, 0);
-  EXPECT_EQ(Read(dir_ / "r/.pipeline/figures.cmds"),
-            "mkdir -p r/figures\ncp exp.yaml 'r/figures/a b.png'\nfalse\n");
+  EXPECT_EQ(Read(dir_ / "r/.pipeline/figures.cmds"), "mkdir -p r/figures\ncp exp.yaml 'r/figures/a b.png'\nfalse\n");
   // The next start estimates from this one's wall time.
-  EXPECT_THAT(Pipe("begin r/.pipeline 1 2 figures", env).out,
-              HasSubstr("no earlier wall time of: index"));
+  EXPECT_THAT(Pipe("begin r/.pipeline 1 2 figures", env).out, HasSubstr("no earlier wall time of: index"));
 
   const ShellRun index = Pipe("index r smoke exp.yaml r/.pipeline", env);
   ASSERT_EQ(index.status, 0) << index.err;

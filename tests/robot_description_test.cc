@@ -45,10 +45,14 @@ TEST(RobotDescription, MassesMatchThePublicModel) {
   EXPECT_NEAR(d.TotalMass(), 6.0, 1e-12);
   for (const auto& l : d.links) {
     double expected = 0;
-    if (l.name == "base_chassis_link") expected = 3.0;
-    else if (l.name.rfind("chassis_", 0) == 0) expected = 0.1;
-    else if (l.name.rfind("motor_", 0) == 0) expected = 0.25;
-    else if (l.name.rfind("upper_leg_", 0) == 0 || l.name.rfind("lower_leg_", 0) == 0) expected = 0.05;
+    if (l.name == "base_chassis_link")
+      expected = 3.0;
+    else if (l.name.rfind("chassis_", 0) == 0)
+      expected = 0.1;
+    else if (l.name.rfind("motor_", 0) == 0)
+      expected = 0.25;
+    else if (l.name.rfind("upper_leg_", 0) == 0 || l.name.rfind("lower_leg_", 0) == 0)
+      expected = 0.05;
     EXPECT_DOUBLE_EQ(l.mass_kg, expected) << l.name;
   }
 }
@@ -56,9 +60,9 @@ TEST(RobotDescription, MassesMatchThePublicModel) {
 TEST(RobotDescription, LegSegmentLengths) {
   const auto& d = Ours();
   // Lower legs (collision bar lengths) differ per leg in the public model.
-  const std::map<std::string, double> lower = {
-      {"front_leftL", 0.198}, {"front_leftR", 0.2},   {"back_leftL", 0.2},   {"back_leftR", 0.2032},
-      {"front_rightL", 0.198}, {"front_rightR", 0.2}, {"back_rightL", 0.2}, {"back_rightR", 0.2032}};
+  const std::map<std::string, double> lower = {{"front_leftL", 0.198}, {"front_leftR", 0.2},    {"back_leftL", 0.2},
+                                               {"back_leftR", 0.2032}, {"front_rightL", 0.198}, {"front_rightR", 0.2},
+                                               {"back_rightL", 0.2},   {"back_rightR", 0.2032}};
   for (const auto& [leg, len] : lower) {
     const auto& ll = d.links[d.FindLink("lower_leg_" + leg + "_link")];
     ASSERT_EQ(ll.collisions.size(), 1u);
@@ -70,8 +74,7 @@ TEST(RobotDescription, LegSegmentLengths) {
     // (0, 0.06, -0.015) then knee offset (0, 0.01, 0.055) rotated by -pi/2 about x).
     const int motor = d.FindLink("motor_" + leg + "_link");
     const int knee_child = d.FindLink("lower_leg_" + leg + "_link");
-    const Eigen::Vector3d knee_in_motor =
-        (PoseInRoot(d, motor).inverse() * PoseInRoot(d, knee_child)).translation();
+    const Eigen::Vector3d knee_in_motor = (PoseInRoot(d, motor).inverse() * PoseInRoot(d, knee_child)).translation();
     EXPECT_NEAR(knee_in_motor.head<2>().norm(), 0.115, 1e-4) << leg;  // rpy 1.57075 is not exactly pi/2
   }
 }
@@ -85,10 +88,10 @@ TEST(RobotDescription, MotorPositionsAndAxes) {
     double axis_sign;  // +1: motor axis along +y of the side plate, -1: along -y
   };
   // y_local: offset in the side plate; side plate at y = +-0.1 rolled by +-5 degrees.
-  const M motors[] = {{"front_leftL", 0.21, 1, 0.025, 1},   {"front_leftR", 0.21, 1, -0.04, -1},
-                      {"back_leftL", -0.21, 1, 0.025, 1},   {"back_leftR", -0.21, 1, -0.04, -1},
-                      {"front_rightL", 0.21, -1, 0.04, 1},  {"front_rightR", 0.21, -1, -0.025, -1},
-                      {"back_rightL", -0.21, -1, 0.04, 1},  {"back_rightR", -0.21, -1, -0.025, -1}};
+  const M motors[] = {{"front_leftL", 0.21, 1, 0.025, 1},  {"front_leftR", 0.21, 1, -0.04, -1},
+                      {"back_leftL", -0.21, 1, 0.025, 1},  {"back_leftR", -0.21, 1, -0.04, -1},
+                      {"front_rightL", 0.21, -1, 0.04, 1}, {"front_rightR", 0.21, -1, -0.025, -1},
+                      {"back_rightL", -0.21, -1, 0.04, 1}, {"back_rightR", -0.21, -1, -0.025, -1}};
   for (const auto& m : motors) {
     const int link = d.FindLink(std::string("motor_") + m.name + "_link");
     ASSERT_GE(link, 0) << m.name;
@@ -176,8 +179,7 @@ TEST(RobotDescription, EqualsThePublicFileWhereItMatters) {
       EXPECT_DOUBLE_EQ(ol.collisions[k].length_m, rl.collisions[k].length_m) << rl.name;
       EXPECT_TRUE(ol.collisions[k].origin.isApprox(rl.collisions[k].origin, 1e-12)) << rl.name;
     }
-    for (int a = 0; a < 3; ++a)
-      EXPECT_NEAR(ol.inertia(a, a), rl.inertia(a, a), 1e-12) << rl.name;  // same rule on both
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(ol.inertia(a, a), rl.inertia(a, a), 1e-12) << rl.name;  // same rule on both
     EXPECT_EQ(ol.contact.present, rl.contact.present) << rl.name;
   }
   for (const auto& rj : ref.joints) {
@@ -202,10 +204,10 @@ TEST(RobotDescription, MalformedUrdfIsAnInputError) {
     EXPECT_NE(std::string(e.what()).find("bad.urdf"), std::string::npos) << e.what();
   }
   // A valid URDF that is not a Minitaur is refused by the model.
-  const RobotDescription tiny =
-      ParseUrdf("<robot name='x'><link name='a'><inertial><mass value='1'/>"
-                "<inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='1'/></inertial></link></robot>",
-                "tiny.urdf");
+  const RobotDescription tiny = ParseUrdf(
+      "<robot name='x'><link name='a'><inertial><mass value='1'/>"
+      "<inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='1'/></inertial></link></robot>",
+      "tiny.urdf");
   EXPECT_EQ(tiny.links.size(), 1u);
   try {
     RobotModel::FromDescription(tiny, ModelOptions{});

@@ -51,7 +51,7 @@ TEST(Rollout, HighLevelRunsExactlyWhenAlgorithmOneSays) {
   ro.record_trajectory = true;
   const RolloutResult r = RunPathEpisode(policy, policy.normalisation(), Path1(), f.sim, ro);
   ASSERT_GE(r.decisions.size(), 3u);
-  EXPECT_EQ(r.decisions.front().step, 0);  // d = 0 at the start: decide at once
+  EXPECT_EQ(r.decisions.front().step, 0);              // d = 0 at the start: decide at once
   EXPECT_LE(r.decisions.front().duration_steps, 102);  // x ~ 0 at the start
   for (size_t i = 0; i + 1 < r.decisions.size(); ++i) {
     // The next decision comes exactly d low-level steps later.

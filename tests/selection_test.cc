@@ -15,8 +15,7 @@ using ::testing::HasSubstr;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-SettingScores Setting(const std::string& id, int index, std::vector<double> scores,
-                      std::vector<double> finals = {}) {
+SettingScores Setting(const std::string& id, int index, std::vector<double> scores, std::vector<double> finals = {}) {
   SettingScores s;
   s.setting_id = id;
   s.index = index;
@@ -33,9 +32,8 @@ SelectionRule Rule(SelectionMetric by) {
 }
 
 TEST(Selection, HighestMeanWins) {
-  const Selection s =
-      SelectSetting("st", Rule(SelectionMetric::kFinalEvalReturn),
-                    {Setting("a", 0, {1, 3}), Setting("b", 1, {4, 2.5}), Setting("c", 2, {0, 1})});
+  const Selection s = SelectSetting("st", Rule(SelectionMetric::kFinalEvalReturn),
+                                    {Setting("a", 0, {1, 3}), Setting("b", 1, {4, 2.5}), Setting("c", 2, {0, 1})});
   EXPECT_EQ(s.Winner().setting_id, "b");
   EXPECT_EQ(s.settings[1].mean, 3.25);
   EXPECT_EQ(s.settings[0].rank, 2);
@@ -47,9 +45,9 @@ TEST(Selection, HighestMeanWins) {
 
 TEST(Selection, TiesGoToTheFirstInGridOrder) {
   // Listed out of grid order: index decides, not position.
-  const Selection s = SelectSetting(
-      "st", Rule(SelectionMetric::kAreaUnderCurve),
-      {Setting("late", 3, {2, 2}), Setting("early", 1, {1, 3}), Setting("low", 0, {0, 0})});
+  const Selection s =
+      SelectSetting("st", Rule(SelectionMetric::kAreaUnderCurve),
+                    {Setting("late", 3, {2, 2}), Setting("early", 1, {1, 3}), Setting("low", 0, {0, 0})});
   EXPECT_EQ(s.Winner().setting_id, "early");
   EXPECT_THAT(s.reason, HasSubstr("early ties with late"));
   EXPECT_THAT(s.reason, HasSubstr("first in grid order"));
@@ -65,8 +63,7 @@ TEST(Selection, MissingScoresRankLast) {
 TEST(Selection, StepsToSuccessCountsSeedsThenStepsThenReturn) {
   const SelectionRule rule = Rule(SelectionMetric::kStepsToSuccess);
   // More seeds reaching the goal beats fewer steps.
-  Selection s = SelectSetting("st", rule,
-                              {Setting("fast1", 0, {100, kInf}), Setting("slow2", 1, {900, 800})});
+  Selection s = SelectSetting("st", rule, {Setting("fast1", 0, {100, kInf}), Setting("slow2", 1, {900, 800})});
   EXPECT_EQ(s.Winner().setting_id, "slow2");
   EXPECT_EQ(s.settings[0].reached, 1);
   EXPECT_EQ(s.settings[0].mean, 100);  // over the seeds that reached it
@@ -74,8 +71,7 @@ TEST(Selection, StepsToSuccessCountsSeedsThenStepsThenReturn) {
   s = SelectSetting("st", rule, {Setting("a", 0, {500, 700}), Setting("b", 1, {550, 600})});
   EXPECT_EQ(s.Winner().setting_id, "b");
   // Nobody reached the goal: the final return decides.
-  s = SelectSetting("st", rule,
-                    {Setting("a", 0, {kInf, kInf}, {1, 1}), Setting("b", 1, {kInf, kInf}, {2, 2})});
+  s = SelectSetting("st", rule, {Setting("a", 0, {kInf, kInf}, {1, 1}), Setting("b", 1, {kInf, kInf}, {2, 2})});
   EXPECT_EQ(s.Winner().setting_id, "b");
   EXPECT_THAT(s.reason, HasSubstr("reached the goal on 0/2 sweep seeds"));
 }
@@ -97,8 +93,7 @@ TEST(Selection, RunScoreFollowsTheRule) {
 TEST(Selection, RecordsSayWhichWonAndWhy) {
   Selection s = SelectSetting("latent_path1", Rule(SelectionMetric::kFinalEvalReturn),
                               {Setting("a", 0, {1, kNaN}), Setting("b", 1, {2, 3})});
-  s.skipped.push_back(
-      {"ars.num_directions=2, ars.top_directions=4", "ars.top_directions: too big"});
+  s.skipped.push_back({"ars.num_directions=2, ars.top_directions=4", "ars.top_directions: too big"});
   const auto j = nlohmann::json::parse(SelectionJson(s));
   EXPECT_EQ(j["stage"], "latent_path1");
   EXPECT_EQ(j["winner"], "b");

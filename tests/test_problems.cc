@@ -14,15 +14,14 @@ namespace hrlq {
 // Quadratic
 // ---------------------------------------------------------------------------
 
-QuadraticProblem::QuadraticProblem(Eigen::MatrixXd a, Eigen::VectorXd optimum,
-                                   Eigen::VectorXd free_mask, double return_noise_std)
+QuadraticProblem::QuadraticProblem(Eigen::MatrixXd a, Eigen::VectorXd optimum, Eigen::VectorXd free_mask,
+                                   double return_noise_std)
     : a_(std::move(a)),
       optimum_(std::move(optimum)),
       free_mask_(free_mask.size() ? std::move(free_mask) : Eigen::VectorXd::Ones(optimum_.size())),
       return_noise_std_(return_noise_std) {
   HRLQ_CHECK(a_.cols() == optimum_.size(), "QuadraticProblem: A must have dim columns");
-  HRLQ_CHECK(free_mask_.size() == optimum_.size(),
-             "QuadraticProblem: free_mask must have dim entries");
+  HRLQ_CHECK(free_mask_.size() == optimum_.size(), "QuadraticProblem: free_mask must have dim entries");
   HRLQ_CHECK(return_noise_std_ >= 0, "QuadraticProblem: return_noise_std must be >= 0");
 }
 
@@ -30,8 +29,7 @@ QuadraticProblem QuadraticProblem::Random(int dim, uint64_t seed) {
   Rng rng(DeriveSeed(seed, {1}));
   Eigen::MatrixXd a = Eigen::MatrixXd::Identity(dim, dim);
   for (int i = 0; i < dim; ++i)
-    for (int j = 0; j < dim; ++j)
-      a(i, j) += 0.3 / std::sqrt(static_cast<double>(dim)) * rng.Normal();
+    for (int j = 0; j < dim; ++j) a(i, j) += 0.3 / std::sqrt(static_cast<double>(dim)) * rng.Normal();
   Eigen::VectorXd optimum(dim);
   for (int i = 0; i < dim; ++i) optimum[i] = rng.Normal();
   return QuadraticProblem(std::move(a), std::move(optimum));
@@ -42,8 +40,8 @@ double QuadraticProblem::Value(const Eigen::VectorXd& params) const {
   return -(a_ * (params - optimum_)).squaredNorm();
 }
 
-EpisodeOutcome QuadraticProblem::Evaluate(const Eigen::VectorXd& params, const ObsNormalisation&,
-                                          uint64_t episode_seed, bool) const {
+EpisodeOutcome QuadraticProblem::Evaluate(const Eigen::VectorXd& params, const ObsNormalisation&, uint64_t episode_seed,
+                                          bool) const {
   EpisodeOutcome out;
   const double value = Value(params);
   out.episode_return = value;
@@ -58,8 +56,7 @@ EpisodeOutcome QuadraticProblem::Evaluate(const Eigen::VectorXd& params, const O
 // Linear-quadratic regulator
 // ---------------------------------------------------------------------------
 
-LqrSystem LqrSystem::DoubleIntegrator(int axes, double dt_s, double r_weight, int horizon_steps,
-                                      double damping_per_s) {
+LqrSystem LqrSystem::DoubleIntegrator(int axes, double dt_s, double r_weight, int horizon_steps, double damping_per_s) {
   HRLQ_CHECK(axes >= 1 && dt_s > 0 && r_weight > 0 && horizon_steps >= 1 && damping_per_s >= 0,
              "DoubleIntegrator: bad arguments");
   LqrSystem s;
@@ -82,8 +79,7 @@ LqrSystem LqrSystem::DoubleIntegrator(int axes, double dt_s, double r_weight, in
   return s;
 }
 
-LqrProblem::LqrProblem(LqrSystem system, bool with_bias)
-    : sys_(std::move(system)), with_bias_(with_bias) {
+LqrProblem::LqrProblem(LqrSystem system, bool with_bias) : sys_(std::move(system)), with_bias_(with_bias) {
   const int n = sys_.n(), m = sys_.m();
   HRLQ_CHECK(sys_.a.cols() == n && sys_.b.rows() == n, "LqrProblem: A is n x n, B is n x m");
   HRLQ_CHECK(sys_.q.rows() == n && sys_.q.cols() == n, "LqrProblem: Q is n x n");
@@ -97,12 +93,11 @@ namespace {
 using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 }
 
-EpisodeOutcome LqrProblem::Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm,
-                                    uint64_t episode_seed, bool collect_obs_stats) const {
+EpisodeOutcome LqrProblem::Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm, uint64_t episode_seed,
+                                    bool collect_obs_stats) const {
   const int n = sys_.n(), m = sys_.m();
   HRLQ_CHECK(params.size() == Dim(), "LqrProblem: params must have Dim() entries");
-  HRLQ_CHECK(norm.mean.size() == n && norm.std.size() == n,
-             "LqrProblem: normalisation must have n entries");
+  HRLQ_CHECK(norm.mean.size() == n && norm.std.size() == n, "LqrProblem: normalisation must have n entries");
   const Eigen::MatrixXd w = Eigen::Map<const RowMajorMatrix>(params.data(), m, n);
   const Eigen::VectorXd c = with_bias_ ? Eigen::VectorXd(params.tail(m)) : Eigen::VectorXd::Zero(m);
   Rng rng(episode_seed);
@@ -128,8 +123,7 @@ void LqrProblem::RiccatiSolve(Eigen::MatrixXd* k, Eigen::MatrixXd* p) const {
   const auto& b = sys_.b;
   Eigen::MatrixXd pm = sys_.q;
   for (int iter = 0; iter < 1000000; ++iter) {
-    const Eigen::MatrixXd gain =
-        (sys_.r + b.transpose() * pm * b).ldlt().solve(b.transpose() * pm * a);
+    const Eigen::MatrixXd gain = (sys_.r + b.transpose() * pm * b).ldlt().solve(b.transpose() * pm * a);
     const Eigen::MatrixXd next = sys_.q + a.transpose() * pm * (a - b * gain);
     const double change = (next - pm).cwiseAbs().maxCoeff();
     pm = 0.5 * (next + next.transpose());
@@ -169,8 +163,8 @@ double LqrProblem::ExpectedReturn(const Eigen::MatrixXd& g, const Eigen::VectorX
   return -cost;
 }
 
-void LqrProblem::AffinePolicy(const Eigen::VectorXd& params, const ObsNormalisation& norm,
-                              Eigen::MatrixXd* g, Eigen::VectorXd* c) const {
+void LqrProblem::AffinePolicy(const Eigen::VectorXd& params, const ObsNormalisation& norm, Eigen::MatrixXd* g,
+                              Eigen::VectorXd* c) const {
   const int n = sys_.n(), m = sys_.m();
   HRLQ_CHECK(params.size() == Dim(), "LqrProblem: params must have Dim() entries");
   const Eigen::MatrixXd w = Eigen::Map<const RowMajorMatrix>(params.data(), m, n);
@@ -179,8 +173,7 @@ void LqrProblem::AffinePolicy(const Eigen::VectorXd& params, const ObsNormalisat
   if (with_bias_) *c += params.tail(m);
 }
 
-double LqrProblem::ExpectedReturn(const Eigen::VectorXd& params,
-                                  const ObsNormalisation& norm) const {
+double LqrProblem::ExpectedReturn(const Eigen::VectorXd& params, const ObsNormalisation& norm) const {
   Eigen::MatrixXd g;
   Eigen::VectorXd c;
   AffinePolicy(params, norm, &g, &c);
@@ -193,8 +186,7 @@ double LqrProblem::OptimalFiniteHorizonReturn() const {
   const auto& b = sys_.b;
   Eigen::MatrixXd p = Eigen::MatrixXd::Zero(sys_.n(), sys_.n());
   for (int t = 0; t < sys_.horizon_steps; ++t) {
-    const Eigen::MatrixXd gain =
-        (sys_.r + b.transpose() * p * b).ldlt().solve(b.transpose() * p * a);
+    const Eigen::MatrixXd gain = (sys_.r + b.transpose() * p * b).ldlt().solve(b.transpose() * p * a);
     p = sys_.q + a.transpose() * p * (a - b * gain);
     p = 0.5 * (p + p.transpose());
   }
@@ -211,8 +203,7 @@ UnevenLqrProblem::UnevenLqrProblem(LqrSystem system, bool with_bias, double boun
 
 EpisodeOutcome UnevenLqrProblem::Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm,
                                           uint64_t episode_seed, bool collect_obs_stats) const {
-  if (episode_seed == throw_seed)
-    throw std::runtime_error("episode " + std::to_string(episode_seed) + " failed");
+  if (episode_seed == throw_seed) throw std::runtime_error("episode " + std::to_string(episode_seed) + " failed");
   const LqrSystem& sys = system();
   const int n = sys.n(), m = sys.m();
   HRLQ_CHECK(params.size() == Dim(), "UnevenLqrProblem: params must have Dim() entries");

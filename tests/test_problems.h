@@ -34,8 +34,8 @@ class QuadraticProblem : public Problem {
   Eigen::VectorXd FreeMask() const override { return free_mask_; }
   // One "step" per episode. progress = 1 / (1 + |A (theta - theta*)|^2) in
   // (0, 1]; success = progress > 1 - 1e-6.
-  EpisodeOutcome Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm,
-                          uint64_t episode_seed, bool collect_obs_stats) const override;
+  EpisodeOutcome Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm, uint64_t episode_seed,
+                          bool collect_obs_stats) const override;
 
   // The noise-free return.
   double Value(const Eigen::VectorXd& params) const;
@@ -65,8 +65,8 @@ struct LqrSystem {
   // input), step dt_s, Q = I, R = r_weight I, velocity damping
   // dv/dt = u - damping_per_s v. s_0: position ~ N(0, 1) m, velocity
   // ~ N(0, 0.3^2) m/s, so the two observation scales differ.
-  static LqrSystem DoubleIntegrator(int axes = 1, double dt_s = 0.1, double r_weight = 0.1,
-                                    int horizon_steps = 100, double damping_per_s = 0.0);
+  static LqrSystem DoubleIntegrator(int axes = 1, double dt_s = 0.1, double r_weight = 0.1, int horizon_steps = 100,
+                                    double damping_per_s = 0.0);
 };
 
 // Parameters: W (m x n) row-major, theta[i * n + j] = W(i, j), then, with
@@ -82,8 +82,8 @@ class LqrProblem : public Problem {
   int Dim() const override { return sys_.m() * sys_.n() + (with_bias_ ? sys_.m() : 0); }
   int ObsStatsDim() const override { return sys_.n(); }
   // T steps; observations s_0 .. s_{T-1}; progress and success unused (0).
-  EpisodeOutcome Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm,
-                          uint64_t episode_seed, bool collect_obs_stats) const override;
+  EpisodeOutcome Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm, uint64_t episode_seed,
+                          bool collect_obs_stats) const override;
 
   const LqrSystem& system() const { return sys_; }
   // The stationary optimal gain K (m x n, u = -K s) and cost-to-go P (n x n)
@@ -117,8 +117,8 @@ class LqrProblem : public Problem {
 class UnevenLqrProblem : public LqrProblem {
  public:
   UnevenLqrProblem(LqrSystem system, bool with_bias, double bound);
-  EpisodeOutcome Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm,
-                          uint64_t episode_seed, bool collect_obs_stats) const override;
+  EpisodeOutcome Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm, uint64_t episode_seed,
+                          bool collect_obs_stats) const override;
   // The episode of this seed returns NaN.
   uint64_t nan_seed = ~uint64_t{0};
   // The episode of this seed throws std::runtime_error("episode <seed> failed").

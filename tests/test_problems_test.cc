@@ -35,10 +35,8 @@ TEST(QuadraticProblem, ReturnNoiseIsAFunctionOfTheSeed) {
   const QuadraticProblem base = QuadraticProblem::Random(3, 1);
   const QuadraticProblem p(base.a(), base.optimum(), {}, 0.5);
   const Eigen::VectorXd x = Eigen::VectorXd::Zero(3);
-  EXPECT_EQ(p.Evaluate(x, Identity(0), 7, false).episode_return,
-            p.Evaluate(x, Identity(0), 7, false).episode_return);
-  EXPECT_NE(p.Evaluate(x, Identity(0), 7, false).episode_return,
-            p.Evaluate(x, Identity(0), 8, false).episode_return);
+  EXPECT_EQ(p.Evaluate(x, Identity(0), 7, false).episode_return, p.Evaluate(x, Identity(0), 7, false).episode_return);
+  EXPECT_NE(p.Evaluate(x, Identity(0), 7, false).episode_return, p.Evaluate(x, Identity(0), 8, false).episode_return);
 }
 
 TEST(LqrProblem, RiccatiGainSolvesTheAlgebraicRiccatiEquation) {
@@ -46,8 +44,7 @@ TEST(LqrProblem, RiccatiGainSolvesTheAlgebraicRiccatiEquation) {
   const LqrSystem& s = p.system();
   const Eigen::MatrixXd k = p.RiccatiGain();
   const Eigen::MatrixXd pm = p.RiccatiCost();
-  const Eigen::MatrixXd k_from_p =
-      (s.r + s.b.transpose() * pm * s.b).inverse() * s.b.transpose() * pm * s.a;
+  const Eigen::MatrixXd k_from_p = (s.r + s.b.transpose() * pm * s.b).inverse() * s.b.transpose() * pm * s.a;
   EXPECT_LT((k - k_from_p).cwiseAbs().maxCoeff(), 1e-9);
   const Eigen::MatrixXd residual = s.q + s.a.transpose() * pm * (s.a - s.b * k) - pm;
   EXPECT_LT(residual.cwiseAbs().maxCoeff(), 1e-9 * pm.cwiseAbs().maxCoeff());

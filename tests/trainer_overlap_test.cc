@@ -13,19 +13,19 @@
 #include <mutex>
 #include <sstream>
 
+#include "bit_equality.h"
 #include "core/error.h"
 #include "learn/ars_checkpoint.h"
 #include "learn/trainer.h"
-#include "bit_equality.h"
-#include "test_problems.h"
 #include "temp_dir_test.h"
+#include "test_problems.h"
 
 namespace hrlq {
 namespace {
 namespace fs = std::filesystem;
 
-using hrlq::testing::SameBits;
 using hrlq::testing::ExpectSameReport;
+using hrlq::testing::SameBits;
 
 std::string Read(const fs::path& p) {
   std::ifstream in(p);
@@ -40,7 +40,6 @@ struct Seen {
   ArsState state;
   std::string checkpoint_on_disk;  // the checkpoint file when the callback ran
 };
-
 
 void ExpectSameState(const ArsState& a, const ArsState& b) {
   EXPECT_EQ(a.iteration, b.iteration);
@@ -58,9 +57,8 @@ void ExpectSameState(const ArsState& a, const ArsState& b) {
 
 // The trainer's loop as it was before the overlap: one RunArsIteration
 // (perturbed batch, update, evaluation batch) after the other.
-TrainingSummary SerialTrainArs(const ArsOptions& options, const TrainerOptions& trainer,
-                               const Problem& problem, Executor& executor, ArsState state,
-                               const IterationCallback& on_iteration) {
+TrainingSummary SerialTrainArs(const ArsOptions& options, const TrainerOptions& trainer, const Problem& problem,
+                               Executor& executor, ArsState state, const IterationCallback& on_iteration) {
   TrainingSummary summary;
   auto checkpoint = [&] {
     SaveArsCheckpoint(trainer.checkpoint_path, {options, state});
@@ -77,8 +75,7 @@ TrainingSummary SerialTrainArs(const ArsOptions& options, const TrainerOptions& 
     }
     summary.iterations.push_back(RunArsIteration(options, problem, executor, &state));
     const bool go_on = on_iteration(summary.iterations.back(), state);
-    if (trainer.checkpoint_every > 0 && state.iteration % trainer.checkpoint_every == 0)
-      checkpoint();
+    if (trainer.checkpoint_every > 0 && state.iteration % trainer.checkpoint_every == 0) checkpoint();
     if (!go_on) {
       summary.termination = TrainingTermination::kStoppedByCallback;
       break;
@@ -111,8 +108,7 @@ class RecordingExecutor : public Executor {
 
 class TrainerOverlap : public testing::TempDirTest {
  protected:
-  TrainerOverlap()
-      : problem_(LqrSystem::DoubleIntegrator(2, 0.1, 0.1, 60), /*with_bias=*/true, /*bound=*/1.6) {
+  TrainerOverlap() : problem_(LqrSystem::DoubleIntegrator(2, 0.1, 0.1, 60), /*with_bias=*/true, /*bound=*/1.6) {
     options_.num_directions = 5;
     options_.top_directions = 3;
     options_.step_size = 0.05;
@@ -124,17 +120,16 @@ class TrainerOverlap : public testing::TempDirTest {
   // Trains with `train` (TrainArs or SerialTrainArs) into its own folder;
   // returns what the callbacks saw, and the summary.
   template <typename Train>
-  std::vector<Seen> Record(Train train, const std::string& name, Executor& exec,
-                           TrainerOptions t, TrainingSummary* summary,
-                           int64_t stop_after = -1) {
+  std::vector<Seen> Record(Train train, const std::string& name, Executor& exec, TrainerOptions t,
+                           TrainingSummary* summary, int64_t stop_after = -1) {
     t.checkpoint_path = dir_ / name / "checkpoint.json";
     fs::create_directories(t.checkpoint_path.parent_path());
     std::vector<Seen> seen;
-    *summary = train(options_, t, problem_, exec, InitialArsState(problem_),
-                     [&](const IterationReport& r, const ArsState& s) {
-                       seen.push_back({r, s, Read(t.checkpoint_path)});
-                       return r.iteration != stop_after;
-                     });
+    *summary =
+        train(options_, t, problem_, exec, InitialArsState(problem_), [&](const IterationReport& r, const ArsState& s) {
+          seen.push_back({r, s, Read(t.checkpoint_path)});
+          return r.iteration != stop_after;
+        });
     return seen;
   }
 
@@ -142,15 +137,13 @@ class TrainerOverlap : public testing::TempDirTest {
   void ExpectSameAsSerial(const TrainerOptions& t, int64_t stop_after = -1) {
     ThreadExecutor serial_exec(1);
     TrainingSummary serial;
-    const std::vector<Seen> want = Record(SerialTrainArs, "serial", serial_exec, t, &serial,
-                                          stop_after);
+    const std::vector<Seen> want = Record(SerialTrainArs, "serial", serial_exec, t, &serial, stop_after);
     ASSERT_GE(want.size(), 2u);
     for (int threads : {1, 2, 3}) {
       SCOPED_TRACE(::testing::Message() << threads << " threads");
       ThreadExecutor exec(threads);
       TrainingSummary s;
-      const std::vector<Seen> got =
-          Record(TrainArs, "overlap" + std::to_string(threads), exec, t, &s, stop_after);
+      const std::vector<Seen> got = Record(TrainArs, "overlap" + std::to_string(threads), exec, t, &s, stop_after);
       ASSERT_EQ(got.size(), want.size());
       for (size_t i = 0; i < want.size(); ++i) {
         ExpectSameReport(got[i].report, want[i].report);
@@ -306,15 +299,14 @@ Failure TrainUntilFailure(Train train, const ArsOptions& o, const Problem& p, Ex
 TEST_F(TrainerOverlap, FailuresSurfaceInTheSameIterationAsSerially) {
   struct Case {
     const char* what;
-    bool nan;       // NaN return (divergence) or a thrown error
-    bool eval;      // in the evaluation of iteration 3, or its perturbed episodes
+    bool nan;   // NaN return (divergence) or a thrown error
+    bool eval;  // in the evaluation of iteration 3, or its perturbed episodes
   };
   for (const Case& c : {Case{"nan eval", true, true}, Case{"nan perturbed", true, false},
                         Case{"throw eval", false, true}, Case{"throw perturbed", false, false}}) {
     SCOPED_TRACE(c.what);
     // Iteration 3 is index 2.
-    const uint64_t seed = c.eval ? ArsEvalEpisodeSeed(options_, 2, 1)
-                                 : ArsPairEpisodeSeed(options_, 2, 3, -1);
+    const uint64_t seed = c.eval ? ArsEvalEpisodeSeed(options_, 2, 1) : ArsPairEpisodeSeed(options_, 2, 3, -1);
     UnevenLqrProblem p = problem_;
     (c.nan ? p.nan_seed : p.throw_seed) = seed;
     ThreadExecutor one(1);
@@ -372,11 +364,11 @@ TEST_F(TrainerOverlap, ARunStoppedMidwayAndResumedIsTheUninterruptedOne) {
 
   ThreadExecutor one(1);
   std::vector<IterationReport> resumed;
-  const TrainingSummary b = TrainArs(c.options, crashing, problem_, one, c.state,
-                                     [&](const IterationReport& r, const ArsState&) {
-                                       resumed.push_back(r);
-                                       return true;
-                                     });
+  const TrainingSummary b =
+      TrainArs(c.options, crashing, problem_, one, c.state, [&](const IterationReport& r, const ArsState&) {
+        resumed.push_back(r);
+        return true;
+      });
   ASSERT_EQ(resumed.size(), 5u);
   for (size_t i = 0; i < resumed.size(); ++i) ExpectSameReport(resumed[i], uninterrupted[6 + i]);
   ExpectSameState(b.state, a.state);

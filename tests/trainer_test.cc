@@ -6,9 +6,9 @@
 #include <cstring>
 #include <filesystem>
 
+#include "bit_equality.h"
 #include "core/error.h"
 #include "learn/ars_checkpoint.h"
-#include "bit_equality.h"
 #include "test_problems.h"
 
 namespace hrlq {
@@ -27,9 +27,8 @@ class TrainerTest : public ::testing::Test {
     options_.seed = 5;
   }
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           (std::string("hrlq_trainer_test_") + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / (std::string("hrlq_trainer_test_") + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -95,9 +94,8 @@ TEST_F(TrainerTest, TheCallbackCanStopTraining) {
   t.max_iterations = 10;
   t.checkpoint_at_end = true;
   t.checkpoint_path = dir_ / "c.json";
-  const TrainingSummary s =
-      TrainArs(options_, t, problem_, exec_, InitialArsState(problem_),
-               [](const IterationReport& r, const ArsState&) { return r.iteration < 2; });
+  const TrainingSummary s = TrainArs(options_, t, problem_, exec_, InitialArsState(problem_),
+                                     [](const IterationReport& r, const ArsState&) { return r.iteration < 2; });
   EXPECT_EQ(s.termination, TrainingTermination::kStoppedByCallback);
   EXPECT_EQ(s.state.iteration, 2);
   EXPECT_EQ(s.checkpoints_written, 1);
@@ -148,12 +146,10 @@ TEST_F(TrainerTest, CheckpointsEveryKIterations) {
   t.checkpoint_path = dir_ / "c.json";
   std::vector<int64_t> on_disk;
   const TrainingSummary s =
-      TrainArs(options_, t, problem_, exec_, InitialArsState(problem_),
-               [&](const IterationReport&, const ArsState&) {
-                 if (fs::exists(t.checkpoint_path))
-                   on_disk.push_back(LoadArsCheckpoint(t.checkpoint_path).state.iteration);
-                 return true;
-               });
+      TrainArs(options_, t, problem_, exec_, InitialArsState(problem_), [&](const IterationReport&, const ArsState&) {
+        if (fs::exists(t.checkpoint_path)) on_disk.push_back(LoadArsCheckpoint(t.checkpoint_path).state.iteration);
+        return true;
+      });
   EXPECT_EQ(s.checkpoints_written, 2);  // after iterations 3 and 6
   // The callback runs before the checkpoint of its own iteration.
   EXPECT_EQ(on_disk, (std::vector<int64_t>{3, 3, 3, 6}));
@@ -166,8 +162,7 @@ TEST_F(TrainerTest, RejectsAStateOfAnotherProblem) {
     TrainArs(options_, t, problem_, exec_, InitialArsState(other));
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(),
-                 "initial ARS state: params: expected 3 entries (the problem's dimension), got 8");
+    EXPECT_STREQ(e.what(), "initial ARS state: params: expected 3 entries (the problem's dimension), got 8");
   }
 }
 

@@ -10,8 +10,8 @@
 #include <sstream>
 
 #include "learn/executor.h"
-#include "progress_csv.h"
 #include "learn/training_run.h"
+#include "progress_csv.h"
 
 namespace hrlq {
 namespace {
@@ -59,7 +59,8 @@ TEST(TrainingMpi, RanksGiveTheSameRunAsOneProcess) {
   if (rank == 0) {
     for (int r = 0; r < size; ++r) {
       const fs::path l = fs::path(dir) / ("local" + std::to_string(r));
-      EXPECT_EQ(ProgressWithoutWallClock(fs::path(dir) / "mpi/progress.csv"), ProgressWithoutWallClock(l / "progress.csv"));
+      EXPECT_EQ(ProgressWithoutWallClock(fs::path(dir) / "mpi/progress.csv"),
+                ProgressWithoutWallClock(l / "progress.csv"));
       EXPECT_EQ(Read(fs::path(dir) / "mpi/policy.json"), Read(l / "policy.json"));
       EXPECT_EQ(Read(fs::path(dir) / "mpi/checkpoint.json"), Read(l / "checkpoint.json"));
     }

@@ -5,16 +5,16 @@
 #include <signal.h>
 
 #include <chrono>
-#include <fstream>
 #include <cstring>
+#include <fstream>
 #include <thread>
 
 #include "cli_fixture.h"
-#include "expect_warnings.h"
-#include "progress_csv.h"
 #include "control/policy_io.h"
 #include "core/random.h"
+#include "expect_warnings.h"
 #include "learn/learning_curve.h"
+#include "progress_csv.h"
 
 namespace hrlq {
 namespace {
@@ -186,7 +186,8 @@ TEST_F(TrainingRun, ALongerBudgetContinuesAFinishedRunAsIfItHadHadThatBudget) {
   EXPECT_EQ(r.status, RunStatus::kFinished);
   EXPECT_EQ(r.resumed_from_iteration, 2);
   EXPECT_EQ(r.iterations, 4);
-  EXPECT_EQ(ProgressWithoutWallClock(dir_ / "long/progress.csv"), ProgressWithoutWallClock(dir_ / "extended/progress.csv"));
+  EXPECT_EQ(ProgressWithoutWallClock(dir_ / "long/progress.csv"),
+            ProgressWithoutWallClock(dir_ / "extended/progress.csv"));
   EXPECT_EQ(Read(dir_ / "long/policy.json"), Read(dir_ / "extended/policy.json"));
   EXPECT_EQ(Read(dir_ / "long/checkpoint.json"), Read(dir_ / "extended/checkpoint.json"));
   EXPECT_EQ(Read(dir_ / "long/config.yaml"), Read(dir_ / "extended/config.yaml"));
@@ -231,10 +232,10 @@ TEST_F(TrainingRun, ARunWhoseInitialPolicyChangedIsRefused) {
 // Kill `hrl train` (SIGKILL) after it has checkpointed, run it again, and
 // compare with an uninterrupted run.
 TEST_F(TrainingRun, ResumeAfterAKillGivesTheSameResult) {
-  const std::string cfg = Write("c.yaml", "name: killed\nmethod: latent\nlatent_dim: 2\npath: " +
-                                              Source("paths/path1.yaml") +
-                                              "\nepisode_time_limit_s: 0.5\nars: {num_directions: 3, "
-                                              "top_directions: 2, seed: 4}\nmax_iterations: 8\ncheckpoint_every: 2\n");
+  const std::string cfg =
+      Write("c.yaml", "name: killed\nmethod: latent\nlatent_dim: 2\npath: " + Source("paths/path1.yaml") +
+                          "\nepisode_time_limit_s: 0.5\nars: {num_directions: 3, "
+                          "top_directions: 2, seed: 4}\nmax_iterations: 8\ncheckpoint_every: 2\n");
   ASSERT_EQ(Hrl("train " + cfg + " --out " + Path("full") + " --threads 1 --quiet").status, 0);
   const std::string cmd = "sh -c 'echo $$ > " + Path("pid") + "; exec \"" + HRLQ_HRL_BINARY + "\" train " + cfg +
                           " --out " + Path("killed") + " --threads 1 --quiet' &";

@@ -26,11 +26,9 @@ void RegisterCompare(CLI::App& app) {
     compare::ClaimOptions claims;
   };
   auto a = std::make_shared<Args>();
-  sub->add_option("NEW_RESULTS", a->fresh,
-                  "the new experiment folder (summary.csv, ratios.csv, curves_*.csv)")
+  sub->add_option("NEW_RESULTS", a->fresh, "the new experiment folder (summary.csv, ratios.csv, curves_*.csv)")
       ->required();
-  sub->add_option("REFERENCE", a->reference,
-                  "the reference experiment folder (without: only NEW_RESULTS' claims)");
+  sub->add_option("REFERENCE", a->reference, "the reference experiment folder (without: only NEW_RESULTS' claims)");
   sub->add_option("--train-path", a->claims.train_path,
                   "the path of claim 1 (every method reaches the goal); claim 2 is checked on "
                   "every other path");
@@ -39,10 +37,9 @@ void RegisterCompare(CLI::App& app) {
     if (a->claims.train_path.empty()) throw InputError("--train-path", 0, "", "empty path name");
     if (!a->out.empty()) CheckOutputPath(a->out);
     const compare::Results fresh = compare::LoadResults(a->fresh);
-    const compare::Report report =
-        a->reference.empty()
-            ? compare::ClaimsReport(fresh, a->claims)
-            : compare::MakeReport(fresh, compare::LoadResults(a->reference), a->claims);
+    const compare::Report report = a->reference.empty()
+                                       ? compare::ClaimsReport(fresh, a->claims)
+                                       : compare::MakeReport(fresh, compare::LoadResults(a->reference), a->claims);
     fmt::print("{}", report.text);
     if (!a->out.empty()) {
       WriteFileAtomic(a->out, report.text);

@@ -80,10 +80,9 @@ double HoldAt(const figures::CurveSeries& c, double steps, const std::vector<dou
 }  // namespace
 
 std::vector<SummaryRow> ReadSummaryCsv(const fs::path& file) {
-  const Table tb = ReadTable(
-      file, {{"path", "method", "stage", "setting"},
-             {"n_seeds", "n_reached_goal", "final_eval_return_mean", "final_eval_return_se"},
-             {"steps_to_goal_median"}});
+  const Table tb = ReadTable(file, {{"path", "method", "stage", "setting"},
+                                    {"n_seeds", "n_reached_goal", "final_eval_return_mean", "final_eval_return_se"},
+                                    {"steps_to_goal_median"}});
   std::vector<SummaryRow> out;
   for (size_t r = 0; r < tb.t.rows.size(); ++r) {
     SummaryRow s;
@@ -100,9 +99,9 @@ std::vector<SummaryRow> ReadSummaryCsv(const fs::path& file) {
     s.n_seeds = NonNegativeCount(tb, r, "n_seeds", false);
     s.n_reached_goal = NonNegativeCount(tb, r, "n_reached_goal", true);
     if (s.n_reached_goal > s.n_seeds)
-      throw InputError(file.string(), s.line, "n_reached_goal",
-                       fmt::format("{} seeds reached the goal of {}",
-                                   FormatDouble(s.n_reached_goal), FormatDouble(s.n_seeds)));
+      throw InputError(
+          file.string(), s.line, "n_reached_goal",
+          fmt::format("{} seeds reached the goal of {}", FormatDouble(s.n_reached_goal), FormatDouble(s.n_seeds)));
     s.steps_to_goal_median = tb.Get(r, "steps_to_goal_median");
     s.final_eval_return_mean = tb.Get(r, "final_eval_return_mean");
     s.final_eval_return_se = tb.Get(r, "final_eval_return_se");
@@ -112,10 +111,9 @@ std::vector<SummaryRow> ReadSummaryCsv(const fs::path& file) {
 }
 
 std::vector<RatioRow> ReadRatiosCsv(const fs::path& file) {
-  const Table tb =
-      ReadTable(file, {{"path", "latent_stage", "other_stage", "other_method"},
-                       {"latent_reached", "latent_seeds", "other_reached", "other_seeds"},
-                       {"steps_ratio_of_medians", "steps_ratio_min", "steps_ratio_max"}});
+  const Table tb = ReadTable(file, {{"path", "latent_stage", "other_stage", "other_method"},
+                                    {"latent_reached", "latent_seeds", "other_reached", "other_seeds"},
+                                    {"steps_ratio_of_medians", "steps_ratio_min", "steps_ratio_max"}});
   std::vector<RatioRow> out;
   for (size_t r = 0; r < tb.t.rows.size(); ++r) {
     RatioRow x;
@@ -144,16 +142,14 @@ Results LoadResults(const fs::path& dir) {
   r.dir = dir;
   const fs::path summary = dir / "summary.csv";
   if (!fs::exists(summary, ec))
-    throw InputError(
-        summary.string(), 0, "",
-        "no summary.csv: not an experiment folder of hrl batch, or not aggregated yet");
+    throw InputError(summary.string(), 0, "",
+                     "no summary.csv: not an experiment folder of hrl batch, or not aggregated yet");
   r.summary = ReadSummaryCsv(summary);
   if (fs::exists(dir / "ratios.csv", ec)) r.ratios = ReadRatiosCsv(dir / "ratios.csv");
   std::vector<fs::path> curve_files;
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    if (e.is_regular_file() && name.starts_with("curves_") && name.ends_with(".csv"))
-      curve_files.push_back(e.path());
+    if (e.is_regular_file() && name.starts_with("curves_") && name.ends_with(".csv")) curve_files.push_back(e.path());
   }
   std::sort(curve_files.begin(), curve_files.end());
   for (const fs::path& f : curve_files) {
@@ -188,8 +184,7 @@ std::vector<Claim> EvaluateClaims(const Results& r, const ClaimOptions& o) {
     }
     c.evaluable = methods.count("flat") && methods.count("expert") && methods.count("latent");
     c.holds = c.evaluable && all;
-    c.evidence = parts.empty() ? "no stage on this path"
-                               : fmt::format("reached goal: {}", fmt::join(parts, ", "));
+    c.evidence = parts.empty() ? "no stage on this path" : fmt::format("reached goal: {}", fmt::join(parts, ", "));
     if (!parts.empty() && !c.evaluable) c.evidence += " (not every method is there)";
     out.push_back(std::move(c));
   }
@@ -218,11 +213,10 @@ std::vector<Claim> EvaluateClaims(const Results& r, const ClaimOptions& o) {
       ++others;
       const double q = x.steps_ratio_of_medians;
       c.holds = c.holds && !std::isnan(q) && q <= o.max_steps_ratio;
-      parts.push_back(fmt::format(
-          "vs {}: ratio of medians {} (range over seed pairs {} - {}; reached {} / {})",
-          x.other_stage, std::isnan(q) ? "n/a" : FormatDouble(q), Ratio(x.steps_ratio_min),
-          Ratio(x.steps_ratio_max), Fraction(x.latent_reached, x.latent_seeds),
-          Fraction(x.other_reached, x.other_seeds)));
+      parts.push_back(fmt::format("vs {}: ratio of medians {} (range over seed pairs {} - {}; reached {} / {})",
+                                  x.other_stage, std::isnan(q) ? "n/a" : FormatDouble(q), Ratio(x.steps_ratio_min),
+                                  Ratio(x.steps_ratio_max), Fraction(x.latent_reached, x.latent_seeds),
+                                  Fraction(x.other_reached, x.other_seeds)));
     }
     if (others == 0) {
       c.evaluable = false;
@@ -262,8 +256,7 @@ std::vector<Change> CompareResults(const Results& fresh, const Results& ref) {
         continue;
       }
       int compared = 0, beyond = 0;
-      double last_steps = kNaN, last_new = kNaN, last_new_se = kNaN, last_ref = kNaN,
-             last_ref_se = kNaN;
+      double last_steps = kNaN, last_new = kNaN, last_new_se = kNaN, last_ref = kNaN, last_ref_se = kNaN;
       double worst = 0, worst_steps = kNaN;
       for (size_t i = 0; i < b->env_steps.size(); ++i) {
         const double s = b->env_steps[i];
@@ -275,13 +268,11 @@ std::vector<Change> CompareResults(const Results& fresh, const Results& ref) {
         beyond += moved;
         const double d = v - b->mean_return_m[i];
         if (moved && std::abs(d) > std::abs(worst)) worst = d, worst_steps = s;
-        last_steps = s, last_new = v, last_new_se = se, last_ref = b->mean_return_m[i],
-        last_ref_se = b->se_return_m[i];
+        last_steps = s, last_new = v, last_new_se = se, last_ref = b->mean_return_m[i], last_ref_se = b->se_return_m[i];
       }
       if (compared == 0) {
-        c.detail = fmt::format("no common env steps (new {} - {}, reference {} - {})",
-                               Num(a->env_steps.front()), Num(a->env_steps.back()),
-                               Num(b->env_steps.front()), Num(b->env_steps.back()));
+        c.detail = fmt::format("no common env steps (new {} - {}, reference {} - {})", Num(a->env_steps.front()),
+                               Num(a->env_steps.back()), Num(b->env_steps.front()), Num(b->env_steps.back()));
         out.push_back(std::move(c));
         continue;
       }
@@ -289,13 +280,12 @@ std::vector<Change> CompareResults(const Results& fresh, const Results& ref) {
       c.detail = fmt::format(
           "at {} env steps {} ± {} -> {} ± {} ({:+.3g}); {} of {} common points beyond the "
           "standard error",
-          Num(last_steps), Num(last_ref), Num(last_ref_se), Num(last_new), Num(last_new_se),
-          last_new - last_ref, beyond, compared);
-      if (beyond > 0)
-        c.detail += fmt::format(", the largest {:+.3g} at {} env steps", worst, Num(worst_steps));
+          Num(last_steps), Num(last_ref), Num(last_ref_se), Num(last_new), Num(last_new_se), last_new - last_ref,
+          beyond, compared);
+      if (beyond > 0) c.detail += fmt::format(", the largest {:+.3g} at {} env steps", worst, Num(worst_steps));
       if (b->env_steps.back() > a->env_steps.back())
-        c.detail += fmt::format("; the new curve ends at {} env steps, the reference at {}",
-                                Num(a->env_steps.back()), Num(b->env_steps.back()));
+        c.detail += fmt::format("; the new curve ends at {} env steps, the reference at {}", Num(a->env_steps.back()),
+                                Num(b->env_steps.back()));
       out.push_back(std::move(c));
     }
   }
@@ -308,27 +298,22 @@ std::vector<Change> CompareResults(const Results& fresh, const Results& ref) {
       continue;
     }
     if (a->setting != b.setting)
-      out.push_back({"selected_setting", b.path, b.stage,
-                     fmt::format("{} -> {}", b.setting, a->setting), true});
-    out.push_back({"final_eval_return", b.path, b.stage,
-                   fmt::format("{} ± {} -> {} ± {}", Num(b.final_eval_return_mean),
-                               Num(b.final_eval_return_se), Num(a->final_eval_return_mean),
-                               Num(a->final_eval_return_se)),
-                   Beyond(a->final_eval_return_mean, a->final_eval_return_se,
-                          b.final_eval_return_mean, b.final_eval_return_se)});
+      out.push_back({"selected_setting", b.path, b.stage, fmt::format("{} -> {}", b.setting, a->setting), true});
+    out.push_back(
+        {"final_eval_return", b.path, b.stage,
+         fmt::format("{} ± {} -> {} ± {}", Num(b.final_eval_return_mean), Num(b.final_eval_return_se),
+                     Num(a->final_eval_return_mean), Num(a->final_eval_return_se)),
+         Beyond(a->final_eval_return_mean, a->final_eval_return_se, b.final_eval_return_mean, b.final_eval_return_se)});
     const bool same_reached = (std::isnan(a->n_reached_goal) && std::isnan(b.n_reached_goal)) ||
                               (a->n_reached_goal == b.n_reached_goal && a->n_seeds == b.n_seeds);
-    out.push_back({"reached_goal", b.path, b.stage,
-                   fmt::format("{} -> {}", Fraction(b.n_reached_goal, b.n_seeds),
-                               Fraction(a->n_reached_goal, a->n_seeds)),
-                   !same_reached});
-    const bool same_median =
-        a->steps_to_goal_median == b.steps_to_goal_median ||
-        (std::isnan(a->steps_to_goal_median) && std::isnan(b.steps_to_goal_median));
     out.push_back(
-        {"steps_to_goal_median", b.path, b.stage,
-         fmt::format("{} -> {}", Num(b.steps_to_goal_median), Num(a->steps_to_goal_median)),
-         !same_median});
+        {"reached_goal", b.path, b.stage,
+         fmt::format("{} -> {}", Fraction(b.n_reached_goal, b.n_seeds), Fraction(a->n_reached_goal, a->n_seeds)),
+         !same_reached});
+    const bool same_median = a->steps_to_goal_median == b.steps_to_goal_median ||
+                             (std::isnan(a->steps_to_goal_median) && std::isnan(b.steps_to_goal_median));
+    out.push_back({"steps_to_goal_median", b.path, b.stage,
+                   fmt::format("{} -> {}", Num(b.steps_to_goal_median), Num(a->steps_to_goal_median)), !same_median});
   }
   for (const SummaryRow& a : fresh.summary) {
     bool known = false;
@@ -341,24 +326,21 @@ std::vector<Change> CompareResults(const Results& fresh, const Results& ref) {
 Report MakeReport(const Results& fresh, const Results& ref, const ClaimOptions& o) {
   Report rep;
   std::string& t = rep.text;
-  t += fmt::format("compare {} (new) against {} (reference)\n", fresh.dir.string(),
-                   ref.dir.string());
+  t += fmt::format("compare {} (new) against {} (reference)\n", fresh.dir.string(), ref.dir.string());
   const std::vector<Change> changes = CompareResults(fresh, ref);
   int moved = 0;
   t += "\nLearning curves (mean eval return, m; moved: beyond the combined standard error at the "
        "last common point):\n";
   for (const Change& c : changes)
     if (c.kind == "curve") {
-      t += fmt::format("  {:6} curves_{} {}: {}\n", c.moved ? "MOVED" : "same", c.group, c.stage,
-                       c.detail);
+      t += fmt::format("  {:6} curves_{} {}: {}\n", c.moved ? "MOVED" : "same", c.group, c.stage, c.detail);
       moved += c.moved;
     }
   t += "\nSummary (final eval return: moved beyond the combined standard error; goal counts and "
        "medians: any change):\n";
   for (const Change& c : changes)
     if (c.kind != "curve") {
-      t += fmt::format("  {:6} {} {} {}: {}\n", c.moved ? "MOVED" : "same", c.group, c.stage,
-                       c.kind, c.detail);
+      t += fmt::format("  {:6} {} {} {}: {}\n", c.moved ? "MOVED" : "same", c.group, c.stage, c.kind, c.detail);
       moved += c.moved;
     }
   const std::vector<Claim> cn = EvaluateClaims(fresh, o), cr = EvaluateClaims(ref, o);
@@ -387,14 +369,12 @@ Report MakeReport(const Results& fresh, const Results& ref, const ClaimOptions& 
     const bool was = b && b->evaluable && b->holds, is = a && a->evaluable && a->holds;
     const char* tag = was && !is ? "LOST" : (!was && is ? "GAINED" : "same");
     lost += was && !is;
-    t += fmt::format("  {:6} {}: reference {}, new {}: {}\n", tag, id, verdict(b), verdict(a),
-                     (a ? a : b)->text);
+    t += fmt::format("  {:6} {}: reference {}, new {}: {}\n", tag, id, verdict(b), verdict(a), (a ? a : b)->text);
     if (b) t += fmt::format("           reference: {}\n", b->evidence);
     if (a) t += fmt::format("           new:       {}\n", a->evidence);
   }
-  t += fmt::format(
-      "\n{} of {} compared values moved; {} claim(s) that held in the reference no longer hold\n",
-      moved, changes.size(), lost);
+  t += fmt::format("\n{} of {} compared values moved; {} claim(s) that held in the reference no longer hold\n", moved,
+                   changes.size(), lost);
   rep.exit_code = lost > 0 ? 1 : 0;
   return rep;
 }
@@ -404,8 +384,7 @@ Report ClaimsReport(const Results& r, const ClaimOptions& o) {
   rep.text = fmt::format("claims (issue 13) in {}:\n", r.dir.string());
   for (const Claim& c : EvaluateClaims(r, o)) {
     rep.text +=
-        fmt::format("  {:13} {}: {}\n",
-                    c.evaluable ? (c.holds ? "holds" : "fails") : "not evaluable", c.id, c.text);
+        fmt::format("  {:13} {}: {}\n", c.evaluable ? (c.holds ? "holds" : "fails") : "not evaluable", c.id, c.text);
     rep.text += fmt::format("                {}\n", c.evidence);
   }
   return rep;

@@ -21,8 +21,8 @@ namespace hrlq::compare {
 struct SummaryRow {
   std::string path, method, stage, setting;
   double n_seeds = 0;
-  double n_reached_goal = 0;        // NaN for tasks without a goal (expert_pretrain)
-  double steps_to_goal_median = 0;  // inf: never
+  double n_reached_goal = 0;                                    // NaN for tasks without a goal (expert_pretrain)
+  double steps_to_goal_median = 0;                              // inf: never
   double final_eval_return_mean = 0, final_eval_return_se = 0;  // se NaN with one seed
   int line = 0;
 };
@@ -41,8 +41,7 @@ struct Results {
   std::filesystem::path dir;
   std::vector<SummaryRow> summary;
   std::vector<RatioRow> ratios;
-  std::map<std::string, std::vector<figures::CurveSeries>>
-      curves;  // group (curves_<group>.csv) -> stages
+  std::map<std::string, std::vector<figures::CurveSeries>> curves;  // group (curves_<group>.csv) -> stages
 };
 
 // Throws InputError naming the file, line and column: a missing folder or
@@ -55,8 +54,7 @@ Results LoadResults(const std::filesystem::path& dir);
 
 // The claims the comparison checks, as issue 13 states them.
 struct ClaimOptions {
-  std::string train_path =
-      "path1";  // claim 1's path; claim 2 on every other path with a latent stage
+  std::string train_path = "path1";   // claim 1's path; claim 2 on every other path with a latent stage
   double min_reached_fraction = 0.8;  // "at least 4 of 5 seeds"
   double max_steps_ratio = 0.5;       // "at most half of flat's and of expert's"
 };

@@ -32,8 +32,7 @@ const char* kRatiosHeader =
     "path,latent_stage,other_stage,other_method,steps_ratio_of_medians,steps_ratio_min,steps_ratio_"
     "max,"
     "latent_reached,latent_seeds,other_reached,other_seeds\n";
-const char* kCurvesHeader =
-    "method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds\n";
+const char* kCurvesHeader = "method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds\n";
 
 void Write(const fs::path& f, const std::string& text) {
   fs::create_directories(f.parent_path());
@@ -47,20 +46,19 @@ std::string ReadText(const fs::path& f) {
   return ss.str();
 }
 
-std::string SummaryRowText(const std::string& path, const std::string& method, int reached,
-                           const std::string& median, double ret, double se) {
+std::string SummaryRowText(const std::string& path, const std::string& method, int reached, const std::string& median,
+                           double ret, double se) {
   std::ostringstream s;
-  s << path << "," << method << "," << method << "_" << path << ",N8_b4_lr0.015_nu0.03,5,"
-    << reached << "," << 5 - reached << "," << median << ",1,inf,1,inf," << ret << "," << se
-    << ",0.5\n";
+  s << path << "," << method << "," << method << "_" << path << ",N8_b4_lr0.015_nu0.03,5," << reached << ","
+    << 5 - reached << "," << median << ",1,inf,1,inf," << ret << "," << se << ",0.5\n";
   return s.str();
 }
 
 // An experiment folder: flat, expert and latent on path1 and path2, each
 // reaching the goal in `reached[i]` of 5 seeds; latent vs others on path2 with
 // `ratio`; path1's latent curve at `latent_curve` + the step index.
-fs::path Folder(const std::string& name, const std::array<int, 3>& reached1, double ratio,
-                double latent_curve, double latent_se = 0.1) {
+fs::path Folder(const std::string& name, const std::array<int, 3>& reached1, double ratio, double latent_curve,
+                double latent_se = 0.1) {
   const fs::path d = hrlq::testing::TempDir() / name;
   fs::remove_all(d);
   std::string summary = kSummaryHeader;
@@ -80,17 +78,15 @@ fs::path Folder(const std::string& name, const std::array<int, 3>& reached1, dou
   Write(d / "ratios.csv", ratios.str());
   std::ostringstream curves;
   curves << kCurvesHeader;
+  for (int i = 0; i < 4; ++i) curves << "flat,flat_path1," << 1000 * (i + 1) << "," << 1 + 0.1 * i << ",0.05,0.4,5\n";
   for (int i = 0; i < 4; ++i)
-    curves << "flat,flat_path1," << 1000 * (i + 1) << "," << 1 + 0.1 * i << ",0.05,0.4,5\n";
-  for (int i = 0; i < 4; ++i)
-    curves << "latent,latent_path1," << 1000 * (i + 1) + 500 << "," << latent_curve + i << ","
-           << latent_se << ",0.4,5\n";
+    curves << "latent,latent_path1," << 1000 * (i + 1) + 500 << "," << latent_curve + i << "," << latent_se
+           << ",0.4,5\n";
   Write(d / "curves_path1.csv", curves.str());
   return d;
 }
 
-const Change* Find(const std::vector<Change>& v, const std::string& kind,
-                   const std::string& stage) {
+const Change* Find(const std::vector<Change>& v, const std::string& kind, const std::string& stage) {
   for (const Change& c : v)
     if (c.kind == kind && c.stage == stage) return &c;
   return nullptr;
@@ -99,8 +95,7 @@ const Change* Find(const std::vector<Change>& v, const std::string& kind,
 TEST(Compare, SameFolderMovesNothingAndKeepsEveryClaim) {
   const fs::path d = Folder("same", {5, 4, 5}, 0.4, 1.0);
   const Results r = LoadResults(d);
-  for (const Change& c : CompareResults(r, r))
-    EXPECT_FALSE(c.moved) << c.kind << " " << c.stage << ": " << c.detail;
+  for (const Change& c : CompareResults(r, r)) EXPECT_FALSE(c.moved) << c.kind << " " << c.stage << ": " << c.detail;
   const Report rep = MakeReport(r, r, {});
   EXPECT_EQ(rep.exit_code, 0) << rep.text;
   EXPECT_THAT(rep.text, Not(HasSubstr("MOVED")));
@@ -192,8 +187,7 @@ TEST(Compare, ClaimsOfOneFolderWithTheirNumbers) {
   EXPECT_THAT(rep.text, HasSubstr("fails         claim1 path1"));
   EXPECT_THAT(rep.text, HasSubstr("expert_path1 3/5"));
   EXPECT_THAT(rep.text, HasSubstr("holds         claim2 path2"));
-  EXPECT_THAT(rep.text,
-              HasSubstr("vs flat_path2: ratio of medians 0.4 (range over seed pairs 0 - inf"));
+  EXPECT_THAT(rep.text, HasSubstr("vs flat_path2: ratio of medians 0.4 (range over seed pairs 0 - inf"));
 }
 
 TEST(Compare, ClaimOneNeedsEveryMethodAndTheTrainPathIsAnOption) {
@@ -207,8 +201,7 @@ TEST(Compare, ClaimOneNeedsEveryMethodAndTheTrainPathIsAnOption) {
   EXPECT_FALSE(claims[0].evaluable);
   EXPECT_FALSE(claims[0].holds);
   // With path2 as the training path, claim 1 is about path2 (flat 1/5: fails).
-  const auto other =
-      EvaluateClaims(LoadResults(Folder("p2", {5, 5, 5}, 0.4, 1.0)), {.train_path = "path2"});
+  const auto other = EvaluateClaims(LoadResults(Folder("p2", {5, 5, 5}, 0.4, 1.0)), {.train_path = "path2"});
   EXPECT_EQ(other[0].id, "claim1 path2");
   EXPECT_TRUE(other[0].evaluable);
   EXPECT_FALSE(other[0].holds);
@@ -222,8 +215,8 @@ TEST(Compare, InfinityIsNeverAndBadCellsNameFileLineAndColumn) {
   EXPECT_TRUE(std::isnan(r.summary[0].n_reached_goal));
   EXPECT_TRUE(std::isinf(r.ratios[0].steps_ratio_max));
 
-  auto expect_error = [&](const std::string& file, const std::string& text,
-                          const std::string& field, int line, const std::string& problem) {
+  auto expect_error = [&](const std::string& file, const std::string& text, const std::string& field, int line,
+                          const std::string& problem) {
     Write(d / file, text);
     try {
       LoadResults(d);
@@ -235,33 +228,28 @@ TEST(Compare, InfinityIsNeverAndBadCellsNameFileLineAndColumn) {
       EXPECT_THAT(e.problem(), HasSubstr(problem));
     }
   };
-  expect_error("summary.csv",
-               std::string(kSummaryHeader) + SummaryRowText("path1", "flat", 5, "never", 2, 0.2),
+  expect_error("summary.csv", std::string(kSummaryHeader) + SummaryRowText("path1", "flat", 5, "never", 2, 0.2),
                "steps_to_goal_median", 2, "not a number: 'never'");
-  expect_error("summary.csv",
-               std::string(kSummaryHeader) + SummaryRowText("path1", "flat", 6, "1", 2, 0.2),
+  expect_error("summary.csv", std::string(kSummaryHeader) + SummaryRowText("path1", "flat", 6, "1", 2, 0.2),
                "n_reached_goal", 2, "6 seeds reached the goal of 5");
   expect_error("summary.csv",
                std::string(kSummaryHeader) + SummaryRowText("path1", "flat", 5, "1", 2, 0.2) +
                    SummaryRowText("path1", "flat", 5, "1", 2, 0.2),
                "stage", 3, "appears twice");
-  expect_error("summary.csv", "path,method,stage,setting,n_seeds\npath1,flat,f,s,5\n",
-               "n_reached_goal", 1, "missing column");
+  expect_error("summary.csv", "path,method,stage,setting,n_seeds\npath1,flat,f,s,5\n", "n_reached_goal", 1,
+               "missing column");
   Folder("cells", {5, 5, 5}, 0.4, 1.0);
-  expect_error("ratios.csv", std::string(kRatiosHeader) + "path2,l,f,flat,0.5,0,1,2.5,5,1,5\n",
-               "latent_reached", 2, "expected a count");
+  expect_error("ratios.csv", std::string(kRatiosHeader) + "path2,l,f,flat,0.5,0,1,2.5,5,1,5\n", "latent_reached", 2,
+               "expected a count");
   Folder("cells", {5, 5, 5}, 0.4, 1.0);
-  expect_error("curves_path1.csv",
-               std::string(kCurvesHeader) + "flat,f,2000,1,0.1,0.4,5\nflat,f,1000,1,0.1,0.4,5\n",
+  expect_error("curves_path1.csv", std::string(kCurvesHeader) + "flat,f,2000,1,0.1,0.4,5\nflat,f,1000,1,0.1,0.4,5\n",
                "env_steps", 3, "increase");
 }
 
 std::pair<int, std::string> Hrl(const std::string& args, const std::string& tag) {
-  const fs::path out = hrlq::testing::TempDir() / (tag + ".out"),
-                 err = hrlq::testing::TempDir() / (tag + ".err");
-  const int rc = std::system(
-      (std::string(HRLQ_HRL_BINARY) + " " + args + " > " + out.string() + " 2> " + err.string())
-          .c_str());
+  const fs::path out = hrlq::testing::TempDir() / (tag + ".out"), err = hrlq::testing::TempDir() / (tag + ".err");
+  const int rc =
+      std::system((std::string(HRLQ_HRL_BINARY) + " " + args + " > " + out.string() + " 2> " + err.string()).c_str());
   std::ifstream e(err);
   std::stringstream ss;
   ss << e.rdbuf();
@@ -269,13 +257,11 @@ std::pair<int, std::string> Hrl(const std::string& args, const std::string& tag)
 }
 
 TEST(CmdCompare, ExitStatusZeroOneTwoAndTheReportFile) {
-  const fs::path ref = Folder("cli_ref", {5, 4, 5}, 0.4, 1.0),
-                 same = Folder("cli_same", {5, 4, 5}, 0.4, 1.0),
+  const fs::path ref = Folder("cli_ref", {5, 4, 5}, 0.4, 1.0), same = Folder("cli_same", {5, 4, 5}, 0.4, 1.0),
                  lost = Folder("cli_lost", {5, 2, 5}, 0.4, 1.0);
   const fs::path report = hrlq::testing::TempDir() / "report.txt";
   fs::remove(report);
-  auto [rc0, err0] =
-      Hrl("compare " + same.string() + " " + ref.string() + " --out " + report.string(), "c0");
+  auto [rc0, err0] = Hrl("compare " + same.string() + " " + ref.string() + " --out " + report.string(), "c0");
   EXPECT_EQ(rc0, 0) << err0;
   std::ifstream in(report);
   std::stringstream text;
@@ -293,8 +279,7 @@ TEST(CmdCompare, ExitStatusZeroOneTwoAndTheReportFile) {
   EXPECT_EQ(rc3, 2);
   EXPECT_THAT(err3, HasSubstr((empty / "summary.csv").string()));
   // --out that is a folder: refused before anything is read or written.
-  auto [rc4, err4] =
-      Hrl("compare " + ref.string() + " " + ref.string() + " --out " + empty.string(), "c4");
+  auto [rc4, err4] = Hrl("compare " + ref.string() + " " + ref.string() + " --out " + empty.string(), "c4");
   EXPECT_EQ(rc4, 2);
   EXPECT_THAT(err4, HasSubstr(empty.string()));
 }

@@ -2,8 +2,8 @@
 // exit status 2, and no output.
 #include <gtest/gtest.h>
 
-#include "testing/temp_dir.h"
 #include <sys/wait.h>
+#include "testing/temp_dir.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -85,7 +85,8 @@ TEST(CmdFigure, UnwritableOutputAndWrongPolicies) {
   const fs::path pol = Dir() / "latent.json";
   ASSERT_EQ(Hrl("policy init --method latent --latent-dim 2 --out " + pol.string()).status, 0);
   std::ofstream(Dir() / "a_file") << "x";
-  HrlRun r = Hrl("figure path --panel " + kPath1 + "=" + pol.string() + " --out " + (Dir() / "a_file" / "f.png").string());
+  HrlRun r =
+      Hrl("figure path --panel " + kPath1 + "=" + pol.string() + " --out " + (Dir() / "a_file" / "f.png").string());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
   r = Hrl("figure expert --policy " + pol.string() + " --out " + (Dir() / "e.png").string());
@@ -102,7 +103,8 @@ TEST(CmdFigure, SeedsOutsideTheirRangeAreRefused) {
   for (const std::string seed : {"-1", "18446744073709551616", "1.5"}) {
     const fs::path out = Dir() / "seed.png";
     fs::remove(out);
-    const HrlRun r = Hrl("figure path --seed " + seed + " --panel " + kPath1 + "=" + pol.string() + " --out " + out.string());
+    const HrlRun r =
+        Hrl("figure path --seed " + seed + " --panel " + kPath1 + "=" + pol.string() + " --out " + out.string());
     EXPECT_EQ(r.status, 2) << seed;
     EXPECT_NE(r.err.find("--seed"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(out)) << seed;
@@ -137,8 +139,9 @@ TEST(CmdFigure, TimelineAndExpertFromPolicies) {
 TEST(CmdFigure, CurvesFromTheReferenceAggregates) {
   const fs::path out = Dir() / "curves.png";
   fs::remove(out);
-  const HrlRun r = Hrl("figure curves --results " + std::string(HRLQ_SOURCE_DIR) + "/results/reference/paper --paths-dir " +
-                    std::string(HRLQ_SOURCE_DIR) + "/paths --width 600 --height 300 --out " + out.string());
+  const HrlRun r =
+      Hrl("figure curves --results " + std::string(HRLQ_SOURCE_DIR) + "/results/reference/paper --paths-dir " +
+          std::string(HRLQ_SOURCE_DIR) + "/paths --width 600 --height 300 --out " + out.string());
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::exists(out));
 }

@@ -23,9 +23,9 @@ std::vector<SteeringTrack> RunSteeringTracks(const HierarchicalPolicy& expert, i
   for (int i = 0; i < count; ++i) {
     SteeringTrack t;
     t.steering = -1.0 + 2.0 * i / (count - 1);
-    const FixedCommandEpisode e = RunFixedCommandEpisode(expert, expert.normalisation(), sim,
-                                                         Eigen::VectorXd::Constant(1, t.steering), steps, Pose2{},
-                                                         DeriveSeed(seed, {static_cast<uint64_t>(i)}));
+    const FixedCommandEpisode e =
+        RunFixedCommandEpisode(expert, expert.normalisation(), sim, Eigen::VectorXd::Constant(1, t.steering), steps,
+                               Pose2{}, DeriveSeed(seed, {static_cast<uint64_t>(i)}));
     t.fell = e.fell;
     for (const TrajectorySample& s : e.trajectory) t.com_xy.push_back(s.com);
     out.push_back(std::move(t));

@@ -15,8 +15,7 @@ std::string LabelFor(const fs::path& file) {
   return file.stem().string();
 }
 
-LabelledTrajectory LoadTrajectoryItem(const std::string& item, const std::shared_ptr<const Path>& path,
-                                      uint64_t seed) {
+LabelledTrajectory LoadTrajectoryItem(const std::string& item, const std::shared_ptr<const Path>& path, uint64_t seed) {
   fs::path p(item);
   if (fs::is_directory(p)) {
     if (!fs::exists(p / "eval_trajectory.csv"))

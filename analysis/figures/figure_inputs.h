@@ -21,8 +21,7 @@ struct LabelledTrajectory {
 // `item` is a trajectory CSV, a run folder holding eval_trajectory.csv, or a
 // policy file (.json) run once on `path` with sensor-noise seed `seed` (the
 // default simulation). Throws InputError naming the item and what is missing.
-LabelledTrajectory LoadTrajectoryItem(const std::string& item, const std::shared_ptr<const Path>& path,
-                                      uint64_t seed);
+LabelledTrajectory LoadTrajectoryItem(const std::string& item, const std::shared_ptr<const Path>& path, uint64_t seed);
 
 // A legend label for a file: the run folder's name for a run folder's files
 // (".../seed3/eval_trajectory.csv" -> "seed3"), otherwise the file's stem.

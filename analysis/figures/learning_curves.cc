@@ -11,8 +11,9 @@
 namespace hrlq::figures {
 
 std::vector<CurveSeries> ReadCurvesCsv(const std::filesystem::path& file) {
-  const CsvTable t = ReadNumericCsv(file, {"method", "stage", "env_steps", "mean_eval_return", "se_eval_return", "n_seeds"},
-                                    {"se_eval_return", "mean_eval_progress"}, {"method", "stage"});
+  const CsvTable t =
+      ReadNumericCsv(file, {"method", "stage", "env_steps", "mean_eval_return", "se_eval_return", "n_seeds"},
+                     {"se_eval_return", "mean_eval_progress"}, {"method", "stage"});
   if (t.rows.empty()) throw InputError(file.string(), 0, "", "no rows");
   const size_t c_steps = t.Column("env_steps"), c_mean = t.Column("mean_eval_return"),
                c_se = t.Column("se_eval_return"), c_n = t.Column("n_seeds");
@@ -22,7 +23,8 @@ std::vector<CurveSeries> ReadCurvesCsv(const std::filesystem::path& file) {
     if (out.empty() || out.back().stage != stage) {
       for (const CurveSeries& s : out)
         if (s.stage == stage)
-          throw InputError(file.string(), t.line_of_row[r], "stage", fmt::format("rows of stage {} are not together", stage));
+          throw InputError(file.string(), t.line_of_row[r], "stage",
+                           fmt::format("rows of stage {} are not together", stage));
       out.push_back(CurveSeries{t.Text(r, "method"), stage, {}, {}, {}, 0});
     }
     CurveSeries& s = out.back();

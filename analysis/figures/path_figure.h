@@ -33,12 +33,12 @@ RolloutTrace TraceFromSamples(const std::vector<TrajectorySample>& samples, std:
 plot::Color TraceColor(int index);
 
 struct PathPanelOptions {
-  std::string title;                              // empty: the path's name
-  plot::Color region{50, 50, 50};                 // the allowed region (dark, as in the paper)
-  plot::Color outside{255, 255, 255};             // the ground outside it
+  std::string title;                   // empty: the path's name
+  plot::Color region{50, 50, 50};      // the allowed region (dark, as in the paper)
+  plot::Color outside{255, 255, 255};  // the ground outside it
   plot::Color centreline{170, 170, 170};
   plot::Color start{60, 200, 90};
-  plot::Color goal{40, 160, 80};                  // the goal disc: visible on the region and off it
+  plot::Color goal{40, 160, 80};  // the goal disc: visible on the region and off it
   double trace_width = 2.5;
   double decision_dot_size = 1.1;  // relative to the text height; 0: no dots
   plot::LegendPosition legend = plot::LegendPosition::kBest;

@@ -86,10 +86,12 @@ TEST(PathFigure, TwoPanelsShareNothingButTheirFigure) {
   const auto pl = plot::SaveFigure(f, Out("two.png"));
   ImageProbe img(Out("two.png"));
   EXPECT_GT(img.Count(TraceColor(0), 40, pl[0].ColumnOf(1.0) - 2, pl[0].RowOf(0.0) - 2, pl[0].ColumnOf(1.0) + 3,
-                      pl[0].RowOf(0.0) + 3), 3);
+                      pl[0].RowOf(0.0) + 3),
+            3);
   EXPECT_TRUE(Near(img.At(pl[1].ColumnOf(1.0), pl[1].RowOf(0.0)), o.region, 40));  // b is not there
   EXPECT_GT(img.Count(TraceColor(0), 40, pl[1].ColumnOf(2.0) - 2, pl[1].RowOf(0.7) - 2, pl[1].ColumnOf(2.0) + 3,
-                      pl[1].RowOf(0.7) + 3), 3);
+                      pl[1].RowOf(0.7) + 3),
+            3);
 }
 
 TEST(PathFigure, TraceFromSamplesTakesComAndDecisions) {

@@ -105,8 +105,9 @@ plot::Figure TimelineFigure(const TrajectoryCsv& tr, const Path& path, const std
   const double t_end = tr.samples.back().t_s;
 
   plot::Panel dur;
-  dur.title = std::isnan(rho) ? fmt::format("chosen durations ({} decisions; too few for a rank correlation)", spans.size())
-                              : fmt::format("chosen durations (rank correlation with curvature {:+.2f})", rho);
+  dur.title = std::isnan(rho)
+                  ? fmt::format("chosen durations ({} decisions; too few for a rank correlation)", spans.size())
+                  : fmt::format("chosen durations (rank correlation with curvature {:+.2f})", rho);
   dur.y_label = "duration (steps)";
   dur.x_range = plot::AxisRange{0, t_end};
   dur.grid = true;

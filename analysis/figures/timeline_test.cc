@@ -61,7 +61,7 @@ TEST(Timeline, SpansCoverTheStepsAndSeeTheBend) {
   ASSERT_EQ(spans.size(), kDurations.size());
   EXPECT_EQ(spans[1].step, 600);
   EXPECT_NEAR(spans[1].end_t_s - spans[1].t_s, 0.006 * 500, 1e-9);
-  EXPECT_LT(spans[0].mean_abs_curvature_per_m, 0.05);  // straight
+  EXPECT_LT(spans[0].mean_abs_curvature_per_m, 0.05);        // straight
   EXPECT_NEAR(spans[5].mean_abs_curvature_per_m, 1.0, 0.1);  // inside the bend: 1 / radius
   EXPECT_NEAR(spans[1].s_start_m, 1.08, 0.01);
 }
@@ -111,7 +111,8 @@ TEST(Timeline, FigureDrawsDurationsWhereTheyAre) {
   EXPECT_GT(count(pl[0], 0.006 * 1100 + 0.3, 100), 3);
   // The curvature line (black) at about 1 / m in the bend, near 0 on the straight.
   EXPECT_GT(img.Count(plot::kBlack, 60, pl[2].ColumnOf(9.0) - 2, pl[2].RowOf(1.0) - 3, pl[2].ColumnOf(9.0) + 3,
-                      pl[2].RowOf(1.0) + 4), 2);
+                      pl[2].RowOf(1.0) + 4),
+            2);
 }
 
 }  // namespace

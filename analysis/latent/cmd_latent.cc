@@ -12,10 +12,10 @@
 #include "control/policy_io.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "figures/figure_inputs.h"
 #include "latent/latent_sweep.h"
 #include "latent/stage_sweep.h"
 #include "latent/sweep_figures.h"
-#include "figures/figure_inputs.h"
 
 namespace hrlq::cli {
 namespace {
@@ -33,8 +33,8 @@ void CheckWritable(const fs::path& dir) {
   fs::remove(probe, ec);
 }
 
-latent::SweepResult SweepOne(const HierarchicalPolicy& policy, const std::string& name,
-                             const latent::SweepOptions& o, const fs::path& out) {
+latent::SweepResult SweepOne(const HierarchicalPolicy& policy, const std::string& name, const latent::SweepOptions& o,
+                             const fs::path& out) {
   if (policy.method() == PolicyMethod::kExpert)
     fmt::print("{}: expert policy, steering input swept over [-1, 1]\n", name);
   else
@@ -46,8 +46,9 @@ latent::SweepResult SweepOne(const HierarchicalPolicy& policy, const std::string
   const std::string text = latent::SummaryText(r);
   WriteFileAtomic(out / "summary.txt", text);
   plot::SaveFigure(latent::SweepFigure(r, latent::SweepSet::kSlice,
-                                       r.latent_dim == 1 ? name + ": expert steering input -1 (left) .. 1"
-                                                         : fmt::format("{}: latent slice (axes {}, {})", name, o.axes[0], o.axes[1])),
+                                       r.latent_dim == 1
+                                           ? name + ": expert steering input -1 (left) .. 1"
+                                           : fmt::format("{}: latent slice (axes {}, {})", name, o.axes[0], o.axes[1])),
                    out / "sweep_slice.png");
   if (r.latent_dim > 2 && o.cube_samples > 0)
     plot::SaveFigure(latent::SweepFigure(r, latent::SweepSet::kCube, name + ": sample of the latent cube"),
@@ -58,7 +59,8 @@ latent::SweepResult SweepOne(const HierarchicalPolicy& policy, const std::string
 }
 
 void RegisterLatent(CLI::App& app) {
-  CLI::App* latent_app = app.add_subcommand("latent", "Latent-space analysis of latent policies (and the expert's steering input)");
+  CLI::App* latent_app =
+      app.add_subcommand("latent", "Latent-space analysis of latent policies (and the expert's steering input)");
   latent_app->require_subcommand(1);
   auto* sub = latent_app->add_subcommand(
       "sweep", "Run the low level alone under fixed latent commands over a grid; arrow field, tracks, summary");
@@ -67,9 +69,10 @@ void RegisterLatent(CLI::App& app) {
     latent::SweepOptions o;
   };
   auto a = std::make_shared<Args>();
-  auto* pol = sub->add_option("--policy", a->policy, "a latent policy file (or an expert one: its steering input, k = 1)");
-  auto* runs = sub->add_option("--runs", a->runs,
-                               "a stage's folder (seed<k>/policy.json, or one setting folder holding them): every seed");
+  auto* pol =
+      sub->add_option("--policy", a->policy, "a latent policy file (or an expert one: its steering input, k = 1)");
+  auto* runs = sub->add_option(
+      "--runs", a->runs, "a stage's folder (seed<k>/policy.json, or one setting folder holding them): every seed");
   pol->excludes(runs);
   sub->add_option("--out", a->out, "output folder")->required();
   sub->add_option("--grid", a->o.grid, "lattice points per axis");

@@ -1,8 +1,8 @@
 // hrl latent sweep: bad input is one line naming the file or flag, exit 2, no output.
 #include <gtest/gtest.h>
 
-#include "testing/temp_dir.h"
 #include <sys/wait.h>
+#include "testing/temp_dir.h"
 
 #include <cstdlib>
 #include <filesystem>
@@ -36,7 +36,8 @@ TEST(CmdLatent, ExpertPolicySweepsItsSteeringInput) {
   const fs::path ex = Dir() / "expert.json", out = Dir() / "expert_out";
   ASSERT_EQ(Hrl("policy init --method expert --out " + ex.string()).first, 0);
   fs::remove_all(out);
-  auto [rc, err] = Hrl("latent sweep --policy " + ex.string() + " --grid 3 --steps 20 --starts 1 --out " + out.string());
+  auto [rc, err] =
+      Hrl("latent sweep --policy " + ex.string() + " --grid 3 --steps 20 --starts 1 --out " + out.string());
   ASSERT_EQ(rc, 0) << err;
   std::ifstream f(out / "sweep.csv");
   std::string header, line;
@@ -73,8 +74,8 @@ TEST(CmdLatent, SmallSweepWritesItsFiles) {
   const fs::path lat = Dir() / "lat.json", out = Dir() / "small";
   ASSERT_EQ(Hrl("policy init --method latent --latent-dim 2 --out " + lat.string()).first, 0);
   fs::remove_all(out);
-  const auto [rc, err] = Hrl("latent sweep --policy " + lat.string() + " --grid 2 --steps 20 --starts 1 --out " +
-                             out.string());
+  const auto [rc, err] =
+      Hrl("latent sweep --policy " + lat.string() + " --grid 2 --steps 20 --starts 1 --out " + out.string());
   ASSERT_EQ(rc, 0) << err;
   for (const char* f : {"sweep.csv", "tracks.csv", "summary.csv", "summary.txt", "sweep_slice.png"})
     EXPECT_TRUE(fs::exists(out / f)) << f;

@@ -96,7 +96,8 @@ std::string SweepOptions::Problem(int k) const {
   if (trajectory_every < 1) return "trajectory_every must be >= 1";
   for (int a : axes)
     if (k > 1 && (a < 0 || a >= k))
-      return fmt::format("--axes: axis {} is past the policy's latent dimension k = {} (axes are 0 .. {})", a, k, k - 1);
+      return fmt::format("--axes: axis {} is past the policy's latent dimension k = {} (axes are 0 .. {})", a, k,
+                         k - 1);
   if (k > 1 && axes[0] == axes[1]) return fmt::format("--axes: {},{} are not two different axes", axes[0], axes[1]);
   return "";
 }
@@ -108,7 +109,8 @@ SweepResult RunLatentSweep(const HierarchicalPolicy& policy, const SweepOptions&
                                  MethodName(policy.method())));
   const int k = policy.spec().CommandDim();
   const std::string problem = o.Problem(k);
-  if (!problem.empty()) throw InputError(problem.substr(0, problem.find(':')), 0, "", problem.substr(problem.find(':') + 2));
+  if (!problem.empty())
+    throw InputError(problem.substr(0, problem.find(':')), 0, "", problem.substr(problem.find(':') + 2));
 
   SweepResult r;
   r.latent_dim = k;
@@ -155,9 +157,9 @@ SweepResult RunLatentSweep(const HierarchicalPolicy& policy, const SweepOptions&
       const int c = e / o.starts, s = e % o.starts;
       Pose2 start;
       start.yaw_rad = WrapPi(2 * std::numbers::pi * s / o.starts);
-      const FixedCommandEpisode ep = RunFixedCommandEpisode(
-          policy, norm, *sim, r.points[c].latent, o.steps, start,
-          DeriveSeed(o.seed, {kTagNoise, static_cast<uint64_t>(c), static_cast<uint64_t>(s)}));
+      const FixedCommandEpisode ep =
+          RunFixedCommandEpisode(policy, norm, *sim, r.points[c].latent, o.steps, start,
+                                 DeriveSeed(o.seed, {kTagNoise, static_cast<uint64_t>(c), static_cast<uint64_t>(s)}));
       outcomes[e] = Measure(ep, start, o.trajectory_every);
 #pragma omp critical
       {
@@ -227,9 +229,12 @@ SweepSummary Summarise(const std::vector<SweepPoint>& points, SweepSet set, doub
     s.turning_rate_max_radps = std::max(s.turning_rate_max_radps, p.turning_rate_radps);
     s.speed_min_mps = std::min(s.speed_min_mps, p.mean_speed_mps);
     s.speed_max_mps = std::max(s.speed_max_mps, p.mean_speed_mps);
-    if (p.turning_rate_radps > thr) ++left;
-    else if (p.turning_rate_radps < -thr) ++right;
-    else ++straight;
+    if (p.turning_rate_radps > thr)
+      ++left;
+    else if (p.turning_rate_radps < -thr)
+      ++right;
+    else
+      ++straight;
   }
   if (s.commands > 0) {
     s.share_left = static_cast<double>(left) / s.commands;
@@ -276,8 +281,8 @@ std::string SummaryCsv(const SweepResult& r) {
       "share_left,share_right,share_straight,linear_r2\n";
   for (const SweepSummary& s : r.summaries) {
     out += fmt::format("{},{},{}", ToString(s.set), s.commands, s.fallen);
-    for (double v : {s.turning_rate_min_radps, s.turning_rate_max_radps, s.speed_min_mps, s.speed_max_mps,
-                     s.share_left, s.share_right, s.share_straight})
+    for (double v : {s.turning_rate_min_radps, s.turning_rate_max_radps, s.speed_min_mps, s.speed_max_mps, s.share_left,
+                     s.share_right, s.share_straight})
       out += "," + FormatDouble(v);
     out += "," + (s.set == SweepSet::kCube ? FormatDouble(s.linear_r2) : std::string("NaN"));
     out += "\n";

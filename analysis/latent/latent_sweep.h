@@ -28,16 +28,16 @@
 namespace hrlq::latent {
 
 struct SweepOptions {
-  int grid = 9;              // points per axis of the lattice (>= 2)
-  int steps = 1000;          // low-level steps per episode (the paper's 1000)
-  std::array<int, 2> axes{0, 1};  // the slice's axes (k > 2), distinct, < k
-  int starts = 4;            // start headings per command, evenly spaced over 2 pi
-  int cube_samples = 64;     // k > 2: random commands over the whole cube (0: none)
-  uint64_t seed = 0;         // cube samples and sensor noise
-  int threads = 1;           // episodes in parallel; results do not depend on it
-  int trajectory_every = 10; // keep every n-th step of the trajectories
+  int grid = 9;                        // points per axis of the lattice (>= 2)
+  int steps = 1000;                    // low-level steps per episode (the paper's 1000)
+  std::array<int, 2> axes{0, 1};       // the slice's axes (k > 2), distinct, < k
+  int starts = 4;                      // start headings per command, evenly spaced over 2 pi
+  int cube_samples = 64;               // k > 2: random commands over the whole cube (0: none)
+  uint64_t seed = 0;                   // cube samples and sensor noise
+  int threads = 1;                     // episodes in parallel; results do not depend on it
+  int trajectory_every = 10;           // keep every n-th step of the trajectories
   double turn_threshold_radps = 0.05;  // |turning rate| below it: straight
-  SimOptions sim;            // default simulation
+  SimOptions sim;                      // default simulation
   // Empty if valid; else the flag at fault and the problem, one line.
   std::string Problem(int latent_dim) const;
 };

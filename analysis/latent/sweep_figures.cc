@@ -108,8 +108,10 @@ plot::Figure SweepFigure(const SweepResult& r, SweepSet set, const std::string& 
   f.cols = 2;
   f.width_px = 1100, f.height_px = 520;
   f.title = title;
-  f.panels = {ArrowFieldPanel(r, set, set == SweepSet::kSlice ? "where each command goes" : "where each command goes (cube sample)"),
-              TracksPanel(r, set, "tracks, same colours")};
+  f.panels = {
+      ArrowFieldPanel(r, set,
+                      set == SweepSet::kSlice ? "where each command goes" : "where each command goes (cube sample)"),
+      TracksPanel(r, set, "tracks, same colours")};
   return f;
 }
 

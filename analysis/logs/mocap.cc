@@ -51,17 +51,15 @@ namespace {
 std::string Trim(std::string s) { return TrimCsvSpace(std::move(s)); }
 
 // The rotation taking Y-up coordinates to Z-up ones (ToZUp as a quaternion).
-Eigen::Quaterniond YUpToZUp() {
-  return Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()));
-}
+Eigen::Quaterniond YUpToZUp() { return Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX())); }
 
 template <class T>
 void Merge(const std::string& source, int line, const char* key, std::optional<T>& file_value,
            const std::optional<T>& flag_value) {
   if (file_value && flag_value && *file_value != *flag_value)
-    throw InputError(source, line, key,
-                     fmt::format("the file declares '{}' but the flag says '{}'", ToString(*file_value),
-                                 ToString(*flag_value)));
+    throw InputError(
+        source, line, key,
+        fmt::format("the file declares '{}' but the flag says '{}'", ToString(*file_value), ToString(*flag_value)));
   if (!file_value) file_value = flag_value;
 }
 
@@ -197,8 +195,8 @@ MocapLog ParseMocapCsv(const std::string& text, const std::string& source, const
       if (log.frames.empty() || time != log.frames.back().t_s) {
         if (!log.frames.empty() && time < log.frames.back().t_s)
           throw InputError(source, line, "time_s",
-                           fmt::format("time goes backwards: {} s after {} s (line {})", time,
-                                       log.frames.back().t_s, log.frames.back().line));
+                           fmt::format("time goes backwards: {} s after {} s (line {})", time, log.frames.back().t_s,
+                                       log.frames.back().line));
         MocapFrame f;
         f.t_s = time;
         f.line = line;
@@ -231,8 +229,8 @@ MocapLog ParseMocapCsv(const std::string& text, const std::string& source, const
       f.line = line;
       if (!log.frames.empty() && !(f.t_s > log.frames.back().t_s))
         throw InputError(source, line, "time_s",
-                         fmt::format("time does not increase: {} s after {} s (line {})", f.t_s,
-                                     log.frames.back().t_s, log.frames.back().line));
+                         fmt::format("time does not increase: {} s after {} s (line {})", f.t_s, log.frames.back().t_s,
+                                     log.frames.back().line));
       f.position = scale * ToZUp(Eigen::Vector3d(row[cp[0]], row[cp[1]], row[cp[2]]), up);
       const double q[4] = {row[cq[0]], row[cq[1]], row[cq[2]], row[cq[3]]};
       Eigen::Quaterniond qq = *ff.quaternion == QuaternionOrder::kWxyz ? Eigen::Quaterniond(q[0], q[1], q[2], q[3])
@@ -340,7 +338,7 @@ void WriteMocapFramesCsv(const MocapLog& log, std::ostream& out) {
     CsvWriter w(out, {"time_s", "marker_id", "x_m", "y_m", "z_m", "confidence"});
     for (const auto& f : log.frames)
       for (const auto& m : f.markers) {
-        const double row[] = {f.t_s, static_cast<double>(m.id), m.position.x(), m.position.y(), m.position.z(),
+        const double row[] = {f.t_s,       static_cast<double>(m.id), m.position.x(), m.position.y(), m.position.z(),
                               m.confidence};
         w.Row(row);
       }

@@ -49,15 +49,15 @@ struct MocapFormat {
 struct MarkerObservation {
   int id = 0;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m, Z up
-  double confidence = 1;  // > 0 (rows with confidence <= 0 are dropped)
-  int line = 0;           // CSV line, for messages
+  double confidence = 1;                               // > 0 (rows with confidence <= 0 are dropped)
+  int line = 0;                                        // CSV line, for messages
 };
 
 struct MocapFrame {
-  double t_s = 0;  // capture clock, s
-  int line = 0;    // first CSV line of the frame
-  std::vector<MarkerObservation> markers;                   // kind markers
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();        // kind rigid_body: m, Z up
+  double t_s = 0;                                      // capture clock, s
+  int line = 0;                                        // first CSV line of the frame
+  std::vector<MarkerObservation> markers;              // kind markers
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // kind rigid_body: m, Z up
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
 };
 
@@ -74,8 +74,8 @@ struct MarkerLayout {
   std::string source;
   std::vector<int> ids;
   std::vector<Eigen::Vector3d> body_positions;  // m
-  int min_markers = 3;  // fewer visible in a frame: no pose
-  int IndexOf(int id) const;  // -1 if absent
+  int min_markers = 3;                          // fewer visible in a frame: no pose
+  int IndexOf(int id) const;                    // -1 if absent
 };
 
 MarkerLayout ReadMarkerLayout(const std::filesystem::path& path);
@@ -100,10 +100,10 @@ struct MocapSummary {
   int frames = 0;
   double start_s = 0, end_s = 0;
   double median_period_s = 0, rate_hz = 0;
-  int gaps = 0;             // inter-frame intervals over 1.5 median periods
+  int gaps = 0;  // inter-frame intervals over 1.5 median periods
   double longest_gap_s = 0;
-  double mean_markers = 0;  // markers per frame (kind markers)
-  int frames_below_min = 0; // frames with fewer markers than the layout's minimum (if given)
+  double mean_markers = 0;   // markers per frame (kind markers)
+  int frames_below_min = 0;  // frames with fewer markers than the layout's minimum (if given)
 };
 MocapSummary Summarise(const MocapLog& log, const MarkerLayout* layout = nullptr);
 std::string FormatSummary(const MocapSummary& s, const MocapLog& log);

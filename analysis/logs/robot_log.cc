@@ -29,9 +29,8 @@ void SetVec(const Eigen::Vector3d& v, robotics::messages::Vector3d* out) {
 }
 
 bool AllFinite(const RobotLogStep& s) {
-  return std::isfinite(s.t_s) && s.base_position.allFinite() && s.base_rpy.allFinite() &&
-         s.base_rpy_rate.allFinite() && s.angle.allFinite() && s.velocity.allFinite() && s.torque.allFinite() &&
-         s.action.allFinite();
+  return std::isfinite(s.t_s) && s.base_position.allFinite() && s.base_rpy.allFinite() && s.base_rpy_rate.allFinite() &&
+         s.angle.allFinite() && s.velocity.allFinite() && s.torque.allFinite() && s.action.allFinite();
 }
 
 }  // namespace
@@ -92,9 +91,7 @@ RobotLog ParseRobotLog(const std::string& bytes, const std::string& source) {
   return log;
 }
 
-RobotLog ReadRobotLog(const std::filesystem::path& path) {
-  return ParseRobotLog(ReadFileOrThrow(path), path.string());
-}
+RobotLog ReadRobotLog(const std::filesystem::path& path) { return ParseRobotLog(ReadFileOrThrow(path), path.string()); }
 
 std::string SerialiseRobotLog(const RobotLog& log) {
   pb::MinitaurEpisode episode;
@@ -147,8 +144,10 @@ RobotLogSummary Summarise(const RobotLog& log) {
       s.start_s = st.t_s;
     } else {
       const double dt = st.t_s - log.steps[prev_valid].t_s;
-      if (i == prev_valid + 1) periods.push_back(dt);
-      else s.gaps.push_back({prev_valid + 1, i - prev_valid - 1, dt});
+      if (i == prev_valid + 1)
+        periods.push_back(dt);
+      else
+        s.gaps.push_back({prev_valid + 1, i - prev_valid - 1, dt});
     }
     s.end_s = st.t_s;
     prev_valid = i;
@@ -217,8 +216,16 @@ RobotLog RobotLogFromTrajectory(const std::vector<TrajectorySample>& traj) {
 }
 
 void WriteRobotLogCsv(const RobotLog& log, std::ostream& out) {
-  std::vector<std::string> h = {"t_s",      "valid",     "x_m",     "y_m",             "z_m",
-                                "roll_rad", "pitch_rad", "yaw_rad", "roll_rate_radps", "pitch_rate_radps",
+  std::vector<std::string> h = {"t_s",
+                                "valid",
+                                "x_m",
+                                "y_m",
+                                "z_m",
+                                "roll_rad",
+                                "pitch_rad",
+                                "yaw_rad",
+                                "roll_rate_radps",
+                                "pitch_rate_radps",
                                 "yaw_rate_radps"};
   for (int m = 0; m < kLogMotors; ++m) {
     h.push_back(fmt::format("angle_{}_rad", m));

@@ -29,19 +29,19 @@ namespace hrlq::logs {
 inline constexpr int kLogMotors = 8;
 
 struct RobotLogStep {
-  double t_s = 0;                                             // since reset, s
-  bool valid = true;                                          // info_valid
-  Eigen::Vector3d base_position = Eigen::Vector3d::Zero();     // m
-  Eigen::Vector3d base_rpy = Eigen::Vector3d::Zero();          // roll, pitch, yaw, rad
-  Eigen::Vector3d base_rpy_rate = Eigen::Vector3d::Zero();     // rad/s
-  Vec8 angle = Vec8::Zero();     // rad, motor convention
-  Vec8 velocity = Vec8::Zero();  // rad/s
-  Vec8 torque = Vec8::Zero();    // N m
-  Vec8 action = Vec8::Zero();    // commanded angle, rad
+  double t_s = 0;                                           // since reset, s
+  bool valid = true;                                        // info_valid
+  Eigen::Vector3d base_position = Eigen::Vector3d::Zero();  // m
+  Eigen::Vector3d base_rpy = Eigen::Vector3d::Zero();       // roll, pitch, yaw, rad
+  Eigen::Vector3d base_rpy_rate = Eigen::Vector3d::Zero();  // rad/s
+  Vec8 angle = Vec8::Zero();                                // rad, motor convention
+  Vec8 velocity = Vec8::Zero();                             // rad/s
+  Vec8 torque = Vec8::Zero();                               // N m
+  Vec8 action = Vec8::Zero();                               // commanded angle, rad
 };
 
 struct RobotLog {
-  std::string source;              // file name, for messages
+  std::string source;               // file name, for messages
   std::vector<RobotLogStep> steps;  // trailing pre-allocated steps removed
   int preallocated_unused = 0;      // trailing invalid zero-time steps dropped
   bool position_measured = false;   // some valid step has a non-zero base position
@@ -49,19 +49,19 @@ struct RobotLog {
 
 // A gap: consecutive invalid steps between valid ones.
 struct LogGap {
-  int first_step = 0;   // index of the first invalid step
-  int steps = 0;        // number of invalid steps
+  int first_step = 0;     // index of the first invalid step
+  int steps = 0;          // number of invalid steps
   double duration_s = 0;  // between the valid steps around it
 };
 
 struct RobotLogSummary {
-  int steps = 0;          // kept steps (valid and invalid)
+  int steps = 0;  // kept steps (valid and invalid)
   int valid_steps = 0;
   int preallocated_unused = 0;
   double start_s = 0, end_s = 0;  // first and last valid time
   double duration_s = 0;
-  double median_period_s = 0;     // between consecutive valid steps
-  double rate_hz = 0;             // 1 / median period
+  double median_period_s = 0;  // between consecutive valid steps
+  double rate_hz = 0;          // 1 / median period
   std::vector<LogGap> gaps;
   bool position_measured = false;
 };

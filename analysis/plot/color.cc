@@ -8,9 +8,9 @@
 namespace hrlq::plot {
 
 Color PaletteColor(int i) {
-  static constexpr std::array<Color, 8> kOkabeIto = {
-      Color{0, 114, 178},  Color{213, 94, 0},   Color{0, 158, 115}, Color{204, 121, 167},
-      Color{230, 159, 0},  Color{86, 180, 233}, Color{0, 0, 0},     Color{240, 228, 66}};
+  static constexpr std::array<Color, 8> kOkabeIto = {Color{0, 114, 178},   Color{213, 94, 0},  Color{0, 158, 115},
+                                                     Color{204, 121, 167}, Color{230, 159, 0}, Color{86, 180, 233},
+                                                     Color{0, 0, 0},       Color{240, 228, 66}};
   const int n = static_cast<int>(kOkabeIto.size());
   return kOkabeIto[((i % n) + n) % n];
 }
@@ -23,12 +23,18 @@ Color Hsv(double h, double s, double v) {
   const double hp = h * 6.0;
   const double x = c * (1 - std::abs(std::fmod(hp, 2.0) - 1));
   double r = 0, g = 0, b = 0;
-  if (hp < 1) r = c, g = x;
-  else if (hp < 2) r = x, g = c;
-  else if (hp < 3) g = c, b = x;
-  else if (hp < 4) g = x, b = c;
-  else if (hp < 5) r = x, b = c;
-  else r = c, b = x;
+  if (hp < 1)
+    r = c, g = x;
+  else if (hp < 2)
+    r = x, g = c;
+  else if (hp < 3)
+    g = c, b = x;
+  else if (hp < 4)
+    g = x, b = c;
+  else if (hp < 5)
+    r = x, b = c;
+  else
+    r = c, b = x;
   const double m = v - c;
   auto to8 = [](double f) { return static_cast<uint8_t>(std::clamp(std::lround(f * 255.0), 0L, 255L)); };
   return Color{to8(r + m), to8(g + m), to8(b + m)};

@@ -7,9 +7,7 @@
 namespace hrlq::plot {
 namespace {
 
-int Distance(const Color& a, const Color& b) {
-  return std::abs(a.r - b.r) + std::abs(a.g - b.g) + std::abs(a.b - b.b);
-}
+int Distance(const Color& a, const Color& b) { return std::abs(a.r - b.r) + std::abs(a.g - b.g) + std::abs(a.b - b.b); }
 
 TEST(Color, PaletteCyclesAndDiffers) {
   EXPECT_EQ(PaletteColor(0), PaletteColor(8));

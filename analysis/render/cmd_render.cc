@@ -23,8 +23,8 @@ namespace {
 namespace fs = std::filesystem;
 
 void RegisterRender(CLI::App& app) {
-  auto* sub = app.add_subcommand(
-      "render", "Off-screen 3-D replay of an episode (OSMesa): PNG frames, video, composite still");
+  auto* sub =
+      app.add_subcommand("render", "Off-screen 3-D replay of an episode (OSMesa): PNG frames, video, composite still");
   struct Args {
     std::string item, path, out, camera = "follow", video = "render.mp4";
     uint64_t seed = 0;
@@ -52,7 +52,8 @@ void RegisterRender(CLI::App& app) {
     const auto path = LoadPathFile(a->path);
     const figures::LabelledTrajectory t = figures::LoadTrajectoryItem(a->item, path, a->seed);
     const auto model = RobotModel::Create(SimOptions{}.model);
-    const double dt = t.trajectory.samples.size() > 1 ? t.trajectory.samples[1].t_s - t.trajectory.samples[0].t_s : 0.006;
+    const double dt =
+        t.trajectory.samples.size() > 1 ? t.trajectory.samples[1].t_s - t.trajectory.samples[0].t_s : 0.006;
     const int every = std::max(1, static_cast<int>(std::lround(1.0 / (a->fps * dt))));
     const std::vector<render::RobotPose> poses = render::PosesFromTrajectory(model, t.trajectory, every);
     const fs::path out(a->out);
@@ -69,7 +70,8 @@ void RegisterRender(CLI::App& app) {
     ro.camera = a->camera == "overhead" ? render::CameraMode::kOverhead : render::CameraMode::kFollow;
     render::SceneRenderer renderer(model, path, ro);
     std::unique_ptr<render::VideoFile> video;
-    if (!a->video.empty()) video = std::make_unique<render::VideoFile>(out / a->video, 1.0 / (every * dt), a->width, a->height);
+    if (!a->video.empty())
+      video = std::make_unique<render::VideoFile>(out / a->video, 1.0 / (every * dt), a->width, a->height);
     const auto t0 = std::chrono::steady_clock::now();
     for (size_t i = 0; i < poses.size(); ++i) {
       const auto& img = renderer.Render({poses[i]});

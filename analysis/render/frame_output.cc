@@ -42,9 +42,12 @@ VideoFile::VideoFile(const std::filesystem::path& out, double fps, int width, in
     : impl_(std::make_unique<Impl>()), out_(out), width_(width), height_(height) {
   const std::string ext = out.extension().string();
   std::vector<std::string> codecs;
-  if (ext == ".mp4") codecs = {"avc1", "mp4v"};
-  else if (ext == ".avi") codecs = {"MJPG"};
-  else throw InputError(out.string(), 0, "", "unknown video format (use .mp4 or .avi)");
+  if (ext == ".mp4")
+    codecs = {"avc1", "mp4v"};
+  else if (ext == ".avi")
+    codecs = {"MJPG"};
+  else
+    throw InputError(out.string(), 0, "", "unknown video format (use .mp4 or .avi)");
   std::error_code ec;
   if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path(), ec);
   tmp_ = (out.has_parent_path() ? out.parent_path() : std::filesystem::path(".")) /

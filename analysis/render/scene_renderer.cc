@@ -30,8 +30,9 @@ bool RenderOptions::IsValid(std::string* error) const {
 std::vector<RobotPose> PosesFromTrajectory(std::shared_ptr<const RobotModel> model, const TrajectoryCsv& tr,
                                            int every) {
   if (!tr.has_joint_angles)
-    throw InputError(tr.source, 1, "motor_joint_0",
-                     "no joint angles (written before they were recorded): re-run its policy (hrl render --replay policy.json)");
+    throw InputError(
+        tr.source, 1, "motor_joint_0",
+        "no joint angles (written before they were recorded): re-run its policy (hrl render --replay policy.json)");
   HRLQ_CHECK(every >= 1, "every >= 1");
   World world(model, SimOptions{}.physics);
   std::vector<RobotPose> out;
@@ -60,7 +61,7 @@ struct Rgb {
 
 Rgb BodyColour(const ModelBody& b) {
   const std::string& n = b.name;
-  if (b.parent < 0) return {0.35f, 0.45f, 0.60f};                            // base: steel blue
+  if (b.parent < 0) return {0.35f, 0.45f, 0.60f};                              // base: steel blue
   if (n.find("lower_leg") != std::string::npos) return {0.95f, 0.55f, 0.15f};  // lower legs: orange
   if (n.find("upper_leg") != std::string::npos || n.find("leg") != std::string::npos)
     return {0.85f, 0.85f, 0.82f};  // upper legs: light grey
@@ -105,7 +106,8 @@ void Cylinder(double r, double len, int segments = 20) {
 
 void Sphere(double r, int n = 12) {
   for (int i = 0; i < n; ++i) {
-    const double t0 = std::numbers::pi * i / n - std::numbers::pi / 2, t1 = std::numbers::pi * (i + 1) / n - std::numbers::pi / 2;
+    const double t0 = std::numbers::pi * i / n - std::numbers::pi / 2,
+                 t1 = std::numbers::pi * (i + 1) / n - std::numbers::pi / 2;
     glBegin(GL_QUAD_STRIP);
     for (int j = 0; j <= 2 * n; ++j) {
       const double p = std::numbers::pi * j / n;
@@ -176,9 +178,12 @@ struct SceneRenderer::Impl {
     glNormal3d(0, 0, 1);
     for (double x = x0; x < x1; x += tile)
       for (double y = y0; y < y1; y += tile) {
-        const bool dark = (static_cast<long>(std::lround((x - x0) / tile)) + static_cast<long>(std::lround((y - y0) / tile))) % 2;
-        if (dark) glColor3f(0.80f, 0.80f, 0.78f);
-        else glColor3f(0.90f, 0.90f, 0.88f);
+        const bool dark =
+            (static_cast<long>(std::lround((x - x0) / tile)) + static_cast<long>(std::lround((y - y0) / tile))) % 2;
+        if (dark)
+          glColor3f(0.80f, 0.80f, 0.78f);
+        else
+          glColor3f(0.90f, 0.90f, 0.88f);
         glVertex3d(x, y, 0);
         glVertex3d(x + tile, y, 0);
         glVertex3d(x + tile, y + tile, 0);

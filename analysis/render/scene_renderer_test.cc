@@ -41,7 +41,8 @@ TEST(SceneRenderer, RobotStandsOutFromTheGroundAndCastsAShadow) {
   const auto& empty = r.Render({});
   const std::vector<uint8_t> ground(empty);
   const auto& with = r.Render({ResetPose(0, 0, 0)});
-  const fs::path a = hrlq::testing::TempDir() / "hrlq_render_empty.png", b = hrlq::testing::TempDir() / "hrlq_render_robot.png";
+  const fs::path a = hrlq::testing::TempDir() / "hrlq_render_empty.png",
+                 b = hrlq::testing::TempDir() / "hrlq_render_robot.png";
   SavePng(ground, 160, 120, a);
   SavePng(with, 160, 120, b);
   hrlq::testing::ImageProbe e(a), w(b);
@@ -72,7 +73,7 @@ TEST(SceneRenderer, OverheadShowsTheRegionWhereThePathIs) {
   SavePng(img, 200, 150, f);
   hrlq::testing::ImageProbe p(f);
   const int dark = p.Count(plot::Color{56, 56, 61}, 30, 0, 0, 200, 150);
-  EXPECT_GT(dark, 200);          // the region
+  EXPECT_GT(dark, 200);            // the region
   EXPECT_LT(dark, 200 * 150 / 2);  // not everything
 }
 

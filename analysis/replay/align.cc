@@ -262,8 +262,8 @@ AlignmentResult AlignClocksAndFrames(const logs::RobotLog& robot_log, const std:
   // Stage 1, the clock and the frame's yaw from orientation alone.
   ceres::Problem p1(po);
   for (const auto& f : frames)
-    p1.AddResidualBlock(new ceres::AutoDiffCostFunction<FrameResidual, 3, 2, 3>(new FrameResidual(residual(f))),
-                        &loss, clock, frame);
+    p1.AddResidualBlock(new ceres::AutoDiffCostFunction<FrameResidual, 3, 2, 3>(new FrameResidual(residual(f))), &loss,
+                        clock, frame);
   p1.SetManifold(frame, new ceres::SubsetManifold(3, {1, 2}));
   const bool fit_drift = o.fit_drift && span >= o.min_span_for_drift_s;
   if (!fit_drift) p1.SetManifold(clock, new ceres::SubsetManifold(2, {1}));
@@ -273,11 +273,11 @@ AlignmentResult AlignClocksAndFrames(const logs::RobotLog& robot_log, const std:
   // and the start anchor.
   ceres::Problem p2(po);
   for (const auto& f : frames)
-    p2.AddResidualBlock(new ceres::AutoDiffCostFunction<FrameResidual, 3, 2, 3>(new FrameResidual(residual(f))),
-                        &loss, clock, frame);
-  p2.AddResidualBlock(new ceres::AutoDiffCostFunction<StartResidual, 2, 2, 3>(
-                          new StartResidual{&ms, anchor, 1 / o.start_sigma_m}),
-                      nullptr, clock, frame);
+    p2.AddResidualBlock(new ceres::AutoDiffCostFunction<FrameResidual, 3, 2, 3>(new FrameResidual(residual(f))), &loss,
+                        clock, frame);
+  p2.AddResidualBlock(
+      new ceres::AutoDiffCostFunction<StartResidual, 2, 2, 3>(new StartResidual{&ms, anchor, 1 / o.start_sigma_m}),
+      nullptr, clock, frame);
   p2.SetParameterBlockConstant(clock);
   ceres::Solver::Summary summary;
   ceres::Solve(so, &p2, &summary);
@@ -350,8 +350,8 @@ std::string FormatAlignment(const AlignmentResult& a) {
   else
     o += "clock_drift: 0  # held: the log is too short to observe it\n";
   o += fmt::format("frame_yaw_rad: {:.6f}  # +- {:.6f}\n", a.frame_yaw_rad, a.frame_yaw_std_rad);
-  o += fmt::format("frame_shift_m: [{:.5f}, {:.5f}]  # +- [{:.5f}, {:.5f}]\n", a.frame_shift_m.x(),
-                   a.frame_shift_m.y(), a.frame_shift_std_m.x(), a.frame_shift_std_m.y());
+  o += fmt::format("frame_shift_m: [{:.5f}, {:.5f}]  # +- [{:.5f}, {:.5f}]\n", a.frame_shift_m.x(), a.frame_shift_m.y(),
+                   a.frame_shift_std_m.x(), a.frame_shift_std_m.y());
   o += fmt::format("samples: {}\n", a.samples);
   o += fmt::format("tilt_rms_rad: {:.5f}\nyaw_rms_rad: {:.5f}\n", a.tilt_rms_rad, a.yaw_rms_rad);
   o += fmt::format("position_rms_m: {}\n", a.used_position ? fmt::format("{:.5f}", a.position_rms_m) : "n/a");

@@ -65,13 +65,13 @@ struct AlignmentOptions {
   double tilt_sigma_rad = 0.01;
   double yaw_sigma_rad = 0.02;
   double start_sigma_m = 0.02;
-  double huber = 2.0;            // whitened
+  double huber = 2.0;  // whitened
   double max_gap_s = 0.05;
-  int sample_stride = 1;          // use every n-th capture frame
+  int sample_stride = 1;  // use every n-th capture frame
   // Width of the Gaussian kernel that resamples the robot log, in its
   // median periods (0: linear interpolation, which biases the clock).
   double kernel_periods = 1.0;
-  Pose2 start;                   // the path's start pose (anchor without a recorded position)
+  Pose2 start;  // the path's start pose (anchor without a recorded position)
 
   bool IsValid(std::string* error) const;
 };
@@ -85,8 +85,8 @@ struct AlignmentResult {
   int samples = 0;  // capture frames matched to the robot log
   double tilt_rms_rad = 0, yaw_rms_rad = 0;
   double position_rms_m = NAN;  // logged position against the aligned capture (dead-reckoning drift)
-  bool drift_fitted = false;   // see AlignmentOptions::min_span_for_drift_s
-  bool used_position = false;  // anchored on the logged position (else the path start)
+  bool drift_fitted = false;    // see AlignmentOptions::min_span_for_drift_s
+  bool used_position = false;   // anchored on the logged position (else the path start)
   // Ceres summary.
   int iterations = 0;
   double initial_cost = 0, final_cost = 0;

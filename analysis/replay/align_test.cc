@@ -53,10 +53,8 @@ void ExpectRecovered(const Emulated& e, const AlignmentResult& a) {
   EXPECT_NEAR(a.frame_shift_m.x(), o.frame_shift_m.x(), 0.02) << FormatAlignment(a);
   EXPECT_NEAR(a.frame_shift_m.y(), o.frame_shift_m.y(), 0.02) << FormatAlignment(a);
   const double unfitted = a.drift_fitted ? 0 : std::abs(o.clock_drift) * e.run.truth.back().t_s / 2;
-  EXPECT_LT(std::abs(a.clock_offset_s - o.clock_offset_s), 5 * a.clock_offset_std_s + unfitted)
-      << FormatAlignment(a);
-  EXPECT_LT(std::abs(a.frame_yaw_rad - o.frame_yaw_rad), 5 * a.frame_yaw_std_rad)
-      << FormatAlignment(a);
+  EXPECT_LT(std::abs(a.clock_offset_s - o.clock_offset_s), 5 * a.clock_offset_std_s + unfitted) << FormatAlignment(a);
+  EXPECT_LT(std::abs(a.frame_yaw_rad - o.frame_yaw_rad), 5 * a.frame_yaw_std_rad) << FormatAlignment(a);
   EXPECT_TRUE(std::isfinite(a.clock_offset_std_s) && a.clock_offset_std_s > 0);
 }
 

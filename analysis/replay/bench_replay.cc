@@ -4,9 +4,9 @@
 //     runs, metrics), wall time on the available threads (target: 30 s on 2).
 // The logs are the emulator's (SYNTHETIC), made before timing starts.
 // Run: build/analysis/replay/bench_replay [--seconds 60] [--sim-runs 5]
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <omp.h>
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <ctime>
@@ -74,12 +74,14 @@ int main(int argc, char** argv) {
   // CPU time of the process (all threads): on a shared machine the wall
   // time also counts other sessions' load.
   const double replay_cpu_s = static_cast<double>(std::clock() - c1) / CLOCKS_PER_SEC;
-  fmt::print("replay of {:.0f} s with {} simulated runs on {} threads: {:.2f} s wall, {:.2f} s CPU "
-             "(target 30 s wall on 2 cores)\n",
-             seconds, sim_runs, omp_get_max_threads(), replay_s, replay_cpu_s);
-  fmt::print("  alignment: offset error {:.2f} ms, drift {:.0f} +- {:.0f} ppm (true {:.0f}), frame yaw error {:.2f} mrad\n",
-             1e3 * (r.real[0].alignment.clock_offset_s - eo.clock_offset_s), 1e6 * r.real[0].alignment.clock_drift,
-             1e6 * r.real[0].alignment.clock_drift_std, 1e6 * eo.clock_drift,
-             1e3 * (r.real[0].alignment.frame_yaw_rad - eo.frame_yaw_rad));
+  fmt::print(
+      "replay of {:.0f} s with {} simulated runs on {} threads: {:.2f} s wall, {:.2f} s CPU "
+      "(target 30 s wall on 2 cores)\n",
+      seconds, sim_runs, omp_get_max_threads(), replay_s, replay_cpu_s);
+  fmt::print(
+      "  alignment: offset error {:.2f} ms, drift {:.0f} +- {:.0f} ppm (true {:.0f}), frame yaw error {:.2f} mrad\n",
+      1e3 * (r.real[0].alignment.clock_offset_s - eo.clock_offset_s), 1e6 * r.real[0].alignment.clock_drift,
+      1e6 * r.real[0].alignment.clock_drift_std, 1e6 * eo.clock_drift,
+      1e3 * (r.real[0].alignment.frame_yaw_rad - eo.frame_yaw_rad));
   return 0;
 }

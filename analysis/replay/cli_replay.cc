@@ -77,7 +77,8 @@ void RegisterReplay(CLI::App& app) {
       in.name = a->robot_log;
       in.robot = logs::ReadRobotLog(a->robot_log);
       if (!a->flags.layout.empty()) in.layout = logs::ReadMarkerLayout(a->flags.layout);
-      if (!a->mocap.empty()) in.mocap = logs::ReadMocapCsv(a->mocap, a->flags.Format(), in.layout ? &*in.layout : nullptr);
+      if (!a->mocap.empty())
+        in.mocap = logs::ReadMocapCsv(a->mocap, a->flags.Format(), in.layout ? &*in.layout : nullptr);
       seg.runs.push_back(std::move(in));
       rf.segments.push_back(std::move(seg));
       std::string err;
@@ -92,19 +93,20 @@ void RegisterReplay(CLI::App& app) {
       results.push_back(ReplaySegment(policy, path, rf.segments[s], static_cast<int>(s), rf.options));
       for (const auto& rr : results.back().real)
         if (rr.from_mocap)
-          fmt::print("  {}: clock offset {:.4f} +- {:.4f} s, drift {:.1f} +- {:.1f} ppm, frame yaw {:.4f} +- {:.4f} rad, "
-                     "shift ({:.3f}, {:.3f}) m; {} decisions\n",
-                     rr.name, rr.alignment.clock_offset_s, rr.alignment.clock_offset_std_s,
-                     1e6 * rr.alignment.clock_drift, 1e6 * rr.alignment.clock_drift_std, rr.alignment.frame_yaw_rad,
-                     rr.alignment.frame_yaw_std_rad, rr.alignment.frame_shift_m.x(), rr.alignment.frame_shift_m.y(),
-                     rr.decisions.size());
+          fmt::print(
+              "  {}: clock offset {:.4f} +- {:.4f} s, drift {:.1f} +- {:.1f} ppm, frame yaw {:.4f} +- {:.4f} rad, "
+              "shift ({:.3f}, {:.3f}) m; {} decisions\n",
+              rr.name, rr.alignment.clock_offset_s, rr.alignment.clock_offset_std_s, 1e6 * rr.alignment.clock_drift,
+              1e6 * rr.alignment.clock_drift_std, rr.alignment.frame_yaw_rad, rr.alignment.frame_yaw_std_rad,
+              rr.alignment.frame_shift_m.x(), rr.alignment.frame_shift_m.y(), rr.decisions.size());
         else
           fmt::print("  {}: pose from the robot log; {} decisions\n", rr.name, rr.decisions.size());
     }
     WriteReplay(results, *path, policy.spec().CommandDim(), a->out);
     if (!a->no_figures) WriteReplayFigures(results, *path, policy.spec().CommandDim(), a->out, a->pdf);
-    fmt::print("wrote {}/ (metrics.csv, spread.csv, decisions.csv, trajectories, alignment.yaml, summary.txt, figures)\n",
-               a->out);
+    fmt::print(
+        "wrote {}/ (metrics.csv, spread.csv, decisions.csv, trajectories, alignment.yaml, summary.txt, figures)\n",
+        a->out);
     return 0;
   });
 }

@@ -28,11 +28,14 @@ bool HardwareEmulatorOptions::IsValid(std::string* error) const {
   if (!(time_limit_s > 0)) return fail("time_limit_s", time_limit_s, "must be > 0");
   if (!(drop_rate_per_s >= 0)) return fail("drop_rate_per_s", drop_rate_per_s, "must be >= 0");
   if (drop_max_steps < 1) return fail("drop_max_steps", drop_max_steps, "must be >= 1");
-  if (preallocated_unused_steps < 0) return fail("preallocated_unused_steps", preallocated_unused_steps, "must be >= 0");
-  if (!(capture_rate_hz > 0 && capture_rate_hz <= 2000)) return fail("capture_rate_hz", capture_rate_hz, "must be in (0, 2000]");
+  if (preallocated_unused_steps < 0)
+    return fail("preallocated_unused_steps", preallocated_unused_steps, "must be >= 0");
+  if (!(capture_rate_hz > 0 && capture_rate_hz <= 2000))
+    return fail("capture_rate_hz", capture_rate_hz, "must be in (0, 2000]");
   if (!(std::abs(clock_drift) < 0.01)) return fail("clock_drift", clock_drift, "must be below 1% in magnitude");
   if (!(marker_noise_m >= 0)) return fail("marker_noise_m", marker_noise_m, "must be >= 0");
-  if (!(random_occlusion >= 0 && random_occlusion < 1)) return fail("random_occlusion", random_occlusion, "must be in [0, 1)");
+  if (!(random_occlusion >= 0 && random_occlusion < 1))
+    return fail("random_occlusion", random_occlusion, "must be in [0, 1)");
   if (!(frame_drop >= 0 && frame_drop < 1)) return fail("frame_drop", frame_drop, "must be in [0, 1)");
   return true;
 }
@@ -41,8 +44,8 @@ logs::MarkerLayout SyntheticMarkerLayout() {
   logs::MarkerLayout l;
   l.source = "synthetic layout";
   l.min_markers = 3;
-  const double p[8][3] = {{0.15, 0.05, 0.05},  {0.15, -0.05, 0.05}, {-0.15, 0.05, 0.05}, {-0.15, -0.05, 0.05},
-                          {0.0, 0.0, 0.08},    {0.05, 0.1, 0.01},   {-0.05, -0.1, 0.01}, {0.2, 0.0, 0.02}};
+  const double p[8][3] = {{0.15, 0.05, 0.05}, {0.15, -0.05, 0.05}, {-0.15, 0.05, 0.05}, {-0.15, -0.05, 0.05},
+                          {0.0, 0.0, 0.08},   {0.05, 0.1, 0.01},   {-0.05, -0.1, 0.01}, {0.2, 0.0, 0.02}};
   for (int i = 0; i < 8; ++i) {
     l.ids.push_back(101 + i);
     l.body_positions.emplace_back(p[i][0], p[i][1], p[i][2]);
@@ -83,8 +86,10 @@ EmulatedRun EmulateHardware(const HierarchicalPolicy& policy, std::shared_ptr<co
     logs::RobotLogStep& s = run.robot.steps[i];
     for (int k = 0; k < 3; ++k) s.base_rpy[k] += o.imu_noise_rad * rng.Normal();
     drift += o.odometry_drift_m_per_sqrt_s * std::sqrt(dt) * Eigen::Vector2d(rng.Normal(), rng.Normal());
-    if (o.log_position) s.base_position.head<2>() += drift;
-    else s.base_position.setZero();
+    if (o.log_position)
+      s.base_position.head<2>() += drift;
+    else
+      s.base_position.setZero();
     if (i > 0 && drop_left == 0 && rng.Uniform() < o.drop_rate_per_s * dt)
       drop_left = 1 + static_cast<int>(rng.Uniform() * o.drop_max_steps);
     if (drop_left > 0) {
@@ -142,9 +147,8 @@ void WriteEmulatedRun(const EmulatedRun& run, const HardwareEmulatorOptions& o, 
   std::filesystem::create_directories(dir);
   logs::WriteRobotLog(run.robot, dir / "robot_log.pb");
   WriteFileAtomic(dir / "mocap.csv", logs::FormatMocapCsv(run.mocap, run.mocap.format));
-  WriteFileAtomic(dir / "layout.yaml",
-                  fmt::format("# {}\nsynthetic: \"{}\"\n", kSyntheticLabel, kSyntheticLabel) +
-                      logs::FormatMarkerLayout(run.layout));
+  WriteFileAtomic(dir / "layout.yaml", fmt::format("# {}\nsynthetic: \"{}\"\n", kSyntheticLabel, kSyntheticLabel) +
+                                           logs::FormatMarkerLayout(run.layout));
   YAML::Emitter y;
   y << YAML::Comment(kSyntheticLabel);
   y << YAML::BeginMap;

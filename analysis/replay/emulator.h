@@ -35,25 +35,25 @@ namespace hrlq::replay {
 
 struct HardwareEmulatorOptions {
   // --- robot ---
-  double ground_friction = 0.6;      // nominal 1.0: the feet slip more
-  double motor_strength_ratio = 0.9; // nominal 1.0
-  double extra_latency_s = 0.004;    // added to the PD and control latencies
-  double time_limit_s = 10;          // episode length, s
-  double drop_rate_per_s = 2;        // communication drops (bursts), per second
-  int drop_max_steps = 4;            // a burst lasts 1 .. this many steps
+  double ground_friction = 0.6;       // nominal 1.0: the feet slip more
+  double motor_strength_ratio = 0.9;  // nominal 1.0
+  double extra_latency_s = 0.004;     // added to the PD and control latencies
+  double time_limit_s = 10;           // episode length, s
+  double drop_rate_per_s = 2;         // communication drops (bursts), per second
+  int drop_max_steps = 4;             // a burst lasts 1 .. this many steps
   int preallocated_unused_steps = 100;
-  double imu_noise_rad = 0.002;      // on the logged roll, pitch, yaw
-  bool log_position = true;          // dead-reckoned base position; false: zeros
+  double imu_noise_rad = 0.002;  // on the logged roll, pitch, yaw
+  bool log_position = true;      // dead-reckoned base position; false: zeros
   double odometry_drift_m_per_sqrt_s = 0.01;
   // --- motion capture ---
   double capture_rate_hz = 120;
-  double clock_offset_s = 12.345;    // mocap clock at the robot's t = 0
-  double clock_drift = 2e-4;         // relative rate error of the robot's clock
+  double clock_offset_s = 12.345;  // mocap clock at the robot's t = 0
+  double clock_drift = 2e-4;       // relative rate error of the robot's clock
   double frame_yaw_rad = 0.5;
   Eigen::Vector2d frame_shift_m = Eigen::Vector2d(0.8, -0.4);
   double marker_noise_m = 0.0015;
-  double random_occlusion = 0.05;    // probability a visible marker is hidden anyway
-  double frame_drop = 0.01;          // probability a frame is missing
+  double random_occlusion = 0.05;  // probability a visible marker is hidden anyway
+  double frame_drop = 0.01;        // probability a frame is missing
   // Capture before the robot's t = 0 (standing) and after its end, s.
   double capture_lead_s = 0.5, capture_tail_s = 0.3;
   uint64_t seed = 1;
@@ -79,7 +79,6 @@ EmulatedRun EmulateHardware(const HierarchicalPolicy& policy, std::shared_ptr<co
 
 // Writes robot_log.pb, mocap.csv, layout.yaml, truth.yaml (the known
 // perturbation, offsets and transform) and truth_trajectory.csv into `dir`.
-void WriteEmulatedRun(const EmulatedRun& run, const HardwareEmulatorOptions& options,
-                      const std::filesystem::path& dir);
+void WriteEmulatedRun(const EmulatedRun& run, const HardwareEmulatorOptions& options, const std::filesystem::path& dir);
 
 }  // namespace hrlq::replay

@@ -91,8 +91,8 @@ MarkerPose SolveMarkerPose(const logs::MocapFrame& frame, const logs::MarkerLayo
     ceres::HuberLoss loss(options.huber_m);
     ceres::Problem problem(po);
     for (size_t i = 0; i < b.size(); ++i)
-      problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<MarkerResidual, 3, 6>(new MarkerResidual(b[i], m[i])), &loss, pose);
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<MarkerResidual, 3, 6>(new MarkerResidual(b[i], m[i])),
+                               &loss, pose);
     ceres::Solver::Options so;
     so.max_num_iterations = options.max_iterations;
     so.linear_solver_type = ceres::DENSE_QR;

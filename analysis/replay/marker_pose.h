@@ -35,9 +35,9 @@ struct MarkerPoseOptions {
 struct MarkerPose {
   double t_s = 0;  // capture clock
   bool valid = false;
-  int markers = 0;   // visible markers used
-  int outliers = 0;  // of them, residual over outlier_m
-  double rms_m = 0;  // residual RMS over the inliers, m
+  int markers = 0;                                     // visible markers used
+  int outliers = 0;                                    // of them, residual over outlier_m
+  double rms_m = 0;                                    // residual RMS over the inliers, m
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // body origin, mocap frame, m
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
   Eigen::Vector3d rpy = Eigen::Vector3d::Zero();  // roll, pitch, yaw, rad
@@ -54,6 +54,5 @@ MarkerPose SolveMarkerPose(const logs::MocapFrame& frame, const logs::MarkerLayo
 // Every frame; rigid-body logs are passed through (valid, rpy filled).
 std::vector<MarkerPose> SolveMarkerPoses(const logs::MocapLog& log, const logs::MarkerLayout* layout,
                                          const MarkerPoseOptions& options, MarkerPoseSummary* summary = nullptr);
-
 
 }  // namespace hrlq::replay

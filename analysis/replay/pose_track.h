@@ -16,7 +16,7 @@ struct Pose3 {
 };
 
 struct PoseTrack {
-  std::vector<double> t_s;   // strictly increasing
+  std::vector<double> t_s;  // strictly increasing
   std::vector<Pose3> poses;
   bool empty() const { return t_s.empty(); }
   size_t size() const { return t_s.size(); }

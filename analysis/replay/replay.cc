@@ -75,7 +75,8 @@ RealRun ReconstructRealRun(const HierarchicalPolicy& policy, const Path& path, c
   if (in.mocap) {
     const logs::MocapLog& m = *in.mocap;
     if (m.kind == logs::MocapKind::kMarkers && !in.layout)
-      throw InputError(m.source, 0, "", "a marker capture needs a marker layout (--layout, or layout: in the replay file)");
+      throw InputError(m.source, 0, "",
+                       "a marker capture needs a marker layout (--layout, or layout: in the replay file)");
     const std::vector<MarkerPose> poses =
         SolveMarkerPoses(m, in.layout ? &*in.layout : nullptr, o.marker, &run.markers);
     AlignmentOptions ao = o.align;
@@ -201,8 +202,8 @@ void Spread(const std::vector<Eigen::Vector2d>& pts, const Path& path, double* s
 
 }  // namespace
 
-SegmentResult ReplaySegment(const HierarchicalPolicy& policy, std::shared_ptr<const Path> path,
-                            const SegmentInput& seg, int segment_index, const ReplayOptions& o) {
+SegmentResult ReplaySegment(const HierarchicalPolicy& policy, std::shared_ptr<const Path> path, const SegmentInput& seg,
+                            int segment_index, const ReplayOptions& o) {
   std::string err;
   if (!o.IsValid(&err)) throw InputError("replay options", 0, "", err);
   if (seg.runs.empty()) throw InputError("segment " + seg.name, 0, "runs", "no runs");
@@ -307,10 +308,11 @@ void WriteReplay(const std::vector<SegmentResult>& segments, const Path& path, i
           ind += a[i];
         }
         y += ind;
-        y += fmt::format("  marker_frames: {{frames: {}, solved: {}, too_few_markers: {}, outlier_markers: {}, "
-                         "mean_rms_m: {:.5f}}}\n",
-                         rr.markers.frames, rr.markers.solved, rr.markers.too_few_markers, rr.markers.outlier_markers,
-                         rr.markers.mean_rms_m);
+        y += fmt::format(
+            "  marker_frames: {{frames: {}, solved: {}, too_few_markers: {}, outlier_markers: {}, "
+            "mean_rms_m: {:.5f}}}\n",
+            rr.markers.frames, rr.markers.solved, rr.markers.too_few_markers, rr.markers.outlier_markers,
+            rr.markers.mean_rms_m);
       }
     WriteFileAtomic(dir / "alignment.yaml", y);
   }
@@ -324,7 +326,12 @@ void WriteReplay(const std::vector<SegmentResult>& segments, const Path& path, i
     for (size_t s = 0; s < segments.size(); ++s)
       for (size_t r = 0; r < segments[s].real.size(); ++r)
         for (const auto& d : segments[s].real[r].decisions) {
-          row = {static_cast<double>(s), static_cast<double>(r), static_cast<double>(d.step), d.t_s, d.x_m, d.y_m,
+          row = {static_cast<double>(s),
+                 static_cast<double>(r),
+                 static_cast<double>(d.step),
+                 d.t_s,
+                 d.x_m,
+                 d.y_m,
                  d.yaw_rad};
           for (int i = 0; i < command_dim; ++i) row.push_back(d.command[i]);
           row.push_back(d.duration_steps);
@@ -342,8 +349,14 @@ void WriteReplay(const std::vector<SegmentResult>& segments, const Path& path, i
         for (size_t i = 0; i < tr.size(); ++i) {
           const Eigen::Vector2d xy = tr.poses[i].position.head<2>();
           const PathProjection p = path.Project(xy);
-          const double row[] = {static_cast<double>(s), static_cast<double>(r), tr.t_s[i], xy.x(), xy.y(),
-                                tr.poses[i].Yaw(), p.s_m, p.lateral_m};
+          const double row[] = {static_cast<double>(s),
+                                static_cast<double>(r),
+                                tr.t_s[i],
+                                xy.x(),
+                                xy.y(),
+                                tr.poses[i].Yaw(),
+                                p.s_m,
+                                p.lateral_m};
           w.Row(row);
         }
       }
@@ -356,22 +369,30 @@ void WriteReplay(const std::vector<SegmentResult>& segments, const Path& path, i
       for (size_t k = 0; k < segments[s].sims.size(); ++k)
         for (const auto& ts : segments[s].sims[k].trajectory) {
           const PathProjection p = path.Project(ts.base.head<2>());
-          const double row[] = {static_cast<double>(s), static_cast<double>(k), ts.t_s, ts.base.x(), ts.base.y(),
-                                ts.rpy[2], p.s_m, p.lateral_m};
+          const double row[] = {static_cast<double>(s),
+                                static_cast<double>(k),
+                                ts.t_s,
+                                ts.base.x(),
+                                ts.base.y(),
+                                ts.rpy[2],
+                                p.s_m,
+                                p.lateral_m};
           w.Row(row);
         }
     f.Commit();
   }
   {
     AtomicOutputFile f(dir / "metrics.csv");
-    CsvWriter w(f.stream(), {"segment", "simulated", "run", "duration_s", "along_path_m", "progress",
-                             "mean_abs_lateral_m", "max_abs_lateral_m", "segment_end_m", "time_to_end_s",
-                             "real_to_sim_m", "final_x_m", "final_y_m"});
+    CsvWriter w(f.stream(),
+                {"segment", "simulated", "run", "duration_s", "along_path_m", "progress", "mean_abs_lateral_m",
+                 "max_abs_lateral_m", "segment_end_m", "time_to_end_s", "real_to_sim_m", "final_x_m", "final_y_m"});
     for (size_t s = 0; s < segments.size(); ++s)
       for (const auto& m : segments[s].metrics) {
         const double row[] = {static_cast<double>(s), m.simulated ? 1.0 : 0.0, static_cast<double>(m.run),
-                              m.duration_s, m.along_path_m, m.progress, m.mean_abs_lateral_m, m.max_abs_lateral_m,
-                              segments[s].end_m, m.time_to_end_s, m.real_to_sim_m, m.final_xy.x(), m.final_xy.y()};
+                              m.duration_s,           m.along_path_m,          m.progress,
+                              m.mean_abs_lateral_m,   m.max_abs_lateral_m,     segments[s].end_m,
+                              m.time_to_end_s,        m.real_to_sim_m,         m.final_xy.x(),
+                              m.final_xy.y()};
         w.Row(row);
       }
     f.Commit();
@@ -382,9 +403,15 @@ void WriteReplay(const std::vector<SegmentResult>& segments, const Path& path, i
                              "real_lateral_std_m", "sim_lateral_std_m", "mean_real_to_sim_m"});
     for (size_t s = 0; s < segments.size(); ++s) {
       const SegmentSpread& p = segments[s].spread;
-      const double row[] = {static_cast<double>(s), static_cast<double>(p.real_runs), static_cast<double>(p.sim_runs),
-                            p.common_time_s, p.real_spread_m, p.sim_spread_m, p.real_lateral_std_m,
-                            p.sim_lateral_std_m, p.mean_real_to_sim_m};
+      const double row[] = {static_cast<double>(s),
+                            static_cast<double>(p.real_runs),
+                            static_cast<double>(p.sim_runs),
+                            p.common_time_s,
+                            p.real_spread_m,
+                            p.sim_spread_m,
+                            p.real_lateral_std_m,
+                            p.sim_lateral_std_m,
+                            p.mean_real_to_sim_m};
       w.Row(row);
     }
     f.Commit();
@@ -396,14 +423,14 @@ void WriteReplay(const std::vector<SegmentResult>& segments, const Path& path, i
       t += fmt::format("segment {} ({}): offset ({:.3f}, {:.3f}) m, end at {:.3f} m along the path\n", s, g.name,
                        g.offset_m.x(), g.offset_m.y(), g.end_m);
       for (const auto& m : g.metrics)
-        t += fmt::format("  {} run {}: {:.2f} s, along path {:.3f} m, mean |lateral| {:.3f} m, time to end {}, "
-                         "real-to-sim {:.3f} m\n",
-                         m.simulated ? "sim " : "real", m.run, m.duration_s, m.along_path_m, m.mean_abs_lateral_m,
-                         std::isnan(m.time_to_end_s) ? "never" : fmt::format("{:.2f} s", m.time_to_end_s),
-                         m.real_to_sim_m);
-      t += fmt::format("  spread at {:.2f} s: real {:.3f} m ({} runs), sim {:.3f} m ({} runs)\n",
-                       g.spread.common_time_s, g.spread.real_spread_m, g.spread.real_runs, g.spread.sim_spread_m,
-                       g.spread.sim_runs);
+        t += fmt::format(
+            "  {} run {}: {:.2f} s, along path {:.3f} m, mean |lateral| {:.3f} m, time to end {}, "
+            "real-to-sim {:.3f} m\n",
+            m.simulated ? "sim " : "real", m.run, m.duration_s, m.along_path_m, m.mean_abs_lateral_m,
+            std::isnan(m.time_to_end_s) ? "never" : fmt::format("{:.2f} s", m.time_to_end_s), m.real_to_sim_m);
+      t +=
+          fmt::format("  spread at {:.2f} s: real {:.3f} m ({} runs), sim {:.3f} m ({} runs)\n", g.spread.common_time_s,
+                      g.spread.real_spread_m, g.spread.real_runs, g.spread.sim_spread_m, g.spread.sim_runs);
     }
     WriteFileAtomic(dir / "summary.txt", t);
   }
@@ -413,7 +440,9 @@ ReplayFile ReadReplayFile(const std::filesystem::path& file, const SimOptions& s
   const std::string src = file.string();
   const YAML::Node root = LoadYamlFile(src);
   const std::filesystem::path base = file.parent_path();
-  auto rel = [&](const std::string& p) { return std::filesystem::path(p).is_absolute() ? std::filesystem::path(p) : base / p; };
+  auto rel = [&](const std::string& p) {
+    return std::filesystem::path(p).is_absolute() ? std::filesystem::path(p) : base / p;
+  };
   ReplayFile rf;
   rf.options.sim = sim;
   YamlFields f(root, src, "");

@@ -46,10 +46,10 @@ struct ReplayOptions {
   double high_level_rate_hz = 10;
   double latency_s = 0.05;  // age of the pose the high level sees, s
   int sim_runs = 5;
-  uint64_t seed = 0;        // root of the simulated runs' noise seeds
-  SimOptions sim;           // of the simulated runs (noise included)
+  uint64_t seed = 0;  // root of the simulated runs' noise seeds
+  SimOptions sim;     // of the simulated runs (noise included)
   MarkerPoseOptions marker;
-  AlignmentOptions align;   // `start` is set from the path
+  AlignmentOptions align;  // `start` is set from the path
 
   bool IsValid(std::string* error) const;
 };
@@ -71,10 +71,10 @@ struct SegmentInput {
 struct RealRun {
   std::string name;
   logs::RobotLog robot;  // as read (motor angles for the figures)
-  PoseTrack track;  // path frame (offset applied), robot clock
+  PoseTrack track;       // path frame (offset applied), robot clock
   bool from_mocap = false;
-  AlignmentResult alignment;  // when from_mocap
-  MarkerPoseSummary markers;  // when from_mocap
+  AlignmentResult alignment;               // when from_mocap
+  MarkerPoseSummary markers;               // when from_mocap
   std::vector<HighLevelRecord> decisions;  // reconstructed
 };
 
@@ -82,18 +82,18 @@ struct RunMetrics {
   bool simulated = false;
   int run = 0;
   double duration_s = 0;
-  double along_path_m = 0;       // largest arc length reached minus the start's
-  double progress = 0;           // largest arc length reached / path length
+  double along_path_m = 0;  // largest arc length reached minus the start's
+  double progress = 0;      // largest arc length reached / path length
   double mean_abs_lateral_m = 0, max_abs_lateral_m = 0;
-  double time_to_end_s = NAN;    // first time at the segment's end; NaN if never
-  double real_to_sim_m = NAN;    // mean distance to the other kind's runs at equal times
+  double time_to_end_s = NAN;  // first time at the segment's end; NaN if never
+  double real_to_sim_m = NAN;  // mean distance to the other kind's runs at equal times
   Eigen::Vector2d final_xy = Eigen::Vector2d::Zero();
 };
 
 struct SegmentSpread {
   int real_runs = 0, sim_runs = 0;
-  double common_time_s = 0;  // the shortest run's duration: positions compared there
-  double real_spread_m = NAN, sim_spread_m = NAN;  // RMS distance to the centroid at common_time_s
+  double common_time_s = 0;                                  // the shortest run's duration: positions compared there
+  double real_spread_m = NAN, sim_spread_m = NAN;            // RMS distance to the centroid at common_time_s
   double real_lateral_std_m = NAN, sim_lateral_std_m = NAN;  // of the lateral offset at common_time_s
   double mean_real_to_sim_m = NAN;
 };

@@ -47,8 +47,8 @@ plot::Figure HardwareFigure(const std::vector<SegmentResult>& segments, const Pa
   // Thinner simulated lines: PathPanel draws every trace at one width, so
   // set the simulated ones after.
   for (auto& e : f.panels[0].elements)
-    if (auto* l = std::get_if<plot::Line>(&e); l && l->color.r == kSimColor.r && l->color.g == kSimColor.g &&
-                                                 l->color.b == kSimColor.b)
+    if (auto* l = std::get_if<plot::Line>(&e);
+        l && l->color.r == kSimColor.r && l->color.g == kSimColor.g && l->color.b == kSimColor.b)
       l->width = 1.0;
   return f;
 }

@@ -22,8 +22,7 @@ plot::Figure HardwareFigure(const std::vector<SegmentResult>& segments, const Pa
 plot::Figure TimelineFigure(const std::vector<SegmentResult>& segments, int command_dim, int width_px = 900,
                             int height_px = 500);
 // The first `window_s` seconds (a few gait cycles; more is unreadable).
-plot::Figure MotorFigure(const SegmentResult& segment, int width_px = 1200, int height_px = 600,
-                         double window_s = 3.0);
+plot::Figure MotorFigure(const SegmentResult& segment, int width_px = 1200, int height_px = 600, double window_s = 3.0);
 
 // hardware.png, timeline.png, motors.png (and .pdf with `pdf`) in `dir`.
 std::vector<std::filesystem::path> WriteReplayFigures(const std::vector<SegmentResult>& segments, const Path& path,

@@ -93,8 +93,8 @@ TEST(ReplayFigures, TimelineHoldsEachCommandUntilTheNextDecision) {
     return img.Count(c, 40, pl.ColumnOf(x) - 2, pl.RowOf(y) - 2, pl.ColumnOf(x) + 3, pl.RowOf(y) + 3);
   };
   const plot::Color c0 = plot::PaletteColor(0), c1 = plot::PaletteColor(1);
-  EXPECT_GT(count(0.75, 0.5, c0), 2);   // l_0 = 0.5 until 1.5 s
-  EXPECT_GT(count(2.2, -0.8, c0), 2);   // then -0.8
+  EXPECT_GT(count(0.75, 0.5, c0), 2);  // l_0 = 0.5 until 1.5 s
+  EXPECT_GT(count(2.2, -0.8, c0), 2);  // then -0.8
   EXPECT_EQ(count(2.2, 0.5, c0), 0);
   EXPECT_GT(count(0.75, -0.5, c1), 2);  // l_1 = -0.5
 }

@@ -165,8 +165,8 @@ class ReplayCli : public hrlq::testing::CliTest {};
 TEST_F(ReplayCli, EmulateThenReplayAFileOfSegments) {
   ASSERT_EQ(Hrl("policy init --method latent --latent-dim 2 --out " + Path("p.json")).status, 0);
   const std::string path = Source("paths/bend_left.yaml");
-  auto e = Hrl("emulate-hardware --policy " + Path("p.json") + " --path " + path + " --time-limit 2 --out " +
-               Path("emu"));
+  auto e =
+      Hrl("emulate-hardware --policy " + Path("p.json") + " --path " + path + " --time-limit 2 --out " + Path("emu"));
   ASSERT_EQ(e.status, 0) << e.err;
   EXPECT_NE(Read(Path("emu/mocap.csv")).find("# synthetic: SYNTHETIC"), std::string::npos);
   EXPECT_NE(Read(Path("emu/truth.yaml")).find("SYNTHETIC: made by hrl emulate-hardware"), std::string::npos);

@@ -21,8 +21,8 @@ TEST(Samples, ShippedRunAlignsToItsTruth) {
   EXPECT_EQ(*mocap.format.up, logs::UpAxis::kY);
   const logs::RobotLog robot = logs::ReadRobotLog(kDir + "robot_log.pb");
   const logs::RobotLogSummary s = logs::Summarise(robot);
-  EXPECT_GT(s.gaps.size(), 0u);               // communication drops
-  EXPECT_GT(robot.preallocated_unused, 0);    // trailing unused steps
+  EXPECT_GT(s.gaps.size(), 0u);             // communication drops
+  EXPECT_GT(robot.preallocated_unused, 0);  // trailing unused steps
   const YAML::Node truth = YAML::LoadFile(kDir + "truth.yaml");
   AlignmentOptions ao;
   ao.start = LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/bend_left.yaml")->start();

@@ -197,9 +197,10 @@ std::string FormatSysId(const SysIdResult& r) {
   std::string o = "parameters:\n";
   for (const auto& p : r.parameters)
     o += fmt::format("  {}: {{nominal: {:.6g}, fitted: {:.6g}, std: {:.3g}}}\n", p.name, p.nominal, p.fitted, p.std);
-  o += fmt::format("motor_angle_rms_rad:\n  fit: {{nominal: {:.5f}, fitted: {:.5f}}}\n  held_out: {{nominal: {:.5f}, "
-                   "fitted: {:.5f}}}\n",
-                   r.fit_rms_nominal_rad, r.fit_rms_fitted_rad, r.test_rms_nominal_rad, r.test_rms_fitted_rad);
+  o += fmt::format(
+      "motor_angle_rms_rad:\n  fit: {{nominal: {:.5f}, fitted: {:.5f}}}\n  held_out: {{nominal: {:.5f}, "
+      "fitted: {:.5f}}}\n",
+      r.fit_rms_nominal_rad, r.fit_rms_fitted_rad, r.test_rms_nominal_rad, r.test_rms_fitted_rad);
   o += fmt::format("fit_steps: {}\nceres: {{iterations: {}, termination: {}}}\n", r.residual_steps, r.iterations,
                    r.termination);
   return o;

@@ -26,10 +26,10 @@ namespace hrlq::replay {
 
 struct SysIdOptions {
   std::vector<std::string> parameters = {"strength", "latency", "friction"};
-  double fit_start_s = 0, fit_end_s = 2;    // fit window, robot clock
-  double test_end_s = 4;                    // held-out window: [fit_end_s, test_end_s]
+  double fit_start_s = 0, fit_end_s = 2;  // fit window, robot clock
+  double test_end_s = 4;                  // held-out window: [fit_end_s, test_end_s]
   int max_iterations = 15;
-  double huber_rad = 0.1;                   // robust loss on each angle residual
+  double huber_rad = 0.1;  // robust loss on each angle residual
   bool IsValid(std::string* error) const;
 };
 

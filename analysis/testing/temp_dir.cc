@@ -11,8 +11,8 @@ const std::filesystem::path& TempDir() {
   // Never destroyed: the atexit handler below runs after static destructors
   // registered later than it would.
   static const std::filesystem::path* const dir = [] {
-    auto* d = new std::filesystem::path(std::filesystem::temp_directory_path() /
-                                        ("hrlq_test_" + std::to_string(::getpid())));
+    auto* d =
+        new std::filesystem::path(std::filesystem::temp_directory_path() / ("hrlq_test_" + std::to_string(::getpid())));
     std::filesystem::create_directories(*d);
     std::atexit([] {
       std::error_code ec;

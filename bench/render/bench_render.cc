@@ -2,8 +2,8 @@
 // follow camera at 640x480 and 1280x720 over a recorded-like walk (the robot
 // in its reset pose moved along path 1), PNG encoding excluded and included.
 // Target: >= 30 frames/s at 640x480 on 2 cores.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <filesystem>

@@ -29,19 +29,14 @@ void RegisterBatch(CLI::App& app) {
   // error, one line, exit status 2.
   sub->add_option("file", a->file, "experiment file (YAML)")->required();
   auto* dry =
-      sub->add_flag("--dry-run", a->dry_run,
-                    "print the plan (runs, settings, seeds, done / partial / to do) and stop");
-  sub->add_flag("--aggregate-only", a->aggregate_only,
-                "no runs: only the curves and summary of finished stages")
+      sub->add_flag("--dry-run", a->dry_run, "print the plan (runs, settings, seeds, done / partial / to do) and stop");
+  sub->add_flag("--aggregate-only", a->aggregate_only, "no runs: only the curves and summary of finished stages")
       ->excludes(dry);
-  sub->add_option("--only", a->only,
-                  "run only this stage (repeatable); its dependencies must be finished")
+  sub->add_option("--only", a->only, "run only this stage (repeatable); its dependencies must be finished")
       ->allow_extra_args(false);
-  sub->add_option("--threads", a->threads, "threads per process (default: all cores)")
-      ->check(CLI::Range(0, 1024));
+  sub->add_option("--threads", a->threads, "threads per process (default: all cores)")->check(CLI::Range(0, 1024));
   sub->add_flag("--quiet", a->quiet, "no per-iteration lines");
-  sub->add_option("--results", a->results,
-                  "the experiment's results folder (default: the file's results_dir)");
+  sub->add_option("--results", a->results, "the experiment's results folder (default: the file's results_dir)");
   AddRunner(sub, [a] {
     const auto mpi = MpiIfLaunched();
     try {

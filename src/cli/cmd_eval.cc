@@ -52,8 +52,8 @@ void RegisterEval(CLI::App& app) {
     eo.record_first = !a->trajectory.empty() || extra_output;
     fmt::print("{} policy {} on path {} ({:.2f} m)\n", MethodName(policy.method()), a->policy, path->name(),
                path->Length());
-    fmt::print("{:>7} {:>10} {:>12} {:>9} {:>6} {:>10} {:>11}\n", "episode", "return_m", "along_path_m",
-               "progress", "goal", "decisions", "end");
+    fmt::print("{:>7} {:>10} {:>12} {:>9} {:>6} {:>10} {:>11}\n", "episode", "return_m", "along_path_m", "progress",
+               "goal", "decisions", "end");
     const EvaluationSummary s = EvaluateOnPath(policy, path, options, eo, [&](int e, const RolloutResult& r) {
       fmt::print("{:>7} {:>10.4f} {:>12.3f} {:>9.3f} {:>6} {:>10} {:>11}\n", e, r.episode_return, r.along_path_m,
                  r.progress, r.reached_goal ? "yes" : "no", r.decisions.size(), ToString(r.termination));

@@ -14,10 +14,10 @@ namespace hrlq::cli {
 void RegisterPath(CLI::App& app) {
   CLI::App* path = app.add_subcommand("path", "Path files of the path-following task");
   path->require_subcommand(1);
-  CLI::App* check = path->add_subcommand(
-      "check",
-      "Validate a path file (see paths/README.md) and print its geometry; exit status 2 with "
-      "a one-line error if it is invalid");
+  CLI::App* check =
+      path->add_subcommand("check",
+                           "Validate a path file (see paths/README.md) and print its geometry; exit status 2 with "
+                           "a one-line error if it is invalid");
   auto file = std::make_shared<std::string>();
   check->add_option("FILE", *file, "path file (YAML)")->required();
   AddRunner(check, [file] {
@@ -33,15 +33,15 @@ void RegisterPath(CLI::App& app) {
                        p->spec().points.size());
     out += fmt::format("length_m: {:.3f}\n", p->Length());
     out += fmt::format("width_m: {:g}\n", p->width_m());
-    out += fmt::format("start: x {:.3f} m, y {:.3f} m, yaw {:.1f} deg\n", p->start().xy.x(),
-                       p->start().xy.y(), p->start().yaw_rad * kDeg);
+    out += fmt::format("start: x {:.3f} m, y {:.3f} m, yaw {:.1f} deg\n", p->start().xy.x(), p->start().xy.y(),
+                       p->start().yaw_rad * kDeg);
     out += fmt::format("goal: x {:.3f} m, y {:.3f} m\n", p->goal().x(), p->goal().y());
     out += fmt::format("goal_radius_m: {:g}\n", p->goal_radius_m());
     out += fmt::format("time_limit_s: {:g}\n", p->time_limit_s());
     out += fmt::format("samples: {}\n", p->samples().size());
     if (std::isfinite(c.min_radius_m))
-      out += fmt::format("min_radius_m: {:.3f} at ({:.3f}, {:.3f})\n", c.min_radius_m,
-                         c.min_radius_at.x(), c.min_radius_at.y());
+      out += fmt::format("min_radius_m: {:.3f} at ({:.3f}, {:.3f})\n", c.min_radius_m, c.min_radius_at.x(),
+                         c.min_radius_at.y());
     else
       out += "min_radius_m: inf (straight)\n";
     out += fmt::format("turning_deg: left {:.1f}, right {:.1f}\n", c.left_turn_deg, c.right_turn_deg);

@@ -23,18 +23,15 @@ struct InitArgs {
 PolicySpec SpecFromFlags(const InitArgs& a, bool latent_dim_given) {
   const auto method = ParseMethod(a.method);
   if (!method)
-    throw InputError("--method", 0, "",
-                     fmt::format("unknown method '{}' (expected flat, expert or latent)", a.method));
+    throw InputError("--method", 0, "", fmt::format("unknown method '{}' (expected flat, expert or latent)", a.method));
   PolicySpec spec;
   spec.method = *method;
   if (spec.method == PolicyMethod::kLatent) {
     if (a.latent_dim < 1 || a.latent_dim > kMaxLatentDim)
-      throw InputError("--latent-dim", 0, "",
-                       fmt::format("{} is not in [1, {}]", a.latent_dim, kMaxLatentDim));
+      throw InputError("--latent-dim", 0, "", fmt::format("{} is not in [1, {}]", a.latent_dim, kMaxLatentDim));
     spec.latent_dim = a.latent_dim;
   } else if (latent_dim_given) {
-    throw InputError("--latent-dim", 0, "",
-                     fmt::format("applies only to --method latent, not {}", a.method));
+    throw InputError("--latent-dim", 0, "", fmt::format("applies only to --method latent, not {}", a.method));
   }
   if (a.high_level_bias && !spec.HasHighLevel())
     throw InputError("--high-level-bias", 0, "", "a flat policy has no high level");
@@ -44,10 +41,8 @@ PolicySpec SpecFromFlags(const InitArgs& a, bool latent_dim_given) {
 }
 
 std::string LevelSummary(const PolicyLevel& l) {
-  return fmt::format("{} outputs x {} inputs, {}; normaliser over {} inputs ({} samples)",
-                     l.linear.outputs(), l.linear.inputs(),
-                     l.linear.has_bias() ? "with bias" : "no bias", l.obs_mean.size(),
-                     l.obs_count);
+  return fmt::format("{} outputs x {} inputs, {}; normaliser over {} inputs ({} samples)", l.linear.outputs(),
+                     l.linear.inputs(), l.linear.has_bias() ? "with bias" : "no bias", l.obs_mean.size(), l.obs_count);
 }
 
 int Show(const std::string& file) {
@@ -70,8 +65,8 @@ int Show(const std::string& file) {
       "  pmtg: control period {} s, leg phase offsets [{}, {}, {}, {}], frequency [{}, {}, {}] Hz, "
       "intensity [{}, {}, {}], residual range {}\n",
       o.control_period_s, o.leg_phase_offsets[0], o.leg_phase_offsets[1], o.leg_phase_offsets[2],
-      o.leg_phase_offsets[3], o.frequency_hz.min, o.frequency_hz.default_value, o.frequency_hz.max,
-      o.intensity.min, o.intensity.default_value, o.intensity.max, o.residual_range);
+      o.leg_phase_offsets[3], o.frequency_hz.min, o.frequency_hz.default_value, o.frequency_hz.max, o.intensity.min,
+      o.intensity.default_value, o.intensity.max, o.residual_range);
   return 0;
 }
 
@@ -82,8 +77,8 @@ void RegisterPolicy(CLI::App& app) {
   policy->require_subcommand(1);
 
   auto args = std::make_shared<InitArgs>();
-  CLI::App* init = policy->add_subcommand(
-      "init", "Write a zero-initialised policy (zero weights, normaliser mean 0, std 1)");
+  CLI::App* init =
+      policy->add_subcommand("init", "Write a zero-initialised policy (zero weights, normaliser mean 0, std 1)");
   init->add_option("--method", args->method, "flat, expert or latent")->required();
   CLI::Option* latent =
       init->add_option("--latent-dim", args->latent_dim, "Latent dimension k, 1..16 (latent only; default 4)");
@@ -94,8 +89,7 @@ void RegisterPolicy(CLI::App& app) {
     const HierarchicalPolicy p(SpecFromFlags(*args, latent->count() > 0), "flags");
     CheckOutputPath(args->out);
     SavePolicy(p, args->out);
-    fmt::print("wrote {}: {} policy, {} parameters\n", args->out, MethodName(p.method()),
-               p.NumParameters());
+    fmt::print("wrote {}: {} policy, {} parameters\n", args->out, MethodName(p.method()), p.NumParameters());
     return 0;
   });
 

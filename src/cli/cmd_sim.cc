@@ -23,7 +23,8 @@ void RegisterSim(CLI::App& app) {
   auto a = std::make_shared<Args>();
   sub->add_option("--commands", a->commands,
                   "CSV of motor commands: column t (s) and 8 motor angles (rad, motor convention; "
-                  "see README)")->check(CLI::ExistingFile);
+                  "see README)")
+      ->check(CLI::ExistingFile);
   sub->add_option("--gait", a->gait, "built-in open-loop gait instead of a file")->check(CLI::IsMember({"sine"}));
   sub->add_option("--out", a->out, "output CSV: t, x, y, z, roll, pitch, yaw, 8 motor angles")->required();
   sub->add_option("--path", a->path, "path file: start at its start pose")->check(CLI::ExistingFile);
@@ -37,7 +38,8 @@ void RegisterSim(CLI::App& app) {
       ->check(CLI::ExistingFile);
   sub->get_option("--commands")->excludes("--gait");
   AddRunner(sub, [a] {
-    if (a->commands.empty() && a->gait.empty()) throw InputError("--commands", 0, "", "give --commands FILE or --gait sine");
+    if (a->commands.empty() && a->gait.empty())
+      throw InputError("--commands", 0, "", "give --commands FILE or --gait sine");
     CheckOutputPath(a->out);  // before the simulation, not after
     SimOptions options = a->sim_config.empty() ? SimOptions::Preset(a->preset) : LoadSimOptions(a->sim_config);
     double x = 0, y = 0, yaw = 0;
@@ -67,9 +69,11 @@ void RegisterSim(CLI::App& app) {
     RunOpenLoop(sim, command, duration, out.stream());
     out.Commit();
     const BaseState b = sim.TrueBase();
-    fmt::print("simulated {:.3f} s ({} control steps of {:g} ms); final base x {:.3f} m, y {:.3f} m, yaw {:.3f} rad; wrote {}\n",
-               sim.time_s(), sim.control_steps(), 1e3 * options.control_period_s, b.position.x(),
-               b.position.y(), sim.TrueRollPitchYaw()[2], a->out);
+    fmt::print(
+        "simulated {:.3f} s ({} control steps of {:g} ms); final base x {:.3f} m, y {:.3f} m, yaw {:.3f} rad; wrote "
+        "{}\n",
+        sim.time_s(), sim.control_steps(), 1e3 * options.control_period_s, b.position.x(), b.position.y(),
+        sim.TrueRollPitchYaw()[2], a->out);
     return 0;
   });
 }

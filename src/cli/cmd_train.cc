@@ -50,8 +50,8 @@ void RegisterTrain(CLI::App& app) {
     const RunOutcome r = RunTraining(config, out, *executor, ro);
     if (executor->IsRoot())
       fmt::print("{}: {} ({} iterations, {} env steps), policy {}\n", out,
-                 r.status == RunStatus::kAlreadyFinished ? "already finished" : "finished", r.iterations,
-                 r.env_steps, r.policy_file.string());
+                 r.status == RunStatus::kAlreadyFinished ? "already finished" : "finished", r.iterations, r.env_steps,
+                 r.policy_file.string());
     return 0;
   });
 }

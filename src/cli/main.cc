@@ -1,11 +1,11 @@
 // hrl: the suite's single command-line program. Subcommands are thin: parse
 // flags, build options, call the library, report. Each lives in its own file
 // and registers itself in commands.h.
+#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
-#include <spdlog/sinks/stdout_sinks.h>
-#include <spdlog/spdlog.h>
 
 #include "cli/commands.h"
 #include "core/error.h"

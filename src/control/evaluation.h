@@ -16,9 +16,9 @@ namespace hrlq {
 
 struct EvaluationOptions {
   int episodes = 1;
-  uint64_t seed = 0;           // root seed; episode e's noise seed is DeriveSeed(seed, {e})
-  double time_limit_s = 0;     // > 0: overrides the path file's time limit
-  bool record_first = false;   // record the first episode's trajectory
+  uint64_t seed = 0;          // root seed; episode e's noise seed is DeriveSeed(seed, {e})
+  double time_limit_s = 0;    // > 0: overrides the path file's time limit
+  bool record_first = false;  // record the first episode's trajectory
 };
 
 struct EvaluationSummary {

@@ -60,8 +60,7 @@ double ExpertCommandAt(const ExpertRewardOptions& options, double command, int s
   return options.antithetic_command && step >= options.episode_steps / 2 ? -command : command;
 }
 
-ExpertSteeringReward::ExpertSteeringReward(const ExpertRewardOptions& options, double command)
-    : options_(options) {
+ExpertSteeringReward::ExpertSteeringReward(const ExpertRewardOptions& options, double command) : options_(options) {
   std::string error;
   if (!options_.IsValid(&error)) {
     const auto colon = error.find(": ");
@@ -73,8 +72,7 @@ ExpertSteeringReward::ExpertSteeringReward(const ExpertRewardOptions& options, d
 
 void ExpertSteeringReward::SetCommand(double command) {
   if (!(command >= -1.0 && command <= 1.0))
-    throw InputError("expert reward options", 0, "command",
-                     fmt::format("{} is not in [-1, 1]", command));
+    throw InputError("expert reward options", 0, "command", fmt::format("{} is not in [-1, 1]", command));
   command_ = command;
 }
 

@@ -92,10 +92,10 @@ struct ExpertEpisode {
 ExpertEpisode MakeExpertEpisode(const ExpertRewardOptions& options, uint64_t episode_seed);
 
 struct ExpertRewardTerms {
-  double steering = 0;     // theta(t), [-1, 1]
+  double steering = 0;  // theta(t), [-1, 1]
   double r_steer = 0;
-  double r_fw = 0;         // m
-  double reward = 0;       // r_steer + alpha r_fw
+  double r_fw = 0;    // m
+  double reward = 0;  // r_steer + alpha r_fw
 };
 
 // The command of a pre-training episode at low-level step `step` (0-based):

@@ -33,16 +33,13 @@ PolicyLevel ZeroLevel(int inputs, int outputs, bool bias, int normalised) {
   return l;
 }
 
-void CheckLevelShape(const PolicyLevel& l, int inputs, int outputs, bool bias, int normalised,
-                     const char* name) {
-  HRLQ_CHECK(l.linear.inputs() == inputs && l.linear.outputs() == outputs &&
-                 l.linear.has_bias() == bias,
-             fmt::format("{}: expected {} x {} (bias {}), got {} x {} (bias {})", name, outputs,
-                         inputs, bias, l.linear.outputs(), l.linear.inputs(),
-                         l.linear.has_bias()));
+void CheckLevelShape(const PolicyLevel& l, int inputs, int outputs, bool bias, int normalised, const char* name) {
+  HRLQ_CHECK(l.linear.inputs() == inputs && l.linear.outputs() == outputs && l.linear.has_bias() == bias,
+             fmt::format("{}: expected {} x {} (bias {}), got {} x {} (bias {})", name, outputs, inputs, bias,
+                         l.linear.outputs(), l.linear.inputs(), l.linear.has_bias()));
   HRLQ_CHECK(l.obs_mean.size() == normalised && l.obs_std.size() == normalised,
-             fmt::format("{}: normaliser needs {} entries, got mean {}, std {}", name, normalised,
-                         l.obs_mean.size(), l.obs_std.size()));
+             fmt::format("{}: normaliser needs {} entries, got mean {}, std {}", name, normalised, l.obs_mean.size(),
+                         l.obs_std.size()));
   HRLQ_CHECK((l.obs_std.array() > 0).all() && l.obs_std.allFinite() && l.obs_mean.allFinite(),
              std::string(name) + ": normaliser std must be finite and > 0, mean finite");
 }
@@ -90,8 +87,7 @@ bool PolicySpec::IsValid(std::string* error) const {
       return false;
     }
     if (max_duration_steps < min_duration_steps) {
-      *e = fmt::format("max_duration_steps: {} is below min_duration_steps {}",
-                       max_duration_steps, min_duration_steps);
+      *e = fmt::format("max_duration_steps: {} is below min_duration_steps {}", max_duration_steps, min_duration_steps);
       return false;
     }
   }
@@ -146,8 +142,8 @@ const PolicyLevel& HierarchicalPolicy::high_level() const {
 
 void HierarchicalPolicy::SetHighLevel(const PolicyLevel& level) {
   HRLQ_CHECK(HasHighLevel(), "the flat policy has no high level");
-  CheckLevelShape(level, spec_.HighLevelInputs(), spec_.HighLevelOutputs(),
-                  spec_.high_level_bias, spec_.HighLevelNormalisedInputs(), "high_level");
+  CheckLevelShape(level, spec_.HighLevelInputs(), spec_.HighLevelOutputs(), spec_.high_level_bias,
+                  spec_.HighLevelNormalisedInputs(), "high_level");
   high_ = level;
 }
 
@@ -170,9 +166,8 @@ Eigen::VectorXd HierarchicalPolicy::GetParameters() const {
 }
 
 void HierarchicalPolicy::SetParameters(const Eigen::Ref<const Eigen::VectorXd>& p) {
-  HRLQ_CHECK(p.size() == NumParameters(),
-             fmt::format("{} policy parameters: expected {} values, got {}",
-                         MethodName(method()), NumParameters(), p.size()));
+  HRLQ_CHECK(p.size() == NumParameters(), fmt::format("{} policy parameters: expected {} values, got {}",
+                                                      MethodName(method()), NumParameters(), p.size()));
   int offset = 0;
   if (HasHighLevel()) {
     const int n = high_.linear.NumParameters();
@@ -182,8 +177,7 @@ void HierarchicalPolicy::SetParameters(const Eigen::Ref<const Eigen::VectorXd>& 
   low_.linear.SetParameters(p.segment(offset, low_.linear.NumParameters()));
 }
 
-HierarchicalPolicy HierarchicalPolicy::WithParameters(
-    const Eigen::Ref<const Eigen::VectorXd>& params) const {
+HierarchicalPolicy HierarchicalPolicy::WithParameters(const Eigen::Ref<const Eigen::VectorXd>& params) const {
   HierarchicalPolicy copy = *this;
   copy.SetParameters(params);
   return copy;
@@ -207,8 +201,8 @@ ObsNormalisation HierarchicalPolicy::normalisation() const {
 namespace {
 void CheckNormalisation(const ObsNormalisation& n) {
   HRLQ_CHECK(n.mean.size() == kObsStatsDim && n.std.size() == kObsStatsDim,
-             fmt::format("normalisation: expected {} entries, got mean {}, std {}", kObsStatsDim,
-                         n.mean.size(), n.std.size()));
+             fmt::format("normalisation: expected {} entries, got mean {}, std {}", kObsStatsDim, n.mean.size(),
+                         n.std.size()));
   HRLQ_CHECK((n.std.array() > 0).all() && n.std.allFinite() && n.mean.allFinite(),
              "normalisation: std must be finite and > 0, mean finite");
 }
@@ -259,8 +253,7 @@ void HierarchicalPolicy::RawObservation(const PolicyObservation& o, const Policy
   out.tail(kImuDim) = o.imu;
 }
 
-Eigen::VectorXd HierarchicalPolicy::RawObservation(const PolicyObservation& o,
-                                                   const PolicyState& s) const {
+Eigen::VectorXd HierarchicalPolicy::RawObservation(const PolicyObservation& o, const PolicyState& s) const {
   Eigen::VectorXd out(kObsStatsDim);
   RawObservation(o, s, out);
   return out;
@@ -269,24 +262,20 @@ Eigen::VectorXd HierarchicalPolicy::RawObservation(const PolicyObservation& o,
 void HierarchicalPolicy::CheckState(const PolicyState& s) const {
   // A state from NewState of a policy with the same spec; anything else would
   // index past the scratch buffers.
-  HRLQ_CHECK(s.low_z.size() == spec_.LowLevelInputs() &&
-                 s.high_z.size() == spec_.HighLevelInputs() &&
+  HRLQ_CHECK(s.low_z.size() == spec_.LowLevelInputs() && s.high_z.size() == spec_.HighLevelInputs() &&
                  s.command.size() == spec_.CommandDim() && s.norm.mean.size() == kObsStatsDim,
-             fmt::format("PolicyState was not made by NewState() of this {} policy",
-                         MethodName(method())));
+             fmt::format("PolicyState was not made by NewState() of this {} policy", MethodName(method())));
 }
 
 HighLevelDecision HierarchicalPolicy::Decide(const PolicyObservation& o, PolicyState* s) const {
   HRLQ_CHECK(HasHighLevel(), "the flat policy has no high level");
   CheckState(*s);
   const Eigen::Vector4d oh(o.x_m, o.y_m, std::cos(o.yaw_rad), std::sin(o.yaw_rad));
-  NormaliseObservation(oh, s->norm.mean.head(kHighLevelObsDim),
-                       s->norm.std.head(kHighLevelObsDim), s->high_z);
+  NormaliseObservation(oh, s->norm.mean.head(kHighLevelObsDim), s->norm.std.head(kHighLevelObsDim), s->high_z);
   high_.linear.Apply(s->high_z, s->high_y);
   const int c = spec_.CommandDim();
   for (int i = 0; i < c; ++i) s->command[i] = ClipUnit(s->high_y[i]);
-  s->steps_left =
-      DurationFromOutput(s->high_y[c], spec_.min_duration_steps, spec_.max_duration_steps);
+  s->steps_left = DurationFromOutput(s->high_y[c], spec_.min_duration_steps, spec_.max_duration_steps);
   return {s->command, s->steps_left};
 }
 
@@ -331,12 +320,11 @@ PolicyStep HierarchicalPolicy::Step(const PolicyObservation& o, PolicyState* s) 
   return step;
 }
 
-void HierarchicalPolicy::SetCommand(PolicyState* s,
-                                    const Eigen::Ref<const Eigen::VectorXd>& command) const {
+void HierarchicalPolicy::SetCommand(PolicyState* s, const Eigen::Ref<const Eigen::VectorXd>& command) const {
   CheckState(*s);
   HRLQ_CHECK(command.size() == spec_.CommandDim(),
-             fmt::format("{} policy command: expected {} values, got {}", MethodName(method()),
-                         spec_.CommandDim(), command.size()));
+             fmt::format("{} policy command: expected {} values, got {}", MethodName(method()), spec_.CommandDim(),
+                         command.size()));
   for (int i = 0; i < command.size(); ++i) s->command[i] = ClipUnit(command[i]);
 }
 

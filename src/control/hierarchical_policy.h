@@ -108,10 +108,10 @@ struct PolicySpec {
   bool IsValid(std::string* error) const;
 
   bool HasHighLevel() const { return method != PolicyMethod::kFlat; }
-  int CommandDim() const;         // k, 1, 0
-  int HighLevelInputs() const;    // 4, 4, 0
-  int HighLevelOutputs() const;   // k + 1, 2, 0
-  int LowLevelInputs() const;     // 12 + k, 13, 16
+  int CommandDim() const;                                 // k, 1, 0
+  int HighLevelInputs() const;                            // 4, 4, 0
+  int HighLevelOutputs() const;                           // k + 1, 2, 0
+  int LowLevelInputs() const;                             // 12 + k, 13, 16
   int LowLevelOutputs() const { return kPmtgActionDim; }  // 16
   // Normalised inputs of each level (their first inputs).
   int HighLevelNormalisedInputs() const { return HasHighLevel() ? kHighLevelObsDim : 0; }
@@ -129,29 +129,29 @@ struct PolicyObservation {
 };
 
 struct HighLevelDecision {
-  LatentCommand command;  // CommandDim(), each in [-1, 1]
+  LatentCommand command;   // CommandDim(), each in [-1, 1]
   int duration_steps = 0;  // [min_duration_steps, max_duration_steps]
 };
 
 struct LowLevelAction {
-  Vec16 outputs = Vec16::Zero();  // the low level's raw outputs (before clipping)
-  PmtgOutput pmtg;                // TG parameters, leg poses, motor angles
+  Vec16 outputs = Vec16::Zero();                                  // the low level's raw outputs (before clipping)
+  PmtgOutput pmtg;                                                // TG parameters, leg poses, motor angles
   const Vec8& motor_angles() const { return pmtg.motor_angles; }  // rad, motor convention
 };
 
 struct PolicyStep {
-  bool decided = false;         // the high level ran at this step
-  HighLevelDecision decision;   // valid when decided
+  bool decided = false;        // the high level ran at this step
+  HighLevelDecision decision;  // valid when decided
   LowLevelAction action;
 };
 
 // Per-rollout state.
 struct PolicyState {
   PmtgState pmtg;
-  LatentCommand command;   // current command (CommandDim()); zero after reset
-  int steps_left = 0;      // low-level steps until the next decision (d)
-  int64_t steps = 0;       // low-level steps taken since reset
-  ObsNormalisation norm;   // this rollout's normalisation (ObsStatsDim())
+  LatentCommand command;  // current command (CommandDim()); zero after reset
+  int steps_left = 0;     // low-level steps until the next decision (d)
+  int64_t steps = 0;      // low-level steps taken since reset
+  ObsNormalisation norm;  // this rollout's normalisation (ObsStatsDim())
   // Scratch, so that a step does not allocate.
   Eigen::VectorXd high_z, high_y, low_z, low_y;
 };
@@ -203,11 +203,10 @@ class HierarchicalPolicy {
   // A fresh state: TG phases at the gait offsets, command zero, decision due.
   PolicyState NewState(const ObsNormalisation& norm) const;
   PolicyState NewState() const { return NewState(normalisation()); }  // stored statistics
-  void Reset(PolicyState* state) const;  // keeps the state's normalisation
+  void Reset(PolicyState* state) const;                               // keeps the state's normalisation
   // The 16 raw values that normalisation applies to, now (see above).
   Eigen::VectorXd RawObservation(const PolicyObservation& o, const PolicyState& s) const;
-  void RawObservation(const PolicyObservation& o, const PolicyState& s,
-                      Eigen::Ref<Eigen::VectorXd> out) const;
+  void RawObservation(const PolicyObservation& o, const PolicyState& s, Eigen::Ref<Eigen::VectorXd> out) const;
 
   // Algorithm 1, one iteration: if the high level is due (steps_left <= 0) it
   // decides (o_h only); then the low level acts; then d decreases.

@@ -6,34 +6,29 @@
 
 namespace hrlq {
 
-void NormaliseObservation(const Eigen::Ref<const Eigen::VectorXd>& o,
-                          const Eigen::Ref<const Eigen::VectorXd>& mean,
-                          const Eigen::Ref<const Eigen::VectorXd>& std,
-                          Eigen::Ref<Eigen::VectorXd> out) {
+void NormaliseObservation(const Eigen::Ref<const Eigen::VectorXd>& o, const Eigen::Ref<const Eigen::VectorXd>& mean,
+                          const Eigen::Ref<const Eigen::VectorXd>& std, Eigen::Ref<Eigen::VectorXd> out) {
   HRLQ_CHECK(o.size() == out.size() && mean.size() == out.size() && std.size() == out.size(),
-             fmt::format("normalisation sizes: observation {}, mean {}, std {}, output {}",
-                         o.size(), mean.size(), std.size(), out.size()));
+             fmt::format("normalisation sizes: observation {}, mean {}, std {}, output {}", o.size(), mean.size(),
+                         std.size(), out.size()));
   out.array() = (o.array() - mean.array()) / std.array();
 }
 
 LinearPolicy::LinearPolicy(int inputs, int outputs, bool has_bias)
-    : weights_(RowMatrixXd::Zero(outputs, inputs)),
-      bias_(Eigen::VectorXd::Zero(outputs)),
-      has_bias_(has_bias) {
+    : weights_(RowMatrixXd::Zero(outputs, inputs)), bias_(Eigen::VectorXd::Zero(outputs)), has_bias_(has_bias) {
   HRLQ_CHECK(inputs >= 0 && outputs >= 0, fmt::format("shape {} x {}", outputs, inputs));
 }
 
 void LinearPolicy::SetWeights(const RowMatrixXd& w) {
-  HRLQ_CHECK(w.rows() == weights_.rows() && w.cols() == weights_.cols(),
-             fmt::format("weights: expected {} x {}, got {} x {}", weights_.rows(),
-                         weights_.cols(), w.rows(), w.cols()));
+  HRLQ_CHECK(
+      w.rows() == weights_.rows() && w.cols() == weights_.cols(),
+      fmt::format("weights: expected {} x {}, got {} x {}", weights_.rows(), weights_.cols(), w.rows(), w.cols()));
   weights_ = w;
 }
 
 void LinearPolicy::SetBias(const Eigen::VectorXd& b) {
   HRLQ_CHECK(has_bias_, "SetBias on a policy without bias");
-  HRLQ_CHECK(b.size() == bias_.size(),
-             fmt::format("bias: expected {} values, got {}", bias_.size(), b.size()));
+  HRLQ_CHECK(b.size() == bias_.size(), fmt::format("bias: expected {} values, got {}", bias_.size(), b.size()));
   bias_ = b;
 }
 
@@ -54,11 +49,9 @@ void LinearPolicy::SetParameters(const Eigen::Ref<const Eigen::VectorXd>& p) {
   if (has_bias_) bias_ = p.tail(outputs());
 }
 
-void LinearPolicy::Apply(const Eigen::Ref<const Eigen::VectorXd>& z,
-                         Eigen::Ref<Eigen::VectorXd> y) const {
+void LinearPolicy::Apply(const Eigen::Ref<const Eigen::VectorXd>& z, Eigen::Ref<Eigen::VectorXd> y) const {
   HRLQ_CHECK(z.size() == inputs() && y.size() == outputs(),
-             fmt::format("policy {} x {}: input {} values, output {} values", outputs(), inputs(),
-                         z.size(), y.size()));
+             fmt::format("policy {} x {}: input {} values, output {} values", outputs(), inputs(), z.size(), y.size()));
   y.noalias() = weights_ * z;
   if (has_bias_) y += bias_;
 }
@@ -77,8 +70,8 @@ const ParameterBlock* ParameterLayout::Find(const std::string& name) const {
 
 namespace {
 bool Matches(const std::string& name, const std::string& prefix) {
-  return name == prefix || (name.size() > prefix.size() && name.compare(0, prefix.size(), prefix) == 0 &&
-                            name[prefix.size()] == '.');
+  return name == prefix ||
+         (name.size() > prefix.size() && name.compare(0, prefix.size(), prefix) == 0 && name[prefix.size()] == '.');
 }
 }  // namespace
 

@@ -21,10 +21,8 @@ namespace hrlq {
 using RowMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // z = (o - mean) / std. All three must have the size of `out`; std > 0.
-void NormaliseObservation(const Eigen::Ref<const Eigen::VectorXd>& o,
-                          const Eigen::Ref<const Eigen::VectorXd>& mean,
-                          const Eigen::Ref<const Eigen::VectorXd>& std,
-                          Eigen::Ref<Eigen::VectorXd> out);
+void NormaliseObservation(const Eigen::Ref<const Eigen::VectorXd>& o, const Eigen::Ref<const Eigen::VectorXd>& mean,
+                          const Eigen::Ref<const Eigen::VectorXd>& std, Eigen::Ref<Eigen::VectorXd> out);
 
 class LinearPolicy {
  public:

@@ -26,8 +26,7 @@ bool CheckRange(const ParameterRange& r, const char* name, double lowest, std::s
     return false;
   }
   if (!(r.min <= r.default_value && r.default_value <= r.max)) {
-    *error = fmt::format("{}: need min <= default <= max, got {}, {}, {}", name, r.min,
-                         r.default_value, r.max);
+    *error = fmt::format("{}: need min <= default <= max, got {}, {}, {}", name, r.min, r.default_value, r.max);
     return false;
   }
   return true;
@@ -37,8 +36,7 @@ bool CheckRange(const ParameterRange& r, const char* name, double lowest, std::s
 double MapUnitToRange(double u, const ParameterRange& r) {
   if (std::isnan(u)) return r.default_value;
   const double c = Clip1(u);
-  return c >= 0 ? r.default_value + c * (r.max - r.default_value)
-                : r.default_value + c * (r.default_value - r.min);
+  return c >= 0 ? r.default_value + c * (r.max - r.default_value) : r.default_value + c * (r.default_value - r.min);
 }
 
 std::optional<Eigen::Vector4d> GaitPhaseOffsets(const std::string& name) {
@@ -116,8 +114,7 @@ double AdvancePhase(double phase, double cycles, double ratio) {
   return phase;
 }
 
-void TrajectoryGeneratorPose(const PmtgOptions& o, double phase, double intensity, double* swing,
-                             double* extension) {
+void TrajectoryGeneratorPose(const PmtgOptions& o, double phase, double intensity, double* swing, double* extension) {
   const double s = std::sin(phase), c = std::cos(phase);
   const double a = phase < kPi ? o.stance_amplitude : o.lift_amplitude;
   *swing = intensity * o.swing_amplitude * c;
@@ -171,8 +168,7 @@ PmtgState Pmtg::InitialState() const {
 }
 
 void Pmtg::Observe(const PmtgState& s, Eigen::Ref<Eigen::VectorXd> out) const {
-  HRLQ_CHECK(out.size() == kPmtgStateDim,
-             fmt::format("PMTG observation needs 8 entries, got {}", out.size()));
+  HRLQ_CHECK(out.size() == kPmtgStateDim, fmt::format("PMTG observation needs 8 entries, got {}", out.size()));
   for (int l = 0; l < kNumLegs; ++l) {
     out[2 * l] = s.sin_phase[l];
     out[2 * l + 1] = s.cos_phase[l];
@@ -184,8 +180,8 @@ PmtgOutput Pmtg::Step(const Eigen::Ref<const Vec16>& u, PmtgState* s) const {
   PmtgOutput out;
   out.tg = MapTgParameters(o, u);
   for (int l = 0; l < kNumLegs; ++l) {
-    const double phase = AdvancePhase(s->phase_rad[l], out.tg.frequency_hz[l] * o.control_period_s,
-                                      o.swing_stance_ratio);
+    const double phase =
+        AdvancePhase(s->phase_rad[l], out.tg.frequency_hz[l] * o.control_period_s, o.swing_stance_ratio);
     const double sn = std::sin(phase), cs = std::cos(phase);
     s->phase_rad[l] = phase;
     s->sin_phase[l] = sn;

@@ -163,10 +163,10 @@ struct TgParameters {
 };
 
 struct PmtgOutput {
-  TgParameters tg;  // the parameters used in this step
-  LegPose tg_pose;  // the TGs' output (before residuals)
-  LegPose residual;  // the scaled residuals
-  LegPose legs;     // tg_pose + residual, what LegToMotorAngles received
+  TgParameters tg;                   // the parameters used in this step
+  LegPose tg_pose;                   // the TGs' output (before residuals)
+  LegPose residual;                  // the scaled residuals
+  LegPose legs;                      // tg_pose + residual, what LegToMotorAngles received
   Vec8 motor_angles = Vec8::Zero();  // rad, motor convention
 };
 
@@ -185,8 +185,8 @@ struct PmtgBounds {
 double AdvancePhase(double phase_rad, double cycles, double swing_stance_ratio);
 
 // One TG's (swing, extension) at a phase (see the formula above).
-void TrajectoryGeneratorPose(const PmtgOptions& options, double phase_rad, double intensity,
-                             double* swing, double* extension);
+void TrajectoryGeneratorPose(const PmtgOptions& options, double phase_rad, double intensity, double* swing,
+                             double* extension);
 
 // The 8 TG parameters from policy outputs u[8..15] (size 16 action).
 TgParameters MapTgParameters(const PmtgOptions& options, const Eigen::Ref<const Vec16>& action);

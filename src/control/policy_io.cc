@@ -4,10 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <nlohmann/json.hpp>
-#include <stdexcept>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <set>
+#include <stdexcept>
 #include <tuple>
 
 #include "core/atomic_file.h"
@@ -79,16 +79,14 @@ PmtgOptions ReadPmtg(const Reader& r, const Json& root) {
 PolicySpec ReadSpec(const Reader& r, const Json& root, bool low_level_only) {
   if (!root.is_object()) r.Fail("", fmt::format("expected a JSON object, found {}", root.type_name()));
   const std::string format = r.String(root, "", "format");
-  if (format != kFormatName)
-    r.Fail("format", fmt::format("'{}' is not '{}'", format, kFormatName));
+  if (format != kFormatName) r.Fail("format", fmt::format("'{}' is not '{}'", format, kFormatName));
   const int64_t version = r.Integer(root, "", "format_version");
   if (version != kPolicyFormatVersion)
-    r.Fail("format_version", fmt::format("{} is not supported (this program reads version {})",
-                                         version, kPolicyFormatVersion));
+    r.Fail("format_version",
+           fmt::format("{} is not supported (this program reads version {})", version, kPolicyFormatVersion));
   const std::string method_name = r.String(root, "", "method");
   const auto method = ParseMethod(method_name);
-  if (!method)
-    r.Fail("method", fmt::format("unknown method '{}' (expected flat, expert or latent)", method_name));
+  if (!method) r.Fail("method", fmt::format("unknown method '{}' (expected flat, expert or latent)", method_name));
 
   PolicySpec spec;
   spec.method = *method;
@@ -101,23 +99,18 @@ PolicySpec ReadSpec(const Reader& r, const Json& root, bool low_level_only) {
                fmt::format("{} is not in [1, {}] (the latent dimension)", command_dim, kMaxLatentDim));
       spec.latent_dim = static_cast<int>(command_dim);
       break;
-    case PolicyMethod::kExpert:
-      r.ExpectInt(command_dim, 1, "dimensions.command_dim", " for method expert");
-      break;
-    case PolicyMethod::kFlat:
-      r.ExpectInt(command_dim, 0, "dimensions.command_dim", " for method flat");
-      break;
+    case PolicyMethod::kExpert: r.ExpectInt(command_dim, 1, "dimensions.command_dim", " for method expert"); break;
+    case PolicyMethod::kFlat: r.ExpectInt(command_dim, 0, "dimensions.command_dim", " for method flat"); break;
   }
-  const std::string because =
-      fmt::format(" for method {} with command_dim {}", method_name, command_dim);
+  const std::string because = fmt::format(" for method {} with command_dim {}", method_name, command_dim);
   if (!low_level_only) {
     r.ExpectInt(r.Integer(dims, "dimensions", "high_level_inputs"), spec.HighLevelInputs(),
                 "dimensions.high_level_inputs", because);
     r.ExpectInt(r.Integer(dims, "dimensions", "high_level_outputs"), spec.HighLevelOutputs(),
                 "dimensions.high_level_outputs", because);
   }
-  r.ExpectInt(r.Integer(dims, "dimensions", "low_level_inputs"), spec.LowLevelInputs(),
-              "dimensions.low_level_inputs", because);
+  r.ExpectInt(r.Integer(dims, "dimensions", "low_level_inputs"), spec.LowLevelInputs(), "dimensions.low_level_inputs",
+              because);
   r.ExpectInt(r.Integer(dims, "dimensions", "low_level_outputs"), spec.LowLevelOutputs(),
               "dimensions.low_level_outputs", because);
 
@@ -126,8 +119,7 @@ PolicySpec ReadSpec(const Reader& r, const Json& root, bool low_level_only) {
     const int64_t lo = r.Integer(d, "duration_steps", "min");
     const int64_t hi = r.Integer(d, "duration_steps", "max");
     if (lo < 1 || lo > INT32_MAX) r.Fail("duration_steps.min", fmt::format("{} must be >= 1", lo));
-    if (hi < lo || hi > INT32_MAX)
-      r.Fail("duration_steps.max", fmt::format("{} is below min {}", hi, lo));
+    if (hi < lo || hi > INT32_MAX) r.Fail("duration_steps.max", fmt::format("{} is below min {}", hi, lo));
     spec.min_duration_steps = static_cast<int>(lo);
     spec.max_duration_steps = static_cast<int>(hi);
   }
@@ -136,8 +128,8 @@ PolicySpec ReadSpec(const Reader& r, const Json& root, bool low_level_only) {
 }
 
 // One level; its shape comes from the spec. Sets *has_bias from the file.
-PolicyLevel ReadLevel(const Reader& r, const Json& root, const char* name, int inputs, int outputs,
-                      int normalised, bool* has_bias) {
+PolicyLevel ReadLevel(const Reader& r, const Json& root, const char* name, int inputs, int outputs, int normalised,
+                      bool* has_bias) {
   const Json& j = r.Object(root, "", name);
   const std::string p = name;
 
@@ -157,11 +149,9 @@ PolicyLevel ReadLevel(const Reader& r, const Json& root, const char* name, int i
   r.ExpectInt(r.Integer(w, wp, "rows"), outputs, wp + ".rows", " (outputs)");
   r.ExpectInt(r.Integer(w, wp, "cols"), inputs, wp + ".cols", " (inputs)");
   const Json& values = r.Field(w, wp, "values");
-  if (!values.is_array())
-    r.Fail(wp + ".values", fmt::format("expected an array, found {}", values.type_name()));
+  if (!values.is_array()) r.Fail(wp + ".values", fmt::format("expected an array, found {}", values.type_name()));
   if (static_cast<int64_t>(values.size()) != int64_t{outputs} * inputs)
-    r.Fail(wp, fmt::format("expected {} x {} = {} values, found {}", outputs, inputs,
-                           outputs * inputs, values.size()));
+    r.Fail(wp, fmt::format("expected {} x {} = {} values, found {}", outputs, inputs, outputs * inputs, values.size()));
   const Eigen::VectorXd flat = r.Numbers(values, wp + ".values", outputs * inputs);
 
   const Json& bias = r.Field(j, p, "bias");
@@ -179,8 +169,7 @@ PolicyLevel ReadLevel(const Reader& r, const Json& root, const char* name, int i
 void CheckFinite(const Eigen::Ref<const Eigen::VectorXd>& v, const std::string& field) {
   for (Eigen::Index i = 0; i < v.size(); ++i)
     if (!std::isfinite(v[i]))
-      throw std::invalid_argument(
-          fmt::format("cannot save policy: {}[{}] is {} (not finite)", field, i, v[i]));
+      throw std::invalid_argument(fmt::format("cannot save policy: {}[{}] is {} (not finite)", field, i, v[i]));
 }
 
 Json PmtgJson(const PmtgOptions& o) {
@@ -256,8 +245,7 @@ HierarchicalPolicy ParsePolicy(const std::string& text, const std::string& sourc
   const Reader r(source);
   PolicySpec spec = ReadSpec(r, root, /*low_level_only=*/false);
 
-  if (!spec.HasHighLevel() && root.contains("high_level"))
-    r.Fail("high_level", "a flat policy has no high level");
+  if (!spec.HasHighLevel() && root.contains("high_level")) r.Fail("high_level", "a flat policy has no high level");
   bool high_bias = false, low_bias = false;
   PolicyLevel high;
   if (spec.HasHighLevel())
@@ -270,8 +258,8 @@ HierarchicalPolicy ParsePolicy(const std::string& text, const std::string& sourc
 
   HierarchicalPolicy policy(spec, source);
   const Json& dims = root["dimensions"];
-  r.ExpectInt(r.Integer(dims, "dimensions", "parameters"), policy.NumParameters(),
-              "dimensions.parameters", " (the weights and biases of both levels)");
+  r.ExpectInt(r.Integer(dims, "dimensions", "parameters"), policy.NumParameters(), "dimensions.parameters",
+              " (the weights and biases of both levels)");
   r.CheckNoUnknownKeys(root, "");
   if (spec.HasHighLevel()) policy.SetHighLevel(high);
   policy.SetLowLevel(low);
@@ -309,8 +297,7 @@ TransferableLowLevel LoadLowLevel(const std::filesystem::path& path) {
 
 namespace {
 // The first PMTG setting that differs: its name and both values, or false.
-bool PmtgDiffers(const PmtgOptions& a, const PmtgOptions& b, std::string* field, std::string* va,
-                 std::string* vb) {
+bool PmtgDiffers(const PmtgOptions& a, const PmtgOptions& b, std::string* field, std::string* va, std::string* vb) {
   TextFields ta, tb;
   PmtgOptions ca = a, cb = b;
   VisitPmtgOptions(ta, &ca);
@@ -326,8 +313,7 @@ bool PmtgDiffers(const PmtgOptions& a, const PmtgOptions& b, std::string* field,
 }
 }  // namespace
 
-HierarchicalPolicy TransferLowLevel(const TransferableLowLevel& low,
-                                    const std::optional<PolicySpec>& spec) {
+HierarchicalPolicy TransferLowLevel(const TransferableLowLevel& low, const std::optional<PolicySpec>& spec) {
   const PolicySpec s = spec ? *spec : low.spec;
   const std::string source = low.source.empty() ? "low-level transfer" : low.source;
   auto differ = [&](const std::string& field, const std::string& ours, const std::string& theirs) {
@@ -336,11 +322,9 @@ HierarchicalPolicy TransferLowLevel(const TransferableLowLevel& low,
   };
   if (s.method != low.spec.method) differ("method", MethodName(s.method), MethodName(low.spec.method));
   if (s.CommandDim() != low.spec.CommandDim())
-    differ("dimensions.command_dim", std::to_string(s.CommandDim()),
-           std::to_string(low.spec.CommandDim()));
+    differ("dimensions.command_dim", std::to_string(s.CommandDim()), std::to_string(low.spec.CommandDim()));
   if (s.low_level_bias != low.spec.low_level_bias)
-    differ("low_level.bias", s.low_level_bias ? "a bias" : "no bias",
-           low.spec.low_level_bias ? "a bias" : "no bias");
+    differ("low_level.bias", s.low_level_bias ? "a bias" : "no bias", low.spec.low_level_bias ? "a bias" : "no bias");
   std::string field, ours, theirs;
   if (PmtgDiffers(s.pmtg, low.spec.pmtg, &field, &ours, &theirs)) differ("pmtg." + field, ours, theirs);
   HierarchicalPolicy policy(s, source);

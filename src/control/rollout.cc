@@ -48,8 +48,7 @@ TrajectorySample Sample(const MinitaurSim& sim, int64_t step, const PolicyObserv
 }  // namespace
 
 RolloutResult RunPathEpisode(const HierarchicalPolicy& policy, const ObsNormalisation& norm,
-                             std::shared_ptr<const Path> path_ptr, MinitaurSim& sim,
-                             const RolloutOptions& options) {
+                             std::shared_ptr<const Path> path_ptr, MinitaurSim& sim, const RolloutOptions& options) {
   const Path& path = *path_ptr;
   CheckPeriods(policy, sim);
   RolloutResult r;
@@ -107,9 +106,9 @@ RolloutResult RunPathEpisode(const HierarchicalPolicy& policy, const ObsNormalis
   return r;
 }
 
-ExpertEpisodeResult RunExpertEpisode(const HierarchicalPolicy& policy, const ObsNormalisation& norm,
-                                     MinitaurSim& sim, const ExpertRewardOptions& options, double command,
-                                     bool collect_obs_stats, bool record_trajectory, uint64_t noise_seed) {
+ExpertEpisodeResult RunExpertEpisode(const HierarchicalPolicy& policy, const ObsNormalisation& norm, MinitaurSim& sim,
+                                     const ExpertRewardOptions& options, double command, bool collect_obs_stats,
+                                     bool record_trajectory, uint64_t noise_seed) {
   HRLQ_CHECK(policy.method() == PolicyMethod::kExpert, "expert episodes need an expert policy");
   CheckPeriods(policy, sim);
   ExpertEpisodeResult r;
@@ -192,9 +191,8 @@ namespace {
 // the command and joint-angle columns, which vary or are optional) what the
 // reader requires.
 std::vector<std::string> TrajectoryHeader(int command_dim, bool joint_angles) {
-  std::vector<std::string> h = {"step",     "t",       "x",         "y",         "z",
-                                "roll",     "pitch",   "yaw",       "com_x",     "com_y",
-                                "imu_roll", "imu_pitch", "imu_roll_rate", "imu_pitch_rate"};
+  std::vector<std::string> h = {"step", "t",     "x",     "y",        "z",         "roll",          "pitch",
+                                "yaw",  "com_x", "com_y", "imu_roll", "imu_pitch", "imu_roll_rate", "imu_pitch_rate"};
   for (int i = 0; i < command_dim; ++i) h.push_back(fmt::format("cmd_{}", i));
   h.push_back("decided");
   h.push_back("duration_steps");
@@ -216,8 +214,8 @@ void WriteTrajectoryCsv(const std::vector<TrajectorySample>& traj, int command_d
   std::vector<double> row;
   for (const auto& s : traj) {
     row.clear();
-    row.insert(row.end(), {static_cast<double>(s.step), s.t_s, s.base.x(), s.base.y(), s.base.z(), s.rpy[0],
-                           s.rpy[1], s.rpy[2], s.com.x(), s.com.y(), s.imu[0], s.imu[1], s.imu[2], s.imu[3]});
+    row.insert(row.end(), {static_cast<double>(s.step), s.t_s, s.base.x(), s.base.y(), s.base.z(), s.rpy[0], s.rpy[1],
+                           s.rpy[2], s.com.x(), s.com.y(), s.imu[0], s.imu[1], s.imu[2], s.imu[3]});
     for (int i = 0; i < command_dim; ++i) row.push_back(i < s.command.size() ? s.command[i] : 0.0);
     row.push_back(s.decided ? 1.0 : 0.0);
     row.push_back(static_cast<double>(s.duration_steps));

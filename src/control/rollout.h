@@ -28,10 +28,10 @@
 namespace hrlq {
 
 struct RolloutOptions {
-  PathTaskOptions task;             // goal radius and time limit overrides
-  bool collect_obs_stats = false;   // fill RolloutResult::obs_stats (ARS V2)
-  bool record_trajectory = false;   // fill RolloutResult::trajectory
-  uint64_t noise_seed = 0;          // sensor noise of this episode
+  PathTaskOptions task;            // goal radius and time limit overrides
+  bool collect_obs_stats = false;  // fill RolloutResult::obs_stats (ARS V2)
+  bool record_trajectory = false;  // fill RolloutResult::trajectory
+  uint64_t noise_seed = 0;         // sensor noise of this episode
 };
 
 // One row per low-level step, plus the state at t = 0 (step 0).
@@ -47,16 +47,16 @@ struct TrajectorySample {
   int duration_steps = 0;                          // its duration, when decided
   Vec8 motor_command = Vec8::Zero();               // motor angles sent, rad, motor convention
   // True motor state after the step (what a robot log records), motor convention.
-  Vec8 motor_angle = Vec8::Zero();                 // rad
-  Vec8 motor_velocity = Vec8::Zero();              // rad/s
-  Vec8 motor_torque = Vec8::Zero();                // applied, N m
+  Vec8 motor_angle = Vec8::Zero();     // rad
+  Vec8 motor_velocity = Vec8::Zero();  // rad/s
+  Vec8 motor_torque = Vec8::Zero();    // applied, N m
   // True joint angles after the step (joint convention, motor order), rad:
   // with the base pose, what a replay needs (World::SetPose) to place every link.
   Vec8 motor_joint = Vec8::Zero();
   Vec8 knee_joint = Vec8::Zero();
-  double reward = 0;                               // m
-  double episode_return = 0;                       // m
-  double progress = 0;                             // fraction of the path, [0, 1]
+  double reward = 0;          // m
+  double episode_return = 0;  // m
+  double progress = 0;        // fraction of the path, [0, 1]
 };
 
 struct HighLevelRecord {
@@ -73,10 +73,10 @@ struct RolloutResult {
   double duration_s = 0;
   Termination termination = Termination::kRunning;
   bool reached_goal = false;
-  double progress = 0;        // fraction of the path completed, [0, 1]
-  double along_path_m = 0;    // distance travelled along the path, m
-  std::vector<HighLevelRecord> decisions;  // every high-level decision
-  RunningStats obs_stats;                  // when collect_obs_stats
+  double progress = 0;                       // fraction of the path completed, [0, 1]
+  double along_path_m = 0;                   // distance travelled along the path, m
+  std::vector<HighLevelRecord> decisions;    // every high-level decision
+  RunningStats obs_stats;                    // when collect_obs_stats
   std::vector<TrajectorySample> trajectory;  // when record_trajectory
 };
 
@@ -90,8 +90,8 @@ struct ExpertEpisodeResult {
   int64_t steps = 0;
   bool fell = false;
   double command = 0;
-  double mean_steering = 0;   // mean theta over the episode
-  double forward_m = 0;       // sum of the forward term's displacement
+  double mean_steering = 0;  // mean theta over the episode
+  double forward_m = 0;      // sum of the forward term's displacement
   RunningStats obs_stats;
   std::vector<TrajectorySample> trajectory;
 };
@@ -101,9 +101,9 @@ struct ExpertEpisodeResult {
 // second half: ExpertCommandAt), reward of control/expert_reward.h, start at
 // the origin; ends after options.episode_steps or when the robot falls.
 // `command` of the result is the first half's.
-ExpertEpisodeResult RunExpertEpisode(const HierarchicalPolicy& policy, const ObsNormalisation& norm,
-                                     MinitaurSim& sim, const ExpertRewardOptions& options, double command,
-                                     bool collect_obs_stats, bool record_trajectory, uint64_t noise_seed);
+ExpertEpisodeResult RunExpertEpisode(const HierarchicalPolicy& policy, const ObsNormalisation& norm, MinitaurSim& sim,
+                                     const ExpertRewardOptions& options, double command, bool collect_obs_stats,
+                                     bool record_trajectory, uint64_t noise_seed);
 
 // The low level alone under a command held fixed for the whole episode
 // (latent or steering; the high level never runs): the probe behind the

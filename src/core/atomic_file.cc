@@ -98,9 +98,7 @@ fs::path TempPathFor(const fs::path& path) {
   return path.parent_path() / name;
 }
 
-bool AllDigits(std::string_view s) {
-  return !s.empty() && s.find_first_not_of("0123456789") == std::string_view::npos;
-}
+bool AllDigits(std::string_view s) { return !s.empty() && s.find_first_not_of("0123456789") == std::string_view::npos; }
 
 // Removes <name>.tmp.<this host>.<pid>.<n> of processes that no longer exist
 // (left by SIGKILL or a crash). Best effort: errors are ignored.
@@ -113,8 +111,7 @@ void RemoveStaleTemporaries(const fs::path& path) {
     if (f.compare(0, prefix.size(), prefix) != 0) continue;
     const std::string_view rest = std::string_view(f).substr(prefix.size());
     const size_t dot = rest.find('.');
-    if (dot == std::string_view::npos || !AllDigits(rest.substr(0, dot)) || !AllDigits(rest.substr(dot + 1)))
-      continue;
+    if (dot == std::string_view::npos || !AllDigits(rest.substr(0, dot)) || !AllDigits(rest.substr(dot + 1))) continue;
     long pid = 0;
     std::from_chars(rest.data(), rest.data() + dot, pid);
     if (pid <= 0 || pid == ::getpid()) continue;
@@ -132,14 +129,11 @@ void EnsureParent(const fs::path& path) {
   if (!path.has_parent_path() || path.parent_path().empty()) return;
   std::error_code ec;
   fs::create_directories(path.parent_path(), ec);
-  if (ec)
-    OutputFail(path, "cannot create its folder " + path.parent_path().string() + ": " + ec.message());
+  if (ec) OutputFail(path, "cannot create its folder " + path.parent_path().string() + ": " + ec.message());
 }
 }  // namespace
 
-std::string TemporaryNamePrefix(const fs::path& path) {
-  return path.filename().string() + ".tmp." + HostTag() + ".";
-}
+std::string TemporaryNamePrefix(const fs::path& path) { return path.filename().string() + ".tmp." + HostTag() + "."; }
 
 void CreateOutputFolder(const fs::path& dir) {
   if (dir.empty()) throw InputError("''", 0, "", "the output folder name is empty");
@@ -150,7 +144,8 @@ void CreateOutputFolder(const fs::path& dir) {
   if (ec) {
     // Name the part of the path that is in the way, if it is not a folder.
     for (fs::path p = dir.parent_path(); !p.empty() && p != p.parent_path(); p = p.parent_path())
-      if (fs::exists(p, ec) && !fs::is_directory(p, ec)) OutputFail(dir, "cannot create it: " + p.string() + " is not a folder");
+      if (fs::exists(p, ec) && !fs::is_directory(p, ec))
+        OutputFail(dir, "cannot create it: " + p.string() + " is not a folder");
     fs::create_directories(dir, ec);
     if (ec) OutputFail(dir, "cannot create it: " + ec.message());
   }
@@ -234,8 +229,9 @@ std::string ReadFileOrThrow(const fs::path& path) {
   if (fs::is_directory(path, ec)) throw InputError(path.string(), 0, "", "is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in)
-    throw InputError(path.string(), 0, "",
-                     fs::exists(path, ec) ? std::string("cannot open file: ") + std::strerror(errno) : "cannot open file");
+    throw InputError(
+        path.string(), 0, "",
+        fs::exists(path, ec) ? std::string("cannot open file: ") + std::strerror(errno) : "cannot open file");
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();

@@ -30,9 +30,9 @@ bool IsFolderName(std::string_view s, std::string* why) {
   if (s.size() > 100) return fail(fmt::format("is {} characters long; at most 100", s.size()));
   for (char c : s)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
-      return fail(fmt::format("'{}' must be one folder name: letters, digits, '_', '-', '.' (no '/')",
-                              FirstControlCharacter(s) >= 0 ? std::string("(contains control characters)")
-                                                            : std::string(s)));
+      return fail(
+          fmt::format("'{}' must be one folder name: letters, digits, '_', '-', '.' (no '/')",
+                      FirstControlCharacter(s) >= 0 ? std::string("(contains control characters)") : std::string(s)));
   return true;
 }
 

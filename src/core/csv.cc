@@ -45,8 +45,8 @@ void CsvWriter::Row(const std::vector<CsvCell>& cells) {
   for (size_t i = 0; i < cells.size(); ++i) {
     if (i) line.push_back(',');
     const std::string& t = cells[i].text();
-    const bool quote = cells[i].is_text() &&
-                       (text_ == Text::kQuoted || t.find_first_of(",\"\n\r") != std::string::npos);
+    const bool quote =
+        cells[i].is_text() && (text_ == Text::kQuoted || t.find_first_of(",\"\n\r") != std::string::npos);
     if (quote) {
       line.push_back('"');
       for (char c : t) {
@@ -99,10 +99,8 @@ std::vector<std::string> SplitComma(const std::string& line) {
 }
 }  // namespace
 
-CsvTable ParseNumericCsv(const std::string& text, const std::string& source,
-                         const std::vector<std::string>& required,
-                         const std::vector<std::string>& nan_allowed,
-                         const std::vector<std::string>& text_columns,
+CsvTable ParseNumericCsv(const std::string& text, const std::string& source, const std::vector<std::string>& required,
+                         const std::vector<std::string>& nan_allowed, const std::vector<std::string>& text_columns,
                          const std::function<bool(const std::string&)>& wanted) {
   return ParseNumericCsv(text, source, CsvSchema{required, nan_allowed, {}, text_columns, wanted});
 }
@@ -145,8 +143,7 @@ CsvTable ParseNumericCsv(const std::string& text, const std::string& source, con
       continue;
     }
     if (cells.size() != t.header.size())
-      throw InputError(source, lineno, "",
-                       fmt::format("expected {} cells, found {}", t.header.size(), cells.size()));
+      throw InputError(source, lineno, "", fmt::format("expected {} cells, found {}", t.header.size(), cells.size()));
     std::vector<double> row(cells.size());
     std::vector<std::string> text_row(t.text_columns.size());
     for (size_t i = 0; i < cells.size(); ++i) {
@@ -178,8 +175,7 @@ CsvTable ParseNumericCsv(const std::string& text, const std::string& source, con
 }
 
 CsvTable ReadNumericCsv(const std::filesystem::path& path, const std::vector<std::string>& required,
-                        const std::vector<std::string>& nan_allowed,
-                        const std::vector<std::string>& text_columns) {
+                        const std::vector<std::string>& nan_allowed, const std::vector<std::string>& text_columns) {
   return ParseNumericCsv(ReadFileOrThrow(path), path.string(), required, nan_allowed, text_columns);
 }
 

@@ -22,9 +22,9 @@ class CsvCell {
  public:
   CsvCell(double v);  // NOLINT(google-explicit-constructor): a row is a list of cells
   template <class I, std::enable_if_t<std::is_integral_v<I> && !std::is_same_v<I, bool>, int> = 0>
-  CsvCell(I v) : text_(std::to_string(v)) {}  // NOLINT(google-explicit-constructor)
+  CsvCell(I v) : text_(std::to_string(v)) {}                             // NOLINT(google-explicit-constructor)
   CsvCell(std::string text) : text_(std::move(text)), is_text_(true) {}  // NOLINT(google-explicit-constructor)
-  CsvCell(const char* text) : CsvCell(std::string(text)) {}               // NOLINT(google-explicit-constructor)
+  CsvCell(const char* text) : CsvCell(std::string(text)) {}              // NOLINT(google-explicit-constructor)
   const std::string& text() const { return text_; }
   bool is_text() const { return is_text_; }
 
@@ -42,8 +42,7 @@ class CsvWriter {
   enum class Text { kPlain, kQuoted };
   // Writes the header row unless `header_written` (appending to a file that
   // has it).
-  CsvWriter(std::ostream& out, std::vector<std::string> header, Text text = Text::kPlain,
-            bool header_written = false);
+  CsvWriter(std::ostream& out, std::vector<std::string> header, Text text = Text::kPlain, bool header_written = false);
   void Row(std::span<const double> values);
   void Row(const std::vector<CsvCell>& cells);
   size_t columns() const { return header_.size(); }
@@ -57,10 +56,10 @@ class CsvWriter {
 // A numeric CSV table read from a file. Every cell must parse as a finite
 // number; errors name the file, the line and the column.
 struct CsvTable {
-  std::string source;                      // file name, for error messages
-  std::vector<std::string> header;         // column names
-  std::vector<std::vector<double>> rows;   // rows x columns
-  std::vector<int> line_of_row;            // 1-based file line of each row
+  std::string source;                     // file name, for error messages
+  std::vector<std::string> header;        // column names
+  std::vector<std::vector<double>> rows;  // rows x columns
+  std::vector<int> line_of_row;           // 1-based file line of each row
 
   // Columns read as text (ParseNumericCsv's text_columns that the file
   // has), and per row their cells in that order; their numeric cells are NaN.
@@ -97,8 +96,7 @@ struct CsvSchema {
 // With `wanted`, only the columns it accepts (and the required and text ones)
 // are parsed; the others are ignored (their cells read as NaN, whatever they hold).
 // The CsvSchema forms add columns that may be infinite.
-CsvTable ReadNumericCsv(const std::filesystem::path& path,
-                        const std::vector<std::string>& required = {},
+CsvTable ReadNumericCsv(const std::filesystem::path& path, const std::vector<std::string>& required = {},
                         const std::vector<std::string>& nan_allowed = {},
                         const std::vector<std::string>& text_columns = {});
 CsvTable ParseNumericCsv(const std::string& text, const std::string& source,

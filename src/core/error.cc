@@ -27,8 +27,7 @@ InputError::InputError(std::string source, int line, std::string field, std::str
       problem_(std::move(problem)) {}
 
 void CheckFailed(const char* expr, const char* file, int line, const std::string& msg) {
-  std::fprintf(stderr, "hrlq: internal check failed at %s:%d: %s: %s\n", file, line, expr,
-               msg.c_str());
+  std::fprintf(stderr, "hrlq: internal check failed at %s:%d: %s: %s\n", file, line, expr, msg.c_str());
   std::abort();
 }
 

@@ -34,7 +34,7 @@ class InputError : public std::runtime_error {
 }  // namespace hrlq
 
 // Programmer-error check, active in every build type.
-#define HRLQ_CHECK(cond, msg)                                   \
-  do {                                                          \
+#define HRLQ_CHECK(cond, msg)                                           \
+  do {                                                                  \
     if (!(cond)) ::hrlq::CheckFailed(#cond, __FILE__, __LINE__, (msg)); \
   } while (0)

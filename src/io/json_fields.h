@@ -47,8 +47,7 @@ class JsonReader {
 
   const Json& Field(const Json& object, const std::string& path, const char* key) const {
     const std::string full = JoinField(path, key);
-    if (!object.is_object())
-      Fail(path, fmt::format("expected an object, found {}", object.type_name()));
+    if (!object.is_object()) Fail(path, fmt::format("expected an object, found {}", object.type_name()));
     known_.insert({&object, key});
     const auto it = object.find(key);
     if (it == object.end()) Fail(full, "missing field");
@@ -77,14 +76,12 @@ class JsonReader {
 
   const Json& Object(const Json& parent, const std::string& path, const char* key) const {
     const Json& v = Field(parent, path, key);
-    if (!v.is_object())
-      Fail(JoinField(path, key), fmt::format("expected an object, found {}", v.type_name()));
+    if (!v.is_object()) Fail(JoinField(path, key), fmt::format("expected an object, found {}", v.type_name()));
     return v;
   }
 
   double Number(const Json& v, const std::string& field) const {
-    if (v.is_null())
-      Fail(field, "expected a number, found null (NaN and missing values are not allowed)");
+    if (v.is_null()) Fail(field, "expected a number, found null (NaN and missing values are not allowed)");
     if (!v.is_number()) Fail(field, fmt::format("expected a number, found {}", v.type_name()));
     const double d = v.template get<double>();
     if (!std::isfinite(d)) Fail(field, fmt::format("{} is not finite", d));
@@ -107,13 +104,11 @@ class JsonReader {
     return v.template get<double>();
   }
 
-  int64_t Integer(const Json& v, const std::string& field,
-                  int64_t min = std::numeric_limits<int64_t>::min(),
+  int64_t Integer(const Json& v, const std::string& field, int64_t min = std::numeric_limits<int64_t>::min(),
                   int64_t max = std::numeric_limits<int64_t>::max()) const {
     if (!v.is_number_integer())
-      Fail(field, fmt::format(
-                      "expected an integer, found {}",
-                      v.is_number() ? fmt::format("{}", v.template get<double>()) : v.type_name()));
+      Fail(field, fmt::format("expected an integer, found {}",
+                              v.is_number() ? fmt::format("{}", v.template get<double>()) : v.type_name()));
     if (v.is_number_unsigned() && v.template get<uint64_t>() > uint64_t{INT64_MAX})
       Fail(field, fmt::format("integer out of range: {}", v.dump()));
     const int64_t i = v.template get<int64_t>();
@@ -126,9 +121,8 @@ class JsonReader {
 
   uint64_t Unsigned(const Json& v, const std::string& field) const {
     if (!v.is_number_integer())
-      Fail(field, fmt::format(
-                      "expected an integer, found {}",
-                      v.is_number() ? fmt::format("{}", v.template get<double>()) : v.type_name()));
+      Fail(field, fmt::format("expected an integer, found {}",
+                              v.is_number() ? fmt::format("{}", v.template get<double>()) : v.type_name()));
     if (!v.is_number_unsigned()) Fail(field, "expected an integer >= 0");
     return v.template get<uint64_t>();
   }
@@ -149,12 +143,11 @@ class JsonReader {
   // An array of exactly `expected` finite numbers (any length with -1).
   // `what` overrides the count message (used for weights, "expected 16 x 20
   // = 320 values").
-  Eigen::VectorXd Numbers(const Json& v, const std::string& field, int expected,
-                          const std::string& what = "") const {
+  Eigen::VectorXd Numbers(const Json& v, const std::string& field, int expected, const std::string& what = "") const {
     if (!v.is_array()) Fail(field, fmt::format("expected an array, found {}", v.type_name()));
     if (expected >= 0 && static_cast<int64_t>(v.size()) != expected)
-      Fail(field, fmt::format("expected {} values, found {}",
-                              what.empty() ? fmt::format("{}", expected) : what, v.size()));
+      Fail(field,
+           fmt::format("expected {} values, found {}", what.empty() ? fmt::format("{}", expected) : what, v.size()));
     Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
     for (size_t i = 0; i < v.size(); ++i)
       out[static_cast<Eigen::Index>(i)] = Number(v[i], fmt::format("{}[{}]", field, i));
@@ -169,19 +162,15 @@ class JsonReader {
     return out;
   }
 
-  void ExpectInt(int64_t found, int64_t expected, const std::string& field,
-                 const std::string& because) const {
-    if (found != expected)
-      Fail(field, fmt::format("expected {}{}, found {}", expected, because, found));
+  void ExpectInt(int64_t found, int64_t expected, const std::string& field, const std::string& because) const {
+    if (found != expected) Fail(field, fmt::format("expected {}{}, found {}", expected, because, found));
   }
 
   const std::string& source() const { return source_; }
 
  private:
   // A scalar as the file spells it (a string in quotes), anything else by its type.
-  static std::string Describe(const Json& v) {
-    return v.is_primitive() ? v.dump() : std::string(v.type_name());
-  }
+  static std::string Describe(const Json& v) { return v.is_primitive() ? v.dump() : std::string(v.type_name()); }
   std::string source_;
   mutable std::set<std::pair<const Json*, std::string>> known_;    // read
   mutable std::set<std::pair<const Json*, std::string>> allowed_;  // may be there, unread
@@ -202,8 +191,7 @@ Json ParseStrictJson(const std::string& text, const std::string& source, const s
       const int at = FirstControlCharacter(s);
       if (at >= 0)
         throw InputError(source, 0, last_key,
-                         fmt::format("control character (code {}) in '{}'", static_cast<int>(s[at]),
-                                     s.substr(0, at)));
+                         fmt::format("control character (code {}) in '{}'", static_cast<int>(s[at]), s.substr(0, at)));
     }
     bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, Json& parsed) {
       using E = nlohmann::json::parse_event_t;
@@ -236,11 +224,9 @@ Json ParseStrictJson(const std::string& text, const std::string& source, const s
       if (colon != std::string::npos) message = message.substr(colon + 2);
     }
     const size_t byte = std::min<size_t>(e.byte, text.size() + 1);
-    const int line = 1 + static_cast<int>(std::count(
-                             text.begin(), text.begin() + (byte > 0 ? byte - 1 : 0), '\n'));
-    const std::string problem = text.empty()
-                                    ? "empty file, expected " + what
-                                    : fmt::format("invalid JSON at byte {}: {}", e.byte, message);
+    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + (byte > 0 ? byte - 1 : 0), '\n'));
+    const std::string problem =
+        text.empty() ? "empty file, expected " + what : fmt::format("invalid JSON at byte {}: {}", e.byte, message);
     throw InputError(source, line, "", problem);
   } catch (const typename Json::exception& e) {
     // E.g. out_of_range.406, "number overflow parsing '1e999'": the number
@@ -261,16 +247,11 @@ class JsonReadFields {
   void Field(const char* key, double* v) { *v = r_.Number(object_, path_, key); }
   void Field(const char* key, int* v) {
     *v = static_cast<int>(r_.Integer(r_.Field(object_, path_, key), JoinField(path_, key),
-                                     std::numeric_limits<int>::min(),
-                                     std::numeric_limits<int>::max()));
+                                     std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
   }
   void Field(const char* key, int64_t* v) { *v = r_.Integer(object_, path_, key); }
-  void Field(const char* key, uint64_t* v) {
-    *v = r_.Unsigned(r_.Field(object_, path_, key), JoinField(path_, key));
-  }
-  void Field(const char* key, bool* v) {
-    *v = r_.Bool(r_.Field(object_, path_, key), JoinField(path_, key));
-  }
+  void Field(const char* key, uint64_t* v) { *v = r_.Unsigned(r_.Field(object_, path_, key), JoinField(path_, key)); }
+  void Field(const char* key, bool* v) { *v = r_.Bool(r_.Field(object_, path_, key), JoinField(path_, key)); }
   void Field(const char* key, Eigen::Vector4d* v) {
     *v = r_.Numbers(r_.Field(object_, path_, key), JoinField(path_, key), 4);
   }
@@ -285,8 +266,7 @@ class JsonReadFields {
       }
       all += (all.empty() ? "" : ", ") + name;
     }
-    r_.Fail(JoinField(path_, key),
-            fmt::format("unknown value {} (expected one of: {})", j.dump(), all));
+    r_.Fail(JoinField(path_, key), fmt::format("unknown value {} (expected one of: {})", j.dump(), all));
   }
   void Section(const char* key, const std::function<void(JsonReadFields&)>& visit) {
     JsonReadFields sub(r_, r_.Object(object_, path_, key), JoinField(path_, key));

@@ -86,9 +86,7 @@ std::vector<StepsRatio> LatentStepsRatios(const std::vector<StageSummary>& summa
       r.other_reached = o.n_reached;
       r.latent_seeds = l.n_seeds;
       r.other_seeds = o.n_seeds;
-      auto ratio = [](double a, double b) {
-        return (std::isinf(a) && std::isinf(b)) ? kNaN : a / b;
-      };
+      auto ratio = [](double a, double b) { return (std::isinf(a) && std::isinf(b)) ? kNaN : a / b; };
       r.ratio_of_medians = ratio(l.steps_median, o.steps_median);
       double lo = std::numeric_limits<double>::infinity(), hi = -lo;
       bool any = false;
@@ -110,11 +108,12 @@ std::vector<StepsRatio> LatentStepsRatios(const std::vector<StageSummary>& summa
 
 std::string CurvesCsv(const std::vector<StageRuns>& runs) {
   std::ostringstream out;
-  CsvWriter w(out, {"method", "stage", "env_steps", "mean_eval_return", "se_eval_return", "mean_eval_progress",
-                    "n_seeds"});
+  CsvWriter w(out,
+              {"method", "stage", "env_steps", "mean_eval_return", "se_eval_return", "mean_eval_progress", "n_seeds"});
   for (const auto& r : runs)
     for (const CurvePoint& p : AggregateCurves(r.curves))
-      w.Row({MethodName(r.method), r.stage, p.env_steps, p.mean_eval_return, p.se_eval_return, p.mean_eval_progress, p.n_seeds});
+      w.Row({MethodName(r.method), r.stage, p.env_steps, p.mean_eval_return, p.se_eval_return, p.mean_eval_progress,
+             p.n_seeds});
   return out.str();
 }
 
@@ -122,10 +121,10 @@ std::string SummaryCsv(const std::vector<StageSummary>& summaries) {
   std::ostringstream out;
   CsvWriter w(out, {"path", "method", "stage", "setting", "n_seeds", "n_reached_goal", "n_never_reached_goal",
                     "steps_to_goal_median", "steps_to_goal_q1", "steps_to_goal_q3", "steps_to_goal_min",
-                    "steps_to_goal_max", "final_eval_return_mean", "final_eval_return_se",
-                    "final_eval_progress_mean"});
+                    "steps_to_goal_max", "final_eval_return_mean", "final_eval_return_se", "final_eval_progress_mean"});
   for (const auto& x : summaries)
-    w.Row({x.group, MethodName(x.method), x.stage, x.setting, x.n_seeds, x.has_goal ? CsvCell(x.n_reached) : CsvCell(kNaN),
+    w.Row({x.group, MethodName(x.method), x.stage, x.setting, x.n_seeds,
+           x.has_goal ? CsvCell(x.n_reached) : CsvCell(kNaN),
            x.has_goal ? CsvCell(x.n_seeds - x.n_reached) : CsvCell(kNaN), x.steps_median, x.steps_q1, x.steps_q3,
            x.steps_min, x.steps_max, x.final_eval_return_mean, x.final_eval_return_se, x.final_eval_progress_mean});
   return out.str();
@@ -133,19 +132,16 @@ std::string SummaryCsv(const std::vector<StageSummary>& summaries) {
 
 std::string RatiosCsv(const std::vector<StepsRatio>& ratios) {
   std::ostringstream out;
-  CsvWriter w(out, {"path", "latent_stage", "other_stage", "other_method", "steps_ratio_of_medians",
-                    "steps_ratio_min", "steps_ratio_max", "latent_reached", "latent_seeds", "other_reached",
-                    "other_seeds"});
+  CsvWriter w(out, {"path", "latent_stage", "other_stage", "other_method", "steps_ratio_of_medians", "steps_ratio_min",
+                    "steps_ratio_max", "latent_reached", "latent_seeds", "other_reached", "other_seeds"});
   for (const auto& r : ratios)
-    w.Row({r.group, r.latent_stage, r.other_stage, MethodName(r.other_method), r.ratio_of_medians, r.ratio_min, r.ratio_max,
-           r.latent_reached, r.latent_seeds, r.other_reached, r.other_seeds});
+    w.Row({r.group, r.latent_stage, r.other_stage, MethodName(r.other_method), r.ratio_of_medians, r.ratio_min,
+           r.ratio_max, r.latent_reached, r.latent_seeds, r.other_reached, r.other_seeds});
   return out.str();
 }
 
-std::string SummaryMarkdown(const std::string& experiment,
-                            const std::vector<StageSummary>& summaries,
-                            const std::vector<StepsRatio>& ratios,
-                            const std::vector<std::string>& missing) {
+std::string SummaryMarkdown(const std::string& experiment, const std::vector<StageSummary>& summaries,
+                            const std::vector<StepsRatio>& ratios, const std::vector<std::string>& missing) {
   std::string md = fmt::format("# {}: summary\n\n", experiment);
   md +=
       "Final runs of each stage's selected setting. Steps to goal: training env steps until the "
@@ -160,12 +156,11 @@ std::string SummaryMarkdown(const std::string& experiment,
       "min - max | "
       "final eval return |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& x : summaries)
-    md += fmt::format("| {} | {} | {} | `{}` | {} | {} | {} | {} - {} | {} - {} | {} ± {} |\n",
-                      x.group, MethodName(x.method), x.stage, x.setting, x.n_seeds,
-                      x.has_goal ? fmt::format("{}/{}", x.n_reached, x.n_seeds) : "n/a",
-                      Cell(x.steps_median), Cell(x.steps_q1), Cell(x.steps_q3), Cell(x.steps_min),
-                      Cell(x.steps_max), Cell(x.final_eval_return_mean),
-                      Cell(x.final_eval_return_se));
+    md += fmt::format("| {} | {} | {} | `{}` | {} | {} | {} | {} - {} | {} - {} | {} ± {} |\n", x.group,
+                      MethodName(x.method), x.stage, x.setting, x.n_seeds,
+                      x.has_goal ? fmt::format("{}/{}", x.n_reached, x.n_seeds) : "n/a", Cell(x.steps_median),
+                      Cell(x.steps_q1), Cell(x.steps_q3), Cell(x.steps_min), Cell(x.steps_max),
+                      Cell(x.final_eval_return_mean), Cell(x.final_eval_return_se));
   if (!ratios.empty()) {
     md +=
         "\nSteps to goal of the latent method over each other method on the same path: ratio of "
@@ -179,10 +174,10 @@ std::string SummaryMarkdown(const std::string& experiment,
         "medians | range over seed pairs |\n"
         "|---|---|---|---|---|---|---|\n";
     for (const auto& r : ratios)
-      md += fmt::format("| {} | {} | {} | {} | {}/{} / {}/{} | {} | {} - {} |\n", r.group, r.latent_stage,
-                        r.other_stage, MethodName(r.other_method), r.latent_reached, r.latent_seeds, r.other_reached,
-                        r.other_seeds, Cell(r.ratio_of_medians, "inf"), Cell(r.ratio_min, "inf"),
-                        Cell(r.ratio_max, "inf"));
+      md +=
+          fmt::format("| {} | {} | {} | {} | {}/{} / {}/{} | {} | {} - {} |\n", r.group, r.latent_stage, r.other_stage,
+                      MethodName(r.other_method), r.latent_reached, r.latent_seeds, r.other_reached, r.other_seeds,
+                      Cell(r.ratio_of_medians, "inf"), Cell(r.ratio_min, "inf"), Cell(r.ratio_max, "inf"));
   }
   if (!missing.empty()) {
     md += "\nNot included (final runs not all finished):";
@@ -193,8 +188,7 @@ std::string SummaryMarkdown(const std::string& experiment,
 }
 
 std::vector<fs::path> WriteAggregates(const fs::path& dir, const std::string& experiment,
-                                      const std::vector<StageRuns>& runs,
-                                      const std::vector<std::string>& missing) {
+                                      const std::vector<StageRuns>& runs, const std::vector<std::string>& missing) {
   std::vector<fs::path> written;
   std::map<std::string, std::vector<StageRuns>> by_group;
   std::vector<std::string> groups;  // first appearance order
@@ -210,10 +204,9 @@ std::vector<fs::path> WriteAggregates(const fs::path& dir, const std::string& ex
     written.push_back(f);
   }
   const std::vector<StepsRatio> ratios = LatentStepsRatios(summaries);
-  for (const auto& [name, text] :
-       {std::pair<std::string, std::string>{"summary.csv", SummaryCsv(summaries)},
-        {"ratios.csv", RatiosCsv(ratios)},
-        {"summary.md", SummaryMarkdown(experiment, summaries, ratios, missing)}}) {
+  for (const auto& [name, text] : {std::pair<std::string, std::string>{"summary.csv", SummaryCsv(summaries)},
+                                   {"ratios.csv", RatiosCsv(ratios)},
+                                   {"summary.md", SummaryMarkdown(experiment, summaries, ratios, missing)}}) {
     WriteFileAtomic(dir / name, text);
     written.push_back(dir / name);
   }

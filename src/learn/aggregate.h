@@ -76,14 +76,11 @@ std::string CurvesCsv(const std::vector<StageRuns>& runs);
 std::string SummaryCsv(const std::vector<StageSummary>& summaries);
 std::string RatiosCsv(const std::vector<StepsRatio>& ratios);
 // `missing`: stages left out (their final runs are not all finished).
-std::string SummaryMarkdown(const std::string& experiment,
-                            const std::vector<StageSummary>& summaries,
-                            const std::vector<StepsRatio>& ratios,
-                            const std::vector<std::string>& missing);
+std::string SummaryMarkdown(const std::string& experiment, const std::vector<StageSummary>& summaries,
+                            const std::vector<StepsRatio>& ratios, const std::vector<std::string>& missing);
 
 // Writes all of the above into `dir` atomically; returns the files written.
-std::vector<std::filesystem::path> WriteAggregates(const std::filesystem::path& dir,
-                                                   const std::string& experiment,
+std::vector<std::filesystem::path> WriteAggregates(const std::filesystem::path& dir, const std::string& experiment,
                                                    const std::vector<StageRuns>& runs,
                                                    const std::vector<std::string>& missing);
 

@@ -24,7 +24,7 @@ std::string_view ToString(ArsVersion v) { return v == ArsVersion::kV1 ? "V1" : "
 
 const std::vector<std::pair<std::string, ArsVersion>>& ArsVersionNames() {
   static const std::vector<std::pair<std::string, ArsVersion>> names = {{"V1", ArsVersion::kV1},
-                                                                          {"V2", ArsVersion::kV2}};
+                                                                        {"V2", ArsVersion::kV2}};
   return names;
 }
 
@@ -48,8 +48,8 @@ bool ArsOptions::IsValid(std::string* error) const {
   if (num_directions < 1 || num_directions > kMaxArsDirections)
     return fail(fmt::format("num_directions: must be in [1, {}], got {}", kMaxArsDirections, num_directions));
   if (use_top_directions && (top_directions < 1 || top_directions > num_directions))
-    return fail(fmt::format("top_directions: must be in [1, num_directions = {}], got {}",
-                            num_directions, top_directions));
+    return fail(
+        fmt::format("top_directions: must be in [1, num_directions = {}], got {}", num_directions, top_directions));
   if (eval_episodes < 0 || eval_episodes > kMaxArsDirections)
     return fail(fmt::format("eval_episodes: must be in [0, {}], got {}", kMaxArsDirections, eval_episodes));
   return true;
@@ -61,8 +61,8 @@ ArsState InitialArsState(const Problem& problem) {
 
 ArsState InitialArsState(const Problem& problem, const Eigen::VectorXd& initial_params) {
   HRLQ_CHECK(initial_params.size() == problem.Dim(),
-             fmt::format("initial parameters: expected {} entries (Problem::Dim()), got {}",
-                         problem.Dim(), initial_params.size()));
+             fmt::format("initial parameters: expected {} entries (Problem::Dim()), got {}", problem.Dim(),
+                         initial_params.size()));
   ArsState s;
   s.params = initial_params;
   s.obs_stats = RunningStats(problem.ObsStatsDim());
@@ -71,13 +71,13 @@ ArsState InitialArsState(const Problem& problem, const Eigen::VectorXd& initial_
 
 void CheckArsStateFits(const ArsState& state, const Problem& problem, const std::string& source) {
   if (state.params.size() != problem.Dim())
-    throw InputError(source, 0, "params",
-                     fmt::format("expected {} entries (the problem's dimension), got {}",
-                                 problem.Dim(), state.params.size()));
+    throw InputError(
+        source, 0, "params",
+        fmt::format("expected {} entries (the problem's dimension), got {}", problem.Dim(), state.params.size()));
   if (state.obs_stats.dim() != problem.ObsStatsDim())
     throw InputError(source, 0, "obs_stats",
-                     fmt::format("expected dimension {} (the problem's observations), got {}",
-                                 problem.ObsStatsDim(), state.obs_stats.dim()));
+                     fmt::format("expected dimension {} (the problem's observations), got {}", problem.ObsStatsDim(),
+                                 state.obs_stats.dim()));
 }
 
 ObsNormalisation NormalisationFor(ArsVersion version, const RunningStats& stats, int dim) {
@@ -92,10 +92,8 @@ ObsNormalisation NormalisationFor(ArsVersion version, const RunningStats& stats,
   return norm;
 }
 
-Eigen::VectorXd ArsDirection(uint64_t seed, int64_t iteration, int k,
-                             const Eigen::VectorXd& free_mask) {
-  Rng rng(DeriveSeed(seed,
-                     {kTagDirection, static_cast<uint64_t>(iteration), static_cast<uint64_t>(k)}));
+Eigen::VectorXd ArsDirection(uint64_t seed, int64_t iteration, int k, const Eigen::VectorXd& free_mask) {
+  Rng rng(DeriveSeed(seed, {kTagDirection, static_cast<uint64_t>(iteration), static_cast<uint64_t>(k)}));
   Eigen::VectorXd delta(free_mask.size());
   // Draw every entry, then mask, so freezing a block leaves the others' noise unchanged.
   for (Eigen::Index i = 0; i < delta.size(); ++i) {
@@ -112,19 +110,16 @@ uint64_t ArsPairEpisodeSeed(const ArsOptions& o, int64_t iteration, int k, int s
 }
 
 uint64_t ArsEvalEpisodeSeed(const ArsOptions& o, int64_t iteration, int k) {
-  return DeriveSeed(o.seed,
-                    {kTagEvalEpisode, static_cast<uint64_t>(iteration), static_cast<uint64_t>(k)});
+  return DeriveSeed(o.seed, {kTagEvalEpisode, static_cast<uint64_t>(iteration), static_cast<uint64_t>(k)});
 }
 
-std::vector<int> SelectTopDirections(const std::vector<double>& r_plus,
-                                     const std::vector<double>& r_minus, int b) {
+std::vector<int> SelectTopDirections(const std::vector<double>& r_plus, const std::vector<double>& r_minus, int b) {
   const int n = static_cast<int>(r_plus.size());
   HRLQ_CHECK(r_minus.size() == r_plus.size() && b >= 1 && b <= n, "SelectTopDirections: bad sizes");
   std::vector<double> key(n);
   for (int k = 0; k < n; ++k) {
     key[k] = std::max(r_plus[k], r_minus[k]);
-    if (std::isnan(r_plus[k]) || std::isnan(r_minus[k]))
-      key[k] = -std::numeric_limits<double>::infinity();
+    if (std::isnan(r_plus[k]) || std::isnan(r_minus[k])) key[k] = -std::numeric_limits<double>::infinity();
   }
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
@@ -135,9 +130,8 @@ std::vector<int> SelectTopDirections(const std::vector<double>& r_plus,
 }
 
 // The ARS update. Kept free of parallel and bookkeeping concerns on purpose.
-ArsStep ComputeArsStep(const std::vector<Eigen::VectorXd>& deltas,
-                       const std::vector<double>& r_plus, const std::vector<double>& r_minus, int b,
-                       double step_size) {
+ArsStep ComputeArsStep(const std::vector<Eigen::VectorXd>& deltas, const std::vector<double>& r_plus,
+                       const std::vector<double>& r_minus, int b, double step_size) {
   HRLQ_CHECK(!deltas.empty() && deltas.size() == r_plus.size(), "ComputeArsStep: bad sizes");
   ArsStep s;
   s.used = SelectTopDirections(r_plus, r_minus, b);
@@ -147,8 +141,7 @@ ArsStep ComputeArsStep(const std::vector<Eigen::VectorXd>& deltas,
   for (int k : s.used) mean += r_plus[k] + r_minus[k];
   mean /= 2.0 * b;
   double sq = 0;
-  for (int k : s.used)
-    sq += (r_plus[k] - mean) * (r_plus[k] - mean) + (r_minus[k] - mean) * (r_minus[k] - mean);
+  for (int k : s.used) sq += (r_plus[k] - mean) * (r_plus[k] - mean) + (r_minus[k] - mean) * (r_minus[k] - mean);
   s.sigma_r = std::sqrt(sq / (2.0 * b));
   // All 2b returns equal (no signal) or a non-finite return: no step.
   if (!(s.sigma_r > 0 && std::isfinite(s.sigma_r))) {
@@ -164,8 +157,8 @@ std::string IterationReport::ProgressLine() const {
   std::string s = fmt::format(
       "iter {}  steps {}  eval {:.6g}  perturbed {:.6g} [{:.6g}, {:.6g}]  sigma_R {:.3g}  |step| "
       "{:.3g}  {:.2f} s",
-      iteration, env_steps, eval_return, perturbed_return_mean, perturbed_return_min,
-      perturbed_return_max, sigma_r, step_norm, wall_s);
+      iteration, env_steps, eval_return, perturbed_return_mean, perturbed_return_min, perturbed_return_max, sigma_r,
+      step_norm, wall_s);
   if (update_skipped) s += "  (no update: sigma_R = 0)";
   return s;
 }
@@ -206,13 +199,11 @@ std::vector<double> IterationReport::CsvRow() const {
           update_skipped ? 1.0 : 0.0};
 }
 
-ObsNormalisation ArsNormalisation(const ArsOptions& o, const Problem& problem,
-                                  const ArsState& state) {
+ObsNormalisation ArsNormalisation(const ArsOptions& o, const Problem& problem, const ArsState& state) {
   return NormalisationFor(o.version, state.obs_stats, problem.ObsStatsDim());
 }
 
-ArsPerturbation ArsPerturbedJobs(const ArsOptions& o, const Problem& problem,
-                                 const ArsState& state) {
+ArsPerturbation ArsPerturbedJobs(const ArsOptions& o, const Problem& problem, const ArsState& state) {
   std::string error;
   HRLQ_CHECK(o.IsValid(&error), "invalid ArsOptions: " + error);
   CheckArsStateFits(state, problem, "ArsState");
@@ -227,21 +218,17 @@ ArsPerturbation ArsPerturbedJobs(const ArsOptions& o, const Problem& problem,
   p.jobs.reserve(2 * n);
   for (int k = 0; k < n; ++k) {
     p.deltas[k] = ArsDirection(o.seed, p.iteration, k, free);
-    p.jobs.push_back(
-        {state.params + o.noise_std * p.deltas[k], ArsPairEpisodeSeed(o, p.iteration, k, +1), v2});
-    p.jobs.push_back(
-        {state.params - o.noise_std * p.deltas[k], ArsPairEpisodeSeed(o, p.iteration, k, -1), v2});
+    p.jobs.push_back({state.params + o.noise_std * p.deltas[k], ArsPairEpisodeSeed(o, p.iteration, k, +1), v2});
+    p.jobs.push_back({state.params - o.noise_std * p.deltas[k], ArsPairEpisodeSeed(o, p.iteration, k, -1), v2});
   }
   return p;
 }
 
-IterationReport ApplyArsPerturbed(const ArsOptions& o, const Problem& problem,
-                                  const ArsPerturbation& p,
+IterationReport ApplyArsPerturbed(const ArsOptions& o, const Problem& problem, const ArsPerturbation& p,
                                   const std::vector<EpisodeOutcome>& outcomes, ArsState* state) {
   const int64_t it = p.iteration;
   const int n = o.num_directions;
-  HRLQ_CHECK(state->iteration == it,
-             "ApplyArsPerturbed: the state is not at the perturbation's iteration");
+  HRLQ_CHECK(state->iteration == it, "ApplyArsPerturbed: the state is not at the perturbation's iteration");
   HRLQ_CHECK(outcomes.size() == p.jobs.size() && p.jobs.size() == 2 * static_cast<size_t>(n),
              "ApplyArsPerturbed: expected one outcome per perturbed job");
   const Eigen::VectorXd free = problem.FreeMask();
@@ -264,8 +251,8 @@ IterationReport ApplyArsPerturbed(const ArsOptions& o, const Problem& problem,
   for (size_t j = 0; j < outcomes.size(); ++j)
     if (!std::isfinite(outcomes[j].episode_return))
       throw ArsDiverged(it + 1, "ars.noise_std",
-                        fmt::format("the perturbed episode {} of direction {} returned {}", j % 2 ? "-" : "+",
-                                    j / 2, outcomes[j].episode_return));
+                        fmt::format("the perturbed episode {} of direction {} returned {}", j % 2 ? "-" : "+", j / 2,
+                                    outcomes[j].episode_return));
   state->episodes += static_cast<int64_t>(outcomes.size());
 
   // Update theta; frozen coordinates are not touched at all (not even +0.0).
@@ -274,9 +261,9 @@ IterationReport ApplyArsPerturbed(const ArsOptions& o, const Problem& problem,
     if (free[i] != 0.0) state->params[i] += step.step[i];
   for (Eigen::Index i = 0; i < state->params.size(); ++i)
     if (!std::isfinite(state->params[i]))
-      throw ArsDiverged(it + 1, "ars.step_size",
-                        fmt::format("parameter {} is {} after the update (step norm {:.3g})", i,
-                                    state->params[i], step.step.norm()));
+      throw ArsDiverged(
+          it + 1, "ars.step_size",
+          fmt::format("parameter {} is {} after the update (step norm {:.3g})", i, state->params[i], step.step.norm()));
   r.sigma_r = step.sigma_r;
   r.step_norm = step.step.norm();
   r.directions_used = static_cast<int>(step.used.size());
@@ -308,12 +295,11 @@ std::vector<EpisodeJob> ArsEvaluationJobs(const ArsOptions& o, const ArsState& s
   return jobs;
 }
 
-void ApplyArsEvaluation(const ArsOptions& o, const std::vector<EpisodeOutcome>& eval,
-                        IterationReport* r, ArsState* state) {
+void ApplyArsEvaluation(const ArsOptions& o, const std::vector<EpisodeOutcome>& eval, IterationReport* r,
+                        ArsState* state) {
   HRLQ_CHECK(eval.size() == static_cast<size_t>(o.eval_episodes),
              "ApplyArsEvaluation: expected one outcome per evaluation episode");
-  HRLQ_CHECK(r->iteration == state->iteration,
-             "ApplyArsEvaluation: the report is not of the state's iteration");
+  HRLQ_CHECK(r->iteration == state->iteration, "ApplyArsEvaluation: the report is not of the state's iteration");
   if (o.eval_episodes == 0) return;
   r->eval_return = r->eval_progress = r->eval_success = 0;
   for (const EpisodeOutcome& e : eval) {
@@ -333,18 +319,14 @@ void ApplyArsEvaluation(const ArsOptions& o, const std::vector<EpisodeOutcome>& 
   r->eval_env_steps = state->eval_env_steps;
 }
 
-IterationReport RunArsIteration(const ArsOptions& o, const Problem& problem, Executor& executor,
-                                ArsState* state) {
+IterationReport RunArsIteration(const ArsOptions& o, const Problem& problem, Executor& executor, ArsState* state) {
   const auto start = std::chrono::steady_clock::now();
   const ArsPerturbation p = ArsPerturbedJobs(o, problem, *state);
-  IterationReport r =
-      ApplyArsPerturbed(o, problem, p, executor.Run(problem, p.norm, p.jobs), state);
+  IterationReport r = ApplyArsPerturbed(o, problem, p, executor.Run(problem, p.norm, p.jobs), state);
   // Evaluate the updated policy under the updated normalisation.
   if (o.eval_episodes > 0)
-    ApplyArsEvaluation(
-        o,
-        executor.Run(problem, ArsNormalisation(o, problem, *state), ArsEvaluationJobs(o, *state)),
-        &r, state);
+    ApplyArsEvaluation(o, executor.Run(problem, ArsNormalisation(o, problem, *state), ArsEvaluationJobs(o, *state)), &r,
+                       state);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

@@ -177,8 +177,7 @@ ObsNormalisation NormalisationFor(ArsVersion version, const RunningStats& stats,
 
 // Direction k of iteration `iteration`: N(0, I) of free_mask.size() entries,
 // zero where free_mask == 0. The free entries do not depend on the mask.
-Eigen::VectorXd ArsDirection(uint64_t seed, int64_t iteration, int k,
-                             const Eigen::VectorXd& free_mask);
+Eigen::VectorXd ArsDirection(uint64_t seed, int64_t iteration, int k, const Eigen::VectorXd& free_mask);
 // Episode seeds: the pair of direction k (sign +1 or -1), and evaluation
 // episode k, of iteration `iteration`.
 uint64_t ArsPairEpisodeSeed(const ArsOptions& options, int64_t iteration, int k, int sign);
@@ -188,8 +187,7 @@ uint64_t ArsEvalEpisodeSeed(const ArsOptions& options, int64_t iteration, int k)
 // increasing index order. Ties go to the lower index (so exactly b are
 // chosen; the reference's percentile rule may keep more on ties); a NaN
 // return ranks lowest.
-std::vector<int> SelectTopDirections(const std::vector<double>& r_plus,
-                                     const std::vector<double>& r_minus, int b);
+std::vector<int> SelectTopDirections(const std::vector<double>& r_plus, const std::vector<double>& r_minus, int b);
 
 struct ArsStep {
   Eigen::VectorXd step;   // to add to theta (zero on frozen coordinates)
@@ -198,9 +196,8 @@ struct ArsStep {
   bool skipped = false;   // sigma_R was 0 or not finite: no step taken
 };
 // The update rule (step 3 above), a pure function.
-ArsStep ComputeArsStep(const std::vector<Eigen::VectorXd>& deltas,
-                       const std::vector<double>& r_plus, const std::vector<double>& r_minus, int b,
-                       double step_size);
+ArsStep ComputeArsStep(const std::vector<Eigen::VectorXd>& deltas, const std::vector<double>& r_plus,
+                       const std::vector<double>& r_minus, int b, double step_size);
 
 // What one iteration did; a row of the learning curve.
 struct IterationReport {
@@ -245,8 +242,7 @@ class ArsDiverged : public std::runtime_error {
 // Runs iteration state->iteration (0-based) and advances *state: steps 1-5
 // in two executor batches, the perturbed episodes and then the evaluation.
 // Collective under MPI: every rank calls it with the same arguments.
-IterationReport RunArsIteration(const ArsOptions& options, const Problem& problem,
-                                Executor& executor, ArsState* state);
+IterationReport RunArsIteration(const ArsOptions& options, const Problem& problem, Executor& executor, ArsState* state);
 
 // The parts of RunArsIteration, for a driver that runs the episodes of an
 // iteration's evaluation and of the next iteration's perturbations in one
@@ -265,25 +261,23 @@ struct ArsPerturbation {
   std::vector<EpisodeJob> jobs;
   ObsNormalisation norm;
 };
-ArsPerturbation ArsPerturbedJobs(const ArsOptions& options, const Problem& problem,
-                                 const ArsState& state);
+ArsPerturbation ArsPerturbedJobs(const ArsOptions& options, const Problem& problem, const ArsState& state);
 // The normalisation the episodes run under, given the state: that of the
 // perturbed episodes of iteration state.iteration and of the evaluation of
 // iteration state.iteration - 1 (the same statistics).
-ObsNormalisation ArsNormalisation(const ArsOptions& options, const Problem& problem,
-                                  const ArsState& state);
+ObsNormalisation ArsNormalisation(const ArsOptions& options, const Problem& problem, const ArsState& state);
 // Steps 3-4 from the outcomes of `perturbation.jobs` (in job order): the
 // update, the normaliser, ++state->iteration. Throws ArsDiverged (a return or
 // a parameter not finite). The report's eval_* fields are NaN.
 IterationReport ApplyArsPerturbed(const ArsOptions& options, const Problem& problem,
-                                  const ArsPerturbation& perturbation,
-                                  const std::vector<EpisodeOutcome>& outcomes, ArsState* state);
+                                  const ArsPerturbation& perturbation, const std::vector<EpisodeOutcome>& outcomes,
+                                  ArsState* state);
 // Step 5: the evaluation jobs of the iteration just completed
 // (state.iteration - 1, parameters state.params); empty if eval_episodes = 0.
 std::vector<EpisodeJob> ArsEvaluationJobs(const ArsOptions& options, const ArsState& state);
 // Their outcomes into the report of that iteration and the state's counts.
 // Throws ArsDiverged (a return not finite) naming that iteration.
-void ApplyArsEvaluation(const ArsOptions& options, const std::vector<EpisodeOutcome>& outcomes,
-                        IterationReport* report, ArsState* state);
+void ApplyArsEvaluation(const ArsOptions& options, const std::vector<EpisodeOutcome>& outcomes, IterationReport* report,
+                        ArsState* state);
 
 }  // namespace hrlq

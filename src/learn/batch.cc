@@ -21,12 +21,9 @@ namespace fs = std::filesystem;
 
 std::string_view ToString(RunState s) {
   switch (s) {
-    case RunState::kToDo:
-      return "to do";
-    case RunState::kPartial:
-      return "partial";
-    case RunState::kDone:
-      return "done";
+    case RunState::kToDo: return "to do";
+    case RunState::kPartial: return "partial";
+    case RunState::kDone: return "done";
   }
   return "?";
 }
@@ -47,9 +44,7 @@ std::string SeedList(const std::vector<uint64_t>& seeds) {
   return s;
 }
 
-bool Contains(const std::vector<uint64_t>& v, uint64_t x) {
-  return std::find(v.begin(), v.end(), x) != v.end();
-}
+bool Contains(const std::vector<uint64_t>& v, uint64_t x) { return std::find(v.begin(), v.end(), x) != v.end(); }
 
 // Final seeds that are not sweep seeds: the runs added after the selection.
 std::vector<uint64_t> ExtraFinalSeeds(const ExperimentStage& st) {
@@ -61,13 +56,8 @@ std::vector<uint64_t> ExtraFinalSeeds(const ExperimentStage& st) {
 
 class Batch {
  public:
-  Batch(const Experiment& e, const BatchOptions& o, const RunFunction& run,
-        const RunFolderReader& read)
-      : e_(e),
-        o_(o),
-        run_(run),
-        read_(read),
-        results_(o.results_dir.empty() ? e.results_dir : o.results_dir) {}
+  Batch(const Experiment& e, const BatchOptions& o, const RunFunction& run, const RunFolderReader& read)
+      : e_(e), o_(o), run_(run), read_(read), results_(o.results_dir.empty() ? e.results_dir : o.results_dir) {}
 
   BatchResult Run();
 
@@ -167,15 +157,13 @@ class Batch {
         waiting += (waiting.empty() ? "" : " and ") + Stage(d).name;
     if (!waiting.empty()) {
       s.unknown = "it depends on the winner of " + waiting + ", not known yet";
-      const StageSettings guess =
-          ExpandSettings(e_, Stage(i), inherit >= 0 ? &st_[inherit].representative : nullptr);
+      const StageSettings guess = ExpandSettings(e_, Stage(i), inherit >= 0 ? &st_[inherit].representative : nullptr);
       s.estimated_settings = static_cast<int>(guess.settings.size());
       s.representative = guess.settings.front().config;
       return;
     }
-    s.settings = ExpandSettings(
-        e_, Stage(i),
-        inherit >= 0 ? &st_[inherit].settings.settings[st_[inherit].winner].config : nullptr);
+    s.settings = ExpandSettings(e_, Stage(i),
+                                inherit >= 0 ? &st_[inherit].settings.settings[st_[inherit].winner].config : nullptr);
     if (init >= 0) s.dep_setting = st_[init].settings.settings[st_[init].winner].id;
     s.settings_known = true;
     s.unknown.clear();
@@ -188,9 +176,7 @@ class Batch {
     bool done = true;
     for (const auto& s : st_[i].settings.settings)
       for (uint64_t seed : Stage(i).sweep_seeds)
-        done = Probe(ConfigOf(i, s, seed), DirOf(i, s, seed), nullptr, st_[i].selected) ==
-                   RunState::kDone &&
-               done;
+        done = Probe(ConfigOf(i, s, seed), DirOf(i, s, seed), nullptr, st_[i].selected) == RunState::kDone && done;
     return done;
   }
 
@@ -205,8 +191,7 @@ class Batch {
       sc.values = s.values;
       for (uint64_t seed : stage.sweep_seeds) {
         const LearningCurve c = ReadLearningCurve(DirOf(i, s, seed) / "progress.csv");
-        sc.seeds.push_back(
-            {seed, RunScore(stage.select, c), FinalEvalReturn(c, stage.select.last_evals)});
+        sc.seeds.push_back({seed, RunScore(stage.select, c), FinalEvalReturn(c, stage.select.last_evals)});
       }
       scores.push_back(std::move(sc));
     }
@@ -262,9 +247,9 @@ std::vector<std::string> Batch::PlanLines() {
     const ExperimentStage& st = Stage(i);
     const StageState& s = st_[i];
     const TrainingConfig& c = s.representative;
-    std::string head = fmt::format("stage {}: {} on {}", st.name, MethodName(c.method),
-                                   c.task == LearningTask::kPath ? "path " + c.path
-                                                                 : std::string("task ") + TaskName(c.task));
+    std::string head =
+        fmt::format("stage {}: {} on {}", st.name, MethodName(c.method),
+                    c.task == LearningTask::kPath ? "path " + c.path : std::string("task ") + TaskName(c.task));
     if (!st.init_from.empty()) head += ", from the policies of " + st.init_from;
     if (!st.inherit_from.empty() && st.inherit_from != st.init_from)
       head += ", with fields of the winner of " + st.inherit_from;
@@ -276,10 +261,8 @@ std::vector<std::string> Batch::PlanLines() {
     if (single)
       head += "; 1 setting on seeds " + SeedList(WinnerSeeds(st));
     else
-      head +=
-          fmt::format("; {} settings compared on sweep seeds {} by {}, the winner run on seeds {}",
-                      s.estimated_settings, SeedList(st.sweep_seeds), ToString(st.select.by),
-                      SeedList(st.seeds));
+      head += fmt::format("; {} settings compared on sweep seeds {} by {}, the winner run on seeds {}",
+                          s.estimated_settings, SeedList(st.sweep_seeds), ToString(st.select.by), SeedList(st.seeds));
     lines.push_back(head);
     if (!s.settings_known) {
       const int n = PlannedCalls(i);
@@ -287,16 +270,14 @@ std::vector<std::string> Batch::PlanLines() {
       todo += n;
       continue;
     }
-    for (const auto& k : s.settings.skipped)
-      lines.push_back("  skipped (invalid): " + k.values + ": " + k.reason);
+    for (const auto& k : s.settings.skipped) lines.push_back("  skipped (invalid): " + k.values + ": " + k.reason);
     auto run_line = [&](const StageSetting& set, uint64_t seed, const char* role) {
       int64_t iterations = 0;
       const RunState state = Probe(ConfigOf(i, set, seed), DirOf(i, set, seed), &iterations);
       done += state == RunState::kDone;
       partial += state == RunState::kPartial;
       todo += state == RunState::kToDo;
-      std::string line =
-          fmt::format("  {:<5} {}  {}", role, DirOf(i, set, seed).string(), ToString(state));
+      std::string line = fmt::format("  {:<5} {}  {}", role, DirOf(i, set, seed).string(), ToString(state));
       if (state == RunState::kDone) line += fmt::format(" ({} iterations)", iterations);
       if (state == RunState::kPartial) line += fmt::format(" ({} iterations logged)", iterations);
       lines.push_back(line);
@@ -306,17 +287,15 @@ std::vector<std::string> Batch::PlanLines() {
     const std::vector<uint64_t> extra = ExtraFinalSeeds(st);
     if (s.winner >= 0) {
       if (!single) lines.push_back(fmt::format("  winner {}", s.settings.settings[s.winner].id));
-      for (uint64_t seed : extra)
-        run_line(s.settings.settings[s.winner], seed, single ? "run" : "final");
+      for (uint64_t seed : extra) run_line(s.settings.settings[s.winner], seed, single ? "run" : "final");
     } else if (!extra.empty()) {
-      lines.push_back(fmt::format("  final the winner on seeds {}: {} run{} to do ({})",
-                                  SeedList(extra), extra.size(), extra.size() == 1 ? "" : "s",
-                                  s.unknown));
+      lines.push_back(fmt::format("  final the winner on seeds {}: {} run{} to do ({})", SeedList(extra), extra.size(),
+                                  extra.size() == 1 ? "" : "s", s.unknown));
       todo += static_cast<int>(extra.size());
     }
   }
-  lines.push_back(fmt::format("total: {} runs: {} done, {} partial, {} to do",
-                              done + partial + todo, done, partial, todo));
+  lines.push_back(
+      fmt::format("total: {} runs: {} done, {} partial, {} to do", done + partial + todo, done, partial, todo));
   return lines;
 }
 
@@ -327,12 +306,10 @@ void Batch::CheckDependencies() {
       for (int d : {InitDep(i), InheritDep(i)}) {
         if (d < 0 || st_[d].selected) continue;
         auto stop = [&](const std::string& why) {
-          return InputError(
-              "--only", 0, "",
-              fmt::format(
-                  "stage {} depends on {}, which is not selected and not finished ({}); run "
-                  "it first or add --only {}",
-                  Stage(i).name, Stage(d).name, why, Stage(d).name));
+          return InputError("--only", 0, "",
+                            fmt::format("stage {} depends on {}, which is not selected and not finished ({}); run "
+                                        "it first or add --only {}",
+                                        Stage(i).name, Stage(d).name, why, Stage(d).name));
         };
         if (st_[d].winner < 0) throw stop(st_[d].unknown);
         if (d != InitDep(i)) continue;  // only the winner's config is needed
@@ -355,19 +332,17 @@ void Batch::DoRun(int i, const StageSetting& s, uint64_t seed, bool sweep, Batch
   br.dir = DirOf(i, s, seed);
   const TrainingConfig config = ConfigOf(i, s, seed);
   int64_t iterations = 0;
-  br.before = static_cast<RunState>(RootDecides(
-      [&]() -> int64_t { return static_cast<int64_t>(Probe(config, br.dir, &iterations)); }));
+  br.before = static_cast<RunState>(
+      RootDecides([&]() -> int64_t { return static_cast<int64_t>(Probe(config, br.dir, &iterations)); }));
   ++calls_done_;
   const std::string name = fmt::format("{}/{}/seed{}", br.stage, br.setting, seed);
-  const std::string counter =
-      fmt::format("[batch {}/{}]", calls_done_, std::max(calls_total_, calls_done_));
+  const std::string counter = fmt::format("[batch {}/{}]", calls_done_, std::max(calls_total_, calls_done_));
   if (br.before == RunState::kDone)
     Print(fmt::format("{} {}: already finished", counter, name));
   else
-    Print(fmt::format("{} start {}{}", counter, name,
-                      br.before == RunState::kPartial
-                          ? fmt::format(" (partial: {} iterations logged)", iterations)
-                          : std::string()));
+    Print(fmt::format(
+        "{} start {}{}", counter, name,
+        br.before == RunState::kPartial ? fmt::format(" (partial: {} iterations logged)", iterations) : std::string()));
   br.outcome = run_(config, br.dir);
   Share(0);  // barrier: the root has written this run's files
   if (br.outcome.status == RunStatus::kAlreadyFinished) {
@@ -379,13 +354,12 @@ void Batch::DoRun(int i, const StageSetting& s, uint64_t seed, bool sweep, Batch
   }
   if (br.before != RunState::kDone) {
     work_left_ = std::max(0, work_left_ - 1);
-    const std::string left =
-        trained_ > 0 ? FormatDuration(trained_wall_s_ / trained_ * work_left_) : "?";
-    Print(fmt::format(
-        "{} done {}: {} iterations, {} env steps, final eval return {:.4g}, {}; {} run{} left, "
-        "about {}",
-        counter, name, br.outcome.iterations, br.outcome.env_steps, br.outcome.final_eval_return,
-        FormatDuration(br.outcome.wall_s), work_left_, work_left_ == 1 ? "" : "s", left));
+    const std::string left = trained_ > 0 ? FormatDuration(trained_wall_s_ / trained_ * work_left_) : "?";
+    Print(
+        fmt::format("{} done {}: {} iterations, {} env steps, final eval return {:.4g}, {}; {} run{} left, "
+                    "about {}",
+                    counter, name, br.outcome.iterations, br.outcome.env_steps, br.outcome.final_eval_return,
+                    FormatDuration(br.outcome.wall_s), work_left_, work_left_ == 1 ? "" : "s", left));
   }
   r->runs.push_back(std::move(br));
 }
@@ -452,8 +426,7 @@ void Batch::Aggregate(BatchResult* r) {
     }
     if (w.config.task == LearningTask::kPath) {
       auto it = path_names.find(w.config.path);
-      if (it == path_names.end())
-        it = path_names.emplace(w.config.path, LoadPathFile(w.config.path)->name()).first;
+      if (it == path_names.end()) it = path_names.emplace(w.config.path, LoadPathFile(w.config.path)->name()).first;
       sr.group = it->second;
     } else {
       sr.group = TaskName(w.config.task);
@@ -465,8 +438,8 @@ void Batch::Aggregate(BatchResult* r) {
   r->written.insert(r->written.end(), files.begin(), files.end());
   std::string list;
   for (const auto& f : files) list += (list.empty() ? "" : ", ") + f.filename().string();
-  Print(fmt::format("[batch] aggregated {} stage{} into {}: {}", runs.size(),
-                    runs.size() == 1 ? "" : "s", results_.string(), list));
+  Print(fmt::format("[batch] aggregated {} stage{} into {}: {}", runs.size(), runs.size() == 1 ? "" : "s",
+                    results_.string(), list));
   if (!missing.empty()) {
     std::string m;
     for (const auto& x : missing) m += (m.empty() ? "" : "; ") + x;
@@ -485,9 +458,7 @@ BatchResult Batch::Run() {
       if (!st) {
         std::string names;
         for (const auto& x : e_.stages) names += (names.empty() ? "" : ", ") + x.name;
-        throw InputError(
-            "--only", 0, "",
-            "unknown stage '" + name + "' in " + e_.source + " (stages: " + names + ")");
+        throw InputError("--only", 0, "", "unknown stage '" + name + "' in " + e_.source + " (stages: " + names + ")");
       }
       st_[st->index].selected = true;
     }
@@ -520,16 +491,15 @@ BatchResult Batch::Run() {
         for (const auto& set : st_[i].settings.settings)
           for (uint64_t seed : Stage(i).sweep_seeds)
             work_left_ += Probe(ConfigOf(i, set, seed), DirOf(i, set, seed)) != RunState::kDone;
-        work_left_ +=
-            static_cast<int>(ExtraFinalSeeds(Stage(i)).size());  // final runs: counted as to do
+        work_left_ += static_cast<int>(ExtraFinalSeeds(Stage(i)).size());  // final runs: counted as to do
         if (st_[i].winner >= 0)
           for (uint64_t seed : ExtraFinalSeeds(Stage(i))) {
             const StageSetting& w = st_[i].settings.settings[st_[i].winner];
             work_left_ -= Probe(ConfigOf(i, w, seed), DirOf(i, w, seed)) == RunState::kDone;
           }
       }
-      Print(fmt::format("[batch] {}: {} runs, {} to train, into {}", e_.name, calls_total_,
-                        work_left_, results_.string()));
+      Print(fmt::format("[batch] {}: {} runs, {} to train, into {}", e_.name, calls_total_, work_left_,
+                        results_.string()));
       return 0;
     });
     for (int i : e_.order)
@@ -548,8 +518,8 @@ BatchResult Batch::Run() {
 
 }  // namespace
 
-BatchResult RunBatch(const Experiment& experiment, const BatchOptions& options,
-                     const RunFunction& run, const RunFolderReader& read_folder) {
+BatchResult RunBatch(const Experiment& experiment, const BatchOptions& options, const RunFunction& run,
+                     const RunFolderReader& read_folder) {
   Batch b(experiment, options, run, read_folder);
   return b.Run();
 }

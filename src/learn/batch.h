@@ -39,8 +39,7 @@
 
 namespace hrlq {
 
-using RunFunction =
-    std::function<RunOutcome(const TrainingConfig&, const std::filesystem::path& run_dir)>;
+using RunFunction = std::function<RunOutcome(const TrainingConfig&, const std::filesystem::path& run_dir)>;
 using RunFolderReader = std::function<RunFolderInfo(const std::filesystem::path& run_dir)>;
 
 struct BatchOptions {
@@ -90,12 +89,11 @@ struct BatchResult {
 
 // Runs the experiment; see the top of this file. Throws InputError for a bad
 // plan (before anything runs) or what the RunFunction throws.
-BatchResult RunBatch(const Experiment& experiment, const BatchOptions& options,
-                     const RunFunction& run, const RunFolderReader& read_folder = ReadRunFolder);
+BatchResult RunBatch(const Experiment& experiment, const BatchOptions& options, const RunFunction& run,
+                     const RunFolderReader& read_folder = ReadRunFolder);
 
 // LoadExperiment(file), then RunBatch: a malformed file runs nothing.
-BatchResult RunBatchFile(const std::filesystem::path& file, const BatchOptions& options,
-                         const RunFunction& run,
+BatchResult RunBatchFile(const std::filesystem::path& file, const BatchOptions& options, const RunFunction& run,
                          const RunFolderReader& read_folder = ReadRunFolder);
 
 // The label of a batch run in progress lines: its name without the
@@ -106,7 +104,6 @@ std::string BatchRunLabel(const std::string& run_name);
 // `executor` (labelled by BatchRunLabel; no per-iteration lines if `quiet`),
 // and options.is_root and options.share_from_root taken from the executor.
 // Collective under MPI.
-BatchResult RunBatchFile(const std::filesystem::path& file, BatchOptions options,
-                         Executor& executor, bool quiet);
+BatchResult RunBatchFile(const std::filesystem::path& file, BatchOptions options, Executor& executor, bool quiet);
 
 }  // namespace hrlq

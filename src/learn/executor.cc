@@ -23,20 +23,16 @@ std::vector<int64_t> LongestFirstOrder(const std::vector<EpisodeJob>& jobs) {
     }
   const double unknown = num_known > 0 ? known / static_cast<double>(num_known) : 0.0;
   std::vector<double> cost(jobs.size());
-  for (size_t i = 0; i < jobs.size(); ++i)
-    cost[i] = jobs[i].cost_hint > 0 ? jobs[i].cost_hint : unknown;
+  for (size_t i = 0; i < jobs.size(); ++i) cost[i] = jobs[i].cost_hint > 0 ? jobs[i].cost_hint : unknown;
   std::vector<int64_t> order(jobs.size());
   std::iota(order.begin(), order.end(), int64_t{0});
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int64_t a, int64_t b) { return cost[a] > cost[b]; });
+  std::stable_sort(order.begin(), order.end(), [&](int64_t a, int64_t b) { return cost[a] > cost[b]; });
   return order;
 }
 
-ThreadExecutor::ThreadExecutor(int num_threads)
-    : num_threads_(num_threads > 0 ? num_threads : omp_get_max_threads()) {}
+ThreadExecutor::ThreadExecutor(int num_threads) : num_threads_(num_threads > 0 ? num_threads : omp_get_max_threads()) {}
 
-std::vector<ThreadExecutor::Done> ThreadExecutor::RunQueue(const Problem& problem,
-                                                           const ObsNormalisation& norm,
+std::vector<ThreadExecutor::Done> ThreadExecutor::RunQueue(const Problem& problem, const ObsNormalisation& norm,
                                                            const std::vector<EpisodeJob>& jobs,
                                                            const std::vector<int64_t>& order,
                                                            const std::function<int64_t()>& take) {
@@ -65,8 +61,7 @@ std::vector<ThreadExecutor::Done> ThreadExecutor::RunQueue(const Problem& proble
   return done;
 }
 
-std::vector<EpisodeOutcome> ThreadExecutor::Run(const Problem& problem,
-                                                const ObsNormalisation& norm,
+std::vector<EpisodeOutcome> ThreadExecutor::Run(const Problem& problem, const ObsNormalisation& norm,
                                                 const std::vector<EpisodeJob>& jobs) {
   std::atomic<int64_t> next{0};
   std::vector<Done> done =
@@ -93,9 +88,7 @@ std::string ThreadExecutor::Describe() const {
 MpiSession::MpiSession(int*, char***) {}
 MpiSession::~MpiSession() = default;
 bool MpiSession::Available() { return false; }
-std::unique_ptr<Executor> MakeExecutor(int num_threads) {
-  return std::make_unique<ThreadExecutor>(num_threads);
-}
+std::unique_ptr<Executor> MakeExecutor(int num_threads) { return std::make_unique<ThreadExecutor>(num_threads); }
 #endif
 
 }  // namespace hrlq

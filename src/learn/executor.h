@@ -111,10 +111,8 @@ class ThreadExecutor : public Executor {
   // take() is called concurrently and must hand out each position once.
   // Returns the jobs run here, in the order they were taken; errors are
   // kept, not thrown.
-  std::vector<Done> RunQueue(const Problem& problem, const ObsNormalisation& norm,
-                             const std::vector<EpisodeJob>& jobs,
-                             const std::vector<int64_t>& order,
-                             const std::function<int64_t()>& take);
+  std::vector<Done> RunQueue(const Problem& problem, const ObsNormalisation& norm, const std::vector<EpisodeJob>& jobs,
+                             const std::vector<int64_t>& order, const std::function<int64_t()>& take);
 
  private:
   int num_threads_;

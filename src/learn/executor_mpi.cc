@@ -44,8 +44,7 @@ std::unique_ptr<Executor> MakeExecutor(int num_threads) {
 // a shared-memory window; every thread of every rank takes positions from it
 // with an atomic fetch-and-add on the memory itself (no MPI call, so the
 // OpenMP threads may do it under MPI_THREAD_FUNNELED).
-static_assert(std::atomic_ref<int64_t>::is_always_lock_free,
-              "the shared queue needs lock-free 64-bit atomics");
+static_assert(std::atomic_ref<int64_t>::is_always_lock_free, "the shared queue needs lock-free 64-bit atomics");
 
 struct MpiExecutor::Mpi {
   MPI_Comm comm = MPI_COMM_NULL;  // a duplicate of MPI_COMM_WORLD: our messages only
@@ -71,8 +70,8 @@ MpiExecutor::MpiExecutor(int num_threads, MpiSchedule schedule)
   MPI_Allreduce(&all_on_one, &agreed, 1, MPI_INT, MPI_MIN, mpi_->comm);
   if (!agreed) return;
   void* base = nullptr;
-  MPI_Win_allocate_shared(rank_ == 0 ? static_cast<MPI_Aint>(sizeof(int64_t)) : 0, sizeof(int64_t),
-                          MPI_INFO_NULL, mpi_->node, &base, &mpi_->window);
+  MPI_Win_allocate_shared(rank_ == 0 ? static_cast<MPI_Aint>(sizeof(int64_t)) : 0, sizeof(int64_t), MPI_INFO_NULL,
+                          mpi_->node, &base, &mpi_->window);
   MPI_Aint bytes = 0;
   int unit = 0;
   void* root_part = nullptr;
@@ -80,8 +79,7 @@ MpiExecutor::MpiExecutor(int num_threads, MpiSchedule schedule)
   HRLQ_CHECK(bytes >= static_cast<MPI_Aint>(sizeof(int64_t)) && root_part != nullptr,
              "MPI shared window without the queue");
   mpi_->queue = static_cast<int64_t*>(root_part);
-  HRLQ_CHECK(reinterpret_cast<uintptr_t>(mpi_->queue) % alignof(int64_t) == 0,
-             "MPI shared window misaligned");
+  HRLQ_CHECK(reinterpret_cast<uintptr_t>(mpi_->queue) % alignof(int64_t) == 0, "MPI shared window misaligned");
   MPI_Win_lock_all(MPI_MODE_NOCHECK, mpi_->window);
   if (rank_ == 0) std::atomic_ref<int64_t>(*mpi_->queue).store(0);
   MPI_Win_sync(mpi_->window);
@@ -111,9 +109,7 @@ int64_t MpiExecutor::ShareFromRoot(int64_t value) {
   return value;
 }
 
-int64_t MpiExecutor::BlockBegin(int64_t num_jobs, int rank, int size) {
-  return num_jobs * rank / size;
-}
+int64_t MpiExecutor::BlockBegin(int64_t num_jobs, int rank, int size) { return num_jobs * rank / size; }
 
 std::vector<int> MpiExecutor::AssignRanks(const std::vector<EpisodeJob>& jobs, int size) {
   HRLQ_CHECK(size >= 1, "AssignRanks: size must be >= 1");
@@ -173,8 +169,7 @@ EpisodeOutcome Unpack(const double* slot, int obs_dim) {
   o.progress = slot[3];
   o.success = slot[4] != 0.0;
   if (slot[5] != 0.0) {
-    o.obs_stats.Set(static_cast<int64_t>(slot[6]),
-                    Eigen::Map<const Eigen::VectorXd>(slot + 7, obs_dim),
+    o.obs_stats.Set(static_cast<int64_t>(slot[6]), Eigen::Map<const Eigen::VectorXd>(slot + 7, obs_dim),
                     Eigen::Map<const Eigen::VectorXd>(slot + 7 + obs_dim, obs_dim));
   }
   return o;
@@ -199,8 +194,7 @@ std::vector<EpisodeOutcome> MpiExecutor::Run(const Problem& problem, const ObsNo
     if (rank_ == 0) queue.store(0);
     MPI_Win_sync(mpi_->window);
     MPI_Barrier(comm);
-    done = local_.RunQueue(problem, norm, jobs, LongestFirstOrder(jobs),
-                           [&queue] { return queue.fetch_add(1); });
+    done = local_.RunQueue(problem, norm, jobs, LongestFirstOrder(jobs), [&queue] { return queue.fetch_add(1); });
   } else {
     std::vector<int> rank_of;
     if (schedule_ == MpiSchedule::kBalanced) {
@@ -208,8 +202,7 @@ std::vector<EpisodeOutcome> MpiExecutor::Run(const Problem& problem, const ObsNo
     } else {
       rank_of.resize(jobs.size());
       for (int r = 0; r < size_; ++r)
-        for (int64_t i = BlockBegin(n, r, size_); i < BlockBegin(n, r + 1, size_); ++i)
-          rank_of[i] = r;
+        for (int64_t i = BlockBegin(n, r, size_); i < BlockBegin(n, r + 1, size_); ++i) rank_of[i] = r;
     }
     std::vector<int64_t> mine;
     for (int64_t i : LongestFirstOrder(jobs))
@@ -246,8 +239,7 @@ std::vector<EpisodeOutcome> MpiExecutor::Run(const Problem& problem, const ObsNo
 
   // Everyone's (job, outcome) records, then placed by job index.
   std::vector<double> mine(done.size() * static_cast<size_t>(record));
-  for (size_t i = 0; i < done.size(); ++i)
-    Pack(done[i].job, done[i].outcome, obs_dim, mine.data() + i * record);
+  for (size_t i = 0; i < done.size(); ++i) Pack(done[i].job, done[i].outcome, obs_dim, mine.data() + i * record);
   HRLQ_CHECK(static_cast<int64_t>(mine.size()) <= INT32_MAX && n * record <= INT32_MAX,
              "batch too large for one MPI_Allgatherv");
   int count = static_cast<int>(mine.size());
@@ -260,15 +252,13 @@ std::vector<EpisodeOutcome> MpiExecutor::Run(const Problem& problem, const ObsNo
   }
   HRLQ_CHECK(total == n * record, "MPI executor: the ranks did not run every job once");
   std::vector<double> all(static_cast<size_t>(total));
-  MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(),
-                 MPI_DOUBLE, comm);
+  MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm);
   std::vector<EpisodeOutcome> out(jobs.size());
   std::vector<char> seen(jobs.size(), 0);
   for (int64_t i = 0; i < n; ++i) {
     const double* slot = all.data() + i * record;
     const auto job = static_cast<int64_t>(slot[0]);
-    HRLQ_CHECK(job >= 0 && job < n && !seen[job],
-               "MPI executor: a job was run twice or not at all");
+    HRLQ_CHECK(job >= 0 && job < n && !seen[job], "MPI executor: a job was run twice or not at all");
     seen[job] = 1;
     out[job] = Unpack(slot, obs_dim);
   }

@@ -8,9 +8,9 @@
 
 #include "control/policy_io.h"
 #include "core/atomic_file.h"
+#include "core/checks.h"
 #include "core/csv.h"
 #include "core/error.h"
-#include "core/checks.h"
 #include "io/yaml_fields.h"
 #include "io/yaml_tree.h"
 #include "learn/experiment_check.h"
@@ -22,19 +22,16 @@ namespace fs = std::filesystem;
 
 std::string_view ToString(SelectionMetric m) {
   switch (m) {
-    case SelectionMetric::kFinalEvalReturn:
-      return "final_eval_return";
-    case SelectionMetric::kAreaUnderCurve:
-      return "area_under_curve";
-    case SelectionMetric::kStepsToSuccess:
-      return "steps_to_success";
+    case SelectionMetric::kFinalEvalReturn: return "final_eval_return";
+    case SelectionMetric::kAreaUnderCurve: return "area_under_curve";
+    case SelectionMetric::kStepsToSuccess: return "steps_to_success";
   }
   return "?";
 }
 
 std::optional<SelectionMetric> SelectionMetricFromString(std::string_view s) {
-  for (SelectionMetric m : {SelectionMetric::kFinalEvalReturn, SelectionMetric::kAreaUnderCurve,
-                            SelectionMetric::kStepsToSuccess})
+  for (SelectionMetric m :
+       {SelectionMetric::kFinalEvalReturn, SelectionMetric::kAreaUnderCurve, SelectionMetric::kStepsToSuccess})
     if (ToString(m) == s) return m;
   return std::nullopt;
 }
@@ -56,15 +53,13 @@ const ExperimentStage* Experiment::Find(std::string_view stage_name) const {
 namespace {
 
 // Keys of a stage entry that belong to the batch, not to its TrainingConfig.
-const std::set<std::string> kStageKeys = {
-    "name", "description",           "init_from", "inherit",     "inherit_from",
-    "grid", "skip_invalid_settings", "seeds",     "sweep_seeds", "select"};
+const std::set<std::string> kStageKeys = {"name", "description",           "init_from", "inherit",     "inherit_from",
+                                          "grid", "skip_invalid_settings", "seeds",     "sweep_seeds", "select"};
 // Config fields hrl batch sets for every run.
 const std::set<std::string> kBatchOwnedFields = {"name", "ars.seed", "init_policy"};
 // Fields whose values are part of every setting id (SettingId).
-const std::set<std::string> kIdFields = {"ars.num_directions",     "ars.top_directions",
-                                         "ars.use_top_directions", "ars.step_size",
-                                         "ars.noise_std",          "latent_dim"};
+const std::set<std::string> kIdFields = {"ars.num_directions", "ars.top_directions", "ars.use_top_directions",
+                                         "ars.step_size",      "ars.noise_std",      "latent_dim"};
 
 int LineOf(const YAML::Node& n) { return n.Mark().line + 1; }
 
@@ -77,15 +72,12 @@ bool IsConfigLeaf(const std::string& dotted) {
   return n.IsDefined() && !n.IsMap();
 }
 
-std::vector<uint64_t> ReadSeeds(const YAML::Node& n, const std::string& source,
-                                const std::string& field) {
+std::vector<uint64_t> ReadSeeds(const YAML::Node& n, const std::string& source, const std::string& field) {
   std::vector<uint64_t> seeds;
   auto one = [&](const YAML::Node& x, const std::string& where) {
     unsigned long long v = 0;
-    if (!x.IsScalar() || x.Scalar().empty() || x.Scalar()[0] == '-' ||
-        !YAML::convert<unsigned long long>::decode(x, v))
-      throw InputError(source, LineOf(x), where,
-                       "expected a non-negative integer seed, got '" + NodeText(x) + "'");
+    if (!x.IsScalar() || x.Scalar().empty() || x.Scalar()[0] == '-' || !YAML::convert<unsigned long long>::decode(x, v))
+      throw InputError(source, LineOf(x), where, "expected a non-negative integer seed, got '" + NodeText(x) + "'");
     if (std::find(seeds.begin(), seeds.end(), v) != seeds.end())
       throw InputError(source, LineOf(x), where, fmt::format("seed {} is listed twice", v));
     seeds.push_back(v);
@@ -111,8 +103,7 @@ void VisitSelectionRule(YamlFields& f, SelectionRule* r) {
 
 // Parses a config node strictly (fields and types only, no cross-field
 // validation); throws InputError with `prefix` on the field path.
-void CheckConfigFields(const YAML::Node& node, const std::string& source,
-                       const std::string& prefix) {
+void CheckConfigFields(const YAML::Node& node, const std::string& source, const std::string& prefix) {
   TrainingConfig scratch;
   YamlFields f(node, source, prefix);
   VisitTrainingConfig(f, &scratch);
@@ -151,8 +142,7 @@ std::string SettingId(const TrainingConfig& c, const std::vector<std::string>& e
   return id;
 }
 
-fs::path RunDir(const fs::path& results_dir, const std::string& stage,
-                const std::string& setting_id, uint64_t seed) {
+fs::path RunDir(const fs::path& results_dir, const std::string& stage, const std::string& setting_id, uint64_t seed) {
   return results_dir / stage / setting_id / fmt::format("seed{}", seed);
 }
 
@@ -163,24 +153,19 @@ std::vector<uint64_t> WinnerSeeds(const ExperimentStage& stage) {
   return out;
 }
 
-TrainingConfig RunConfig(const Experiment& e, const ExperimentStage& stage,
-                         const StageSetting& setting, uint64_t seed, const fs::path& results_dir,
-                         const std::string& dependency_setting_id) {
+TrainingConfig RunConfig(const Experiment& e, const ExperimentStage& stage, const StageSetting& setting, uint64_t seed,
+                         const fs::path& results_dir, const std::string& dependency_setting_id) {
   TrainingConfig c = setting.config;
   c.name = fmt::format("{}/{}/{}/seed{}", e.name, stage.name, setting.id, seed);
   c.ars.seed = seed;
   if (!stage.init_from.empty()) {
-    HRLQ_CHECK(!dependency_setting_id.empty(),
-               "RunConfig: a stage with init_from needs the dependency's setting");
-    c.init_policy =
-        (RunDir(results_dir, stage.init_from, dependency_setting_id, seed) / "policy.json")
-            .string();
+    HRLQ_CHECK(!dependency_setting_id.empty(), "RunConfig: a stage with init_from needs the dependency's setting");
+    c.init_policy = (RunDir(results_dir, stage.init_from, dependency_setting_id, seed) / "policy.json").string();
   }
   return c;
 }
 
-StageSettings ExpandSettings(const Experiment& e, const ExperimentStage& stage,
-                             const TrainingConfig* inherit_winner) {
+StageSettings ExpandSettings(const Experiment& e, const ExperimentStage& stage, const TrainingConfig* inherit_winner) {
   HRLQ_CHECK(stage.inherit_from.empty() == (inherit_winner == nullptr),
              "ExpandSettings: the winner's config is needed exactly with inherit_from");
   const std::string field = StageField(stage);
@@ -192,8 +177,7 @@ StageSettings ExpandSettings(const Experiment& e, const ExperimentStage& stage,
   if (!stage.init_from.empty()) {
     // A placeholder that passes validation (freeze: [low_level] needs an
     // init_policy); RunConfig puts the dependency's policy file here.
-    node.reset(Merge(node, DottedNode("init_policy", YAML::Node("(final policy of stage " +
-                                                                stage.init_from + ")"))));
+    node.reset(Merge(node, DottedNode("init_policy", YAML::Node("(final policy of stage " + stage.init_from + ")"))));
   }
   std::vector<std::string> axis_fields;
   for (const auto& a : stage.grid) axis_fields.push_back(a.field);
@@ -255,16 +239,16 @@ StageSettings ExpandSettings(const Experiment& e, const ExperimentStage& stage,
     if (carry) break;
   }
   if (out.settings.empty())
-    throw InputError(e.source, stage.grid_line, field + ".grid",
-                     "every setting is invalid, e.g. " + out.skipped.front().values + ": " +
-                         out.skipped.front().reason);
+    throw InputError(
+        e.source, stage.grid_line, field + ".grid",
+        "every setting is invalid, e.g. " + out.skipped.front().values + ": " + out.skipped.front().reason);
   return out;
 }
 
 namespace {
 
-void CheckNotBatchOwned(const YAML::Node& node, const std::string& source,
-                        const std::string& prefix, bool init_policy_allowed) {
+void CheckNotBatchOwned(const YAML::Node& node, const std::string& source, const std::string& prefix,
+                        bool init_policy_allowed) {
   if (!node || !node.IsMap()) return;
   const YAML::Node& n = node;
   if (prefix == "defaults" && n["name"])
@@ -294,15 +278,12 @@ void ParseGrid(const YAML::Node& grid, const YAML::Node& sn, const std::string& 
     axis.line = LineOf(it->first);
     const std::string afield = field + ".grid." + axis.field;
     if (!IsConfigLeaf(axis.field))
-      throw InputError(
-          source, axis.line, afield,
-          "not a TrainingConfig field (use dotted names such as ars.num_directions)");
+      throw InputError(source, axis.line, afield,
+                       "not a TrainingConfig field (use dotted names such as ars.num_directions)");
     if (kBatchOwnedFields.count(axis.field))
-      throw InputError(source, axis.line, afield,
-                       "set by hrl batch for every run; cannot be a grid axis");
+      throw InputError(source, axis.line, afield, "set by hrl batch for every run; cannot be a grid axis");
     if (std::find(st.inherit.begin(), st.inherit.end(), axis.field) != st.inherit.end())
-      throw InputError(source, axis.line, afield,
-                       "inherited from " + st.inherit_from + "; cannot be a grid axis");
+      throw InputError(source, axis.line, afield, "inherited from " + st.inherit_from + "; cannot be a grid axis");
     if (AtPath(sn, axis.field).IsDefined())
       throw InputError(source, axis.line, afield, "also set in the stage; drop one");
     const YAML::Node vals = it->second;
@@ -311,15 +292,13 @@ void ParseGrid(const YAML::Node& grid, const YAML::Node& sn, const std::string& 
     } else if (vals.IsScalar()) {
       axis.values.push_back(vals);
     }
-    if (axis.values.empty())
-      throw InputError(source, axis.line, afield, "expected a non-empty list of values");
+    if (axis.values.empty()) throw InputError(source, axis.line, afield, "expected a non-empty list of values");
     std::set<std::string> seen;
     for (size_t j = 0; j < axis.values.size(); ++j) {
       const YAML::Node& v = axis.values[j];
       const std::string vfield = fmt::format("{}[{}]", afield, j);
       if (!seen.insert(NodeText(v)).second)
-        throw InputError(source, LineOf(v), vfield,
-                         "value " + NodeText(v) + " is listed twice");
+        throw InputError(source, LineOf(v), vfield, "value " + NodeText(v) + " is listed twice");
       // The value's type, through the config's own reader.
       try {
         CheckConfigFields(DottedNode(axis.field, v), source, "");
@@ -357,8 +336,7 @@ ExperimentStage ParseStage(const YAML::Node& sn, int index, const std::string& s
   st.index = index;
   st.line = LineOf(sn);
   const std::string field = StageField(st);
-  if (!sn.IsMap())
-    throw InputError(source, st.line, field, "expected a mapping (name, fields, ...)");
+  if (!sn.IsMap()) throw InputError(source, st.line, field, "expected a mapping (name, fields, ...)");
   st.select = top.rule;
   YamlFields f(sn, source, field);
   f.Field("name", &st.name);
@@ -381,31 +359,27 @@ ExperimentStage ParseStage(const YAML::Node& sn, int index, const std::string& s
                      "'" + st.name + "' must be a folder name: letters, digits, '_', '-', '.'");
   for (const auto& other : earlier)
     if (other.name == st.name)
-      throw InputError(source, KeyLine(sn, "name"), field + ".name",
-                       fmt::format("duplicate stage name '{}' (also stages[{}], line {})",
-                                   st.name, other.index, other.line));
+      throw InputError(
+          source, KeyLine(sn, "name"), field + ".name",
+          fmt::format("duplicate stage name '{}' (also stages[{}], line {})", st.name, other.index, other.line));
   if (!st.select.IsValid(&err))
-    throw InputError(source, KeyLine(sn, "select"),
-                     field + ".select." + err.substr(0, err.find(':')),
+    throw InputError(source, KeyLine(sn, "select"), field + ".select." + err.substr(0, err.find(':')),
                      err.substr(err.find(':') + 2));
   CheckNotBatchOwned(sn, source, field, st.init_from.empty());
   if (!st.init_from.empty() && defaults && defaults.IsMap() && defaults["init_policy"])
-    throw InputError(
-        source, KeyLine(sn, "init_from"), field + ".init_from",
-        fmt::format("would replace defaults.init_policy (line {}); give one or the other",
-                    KeyLine(defaults, "init_policy")));
+    throw InputError(source, KeyLine(sn, "init_from"), field + ".init_from",
+                     fmt::format("would replace defaults.init_policy (line {}); give one or the other",
+                                 KeyLine(defaults, "init_policy")));
   if (sn["init_from"] && st.init_from.empty())
     throw InputError(source, KeyLine(sn, "init_from"), field + ".init_from", "must name a stage");
   if (sn["inherit_from"] && st.inherit_from.empty())
-    throw InputError(source, KeyLine(sn, "inherit_from"), field + ".inherit_from",
-                     "must name a stage");
+    throw InputError(source, KeyLine(sn, "inherit_from"), field + ".inherit_from", "must name a stage");
   if (sn["inherit_from"] && !sn["inherit"])
     throw InputError(source, KeyLine(sn, "inherit_from"), field + ".inherit_from",
                      "needs inherit: [the fields to copy from its winner]");
   if (st.inherit_from.empty()) st.inherit_from = st.init_from;
   if (sn["inherit"] && st.inherit_from.empty())
-    throw InputError(source, KeyLine(sn, "inherit"), field + ".inherit",
-                     "needs init_from or inherit_from");
+    throw InputError(source, KeyLine(sn, "inherit"), field + ".inherit", "needs init_from or inherit_from");
   if (!st.init_from.empty() && !sn["inherit"]) st.inherit = {"latent_dim", "low_level_bias"};
   for (const auto& h : st.inherit) {
     if (!IsConfigLeaf(h) || kBatchOwnedFields.count(h))
@@ -422,8 +396,7 @@ ExperimentStage ParseStage(const YAML::Node& sn, int index, const std::string& s
   } else if (!top.seeds.empty()) {
     st.seeds = top.seeds;
   } else {
-    throw InputError(source, st.line, field + ".seeds",
-                     "no seeds: give seeds here or at the top level");
+    throw InputError(source, st.line, field + ".seeds", "no seeds: give seeds here or at the top level");
   }
   st.sweep_seeds = st_sweep ? ReadSeeds(st_sweep, source, field + ".sweep_seeds")
                             : (!top.sweep_seeds.empty() ? top.sweep_seeds : st.seeds);
@@ -459,8 +432,7 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
   const YAML::Node stages = top.Raw("stages");
   top.Finish();
 
-  if (!root["experiment"])
-    throw InputError(source, 1, "experiment", "required (the experiment's name)");
+  if (!root["experiment"]) throw InputError(source, 1, "experiment", "required (the experiment's name)");
   if (!IsSafeName(e.name))
     throw InputError(source, KeyLine(root, "experiment"), "experiment",
                      "'" + e.name + "' must be a folder name: letters, digits, '_', '-', '.'");
@@ -477,8 +449,7 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
       sweep_node ? ReadSeeds(sweep_node, source, "sweep_seeds") : std::vector<uint64_t>{};
 
   if (defaults && !defaults.IsMap())
-    throw InputError(source, LineOf(defaults), "defaults",
-                     "expected a mapping of TrainingConfig fields");
+    throw InputError(source, LineOf(defaults), "defaults", "expected a mapping of TrainingConfig fields");
   CheckConfigFields(defaults, source, "defaults");
   CheckNotBatchOwned(defaults, source, "defaults", true);
 
@@ -514,8 +485,6 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
   return e;
 }
 
-Experiment LoadExperiment(const fs::path& file) {
-  return ParseExperiment(ReadFileOrThrow(file), file.string());
-}
+Experiment LoadExperiment(const fs::path& file) { return ParseExperiment(ReadFileOrThrow(file), file.string()); }
 
 }  // namespace hrlq

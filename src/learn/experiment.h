@@ -168,9 +168,8 @@ std::filesystem::path RunDir(const std::filesystem::path& results_dir, const std
 // The config of one run: the setting's, named "<experiment>/<stage>/<setting>/seed<k>",
 // ars.seed = k, and with init_from, init_policy = the policy.json of the
 // dependency's run for k (its winning setting `dependency_setting_id`).
-TrainingConfig RunConfig(const Experiment& experiment, const ExperimentStage& stage,
-                         const StageSetting& setting, uint64_t seed,
-                         const std::filesystem::path& results_dir,
+TrainingConfig RunConfig(const Experiment& experiment, const ExperimentStage& stage, const StageSetting& setting,
+                         uint64_t seed, const std::filesystem::path& results_dir,
                          const std::string& dependency_setting_id);
 
 // Seeds run with the winning setting: sweep_seeds, then seeds not among them.

@@ -19,8 +19,8 @@ namespace {
 
 // Where a config field is set for a stage: its grid axis, the stage entry,
 // the defaults; the stage's line otherwise.
-int FieldLine(const ExperimentStage& stage, const YAML::Node& stage_node,
-              const YAML::Node& defaults, const std::string& key) {
+int FieldLine(const ExperimentStage& stage, const YAML::Node& stage_node, const YAML::Node& defaults,
+              const std::string& key) {
   for (const auto& a : stage.grid)
     if (a.field == key) return a.line;
   if (int l = KeyLine(stage_node, key)) return l;
@@ -43,12 +43,10 @@ void CheckStageRuns(const Experiment& e, const std::vector<YAML::Node>& stage_no
     // Pairs (low-level source setting, setting of this stage) that can occur.
     std::vector<std::pair<const StageSetting*, StageSetting>> pairs;
     if (st.inherit_dep < 0) {
-      for (StageSetting& s : ExpandSettings(e, st, nullptr).settings)
-        pairs.emplace_back(nullptr, std::move(s));
+      for (StageSetting& s : ExpandSettings(e, st, nullptr).settings) pairs.emplace_back(nullptr, std::move(s));
     } else {
       for (const StageSetting& w : possible[st.inherit_dep]) {
-        for (StageSetting& s : ExpandSettings(e, st, &w.config).settings)
-          pairs.emplace_back(&w, std::move(s));
+        for (StageSetting& s : ExpandSettings(e, st, &w.config).settings) pairs.emplace_back(&w, std::move(s));
         if (pairs.size() > static_cast<size_t>(kMaxStageSettings))
           throw InputError(source, st.line, field,
                            fmt::format("more than {} possible settings (its grid times the settings of {}); "
@@ -68,17 +66,15 @@ void CheckStageRuns(const Experiment& e, const std::vector<YAML::Node>& stage_no
         if (a.method != b.method)
           why = fmt::format("method is {} here, {} there", MethodName(a.method), MethodName(b.method));
         else if (a.method == PolicyMethod::kLatent && a.latent_dim != b.latent_dim)
-          why = fmt::format("latent_dim is {} here, {} there (inherit it)", a.latent_dim,
-                            b.latent_dim);
+          why = fmt::format("latent_dim is {} here, {} there (inherit it)", a.latent_dim, b.latent_dim);
         else if (a.low_level_bias != b.low_level_bias)
           why = "low_level_bias differs (inherit it)";
         else if (a.sim.control_period_s != b.sim.control_period_s)
           why = "sim.control_period_s differs";
         if (!why.empty())
-          throw InputError(
-              source, KeyLine(stage_nodes[i], "init_from"), field + ".init_from",
-              fmt::format("the low level of {} (setting {}) cannot be reused by setting {}: {}",
-                          d.name, w.id, s.id, why));
+          throw InputError(source, KeyLine(stage_nodes[i], "init_from"), field + ".init_from",
+                           fmt::format("the low level of {} (setting {}) cannot be reused by setting {}: {}", d.name,
+                                       w.id, s.id, why));
       };
       for (const auto& [w, s] : pairs) {
         if (st.inherit_dep == st.init_dep) {
@@ -91,11 +87,10 @@ void CheckStageRuns(const Experiment& e, const std::vector<YAML::Node>& stage_no
       const std::vector<uint64_t> have = WinnerSeeds(d);
       for (uint64_t s : WinnerSeeds(st))
         if (std::find(have.begin(), have.end(), s) == have.end())
-          throw InputError(
-              source, KeyLine(stage_nodes[i], "init_from"), field + ".init_from",
-              fmt::format("seed {} has no run in {} (its seeds and sweep_seeds); each run starts "
-                          "from the policy of the same seed",
-                          s, d.name));
+          throw InputError(source, KeyLine(stage_nodes[i], "init_from"), field + ".init_from",
+                           fmt::format("seed {} has no run in {} (its seeds and sweep_seeds); each run starts "
+                                       "from the policy of the same seed",
+                                       s, d.name));
     }
     std::set<std::string> ids;
     for (auto& [w, s] : pairs)
@@ -104,11 +99,9 @@ void CheckStageRuns(const Experiment& e, const std::vector<YAML::Node>& stage_no
     if (possible[i].size() > 1 || st.grid.size() > 0)
       for (const auto& s : possible[i])
         if (s.config.ars.eval_episodes < 1)
-          throw InputError(
-              source, st.grid_line ? st.grid_line : st.line, field + ".ars.eval_episodes",
-              fmt::format(
-                  "setting {}: selection by {} needs evaluations, but ars.eval_episodes is 0", s.id,
-                  ToString(st.select.by)));
+          throw InputError(source, st.grid_line ? st.grid_line : st.line, field + ".ars.eval_episodes",
+                           fmt::format("setting {}: selection by {} needs evaluations, but ars.eval_episodes is 0",
+                                       s.id, ToString(st.select.by)));
     // Files the runs read.
     for (const auto& s : possible[i]) {
       const TrainingConfig& c = s.config;
@@ -121,14 +114,13 @@ void CheckStageRuns(const Experiment& e, const std::vector<YAML::Node>& stage_no
                            "path file: " + std::string(ie.what()));
         }
       }
-      if (st.init_from.empty() && !c.init_policy.empty() &&
-          !files_checked.count("policy:" + c.init_policy)) {
+      if (st.init_from.empty() && !c.init_policy.empty() && !files_checked.count("policy:" + c.init_policy)) {
         files_checked["policy:" + c.init_policy] = true;
         try {
           LoadLowLevel(c.init_policy);
         } catch (const InputError& ie) {
-          throw InputError(source, FieldLine(st, stage_nodes[i], defaults, "init_policy"),
-                           field + ".init_policy", "policy file: " + std::string(ie.what()));
+          throw InputError(source, FieldLine(st, stage_nodes[i], defaults, "init_policy"), field + ".init_policy",
+                           "policy file: " + std::string(ie.what()));
         }
       }
     }

@@ -35,8 +35,8 @@ class Problem {
   virtual Eigen::VectorXd FreeMask() const { return Eigen::VectorXd::Ones(Dim()); }
   // Runs one episode. Must be safe to call concurrently from many threads on
   // the same object, and deterministic in (params, norm, seed).
-  virtual EpisodeOutcome Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm,
-                                  uint64_t episode_seed, bool collect_obs_stats) const = 0;
+  virtual EpisodeOutcome Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm, uint64_t episode_seed,
+                                  bool collect_obs_stats) const = 0;
 };
 
 }  // namespace hrlq

@@ -76,8 +76,8 @@ RunFolderInfo ReadRunFolder(const fs::path& run_dir) {
       info.checkpoint_env_steps = cp.state.env_steps;
     }
   } catch (const std::exception& e) {
-    spdlog::warn("{}: unreadable checkpoint, treated as none when matching the folder: {}", (run_dir / "checkpoint.json").string(),
-                 e.what());
+    spdlog::warn("{}: unreadable checkpoint, treated as none when matching the folder: {}",
+                 (run_dir / "checkpoint.json").string(), e.what());
     info.checkpoint_iteration = info.checkpoint_env_steps = -1;
   }
   return info;

@@ -47,7 +47,6 @@ RunFolderInfo ReadRunFolder(const std::filesystem::path& run_dir);
 enum class FolderMatch { kEmpty, kSame, kLongerBudget, kOther };
 FolderMatch MatchRunFolder(const TrainingConfig& config, const RunFolderInfo& info, std::string* why);
 
-
 // The text of progress.csv to keep when resuming at checkpoint iteration
 // `iteration`: the header and the rows of iterations 1..iteration, as they
 // are (evaluation cells may be NaN). Throws InputError, before anything is

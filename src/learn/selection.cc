@@ -42,31 +42,26 @@ bool Tied(SelectionMetric by, const SettingScores& a, const SettingScores& b) {
 std::string Describe(SelectionMetric by, const SettingScores& s, size_t n_seeds) {
   if (by == SelectionMetric::kStepsToSuccess) {
     if (s.reached == 0)
-      return fmt::format("reached the goal on 0/{} sweep seed{}, mean final eval return {}",
-                         n_seeds, n_seeds == 1 ? "" : "s", Cell(s.mean_final_eval_return));
-    return fmt::format("reached the goal on {}/{} sweep seed{} after {} env steps on average",
-                       s.reached, n_seeds, n_seeds == 1 ? "" : "s", Cell(s.mean));
+      return fmt::format("reached the goal on 0/{} sweep seed{}, mean final eval return {}", n_seeds,
+                         n_seeds == 1 ? "" : "s", Cell(s.mean_final_eval_return));
+    return fmt::format("reached the goal on {}/{} sweep seed{} after {} env steps on average", s.reached, n_seeds,
+                       n_seeds == 1 ? "" : "s", Cell(s.mean));
   }
-  return fmt::format("mean {} {} over {} sweep seed{}", ToString(by), Cell(s.mean), n_seeds,
-                     n_seeds == 1 ? "" : "s");
+  return fmt::format("mean {} {} over {} sweep seed{}", ToString(by), Cell(s.mean), n_seeds, n_seeds == 1 ? "" : "s");
 }
 
 }  // namespace
 
 double RunScore(const SelectionRule& rule, const LearningCurve& curve) {
   switch (rule.by) {
-    case SelectionMetric::kFinalEvalReturn:
-      return FinalEvalReturn(curve, rule.last_evals);
-    case SelectionMetric::kAreaUnderCurve:
-      return AreaUnderCurve(curve);
-    case SelectionMetric::kStepsToSuccess:
-      return StepsToSuccess(curve);
+    case SelectionMetric::kFinalEvalReturn: return FinalEvalReturn(curve, rule.last_evals);
+    case SelectionMetric::kAreaUnderCurve: return AreaUnderCurve(curve);
+    case SelectionMetric::kStepsToSuccess: return StepsToSuccess(curve);
   }
   return kNaN;
 }
 
-Selection SelectSetting(const std::string& stage, const SelectionRule& rule,
-                        std::vector<SettingScores> settings) {
+Selection SelectSetting(const std::string& stage, const SelectionRule& rule, std::vector<SettingScores> settings) {
   HRLQ_CHECK(!settings.empty(), "SelectSetting: no settings");
   Selection sel;
   sel.stage = stage;
@@ -112,12 +107,11 @@ Selection SelectSetting(const std::string& stage, const SelectionRule& rule,
   } else {
     const SettingScores& next = sel.settings[order[1]];
     if (Tied(rule.by, w, next))
-      sel.reason = fmt::format("{} ties with {} ({}); the first in grid order wins", w.setting_id,
-                               next.setting_id, Describe(rule.by, w, n));
+      sel.reason = fmt::format("{} ties with {} ({}); the first in grid order wins", w.setting_id, next.setting_id,
+                               Describe(rule.by, w, n));
     else
-      sel.reason =
-          fmt::format("{} is best by {}: {}; runner-up {}: {}", w.setting_id, ToString(rule.by),
-                      Describe(rule.by, w, n), next.setting_id, Describe(rule.by, next, n));
+      sel.reason = fmt::format("{} is best by {}: {}; runner-up {}: {}", w.setting_id, ToString(rule.by),
+                               Describe(rule.by, w, n), next.setting_id, Describe(rule.by, next, n));
   }
   return sel;
 }
@@ -134,14 +128,12 @@ std::string SelectionJson(const Selection& s) {
     for (const auto& [k, v] : x.values) values[k] = v;
     nlohmann::json seeds = nlohmann::json::array();
     for (const auto& sd : x.seeds)
-      seeds.push_back({{"seed", sd.seed},
-                       {"score", Number(sd.score)},
-                       {"final_eval_return", Number(sd.final_eval_return)}});
-    nlohmann::json o = {
-        {"id", x.setting_id},     {"index", x.index},
-        {"rank", x.rank},         {"values", values},
-        {"mean", Number(x.mean)}, {"mean_final_eval_return", Number(x.mean_final_eval_return)},
-        {"seeds", seeds}};
+      seeds.push_back(
+          {{"seed", sd.seed}, {"score", Number(sd.score)}, {"final_eval_return", Number(sd.final_eval_return)}});
+    nlohmann::json o = {{"id", x.setting_id},     {"index", x.index},
+                        {"rank", x.rank},         {"values", values},
+                        {"mean", Number(x.mean)}, {"mean_final_eval_return", Number(x.mean_final_eval_return)},
+                        {"seeds", seeds}};
     if (s.rule.by == SelectionMetric::kStepsToSuccess) o["reached"] = x.reached;
     settings.push_back(o);
   }
@@ -180,8 +172,7 @@ std::string SelectionMarkdown(const Selection& s) {
     for (const auto& sd : x->seeds) md += " " + Cell(sd.score) + " |";
     md += " " + Cell(x->mean) + " |";
     if (s.rule.by == SelectionMetric::kStepsToSuccess)
-      md += fmt::format(" {}/{} | {} |", x->reached, x->seeds.size(),
-                        Cell(x->mean_final_eval_return));
+      md += fmt::format(" {}/{} | {} |", x->reached, x->seeds.size(), Cell(x->mean_final_eval_return));
     md += "\n";
   }
   if (!s.skipped.empty()) {

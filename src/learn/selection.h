@@ -36,8 +36,7 @@ struct SettingScores {
   std::vector<std::pair<std::string, std::string>> values;  // grid axis -> value
   std::vector<SeedScore> seeds;                             // the sweep seeds, in order
   // Filled by SelectSetting:
-  double mean =
-      0;  // mean score (steps_to_success: over the seeds that reached the goal); NaN if none
+  double mean = 0;  // mean score (steps_to_success: over the seeds that reached the goal); NaN if none
   int reached = 0;  // steps_to_success: seeds that reached the goal
   double mean_final_eval_return = 0;
   int rank = 0;  // 1 = the winner
@@ -59,8 +58,7 @@ double RunScore(const SelectionRule& rule, const LearningCurve& curve);
 
 // Means, ranks, winner and reason; `settings` need their per-seed scores
 // (at least one setting).
-Selection SelectSetting(const std::string& stage, const SelectionRule& rule,
-                        std::vector<SettingScores> settings);
+Selection SelectSetting(const std::string& stage, const SelectionRule& rule, std::vector<SettingScores> settings);
 
 // selection.json: {"stage", "rule": {"by", "last_evals"}, "winner", "reason",
 // "settings": [{"id", "index", "rank", "values", "mean", "reached",

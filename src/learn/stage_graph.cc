@@ -24,16 +24,14 @@ StageGraph BuildStageGraph(const std::vector<StageEdges>& stages, const std::str
       if (stages[j].name == name) return j;
     std::string names;
     for (const auto& s : stages) names += (names.empty() ? "" : ", ") + s.name;
-    throw InputError(source, line, stages[i].field + "." + key,
-                     "unknown stage '" + name + "' (stages: " + names + ")");
+    throw InputError(source, line, stages[i].field + "." + key, "unknown stage '" + name + "' (stages: " + names + ")");
   };
   for (int i = 0; i < n; ++i) {
     const StageEdges& s = stages[i];
     if (!s.init_from.empty()) g.init_dep[i] = find_stage(i, "init_from", s.init_from_line, s.init_from);
     if (!s.inherit_from.empty())
-      g.inherit_dep[i] = s.inherit_from_written
-                             ? find_stage(i, "inherit_from", s.inherit_from_line, s.inherit_from)
-                             : find_stage(i, "init_from", s.init_from_line, s.inherit_from);
+      g.inherit_dep[i] = s.inherit_from_written ? find_stage(i, "inherit_from", s.inherit_from_line, s.inherit_from)
+                                                : find_stage(i, "init_from", s.init_from_line, s.inherit_from);
   }
   // Depth-first search; a stage met again on the current chain closes a cycle.
   std::vector<int> mark(n, 0);  // 0 new, 1 on the chain, 2 finished

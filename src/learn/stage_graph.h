@@ -16,7 +16,7 @@ struct StageEdges {
   std::string init_from;     // "" or a stage name
   std::string inherit_from;  // "" or a stage name (init_from's when not written)
   bool inherit_from_written = false;
-  int init_from_line = 0;     // of the key in the file (0: absent)
+  int init_from_line = 0;  // of the key in the file (0: absent)
   int inherit_from_line = 0;
 };
 

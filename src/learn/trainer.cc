@@ -15,14 +15,11 @@ bool TrainerOptions::IsValid(std::string* error) const {
     if (error) *error = std::move(msg);
     return false;
   };
-  if (max_iterations < 0)
-    return fail(fmt::format("max_iterations: must be >= 0, got {}", max_iterations));
-  if (max_env_steps < 0)
-    return fail(fmt::format("max_env_steps: must be >= 0, got {}", max_env_steps));
+  if (max_iterations < 0) return fail(fmt::format("max_iterations: must be >= 0, got {}", max_iterations));
+  if (max_env_steps < 0) return fail(fmt::format("max_env_steps: must be >= 0, got {}", max_env_steps));
   if (max_iterations == 0 && max_env_steps == 0)
     return fail("max_iterations: no budget: set max_iterations or max_env_steps > 0");
-  if (checkpoint_every < 0)
-    return fail(fmt::format("checkpoint_every: must be >= 0, got {}", checkpoint_every));
+  if (checkpoint_every < 0) return fail(fmt::format("checkpoint_every: must be >= 0, got {}", checkpoint_every));
   if ((checkpoint_every > 0 || checkpoint_at_end) && checkpoint_path.empty())
     return fail("checkpoint_path: must be set when checkpoint_every > 0 or checkpoint_at_end");
   return true;
@@ -30,20 +27,16 @@ bool TrainerOptions::IsValid(std::string* error) const {
 
 std::string_view ToString(TrainingTermination t) {
   switch (t) {
-    case TrainingTermination::kIterationBudget:
-      return "iteration budget";
-    case TrainingTermination::kEnvStepBudget:
-      return "env step budget";
-    case TrainingTermination::kStoppedByCallback:
-      return "stopped by callback";
+    case TrainingTermination::kIterationBudget: return "iteration budget";
+    case TrainingTermination::kEnvStepBudget: return "env step budget";
+    case TrainingTermination::kStoppedByCallback: return "stopped by callback";
   }
   return "?";
 }
 
 std::string TrainingSummary::BriefReport() const {
-  std::string s =
-      fmt::format("ARS: {} ({}); {} iterations, {} env steps, {:.1f} s", ToString(termination),
-                  message, state.iteration, state.env_steps, wall_s);
+  std::string s = fmt::format("ARS: {} ({}); {} iterations, {} env steps, {:.1f} s", ToString(termination), message,
+                              state.iteration, state.env_steps, wall_s);
   if (!iterations.empty()) s += fmt::format(", eval return {:.6g}", iterations.back().eval_return);
   return s;
 }
@@ -52,8 +45,8 @@ std::string TrainingSummary::FullReport() const {
   std::string s = BriefReport() + "\n";
   s += "iteration env_steps eval_return perturbed_mean sigma_r step_norm wall_s\n";
   for (const auto& r : iterations)
-    s += fmt::format("{} {} {:.6g} {:.6g} {:.6g} {:.6g} {:.3f}\n", r.iteration, r.env_steps,
-                     r.eval_return, r.perturbed_return_mean, r.sigma_r, r.step_norm, r.wall_s);
+    s += fmt::format("{} {} {:.6g} {:.6g} {:.6g} {:.6g} {:.3f}\n", r.iteration, r.env_steps, r.eval_return,
+                     r.perturbed_return_mean, r.sigma_r, r.step_norm, r.wall_s);
   return s;
 }
 
@@ -64,8 +57,7 @@ namespace {
 void HintCosts(const std::vector<int64_t>& last_steps, std::vector<EpisodeJob>::iterator first,
                std::vector<EpisodeJob>::iterator last) {
   if (static_cast<int64_t>(last - first) != static_cast<int64_t>(last_steps.size())) return;
-  for (size_t i = 0; first != last; ++first, ++i)
-    first->cost_hint = static_cast<double>(last_steps[i]);
+  for (size_t i = 0; first != last; ++first, ++i) first->cost_hint = static_cast<double>(last_steps[i]);
 }
 std::vector<int64_t> Steps(std::vector<EpisodeOutcome>::const_iterator first,
                            std::vector<EpisodeOutcome>::const_iterator last) {
@@ -75,9 +67,8 @@ std::vector<int64_t> Steps(std::vector<EpisodeOutcome>::const_iterator first,
 }
 }  // namespace
 
-TrainingSummary TrainArs(const ArsOptions& options, const TrainerOptions& trainer,
-                         const Problem& problem, Executor& executor, ArsState state,
-                         const IterationCallback& on_iteration) {
+TrainingSummary TrainArs(const ArsOptions& options, const TrainerOptions& trainer, const Problem& problem,
+                         Executor& executor, ArsState state, const IterationCallback& on_iteration) {
   std::string error;
   HRLQ_CHECK(options.IsValid(&error), "invalid ArsOptions: " + error);
   HRLQ_CHECK(trainer.IsValid(&error), "invalid TrainerOptions: " + error);
@@ -113,8 +104,7 @@ TrainingSummary TrainArs(const ArsOptions& options, const TrainerOptions& traine
     reported = now;
     summary.iterations.push_back(r);
     const bool go_on = !on_iteration || on_iteration(summary.iterations.back(), state);
-    if (trainer.checkpoint_every > 0 && state.iteration % trainer.checkpoint_every == 0)
-      checkpoint();
+    if (trainer.checkpoint_every > 0 && state.iteration % trainer.checkpoint_every == 0) checkpoint();
     if (!go_on) {
       summary.termination = TrainingTermination::kStoppedByCallback;
       summary.message = fmt::format("after iteration {}", state.iteration);
@@ -140,8 +130,7 @@ TrainingSummary TrainArs(const ArsOptions& options, const TrainerOptions& traine
     }
     HintCosts(eval_steps, batch.begin(), batch.begin() + num_eval);
     HintCosts(perturbed_steps, batch.begin() + num_eval, batch.end());
-    const ObsNormalisation norm =
-        next ? perturbation.norm : ArsNormalisation(options, problem, state);
+    const ObsNormalisation norm = next ? perturbation.norm : ArsNormalisation(options, problem, state);
 
     std::vector<EpisodeOutcome> out;
     bool split = false;

@@ -80,8 +80,7 @@ using IterationCallback = std::function<bool(const IterationReport&, const ArsSt
 // Runs ARS from `state` until a budget (or the callback) stops it. Collective
 // under MPI. `options` and `trainer` must be valid (checked; abort otherwise);
 // a state that does not fit the problem throws InputError.
-TrainingSummary TrainArs(const ArsOptions& options, const TrainerOptions& trainer,
-                         const Problem& problem, Executor& executor, ArsState state,
-                         const IterationCallback& on_iteration = {});
+TrainingSummary TrainArs(const ArsOptions& options, const TrainerOptions& trainer, const Problem& problem,
+                         Executor& executor, ArsState state, const IterationCallback& on_iteration = {});
 
 }  // namespace hrlq

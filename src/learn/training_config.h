@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "control/expert_reward.h"
-#include "io/yaml_fields.h"
 #include "control/hierarchical_policy.h"
+#include "io/yaml_fields.h"
 #include "learn/ars.h"
 #include "learn/locomotion_problem.h"
 #include "sim/sim_options.h"

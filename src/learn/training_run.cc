@@ -156,8 +156,8 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
     print(fmt::format("[{}] resuming at iteration {} ({} env steps)", label, state.iteration, state.env_steps));
   else
     print(fmt::format("[{}] {} on {}, {} parameters ({} free), {}", label, MethodName(config.method),
-                      config.task == LearningTask::kPath ? config.path : std::string("expert pre-training"), problem.Dim(),
-                      static_cast<int>(problem.FreeMask().sum()), executor.Describe()));
+                      config.task == LearningTask::kPath ? config.path : std::string("expert pre-training"),
+                      problem.Dim(), static_cast<int>(problem.FreeMask().sum()), executor.Describe()));
   const auto t0 = std::chrono::steady_clock::now();
   const int64_t start_iteration = state.iteration, start_steps = state.env_steps;
   double best_eval = -std::numeric_limits<double>::infinity();
@@ -181,8 +181,8 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
   };
   TrainingSummary summary;
   try {
-    summary = TrainArs(
-        config.ars, to, problem, executor, std::move(state), [&](const IterationReport& r, const ArsState& s) {
+    summary =
+        TrainArs(config.ars, to, problem, executor, std::move(state), [&](const IterationReport& r, const ArsState& s) {
           if (root) {
             csv->Row(r.CsvRow());
             csv_out->flush();
@@ -198,12 +198,12 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
             const double by_steps = wall / std::max(1.0, done_steps) * (config.max_env_steps - r.env_steps);
             left = std::isfinite(left) ? std::min(left, by_steps) : by_steps;
           }
-          print(fmt::format("[{}] iter {}{} | steps {} | eval {:.3f} (best {:.3f}, progress {:.2f}) | perturbed "
-                            "mean {:.3f} max {:.3f} | {:.0f} steps/s | left {}",
-                            label, r.iteration,
-                            config.max_iterations > 0 ? fmt::format("/{}", config.max_iterations) : std::string(),
-                            r.env_steps, r.eval_return, best_eval, r.eval_progress, r.perturbed_return_mean,
-                            r.perturbed_return_max, done_steps / std::max(wall, 1e-9), FormatDuration(left)));
+          print(fmt::format(
+              "[{}] iter {}{} | steps {} | eval {:.3f} (best {:.3f}, progress {:.2f}) | perturbed "
+              "mean {:.3f} max {:.3f} | {:.0f} steps/s | left {}",
+              label, r.iteration, config.max_iterations > 0 ? fmt::format("/{}", config.max_iterations) : std::string(),
+              r.env_steps, r.eval_return, best_eval, r.eval_progress, r.perturbed_return_mean, r.perturbed_return_max,
+              done_steps / std::max(wall, 1e-9), FormatDuration(left)));
           return true;
         });
     if (root) csv_out->close();
@@ -218,15 +218,15 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
     outcome.wall_s = summary.wall_s;
     if (root && po.task == LearningTask::kPath) {
       const HierarchicalPolicy final_policy = LoadPolicy(outcome.policy_file);
-      const RolloutResult r = problem.RecordPathEpisode(final_policy, ArsEvalEpisodeSeed(config.ars, outcome.iterations, 0));
+      const RolloutResult r =
+          problem.RecordPathEpisode(final_policy, ArsEvalEpisodeSeed(config.ars, outcome.iterations, 0));
       AtomicOutputFile out(run_dir / "eval_trajectory.csv");
       WriteTrajectoryCsv(r.trajectory, final_policy.spec().CommandDim(), out.stream());
       out.Commit();
     }
   } catch (const ArsDiverged& d) {
-    const std::string msg =
-        fmt::format("training diverged in iteration {}: {}; {} is likely too large", d.iteration, d.what(),
-                    d.likely_field);
+    const std::string msg = fmt::format("training diverged in iteration {}: {}; {} is likely too large", d.iteration,
+                                        d.what(), d.likely_field);
     mark_failed(msg, d.iteration - 1);
     throw InputError(fmt::format("run {} ({})", label, run_dir.string()), 0, "", msg);
   } catch (const std::bad_alloc&) {
@@ -244,8 +244,8 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
     manifest["eval_env_steps"] = outcome.eval_env_steps;
     manifest["termination"] = std::string(ToString(summary.termination));
     manifest["wall_s_this_call"] = outcome.wall_s;
-    manifest["final_eval_return"] = std::isfinite(outcome.final_eval_return) ? nlohmann::json(outcome.final_eval_return)
-                                                                             : nlohmann::json();
+    manifest["final_eval_return"] =
+        std::isfinite(outcome.final_eval_return) ? nlohmann::json(outcome.final_eval_return) : nlohmann::json();
     WriteFileAtomic(manifest_path, manifest.dump(2) + "\n");
   }
   print(fmt::format("[{}] finished: {} iterations, {} env steps, final eval return {:.3f}, {}", label,

@@ -51,7 +51,7 @@ struct RunOutcome {
   int64_t eval_env_steps = 0;  // evaluation episodes' steps
   double final_eval_return = 0;
   double final_eval_progress = 0;
-  double wall_s = 0;  // of this call
+  double wall_s = 0;                    // of this call
   int64_t resumed_from_iteration = -1;  // -1: fresh start
   std::filesystem::path policy_file;
 };

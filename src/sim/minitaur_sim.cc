@@ -14,8 +14,7 @@ Vec8 Direction() {
 double WrapPi(double a) { return std::remainder(a, 2.0 * M_PI); }
 }  // namespace
 
-MinitaurSim::MinitaurSim(std::shared_ptr<const RobotModel> model, const SimOptions& options,
-                         uint64_t noise_seed)
+MinitaurSim::MinitaurSim(std::shared_ptr<const RobotModel> model, const SimOptions& options, uint64_t noise_seed)
     : model_(std::move(model)), options_(options), noise_seed_(noise_seed), noise_(noise_seed) {
   std::string err;
   if (!options_.IsValid(&err)) throw InputError("simulation options", 0, "", err);
@@ -80,9 +79,7 @@ void MinitaurSim::Record() {
 
 MinitaurSim::Sample MinitaurSim::Delayed(double latency, Imu* imu) const {
   const double dt = options_.physics.time_step_s;
-  auto at = [&](size_t ago) -> const Sample& {
-    return history_[(head_ + history_.size() - ago) % history_.size()];
-  };
+  auto at = [&](size_t ago) -> const Sample& { return history_[(head_ + history_.size() - ago) % history_.size()]; };
   auto imu_of = [](const Sample& x) {
     return Imu{RollPitchYaw(x.orientation), x.orientation.conjugate() * x.angular_velocity};
   };
@@ -147,9 +144,7 @@ Eigen::Vector3d MinitaurSim::TrueRollPitchYaw() const { return RollPitchYaw(worl
 
 Vec8 MinitaurSim::TrueMotorAngles() const { return world_->MotorJointAngles().cwiseProduct(Direction()); }
 
-Vec8 MinitaurSim::TrueMotorVelocities() const {
-  return world_->MotorJointVelocities().cwiseProduct(Direction());
-}
+Vec8 MinitaurSim::TrueMotorVelocities() const { return world_->MotorJointVelocities().cwiseProduct(Direction()); }
 
 bool MinitaurSim::HasFallen(double min_up_z, double min_height_m) const {
   const BaseState b = world_->Base();

@@ -31,8 +31,7 @@ class MinitaurSim {
  public:
   // Throws InputError if the options are invalid (names the option). Call
   // Reset() to start an episode before stepping or observing.
-  MinitaurSim(std::shared_ptr<const RobotModel> model, const SimOptions& options,
-              uint64_t noise_seed = 0);
+  MinitaurSim(std::shared_ptr<const RobotModel> model, const SimOptions& options, uint64_t noise_seed = 0);
   ~MinitaurSim();
 
   const SimOptions& options() const { return options_; }
@@ -46,17 +45,17 @@ class MinitaurSim {
   // One control period holding `motor_commands` (motor convention, rad).
   void Step(const Vec8& motor_commands);
 
-  double time_s() const;           // since the end of settling
+  double time_s() const;  // since the end of settling
   int64_t control_steps() const { return control_steps_; }
-  int64_t physics_steps() const;   // since Reset, settling included
+  int64_t physics_steps() const;  // since Reset, settling included
 
   const RobotObservation& Observe() const { return observation_; }  // delayed, noisy
   // Ground truth, now.
   BaseState TrueBase() const { return world_->Base(); }
   Eigen::Vector3d TrueRollPitchYaw() const;
   Eigen::Vector3d CenterOfMass() const { return world_->CenterOfMass(); }
-  Vec8 TrueMotorAngles() const;       // motor convention
-  Vec8 TrueMotorVelocities() const;   // motor convention
+  Vec8 TrueMotorAngles() const;                                     // motor convention
+  Vec8 TrueMotorVelocities() const;                                 // motor convention
   const Vec8& AppliedTorques() const { return applied_torque_; }    // motor convention, N m
   const Vec8& ObservedTorques() const { return observed_torque_; }  // sensor, N m
   const World& world() const { return *world_; }

@@ -42,8 +42,7 @@ MotorCommandTable ParseMotorCommands(const std::string& text, const std::string&
     int found = -1;
     for (const auto& c : candidates)
       if (table.HasColumn(c)) {
-        if (found >= 0)
-          throw InputError(source, 1, c, fmt::format("motor {} is given by two columns", k));
+        if (found >= 0) throw InputError(source, 1, c, fmt::format("motor {} is given by two columns", k));
         found = static_cast<int>(table.Column(c));
       }
     if (found < 0)
@@ -78,12 +77,10 @@ MotorCommandTable ParseMotorCommands(const std::string& text, const std::string&
   return out;
 }
 
-MotorCommandTable LoadMotorCommands(const std::string& path) {
-  return ParseMotorCommands(ReadFileOrThrow(path), path);
-}
+MotorCommandTable LoadMotorCommands(const std::string& path) { return ParseMotorCommands(ReadFileOrThrow(path), path); }
 
-void RunOpenLoop(MinitaurSim& sim, const std::function<Vec8(double)>& command, double duration_s,
-                 std::ostream& out, const std::function<bool(const MinitaurSim&)>& on_step) {
+void RunOpenLoop(MinitaurSim& sim, const std::function<Vec8(double)>& command, double duration_s, std::ostream& out,
+                 const std::function<bool(const MinitaurSim&)>& on_step) {
   std::vector<std::string> header = {"t", "x", "y", "z", "roll", "pitch", "yaw"};
   for (const auto& n : MotorColumnNames()) header.push_back(n);
   CsvWriter w(out, header);

@@ -44,7 +44,7 @@ std::vector<std::string> MotorColumnNames();
 // command file's implied duration (its last t + 1 s).
 inline constexpr double kMaxSimDurationS = 3600.0;
 
-void RunOpenLoop(MinitaurSim& sim, const std::function<Vec8(double)>& command, double duration_s,
-                 std::ostream& out, const std::function<bool(const MinitaurSim&)>& on_step = {});
+void RunOpenLoop(MinitaurSim& sim, const std::function<Vec8(double)>& command, double duration_s, std::ostream& out,
+                 const std::function<bool(const MinitaurSim&)>& on_step = {});
 
 }  // namespace hrlq

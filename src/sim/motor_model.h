@@ -15,8 +15,7 @@ struct MotorOutput {
 
 // q_cmd: commanded angle; q_obs, qdot_obs: what the PD loop sees (delayed);
 // qdot_true: the true velocity (for back-EMF). All in the motor convention.
-MotorOutput MotorTorque(const MotorOptions& m, double q_cmd, double q_obs, double qdot_obs,
-                        double qdot_true);
+MotorOutput MotorTorque(const MotorOptions& m, double q_cmd, double q_obs, double qdot_obs, double qdot_true);
 
 // Torque magnitude for a current magnitude, from the empirical table.
 double TorqueFromCurrent(const MotorOptions& m, double current_magnitude_a);

@@ -11,8 +11,8 @@
 namespace hrlq {
 
 struct SineGaitOptions {
-  double frequency_hz = 2.0;      // cycles per second
-  double swing_amplitude = 0.5;   // leg-model swing units
+  double frequency_hz = 2.0;     // cycles per second
+  double swing_amplitude = 0.5;  // leg-model swing units
   double extension_amplitude = 0.3;
   double extension_offset = 0.5;  // the reset pose's extension
   double ramp_s = 0.5;            // amplitudes ramp up linearly over this time

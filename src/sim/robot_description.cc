@@ -15,16 +15,14 @@ namespace {
 
 Eigen::Isometry3d ToIsometry(const urdf::Pose& p) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z)
-                   .normalized()
-                   .toRotationMatrix();
+  t.linear() =
+      Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
   t.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
   return t;
 }
 
 // <contact> tags per link name, read with tinyxml2 (urdfdom ignores them).
-std::map<std::string, ContactProperties> ReadContactTags(const std::string& xml,
-                                                         const std::string& source) {
+std::map<std::string, ContactProperties> ReadContactTags(const std::string& xml, const std::string& source) {
   std::map<std::string, ContactProperties> out;
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
@@ -48,8 +46,7 @@ std::map<std::string, ContactProperties> ReadContactTags(const std::string& xml,
     const bool ks = read("stiffness", &c.stiffness);
     const bool kd = read("damping", &c.damping);
     if (ks != kd)
-      throw InputError(source, contact->GetLineNum(), "contact",
-                       "stiffness and damping must be given together");
+      throw InputError(source, contact->GetLineNum(), "contact", "stiffness and damping must be given together");
     c.has_stiffness = ks && kd;
     out[link->Attribute("name") ? link->Attribute("name") : ""] = c;
   }
@@ -70,8 +67,7 @@ Eigen::Matrix3d InertiaFromCollisionShapes(double mass, const std::vector<Collis
       case CollisionShape::Kind::kBox: half = 0.5 * s.box_size; break;
       case CollisionShape::Kind::kCylinder:
         // pybullet's 32-sided hull has vertices on both axes: extents +-r.
-        half = Eigen::Vector3d(s.radius_m, s.radius_m, 0.5 * s.length_m) +
-               Eigen::Vector3d::Constant(kCollisionMargin);
+        half = Eigen::Vector3d(s.radius_m, s.radius_m, 0.5 * s.length_m) + Eigen::Vector3d::Constant(kCollisionMargin);
         break;
       case CollisionShape::Kind::kSphere: half = Eigen::Vector3d::Constant(s.radius_m); break;
     }
@@ -112,8 +108,7 @@ double RobotDescription::TotalMass() const {
   return m;
 }
 
-RobotDescription ParseUrdf(const std::string& xml, const std::string& source,
-                           InertiaSource inertia_source) {
+RobotDescription ParseUrdf(const std::string& xml, const std::string& source, InertiaSource inertia_source) {
   const auto contacts = ReadContactTags(xml, source);  // also validates the XML
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
   if (!model) throw InputError(source, 0, "", "urdfdom could not parse this URDF");
@@ -149,8 +144,7 @@ RobotDescription ParseUrdf(const std::string& xml, const std::string& source,
           s.radius_m = cy->radius;
           s.length_m = cy->length;
           if (!(s.radius_m > 0 && s.length_m > 0))
-            throw InputError(source, 0, "link " + l->name + "/collision/cylinder",
-                             "non-positive radius or length");
+            throw InputError(source, 0, "link " + l->name + "/collision/cylinder", "non-positive radius or length");
           break;
         }
         case urdf::Geometry::SPHERE: {
@@ -199,15 +193,13 @@ RobotDescription ParseUrdf(const std::string& xml, const std::string& source,
       case urdf::Joint::REVOLUTE: jd.type = JointDescription::Type::kRevolute; break;
       case urdf::Joint::CONTINUOUS: jd.type = JointDescription::Type::kContinuous; break;
       default:
-        throw InputError(source, 0, "joint " + j->name,
-                         "only fixed, revolute and continuous joints are supported");
+        throw InputError(source, 0, "joint " + j->name, "only fixed, revolute and continuous joints are supported");
     }
     if (jd.type != JointDescription::Type::kFixed) {
       if (!(jd.axis.norm() > 0)) throw InputError(source, 0, "joint " + j->name + "/axis", "zero axis");
       jd.axis.normalize();
     }
-    if (jd.type == JointDescription::Type::kRevolute && j->limits &&
-        j->limits->lower < j->limits->upper) {
+    if (jd.type == JointDescription::Type::kRevolute && j->limits && j->limits->lower < j->limits->upper) {
       jd.has_limits = true;
       jd.lower = j->limits->lower;
       jd.upper = j->limits->upper;

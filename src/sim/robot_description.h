@@ -12,26 +12,26 @@ namespace hrlq {
 struct CollisionShape {
   enum class Kind { kBox, kCylinder, kSphere };
   Kind kind = Kind::kBox;
-  Eigen::Vector3d box_size = Eigen::Vector3d::Zero();  // full extents (box), m
-  double radius_m = 0;                                  // cylinder, sphere
-  double length_m = 0;                                  // cylinder, along local z
+  Eigen::Vector3d box_size = Eigen::Vector3d::Zero();        // full extents (box), m
+  double radius_m = 0;                                       // cylinder, sphere
+  double length_m = 0;                                       // cylinder, along local z
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // in the owning frame
 };
 
 struct ContactProperties {
-  bool present = false;            // a <contact> tag was given
-  double lateral_friction = 0.5;   // Bullet's default when absent
-  bool has_stiffness = false;      // soft contact (stiffness and damping given)
-  double stiffness = 0;            // N/m
-  double damping = 0;              // N s/m
+  bool present = false;           // a <contact> tag was given
+  double lateral_friction = 0.5;  // Bullet's default when absent
+  bool has_stiffness = false;     // soft contact (stiffness and damping given)
+  double stiffness = 0;           // N/m
+  double damping = 0;             // N s/m
 };
 
 struct LinkDescription {
   std::string name;
   double mass_kg = 0;
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();         // centre of mass, link frame, m
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Identity(); // about the COM, link axes, kg m^2
-  std::vector<CollisionShape> collisions;                // link frame
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();          // centre of mass, link frame, m
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Identity();  // about the COM, link axes, kg m^2
+  std::vector<CollisionShape> collisions;                 // link frame
   ContactProperties contact;
 };
 
@@ -39,8 +39,8 @@ struct JointDescription {
   enum class Type { kFixed, kRevolute, kContinuous };
   std::string name;
   Type type = Type::kFixed;
-  int parent = -1;  // link index
-  int child = -1;   // link index
+  int parent = -1;                                           // link index
+  int child = -1;                                            // link index
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // child frame in parent frame
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();           // child frame, unit
   // urdfdom reports lower = upper = 0 for an absent limit: treated as no limit.
@@ -58,7 +58,7 @@ enum class InertiaSource {
 
 struct RobotDescription {
   std::string name;
-  std::string source;                 // file name or "<embedded>", for messages
+  std::string source;                  // file name or "<embedded>", for messages
   std::vector<LinkDescription> links;  // links[0] is the root
   std::vector<JointDescription> joints;
 

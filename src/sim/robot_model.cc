@@ -10,13 +10,11 @@
 namespace hrlq {
 
 const std::array<const char*, 8> MinitaurLayout::kMotorJointNames = {
-    "motor_front_leftL_joint",  "motor_front_leftR_joint",  "motor_back_leftL_joint",
-    "motor_back_leftR_joint",   "motor_front_rightL_joint", "motor_front_rightR_joint",
-    "motor_back_rightL_joint",  "motor_back_rightR_joint"};
+    "motor_front_leftL_joint",  "motor_front_leftR_joint",  "motor_back_leftL_joint",  "motor_back_leftR_joint",
+    "motor_front_rightL_joint", "motor_front_rightR_joint", "motor_back_rightL_joint", "motor_back_rightR_joint"};
 const std::array<const char*, 8> MinitaurLayout::kKneeJointNames = {
-    "knee_front_leftL_link",  "knee_front_leftR_link",  "knee_back_leftL_link",
-    "knee_back_leftR_link",   "knee_front_rightL_link", "knee_front_rightR_link",
-    "knee_back_rightL_link",  "knee_back_rightR_link"};
+    "knee_front_leftL_link",  "knee_front_leftR_link",  "knee_back_leftL_link",  "knee_back_leftR_link",
+    "knee_front_rightL_link", "knee_front_rightR_link", "knee_back_rightL_link", "knee_back_rightR_link"};
 
 bool ModelOptions::IsValid(std::string* error) const {
   (void)error;
@@ -34,8 +32,7 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
 // Principal frame of an inertia tensor: rotation whose columns are principal
 // axes, chosen as close to the identity as the eigenvectors allow, so that an
 // already diagonal tensor keeps its axes.
-void PrincipalFrame(const Eigen::Matrix3d& inertia, Eigen::Matrix3d* rotation,
-                    Eigen::Vector3d* moments) {
+void PrincipalFrame(const Eigen::Matrix3d& inertia, Eigen::Matrix3d* rotation, Eigen::Vector3d* moments) {
   const double scale = std::max(inertia.trace(), 1e-300);
   const double off = std::max({std::abs(inertia(0, 1)), std::abs(inertia(0, 2)), std::abs(inertia(1, 2))});
   if (off <= 1e-12 * scale) {
@@ -87,8 +84,7 @@ std::shared_ptr<const RobotModel> RobotModel::Create(const ModelOptions& options
   return FromDescription(LoadMinitaurDescription(options.urdf_file, options.inertia), options);
 }
 
-std::shared_ptr<const RobotModel> RobotModel::FromDescription(RobotDescription d,
-                                                              const ModelOptions& options) {
+std::shared_ptr<const RobotModel> RobotModel::FromDescription(RobotDescription d, const ModelOptions& options) {
   std::shared_ptr<RobotModel> m(new RobotModel());
   m->options_ = options;
   const std::string& src = d.source;
@@ -114,8 +110,7 @@ std::shared_ptr<const RobotModel> RobotModel::FromDescription(RobotDescription d
       groups[pg].link_in_root.push_back(pose_in_group[li]);
     } else {
       group_of[li] = static_cast<int>(groups.size());
-      groups.push_back(Group{static_cast<int>(li), {static_cast<int>(li)},
-                             {Eigen::Isometry3d::Identity()}, pg, j});
+      groups.push_back(Group{static_cast<int>(li), {static_cast<int>(li)}, {Eigen::Isometry3d::Identity()}, pg, j});
     }
   }
 
@@ -169,8 +164,7 @@ std::shared_ptr<const RobotModel> RobotModel::FromDescription(RobotDescription d
     b.joint_name = jd.name;
     b.fixed_joint = jd.type == JointDescription::Type::kFixed;
     // Joint frame (= child link frame at q = 0) in the parent body frame.
-    const Eigen::Isometry3d x =
-        m->bodies_[b.parent].link_in_body * pose_in_group[jd.parent] * jd.origin;
+    const Eigen::Isometry3d x = m->bodies_[b.parent].link_in_body * pose_in_group[jd.parent] * jd.origin;
     const Eigen::Isometry3d child_in_parent = x * body_in_root[g];
     b.rot_parent_to_this = Eigen::Quaterniond(child_in_parent.linear().transpose()).normalized();
     b.parent_com_to_pivot = x.translation();

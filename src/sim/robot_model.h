@@ -42,20 +42,20 @@ struct ModelOptions {
 // (origin at the centre of mass, axes along the principal axes), because
 // btMultiBody takes diagonal inertias.
 struct ModelBody {
-  std::string name;                     // the URDF link that roots this body
+  std::string name;                       // the URDF link that roots this body
   std::vector<std::string> merged_links;  // URDF links folded into it (incl. its own)
-  int parent = -1;                      // body index; -1 for the base (body 0)
-  bool fixed_joint = false;             // only when links are not merged
-  std::string joint_name;               // joint to the parent ("" for the base)
+  int parent = -1;                        // body index; -1 for the base (body 0)
+  bool fixed_joint = false;               // only when links are not merged
+  std::string joint_name;                 // joint to the parent ("" for the base)
   double mass_kg = 0;
   Eigen::Vector3d inertia_diag = Eigen::Vector3d::Zero();  // principal moments, kg m^2
   // Pose of the URDF link frame (of `name`) in this body's frame.
   Eigen::Isometry3d link_in_body = Eigen::Isometry3d::Identity();
   // Joint data, Bullet's convention (setupRevolute / setupFixed):
   Eigen::Quaterniond rot_parent_to_this = Eigen::Quaterniond::Identity();  // at q = 0
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();            // this body frame
-  Eigen::Vector3d parent_com_to_pivot = Eigen::Vector3d::Zero();  // parent body frame, m
-  Eigen::Vector3d pivot_to_com = Eigen::Vector3d::Zero();         // this body frame, m
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();                         // this body frame
+  Eigen::Vector3d parent_com_to_pivot = Eigen::Vector3d::Zero();           // parent body frame, m
+  Eigen::Vector3d pivot_to_com = Eigen::Vector3d::Zero();                  // this body frame, m
   bool has_limits = false;
   double lower = 0, upper = 0;
   std::vector<CollisionShape> shapes;  // this body frame
@@ -81,7 +81,7 @@ struct MinitaurLayout {
 };
 
 struct LoopClosure {
-  int body_a = -1, body_b = -1;                     // R and L lower legs
+  int body_a = -1, body_b = -1;                       // R and L lower legs
   Eigen::Vector3d pivot_a = Eigen::Vector3d::Zero();  // body_a frame, m
   Eigen::Vector3d pivot_b = Eigen::Vector3d::Zero();  // body_b frame, m
 };
@@ -91,8 +91,7 @@ class RobotModel {
   // Builds the model; throws InputError if the description is not a Minitaur
   // (missing motor or knee joints) or is malformed.
   static std::shared_ptr<const RobotModel> Create(const ModelOptions& options = {});
-  static std::shared_ptr<const RobotModel> FromDescription(RobotDescription description,
-                                                           const ModelOptions& options);
+  static std::shared_ptr<const RobotModel> FromDescription(RobotDescription description, const ModelOptions& options);
 
   const ModelOptions& options() const { return options_; }
   const RobotDescription& description() const { return description_; }
@@ -104,7 +103,7 @@ class RobotModel {
   const std::array<int, 8>& motor_bodies() const { return motor_bodies_; }
   const std::array<int, 8>& knee_bodies() const { return knee_bodies_; }
   const std::array<LoopClosure, 4>& loops() const { return loops_; }  // leg order
-  int BodyOfLink(const std::string& urdf_link) const;  // -1 if absent
+  int BodyOfLink(const std::string& urdf_link) const;                 // -1 if absent
   // Pose of a URDF link's frame in the frame of the body that holds it.
   Eigen::Isometry3d LinkInBody(const std::string& urdf_link) const;
 

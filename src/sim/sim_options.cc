@@ -39,8 +39,7 @@ bool PhysicsOptions::IsValid(std::string* e) const {
   if (!(Finite(loop_erp) && loop_erp >= 0 && loop_erp <= 1)) return Fail(e, "physics.loop_erp: must be in [0, 1]");
   if (loop_inner_iterations < 1 || loop_inner_iterations > 100)
     return Fail(e, "physics.loop_inner_iterations: must be in [1, 100]");
-  if (!(Finite(loop_max_impulse) && loop_max_impulse > 0))
-    return Fail(e, "physics.loop_max_impulse: must be > 0");
+  if (!(Finite(loop_max_impulse) && loop_max_impulse > 0)) return Fail(e, "physics.loop_max_impulse: must be > 0");
   if (!(Finite(ground_friction) && ground_friction >= 0))
     return Fail(e, fmt::format("physics.ground_friction = {}: must be >= 0", ground_friction));
   if (!(Finite(ground_restitution) && ground_restitution >= 0 && ground_restitution <= 1))
@@ -83,9 +82,7 @@ bool SensorOptions::IsValid(std::string* e) const {
   return true;
 }
 
-int SimOptions::substeps() const {
-  return static_cast<int>(std::lround(control_period_s / physics.time_step_s));
-}
+int SimOptions::substeps() const { return static_cast<int>(std::lround(control_period_s / physics.time_step_s)); }
 
 bool SimOptions::IsValid(std::string* e) const {
   if (!model.IsValid(e) || !physics.IsValid(e) || !motor.IsValid(e) || !sensors.IsValid(e)) return false;
@@ -93,8 +90,8 @@ bool SimOptions::IsValid(std::string* e) const {
     return Fail(e, fmt::format("control_period_s = {}: must be in (0, 0.1]", control_period_s));
   const int n = substeps();
   if (n < 1 || std::abs(n * physics.time_step_s - control_period_s) > 1e-9 * control_period_s + 1e-12)
-    return Fail(e, fmt::format("control_period_s = {} is not a whole number of physics steps of {} s",
-                               control_period_s, physics.time_step_s));
+    return Fail(e, fmt::format("control_period_s = {} is not a whole number of physics steps of {} s", control_period_s,
+                               physics.time_step_s));
   if (!(Finite(settle_s) && settle_s >= 0 && settle_s <= 10))
     return Fail(e, fmt::format("settle_s = {}: must be in [0, 10]", settle_s));
   return true;

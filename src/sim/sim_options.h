@@ -20,16 +20,16 @@ struct PhysicsOptions {
   // Early-exit threshold on the solver's least-squares residual (pybullet: 1e-7).
   double residual_threshold = 1e-7;
   // Solver constants as pybullet's physics server sets them.
-  double erp2 = 0.08;            // contact/joint error reduction
+  double erp2 = 0.08;  // contact/joint error reduction
   double friction_erp = 0.2;
-  double linear_slop = 1e-5;     // m
+  double linear_slop = 1e-5;  // m
   double warmstarting_factor = 0.1;
   bool warmstarting = true;
   // Warm starting of multibody contact impulses (Bullet 3's
   // SOLVER_USE_ARTICULATED_WARMSTARTING), 0 = off as in pybullet. It lets the
   // solver converge in fewer iterations.
   double articulated_warmstarting_factor = 0.85;
-  double gravity_mps2 = 10.0;    // magnitude, along -z (pybullet env uses 10)
+  double gravity_mps2 = 10.0;  // magnitude, along -z (pybullet env uses 10)
   // Multibody velocity damping (pybullet's default 0.04; the reactive
   // Minitaur environment removes it).
   double body_damping = 0.0;
@@ -62,19 +62,19 @@ struct PhysicsOptions {
 
 // The public environment's "accurate" DC motor model, in position mode.
 struct MotorOptions {
-  double kp = 1.0;                    // PWM per rad
-  double kd = 0.015;                  // PWM per rad/s
-  double voltage_v = 16.0;            // supply
+  double kp = 1.0;          // PWM per rad
+  double kd = 0.015;        // PWM per rad/s
+  double voltage_v = 16.0;  // supply
   double resistance_ohm = 0.186;
   double torque_constant_nm_per_a = 0.0954;  // also the back-EMF constant, V s/rad
-  double viscous_damping = 0.0;       // V s/rad, added to the back-EMF term
-  double voltage_clip_v = 50.0;       // net voltage clipped by the controller's diodes
+  double viscous_damping = 0.0;              // V s/rad, added to the back-EMF term
+  double voltage_clip_v = 50.0;              // net voltage clipped by the controller's diodes
   double observed_torque_limit_nm = 5.7;
   // Empirical current -> torque magnitude table (linear interpolation, held
   // at the last value).
   std::vector<double> current_table_a = {0, 10, 20, 30, 40, 50, 60};
   std::vector<double> torque_table_nm = {0, 1, 1.9, 2.45, 3.0, 3.25, 3.5};
-  double strength_ratio = 1.0;        // scales the actual torque (motor weakness)
+  double strength_ratio = 1.0;  // scales the actual torque (motor weakness)
 
   bool IsValid(std::string* error) const;
 };
@@ -110,8 +110,8 @@ struct SimOptions {
   bool IsValid(std::string* error) const;
 
   // Named settings:
-  //  "default"       the project's defaults (fast; standing and loops within 5% of high_fidelity, open-loop gaits 4-9%: bench/README.md)
-  //  "high_fidelity" 1 ms step, 300 iterations, residual 1e-9, links as in the
+  //  "default"       the project's defaults (fast; standing and loops within 5% of high_fidelity, open-loop gaits 4-9%:
+  //  bench/README.md) "high_fidelity" 1 ms step, 300 iterations, residual 1e-9, links as in the
   //                  URDF, solver as pybullet sets it (no contact warm start, no
   //                  friction anchors)
   //  "pybullet"      as the public pybullet environment builds it: 26 links,
@@ -132,7 +132,8 @@ void VisitSimOptions(Fields& f, SimOptions* o) {
     m.Enum("inertia", &o->model.inertia,
            {{"collision_shapes", InertiaSource::kCollisionShapes}, {"file", InertiaSource::kFile}});
     m.Enum("ground_contact", &o->model.ground_contact,
-           {{"all", GroundContact::kAll}, {"legs_and_body", GroundContact::kLegsAndBody},
+           {{"all", GroundContact::kAll},
+            {"legs_and_body", GroundContact::kLegsAndBody},
             {"lower_legs", GroundContact::kLowerLegs}});
     m.Field("urdf_file", &o->model.urdf_file);
   });

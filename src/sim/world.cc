@@ -1,12 +1,12 @@
 #include "sim/world.h"
 
-#include <btBulletDynamicsCommon.h>
+#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <BulletDynamics/Featherstone/btMultiBodyPoint2Point.h>
-#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
+#include <btBulletDynamicsCommon.h>
 
 #include <cmath>
 #include <mutex>
@@ -46,8 +46,8 @@ ATTRIBUTE_ALIGNED16(class)
 PlanarLoopConstraint : public btMultiBodyConstraint {
  public:
   BT_DECLARE_ALIGNED_ALLOCATOR();
-  PlanarLoopConstraint(btMultiBody* body, int link_a, int link_b, const btVector3& pivot_a,
-                       const btVector3& pivot_b, const btVector3& axis_in_a)
+  PlanarLoopConstraint(btMultiBody * body, int link_a, int link_b, const btVector3& pivot_a, const btVector3& pivot_b,
+                       const btVector3& axis_in_a)
       : btMultiBodyConstraint(body, body, link_a, link_b, 2, false, MULTIBODY_CONSTRAINT_POINT_TO_POINT),
         pivot_a_(pivot_a),
         pivot_b_(pivot_b),
@@ -58,7 +58,7 @@ PlanarLoopConstraint : public btMultiBodyConstraint {
   int getIslandIdA() const override { return IslandOf(m_bodyA, m_linkA); }
   int getIslandIdB() const override { return IslandOf(m_bodyB, m_linkB); }
   void debugDraw(btIDebugDraw*) override {}
-  void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
+  void createConstraintRows(btMultiBodyConstraintArray & rows, btMultiBodyJacobianData & data,
                             const btContactSolverInfo& info) override {
     const btVector3 pa = m_bodyA->localPosToWorld(m_linkA, pivot_a_);
     const btVector3 pb = m_bodyB->localPosToWorld(m_linkB, pivot_b_);
@@ -78,8 +78,8 @@ PlanarLoopConstraint : public btMultiBodyConstraint {
       row.m_solverBodyIdA = data.m_fixedBodyId;
       row.m_solverBodyIdB = data.m_fixedBodyId;
       const btVector3 normal = -n[i];
-      fillMultiBodyConstraint(row, data, nullptr, nullptr, btVector3(0, 0, 0), normal, pa, pb,
-                              (pa - pb).dot(normal), info, -m_maxAppliedImpulse, m_maxAppliedImpulse);
+      fillMultiBodyConstraint(row, data, nullptr, nullptr, btVector3(0, 0, 0), normal, pa, pb, (pa - pb).dot(normal),
+                              info, -m_maxAppliedImpulse, m_maxAppliedImpulse);
     }
   }
 
@@ -144,9 +144,7 @@ struct World::Impl {
           child = std::move(hull);
           break;
         }
-        case CollisionShape::Kind::kSphere:
-          child = std::make_unique<btSphereShape>(s.radius_m);
-          break;
+        case CollisionShape::Kind::kSphere: child = std::make_unique<btSphereShape>(s.radius_m); break;
       }
       child->setMargin(kCollisionMargin);
       compound->addChildShape(Bt(s.origin), child.get());
@@ -203,8 +201,8 @@ World::World(std::shared_ptr<const RobotModel> model, const PhysicsOptions& opti
       mb->setupFixed(i - 1, b.mass_kg, Bt(b.inertia_diag), b.parent - 1, Bt(b.rot_parent_to_this),
                      Bt(b.parent_com_to_pivot), Bt(b.pivot_to_com), true);
     } else {
-      mb->setupRevolute(i - 1, b.mass_kg, Bt(b.inertia_diag), b.parent - 1, Bt(b.rot_parent_to_this),
-                        Bt(b.axis), Bt(b.parent_com_to_pivot), Bt(b.pivot_to_com), true);
+      mb->setupRevolute(i - 1, b.mass_kg, Bt(b.inertia_diag), b.parent - 1, Bt(b.rot_parent_to_this), Bt(b.axis),
+                        Bt(b.parent_com_to_pivot), Bt(b.pivot_to_com), true);
     }
     mb->getLink(i - 1).m_jointDamping = 0;
     mb->getLink(i - 1).m_jointFriction = 0;
@@ -243,8 +241,8 @@ World::World(std::shared_ptr<const RobotModel> model, const PhysicsOptions& opti
   for (const LoopClosure& lc : model_->loops()) {
     std::unique_ptr<btMultiBodyConstraint> c;
     if (options_.planar_loops)
-      c = std::make_unique<PlanarLoopConstraint>(mb, lc.body_a - 1, lc.body_b - 1, Bt(lc.pivot_a),
-                                                 Bt(lc.pivot_b), Bt(model_->bodies()[lc.body_a].axis));
+      c = std::make_unique<PlanarLoopConstraint>(mb, lc.body_a - 1, lc.body_b - 1, Bt(lc.pivot_a), Bt(lc.pivot_b),
+                                                 Bt(model_->bodies()[lc.body_a].axis));
     else
       c = std::make_unique<btMultiBodyPoint2Point>(mb, lc.body_a - 1, mb, lc.body_b - 1, Bt(lc.pivot_a),
                                                    Bt(lc.pivot_b));
@@ -257,8 +255,8 @@ World::World(std::shared_ptr<const RobotModel> model, const PhysicsOptions& opti
 
 World::~World() = default;
 
-void World::SetPose(const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation,
-                    const Vec8& motor_angles, const Vec8& knee_angles) {
+void World::SetPose(const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation, const Vec8& motor_angles,
+                    const Vec8& knee_angles) {
   btMultiBody* mb = impl_->body.get();
   Eigen::Isometry3d link = Eigen::Isometry3d::Identity();
   link.linear() = orientation.normalized().toRotationMatrix();

@@ -14,10 +14,10 @@
 namespace hrlq {
 
 struct BaseState {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // URDF base link origin, world, m
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();               // URDF base link origin, world, m
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // base link in world
-  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();   // of the base COM, world, m/s
-  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  // world frame, rad/s
+  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();        // of the base COM, world, m/s
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();       // world frame, rad/s
 };
 
 class World {
@@ -32,8 +32,8 @@ class World {
 
   // Places the robot: base link at `position` with `orientation`, motor and
   // knee joint angles (joint convention, motor order), zero velocities.
-  void SetPose(const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation,
-               const Vec8& motor_joint_angles, const Vec8& knee_joint_angles);
+  void SetPose(const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation, const Vec8& motor_joint_angles,
+               const Vec8& knee_joint_angles);
   // Places the robot in the public environment's reset pose at (x, y, 0.2)
   // with the given yaw.
   void SetResetPose(double x = 0, double y = 0, double yaw = 0);

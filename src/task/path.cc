@@ -32,9 +32,7 @@ constexpr double kMaxGridCells = 1 << 20;
 // Bends sharper than this get an arc on their outer boundary.
 constexpr double kArcStepRad = 5.0 * kPi / 180.0;
 
-double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return a.x() * b.y() - a.y() * b.x();
-}
+double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 Eigen::Vector2d LeftNormal(const Eigen::Vector2d& t) { return {-t.y(), t.x()}; }
 bool Finite(const Eigen::Vector2d& p) { return std::isfinite(p.x()) && std::isfinite(p.y()); }
 std::string Xy(const Eigen::Vector2d& p) { return fmt::format("({:.3f}, {:.3f})", p.x(), p.y()); }
@@ -52,8 +50,7 @@ struct SegmentHit {
   double t;      // in [0, 1]
   double t_raw;  // unclamped
 };
-SegmentHit ClosestOnSegment(const Eigen::Vector2d& q, const Eigen::Vector2d& a,
-                            const Eigen::Vector2d& b) {
+SegmentHit ClosestOnSegment(const Eigen::Vector2d& q, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const Eigen::Vector2d d = b - a;
   const double t_raw = (q - a).dot(d) / d.squaredNorm();
   const double t = std::clamp(t_raw, 0.0, 1.0);
@@ -68,8 +65,7 @@ SegmentHit ClosestOnSegment(const Eigen::Vector2d& q, const Eigen::Vector2d& a,
 struct CatmullRomSpan {
   Eigen::Vector2d p0, p1, p2, p3;
   double t0 = 0, t1 = 0, t2 = 0, t3 = 0;
-  CatmullRomSpan(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
-                 const Eigen::Vector2d& d)
+  CatmullRomSpan(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c, const Eigen::Vector2d& d)
       : p0(a), p1(b), p2(c), p3(d) {
     t1 = t0 + std::sqrt((p1 - p0).norm());
     t2 = t1 + std::sqrt((p2 - p1).norm());
@@ -96,10 +92,8 @@ bool CheckScalars(const PathSpec& spec, PathSpecProblem* problem) {
                   fmt::format("must be in [0.0001, width_m / 4 = {}] m, got {}", w / 4, r));
   }
   if (!(std::isfinite(spec.time_limit_s) && spec.time_limit_s > 0))
-    return Fail(problem, "time_limit_s", -1, -1,
-                fmt::format("must be a finite number > 0, got {}", spec.time_limit_s));
-  if (spec.goal_radius_m &&
-      !(std::isfinite(*spec.goal_radius_m) && *spec.goal_radius_m > 0))
+    return Fail(problem, "time_limit_s", -1, -1, fmt::format("must be a finite number > 0, got {}", spec.time_limit_s));
+  if (spec.goal_radius_m && !(std::isfinite(*spec.goal_radius_m) && *spec.goal_radius_m > 0))
     return Fail(problem, "goal_radius_m", -1, -1,
                 fmt::format("must be a finite number > 0, got {}", *spec.goal_radius_m));
   if (!Finite(spec.start.xy) || !std::isfinite(spec.start.yaw_rad))
@@ -110,11 +104,9 @@ bool CheckScalars(const PathSpec& spec, PathSpecProblem* problem) {
 bool CheckPoints(const PathSpec& spec, PathSpecProblem* problem) {
   const auto& p = spec.points;
   if (p.size() < 2)
-    return Fail(problem, "centreline", -1, -1,
-                fmt::format("needs at least 2 points, got {}", p.size()));
+    return Fail(problem, "centreline", -1, -1, fmt::format("needs at least 2 points, got {}", p.size()));
   for (size_t i = 0; i < p.size(); ++i) {
-    if (!Finite(p[i]))
-      return Fail(problem, "centreline", static_cast<int>(i), -1, "coordinates must be finite");
+    if (!Finite(p[i])) return Fail(problem, "centreline", static_cast<int>(i), -1, "coordinates must be finite");
     if (p[i].cwiseAbs().maxCoeff() > kMaxCoordinateM)
       return Fail(problem, "centreline", static_cast<int>(i), -1,
                   fmt::format("coordinates {} are beyond {:g} m", Xy(p[i]), kMaxCoordinateM));
@@ -141,8 +133,7 @@ bool CheckPoints(const PathSpec& spec, PathSpecProblem* problem) {
     }
   }
   if (rep >= 0)
-    return Fail(problem, "centreline", rep, first,
-                fmt::format("repeats point {} at {}", first, Xy(p[rep])));
+    return Fail(problem, "centreline", rep, first, fmt::format("repeats point {} at {}", first, Xy(p[rep])));
   for (size_t i = 1; i < p.size(); ++i) {
     const double d = (p[i] - p[i - 1]).norm();
     if (d < kMinPointSpacingM)
@@ -170,8 +161,8 @@ Eigen::Vector2d Phantom(const std::vector<Eigen::Vector2d>& pts, size_t a, size_
 
 }  // namespace
 
-std::vector<Eigen::Vector2d> SampleCatmullRom(const std::vector<Eigen::Vector2d>& pts,
-                                              double resolution_m, std::vector<int>* source) {
+std::vector<Eigen::Vector2d> SampleCatmullRom(const std::vector<Eigen::Vector2d>& pts, double resolution_m,
+                                              std::vector<int>* source) {
   HRLQ_CHECK(pts.size() >= 2, "Catmull-Rom needs at least 2 points");
   HRLQ_CHECK(resolution_m > 0, "resolution must be positive");
   const size_t m = pts.size();
@@ -229,8 +220,7 @@ std::shared_ptr<const Path> Path::TryCreate(PathSpec spec, PathSpecProblem* prob
   Path& P = *path;
   if (spec.kind == CentrelineKind::kPolyline) {
     if (spec.points.size() > kMaxSamples) {
-      Fail(problem, "centreline", -1, -1,
-           fmt::format("has {} points, more than {}", spec.points.size(), kMaxSamples));
+      Fail(problem, "centreline", -1, -1, fmt::format("has {} points, more than {}", spec.points.size(), kMaxSamples));
       return nullptr;
     }
     P.samples_ = spec.points;
@@ -242,8 +232,8 @@ std::shared_ptr<const Path> Path::TryCreate(PathSpec spec, PathSpecProblem* prob
     for (size_t i = 1; i < spec.points.size(); ++i) chords += (spec.points[i] - spec.points[i - 1]).norm();
     if (chords / spec.resolution_m > static_cast<double>(kMaxSamples)) {
       Fail(problem, "centreline.resolution_m", -1, -1,
-           fmt::format("{} m gives more than {} samples over a centreline of {:.1f} m",
-                       spec.resolution_m, kMaxSamples, chords));
+           fmt::format("{} m gives more than {} samples over a centreline of {:.1f} m", spec.resolution_m, kMaxSamples,
+                       chords));
       return nullptr;
     }
     P.samples_ = SampleCatmullRom(spec.points, spec.resolution_m, &P.source_point_);
@@ -263,8 +253,8 @@ std::shared_ptr<const Path> Path::TryCreate(PathSpec spec, PathSpecProblem* prob
 
   if (P.s_.back() > kMaxLengthInWidths * w) {
     Fail(problem, "width_m", -1, -1,
-         fmt::format("the centreline is {:.1f} m long, more than {:g} times the width {:g} m",
-                     P.s_.back(), kMaxLengthInWidths, w));
+         fmt::format("the centreline is {:.1f} m long, more than {:g} times the width {:g} m", P.s_.back(),
+                     kMaxLengthInWidths, w));
     return nullptr;
   }
 
@@ -326,9 +316,7 @@ std::shared_ptr<const Path> Path::TryCreate(PathSpec spec, PathSpecProblem* prob
       const Eigen::Vector2d p = q[i] + f * (q[i + 1] - q[i]);
       const double sp = P.s_[i] + f * len;
       if (sp + far_m >= P.Length()) break;
-      const auto cell = [&](double v, double o) {
-        return static_cast<int>(std::floor((v - o) / P.grid_cell_m_));
-      };
+      const auto cell = [&](double v, double o) { return static_cast<int>(std::floor((v - o) / P.grid_cell_m_)); };
       const int x0 = std::max(0, cell(p.x() - w, P.grid_origin_.x()));
       const int x1 = std::min(P.grid_nx_ - 1, cell(p.x() + w, P.grid_origin_.x()));
       const int y0 = std::max(0, cell(p.y() - w, P.grid_origin_.y()));
@@ -344,9 +332,7 @@ std::shared_ptr<const Path> Path::TryCreate(PathSpec spec, PathSpecProblem* prob
             const Eigen::Vector2d a = q[j] + (lo - P.s_[j]) * P.tangent_[j];
             const Eigen::Vector2d b = q[j + 1];
             const Eigen::Vector2d cpt =
-                (b - a).squaredNorm() > 0
-                    ? Eigen::Vector2d(a + ClosestOnSegment(p, a, b).t * (b - a))
-                    : a;
+                (b - a).squaredNorm() > 0 ? Eigen::Vector2d(a + ClosestOnSegment(p, a, b).t * (b - a)) : a;
             const double d = (p - cpt).norm();
             if (d < w && d < worst.d) {
               const double s_far = P.s_[j] + (cpt - q[j]).norm();
@@ -362,8 +348,7 @@ std::shared_ptr<const Path> Path::TryCreate(PathSpec spec, PathSpecProblem* prob
     }
   }
   if (worst.far_sample >= 0) {
-    Fail(problem, "centreline", P.source_point_[worst.far_sample],
-         P.source_point_[worst.near_sample],
+    Fail(problem, "centreline", P.source_point_[worst.far_sample], P.source_point_[worst.near_sample],
          fmt::format("the region overlaps itself: the centreline at {} comes within {:.3f} m of "
                      "its part at {}, {:.2f} m before it along the path; parts more than {:.3f} m "
                      "apart along it must be at least the width ({:g} m) apart",
@@ -378,10 +363,8 @@ std::shared_ptr<const Path> Path::TryCreate(PathSpec spec, PathSpecProblem* prob
         sp.beyond_end_m > 0
             ? fmt::format("lies {:.3f} m beyond the flat cap at the {} of the path", sp.beyond_end_m,
                           sp.s_m == 0 ? "start" : "end")
-            : fmt::format("is {:.3f} m from the centreline, more than half the width ({:g} m)",
-                          sp.distance_m, r);
-    Fail(problem, "start", -1, -1,
-         fmt::format("{} is outside the path region: it {}", Xy(P.spec_.start.xy), why));
+            : fmt::format("is {:.3f} m from the centreline, more than half the width ({:g} m)", sp.distance_m, r);
+    Fail(problem, "start", -1, -1, fmt::format("{} is outside the path region: it {}", Xy(P.spec_.start.xy), why));
     return nullptr;
   }
   P.goal_radius_m_ = P.spec_.goal_radius_m.value_or(r);

@@ -66,7 +66,7 @@ struct PathSpecProblem {
 // The closest point of the centreline to a query point.
 struct PathProjection {
   Eigen::Vector2d point = Eigen::Vector2d::Zero();  // closest centreline point, m
-  double s_m = 0;         // its arc length from the start, m, in [0, Length()]
+  double s_m = 0;                                   // its arc length from the start, m, in [0, Length()]
   // Signed offset of the query from the centreline, m: + to the left of the
   // direction of travel. |lateral_m| == distance_m except beyond the end caps.
   double lateral_m = 0;
@@ -74,17 +74,17 @@ struct PathProjection {
   // How far the query lies beyond the flat cap at the start or the end,
   // along the centreline's end tangent, m; 0 when it is not beyond either.
   double beyond_end_m = 0;
-  int segment = 0;        // the closest segment: [sample(segment), sample(segment + 1)]
+  int segment = 0;  // the closest segment: [sample(segment), sample(segment + 1)]
 };
 
 struct CurvatureSummary {
   // Largest curvature of the sampled centreline, 1/m (circle through each
   // vertex and its two neighbours); 0 for a straight path.
   double max_curvature_per_m = 0;
-  double min_radius_m = 0;  // 1 / max_curvature_per_m; +inf for a straight path
+  double min_radius_m = 0;                                  // 1 / max_curvature_per_m; +inf for a straight path
   Eigen::Vector2d min_radius_at = Eigen::Vector2d::Zero();  // where, m
-  double left_turn_deg = 0;   // total counter-clockwise turning, deg (>= 0)
-  double right_turn_deg = 0;  // total clockwise turning, deg (>= 0)
+  double left_turn_deg = 0;                                 // total counter-clockwise turning, deg (>= 0)
+  double right_turn_deg = 0;                                // total clockwise turning, deg (>= 0)
 };
 
 class Path {
@@ -175,7 +175,7 @@ class Path {
   Eigen::Vector2d grid_origin_ = Eigen::Vector2d::Zero();
   double grid_cell_m_ = 1;
   int grid_nx_ = 0, grid_ny_ = 0;
-  std::vector<int> grid_offsets_;   // grid_nx_ * grid_ny_ + 1
+  std::vector<int> grid_offsets_;  // grid_nx_ * grid_ny_ + 1
   std::vector<int> grid_segments_;
 };
 
@@ -184,8 +184,7 @@ class Path {
 // through every point. At each end the curve keeps bending as its first
 // (last) three points do; three points on a line give a straight end.
 // `source` (optional) receives, per sample, the nearest input point's index.
-std::vector<Eigen::Vector2d> SampleCatmullRom(const std::vector<Eigen::Vector2d>& points,
-                                              double resolution_m,
+std::vector<Eigen::Vector2d> SampleCatmullRom(const std::vector<Eigen::Vector2d>& points, double resolution_m,
                                               std::vector<int>* source = nullptr);
 
 }  // namespace hrlq

@@ -94,8 +94,7 @@ PathSpec ReadSpec(std::string_view text, const std::string& source, PathFileLine
     s.Field("x", &spec.start.xy.x());
     s.Field("y", &spec.start.xy.y());
     s.Field("yaw_deg", &yaw_deg);
-    if (std::abs(yaw_deg) > 360)
-      s.Fail("yaw_deg", fmt::format("must be in [-360, 360] degrees, got {}", yaw_deg));
+    if (std::abs(yaw_deg) > 360) s.Fail("yaw_deg", fmt::format("must be in [-360, 360] degrees, got {}", yaw_deg));
     spec.start.yaw_rad = yaw_deg * kPi / 180.0;
   });
 
@@ -128,8 +127,7 @@ std::shared_ptr<const Path> ParsePathYaml(std::string_view text, const std::stri
     field = fmt::format("{}[{}]", lines.points_field, problem.point);
     line = lines.point.at(problem.point);
     if (problem.other_point >= 0 && problem.other_point != problem.point)
-      message += fmt::format(" (point {} is on line {})", problem.other_point,
-                             lines.point.at(problem.other_point));
+      message += fmt::format(" (point {} is on line {})", problem.other_point, lines.point.at(problem.other_point));
   } else {
     if (field == "centreline" && !lines.points_field.empty()) field = lines.points_field;
     const auto it = lines.field.find(problem.field);

@@ -21,8 +21,8 @@ const char* ToString(Termination t) {
 }
 
 std::optional<Termination> TerminationFromString(std::string_view s) {
-  for (Termination t : {Termination::kRunning, Termination::kLeftPath, Termination::kFell,
-                        Termination::kGoal, Termination::kTimeLimit, Termination::kNoProgress})
+  for (Termination t : {Termination::kRunning, Termination::kLeftPath, Termination::kFell, Termination::kGoal,
+                        Termination::kTimeLimit, Termination::kNoProgress})
     if (s == ToString(t)) return t;
   return std::nullopt;
 }
@@ -47,8 +47,7 @@ bool PathTaskOptions::IsValid(std::string* error) const {
   return true;
 }
 
-PathTask::PathTask(std::shared_ptr<const Path> path, const PathTaskOptions& options)
-    : path_(std::move(path)) {
+PathTask::PathTask(std::shared_ptr<const Path> path, const PathTaskOptions& options) : path_(std::move(path)) {
   HRLQ_CHECK(path_ != nullptr, "PathTask needs a path");
   std::string error;
   if (!options.IsValid(&error)) throw InputError("path task options", 0, "", error);

@@ -58,16 +58,16 @@ struct PathTaskOptions {
 // can copy or log it.
 struct PathTaskState {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  // x at the last step, m
-  double goal_distance_m = 0;    // d(position, goal), m
-  PathProjection projection;     // of position
-  bool inside = true;            // position in the allowed region
-  double start_s_m = 0;          // arc length of the projection at Reset, m
-  double max_s_m = 0;            // largest arc length of a projection so far, m
-  double episode_return = 0;     // sum of rewards so far, m
-  int64_t steps = 0;             // Step calls since Reset
-  double time_s = 0;             // time of the last step, s
-  double progress_mark_s_m = 0;  // max_s_m when progress was last made, m
-  double progress_mark_time_s = 0;  // and when, s
+  double goal_distance_m = 0;                          // d(position, goal), m
+  PathProjection projection;                           // of position
+  bool inside = true;                                  // position in the allowed region
+  double start_s_m = 0;                                // arc length of the projection at Reset, m
+  double max_s_m = 0;                                  // largest arc length of a projection so far, m
+  double episode_return = 0;                           // sum of rewards so far, m
+  int64_t steps = 0;                                   // Step calls since Reset
+  double time_s = 0;                                   // time of the last step, s
+  double progress_mark_s_m = 0;                        // max_s_m when progress was last made, m
+  double progress_mark_time_s = 0;                     // and when, s
   Termination termination = Termination::kRunning;
 };
 

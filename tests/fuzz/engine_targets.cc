@@ -45,8 +45,7 @@ const std::vector<FuzzTarget>& EngineFuzzTargets() {
       {"path", [](const std::string& in) { ParsePathYaml(in, "fuzz_path.yaml"); }},
       {"experiment", [](const std::string& in) { ParseExperiment(in, "fuzz_experiment.yaml"); }},
       // What `hrl train CONFIG` reads: the file, its name checked.
-      {"training_config",
-       [](const std::string& in) { LoadStandaloneTrainingConfig(ScratchFile("config.yaml", in)); }},
+      {"training_config", [](const std::string& in) { LoadStandaloneTrainingConfig(ScratchFile("config.yaml", in)); }},
       {"sim_config", [](const std::string& in) { LoadSimOptions(ScratchFile("sim.yaml", in)); }},
       {"policy", Policy},
       {"motor_commands", [](const std::string& in) { ParseMotorCommands(in, "fuzz_commands.csv"); }},

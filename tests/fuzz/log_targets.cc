@@ -12,8 +12,8 @@ namespace {
 
 // The shipped sample's layout (ids 101..108), which its capture matches.
 const logs::MarkerLayout& SampleLayout() {
-  static const logs::MarkerLayout layout = logs::ReadMarkerLayout(
-      std::string(HRLQ_SOURCE_DIR) + "/analysis/replay/samples/synthetic_run/layout.yaml");
+  static const logs::MarkerLayout layout =
+      logs::ReadMarkerLayout(std::string(HRLQ_SOURCE_DIR) + "/analysis/replay/samples/synthetic_run/layout.yaml");
   return layout;
 }
 
