@@ -64,11 +64,7 @@ SimOptions SimOptionsFromYaml(const YAML::Node& node, const std::string& source)
 SimOptions LoadSimOptions(const std::string& path) { return SimOptionsFromYaml(LoadYamlFile(path), path); }
 
 YAML::Node SimOptionsToYaml(const SimOptions& o) {
-  YAML::Node out(YAML::NodeType::Map);
-  YamlFields f(&out);
-  SimOptions copy = o;
-  VisitSimOptions(f, &copy);
-  return out;
+  return WriteYamlFields(o, [](YamlFields& f, SimOptions* v) { VisitSimOptions(f, v); });
 }
 
 }  // namespace hrlq

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <map>
 #include <sstream>
+#include <type_traits>
 
 #include "core/atomic_file.h"
 #include "core/checks.h"
@@ -108,8 +109,7 @@ void CheckNoRepeatedKeys(const YAML::Node& n, const std::string& source, const s
     const std::string field = path.empty() ? key : path + "." + key;
     const int line = it->first.Mark().line + 1;
     const auto [at, fresh] = seen.emplace(key, line);
-    if (!fresh)
-      throw InputError(source, line, field, fmt::format("repeated field (first on line {})", at->second));
+    if (!fresh) throw InputError(source, line, field, fmt::format("repeated field (first on line {})", at->second));
     CheckNoRepeatedKeys(it->second, source, field);
   }
 }
@@ -179,57 +179,27 @@ namespace {
 bool PlainScalar(const YAML::Node& n) { return n.IsScalar() && HasNumericTag(n); }
 }  // namespace
 
-void YamlFields::Field(const char* key, int* v) {
+// Integers and booleans: a plain scalar that yaml-cpp decodes as T (for an
+// unsigned T, without a minus sign: yaml-cpp would wrap it around).
+template <class T>
+void YamlFields::PlainField(const char* key, T* v, const char* expected) {
   if (!reading()) {
     (*out_)[key] = *v;
     return;
   }
   YAML::Node n = Get(key);
   if (!n) return;
-  int x;
-  if (!PlainScalar(n) || !YAML::convert<int>::decode(n, x)) Fail(key, "expected an integer, got " + DescribeYaml(n));
+  T x;
+  const bool negative = std::is_unsigned_v<T> && n.IsScalar() && !n.Scalar().empty() && n.Scalar()[0] == '-';
+  if (!PlainScalar(n) || negative || !YAML::convert<T>::decode(n, x))
+    Fail(key, std::string("expected ") + expected + ", got " + DescribeYaml(n));
   *v = x;
 }
 
-void YamlFields::Field(const char* key, int64_t* v) {
-  if (!reading()) {
-    (*out_)[key] = *v;
-    return;
-  }
-  YAML::Node n = Get(key);
-  if (!n) return;
-  long long x;
-  if (!PlainScalar(n) || !YAML::convert<long long>::decode(n, x))
-    Fail(key, "expected an integer, got " + DescribeYaml(n));
-  *v = x;
-}
-
-void YamlFields::Field(const char* key, uint64_t* v) {
-  if (!reading()) {
-    (*out_)[key] = *v;
-    return;
-  }
-  YAML::Node n = Get(key);
-  if (!n) return;
-  unsigned long long x;
-  if (!PlainScalar(n) || (!n.Scalar().empty() && n.Scalar()[0] == '-') ||
-      !YAML::convert<unsigned long long>::decode(n, x))
-    Fail(key, "expected a non-negative integer, got " + DescribeYaml(n));
-  *v = x;
-}
-
-void YamlFields::Field(const char* key, bool* v) {
-  if (!reading()) {
-    (*out_)[key] = *v;
-    return;
-  }
-  YAML::Node n = Get(key);
-  if (!n) return;
-  bool x;
-  if (!PlainScalar(n) || !YAML::convert<bool>::decode(n, x))
-    Fail(key, "expected true or false, got " + DescribeYaml(n));
-  *v = x;
-}
+void YamlFields::Field(const char* key, int* v) { PlainField(key, v, "an integer"); }
+void YamlFields::Field(const char* key, int64_t* v) { PlainField(key, v, "an integer"); }
+void YamlFields::Field(const char* key, uint64_t* v) { PlainField(key, v, "a non-negative integer"); }
+void YamlFields::Field(const char* key, bool* v) { PlainField(key, v, "true or false"); }
 
 void YamlFields::Field(const char* key, std::string* v) {
   if (!reading()) {
@@ -363,20 +333,17 @@ class StrictnessCheck : public YAML::EventHandler {
   }
   void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark); }
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
-    throw InputError(source_, mark.line + 1, "",
-                     "YAML aliases (*name) are not supported; write the value out");
+    throw InputError(source_, mark.line + 1, "", "YAML aliases (*name) are not supported; write the value out");
   }
-  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
-                const std::string& value) override {
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string& value) override {
     Node(mark);
     const int at = FirstControlCharacter(value);
     if (at >= 0)
-      throw InputError(source_, mark.line + 1, "",
-                       fmt::format("control character (code {}) in '{}'", static_cast<int>(value[at]),
-                                   value.substr(0, at)));
+      throw InputError(
+          source_, mark.line + 1, "",
+          fmt::format("control character (code {}) in '{}'", static_cast<int>(value[at]), value.substr(0, at)));
   }
-  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
-                       YAML::EmitterStyle::value) override {
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
     Node(mark);
   }
   void OnSequenceEnd() override {}

@@ -65,6 +65,8 @@ class YamlFields {
 
  private:
   YAML::Node Get(const char* key);
+  template <class T>
+  void PlainField(const char* key, T* v, const char* expected);
   std::string Path(const char* key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
   YAML::Node node_;
   YAML::Node* out_ = nullptr;
@@ -72,6 +74,17 @@ class YamlFields {
   std::string prefix_;
   std::vector<std::string> seen_;
 };
+
+// A struct written as a mapping through its visitor (the same function that
+// reads it): WriteYamlFields(options, VisitSimOptions).
+template <class T, class Visit>
+YAML::Node WriteYamlFields(const T& value, Visit visit) {
+  YAML::Node out(YAML::NodeType::Map);
+  YamlFields f(&out);
+  T copy = value;  // visitors take a pointer: they read into it as well
+  visit(f, &copy);
+  return out;
+}
 
 // The reader's rules, for readers that walk their own nodes (lists of points,
 // JSON objects):

@@ -48,7 +48,8 @@ bool TrainingConfig::IsValid(std::string* e) const {
   std::string sub;
   if (!ars.IsValid(&sub)) return Fail(e, "ars." + sub);
   if (max_iterations < 0 || max_env_steps < 0) return Fail(e, "max_iterations / max_env_steps: must be >= 0");
-  if (max_iterations == 0 && max_env_steps == 0) return Fail(e, "max_iterations, max_env_steps: give at least one budget");
+  if (max_iterations == 0 && max_env_steps == 0)
+    return Fail(e, "max_iterations, max_env_steps: give at least one budget");
   if (checkpoint_every < 0) return Fail(e, "checkpoint_every: must be >= 0");
   if (!sim.IsValid(&sub)) return Fail(e, "sim." + sub);
   ExpertRewardOptions ex = expert;
@@ -115,11 +116,7 @@ TrainingConfig LoadStandaloneTrainingConfig(const std::string& path) {
 }
 
 YAML::Node TrainingConfigToYaml(const TrainingConfig& c) {
-  YAML::Node out(YAML::NodeType::Map);
-  YamlFields f(&out);
-  TrainingConfig copy = c;
-  VisitTrainingConfig(f, &copy);
-  return out;
+  return WriteYamlFields(c, [](YamlFields& f, TrainingConfig* v) { VisitTrainingConfig(f, v); });
 }
 
 std::string TrainingConfigText(const TrainingConfig& c) {
