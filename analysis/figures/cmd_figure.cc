@@ -11,15 +11,15 @@
 
 #include "cli/commands.h"
 #include "cli/flag_checks.h"
-#include "core/csv.h"
-#include "core/error.h"
 #include "control/policy_io.h"
 #include "core/atomic_file.h"
+#include "core/csv.h"
+#include "core/error.h"
 #include "figures/expert_figure.h"
 #include "figures/figure_inputs.h"
-#include "figures/timeline.h"
 #include "figures/learning_curves.h"
 #include "figures/path_figure.h"
+#include "figures/timeline.h"
 #include "plot/figure.h"
 #include "task/path_io.h"
 
@@ -70,14 +70,16 @@ void RegisterFigurePath(CLI::App* figure) {
     int width = 0, height = 0;
   };
   auto a = std::make_shared<Args>();
-  sub->add_option("--legend", a->legend, "best (the emptiest corner) | outside (right of each panel) | none")
-      ->check(CLI::IsMember({"best", "outside", "none"}));
+  sub->add_option("--legend", a->legend,
+                  "best (the emptiest corner) | outside (right of each panel) | below (under each panel) | none")
+      ->check(CLI::IsMember({"best", "outside", "below", "none"}));
   sub->add_option("--panel", a->panels,
                   "PATH_FILE=ITEM[,ITEM...]: one panel per path; an item is a trajectory CSV, a run folder "
                   "(its eval_trajectory.csv) or a policy file run on the path (repeat for side-by-side panels)")
       ->required();
   sub->add_option("--label", a->labels, "legend labels, in item order over all panels (default: seed<k> or file stem)");
-  sub->add_option("--seed", a->seed, "sensor-noise seed of the episodes run from policy files")->check(hrlq::cli::SeedValue());
+  sub->add_option("--seed", a->seed, "sensor-noise seed of the episodes run from policy files")
+      ->check(hrlq::cli::SeedValue());
   sub->add_option("--title", a->title, "figure title");
   AddOutputOptions(sub, a->outs, a->width, a->height);
   AddRunner(sub, [a] {
@@ -99,6 +101,7 @@ void RegisterFigurePath(CLI::App* figure) {
       }
       figures::PathPanelOptions po;
       po.legend = a->legend == "outside" ? plot::LegendPosition::kOutsideRight
+                  : a->legend == "below" ? plot::LegendPosition::kBelow
                   : a->legend == "none"  ? plot::LegendPosition::kNone
                                          : plot::LegendPosition::kBest;
       f.panels.push_back(figures::PathPanel(*path, traces, po));
@@ -116,8 +119,7 @@ std::vector<std::string> CurveGroups(const fs::path& dir) {
   if (!fs::is_directory(dir)) throw InputError(dir.string(), 0, "", "not a folder");
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    if (name.starts_with("curves_") && name.ends_with(".csv"))
-      groups.push_back(name.substr(7, name.size() - 11));
+    if (name.starts_with("curves_") && name.ends_with(".csv")) groups.push_back(name.substr(7, name.size() - 11));
   }
   std::sort(groups.begin(), groups.end());
   return groups;
@@ -159,8 +161,10 @@ void RegisterFigureCurves(CLI::App* figure) {
       if (fs::exists(path_file)) o.goal_return_m = figures::GoalReturnM(*LoadPathFile(path_file));
       f.panels.push_back(figures::LearningCurvePanel(figures::ReadCurvesCsv(file), o));
       // A path's return is metres along it; the pre-training's is its reward.
-      if (g == "expert_pretrain") f.panels.back().y_label = "eval return (steering reward)";
-      else if (!fs::exists(path_file)) f.panels.back().y_label = "eval return";
+      if (g == "expert_pretrain")
+        f.panels.back().y_label = "eval return (steering reward)";
+      else if (!fs::exists(path_file))
+        f.panels.back().y_label = "eval return";
     }
     Save(f, a->outs);
     return 0;
@@ -182,7 +186,8 @@ void RegisterFigureTimeline(CLI::App* figure) {
                   "a trajectory CSV, run folder or latent policy file; repeat for several seeds (the figure shows "
                   "the first, the CSV every one)")
       ->required();
-  sub->add_option("--seed", a->seed, "sensor-noise seed of the episodes run from policy files")->check(hrlq::cli::SeedValue());
+  sub->add_option("--seed", a->seed, "sensor-noise seed of the episodes run from policy files")
+      ->check(hrlq::cli::SeedValue());
   sub->add_option("--csv", a->csv, "claim-4 CSV: per item the decisions and the rank correlation");
   sub->add_option("--title", a->title, "figure title (default: the first item's label)");
   AddOutputOptions(sub, a->outs, a->width, a->height);
@@ -214,8 +219,9 @@ void RegisterFigureTimeline(CLI::App* figure) {
       double m = 0, ss = 0;
       for (double r : rhos) m += r / rhos.size();
       for (double r : rhos) ss += (r - m) * (r - m);
-      fmt::print("over {} rollouts: rho {:+.3f} ± {:.3f} (mean ± std; negative: longer durations on straighter stretches)\n",
-                 rhos.size(), m, std::sqrt(ss / (rhos.size() - 1)));
+      fmt::print(
+          "over {} rollouts: rho {:+.3f} ± {:.3f} (mean ± std; negative: longer durations on straighter stretches)\n",
+          rhos.size(), m, std::sqrt(ss / (rhos.size() - 1)));
     }
     Save(f, a->outs);
     if (!a->csv.empty()) {

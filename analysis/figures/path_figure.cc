@@ -24,8 +24,8 @@ RolloutTrace TraceFromTrajectory(const TrajectoryCsv& trajectory, std::string la
 
 plot::Color TraceColor(int index) {
   static constexpr std::array<plot::Color, 8> kBright = {
-      plot::Color{255, 150, 30},  plot::Color{80, 190, 255}, plot::Color{240, 90, 200}, plot::Color{130, 230, 80},
-      plot::Color{255, 230, 60},  plot::Color{255, 90, 80},  plot::Color{170, 140, 255}, plot::Color{60, 230, 210}};
+      plot::Color{255, 150, 30}, plot::Color{80, 190, 255}, plot::Color{240, 90, 200},  plot::Color{130, 230, 80},
+      plot::Color{255, 230, 60}, plot::Color{255, 90, 80},  plot::Color{170, 140, 255}, plot::Color{60, 230, 210}};
   const int n = static_cast<int>(kBright.size());
   return kBright[((index % n) + n) % n];
 }
@@ -102,9 +102,9 @@ plot::Panel PathPanel(const Path& path, const std::vector<RolloutTrace>& traces,
       rim.x.push_back(q.x()), rim.y.push_back(q.y());
       dot.x.push_back(q.x()), dot.y.push_back(q.y());
     }
-    // With several traces the dots take each trace's colour: say so.
-    if (!labelled)
-      dot.label = traces.size() > 1 ? "high-level decision (trace colour)" : "high-level decision", labelled = true;
+    // One legend entry for the dots; with several traces each dot takes its
+    // trace's colour (a label saying so made legends too wide to fit).
+    if (!labelled) dot.label = "high-level decision", labelled = true;
     p.Add(rim);
     p.Add(dot);
   }

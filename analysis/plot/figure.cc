@@ -3,9 +3,9 @@
 #include <plplot/plstream.h>
 #include <unistd.h>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <fstream>
 #include <limits>
 #include <memory>
@@ -29,8 +29,10 @@ constexpr int kMaxLegendEntries = 48;
 std::string Escape(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '#') out += "##";
-    else out += c;
+    if (c == '#')
+      out += "##";
+    else
+      out += c;
   }
   return out;
 }
@@ -61,8 +63,12 @@ struct Bounds {
   double ymin = xmin, ymax = -xmin;
   void X(double v) { xmin = std::min(xmin, v), xmax = std::max(xmax, v); }
   void Y(double v) { ymin = std::min(ymin, v), ymax = std::max(ymax, v); }
-  void Xs(const std::vector<double>& v) { for (double d : v) X(d); }
-  void Ys(const std::vector<double>& v) { for (double d : v) Y(d); }
+  void Xs(const std::vector<double>& v) {
+    for (double d : v) X(d);
+  }
+  void Ys(const std::vector<double>& v) {
+    for (double d : v) Y(d);
+  }
 };
 
 Bounds DataBounds(const Panel& p) {
@@ -80,8 +86,10 @@ Bounds DataBounds(const Panel& p) {
           } else if constexpr (std::is_same_v<T, Text>) {
             b.X(el.x), b.Y(el.y);
           } else if constexpr (std::is_same_v<T, RefLine>) {
-            if (el.horizontal) b.Y(el.value);
-            else b.X(el.value);
+            if (el.horizontal)
+              b.Y(el.value);
+            else
+              b.X(el.value);
           }
         },
         e);
@@ -208,8 +216,10 @@ class Drawer {
     SetColor(r.color);
     pls_.width(r.width);
     pls_.lsty(PlStyle(r.style));
-    if (r.horizontal) pls_.join(xr.min, r.value, xr.max, r.value);
-    else pls_.join(r.value, yr.min, r.value, yr.max);
+    if (r.horizontal)
+      pls_.join(xr.min, r.value, xr.max, r.value);
+    else
+      pls_.join(r.value, yr.min, r.value, yr.max);
     pls_.lsty(1);
   }
 
@@ -291,7 +301,8 @@ LegendPosition EmptiestCorner(const Panel& p, const AxisRange& xr, const AxisRan
   // Corner boxes of the legend's size, not quarters: a curve through the
   // middle of a quarter does not disqualify its corner.
   int count[4] = {0, 0, 0, 0};
-  const double fx = std::clamp(fx_frac, 0.1, 1.0) * (xr.max - xr.min), fy = std::clamp(fy_frac, 0.1, 1.0) * (yr.max - yr.min);
+  const double fx = std::clamp(fx_frac, 0.1, 1.0) * (xr.max - xr.min),
+               fy = std::clamp(fy_frac, 0.1, 1.0) * (yr.max - yr.min);
   auto add = [&](double x, double y) {
     if (x < xr.min || x > xr.max || y < yr.min || y > yr.max) return;
     const bool left = x <= xr.min + fx, right = x >= xr.max - fx, top = y >= yr.max - fy, bottom = y <= yr.min + fy;
@@ -304,21 +315,71 @@ LegendPosition EmptiestCorner(const Panel& p, const AxisRange& xr, const AxisRan
     for (size_t i = 0; i < x.size() && i < y.size(); ++i) add(x[i], y[i]);
   };
   for (const Element& e : p.elements)
-    std::visit([&](const auto& el) {
-      using T = std::decay_t<decltype(el)>;
-      if constexpr (std::is_same_v<T, Line> || std::is_same_v<T, Polygon> || std::is_same_v<T, Markers>) {
-        adds(el.x, el.y);
-      } else if constexpr (std::is_same_v<T, Band>) {
-        adds(el.x, el.lower), adds(el.x, el.upper);
-      }
-    }, e);
+    std::visit(
+        [&](const auto& el) {
+          using T = std::decay_t<decltype(el)>;
+          if constexpr (std::is_same_v<T, Line> || std::is_same_v<T, Polygon> || std::is_same_v<T, Markers>) {
+            adds(el.x, el.y);
+          } else if constexpr (std::is_same_v<T, Band>) {
+            adds(el.x, el.lower), adds(el.x, el.upper);
+          }
+        },
+        e);
   const int best = static_cast<int>(std::min_element(count, count + 4) - count);
   constexpr LegendPosition kCorner[4] = {LegendPosition::kTopLeft, LegendPosition::kTopRight,
                                          LegendPosition::kBottomLeft, LegendPosition::kBottomRight};
   return kCorner[best];
 }
 
-void DrawLegend(plstream& pls, const Panel& p, double text_scale, const AxisRange& xr, const AxisRange& yr) {
+size_t LongestLabel(const Panel& p) {
+  size_t n = 0;
+  for (const Element& e : p.elements)
+    std::visit(
+        [&n](const auto& el) {
+          if constexpr (requires { el.label; }) n = std::max(n, el.label.size());
+        },
+        e);
+  return n;
+}
+
+size_t LabelCount(const Panel& p) {
+  size_t n = 0;
+  for (const Element& e : p.elements)
+    std::visit(
+        [&n](const auto& el) {
+          if constexpr (requires { el.label; }) n += el.label.empty() ? 0 : 1;
+        },
+        e);
+  return std::min<size_t>(n, kMaxLegendEntries);
+}
+
+// A legend's estimated size in mm at text height ht_mm (the legend's text is
+// 0.85 of it): one column of `rows` entries of `longest` characters.
+double LegendWidthMm(size_t longest, double ht_mm) {
+  return (0.55 * static_cast<double>(longest) + 5.0) * 0.85 * ht_mm;
+}
+double LegendHeightMm(size_t rows, double ht_mm) { return (1.6 * static_cast<double>(rows) + 1.0) * 0.85 * ht_mm; }
+
+// kBelow: columns that fit in `width_mm` (1 to 3) and the rows they need.
+struct LegendGrid {
+  int columns = 1, rows = 0;
+};
+LegendGrid BelowGrid(const Panel& p, double width_mm, double ht_mm) {
+  const size_t n = LabelCount(p);
+  LegendGrid g;
+  if (n == 0) return g;
+  // Measured on PLplot's cairo output: a character of legend text is about
+  // 0.75 of its height wide; the symbol area is 0.06 of the axes' width.
+  const double column_mm = (0.75 * static_cast<double>(LongestLabel(p)) + 3.5) * 0.85 * ht_mm + 0.06 * width_mm;
+  g.columns =
+      static_cast<int>(std::clamp(std::floor(width_mm / column_mm), 1.0, std::min(3.0, static_cast<double>(n))));
+  g.rows = static_cast<int>((n + static_cast<size_t>(g.columns) - 1) / static_cast<size_t>(g.columns));
+  return g;
+}
+
+// below: the columns and rows of a kBelow legend (DrawPanel made room for them).
+void DrawLegend(plstream& pls, const Panel& p, double text_scale, const AxisRange& xr, const AxisRange& yr,
+                const LegendGrid& below) {
   if (p.legend == LegendPosition::kNone) return;
   LegendEntries L = CollectLegend(pls, p);
   if (L.size() == 0) return;
@@ -332,22 +393,16 @@ void DrawLegend(plstream& pls, const Panel& p, double text_scale, const AxisRang
     pls.gvpd(vx0, vx1, vy0, vy1);
     size_t longest = 0;
     for (const auto& t : L.text) longest = std::max(longest, t.size());
-    const double w_mm = (0.55 * static_cast<double>(longest) + 5.0) * 0.85 * ht_mm;  // ht_mm: the current height
-    const double h_mm = (1.6 * static_cast<double>(L.size()) + 1.0) * 0.85 * ht_mm;  // ht_mm: the current height
+    const double w_mm = LegendWidthMm(longest, ht_mm), h_mm = LegendHeightMm(L.size(), ht_mm);
     where = EmptiestCorner(p, xr, yr, w_mm / ((vx1 - vx0) * (sx1 - sx0)), h_mm / ((vy1 - vy0) * (sy1 - sy0)));
   }
   switch (where) {
     case LegendPosition::kTopLeft: position |= PL_POSITION_INSIDE | PL_POSITION_TOP | PL_POSITION_LEFT; break;
     case LegendPosition::kTopRight: position |= PL_POSITION_INSIDE | PL_POSITION_TOP | PL_POSITION_RIGHT; break;
-    case LegendPosition::kBottomLeft:
-      position |= PL_POSITION_INSIDE | PL_POSITION_BOTTOM | PL_POSITION_LEFT;
-      break;
-    case LegendPosition::kBottomRight:
-      position |= PL_POSITION_INSIDE | PL_POSITION_BOTTOM | PL_POSITION_RIGHT;
-      break;
-    case LegendPosition::kOutsideRight:
-      position |= PL_POSITION_OUTSIDE | PL_POSITION_RIGHT;
-      break;
+    case LegendPosition::kBottomLeft: position |= PL_POSITION_INSIDE | PL_POSITION_BOTTOM | PL_POSITION_LEFT; break;
+    case LegendPosition::kBottomRight: position |= PL_POSITION_INSIDE | PL_POSITION_BOTTOM | PL_POSITION_RIGHT; break;
+    case LegendPosition::kOutsideRight: position |= PL_POSITION_OUTSIDE | PL_POSITION_RIGHT; break;
+    case LegendPosition::kBelow: position |= PL_POSITION_OUTSIDE | PL_POSITION_BOTTOM; break;
     case LegendPosition::kNone:
     case LegendPosition::kBest: break;
   }
@@ -358,27 +413,30 @@ void DrawLegend(plstream& pls, const Panel& p, double text_scale, const AxisRang
   pls.scol0a(legend_bg, 255, 255, 255, 0.85);
   pls.schr(0, 0.85 * text_scale);
   PLFLT w = 0, h = 0;
-  const double offset = p.legend == LegendPosition::kOutsideRight ? 0.02 : 0.02;
-  pls.legend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, position, offset, offset, 0.06, legend_bg,
-             kAxisColor, 1, 0, 0, static_cast<PLINT>(L.size()), L.opt.data(), 0.8, 1.0, 1.8, 0.0,
+  double x_offset = 0.02, y_offset = 0.02;
+  PLINT rows = 0, columns = 0;
+  if (where == LegendPosition::kBelow) {
+    // Under the tick labels and the x label (drawn 2.8 text heights below
+    // the axis), in the columns DrawPanel made room for.
+    PLFLT def_mm = 0, ht_mm = 0, sx0, sx1, sy0, sy1, vx0, vx1, vy0, vy1;
+    pls.gchr(def_mm, ht_mm);
+    pls.gspa(sx0, sx1, sy0, sy1);
+    pls.gvpd(vx0, vx1, vy0, vy1);
+    const double axes_h_mm = (vy1 - vy0) * (sy1 - sy0);
+    rows = below.rows, columns = below.columns;
+    x_offset = 0.0;
+    y_offset = (p.x_label.empty() ? 2.6 : 4.3) * ht_mm / 0.85 / axes_h_mm;
+  }
+  pls.legend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, position, x_offset, y_offset, 0.06, legend_bg,
+             kAxisColor, 1, rows, columns, static_cast<PLINT>(L.size()), L.opt.data(), 0.8, 1.0, 1.8, 0.0,
              L.text_colors.data(), text.data(), L.box_colors.data(), L.box_patterns.data(), L.box_scales.data(),
              L.box_line_widths.data(), L.line_colors.data(), L.line_styles.data(), L.line_widths.data(),
              L.symbol_colors.data(), L.symbol_scales.data(), L.symbol_numbers.data(), symbols.data());
   pls.schr(0, text_scale);
 }
 
-size_t LongestLabel(const Panel& p) {
-  size_t n = 0;
-  for (const Element& e : p.elements)
-    std::visit([&n](const auto& el) {
-      if constexpr (requires { el.label; }) n = std::max(n, el.label.size());
-    }, e);
-  return n;
-}
-
 // Draws one panel into the page rectangle [x0, x1] x [y0, y1] (mm).
-PanelPlacement DrawPanel(plstream& pls, const Panel& p, const Figure& f, double x0, double x1, double y0,
-                         double y1) {
+PanelPlacement DrawPanel(plstream& pls, const Panel& p, const Figure& f, double x0, double x1, double y0, double y1) {
   PLFLT def_mm = 0, ht_mm = 0;
   pls.gchr(def_mm, ht_mm);
   // Room for tick labels and axis labels, and the title.
@@ -388,6 +446,12 @@ PanelPlacement DrawPanel(plstream& pls, const Panel& p, const Figure& f, double 
     right = x1 - *p.right_margin_chars * ht_mm;
   } else if (p.legend == LegendPosition::kOutsideRight) {
     right -= std::min(0.45 * (x1 - x0), (0.7 * static_cast<double>(LongestLabel(p)) + 6.0) * ht_mm);
+  }
+  LegendGrid below;
+  if (p.legend == LegendPosition::kBelow && LabelCount(p) > 0) {
+    below = BelowGrid(p, x1 - x0, ht_mm);
+    bottom += std::min(0.5 * (y1 - y0), LegendHeightMm(static_cast<size_t>(below.rows), ht_mm) +
+                                            (p.x_label.empty() ? 1.0 : 2.0) * ht_mm);
   }
   const AxisRange xr = ResolvedXRange(p), yr = ResolvedYRange(p);
   if (p.equal_aspect) {
@@ -421,10 +485,14 @@ PanelPlacement DrawPanel(plstream& pls, const Panel& p, const Figure& f, double 
     std::visit(
         [&](const auto& el) {
           using T = std::decay_t<decltype(el)>;
-          if constexpr (std::is_same_v<T, Markers> || std::is_same_v<T, Text>) d.Draw(el, f.text_scale);
-          else if constexpr (std::is_same_v<T, Arrow>) d.Draw(el, y_per_x);
-          else if constexpr (std::is_same_v<T, RefLine>) d.Draw(el, xr, yr);
-          else d.Draw(el);
+          if constexpr (std::is_same_v<T, Markers> || std::is_same_v<T, Text>)
+            d.Draw(el, f.text_scale);
+          else if constexpr (std::is_same_v<T, Arrow>)
+            d.Draw(el, y_per_x);
+          else if constexpr (std::is_same_v<T, RefLine>)
+            d.Draw(el, xr, yr);
+          else
+            d.Draw(el);
         },
         e);
   }
@@ -434,7 +502,7 @@ PanelPlacement DrawPanel(plstream& pls, const Panel& p, const Figure& f, double 
   if (!p.x_label.empty()) pls.mtex("b", 2.8, 0.5, 0.5, Escape(p.x_label).c_str());
   if (!p.y_label.empty()) pls.mtex("l", 4.2, 0.5, 0.5, Escape(p.y_label).c_str());
   if (!p.title.empty()) pls.mtex("t", 0.9, 0.5, 0.5, Escape(p.title).c_str());
-  DrawLegend(pls, p, f.text_scale, xr, yr);
+  DrawLegend(pls, p, f.text_scale, xr, yr, below);
 
   PLFLT nx0, nx1, ny0, ny1;
   pls.gvpd(nx0, nx1, ny0, ny1);
@@ -506,16 +574,15 @@ std::vector<PanelPlacement> SaveFigure(const Figure& f, const std::filesystem::p
   const std::string problem = FigureProblem(f);
   HRLQ_CHECK(problem.empty(), problem);
   const std::string device = DeviceFor(out);
-  if (device.empty())
-    throw InputError(out.string(), 0, "", "unknown figure format (use .png, .pdf or .svg)");
+  if (device.empty()) throw InputError(out.string(), 0, "", "unknown figure format (use .png, .pdf or .svg)");
 
   // PLplot exits the process when it cannot open its file: check first, by
   // creating the temporary it will write.
   std::error_code ec;
   const std::filesystem::path dir = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
   std::filesystem::create_directories(dir, ec);
-  const std::filesystem::path tmp =
-      dir / fmt::format(".{}.tmp{}{}", out.filename().string(), static_cast<long>(::getpid()), out.extension().string());
+  const std::filesystem::path tmp = dir / fmt::format(".{}.tmp{}{}", out.filename().string(),
+                                                      static_cast<long>(::getpid()), out.extension().string());
   {
     std::ofstream probe(tmp);
     if (!probe) throw InputError(out.string(), 0, "", "cannot write here (the folder is missing or read-only)");

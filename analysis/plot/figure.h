@@ -27,7 +27,7 @@ struct Line {
   Color color = kBlack;
   double width = 1.5;  // in PLplot line-width units (about 1 px at 100 dpi)
   LineStyle style = LineStyle::kSolid;
-  std::string label;   // legend entry; empty: none
+  std::string label;  // legend entry; empty: none
 };
 
 // A shaded area between lower[i] and upper[i] over x[i] (a standard-error
@@ -91,9 +91,12 @@ struct RefLine {
 
 using Element = std::variant<Line, Band, Polygon, Markers, Arrow, Text, RefLine>;
 
-// kBest: the inside corner whose box (40% of each axis) holds the fewest data
-// points (vertices of lines, polygons, bands, markers).
-enum class LegendPosition { kNone, kTopLeft, kTopRight, kBottomLeft, kBottomRight, kOutsideRight, kBest };
+// kBest: the inside corner whose box (the legend's estimated size) holds the
+// fewest data points (vertices of lines, polygons, bands, markers). kBelow:
+// under the x axis label, in as many columns as the panel's width holds (at
+// most 3), the axes shrunk to make room; it covers no data however full the
+// panel is.
+enum class LegendPosition { kNone, kTopLeft, kTopRight, kBottomLeft, kBottomRight, kOutsideRight, kBest, kBelow };
 
 struct AxisRange {
   double min = 0, max = 1;
@@ -105,7 +108,7 @@ struct Panel {
   std::optional<AxisRange> x_range, y_range;  // unset: from the data, with a margin
   bool equal_aspect = false;
   bool grid = false;
-  Color background = kWhite;  // inside the axes
+  Color background = kWhite;                         // inside the axes
   LegendPosition legend = LegendPosition::kTopLeft;  // shown only if an element has a label
   // Room right of the axes, in text heights; unset: 2, plus the legend's
   // width for kOutsideRight. Set it equal on stacked panels to align them.
@@ -123,12 +126,12 @@ struct Figure {
   // PNG: pixels. PDF and SVG: the same numbers as points, so that a figure
   // keeps its proportions and text sizes in every format.
   int width_px = 800, height_px = 600;
-  int rows = 1, cols = 1;               // panels are placed row by row
-  std::string title;                    // above all panels; may be empty
+  int rows = 1, cols = 1;  // panels are placed row by row
+  std::string title;       // above all panels; may be empty
   std::vector<Panel> panels;
   // Text height is 11 px for figures of 450 px (the smaller side) and
   // more, proportionally less down to 60% for smaller ones; times this.
-  double text_scale = 1.0;              // scales every text and marker
+  double text_scale = 1.0;  // scales every text and marker
 };
 
 // The axis ranges a panel will be drawn with (its own, or the data's bounds

@@ -92,6 +92,40 @@ TEST(Figure, LegendAppearsOnlyWithLabels) {
   EXPECT_LT(none.Count(kBlack, 90, c0, pl.top_px + 3, pl.right_px - 3, r1), 5);
 }
 
+TEST(Figure, LegendBelowLeavesTheAxesToTheData) {
+  const fs::path dir = TempDir("legend_below");
+  Figure f;
+  f.width_px = 420, f.height_px = 360;
+  Panel p;
+  p.x_range = AxisRange{0, 1};
+  p.y_range = AxisRange{0, 1};
+  p.x_label = "x (m)";
+  p.legend = LegendPosition::kBelow;
+  // The whole axes dark: no corner is empty, so an inside legend must cover data.
+  p.Add(Polygon{.x = {0, 1, 1, 0}, .y = {0, 0, 1, 1}, .fill = kDark, .label = "region"});
+  for (int i = 0; i < 5; ++i)
+    p.Add(Line{.x = {0, 1},
+               .y = {0.1 + 0.2 * i, 0.1 + 0.2 * i},
+               .color = i == 2 ? kBlue : kRed,
+               .width = 3,
+               .label = "trace " + std::to_string(i)});
+  f.panels = {p};
+  const PanelPlacement pl = SaveFigure(f, dir / "below.png")[0];
+  f.panels[0].legend = LegendPosition::kNone;
+  const PanelPlacement bare = SaveFigure(f, dir / "none.png")[0];
+  ImageProbe with(dir / "below.png"), none(dir / "none.png");
+  // The axes moved up to make room, and the room holds the legend: its box
+  // (dark text and border) and the blue sample line of "trace 2".
+  EXPECT_LT(pl.bottom_px, bare.bottom_px - 30);
+  const double below_label = pl.bottom_px + 30;  // under the tick and axis labels
+  EXPECT_GT(with.Count(kBlue, 60, 0, below_label, f.width_px - 1, f.height_px - 1), 10);
+  EXPECT_EQ(none.Count(kBlue, 60, 0, bare.bottom_px + 30, f.width_px - 1, f.height_px - 1), 0);
+  // Inside the axes only the data: no white legend box anywhere in it.
+  EXPECT_EQ(with.Count(kWhite, 30, pl.left_px + 3, pl.top_px + 3, pl.right_px - 3, pl.bottom_px - 3), 0);
+  // The x label is not covered: dark pixels between the axis and the legend.
+  EXPECT_GT(with.Count(kBlack, 90, pl.left_px, pl.bottom_px + 18, pl.right_px, pl.bottom_px + 30), 5);
+}
+
 TEST(Figure, BandsAreTranslucentAndMarkersDrawn) {
   const fs::path dir = TempDir("band");
   Figure f;
@@ -107,7 +141,7 @@ TEST(Figure, BandsAreTranslucentAndMarkersDrawn) {
   ImageProbe img(dir / "f.png");
   const Color over_red = img.At(pl.ColumnOf(5), pl.RowOf(4));    // band over red
   const Color over_white = img.At(pl.ColumnOf(5), pl.RowOf(6));  // band over white
-  EXPECT_GT(over_red.r, 80);   // red shows through
+  EXPECT_GT(over_red.r, 80);                                     // red shows through
   EXPECT_GT(over_red.b, 80);
   EXPECT_GT(over_white.b, 180);
   EXPECT_GT(over_white.r, 80);  // white shows through
