@@ -176,7 +176,11 @@ if(HRLQ_WITH_MPI AND HRLQ_MPI_TEST_SOURCES)
     add_test(NAME ${name}
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe
                      --allow-run-as-root $<TARGET_FILE:${name}>)
-    set_tests_properties(${name} PROPERTIES TIMEOUT 600)
+    # Under make sanitize: ASan's slow unwinder, so that leaks inside OpenMPI
+    # (no frame pointers) have whole stacks and its LSan suppressions
+    # (tests/sanitizers/lsan.supp) match; no effect on other builds.
+    set_tests_properties(${name} PROPERTIES TIMEOUT 600
+                         ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::fast_unwind_on_malloc=0")
   endforeach()
 endif()
 

@@ -12,9 +12,9 @@ DEB_PACKAGES := build-essential cmake pkg-config git \
   libgtest-dev libgmock-dev libbenchmark-dev libopenmpi-dev openmpi-bin \
   libosmesa6-dev libopencv-dev libceres-dev libplplot-dev plplot-driver-cairo \
   gnuplot-nox fonts-dejavu-core libprotobuf-dev protobuf-compiler \
-  clang libclang-rt-dev libomp-dev
+  clang libclang-rt-dev libomp-dev clang-format
 
-.PHONY: all build deps test test-fast bench clean run format figures sanitize tsan fuzz reproduce-all pipeline compare
+.PHONY: all build deps test test-fast bench clean run format format-check figures sanitize tsan fuzz reproduce-all pipeline compare
 
 all: build
 
@@ -196,11 +196,11 @@ $(ST)/figures.done: $(ST)/train.sum $(EXP_PATHS) $(HRL)
 	  $(RUN) figures $(HRL) figure path \
 	  $(foreach p,$(EXP_PATH_NAMES),--panel paths/$(p).yaml=$$flat_$(p),$$expert_$(p),$$latent_$(p)) \
 	  $(foreach p,$(EXP_PATH_NAMES),--label "flat $(p)" --label "expert $(p)" --label "latent $(p)") \
-	  --title "every method on every path, first seed (its final evaluation episode)" --width 1500 --height 520 \
+	  --title "every method on every path, first seed (its final evaluation episode)" --legend below --width 1500 --height 600 \
 	  --out $(OUT)/figures/paths_methods.png
 	@set -e; $(foreach p,$(EXP_PATH_NAMES),runs_$(p)=$$($(PIPE) runs $(OUT) latent_$(p)); ) \
 	  $(RUN) figures $(HRL) figure path $(foreach p,$(EXP_PATH_NAMES),--panel paths/$(p).yaml=$$runs_$(p)) \
-	  --title "latent hierarchy, every seed (final evaluation episode)" --width 1500 --height 520 \
+	  --title "latent hierarchy, every seed (final evaluation episode)" --legend below --width 1500 --height 600 \
 	  --out $(OUT)/figures/paths_latent_seeds.png
 	@set -e; items=$$($(PIPE) runs $(OUT) latent_path1 | tr ',' '\n' | sed 's/^/--item /'); \
 	  $(RUN) figures $(HRL) figure timeline --path paths/path1.yaml $$items \
@@ -261,6 +261,10 @@ bench: build
 format:
 	clang-format -i $$(git ls-files '*.cc' '*.h')
 
+# Fails (naming the file and line) on any source that `make format` would change.
+format-check:
+	clang-format --dry-run --Werror $$(git ls-files '*.cc' '*.h')
+
 # ---------------------------------------------------------------------------
 # Reliability builds (tests/README.md), each in its own folder so the normal
 # build is untouched; not run by CI (they take longer than its 20 minutes).
@@ -268,7 +272,15 @@ format:
 # ---------------------------------------------------------------------------
 SAN_COMMON := -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
   $(if $(CCACHE),-DCMAKE_CXX_COMPILER_LAUNCHER=$(CCACHE))
-ASAN_FLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+# EIGEN_MALLOC_ALREADY_ALIGNED=1: under -fsanitize=address Eigen switches to its
+# hand-made aligned allocator (malloc + 16 bytes, pointer shifted), while
+# Debian's libceres.a, built without ASan, inlines Eigen's plain malloc/free.
+# The linker keeps one copy of each Eigen template (an ODR clash that exists
+# only in this build), so a matrix allocated by ours was freed by Ceres's:
+# ASan's "bad-free" inside ceres::Covariance. glibc's and ASan's malloc both
+# return 16-byte-aligned blocks on x86-64, what Eigen needs without AVX.
+ASAN_FLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined \
+  -DEIGEN_MALLOC_ALREADY_ALIGNED=1
 TSAN_FLAGS := -fsanitize=thread -fno-omit-frame-pointer
 CTEST_ENV := OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 SAN_SUPP := $(CURDIR)/tests/sanitizers
