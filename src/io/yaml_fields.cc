@@ -212,79 +212,54 @@ void YamlFields::Field(const char* key, std::string* v) {
   *v = n.Scalar();
 }
 
-void YamlFields::Field(const char* key, std::vector<double>* v) {
+// Lists: written in flow style; read from a sequence, or from one scalar
+// standing for a one-element list. decode(node, line, path, alone) reads one
+// element (alone: the scalar that stands for the list) or throws InputError.
+template <class T, class Decode>
+void YamlFields::ListField(const char* key, std::vector<T>* v, const char* list_of, Decode decode) {
   if (!reading()) {
     YAML::Node seq(YAML::NodeType::Sequence);
-    for (double x : *v) seq.push_back(x);
+    for (const T& x : *v) seq.push_back(x);
     seq.SetStyle(YAML::EmitterStyle::Flow);
     (*out_)[key] = seq;
     return;
   }
   YAML::Node n = Get(key);
   if (!n) return;
-  if (n.IsScalar()) {  // a single value stands for a one-element list
-    *v = {YamlNumber(n, source_, LineOf(key), Path(key))};
+  if (n.IsScalar()) {
+    *v = {decode(n, LineOf(key), Path(key), true)};
     return;
   }
-  if (!n.IsSequence()) Fail(key, "expected a list of numbers, got " + DescribeYaml(n));
-  std::vector<double> out;
+  if (!n.IsSequence()) Fail(key, std::string("expected a list of ") + list_of + ", got " + DescribeYaml(n));
+  std::vector<T> out;
   for (size_t i = 0; i < n.size(); ++i)
-    out.push_back(YamlNumber(n[i], source_, n[i].Mark().line + 1, Path(key) + fmt::format("[{}]", i)));
+    out.push_back(decode(n[i], n[i].Mark().line + 1, Path(key) + fmt::format("[{}]", i), false));
   *v = std::move(out);
+}
+
+void YamlFields::Field(const char* key, std::vector<double>* v) {
+  ListField(key, v, "numbers", [this](const YAML::Node& e, int line, const std::string& path, bool) {
+    return YamlNumber(e, source_, line, path);
+  });
 }
 
 void YamlFields::Field(const char* key, std::vector<int>* v) {
-  if (!reading()) {
-    YAML::Node seq(YAML::NodeType::Sequence);
-    for (int x : *v) seq.push_back(x);
-    seq.SetStyle(YAML::EmitterStyle::Flow);
-    (*out_)[key] = seq;
-    return;
-  }
-  YAML::Node n = Get(key);
-  if (!n) return;
-  if (n.IsScalar()) {
+  ListField(key, v, "integers", [this](const YAML::Node& e, int line, const std::string& path, bool alone) {
     int x;
-    if (!PlainScalar(n) || !YAML::convert<int>::decode(n, x))
-      Fail(key, "expected an integer or a list of them, got " + DescribeYaml(n));
-    *v = {x};
-    return;
-  }
-  if (!n.IsSequence()) Fail(key, "expected a list of integers, got " + DescribeYaml(n));
-  std::vector<int> out;
-  for (size_t i = 0; i < n.size(); ++i) {
-    int x;
-    if (!PlainScalar(n[i]) || !YAML::convert<int>::decode(n[i], x))
-      throw InputError(source_, n[i].Mark().line + 1, Path(key) + fmt::format("[{}]", i),
-                       "expected an integer, got " + DescribeYaml(n[i]));
-    out.push_back(x);
-  }
-  *v = std::move(out);
+    if (!PlainScalar(e) || !YAML::convert<int>::decode(e, x))
+      throw InputError(
+          source_, line, path,
+          std::string(alone ? "expected an integer or a list of them, got " : "expected an integer, got ") +
+              DescribeYaml(e));
+    return x;
+  });
 }
 
 void YamlFields::Field(const char* key, std::vector<std::string>* v) {
-  if (!reading()) {
-    YAML::Node seq(YAML::NodeType::Sequence);
-    for (const auto& x : *v) seq.push_back(x);
-    seq.SetStyle(YAML::EmitterStyle::Flow);
-    (*out_)[key] = seq;
-    return;
-  }
-  YAML::Node n = Get(key);
-  if (!n) return;
-  if (n.IsScalar()) {
-    *v = {n.Scalar()};
-    return;
-  }
-  if (!n.IsSequence()) Fail(key, "expected a list of strings, got " + DescribeYaml(n));
-  std::vector<std::string> out;
-  for (size_t i = 0; i < n.size(); ++i) {
-    if (!n[i].IsScalar())
-      throw InputError(source_, n[i].Mark().line + 1, Path(key) + fmt::format("[{}]", i),
-                       "expected text, got " + DescribeYaml(n[i]));
-    out.push_back(n[i].Scalar());
-  }
-  *v = std::move(out);
+  ListField(key, v, "strings", [this](const YAML::Node& e, int line, const std::string& path, bool) {
+    if (!e.IsScalar()) throw InputError(source_, line, path, "expected text, got " + DescribeYaml(e));
+    return e.Scalar();
+  });
 }
 
 YAML::Node YamlFields::Raw(const char* key) {

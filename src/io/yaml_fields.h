@@ -67,6 +67,8 @@ class YamlFields {
   YAML::Node Get(const char* key);
   template <class T>
   void PlainField(const char* key, T* v, const char* expected);
+  template <class T, class Decode>
+  void ListField(const char* key, std::vector<T>* v, const char* list_of, Decode decode);
   std::string Path(const char* key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
   YAML::Node node_;
   YAML::Node* out_ = nullptr;
