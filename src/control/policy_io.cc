@@ -26,8 +26,6 @@ using Reader = JsonReader<Json>;
 using ReadFields = JsonReadFields<Json>;
 using WriteFields = JsonWriteFields<Json>;
 
-std::string Join(const std::string& parent, const std::string& key) { return JoinField(parent, key); }
-
 Json ParseJson(const std::string& text, const std::string& source) {
   return ParseStrictJson<Json>(text, source, "a JSON policy");
 }
@@ -46,12 +44,12 @@ Json Array(const Eigen::Ref<const Eigen::VectorXd>& v) {
 class TextFields {
  public:
   explicit TextFields(std::string prefix = "") : prefix_(std::move(prefix)) {}
-  void Field(const char* key, double* v) { leaves_.emplace_back(Join(prefix_, key), fmt::format("{}", *v)); }
+  void Field(const char* key, double* v) { leaves_.emplace_back(JoinField(prefix_, key), fmt::format("{}", *v)); }
   void Field(const char* key, Eigen::Vector4d* v) {
-    leaves_.emplace_back(Join(prefix_, key), fmt::format("[{}, {}, {}, {}]", (*v)[0], (*v)[1], (*v)[2], (*v)[3]));
+    leaves_.emplace_back(JoinField(prefix_, key), fmt::format("[{}, {}, {}, {}]", (*v)[0], (*v)[1], (*v)[2], (*v)[3]));
   }
   void Section(const char* key, const std::function<void(TextFields&)>& visit) {
-    TextFields sub(Join(prefix_, key));
+    TextFields sub(JoinField(prefix_, key));
     visit(sub);
     leaves_.insert(leaves_.end(), sub.leaves_.begin(), sub.leaves_.end());
   }
