@@ -25,13 +25,13 @@ defaults:
     noise_std: 0.03
     eval_episodes: 1
 stages:
-  # The paper's best latent dimension (k = 2 was better at 0.5 M in quick.yaml;
-  # not run here for time).
+  # The paper's best latent dimension first, then k = 2 (better at 0.5 M in
+  # quick.yaml); the selection compares them at 3 M.
   - name: latent_path1
     method: latent
     path: paths/path1.yaml
     grid:
-      latent_dim: [4]
+      latent_dim: [4, 2]
   - name: flat_path1
     method: flat
     path: paths/path1.yaml
