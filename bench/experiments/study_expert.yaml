@@ -42,3 +42,10 @@ stages:
     max_env_steps: 3000000    # BUDGET
     seeds: [2]
     sweep_seeds: [2]
+  # b = N at twice the budget (2 M): does the low level turn more sharply?
+  # Path 1's first bend needs 0.23-0.35 rad/s at the expert's speeds
+  # (bench/README.md, "Budgets above 1 M env steps"); at 1 M it turns left
+  # at 0.03-0.12 rad/s at input -0.5.
+  - name: pre_allb_2m
+    max_env_steps: 2000000    # BUDGET
+    ars: {top_directions: 8}
