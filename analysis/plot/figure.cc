@@ -331,26 +331,24 @@ LegendPosition EmptiestCorner(const Panel& p, const AxisRange& xr, const AxisRan
   return kCorner[best];
 }
 
-size_t LongestLabel(const Panel& p) {
-  size_t n = 0;
+// The panel's legend entries: how many (at most kMaxLegendEntries) and the
+// longest text.
+struct LabelStats {
+  size_t count = 0, longest = 0;
+};
+LabelStats Labels(const Panel& p) {
+  LabelStats st;
   for (const Element& e : p.elements)
     std::visit(
-        [&n](const auto& el) {
-          if constexpr (requires { el.label; }) n = std::max(n, el.label.size());
+        [&st](const auto& el) {
+          if constexpr (requires { el.label; }) {
+            st.count += el.label.empty() ? 0 : 1;
+            st.longest = std::max(st.longest, el.label.size());
+          }
         },
         e);
-  return n;
-}
-
-size_t LabelCount(const Panel& p) {
-  size_t n = 0;
-  for (const Element& e : p.elements)
-    std::visit(
-        [&n](const auto& el) {
-          if constexpr (requires { el.label; }) n += el.label.empty() ? 0 : 1;
-        },
-        e);
-  return std::min<size_t>(n, kMaxLegendEntries);
+  st.count = std::min<size_t>(st.count, kMaxLegendEntries);
+  return st;
 }
 
 // A legend's estimated size in mm at text height ht_mm (the legend's text is
@@ -365,12 +363,13 @@ struct LegendGrid {
   int columns = 1, rows = 0;
 };
 LegendGrid BelowGrid(const Panel& p, double width_mm, double ht_mm) {
-  const size_t n = LabelCount(p);
+  const LabelStats labels = Labels(p);
+  const size_t n = labels.count;
   LegendGrid g;
   if (n == 0) return g;
   // Measured on PLplot's cairo output: a character of legend text is about
   // 0.75 of its height wide; the symbol area is 0.06 of the axes' width.
-  const double column_mm = (0.75 * static_cast<double>(LongestLabel(p)) + 3.5) * 0.85 * ht_mm + 0.06 * width_mm;
+  const double column_mm = (0.75 * static_cast<double>(labels.longest) + 3.5) * 0.85 * ht_mm + 0.06 * width_mm;
   g.columns =
       static_cast<int>(std::clamp(std::floor(width_mm / column_mm), 1.0, std::min(3.0, static_cast<double>(n))));
   g.rows = static_cast<int>((n + static_cast<size_t>(g.columns) - 1) / static_cast<size_t>(g.columns));
@@ -445,10 +444,10 @@ PanelPlacement DrawPanel(plstream& pls, const Panel& p, const Figure& f, double 
   if (p.right_margin_chars) {
     right = x1 - *p.right_margin_chars * ht_mm;
   } else if (p.legend == LegendPosition::kOutsideRight) {
-    right -= std::min(0.45 * (x1 - x0), (0.7 * static_cast<double>(LongestLabel(p)) + 6.0) * ht_mm);
+    right -= std::min(0.45 * (x1 - x0), (0.7 * static_cast<double>(Labels(p).longest) + 6.0) * ht_mm);
   }
   LegendGrid below;
-  if (p.legend == LegendPosition::kBelow && LabelCount(p) > 0) {
+  if (p.legend == LegendPosition::kBelow && Labels(p).count > 0) {
     below = BelowGrid(p, x1 - x0, ht_mm);
     bottom += std::min(0.5 * (y1 - y0), LegendHeightMm(static_cast<size_t>(below.rows), ht_mm) +
                                             (p.x_label.empty() ? 1.0 : 2.0) * ht_mm);
