@@ -8,6 +8,7 @@
 
 #include "cli/commands.h"
 #include "task/path_io.h"
+#include "task/taut_curve.h"
 
 namespace hrlq::cli {
 
@@ -45,6 +46,10 @@ void RegisterPath(CLI::App& app) {
     else
       out += "min_radius_m: inf (straight)\n";
     out += fmt::format("turning_deg: left {:.1f}, right {:.1f}\n", c.left_turn_deg, c.right_turn_deg);
+    // How much of that turning the region lets a policy skip (taut_curve.h).
+    const TautCurve taut = ComputeTautCurve(*p);
+    out += fmt::format("tautest_curve: length {:.3f} m, left {:.1f} deg, right {:.1f} deg, final heading {:.1f} deg\n",
+                       taut.length_m, taut.left_turn_deg, taut.right_turn_deg, taut.final_heading_deg);
     std::fputs(out.c_str(), stdout);
     return 0;
   });
