@@ -49,3 +49,17 @@ stages:
   - name: pre_allb_2m
     max_env_steps: 2000000    # BUDGET
     ars: {top_directions: 8}
+  # Sharper turns (2026-12-17, fourth session). The b = N low levels turn
+  # left at 0.03-0.12 rad/s at input -0.5, a third to a half of what path 1's
+  # first bend needs at their speed, and a longer pre-training makes them
+  # walk faster rather than turn more sharply (pre_allb_2m). Two ways to make
+  # turning worth more against speed, one at a time, same formula otherwise:
+  # a lower forward cap (0.0015 m per 6 ms step = 0.25 m/s: speed above it
+  # buys nothing), or full steering at half the yaw rate (0.3 rad/s, what the
+  # bend needs at 0.3-0.4 m/s: each rad/s of turn is worth twice as much).
+  - name: pre_allb_cap15
+    ars: {top_directions: 8}
+    expert: {forward_cap_m: 0.0015}
+  - name: pre_allb_turn03
+    ars: {top_directions: 8}
+    expert: {max_turn_rate_radps: 0.3}
