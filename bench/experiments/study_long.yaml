@@ -47,3 +47,57 @@ stages:
     path: paths/path1.yaml
     init_from: expert_pretrain
     freeze: [low_level]
+  # Transfer (the paper's claim 2), 1 M env steps per run: flat from scratch;
+  # expert and latent with their low levels frozen (latent: the 3 M path-1
+  # low level of the selected latent dimension). Path 3 is never used to
+  # choose anything.
+  - name: flat_path2
+    max_env_steps: 1000000    # BUDGET: transfer runs
+    method: flat
+    path: paths/path2.yaml
+  - name: expert_path2
+    max_env_steps: 1000000    # BUDGET: transfer runs
+    method: expert
+    path: paths/path2.yaml
+    init_from: expert_pretrain
+    freeze: [low_level]
+  - name: latent_path2
+    max_env_steps: 1000000    # BUDGET: transfer runs
+    method: latent
+    path: paths/path2.yaml
+    init_from: latent_path1
+    freeze: [low_level]
+    inherit: [latent_dim, low_level_bias]
+  - name: flat_path3
+    max_env_steps: 1000000    # BUDGET: transfer runs
+    method: flat
+    path: paths/path3.yaml
+  - name: expert_path3
+    max_env_steps: 1000000    # BUDGET: transfer runs
+    method: expert
+    path: paths/path3.yaml
+    init_from: expert_pretrain
+    freeze: [low_level]
+  - name: latent_path3
+    max_env_steps: 1000000    # BUDGET: transfer runs
+    method: latent
+    path: paths/path3.yaml
+    init_from: latent_path1
+    freeze: [low_level]
+    inherit: [latent_dim, low_level_bias]
+  # The expert over a sharper-turning low level (study_expert.yaml's
+  # pre_allb_turn03: full steering at 0.3 rad/s instead of 0.6, b = N, 1 M
+  # env steps; it turns left at 0.09-0.12 rad/s at input -0.5 and does not
+  # fall at -1 on seed 1), 3 M env steps on path 1.
+  - name: pre_allb_turn03
+    method: expert
+    task: expert_pretrain
+    max_env_steps: 1000000    # BUDGET: expert pre-training
+    no_progress_s: 0
+    ars: {top_directions: 8}
+    expert: {max_turn_rate_radps: 0.3}
+  - name: expert_turn03_path1
+    method: expert
+    path: paths/path1.yaml
+    init_from: pre_allb_turn03
+    freeze: [low_level]
