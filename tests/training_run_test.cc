@@ -229,6 +229,38 @@ TEST_F(TrainingRun, ARunWhoseInitialPolicyChangedIsRefused) {
   }
 }
 
+// The config names the path file, not its contents: the manifest's path
+// hash refuses a run whose path's geometry changed, and ignores comments.
+TEST_F(TrainingRun, ARunWhosePathGeometryChangedIsRefused) {
+  const std::string original = Read(fs::path(HRLQ_SOURCE_DIR) / "paths/path1.yaml");
+  Write("p.yaml", original);
+  TrainingConfig c = Tiny("latent");
+  c.max_iterations = 1;
+  c.path = (dir_ / "p.yaml").string();
+  ThreadExecutor exec(1);
+  const RunOptions q = Quiet();
+  RunTraining(c, dir_ / "run", exec, q);
+  EXPECT_EQ(PathGeometryHash(c.path).size(), 16u);
+  EXPECT_THAT(Read(dir_ / "run/manifest.json"), HasSubstr(PathGeometryHash(c.path)));
+  // A comment and blank lines: the same path.
+  Write("p.yaml", "# edited\n\n" + original);
+  EXPECT_EQ(RunTraining(c, dir_ / "run", exec, q).status, RunStatus::kAlreadyFinished);
+  // Another width: another path, under the same file name.
+  std::string wider = original;
+  const auto at = wider.find("width_m: 0.55");
+  ASSERT_NE(at, std::string::npos);
+  wider.replace(at, 13, "width_m: 0.56");
+  Write("p.yaml", wider);
+  const std::string before = Read(dir_ / "run/manifest.json");
+  try {
+    RunTraining(c, dir_ / "run", exec, q);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr("p.yaml describes another path"));
+  }
+  EXPECT_EQ(Read(dir_ / "run/manifest.json"), before);
+}
+
 // Kill `hrl train` (SIGKILL) after it has checkpointed, run it again, and
 // compare with an uninterrupted run.
 TEST_F(TrainingRun, ResumeAfterAKillGivesTheSameResult) {

@@ -50,6 +50,7 @@ RunFolderInfo ReadRunFolder(const fs::path& run_dir) {
     info.config_hash = j.value("config_hash", "");
     info.iterations = j.value("iterations", int64_t{0});
     info.init_policy_hash = j.value("init_policy_hash", "");
+    info.path_hash = j.value("path_hash", "");
   } catch (const nlohmann::json::exception& e) {
     throw InputError(m.string(), 0, "", std::string("corrupt manifest: ") + e.what());
   }
@@ -92,6 +93,12 @@ FolderMatch MatchRunFolder(const TrainingConfig& config, const RunFolderInfo& in
   if (!config.init_policy.empty() && !info.init_policy_hash.empty() &&
       FileHash(config.init_policy) != info.init_policy_hash)
     return other(fmt::format("its initial policy {} has changed since the run was trained", config.init_policy));
+  // Runs trained before the manifest kept the path's hash are not checked.
+  if (!config.path.empty() && !info.path_hash.empty() && PathGeometryHash(config.path) != info.path_hash)
+    return other(
+        fmt::format("its path file {} describes another path (geometry, width, start, goal or time limit) "
+                    "than the one the run was trained on",
+                    config.path));
   const std::string hash = TrainingConfigHash(config);
   if (info.config_hash == hash || (!info.resolved_hash.empty() && info.resolved_hash == hash))
     return FolderMatch::kSame;

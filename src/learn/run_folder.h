@@ -32,6 +32,7 @@ struct RunFolderInfo {
   int64_t checkpoint_iteration = -1;
   int64_t checkpoint_env_steps = -1;
   std::string init_policy_hash;
+  std::string path_hash;  // PathGeometryHash of the run's path; "" in manifests written before it
 };
 RunFolderInfo ReadRunFolder(const std::filesystem::path& run_dir);
 

@@ -10,6 +10,7 @@
 #include "core/checks.h"
 #include "core/error.h"
 #include "io/sim_config.h"
+#include "task/path_io.h"
 
 namespace hrlq {
 namespace fs = std::filesystem;
@@ -144,6 +145,22 @@ std::string TrainingConfigBudgetFreeHash(const TrainingConfig& c) {
   free.max_iterations = 0;
   free.max_env_steps = 0;
   return Fnv1a64(TrainingConfigText(free));
+}
+
+std::string PathGeometryHash(const std::string& path_file) {
+  std::shared_ptr<const Path> p;
+  try {
+    p = LoadPathFile(path_file);
+  } catch (const std::exception&) {
+    return "";
+  }
+  const PathSpec& s = p->spec();
+  std::string text = fmt::format("{} {:.17g} {:.17g}", s.kind == CentrelineKind::kPolyline ? "polyline" : "catmull_rom",
+                                 s.resolution_m, s.width_m);
+  for (const auto& q : s.points) text += fmt::format(" {:.17g},{:.17g}", q.x(), q.y());
+  text += fmt::format(" start {:.17g},{:.17g},{:.17g} goal_radius {:.17g} time_limit {:.17g}", s.start.xy.x(),
+                      s.start.xy.y(), s.start.yaw_rad, p->goal_radius_m(), s.time_limit_s);
+  return Fnv1a64(text);
 }
 
 std::string FileHash(const fs::path& file) {

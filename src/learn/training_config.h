@@ -71,5 +71,12 @@ std::string TrainingConfigHash(const TrainingConfig& c);
 std::string TrainingConfigBudgetFreeHash(const TrainingConfig& c);
 // 16 hex digits (FNV-1a 64) of a file's bytes; "" if it cannot be read.
 std::string FileHash(const std::filesystem::path& file);
+// 16 hex digits (FNV-1a 64) of the geometry a path file describes: its parsed
+// spec (centreline kind, points, resolution, width, start, goal radius, time
+// limit), so that comments and formatting do not count; "" if the file does
+// not read as a path. A run's config names its path file, not its contents:
+// the manifest keeps this hash so that a run is not resumed or reused on a
+// path whose geometry has changed since.
+std::string PathGeometryHash(const std::string& path_file);
 
 }  // namespace hrlq

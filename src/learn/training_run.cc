@@ -120,6 +120,7 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
                              {"iterations", state.iteration},
                              {"resumed_from_iteration", resumed ? nlohmann::json(state.iteration) : nlohmann::json()}};
   if (!config.init_policy.empty()) manifest["init_policy_hash"] = FileHash(config.init_policy);
+  if (!config.path.empty()) manifest["path_hash"] = PathGeometryHash(config.path);
   if (match == FolderMatch::kLongerBudget) manifest["extended_from_config_hash"] = info.config_hash;
   std::unique_ptr<std::ofstream> csv_out;
   std::unique_ptr<CsvWriter> csv;
