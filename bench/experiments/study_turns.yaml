@@ -47,3 +47,12 @@ stages:
     init_from: latent_path1lr
     freeze: [low_level]
     inherit: [latent_dim, low_level_bias]
+  # Is it the budget? Seed 2 (whose last 5 evaluations were still rising at
+  # 3 M) for 6 M env steps; its first 3 M are latent_path1lr's seed 2.
+  - name: latent_path1lr_6m
+    method: latent
+    path: paths/path1_lr.yaml
+    latent_dim: 4
+    max_env_steps: 6000000    # BUDGET
+    seeds: [2]
+    sweep_seeds: [2]
