@@ -6,8 +6,9 @@
 # paths/path1_lr.yaml (110 left, then 90 right; tautest curve: 80 left, 31
 # right) is the candidate. Same settings as study_long.yaml: the latent
 # method (k = 4) for 3 M env steps on it, then its low level frozen under a
-# new high level on paths 2 and 3 for 1 M. Results: bench/README.md,
-# "Learning budget".
+# new high level on paths 2 and 3 for 1 M; then seed 2 for 6 M, and k = 2
+# for 3 M. Results: bench/README.md, "A path 1 whose right turn cannot be
+# skipped".
 #
 # Run from the repository root:   hrl batch bench/experiments/study_turns.yaml
 experiment: study_turns
@@ -56,3 +57,8 @@ stages:
     max_env_steps: 6000000    # BUDGET
     seeds: [2]
     sweep_seeds: [2]
+  # k = 2 (better than 4 on path 1 at 0.5 M in quick.yaml), 3 M env steps.
+  - name: latent2_path1lr
+    method: latent
+    path: paths/path1_lr.yaml
+    latent_dim: 2
