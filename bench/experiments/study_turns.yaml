@@ -62,3 +62,10 @@ stages:
     method: latent
     path: paths/path1_lr.yaml
     latent_dim: 2
+  # More exploration against the plateau at the right turn: noise 0.05
+  # instead of 0.03, k = 4, 3 M env steps.
+  - name: latent_path1lr_nu05
+    method: latent
+    path: paths/path1_lr.yaml
+    latent_dim: 4
+    ars: {noise_std: 0.05}
