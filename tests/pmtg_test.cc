@@ -50,6 +50,56 @@ TEST(Pmtg, InvalidOptionsNameTheField) {
   }
 }
 
+constexpr double kPi = 3.14159265358979323846;
+
+TEST(Pmtg, FrequencyCouplingOutsideZeroToOneIsRefused) {
+  std::string error;
+  for (double c : {-0.1, 1.5, std::nan("")}) {
+    PmtgOptions o;
+    o.frequency_coupling = c;
+    EXPECT_FALSE(o.IsValid(&error)) << c;
+    EXPECT_EQ(error.rfind("frequency_coupling:", 0), 0u) << error;
+  }
+}
+
+// Unequal frequency outputs change the gait without coupling and leave it
+// alone with coupling 1; coupling c pulls each leg's frequency a fraction c of
+// the way to the mean.
+TEST(Pmtg, FrequencyCouplingHoldsTheLegsPhaseOffsets) {
+  Vec16 u = Vec16::Zero();
+  u.segment<4>(8) << -0.5, 0.2, 0.9, -1.0;
+  auto offsets_after = [&](double coupling, TgParameters* tg) {
+    PmtgOptions o;
+    o.frequency_coupling = coupling;
+    const Pmtg pmtg(o);
+    PmtgState s = pmtg.InitialState();
+    for (int k = 0; k < 500; ++k) *tg = pmtg.Step(u, &s).tg;
+    Eigen::Vector4d d;
+    for (int l = 0; l < 4; ++l) d[l] = std::remainder(s.phase_rad[l] - s.phase_rad[0], 2 * kPi);
+    return d;
+  };
+  const PmtgOptions defaults;
+  Eigen::Vector4d f;
+  for (int l = 0; l < 4; ++l) f[l] = MapUnitToRange(u[8 + l], defaults.frequency_hz);
+  Eigen::Vector4d initial;
+  for (int l = 0; l < 4; ++l)
+    initial[l] = std::remainder(2 * kPi * (defaults.leg_phase_offsets[l] - defaults.leg_phase_offsets[0]), 2 * kPi);
+
+  TgParameters tg;
+  const Eigen::Vector4d coupled = offsets_after(1.0, &tg);
+  for (int l = 0; l < 4; ++l) {
+    EXPECT_EQ(tg.frequency_hz[l], f.mean()) << l;
+    EXPECT_NEAR(std::remainder(coupled[l] - initial[l], 2 * kPi), 0.0, 1e-9) << l;
+  }
+  const Eigen::Vector4d free = offsets_after(0.0, &tg);
+  EXPECT_EQ(tg.frequency_hz, f);
+  double drift = 0;
+  for (int l = 1; l < 4; ++l) drift = std::max(drift, std::abs(std::remainder(free[l] - initial[l], 2 * kPi)));
+  EXPECT_GT(drift, 1.0);  // 3 s at frequencies 0.5 Hz apart or more
+  offsets_after(0.25, &tg);
+  for (int l = 0; l < 4; ++l) EXPECT_NEAR(tg.frequency_hz[l], 0.75 * f[l] + 0.25 * f.mean(), 1e-12) << l;
+}
+
 TEST(Pmtg, MapUnitToRangeIsPiecewiseLinearAroundTheDefault) {
   const ParameterRange r{0.0, 2.5, 3.0};
   EXPECT_EQ(MapUnitToRange(-1, r), 0.0);

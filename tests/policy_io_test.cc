@@ -313,6 +313,37 @@ TEST(PolicyIo, UnknownKeysAreRefusedAtEveryLevel) {
             "mean, std");
 }
 
+// frequency_coupling came after format 1's first files: a file without it
+// loads as 0, and 0 is not written (such files keep their bytes); any other
+// value round-trips, is range-checked, and is a PMTG setting a transfer
+// must match.
+TEST(PolicyIo, FrequencyCouplingIsOptionalAndWrittenOnlyWhenSet) {
+  Json j = Valid();
+  ASSERT_FALSE(j["pmtg"].contains("frequency_coupling"));
+  EXPECT_EQ(ParsePolicy(j.dump(), "policy.json").spec().pmtg.frequency_coupling, 0.0);
+
+  PolicySpec spec;
+  spec.method = PolicyMethod::kLatent;
+  EXPECT_EQ(SerialisePolicy(HierarchicalPolicy(spec, "mem")).find("frequency_coupling"), std::string::npos);
+  spec.pmtg.frequency_coupling = 0.75;
+  const std::string text = SerialisePolicy(HierarchicalPolicy(spec, "mem"));
+  EXPECT_NE(text.find("\"frequency_coupling\": 0.75"), std::string::npos);
+  EXPECT_EQ(ParsePolicy(text, "policy.json").spec().pmtg.frequency_coupling, 0.75);
+
+  j["pmtg"]["frequency_coupling"] = 2;
+  EXPECT_EQ(LoadError(j.dump()), "policy.json: pmtg.frequency_coupling: 2 is not in [0, 1]");
+
+  const TransferableLowLevel low = ParseLowLevel(text, "low.json");
+  PolicySpec other = low.spec;
+  other.pmtg.frequency_coupling = 0;
+  try {
+    TransferLowLevel(low, other);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "low.json: pmtg.frequency_coupling: the new policy has 0, the transferred low level 0.75");
+  }
+}
+
 TEST(PolicyIo, TransferNamesTheFirstPmtgLeafThatDiffers) {
   PolicySpec latent;
   latent.method = PolicyMethod::kLatent;

@@ -13,7 +13,9 @@
 #include "control/policy_io.h"
 #include "core/random.h"
 #include "expect_warnings.h"
+#include "io/yaml_fields.h"
 #include "learn/learning_curve.h"
+#include "learn/training_config.h"
 #include "progress_csv.h"
 
 namespace hrlq {
@@ -171,6 +173,59 @@ TEST_F(TrainingRun, ARunSavedBeforeAFieldExistedStillMatchesItsConfig) {
   TrainingConfig other = c;
   other.ars.step_size = 0.05;
   EXPECT_THROW(RunTraining(other, dir_ / "run", exec, q), InputError);
+}
+
+// A config's pmtg section: written only when present (configs without it
+// keep their text, so their runs' hashes), strict like every section, and
+// the PMTG of the policy it trains; a transfer without one takes the low
+// level's PMTG, one with another PMTG is refused.
+TEST_F(TrainingRun, APmtgSectionSetsThePmtgAndATransferCarriesIt) {
+  EXPECT_EQ(TrainingConfigText(Tiny("latent")).find("pmtg"), std::string::npos);
+  auto parse = [](const std::string& pmtg) {
+    return TrainingConfigFromYaml(LoadYamlString("name: c\npath: p.yaml\npmtg: " + pmtg + "\n", "c.yaml"), "c.yaml");
+  };
+  auto error = [&](const std::string& pmtg) {
+    try {
+      parse(pmtg);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const TrainingConfig read = parse("{frequency_coupling: 1, leg_phase_offsets: [0, 0.25, 0.5, 0.75]}");
+  ASSERT_TRUE(read.pmtg.has_value());
+  EXPECT_EQ(read.pmtg->frequency_coupling, 1.0);
+  EXPECT_EQ(read.pmtg->leg_phase_offsets, Eigen::Vector4d(0, 0.25, 0.5, 0.75));
+  EXPECT_EQ(read.pmtg->walking_height, PmtgOptions{}.walking_height);
+  EXPECT_EQ(TrainingConfigHash(TrainingConfigFromYaml(TrainingConfigToYaml(read), "again")), TrainingConfigHash(read));
+  EXPECT_THAT(error("{frequency_couplin: 1}"),
+              HasSubstr("c.yaml:3: pmtg.frequency_couplin: unknown field (did you mean 'frequency_coupling'?)"));
+  EXPECT_THAT(error("{frequency_coupling: 3}"), HasSubstr("pmtg.frequency_coupling: 3 is not in [0, 1]"));
+  EXPECT_THAT(error("{leg_phase_offsets: [0, 0.5, 0.5]}"),
+              HasSubstr("pmtg.leg_phase_offsets: expected 4 numbers, got 3"));
+  EXPECT_THAT(error("{control_period_s: 0.01}"), HasSubstr("pmtg.control_period_s: unknown field"));
+
+  ThreadExecutor exec(1);
+  const RunOptions q = Quiet();
+  TrainingConfig c = Tiny("latent");
+  c.pmtg = PmtgOptions{};
+  c.pmtg->frequency_coupling = 1;
+  RunTraining(c, dir_ / "coupled", exec, q);
+  EXPECT_EQ(LoadPolicy(dir_ / "coupled/policy.json").spec().pmtg.frequency_coupling, 1.0);
+  EXPECT_THAT(Read(dir_ / "coupled/config.yaml"), HasSubstr("frequency_coupling: 1"));
+
+  TrainingConfig t = Tiny("latent");
+  t.init_policy = (dir_ / "coupled/policy.json").string();
+  t.freeze = {"low_level"};
+  RunTraining(t, dir_ / "transfer", exec, q);
+  EXPECT_EQ(LoadPolicy(dir_ / "transfer/policy.json").spec().pmtg.frequency_coupling, 1.0);
+  t.pmtg = PmtgOptions{};
+  try {
+    RunTraining(t, dir_ / "transfer_default", exec, q);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("pmtg.frequency_coupling: the new policy has 0, the transferred low level 1"));
+  }
 }
 
 TEST_F(TrainingRun, ALongerBudgetContinuesAFinishedRunAsIfItHadHadThatBudget) {

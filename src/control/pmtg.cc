@@ -86,6 +86,10 @@ bool PmtgOptions::IsValid(std::string* error) const {
     *e = fmt::format("residual_range: {} must be finite and >= 0", residual_range);
     return false;
   }
+  if (!(frequency_coupling >= 0 && frequency_coupling <= 1)) {
+    *e = fmt::format("frequency_coupling: {} is not in [0, 1]", frequency_coupling);
+    return false;
+  }
   return true;
 }
 
@@ -126,6 +130,11 @@ TgParameters MapTgParameters(const PmtgOptions& o, const Eigen::Ref<const Vec16>
   for (int l = 0; l < kNumLegs; ++l) {
     p.frequency_hz[l] = MapUnitToRange(u[8 + l], o.frequency_hz);
     p.intensity[l] = MapUnitToRange(u[12 + l], o.intensity);
+  }
+  const double c = o.frequency_coupling;
+  if (c > 0) {
+    const double mean = p.frequency_hz.mean();
+    for (int l = 0; l < kNumLegs; ++l) p.frequency_hz[l] = c == 1 ? mean : (1 - c) * p.frequency_hz[l] + c * mean;
   }
   return p;
 }

@@ -10,7 +10,8 @@
 //   1. TG parameters (8): u[8..11] -> frequency_hz of legs 0..3,
 //      u[12..15] -> intensity (amplitude) of legs 0..3; each u is clipped to
 //      [-1, 1] and mapped piecewise linearly onto its ParameterRange so that
-//      u = -1, 0, 1 give min, default, max (MapUnitToRange).
+//      u = -1, 0, 1 give min, default, max (MapUnitToRange); then the
+//      frequencies are pulled towards their mean by frequency_coupling.
 //   2. Each leg's phase advances by frequency_hz * control_period_s cycles
 //      (2 pi f dt rad; unevenly over the cycle when swing_stance_ratio != 1).
 //   3. Each TG's output at the new phase (order as in tg_simple: advance, then
@@ -117,6 +118,15 @@ struct PmtgOptions {
   // Residual scale: a residual output in [-1, 1] adds at most this to swing
   // and to extension (the public wrapper's 0.15).
   double residual_range = 0.15;
+  // How far the four legs' frequencies are pulled to their mean, in [0, 1]:
+  // leg l runs at (1 - c) f_l + c mean(f). 0 (the default): each leg at its
+  // own mapped frequency, so unequal frequency outputs change the legs' phase
+  // offsets, i.e. the gait, for as long as they last (a fixed latent command
+  // whose frequency outputs differ by 0.1 Hz turns the trot into another gait
+  // within 5 s). 1: one frequency for all legs, the gait stays at
+  // leg_phase_offsets (as the public wrapper's shared time scale); the four
+  // frequency outputs then act only through their mean.
+  double frequency_coupling = 0.0;
 
   // Names the first violated constraint in *error, e.g.
   // "frequency_hz.min: -1 is below 0".
@@ -146,6 +156,9 @@ void VisitPmtgOptions(Fields& f, PmtgOptions* o) {
   f.Field("lift_amplitude", &o->lift_amplitude);
   f.Field("stance_amplitude", &o->stance_amplitude);
   f.Field("residual_range", &o->residual_range);
+  // Added after format 1's first files: absent means the default (and the
+  // default is not written, so policies that do not use it keep their bytes).
+  f.FieldWithDefault("frequency_coupling", &o->frequency_coupling, 0.0);
 }
 
 // Per-rollout state of the four TGs.
@@ -188,7 +201,8 @@ double AdvancePhase(double phase_rad, double cycles, double swing_stance_ratio);
 void TrajectoryGeneratorPose(const PmtgOptions& options, double phase_rad, double intensity, double* swing,
                              double* extension);
 
-// The 8 TG parameters from policy outputs u[8..15] (size 16 action).
+// The 8 TG parameters from policy outputs u[8..15] (size 16 action), the
+// frequencies after frequency_coupling.
 TgParameters MapTgParameters(const PmtgOptions& options, const Eigen::Ref<const Vec16>& action);
 
 PmtgBounds ComputePmtgBounds(const PmtgOptions& options);

@@ -48,6 +48,7 @@ class TextFields {
   void Field(const char* key, Eigen::Vector4d* v) {
     leaves_.emplace_back(JoinField(prefix_, key), fmt::format("[{}, {}, {}, {}]", (*v)[0], (*v)[1], (*v)[2], (*v)[3]));
   }
+  void FieldWithDefault(const char* key, double* v, double /*default_value*/) { Field(key, v); }
   void Section(const char* key, const std::function<void(TextFields&)>& visit) {
     TextFields sub(JoinField(prefix_, key));
     visit(sub);

@@ -16,7 +16,9 @@
 //            "intensity": {"min": 0, "default": 0.5, "max": 1.5},
 //            "swing_stance_ratio": 1, "walking_height": 0.3,
 //            "swing_amplitude": 0.64, "lift_amplitude": 1.15,
-//            "stance_amplitude": -0.025, "residual_range": 0.15},
+//            "stance_amplitude": -0.025, "residual_range": 0.15,
+//            "frequency_coupling": 1},  // optional (added later): absent = 0,
+//                                       // and 0 is not written
 //   "high_level": {                     // absent for flat
 //     "normaliser": {"mean": [4 values], "std": [4 values], "count": 0},
 //     "weights": {"rows": 5, "cols": 4, "values": [20 values, row-major]},
@@ -25,7 +27,7 @@
 //   "low_level": { same; normaliser over its first 12 inputs (flat: 16) }
 // }
 //
-// Every field is required. Loading checks each one and reports the first
+// Every field is required (but pmtg.frequency_coupling). Loading checks each one and reports the first
 // problem as one InputError line, "policy.json: low_level.weights: expected
 // 16 x 20 = 320 values, found 319"; a JSON syntax error gives the line and byte
 // ("policy.json:3: invalid JSON at byte 57: ..."). Numbers are written with 17

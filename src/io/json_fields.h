@@ -255,6 +255,13 @@ class JsonReadFields {
   void Field(const char* key, Eigen::Vector4d* v) {
     *v = r_.Numbers(r_.Field(object_, path_, key), JoinField(path_, key), 4);
   }
+  // A field added to a format after its first files: absent = the default.
+  void FieldWithDefault(const char* key, double* v, double default_value) {
+    if (object_.contains(key))
+      Field(key, v);
+    else
+      *v = default_value;
+  }
   template <class E>
   void Enum(const char* key, E* v, const std::vector<std::pair<std::string, E>>& names) {
     const Json& j = r_.Field(object_, path_, key);
@@ -292,6 +299,11 @@ class JsonWriteFields {
     Json a = Json::array();
     for (int i = 0; i < 4; ++i) a.push_back((*v)[i]);
     (*out_)[key] = a;
+  }
+  // Written only when it is not the default (files that do not use a field
+  // added later keep their bytes).
+  void FieldWithDefault(const char* key, double* v, double default_value) {
+    if (*v != default_value) Field(key, v);
   }
   template <class E>
   void Enum(const char* key, E* v, const std::vector<std::pair<std::string, E>>& names) {

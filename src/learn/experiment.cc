@@ -67,7 +67,12 @@ bool IsSafeName(const std::string& s) { return IsFolderName(s); }
 
 // Whether `dotted` names a leaf of the TrainingConfig YAML (e.g. "ars.step_size").
 bool IsConfigLeaf(const std::string& dotted) {
-  static const YAML::Node defaults = TrainingConfigToYaml(TrainingConfig{});
+  // With the optional sections present, so that their fields count.
+  static const YAML::Node defaults = [] {
+    TrainingConfig c;
+    c.pmtg = PmtgOptions{};
+    return TrainingConfigToYaml(c);
+  }();
   const YAML::Node n = AtPath(defaults, dotted);
   return n.IsDefined() && !n.IsMap();
 }

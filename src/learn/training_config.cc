@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "control/hierarchical_policy.h"
@@ -56,8 +57,41 @@ bool TrainingConfig::IsValid(std::string* e) const {
   ExpertRewardOptions ex = expert;
   ex.control_period_s = sim.control_period_s;
   if (!ex.IsValid(&sub)) return Fail(e, "expert." + sub);
+  if (pmtg) {
+    PmtgOptions p = *pmtg;
+    p.control_period_s = sim.control_period_s;
+    if (!p.IsValid(&sub)) return Fail(e, "pmtg." + sub);
+  }
   return true;
 }
+
+namespace {
+// VisitPmtgOptions over a YAML section: the visitor's Vector4d as a list of
+// 4 numbers; control_period_s is not a field (it is the sim's).
+class PmtgYamlFields {
+ public:
+  explicit PmtgYamlFields(YamlFields& f) : f_(f) {}
+  void Field(const char* key, double* v) {
+    if (std::string(key) != "control_period_s") f_.Field(key, v);
+  }
+  void FieldWithDefault(const char* key, double* v, double /*default_value*/) { f_.Field(key, v); }
+  void Field(const char* key, Eigen::Vector4d* v) {
+    std::vector<double> list(v->data(), v->data() + 4);
+    f_.Field(key, &list);
+    if (f_.reading() && list.size() != 4) f_.Fail(key, fmt::format("expected 4 numbers, got {}", list.size()));
+    for (int i = 0; i < 4; ++i) (*v)[i] = list[static_cast<size_t>(i)];
+  }
+  void Section(const char* key, const std::function<void(PmtgYamlFields&)>& visit) {
+    f_.Section(key, [&](YamlFields& sub) {
+      PmtgYamlFields s(sub);
+      visit(s);
+    });
+  }
+
+ private:
+  YamlFields& f_;
+};
+}  // namespace
 
 void VisitTrainingConfig(YamlFields& f, TrainingConfig* c) {
   f.Field("name", &c->name);
@@ -86,6 +120,13 @@ void VisitTrainingConfig(YamlFields& f, TrainingConfig* c) {
     f.Put("sim", SimOptionsToYaml(c->sim));
   }
   f.Section("expert", [&](YamlFields& x) { VisitExpertRewardOptions(x, &c->expert); });
+  if (f.reading() ? f.Has("pmtg") : c->pmtg.has_value()) {
+    if (!c->pmtg) c->pmtg = PmtgOptions{};
+    f.Section("pmtg", [&](YamlFields& p) {
+      PmtgYamlFields pf(p);
+      VisitPmtgOptions(pf, &*c->pmtg);
+    });
+  }
 }
 
 TrainingConfig TrainingConfigFromYaml(const YAML::Node& node, const std::string& source) {

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,13 @@ struct TrainingConfig {
   int64_t checkpoint_every = 10;
   SimOptions sim;
   ExpertRewardOptions expert;  // task expert_pretrain
+  // The PMTG of a new policy (section pmtg: every PmtgOptions field but
+  // control_period_s, which is the sim's; absent fields keep their
+  // defaults). Absent: the defaults, or, with init_policy, the transferred
+  // low level's PMTG (a low level runs only on the PMTG it was trained on).
+  // Written only when present, so configs without it keep their text and
+  // hashes.
+  std::optional<PmtgOptions> pmtg;
 
   bool IsValid(std::string* error) const;
 };

@@ -29,9 +29,17 @@ HierarchicalPolicy BasePolicy(const TrainingConfig& c) {
   if (spec.method == PolicyMethod::kLatent) spec.latent_dim = c.latent_dim;
   spec.high_level_bias = c.high_level_bias && spec.HasHighLevel();
   spec.low_level_bias = c.low_level_bias;
+  if (c.pmtg) spec.pmtg = *c.pmtg;
   spec.pmtg.control_period_s = c.sim.control_period_s;
   if (c.init_policy.empty()) return HierarchicalPolicy(spec, "config");
-  return TransferLowLevel(LoadLowLevel(c.init_policy), spec);
+  const TransferableLowLevel low = LoadLowLevel(c.init_policy);
+  // Without a pmtg section the low level brings its own PMTG, but for the
+  // control period, which is the sim's (TransferLowLevel names a mismatch).
+  if (!c.pmtg) {
+    spec.pmtg = low.spec.pmtg;
+    spec.pmtg.control_period_s = c.sim.control_period_s;
+  }
+  return TransferLowLevel(low, spec);
 }
 
 }  // namespace

@@ -1,0 +1,63 @@
+# Learning-budget study, part 6 (issue 13): the PMTG's gait. With one
+# frequency output per leg (PmtgOptions::frequency_coupling 0, the default)
+# a learnt low level's legs run at different frequencies under a fixed
+# command, so the gait drifts: the path1_lr low level of study_turns.yaml
+# (latent_path1lr_6m, seed 2) holds its legs' phase offsets under none of 25
+# fixed commands of a 5 x 5 grid (the offsets slip by up to pi within 6 s,
+# leg frequencies 1.0-2.6 Hz). frequency_coupling 1 runs the four TGs at the
+# mean of the four frequency outputs, so the trot stays a trot. Same settings
+# as study_turns.yaml otherwise. Results: bench/README.md, "The gait".
+#
+# Run from the repository root:   hrl batch bench/experiments/study_gait.yaml
+experiment: study_gait
+description: the PMTG's frequency coupling (one frequency for all legs) on path1_lr, latent k 4, 3 M, sweep seeds
+seeds: [1, 2]
+sweep_seeds: [1, 2]
+select: {by: final_eval_return, last_evals: 5}
+defaults:
+  max_iterations: 0
+  max_env_steps: 3000000      # BUDGET: path-1 runs
+  checkpoint_every: 5
+  no_progress_s: 2
+  no_progress_m: 0.1
+  ars:
+    version: V2
+    num_directions: 8
+    top_directions: 4
+    step_size: 0.015
+    noise_std: 0.03
+    eval_episodes: 1
+stages:
+  - name: latent_path1lr_fc1
+    method: latent
+    path: paths/path1_lr.yaml
+    latent_dim: 4
+    pmtg: {frequency_coupling: 1}
+  # Path 1, where without coupling the latent method reached the goal on
+  # both sweep seeds within 3 M env steps (1.09 M and 2.67 M, study_long) and
+  # flat and expert on neither: the same three runs with coupling 1.
+  - name: latent_path1_fc1
+    method: latent
+    path: paths/path1.yaml
+    latent_dim: 4
+    pmtg: {frequency_coupling: 1}
+  # The expert's low level as study_long's pre_allb_turn03 (full steering at
+  # 0.3 rad/s, b = N, 1 M env steps), with coupling 1; then its high level
+  # on path 1 (the low level brings its PMTG).
+  - name: pre_turn03_fc1
+    method: expert
+    task: expert_pretrain
+    max_env_steps: 1000000    # BUDGET: expert pre-training
+    no_progress_s: 0
+    ars: {top_directions: 8}
+    expert: {max_turn_rate_radps: 0.3}
+    pmtg: {frequency_coupling: 1}
+  - name: expert_path1_fc1
+    method: expert
+    path: paths/path1.yaml
+    init_from: pre_turn03_fc1
+    freeze: [low_level]
+  - name: flat_path1_fc1
+    method: flat
+    path: paths/path1.yaml
+    pmtg: {frequency_coupling: 1}
