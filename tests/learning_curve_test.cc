@@ -75,6 +75,9 @@ TEST(LearningCurve, RunScores) {
   EXPECT_TRUE(std::isnan(FinalEvalReturn(none, 1)));
   EXPECT_TRUE(std::isnan(AreaUnderCurve(none)));
   EXPECT_EQ(StepsToSuccess(none), kInf);
+  // Several evaluation episodes: a majority must reach the goal (1 of 3 or
+  // 1 of 2 is not enough).
+  EXPECT_EQ(StepsToSuccess(Curve({100, 200, 300, 400}, {1, 2, 3, 4}, {1.0 / 3, 0.5, 2.0 / 3, 1})), 300);
 }
 
 TEST(LearningCurve, MeanStandardErrorQuantile) {

@@ -61,3 +61,24 @@ stages:
     method: flat
     path: paths/path1.yaml
     pmtg: {frequency_coupling: 1}
+  # A steadier success measure: IMU noise (roll and pitch 0.01 rad, their
+  # rates 0.05 rad/s; the high level's pose stays exact) in training and
+  # evaluation, and 3 evaluation episodes per iteration, so that the goal
+  # counts when 2 of 3 differently-noised episodes reach it. Without noise an
+  # episode is deterministic given the policy, and the final path-1 policies
+  # of latent_path1 (study_long) reach the goal in 1 of 16 noisy episodes
+  # (seeds 1, 2; 8 each), those of latent_path1_fc1 in 0 of 16 but
+  # with a mean return of 3.5-3.6 against 2.4-2.8.
+  - name: latent_path1_fc1_noise
+    method: latent
+    path: paths/path1.yaml
+    latent_dim: 4
+    pmtg: {frequency_coupling: 1}
+    sim: {sensors: {noise_rpy_rad: 0.01, noise_rate_radps: 0.05}}
+    ars: {eval_episodes: 3}
+  - name: latent_path1_noise
+    method: latent
+    path: paths/path1.yaml
+    latent_dim: 4
+    sim: {sensors: {noise_rpy_rad: 0.01, noise_rate_radps: 0.05}}
+    ars: {eval_episodes: 3}

@@ -45,8 +45,11 @@ double FinalEvalReturn(const LearningCurve& c, int last_evals = 1);
 // Mean of the finite eval returns, each weighted by the env steps of its
 // iteration (env_steps[i] - env_steps[i-1], from 0); NaN if there are none.
 double AreaUnderCurve(const LearningCurve& c);
-// Env steps at the first evaluation with eval_success > 0; +infinity if none
-// (never reached the goal within its budget).
+// Env steps at the first evaluation in which more than half of the
+// evaluation episodes reached the goal (eval_success > 0.5: with one episode,
+// that episode; with 3, two of them, so that one lucky episode under sensor
+// noise is not a success); +infinity if none (never reached the goal within
+// its budget).
 double StepsToSuccess(const LearningCurve& c);
 
 // Statistics over seeds.
