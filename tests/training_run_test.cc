@@ -228,6 +228,45 @@ TEST_F(TrainingRun, APmtgSectionSetsThePmtgAndATransferCarriesIt) {
   }
 }
 
+// high_level_init_std: the high level starts from N(0, std^2) weights of a
+// stream of the seed (a frozen high level keeps them: same seed, same
+// weights; another seed, others), zeros without it; absent from the config
+// text at 0; range-checked, and refused for a flat policy.
+TEST_F(TrainingRun, ARandomInitialHighLevelComesFromTheSeed) {
+  EXPECT_EQ(TrainingConfigText(Tiny("latent")).find("high_level_init_std"), std::string::npos);
+  ThreadExecutor exec(1);
+  const RunOptions q = Quiet();
+  auto high_weights = [&](double std_dev, uint64_t seed, const std::string& name) {
+    TrainingConfig c = Tiny("latent");
+    c.max_iterations = 1;
+    c.high_level_init_std = std_dev;
+    c.ars.seed = seed;
+    c.freeze = {"high_level"};
+    RunTraining(c, dir_ / name, exec, q);
+    return Eigen::VectorXd(LoadPolicy(dir_ / name / "policy.json").high_level().linear.weights().reshaped());
+  };
+  const Eigen::VectorXd a = high_weights(0.3, 11, "a"), b = high_weights(0.3, 11, "b"),
+                        other = high_weights(0.3, 12, "c");
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, other);
+  const double rms = std::sqrt(a.squaredNorm() / static_cast<double>(a.size()));
+  EXPECT_GT(rms, 0.15);
+  EXPECT_LT(rms, 0.5);
+  EXPECT_EQ(high_weights(0, 11, "zero").norm(), 0.0);
+
+  TrainingConfig c = Tiny("latent");
+  c.high_level_init_std = 0.25;
+  EXPECT_THAT(TrainingConfigText(c), HasSubstr("high_level_init_std: 0.25\n"));
+  std::string why;
+  c.high_level_init_std = -1;
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_THAT(why, HasSubstr("high_level_init_std: must be in [0, 10]"));
+  TrainingConfig flat = Tiny("flat");
+  flat.high_level_init_std = 0.3;
+  EXPECT_FALSE(flat.IsValid(&why));
+  EXPECT_THAT(why, HasSubstr("a flat policy has no high level"));
+}
+
 TEST_F(TrainingRun, ALongerBudgetContinuesAFinishedRunAsIfItHadHadThatBudget) {
   ThreadExecutor exec(1);
   const RunOptions q = Quiet();

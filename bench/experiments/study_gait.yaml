@@ -61,6 +61,19 @@ stages:
     method: flat
     path: paths/path1.yaml
     pmtg: {frequency_coupling: 1}
+  # The latent channel's saddle: with both levels starting at zero every
+  # command is 0, so the low level's command weights get no signal until the
+  # high level's have grown, and the low level learns the first turn without
+  # them (the sweeps of the coupled low levels: every command turns left by
+  # 0.07-0.12 rad/s or more, none goes straight). A random initial high level
+  # (N(0, 0.3^2) weights) gives commands that vary along the path from the
+  # first iteration.
+  - name: latent_path1lr_fc1_h03
+    method: latent
+    path: paths/path1_lr.yaml
+    latent_dim: 4
+    pmtg: {frequency_coupling: 1}
+    high_level_init_std: 0.3
   # A steadier success measure: IMU noise (roll and pitch 0.01 rad, their
   # rates 0.05 rad/s; the high level's pose stays exact) in training and
   # evaluation, and 3 evaluation episodes per iteration, so that the goal

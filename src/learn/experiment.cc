@@ -71,6 +71,7 @@ bool IsConfigLeaf(const std::string& dotted) {
   static const YAML::Node defaults = [] {
     TrainingConfig c;
     c.pmtg = PmtgOptions{};
+    c.high_level_init_std = 1;
     return TrainingConfigToYaml(c);
   }();
   const YAML::Node n = AtPath(defaults, dotted);

@@ -45,6 +45,10 @@ bool TrainingConfig::IsValid(std::string* e) const {
     if (b == "low_level" && init_policy.empty())
       return Fail(e, "freeze: [low_level] needs init_policy (a frozen zero low level cannot walk)");
   }
+  if (!(std::isfinite(high_level_init_std) && high_level_init_std >= 0 && high_level_init_std <= 10))
+    return Fail(e, "high_level_init_std: must be in [0, 10]");
+  if (high_level_init_std > 0 && method == PolicyMethod::kFlat)
+    return Fail(e, "high_level_init_std: a flat policy has no high level");
   if (!init_policy.empty() && method == PolicyMethod::kFlat)
     return Fail(e, "init_policy: a flat policy has no low level to transfer");
   std::string sub;
@@ -105,6 +109,8 @@ void VisitTrainingConfig(YamlFields& f, TrainingConfig* c) {
   f.Field("no_progress_s", &c->no_progress_s);
   f.Field("no_progress_m", &c->no_progress_m);
   f.Field("init_policy", &c->init_policy);
+  if (f.reading() ? f.Has("high_level_init_std") : c->high_level_init_std != 0)
+    f.Field("high_level_init_std", &c->high_level_init_std);
   f.Field("freeze", &c->freeze);
   f.Section("ars", [&](YamlFields& a) { VisitArsOptions(a, &c->ars); });
   f.Field("max_iterations", &c->max_iterations);

@@ -40,6 +40,13 @@ struct TrainingConfig {
   // Initialisation: a policy file whose low level is reused under a fresh
   // high level (transfer, expert high-level training); "" = zeros.
   std::string init_policy;
+  // The high level's initial weights drawn from N(0, std^2) (a stream of
+  // ars.seed) instead of zeros. With both levels at zero the latent channel
+  // starts at a saddle: a command is 0 whatever the pose, so perturbing the
+  // low level's command weights changes nothing, and perturbing the high
+  // level changes nothing while those weights are 0. 0 (default): zeros, as
+  // ARS starts. Written only when not 0 (hashes of configs without it stay).
+  double high_level_init_std = 0;
   // Parameter blocks held fixed: [low_level] for transfer.
   std::vector<std::string> freeze;
   ArsOptions ars;

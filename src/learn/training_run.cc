@@ -12,6 +12,7 @@
 #include "core/checks.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/random.h"
 #include "hrlq/version.h"
 #include "learn/ars_checkpoint.h"
 #include "learn/learning_curve.h"
@@ -23,6 +24,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// DeriveSeed tag of the high level's random initial weights ("HLINIT").
+constexpr uint64_t kTagHighLevelInit = 0x484c494e4954ULL;
+
 HierarchicalPolicy BasePolicy(const TrainingConfig& c) {
   PolicySpec spec;
   spec.method = c.method;
@@ -31,15 +35,26 @@ HierarchicalPolicy BasePolicy(const TrainingConfig& c) {
   spec.low_level_bias = c.low_level_bias;
   if (c.pmtg) spec.pmtg = *c.pmtg;
   spec.pmtg.control_period_s = c.sim.control_period_s;
-  if (c.init_policy.empty()) return HierarchicalPolicy(spec, "config");
-  const TransferableLowLevel low = LoadLowLevel(c.init_policy);
-  // Without a pmtg section the low level brings its own PMTG, but for the
-  // control period, which is the sim's (TransferLowLevel names a mismatch).
-  if (!c.pmtg) {
-    spec.pmtg = low.spec.pmtg;
-    spec.pmtg.control_period_s = c.sim.control_period_s;
+  HierarchicalPolicy policy(spec, "config");
+  if (!c.init_policy.empty()) {
+    const TransferableLowLevel low = LoadLowLevel(c.init_policy);
+    // Without a pmtg section the low level brings its own PMTG, but for the
+    // control period, which is the sim's (TransferLowLevel names a mismatch).
+    if (!c.pmtg) {
+      spec.pmtg = low.spec.pmtg;
+      spec.pmtg.control_period_s = c.sim.control_period_s;
+    }
+    policy = TransferLowLevel(low, spec);
   }
-  return TransferLowLevel(low, spec);
+  if (c.high_level_init_std > 0 && policy.HasHighLevel()) {
+    const ParameterBlock* block = policy.layout().Find("high_level.weights");
+    HRLQ_CHECK(block != nullptr, "a policy with a high level has high_level.weights");
+    Eigen::VectorXd theta = policy.GetParameters();
+    Rng rng(DeriveSeed(c.ars.seed, {kTagHighLevelInit}));
+    for (int i = 0; i < block->size; ++i) theta[block->offset + i] = c.high_level_init_std * rng.Normal();
+    policy.SetParameters(theta);
+  }
+  return policy;
 }
 
 }  // namespace
