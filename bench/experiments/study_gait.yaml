@@ -74,6 +74,23 @@ stages:
     latent_dim: 4
     pmtg: {frequency_coupling: 1}
     high_level_init_std: 0.3
+  # A coupled expert that turns: pre_turn03_fc1's seed 1 walks at the
+  # forward cap (0.46-0.52 m/s) and turns left at 0.04 rad/s, so the forward
+  # term outweighs steering; half the forward weight (alpha 40 instead of
+  # 80), same otherwise; then its high level on path 1.
+  - name: pre_turn03_a40_fc1
+    method: expert
+    task: expert_pretrain
+    max_env_steps: 1000000    # BUDGET: expert pre-training
+    no_progress_s: 0
+    ars: {top_directions: 8}
+    expert: {max_turn_rate_radps: 0.3, alpha: 40}
+    pmtg: {frequency_coupling: 1}
+  - name: expert_path1_a40_fc1
+    method: expert
+    path: paths/path1.yaml
+    init_from: pre_turn03_a40_fc1
+    freeze: [low_level]
   # A steadier success measure: IMU noise (roll and pitch 0.01 rad, their
   # rates 0.05 rad/s; the high level's pose stays exact) in training and
   # evaluation, and 3 evaluation episodes per iteration, so that the goal
@@ -87,11 +104,5 @@ stages:
     path: paths/path1.yaml
     latent_dim: 4
     pmtg: {frequency_coupling: 1}
-    sim: {sensors: {noise_rpy_rad: 0.01, noise_rate_radps: 0.05}}
-    ars: {eval_episodes: 3}
-  - name: latent_path1_noise
-    method: latent
-    path: paths/path1.yaml
-    latent_dim: 4
     sim: {sensors: {noise_rpy_rad: 0.01, noise_rate_radps: 0.05}}
     ars: {eval_episodes: 3}
