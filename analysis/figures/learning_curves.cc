@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <map>
 
 #include "core/csv.h"
 #include "core/error.h"
@@ -57,9 +58,24 @@ plot::Panel LearningCurvePanel(const std::vector<CurveSeries>& series, const Cur
   p.grid = true;
   p.legend = plot::LegendPosition::kBest;
   const double scale = o.millions ? 1e-6 : 1.0;
+  // A method with several stages on the panel: its first stage in the
+  // method's colour, each further one in a colour of its own, dashed, and
+  // every one of them labelled with its stage.
+  std::map<std::string, int> per_method;
+  for (const CurveSeries& s : series) ++per_method[s.method];
+  std::vector<plot::Color> colors;
+  std::vector<bool> repeat;
+  std::map<std::string, int> seen;
+  int extra = 0;
   for (const CurveSeries& s : series) {
+    const bool first = seen[s.method]++ == 0;
+    colors.push_back(first ? MethodColor(s.method) : plot::PaletteColor(3 + extra++));
+    repeat.push_back(!first);
+  }
+  for (size_t k = 0; k < series.size(); ++k) {
+    const CurveSeries& s = series[k];
     plot::Band band;
-    const plot::Color c = MethodColor(s.method);
+    const plot::Color c = colors[k];
     band.color = c.WithAlpha(0.25);
     for (size_t i = 0; i < s.env_steps.size(); ++i) {
       band.x.push_back(s.env_steps[i] * scale);
@@ -68,11 +84,14 @@ plot::Panel LearningCurvePanel(const std::vector<CurveSeries>& series, const Cur
     }
     p.Add(band);
   }
-  for (const CurveSeries& s : series) {
+  for (size_t k = 0; k < series.size(); ++k) {
+    const CurveSeries& s = series[k];
     plot::Line line;
-    line.color = MethodColor(s.method);
+    line.color = colors[k];
     line.width = 2.0;
-    line.label = fmt::format("{} ({} seeds)", s.method, s.n_seeds);
+    if (repeat[k]) line.style = plot::LineStyle::kDashed;
+    line.label = per_method[s.method] > 1 ? fmt::format("{}: {} ({} seeds)", s.method, s.stage, s.n_seeds)
+                                          : fmt::format("{} ({} seeds)", s.method, s.n_seeds);
     for (size_t i = 0; i < s.env_steps.size(); ++i) {
       line.x.push_back(s.env_steps[i] * scale);
       line.y.push_back(s.mean_return_m[i]);
