@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/random.h"
+#include "path_specs.h"
 #include "task/path_io.h"
 
 namespace hrlq {
@@ -15,14 +16,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-PathSpec Polyline(std::vector<Eigen::Vector2d> pts, double width_m = 0.5) {
-  PathSpec s;
-  s.kind = CentrelineKind::kPolyline;
-  s.points = std::move(pts);
-  s.width_m = width_m;
-  s.start.xy = s.points[0];
-  return s;
-}
+using testing::Polyline;
 
 // Control points on a circle of radius r from angle 0 to `arc_rad`, the
 // centre at (0, r): starts at the origin heading +x, turning left.

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "path_specs.h"
 #include "task/path_io.h"
 
 namespace hrlq {
@@ -12,14 +13,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-PathSpec Polyline(std::vector<Eigen::Vector2d> pts, double width_m) {
-  PathSpec s;
-  s.kind = CentrelineKind::kPolyline;
-  s.points = std::move(pts);
-  s.width_m = width_m;
-  s.start.xy = s.points[0];
-  return s;
-}
+using testing::Polyline;
 
 std::shared_ptr<const Path> ShippedPath(const std::string& name) {
   return LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/" + name);

@@ -134,7 +134,8 @@ TgParameters MapTgParameters(const PmtgOptions& o, const Eigen::Ref<const Vec16>
   const double c = o.frequency_coupling;
   if (c > 0) {
     const double mean = p.frequency_hz.mean();
-    for (int l = 0; l < kNumLegs; ++l) p.frequency_hz[l] = c == 1 ? mean : (1 - c) * p.frequency_hz[l] + c * mean;
+    // At c = 1 this is exactly the mean (0 * f = 0 for the finite f here).
+    for (int l = 0; l < kNumLegs; ++l) p.frequency_hz[l] = (1 - c) * p.frequency_hz[l] + c * mean;
   }
   return p;
 }

@@ -27,11 +27,12 @@
 //   "low_level": { same; normaliser over its first 12 inputs (flat: 16) }
 // }
 //
-// Every field is required (but pmtg.frequency_coupling). Loading checks each one and reports the first
-// problem as one InputError line, "policy.json: low_level.weights: expected
-// 16 x 20 = 320 values, found 319"; a JSON syntax error gives the line and byte
-// ("policy.json:3: invalid JSON at byte 57: ..."). Numbers are written with 17
-// significant digits, so weights round-trip bit for bit. Saving is atomic
+// Every field is required (but pmtg.frequency_coupling). Loading checks each
+// one and reports the first problem as one InputError line, "policy.json:
+// low_level.weights: expected 16 x 20 = 320 values, found 319"; a JSON syntax
+// error gives the line and byte ("policy.json:3: invalid JSON at byte 57:
+// ..."). Numbers are written with 17 significant digits, so weights
+// round-trip bit for bit. Saving is atomic
 // (temporary file, then rename) and refuses non-finite numbers before writing
 // anything.
 #include <filesystem>

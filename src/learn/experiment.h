@@ -47,8 +47,9 @@ enum class SelectionMetric {
   // it rewards learning fast as well as well.
   kAreaUnderCurve,
   // Training env steps until the first evaluation that reached the goal
-  // (eval_success > 0.5, a majority of its episodes). More seeds that reached it wins; then the fewer mean
-  // steps over those seeds; then the higher final evaluation return.
+  // (eval_success > 0.5, a majority of its episodes). More seeds that
+  // reached it wins; then the fewer mean steps over those seeds; then the
+  // higher final evaluation return.
   kStepsToSuccess,
 };
 std::string_view ToString(SelectionMetric m);  // "final_eval_return", ...

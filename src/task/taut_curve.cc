@@ -39,6 +39,14 @@ std::vector<Eigen::Vector2d> Funnel(const std::vector<Portal>& portals) {
   std::vector<Eigen::Vector2d> path = {portals.front().left};
   Eigen::Vector2d apex = portals.front().left, left = apex, right = apex;
   int apex_i = 0, left_i = 0, right_i = 0;
+  // A funnel corner is on the path: it becomes the apex of a new funnel,
+  // scanned again from its portal (returned).
+  auto restart_at = [&](Eigen::Vector2d corner, int corner_i) {
+    path.push_back(corner);
+    apex = left = right = corner;
+    apex_i = left_i = right_i = corner_i;
+    return apex_i;
+  };
   for (int i = 1; i < static_cast<int>(portals.size()); ++i) {
     const Eigen::Vector2d& pl = portals[i].left;
     const Eigen::Vector2d& pr = portals[i].right;
@@ -48,12 +56,7 @@ std::vector<Eigen::Vector2d> Funnel(const std::vector<Portal>& portals) {
         right = pr;
         right_i = i;
       } else {  // crosses the left side: the left corner is on the path
-        path.push_back(left);
-        apex = left;
-        apex_i = left_i;
-        right = left = apex;
-        right_i = left_i = apex_i;
-        i = apex_i;
+        i = restart_at(left, left_i);
         continue;
       }
     }
@@ -63,12 +66,7 @@ std::vector<Eigen::Vector2d> Funnel(const std::vector<Portal>& portals) {
         left = pl;
         left_i = i;
       } else {
-        path.push_back(right);
-        apex = right;
-        apex_i = right_i;
-        right = left = apex;
-        right_i = left_i = apex_i;
-        i = apex_i;
+        i = restart_at(right, right_i);
         continue;
       }
     }
