@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 
 namespace {
 
@@ -63,6 +64,41 @@ TEST_F(PathCli, BadFilesExitWithStatus2AndOneLine) {
   EXPECT_EQ(missing.status, 2);
   EXPECT_EQ(Lines(missing.err), 1) << missing.err;
   EXPECT_THAT(missing.err, HasSubstr("absent.yaml: cannot open file"));
+}
+
+// --sweep: the curvature band of a sweep's commands that do not fall, and
+// whether the goal is reachable within it; bad sweeps fail before any work.
+TEST_F(PathCli, SweepBandVerdict) {
+  const std::string header =
+      "set,index,u,v,latent_0,forward_m,left_m,heading_change_rad,path_length_m,mean_speed_mps,turning_rate_radps,"
+      "fell_fraction\n";
+  // Curvatures -0.6 .. +0.7 1/m (and a fall at 5 1/m, left out): both ways.
+  const std::string both = Write("both.csv", header +
+                                                 "slice,0,-1,0,-1,1,0,-1.2,2,0.3,-0.2,0\n"
+                                                 "slice,1,0,0,0,2,0,0,2,0.4,0,0\n"
+                                                 "slice,2,1,0,1,1,0,1.4,2,0.3,0.23,0\n"
+                                                 "slice,3,1,0,1,1,0,10,2,0.3,1.6,1\n");
+  // Left only, 0.35 .. 0.5 1/m: path 2 begins with a right turn.
+  const std::string left = Write("left.csv", header +
+                                                 "slice,0,-1,0,-1,1,0,0.7,2,0.3,0.1,0\n"
+                                                 "slice,1,1,0,1,1,0,1.0,2,0.3,0.2,0\n");
+  const std::string path2 = std::string(HRLQ_SOURCE_DIR) + "/paths/path2.yaml";
+  const HrlRun r = Hrl("path check '" + path2 + "' --sweep '" + both + "' --sweep '" + left + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("turn_demand: both ways "));
+  EXPECT_THAT(r.out, HasSubstr("both.csv: curvature -0.600 .. +0.700 1/m over 3 commands (1 fall): goal reachable"));
+  EXPECT_THAT(r.out, HasSubstr("left.csv: curvature +0.350 .. +0.500 1/m over 2 commands (0 fall): goal unreachable"));
+
+  const std::string missing = Write("missing.csv", "set,index,path_length_m,fell_fraction\nslice,0,1,0\n");
+  const std::string negative = Write("negative.csv", header + "slice,0,-1,0,-1,1,0,0.7,-2,0.3,0.1,0\n");
+  for (const auto& [file, expect] : {std::pair{missing, ":1: heading_change_rad: missing column"},
+                                     std::pair{negative, ":2: path_length_m: -2 is negative"}}) {
+    const HrlRun bad = Hrl("path check '" + path2 + "' --sweep '" + file + "'");
+    EXPECT_EQ(bad.status, 2) << bad.err;
+    EXPECT_EQ(Lines(bad.err), 1) << bad.err;
+    EXPECT_THAT(bad.err, HasSubstr(file + expect));
+    EXPECT_EQ(bad.out, "");
+  }
 }
 
 TEST_F(PathCli, HelpAndUsage) {

@@ -50,7 +50,7 @@ latent::SweepResult SweepOne(const HierarchicalPolicy& policy, const std::string
                                            ? name + ": expert steering input -1 (left) .. 1"
                                            : fmt::format("{}: latent slice (axes {}, {})", name, o.axes[0], o.axes[1])),
                    out / "sweep_slice.png");
-  if (r.latent_dim > 2 && o.cube_samples > 0)
+  if (r.latent_dim > 2 && (o.cube_samples > 0 || o.corners))
     plot::SaveFigure(latent::SweepFigure(r, latent::SweepSet::kCube, name + ": sample of the latent cube"),
                      out / "sweep_cube.png");
   fmt::print("{}", text);
@@ -80,6 +80,7 @@ void RegisterLatent(CLI::App& app) {
   sub->add_option("--axes", a->axes, "the slice's two latent axes, i,j (k > 2)");
   sub->add_option("--starts", a->o.starts, "start headings per command");
   sub->add_option("--samples", a->o.cube_samples, "k > 2: random commands over the whole latent cube");
+  sub->add_flag("--corners", a->o.corners, "k > 2: also every vertex of the latent cube (2^k commands)");
   sub->add_option("--seed", a->o.seed, "seed of the cube sample and the sensor noise")->check(hrlq::cli::SeedValue());
   sub->add_option("--threads", a->o.threads, "episodes in parallel (results do not depend on it)");
   AddRunner(sub, [a] {

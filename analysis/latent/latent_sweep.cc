@@ -93,6 +93,7 @@ std::string SweepOptions::Problem(int k) const {
   if (steps < 1) return fmt::format("--steps: {} is not >= 1", steps);
   if (starts < 1 || starts > 64) return fmt::format("--starts: {} is not in [1, 64]", starts);
   if (cube_samples < 0) return "--samples: must be >= 0";
+  if (corners && k > 10) return fmt::format("--corners: 2^{} vertices are too many (k <= 10)", k);
   if (trajectory_every < 1) return "trajectory_every must be >= 1";
   for (int a : axes)
     if (k > 1 && (a < 0 || a >= k))
@@ -140,6 +141,14 @@ SweepResult RunLatentSweep(const HierarchicalPolicy& policy, const SweepOptions&
       for (int i = 0; i < k; ++i) p.latent[i] = rng.Uniform(-1.0, 1.0);
       r.points.push_back(std::move(p));
     }
+    if (o.corners)
+      for (int v = 0; v < (1 << k); ++v) {
+        SweepPoint p;
+        p.set = SweepSet::kCube;
+        p.latent.resize(k);
+        for (int i = 0; i < k; ++i) p.latent[i] = (v >> i) & 1 ? 1.0 : -1.0;
+        r.points.push_back(std::move(p));
+      }
   }
 
   // Every (command, start) episode on its own simulation; results by index.
@@ -186,9 +195,10 @@ SweepResult RunLatentSweep(const HierarchicalPolicy& policy, const SweepOptions&
     }
     p.mean_speed_mps = duration > 0 ? p.path_length_m / duration : 0.0;
     p.turning_rate_radps = duration > 0 ? p.heading_change_rad / duration : 0.0;
+    p.curvature_per_m = p.path_length_m > 0 ? p.heading_change_rad / p.path_length_m : 0.0;
   }
   r.summaries.push_back(Summarise(r.points, SweepSet::kSlice, o.turn_threshold_radps));
-  if (k > 2 && o.cube_samples > 0) {
+  if (k > 2 && (o.cube_samples > 0 || o.corners)) {
     SweepSummary cube = Summarise(r.points, SweepSet::kCube, o.turn_threshold_radps);
     std::vector<const SweepPoint*> pts;
     for (const SweepPoint& p : r.points)
@@ -223,12 +233,15 @@ SweepSummary Summarise(const std::vector<SweepPoint>& points, SweepSet set, doub
     if (first) {
       s.turning_rate_min_radps = s.turning_rate_max_radps = p.turning_rate_radps;
       s.speed_min_mps = s.speed_max_mps = p.mean_speed_mps;
+      s.curvature_min_per_m = s.curvature_max_per_m = p.curvature_per_m;
       first = false;
     }
     s.turning_rate_min_radps = std::min(s.turning_rate_min_radps, p.turning_rate_radps);
     s.turning_rate_max_radps = std::max(s.turning_rate_max_radps, p.turning_rate_radps);
     s.speed_min_mps = std::min(s.speed_min_mps, p.mean_speed_mps);
     s.speed_max_mps = std::max(s.speed_max_mps, p.mean_speed_mps);
+    s.curvature_min_per_m = std::min(s.curvature_min_per_m, p.curvature_per_m);
+    s.curvature_max_per_m = std::max(s.curvature_max_per_m, p.curvature_per_m);
     if (p.turning_rate_radps > thr)
       ++left;
     else if (p.turning_rate_radps < -thr)
@@ -247,13 +260,15 @@ SweepSummary Summarise(const std::vector<SweepPoint>& points, SweepSet set, doub
 std::string SweepCsv(const SweepResult& r) {
   std::string out = "set,index,u,v";
   for (int i = 0; i < r.latent_dim; ++i) out += fmt::format(",latent_{}", i);
-  out += ",forward_m,left_m,heading_change_rad,path_length_m,mean_speed_mps,turning_rate_radps,fell_fraction\n";
+  out +=
+      ",forward_m,left_m,heading_change_rad,path_length_m,mean_speed_mps,turning_rate_radps,fell_fraction,"
+      "curvature_per_m\n";
   for (size_t i = 0; i < r.points.size(); ++i) {
     const SweepPoint& p = r.points[i];
     out += fmt::format("{},{},{},{}", ToString(p.set), i, FormatDouble(p.u), FormatDouble(p.v));
     for (int j = 0; j < r.latent_dim; ++j) out += "," + FormatDouble(p.latent[j]);
     for (double v : {p.forward_m, p.left_m, p.heading_change_rad, p.path_length_m, p.mean_speed_mps,
-                     p.turning_rate_radps, p.fell_fraction})
+                     p.turning_rate_radps, p.fell_fraction, p.curvature_per_m})
       out += "," + FormatDouble(v);
     out += "\n";
   }
@@ -278,13 +293,14 @@ std::string TracksCsv(const SweepResult& r) {
 std::string SummaryCsv(const SweepResult& r) {
   std::string out =
       "set,commands,fallen,turning_rate_min_radps,turning_rate_max_radps,speed_min_mps,speed_max_mps,"
-      "share_left,share_right,share_straight,linear_r2\n";
+      "share_left,share_right,share_straight,linear_r2,curvature_min_per_m,curvature_max_per_m\n";
   for (const SweepSummary& s : r.summaries) {
     out += fmt::format("{},{},{}", ToString(s.set), s.commands, s.fallen);
     for (double v : {s.turning_rate_min_radps, s.turning_rate_max_radps, s.speed_min_mps, s.speed_max_mps, s.share_left,
                      s.share_right, s.share_straight})
       out += "," + FormatDouble(v);
     out += "," + (s.set == SweepSet::kCube ? FormatDouble(s.linear_r2) : std::string("NaN"));
+    out += "," + FormatDouble(s.curvature_min_per_m) + "," + FormatDouble(s.curvature_max_per_m);
     out += "\n";
   }
   return out;
@@ -295,9 +311,10 @@ std::string SummaryText(const SweepResult& r) {
   for (const SweepSummary& s : r.summaries) {
     out += fmt::format(
         "{:5} ({} commands): turning rate {:+.3f} .. {:+.3f} rad/s, speed {:.3f} .. {:.3f} m/s, "
-        "left {:.0f}% / right {:.0f}% / straight {:.0f}% of the commands, {} fall\n",
+        "curvature {:+.3f} .. {:+.3f} 1/m, left {:.0f}% / right {:.0f}% / straight {:.0f}% of the commands, {} fall\n",
         ToString(s.set), s.commands, s.turning_rate_min_radps, s.turning_rate_max_radps, s.speed_min_mps,
-        s.speed_max_mps, 100 * s.share_left, 100 * s.share_right, 100 * s.share_straight, s.fallen);
+        s.speed_max_mps, s.curvature_min_per_m, s.curvature_max_per_m, 100 * s.share_left, 100 * s.share_right,
+        100 * s.share_straight, s.fallen);
     if (s.set == SweepSet::kCube && s.direction_1.size() > 0) {
       auto vec = [](const Eigen::VectorXd& d) {
         std::string t;

@@ -11,7 +11,7 @@
 //   k = 2:  a grid x grid lattice of the whole square [-1, 1]^2;
 //   k > 2:  a grid x grid lattice of the slice through axes (i, j), the other
 //           latents at 0, and `cube_samples` uniform samples of the whole cube
-//           [-1, 1]^k. The cube samples are placed in the plane by their
+//           [-1, 1]^k (and, with `corners`, its vertices). The cube samples are placed in the plane by their
 //           projection on the two principal directions of displacement: the
 //           right singular vectors of the least-squares linear map from latent
 //           to displacement (the two latent directions that move the robot
@@ -28,11 +28,17 @@
 namespace hrlq::latent {
 
 struct SweepOptions {
-  int grid = 9;                        // points per axis of the lattice (>= 2)
-  int steps = 1000;                    // low-level steps per episode (the paper's 1000)
-  std::array<int, 2> axes{0, 1};       // the slice's axes (k > 2), distinct, < k
-  int starts = 4;                      // start headings per command, evenly spaced over 2 pi
-  int cube_samples = 64;               // k > 2: random commands over the whole cube (0: none)
+  int grid = 9;                   // points per axis of the lattice (>= 2)
+  int steps = 1000;               // low-level steps per episode (the paper's 1000)
+  std::array<int, 2> axes{0, 1};  // the slice's axes (k > 2), distinct, < k
+  int starts = 4;                 // start headings per command, evenly spaced over 2 pi
+  int cube_samples = 64;          // k > 2: random commands over the whole cube (0: none)
+  // k > 2: also the cube's 2^k vertices (k <= 10), after the random samples.
+  // A linear low level's outputs are extreme there, and a high level's
+  // clipped commands often sit there: with 16 random samples alone, a path-1
+  // low level's tightest-to-loosest curvature read 0.39-0.48 1/m; with its
+  // vertices and 200 samples 0.15-0.53.
+  bool corners = false;
   uint64_t seed = 0;                   // cube samples and sensor noise
   int threads = 1;                     // episodes in parallel; results do not depend on it
   int trajectory_every = 10;           // keep every n-th step of the trajectories
@@ -57,6 +63,9 @@ struct SweepPoint {
   double mean_speed_mps = 0;      // path length / duration
   double turning_rate_radps = 0;  // heading change / duration, + left
   double fell_fraction = 0;       // share of the start headings that fell
+  // Heading change / path length, 1/m, + left: the curvature of the track,
+  // to set beside a path's turn demand (task/turn_demand.h).
+  double curvature_per_m = 0;
   // Per start heading, the track in the start frame (forward, left), m,
   // every trajectory_every steps.
   std::vector<std::vector<Eigen::Vector2d>> tracks;
@@ -69,6 +78,7 @@ struct SweepSummary {
   int commands = 0, fallen = 0;
   double turning_rate_min_radps = 0, turning_rate_max_radps = 0;
   double speed_min_mps = 0, speed_max_mps = 0;
+  double curvature_min_per_m = 0, curvature_max_per_m = 0;     // + left
   double share_left = 0, share_right = 0, share_straight = 0;  // of all commands (falls count as neither)
   // The principal directions (cube only): k-vectors, and the share of the
   // displacement variance the linear map explains.
@@ -91,7 +101,7 @@ SweepSummary Summarise(const std::vector<SweepPoint>& points, SweepSet set, doub
 
 // sweep.csv: set, index, u, v, latent_0..k-1, forward_m, left_m,
 // heading_change_rad, path_length_m, mean_speed_mps, turning_rate_radps,
-// fell_fraction. tracks.csv: index, start, sample, forward_m, left_m.
+// fell_fraction, curvature_per_m. tracks.csv: index, start, sample, forward_m, left_m.
 // summary.csv: one row per set (columns as SweepSummary).
 std::string SweepCsv(const SweepResult& r);
 std::string TracksCsv(const SweepResult& r);

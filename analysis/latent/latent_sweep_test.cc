@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <set>
+#include <vector>
 
 #include "control/policy_io.h"
 #include "core/error.h"
@@ -103,12 +105,36 @@ TEST(LatentSweep, CubeSampleHasPrincipalDirections) {
   }
 }
 
+TEST(LatentSweep, CornersAddEveryVertexAfterTheRandomSample) {
+  SweepOptions o = Small();
+  o.starts = 1;
+  o.steps = 20;
+  o.cube_samples = 3;
+  const SweepResult plain = RunLatentSweep(Latent(3), o);
+  o.corners = true;
+  const SweepResult r = RunLatentSweep(Latent(3), o);
+  ASSERT_EQ(r.points.size(), plain.points.size() + 8u);
+  for (size_t i = 0; i < plain.points.size(); ++i) EXPECT_EQ(r.points[i].latent, plain.points[i].latent);
+  std::set<std::vector<double>> vertices;
+  for (size_t i = plain.points.size(); i < r.points.size(); ++i) {
+    EXPECT_EQ(r.points[i].set, SweepSet::kCube);
+    EXPECT_EQ(r.points[i].latent.cwiseAbs(), Eigen::Vector3d::Ones());
+    vertices.insert({r.points[i].latent[0], r.points[i].latent[1], r.points[i].latent[2]});
+  }
+  EXPECT_EQ(vertices.size(), 8u);
+  EXPECT_EQ(r.summaries[1].commands, 3 + 8);
+  o.cube_samples = 0;  // vertices alone still make a cube set
+  EXPECT_EQ(RunLatentSweep(Latent(3), o).summaries.size(), 2u);
+  EXPECT_NE(o.Problem(11), "");
+  EXPECT_EQ(o.Problem(4), "");
+}
+
 TEST(LatentSweep, SummaryCountsTurnsAndLeavesFallsOut) {
   std::vector<SweepPoint> pts(4);
-  pts[0].turning_rate_radps = 0.5, pts[0].mean_speed_mps = 0.2;
-  pts[1].turning_rate_radps = -0.3, pts[1].mean_speed_mps = 0.1;
-  pts[2].turning_rate_radps = 0.01, pts[2].mean_speed_mps = 0.3;
-  pts[3].turning_rate_radps = 9.0, pts[3].fell_fraction = 1.0;
+  pts[0].turning_rate_radps = 0.5, pts[0].mean_speed_mps = 0.2, pts[0].curvature_per_m = 2.5;
+  pts[1].turning_rate_radps = -0.3, pts[1].mean_speed_mps = 0.1, pts[1].curvature_per_m = -3.0;
+  pts[2].turning_rate_radps = 0.01, pts[2].mean_speed_mps = 0.3, pts[2].curvature_per_m = 0.03;
+  pts[3].turning_rate_radps = 9.0, pts[3].fell_fraction = 1.0, pts[3].curvature_per_m = 50;
   const SweepSummary s = Summarise(pts, SweepSet::kSlice, 0.05);
   EXPECT_EQ(s.commands, 4);
   EXPECT_EQ(s.fallen, 1);
@@ -116,6 +142,8 @@ TEST(LatentSweep, SummaryCountsTurnsAndLeavesFallsOut) {
   EXPECT_DOUBLE_EQ(s.turning_rate_min_radps, -0.3);
   EXPECT_DOUBLE_EQ(s.speed_min_mps, 0.1);
   EXPECT_DOUBLE_EQ(s.speed_max_mps, 0.3);
+  EXPECT_DOUBLE_EQ(s.curvature_min_per_m, -3.0);
+  EXPECT_DOUBLE_EQ(s.curvature_max_per_m, 2.5);
   EXPECT_DOUBLE_EQ(s.share_left, 0.25);
   EXPECT_DOUBLE_EQ(s.share_right, 0.25);
   EXPECT_DOUBLE_EQ(s.share_straight, 0.25);

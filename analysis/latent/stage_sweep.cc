@@ -62,6 +62,8 @@ const std::vector<Column>& Columns() {
       {"share_left", [](const SweepSummary& s) { return s.share_left; }},
       {"share_right", [](const SweepSummary& s) { return s.share_right; }},
       {"share_straight", [](const SweepSummary& s) { return s.share_straight; }},
+      {"curvature_min_per_m", [](const SweepSummary& s) { return s.curvature_min_per_m; }},
+      {"curvature_max_per_m", [](const SweepSummary& s) { return s.curvature_max_per_m; }},
   };
   return c;
 }
@@ -125,13 +127,16 @@ std::string StageSummaryText(const std::vector<SeedSummary>& seeds) {
     };
     const auto& C = Columns();
     const Stat tmin = stat(C[1].get), tmax = stat(C[2].get), vmin = stat(C[3].get), vmax = stat(C[4].get),
-               left = stat(C[5].get), right = stat(C[6].get), fallen = stat(C[0].get);
+               left = stat(C[5].get), right = stat(C[6].get), fallen = stat(C[0].get), kmin = stat(C[8].get),
+               kmax = stat(C[9].get);
     out += fmt::format(
         "{} over {} seeds (mean ± std): turning rate from {:+.3f} ± {:.3f} to {:+.3f} ± {:.3f} rad/s; "
-        "speed from {:.3f} ± {:.3f} to {:.3f} ± {:.3f} m/s; left {:.0f} ± {:.0f}%, right {:.0f} ± {:.0f}% of the "
+        "speed from {:.3f} ± {:.3f} to {:.3f} ± {:.3f} m/s; curvature from {:+.3f} ± {:.3f} to {:+.3f} ± {:.3f} "
+        "1/m; left {:.0f} ± {:.0f}%, right {:.0f} ± {:.0f}% of the "
         "commands; {:.1f} ± {:.1f} commands fall\n",
         ToString(set), tmin.n, tmin.mean, tmin.sd, tmax.mean, tmax.sd, vmin.mean, vmin.sd, vmax.mean, vmax.sd,
-        100 * left.mean, 100 * left.sd, 100 * right.mean, 100 * right.sd, fallen.mean, fallen.sd);
+        kmin.mean, kmin.sd, kmax.mean, kmax.sd, 100 * left.mean, 100 * left.sd, 100 * right.mean, 100 * right.sd,
+        fallen.mean, fallen.sd);
   }
   return out;
 }

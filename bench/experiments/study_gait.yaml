@@ -106,3 +106,22 @@ stages:
     pmtg: {frequency_coupling: 1}
     sim: {sensors: {noise_rpy_rad: 0.01, noise_rate_radps: 0.05}}
     ars: {eval_episodes: 3}
+  # Can the coupled gait take path 2's and path1_lr's right turns at all?
+  # Flat from scratch has the same observations as a whole hierarchical
+  # policy and no command bottleneck; the expert over the alpha-40 low level
+  # (seed 2 of it steers both ways at 0.17-0.20 rad/s) has a right turn by
+  # construction. If neither gets past a right turn, the obstacle is the
+  # robot's turning, not the hierarchy.
+  - name: flat_path2_fc1
+    method: flat
+    path: paths/path2.yaml
+    pmtg: {frequency_coupling: 1}
+  - name: flat_path1lr_fc1
+    method: flat
+    path: paths/path1_lr.yaml
+    pmtg: {frequency_coupling: 1}
+  - name: expert_path2_a40_fc1
+    method: expert
+    path: paths/path2.yaml
+    init_from: pre_turn03_a40_fc1
+    freeze: [low_level]

@@ -1,16 +1,58 @@
 // hrl path check FILE: validates a path file and summarises its geometry.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cli/commands.h"
+#include "core/csv.h"
+#include "core/error.h"
 #include "task/path_io.h"
 #include "task/taut_curve.h"
+#include "task/turn_demand.h"
 
 namespace hrlq::cli {
+namespace {
+
+// The signed curvatures (heading change / path length, + left) that a
+// sweep's commands walk, over those that do not fall (fell_fraction < 0.5,
+// as the sweep's summary counts them).
+struct SweepBand {
+  double min_per_m = 0, max_per_m = 0;
+  int commands = 0, fallen = 0;
+};
+
+SweepBand ReadSweepBand(const std::string& file) {
+  CsvSchema schema;
+  schema.required = {"heading_change_rad", "path_length_m", "fell_fraction"};
+  schema.text = {"set"};
+  schema.wanted = [](const std::string&) { return false; };  // only the required ones
+  const CsvTable t = ReadNumericCsv(file, schema);
+  const size_t h = t.Column("heading_change_rad"), l = t.Column("path_length_m"), f = t.Column("fell_fraction");
+  SweepBand b;
+  for (size_t r = 0; r < t.rows.size(); ++r) {
+    const auto& row = t.rows[r];
+    if (row[l] < 0) throw InputError(file, t.line_of_row[r], "path_length_m", fmt::format("{} is negative", row[l]));
+    if (row[f] < 0 || row[f] > 1)
+      throw InputError(file, t.line_of_row[r], "fell_fraction", fmt::format("{} is not in [0, 1]", row[f]));
+    if (row[f] >= 0.5 || row[l] == 0) {
+      ++b.fallen;
+      continue;
+    }
+    const double k = row[h] / row[l];
+    b.min_per_m = b.commands == 0 ? k : std::min(b.min_per_m, k);
+    b.max_per_m = b.commands == 0 ? k : std::max(b.max_per_m, k);
+    ++b.commands;
+  }
+  if (t.rows.empty()) throw InputError(file, 0, "", "no commands (no rows)");
+  return b;
+}
+
+}  // namespace
 
 void RegisterPath(CLI::App& app) {
   CLI::App* path = app.add_subcommand("path", "Path files of the path-following task");
@@ -20,9 +62,16 @@ void RegisterPath(CLI::App& app) {
                            "Validate a path file (see paths/README.md) and print its geometry; exit status 2 with "
                            "a one-line error if it is invalid");
   auto file = std::make_shared<std::string>();
+  auto sweeps = std::make_shared<std::vector<std::string>>();
   check->add_option("FILE", *file, "path file (YAML)")->required();
-  AddRunner(check, [file] {
+  check->add_option("--sweep", *sweeps,
+                    "a latent or expert sweep's sweep.csv (hrl latent sweep): can a high level over that low level "
+                    "reach this path's goal, given the curvatures its commands walk? (repeatable)");
+  AddRunner(check, [file, sweeps] {
     const auto p = LoadPathFile(*file);
+    // Read every sweep before computing anything, so that a bad file fails first.
+    std::vector<SweepBand> bands;
+    for (const auto& s : *sweeps) bands.push_back(ReadSweepBand(s));
     const auto& c = p->curvature();
     constexpr double kDeg = 180.0 / 3.14159265358979323846;
     std::string out;
@@ -50,6 +99,28 @@ void RegisterPath(CLI::App& app) {
     const TautCurve taut = ComputeTautCurve(*p);
     out += fmt::format("tautest_curve: length {:.3f} m, left {:.1f} deg, right {:.1f} deg, final heading {:.1f} deg\n",
                        taut.length_m, taut.left_turn_deg, taut.right_turn_deg, taut.final_heading_deg);
+    // How tight those turns must be (turn_demand.h): the least curvature
+    // bounds that still reach the goal, with the radius they mean.
+    const TurnDemand demand = ComputeTurnDemand(*p);
+    const auto bound = [](double k) {
+      if (!std::isfinite(k)) return std::string("unreachable");
+      if (k == 0) return std::string("0 1/m (no turn needed)");
+      return fmt::format("{:.3f} 1/m (radius {:.2f} m)", k, 1 / k);
+    };
+    out += fmt::format("turn_demand: both ways {}; right {} with any left; left {} with any right\n",
+                       bound(demand.curvature_per_m), bound(demand.right_curvature_per_m),
+                       bound(demand.left_curvature_per_m));
+    for (size_t i = 0; i < bands.size(); ++i) {
+      const SweepBand& b = bands[i];
+      if (b.commands == 0) {
+        out += fmt::format("sweep {}: every one of its {} commands falls: unreachable\n", (*sweeps)[i], b.fallen);
+        continue;
+      }
+      const bool ok = GoalReachableWithCurvatureBand(*p, b.min_per_m, b.max_per_m);
+      out += fmt::format(
+          "sweep {}: curvature {:+.3f} .. {:+.3f} 1/m over {} commands ({} fall): goal {} at these steady curvatures\n",
+          (*sweeps)[i], b.min_per_m, b.max_per_m, b.commands, b.fallen, ok ? "reachable" : "unreachable");
+    }
     std::fputs(out.c_str(), stdout);
     return 0;
   });

@@ -1,0 +1,74 @@
+#pragma once
+// How sharply a path forces a robot to turn: the least curvature bound under
+// which some curve from the start pose (position and heading) reaches the
+// goal disc without leaving the region. A robot whose gait turns at rate w
+// while walking at speed v follows curvature w / v. If no command of a low
+// level turns right more tightly than a path's right demand, no high level
+// over it can reach that path's goal (paths/README.md, "How tightly a path
+// makes the robot turn"). The tautest curve (taut_curve.h) says how much
+// turning a path forces; this says how tight the turns must be.
+//
+// Three numbers, each the least bound that still reaches the goal:
+//   curvature_per_m         |curvature| <= k both ways;
+//   right_curvature_per_m   right curvature <= k, left up to max_curvature_per_m
+//                           (how tight a right turn cannot be avoided);
+//   left_curvature_per_m    the same for left turns.
+//
+// Method: reachability of the region by curves of bounded curvature
+// (Dubins-like), by a breadth-first search over states (x, y, heading). A
+// state moves by arcs of step_m with curvatures -kr, -3kr/4, ..., 0, ...,
+// kl (levels per side), computed exactly from its continuous state; a state
+// is dropped when its cell (cell_m x cell_m x 360 / heading_cells degrees)
+// was reached before, so the search under-approximates the reachable set and
+// each number is an upper bound, exact as the cells shrink. The end point of
+// each arc and its middle must be inside (a raster of the region,
+// raster_m, centres tested with Path::Inside). Bisection on the bound to
+// tolerance_per_m; a number is 0 when no turn that way is needed and +inf
+// when the goal is unreachable even at max_curvature_per_m. Deterministic.
+#include <limits>
+
+#include "task/path.h"
+
+namespace hrlq {
+
+struct TurnDemandOptions {
+  // Arc length of a step. A state that turns by less than a heading cell per
+  // step can be dropped for one that went straight, so the smallest bound
+  // resolved is about (2 pi / heading_cells) / step_m (0.07 1/m here): steps
+  // like a command held for a second, not infinitesimal ones.
+  double step_m = 0.25;
+  double cell_m = 0.04;
+  int heading_cells = 360;
+  int levels_per_side = 4;
+  double raster_m = 0.01;
+  double check_spacing_m = 0.025;  // points of an arc tested, at most this apart
+  double tolerance_per_m = 0.01;
+  // The bound taken as "unbounded", 1/m (a radius of 0.25 m), tighter than
+  // any shipped region forces and than any gait measured turns (<= 0.8).
+  double max_curvature_per_m = 4;
+};
+
+struct TurnDemand {
+  static constexpr double kUnreachable = std::numeric_limits<double>::infinity();
+  double curvature_per_m = kUnreachable;
+  double right_curvature_per_m = kUnreachable;
+  double left_curvature_per_m = kUnreachable;
+  double max_curvature_per_m = 0;  // the bound used as unbounded
+};
+
+// Whether some curve of left curvature <= left_per_m and right curvature <=
+// right_per_m (both >= 0) reaches the goal disc from the start pose inside
+// the region (the search above, once).
+bool GoalReachableWithCurvature(const Path& path, double left_per_m, double right_per_m,
+                                const TurnDemandOptions& options = {});
+
+// The same for curvatures in [min_per_m, max_per_m] (signed, + left; e.g.
+// a low level's commands that all turn left: both > 0). Arcs at 2
+// levels_per_side + 1 curvatures evenly over the band (with 0 in it: 0 and
+// levels_per_side up to each end).
+bool GoalReachableWithCurvatureBand(const Path& path, double min_per_m, double max_per_m,
+                                    const TurnDemandOptions& options = {});
+
+TurnDemand ComputeTurnDemand(const Path& path, const TurnDemandOptions& options = {});
+
+}  // namespace hrlq
