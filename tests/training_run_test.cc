@@ -299,6 +299,58 @@ TEST_F(TrainingRun, ALongerBudgetContinuesAFinishedRunAsIfItHadHadThatBudget) {
   EXPECT_EQ(Read(dir_ / "extended/progress.csv"), before);
 }
 
+// stop_at_goal: a run on a path short enough for the first evaluation to
+// reach the goal stops there, as a prefix of the run without it, and can be
+// continued without it as if it had never stopped.
+TEST_F(TrainingRun, StopAtGoalEndsAtTheFirstEvaluationThatReachesTheGoal) {
+  const std::string path = Write("short.yaml",
+                                 "name: short\nwidth_m: 0.55\ncentreline: {points: [[-0.3, 0], [0.8, 0]]}\n"
+                                 "start: {x: 0, y: 0, yaw_deg: 0}\n");
+  ThreadExecutor exec(1);
+  const RunOptions q = Quiet();
+  TrainingConfig c = Tiny("flat");
+  c.path = path;
+  c.episode_time_limit_s = 2.5;
+  c.max_iterations = 3;
+  EXPECT_EQ(TrainingConfigText(c).find("stop_at_goal"), std::string::npos);
+  RunTraining(c, dir_ / "full", exec, q);
+  const LearningCurve full = ReadLearningCurve(dir_ / "full/progress.csv");
+  ASSERT_EQ(full.env_steps.size(), 3u);
+  size_t first = 0;
+  while (first < 3 && !EvalReachedGoal(full.eval_success[first])) ++first;
+  ASSERT_LT(first, 2u) << "the short path should be reached before the last iteration";
+
+  TrainingConfig stop = c;
+  stop.stop_at_goal = true;
+  EXPECT_NE(TrainingConfigText(stop).find("stop_at_goal: true"), std::string::npos);
+  EXPECT_EQ(TrainingConfigBudgetFreeHash(stop), TrainingConfigBudgetFreeHash(c));
+  const RunOutcome r = RunTraining(stop, dir_ / "stop", exec, q);
+  EXPECT_EQ(r.iterations, static_cast<int64_t>(first + 1));
+  EXPECT_THAT(Read(dir_ / "stop/manifest.json"), HasSubstr("reached the goal (stop_at_goal)"));
+  // The same rows as the full run up to there, and the policy it evaluated.
+  const std::string full_rows = ProgressWithoutWallClock(dir_ / "full/progress.csv");
+  const std::string stop_rows = ProgressWithoutWallClock(dir_ / "stop/progress.csv");
+  EXPECT_EQ(full_rows.substr(0, stop_rows.size()), stop_rows);
+  TrainingConfig same_length = c;
+  same_length.max_iterations = r.iterations;
+  RunTraining(same_length, dir_ / "same_length", exec, q);
+  EXPECT_EQ(Read(dir_ / "stop/policy.json"), Read(dir_ / "same_length/policy.json"));
+  // Again: finished. Without the stop: continued to the budget, as the full run.
+  EXPECT_EQ(RunTraining(stop, dir_ / "stop", exec, q).status, RunStatus::kAlreadyFinished);
+  const RunOutcome cont = RunTraining(c, dir_ / "stop", exec, q);
+  EXPECT_EQ(cont.status, RunStatus::kFinished);
+  EXPECT_EQ(cont.iterations, 3);
+  EXPECT_EQ(ProgressWithoutWallClock(dir_ / "stop/progress.csv"), full_rows);
+  EXPECT_EQ(Read(dir_ / "stop/policy.json"), Read(dir_ / "full/policy.json"));
+
+  TrainingConfig pre = Tiny("expert");
+  pre.task = LearningTask::kExpertPretrain;
+  pre.stop_at_goal = true;
+  std::string error;
+  EXPECT_FALSE(pre.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("stop_at_goal: only a path task has a goal"));
+}
+
 TEST_F(TrainingRun, ARunWhoseInitialPolicyChangedIsRefused) {
   HierarchicalPolicy source = LatentPolicy();
   SavePolicy(source, dir_ / "source.json");

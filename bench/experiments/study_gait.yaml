@@ -81,6 +81,7 @@ stages:
   - name: pre_turn03_a40_fc1
     method: expert
     task: expert_pretrain
+    seeds: [1, 2, 3, 4, 5]    # does it steer both ways on every seed?
     max_env_steps: 1000000    # BUDGET: expert pre-training
     no_progress_s: 0
     ars: {top_directions: 8}
@@ -125,3 +126,13 @@ stages:
     path: paths/path2.yaml
     init_from: pre_turn03_a40_fc1
     freeze: [low_level]
+  # Can the latent method learn a path that turns both ways at all? From
+  # scratch on path 2 (a right turn, then a left one): flat from scratch
+  # gets through the right turn and stops in the left one (best progress
+  # 0.85 and 0.89 in 3 M), as the latent method stops at path1_lr's second
+  # turn. Not a transfer: a reference for what one training can learn.
+  - name: latent_path2_fc1
+    method: latent
+    path: paths/path2.yaml
+    latent_dim: 4
+    pmtg: {frequency_coupling: 1}

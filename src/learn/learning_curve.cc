@@ -90,7 +90,7 @@ double AreaUnderCurve(const LearningCurve& c) {
 
 double StepsToSuccess(const LearningCurve& c) {
   for (size_t i = 0; i < c.env_steps.size(); ++i)
-    if (c.eval_success[i] > 0.5) return c.env_steps[i];  // NaN compares false
+    if (EvalReachedGoal(c.eval_success[i])) return c.env_steps[i];
   return kInf;
 }
 

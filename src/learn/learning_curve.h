@@ -45,6 +45,9 @@ double FinalEvalReturn(const LearningCurve& c, int last_evals = 1);
 // Mean of the finite eval returns, each weighted by the env steps of its
 // iteration (env_steps[i] - env_steps[i-1], from 0); NaN if there are none.
 double AreaUnderCurve(const LearningCurve& c);
+// Whether an evaluation counts as reaching the goal: more than half of its
+// episodes did (NaN: no). StepsToSuccess and stop_at_goal use it.
+inline bool EvalReachedGoal(double eval_success) { return eval_success > 0.5; }
 // Env steps at the first evaluation in which more than half of the
 // evaluation episodes reached the goal (eval_success > 0.5: with one episode,
 // that episode; with 3, two of them, so that one lucky episode under sensor

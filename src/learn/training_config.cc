@@ -57,6 +57,7 @@ bool TrainingConfig::IsValid(std::string* e) const {
   if (max_iterations == 0 && max_env_steps == 0)
     return Fail(e, "max_iterations, max_env_steps: give at least one budget");
   if (checkpoint_every < 0) return Fail(e, "checkpoint_every: must be >= 0");
+  if (stop_at_goal && task != LearningTask::kPath) return Fail(e, "stop_at_goal: only a path task has a goal");
   if (!sim.IsValid(&sub)) return Fail(e, "sim." + sub);
   ExpertRewardOptions ex = expert;
   ex.control_period_s = sim.control_period_s;
@@ -116,6 +117,7 @@ void VisitTrainingConfig(YamlFields& f, TrainingConfig* c) {
   f.Field("max_iterations", &c->max_iterations);
   f.Field("max_env_steps", &c->max_env_steps);
   f.Field("checkpoint_every", &c->checkpoint_every);
+  if (f.reading() ? f.Has("stop_at_goal") : c->stop_at_goal) f.Field("stop_at_goal", &c->stop_at_goal);
   if (f.reading()) {
     const YAML::Node s = f.Raw("sim");
     if (s) {
@@ -191,6 +193,7 @@ std::string TrainingConfigBudgetFreeHash(const TrainingConfig& c) {
   TrainingConfig free = c;
   free.max_iterations = 0;
   free.max_env_steps = 0;
+  free.stop_at_goal = false;
   return Fnv1a64(TrainingConfigText(free));
 }
 

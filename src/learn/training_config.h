@@ -54,6 +54,16 @@ struct TrainingConfig {
   int64_t max_iterations = 100;
   int64_t max_env_steps = 0;
   int64_t checkpoint_every = 10;
+  // Stop after the first evaluation that reaches the goal (eval_success >
+  // 0.5, the rule of steps_to_success): the steps until the goal, the
+  // learning curve up to there and the final policy (the one evaluated) are
+  // those of the same run without it, which would go on to the budget. For
+  // experiments that measure steps until the goal and need no more (the
+  // transfer stages). Task path only. Like the budgets, not part of the
+  // budget-free hash: such a run can be continued with a larger budget or
+  // without the stop. Written only when true (hashes of configs without it
+  // stay).
+  bool stop_at_goal = false;
   SimOptions sim;
   ExpertRewardOptions expert;  // task expert_pretrain
   // The PMTG of a new policy (section pmtg: every PmtgOptions field but

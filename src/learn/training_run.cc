@@ -228,6 +228,11 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
               label, r.iteration, config.max_iterations > 0 ? fmt::format("/{}", config.max_iterations) : std::string(),
               r.env_steps, r.eval_return, best_eval, r.eval_progress, r.perturbed_return_mean, r.perturbed_return_max,
               done_steps / std::max(wall, 1e-9), FormatDuration(left)));
+          if (config.stop_at_goal && EvalReachedGoal(r.eval_success)) {
+            print(fmt::format("[{}] reached the goal at iteration {} ({} env steps): stopping (stop_at_goal)", label,
+                              r.iteration, r.env_steps));
+            return false;
+          }
           return true;
         });
     if (root) csv_out->close();
@@ -266,7 +271,10 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
     manifest["iterations"] = outcome.iterations;
     manifest["env_steps"] = outcome.env_steps;
     manifest["eval_env_steps"] = outcome.eval_env_steps;
-    manifest["termination"] = std::string(ToString(summary.termination));
+    // The only callback stop is stop_at_goal's.
+    manifest["termination"] = summary.termination == TrainingTermination::kStoppedByCallback
+                                  ? std::string("reached the goal (stop_at_goal)")
+                                  : std::string(ToString(summary.termination));
     manifest["wall_s_this_call"] = outcome.wall_s;
     manifest["final_eval_return"] =
         std::isfinite(outcome.final_eval_return) ? nlohmann::json(outcome.final_eval_return) : nlohmann::json();
