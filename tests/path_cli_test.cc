@@ -72,7 +72,8 @@ TEST_F(PathCli, SweepBandVerdict) {
   const std::string header =
       "set,index,u,v,latent_0,forward_m,left_m,heading_change_rad,path_length_m,mean_speed_mps,turning_rate_radps,"
       "fell_fraction\n";
-  // Curvatures -0.6 .. +0.7 1/m (and a fall at 5 1/m, left out): both ways.
+  // Curvatures -0.6 .. +0.7 1/m (and a fall at 5 1/m, left out): both ways,
+  // at 0.3-0.4 m/s.
   const std::string both = Write("both.csv", header +
                                                  "slice,0,-1,0,-1,1,0,-1.2,2,0.3,-0.2,0\n"
                                                  "slice,1,0,0,0,2,0,0,2,0.4,0,0\n"
@@ -86,8 +87,11 @@ TEST_F(PathCli, SweepBandVerdict) {
   const HrlRun r = Hrl("path check '" + path2 + "' --sweep '" + both + "' --sweep '" + left + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("turn_demand: both ways "));
-  EXPECT_THAT(r.out, HasSubstr("both.csv: curvature -0.600 .. +0.700 1/m over 3 commands (1 fall): goal reachable"));
-  EXPECT_THAT(r.out, HasSubstr("left.csv: curvature +0.350 .. +0.500 1/m over 2 commands (0 fall): goal unreachable"));
+  EXPECT_THAT(r.out, HasSubstr("both.csv: curvature -0.600 .. +0.700 1/m over 3 commands (1 fall); over its steady "
+                               "commands, fastest route "));
+  EXPECT_THAT(r.out, HasSubstr("of the 20 s limit: reachable\n"));
+  EXPECT_THAT(r.out, HasSubstr("left.csv: curvature +0.350 .. +0.500 1/m over 2 commands (0 fall); over its steady "
+                               "commands, no route: unreachable\n"));
 
   const std::string missing = Write("missing.csv", "set,index,path_length_m,fell_fraction\nslice,0,1,0\n");
   const std::string negative = Write("negative.csv", header + "slice,0,-1,0,-1,1,0,0.7,-2,0.3,0.1,0\n");

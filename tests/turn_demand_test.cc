@@ -112,6 +112,31 @@ TEST(TurnDemand, ShippedPathsAgreeWithTheTautestCurve) {
   }
 }
 
+// Steady commands as primitives: straight on a straight path takes the
+// distance to the goal disc over the fastest straight command's speed; a
+// left-only repertoire cannot stay in the region; left and right zig-zags,
+// slower than straight.
+TEST(TurnDemand, FastestRouteOverSteadyCommands) {
+  auto path = Path::Create(Polyline({{0, 0}, {4, 0}}, 0.55));
+  const double straight = FastestRoute(*path, {{0, 0.25}, {0, 0.5}, {0.005, 0.1}});
+  // 3.725 m at 0.5 m/s; the goal is seen at points 2.5 cm apart.
+  EXPECT_NEAR(straight, 3.725 / 0.5, 0.03 / 0.5 + 1e-9);
+  EXPECT_TRUE(std::isinf(FastestRoute(*path, {{0.3, 0.5}, {0.6, 0.5}})));
+  const double zigzag = FastestRoute(*path, {{0.3, 0.5}, {-0.3, 0.5}});
+  EXPECT_TRUE(std::isfinite(zigzag));
+  EXPECT_GE(zigzag, straight);
+  EXPECT_TRUE(std::isinf(FastestRoute(*path, {})));
+  // A start 30 degrees off: a fast straight command alone leaves the region;
+  // with a slow right turn it arrives, later than going straight would.
+  PathSpec spec = Polyline({{0, 0}, {5, 0}}, 0.55);
+  spec.start.yaw_rad = 30 * kPi / 180;
+  auto slanted = Path::Create(spec);
+  EXPECT_TRUE(std::isinf(FastestRoute(*slanted, {{0, 1.0}})));
+  const double t = FastestRoute(*slanted, {{0, 1.0}, {-1.0, 0.1}});
+  EXPECT_TRUE(std::isfinite(t));
+  EXPECT_GT(t, 4.725 / 1.0 + 1.0);  // at least 0.1 m of the slow turn (0.52 rad at 1 1/m: 0.52 m)
+}
+
 TEST(TurnDemand, Deterministic) {
   auto path = ShippedPath("path1_lr.yaml");
   const TurnDemand a = ComputeTurnDemand(*path, Coarse()), b = ComputeTurnDemand(*path, Coarse());

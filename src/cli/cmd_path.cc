@@ -24,28 +24,32 @@ namespace {
 struct SweepBand {
   double min_per_m = 0, max_per_m = 0;
   int commands = 0, fallen = 0;
+  std::vector<SteadyCommand> steady;  // the commands that walk
 };
 
 SweepBand ReadSweepBand(const std::string& file) {
   CsvSchema schema;
-  schema.required = {"heading_change_rad", "path_length_m", "fell_fraction"};
+  schema.required = {"heading_change_rad", "path_length_m", "mean_speed_mps", "fell_fraction"};
   schema.text = {"set"};
   schema.wanted = [](const std::string&) { return false; };  // only the required ones
   const CsvTable t = ReadNumericCsv(file, schema);
-  const size_t h = t.Column("heading_change_rad"), l = t.Column("path_length_m"), f = t.Column("fell_fraction");
+  const size_t h = t.Column("heading_change_rad"), l = t.Column("path_length_m"), v = t.Column("mean_speed_mps"),
+               f = t.Column("fell_fraction");
   SweepBand b;
   for (size_t r = 0; r < t.rows.size(); ++r) {
     const auto& row = t.rows[r];
-    if (row[l] < 0) throw InputError(file, t.line_of_row[r], "path_length_m", fmt::format("{} is negative", row[l]));
+    for (const size_t c : {l, v})
+      if (row[c] < 0) throw InputError(file, t.line_of_row[r], t.header[c], fmt::format("{} is negative", row[c]));
     if (row[f] < 0 || row[f] > 1)
       throw InputError(file, t.line_of_row[r], "fell_fraction", fmt::format("{} is not in [0, 1]", row[f]));
-    if (row[f] >= 0.5 || row[l] == 0) {
+    if (row[f] >= 0.5 || row[l] == 0 || row[v] == 0) {
       ++b.fallen;
       continue;
     }
     const double k = row[h] / row[l];
     b.min_per_m = b.commands == 0 ? k : std::min(b.min_per_m, k);
     b.max_per_m = b.commands == 0 ? k : std::max(b.max_per_m, k);
+    b.steady.push_back({k, row[v]});
     ++b.commands;
   }
   if (t.rows.empty()) throw InputError(file, 0, "", "no commands (no rows)");
@@ -116,10 +120,16 @@ void RegisterPath(CLI::App& app) {
         out += fmt::format("sweep {}: every one of its {} commands falls: unreachable\n", (*sweeps)[i], b.fallen);
         continue;
       }
-      const bool ok = GoalReachableWithCurvatureBand(*p, b.min_per_m, b.max_per_m);
+      const double t = FastestRoute(*p, b.steady);
+      const std::string verdict =
+          !std::isfinite(t) ? std::string("no route: unreachable")
+          : t <= p->time_limit_s()
+              ? fmt::format("fastest route {:.1f} s of the {:g} s limit: reachable", t, p->time_limit_s())
+              : fmt::format("fastest route {:.1f} s, over the {:g} s limit: too slow", t, p->time_limit_s());
       out += fmt::format(
-          "sweep {}: curvature {:+.3f} .. {:+.3f} 1/m over {} commands ({} fall): goal {} at these steady curvatures\n",
-          (*sweeps)[i], b.min_per_m, b.max_per_m, b.commands, b.fallen, ok ? "reachable" : "unreachable");
+          "sweep {}: curvature {:+.3f} .. {:+.3f} 1/m over {} commands ({} fall); over its steady "
+          "commands, {}\n",
+          (*sweeps)[i], b.min_per_m, b.max_per_m, b.commands, b.fallen, verdict);
     }
     std::fputs(out.c_str(), stdout);
     return 0;

@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
+#include <limits>
+#include <map>
+#include <queue>
 #include <vector>
 
 #include "core/error.h"
@@ -22,7 +26,7 @@ class Search {
   Search(const Path& path, const TurnDemandOptions& o) : path_(path), o_(o) {
     HRLQ_CHECK(o.cell_m > 0 && o.step_m > std::sqrt(2.0) * o.cell_m && o.raster_m > 0 && o.heading_cells >= 8 &&
                    o.levels_per_side >= 1 && o.tolerance_per_m > 0 && o.max_curvature_per_m > 0 &&
-                   o.check_spacing_m > 0,
+                   o.check_spacing_m > 0 && o.curvature_bin_per_m > 0,
                "TurnDemandOptions out of range");
     Eigen::Vector2d lo = path.start().xy, hi = lo;
     for (const auto& p : path.RegionOutline()) {
@@ -72,26 +76,9 @@ class Search {
     return (static_cast<int64_t>(k) * cy_ + j) * cx_ + i;
   }
 
-  bool Reachable(double left_per_m, double right_per_m) { return ReachableBand(-right_per_m, left_per_m); }
-
-  // Signed curvatures in [lo, hi] (+ left).
-  bool ReachableBand(double lo, double hi) {
-    // The arcs: with 0 in the band, 0 and levels_per_side evenly up to each
-    // end; else 2 levels_per_side + 1 evenly from lo to hi. Each as points
-    // every check_spacing_m or less in the frame of its start (x along the
-    // heading), the last one its end.
-    std::vector<double> kappas;
-    if (lo <= 0 && hi >= 0) {
-      kappas.push_back(0.0);
-      for (int l = 1; l <= o_.levels_per_side; ++l) {
-        const double f = static_cast<double>(l) / o_.levels_per_side;
-        if (hi > 0) kappas.push_back(f * hi);
-        if (lo < 0) kappas.push_back(f * lo);
-      }
-    } else {
-      const int n = 2 * o_.levels_per_side;
-      for (int l = 0; l <= n; ++l) kappas.push_back(lo + (hi - lo) * l / n);
-    }
+  // Each arc as points every check_spacing_m or less in the frame of its
+  // start (x along the heading), the last one its end.
+  std::vector<std::vector<Eigen::Vector2d>> Arcs(const std::vector<double>& kappas) const {
     const int n = std::max(2, static_cast<int>(std::ceil(o_.step_m / o_.check_spacing_m)));
     std::vector<std::vector<Eigen::Vector2d>> arcs;
     for (const double k : kappas) {
@@ -102,6 +89,40 @@ class Search {
       }
       arcs.push_back(std::move(pts));
     }
+    return arcs;
+  }
+
+  enum class Walk { kLeft, kGoal, kEnd };
+  // Walks one arc from s: out of the region (or turned back), into the goal
+  // disc (*walked: the arc length to there), or to its end (*end).
+  Walk WalkArc(const State& s, const std::vector<Eigen::Vector2d>& arc, double kappa, State* end,
+               double* walked = nullptr) const {
+    const double c = std::cos(s.heading), sn = std::sin(s.heading);
+    double x = 0, y = 0;
+    for (size_t i = 0; i < arc.size(); ++i) {
+      x = s.x + c * arc[i].x() - sn * arc[i].y();
+      y = s.y + sn * arc[i].x() + c * arc[i].y();
+      if (!Inside(x, y)) return Walk::kLeft;
+      if (AtGoal(x, y)) {
+        if (walked) *walked = o_.step_m * static_cast<double>(i + 1) / static_cast<double>(arc.size());
+        return Walk::kGoal;
+      }
+    }
+    *end = {x, y, s.heading + kappa * o_.step_m};
+    return Forward(*end) ? Walk::kEnd : Walk::kLeft;
+  }
+
+  bool Reachable(double left_per_m, double right_per_m) {
+    // The arcs: 0, and levels_per_side curvatures evenly up to each bound.
+    std::vector<double> kappas = {0.0};
+    for (int l = 1; l <= o_.levels_per_side; ++l) {
+      const double f = static_cast<double>(l) / o_.levels_per_side;
+      if (left_per_m > 0) kappas.push_back(f * left_per_m);
+      if (right_per_m > 0) kappas.push_back(-f * right_per_m);
+    }
+    const auto arcs = Arcs(kappas);
+    // Breadth first: every arc is one step, so the first curve into a cell
+    // is as short as any.
     visited_.assign(static_cast<size_t>(cx_) * cy_ * o_.heading_cells, 0);
     std::vector<State> queue;
     const State start{path_.start().xy.x(), path_.start().xy.y(), path_.start().yaw_rad};
@@ -111,27 +132,11 @@ class Search {
     visited_[static_cast<size_t>(c0)] = 1;
     queue.push_back(start);
     for (size_t next = 0; next < queue.size(); ++next) {
-      const State s = queue[next];
-      const double c = std::cos(s.heading), sn = std::sin(s.heading);
       for (size_t a = 0; a < arcs.size(); ++a) {
-        bool inside = true, goal = false;
-        double x = 0, y = 0;
-        for (const auto& p : arcs[a]) {
-          x = s.x + c * p.x() - sn * p.y();
-          y = s.y + sn * p.x() + c * p.y();
-          if (!Inside(x, y)) {
-            inside = false;
-            break;
-          }
-          if (AtGoal(x, y)) {
-            goal = true;
-            break;
-          }
-        }
-        if (goal) return true;
-        if (!inside) continue;
-        const State e{x, y, s.heading + kappas[a] * o_.step_m};
-        if (!Forward(e)) continue;
+        State e;
+        const Walk w = WalkArc(queue[next], arcs[a], kappas[a], &e);
+        if (w == Walk::kGoal) return true;
+        if (w == Walk::kLeft) continue;
         const int64_t cell = Cell(e);
         if (cell < 0 || visited_[static_cast<size_t>(cell)]) continue;
         visited_[static_cast<size_t>(cell)] = 1;
@@ -141,6 +146,52 @@ class Search {
     return false;
   }
 
+  // Earliest arrival at the goal over arcs of the given curvatures, each
+  // walked at its speed (Dijkstra on time; a cell keeps its earliest state).
+  double FastestRoute(const std::vector<SteadyCommand>& commands) {
+    std::vector<double> kappas;
+    for (const auto& c : commands) kappas.push_back(c.curvature_per_m);
+    const auto arcs = Arcs(kappas);
+    best_.assign(static_cast<size_t>(cx_) * cy_ * o_.heading_cells, std::numeric_limits<double>::infinity());
+    struct Item {
+      double t;
+      int64_t order;  // ties: first pushed first, so the search is deterministic
+      State s;
+      bool operator>(const Item& o) const { return t != o.t ? t > o.t : order > o.order; }
+    };
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+    const State start{path_.start().xy.x(), path_.start().xy.y(), path_.start().yaw_rad};
+    if (AtGoal(start.x, start.y)) return 0;
+    const int64_t c0 = Cell(start);
+    if (c0 < 0) return TurnDemand::kUnreachable;
+    int64_t order = 0;
+    best_[static_cast<size_t>(c0)] = 0;
+    queue.push({0, order++, start});
+    double arrival = std::numeric_limits<double>::infinity();
+    while (!queue.empty()) {
+      const Item it = queue.top();
+      queue.pop();
+      if (it.t >= arrival) break;                                   // nothing left can arrive sooner
+      if (it.t > best_[static_cast<size_t>(Cell(it.s))]) continue;  // superseded
+      for (size_t a = 0; a < arcs.size(); ++a) {
+        State e;
+        double walked = 0;
+        const Walk w = WalkArc(it.s, arcs[a], kappas[a], &e, &walked);
+        if (w == Walk::kGoal) {
+          arrival = std::min(arrival, it.t + walked / commands[a].speed_mps);
+          continue;
+        }
+        if (w == Walk::kLeft) continue;
+        const double t = it.t + o_.step_m / commands[a].speed_mps;
+        const int64_t cell = Cell(e);
+        if (cell < 0 || t >= best_[static_cast<size_t>(cell)]) continue;
+        best_[static_cast<size_t>(cell)] = t;
+        queue.push({t, order++, e});
+      }
+    }
+    return arrival;
+  }
+
  private:
   const Path& path_;
   TurnDemandOptions o_;
@@ -148,6 +199,7 @@ class Search {
   int rx_ = 0, ry_ = 0, cx_ = 0, cy_ = 0;
   std::vector<uint8_t> inside_;
   std::vector<uint8_t> visited_;
+  std::vector<double> best_;
 };
 
 // The least b in [0, max] with reachable(b), to the tolerance (the upper end
@@ -173,12 +225,23 @@ bool GoalReachableWithCurvature(const Path& path, double left_per_m, double righ
   return search.Reachable(left_per_m, right_per_m);
 }
 
-bool GoalReachableWithCurvatureBand(const Path& path, double min_per_m, double max_per_m,
-                                    const TurnDemandOptions& options) {
-  HRLQ_CHECK(std::isfinite(min_per_m) && std::isfinite(max_per_m) && min_per_m <= max_per_m,
-             "curvature band must be finite and ordered");
+double FastestRoute(const Path& path, const std::vector<SteadyCommand>& commands, const TurnDemandOptions& options) {
+  for (const auto& c : commands)
+    HRLQ_CHECK(std::isfinite(c.curvature_per_m) && std::isfinite(c.speed_mps) && c.speed_mps > 0,
+               "a steady command needs a finite curvature and a speed > 0");
+  // Per bin of curvature, only the fastest command (the same turn, slower,
+  // never arrives sooner); bins in order of curvature.
+  std::map<int64_t, SteadyCommand> fastest;
+  for (const auto& c : commands) {
+    const auto bin = static_cast<int64_t>(std::floor(c.curvature_per_m / options.curvature_bin_per_m));
+    auto [it, added] = fastest.emplace(bin, c);
+    if (!added && c.speed_mps > it->second.speed_mps) it->second = c;
+  }
+  std::vector<SteadyCommand> kept;
+  for (const auto& [bin, c] : fastest) kept.push_back(c);
+  if (kept.empty()) return TurnDemand::kUnreachable;
   Search search(path, options);
-  return search.ReachableBand(min_per_m, max_per_m);
+  return search.FastestRoute(kept);
 }
 
 TurnDemand ComputeTurnDemand(const Path& path, const TurnDemandOptions& options) {

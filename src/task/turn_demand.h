@@ -26,6 +26,7 @@
 // tolerance_per_m; a number is 0 when no turn that way is needed and +inf
 // when the goal is unreachable even at max_curvature_per_m. Deterministic.
 #include <limits>
+#include <vector>
 
 #include "task/path.h"
 
@@ -42,6 +43,9 @@ struct TurnDemandOptions {
   int levels_per_side = 4;
   double raster_m = 0.01;
   double check_spacing_m = 0.025;  // points of an arc tested, at most this apart
+  // FastestRoute: of commands whose curvatures fall in one bin of this
+  // width, only the fastest is kept.
+  double curvature_bin_per_m = 0.02;
   double tolerance_per_m = 0.01;
   // The bound taken as "unbounded", 1/m (a radius of 0.25 m), tighter than
   // any shipped region forces and than any gait measured turns (<= 0.8).
@@ -62,12 +66,21 @@ struct TurnDemand {
 bool GoalReachableWithCurvature(const Path& path, double left_per_m, double right_per_m,
                                 const TurnDemandOptions& options = {});
 
-// The same for curvatures in [min_per_m, max_per_m] (signed, + left; e.g.
-// a low level's commands that all turn left: both > 0). Arcs at 2
-// levels_per_side + 1 curvatures evenly over the band (with 0 in it: 0 and
-// levels_per_side up to each end).
-bool GoalReachableWithCurvatureBand(const Path& path, double min_per_m, double max_per_m,
-                                    const TurnDemandOptions& options = {});
+// A low level's command held steady: the curvature it walks (+ left) and
+// its speed (as a latent sweep measures them).
+struct SteadyCommand {
+  double curvature_per_m = 0;
+  double speed_mps = 0;  // > 0
+};
+
+// The earliest time, s, at which a sequence of these commands, each held
+// for step_m of walking at its speed, reaches the goal disc from the start
+// pose without leaving the region or turning back; +inf if no sequence
+// does. Transients (acceleration, the change from one command to the next)
+// are not modelled: it says what steady commands can do, not what a high
+// level will find. Compare with the path's time limit.
+double FastestRoute(const Path& path, const std::vector<SteadyCommand>& commands,
+                    const TurnDemandOptions& options = {});
 
 TurnDemand ComputeTurnDemand(const Path& path, const TurnDemandOptions& options = {});
 
