@@ -19,9 +19,11 @@
 #include "figures/figure_inputs.h"
 #include "figures/learning_curves.h"
 #include "figures/path_figure.h"
+#include "figures/repertoire_figure.h"
 #include "figures/timeline.h"
 #include "plot/figure.h"
 #include "task/path_io.h"
+#include "task/turn_demand.h"
 
 namespace hrlq::cli {
 namespace {
@@ -279,6 +281,46 @@ void RegisterFigureExpert(CLI::App* figure) {
   });
 }
 
+void RegisterFigureRepertoire(CLI::App* figure) {
+  auto* sub = figure->add_subcommand(
+      "repertoire",
+      "What low levels steer against what paths need: each sweep's fixed-command curvatures as a row, each path's "
+      "turn demand (hrl path check) as lines");
+  struct Args {
+    std::vector<std::string> sweeps, paths, outs;
+    std::string title;
+    int width = 0, height = 0;
+  };
+  auto a = std::make_shared<Args>();
+  sub->add_option("--sweep", a->sweeps, "LABEL=SWEEP_CSV: a latent or expert sweep's sweep.csv (hrl latent sweep)")
+      ->required();
+  sub->add_option("--path", a->paths, "a path file whose turn demand to draw (repeatable)");
+  sub->add_option("--title", a->title, "figure title");
+  AddOutputOptions(sub, a->outs, a->width, a->height);
+  AddRunner(sub, [a] {
+    // Every input read and checked before anything is computed or drawn.
+    std::vector<figures::RepertoireRow> rows;
+    for (const std::string& spec : a->sweeps) {
+      const size_t eq = spec.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size())
+        throw InputError("--sweep", 0, "", fmt::format("'{}' is not LABEL=SWEEP_CSV", spec));
+      rows.push_back({spec.substr(0, eq), ReadSweepCommands(spec.substr(eq + 1))});
+    }
+    std::vector<std::shared_ptr<const Path>> loaded;
+    for (const std::string& file : a->paths) loaded.push_back(LoadPathFile(file));
+    std::vector<figures::PathDemand> demands;
+    for (const auto& p : loaded) demands.push_back({p->name(), ComputeTurnDemand(*p)});
+    plot::Figure f;
+    f.title = a->title;
+    f.panels.push_back(figures::RepertoirePanel(rows, demands, ""));
+    f.width_px = a->width > 0 ? a->width : 900;
+    f.height_px =
+        a->height > 0 ? a->height : 160 + 38 * static_cast<int>(rows.size()) + 18 * static_cast<int>(demands.size());
+    Save(f, a->outs);
+    return 0;
+  });
+}
+
 void RegisterFigure(CLI::App& app) {
   CLI::App* figure = app.add_subcommand("figure", "Figures: rollouts on paths, timelines, learning curves");
   figure->require_subcommand(1);
@@ -286,6 +328,7 @@ void RegisterFigure(CLI::App& app) {
   RegisterFigureCurves(figure);
   RegisterFigureTimeline(figure);
   RegisterFigureExpert(figure);
+  RegisterFigureRepertoire(figure);
 }
 
 const CommandRegistrar kRegisterFigure{"figure", &RegisterFigure};

@@ -63,6 +63,27 @@ TEST(CmdFigure, TrajectoryWithMissingColumnsOrNoRows) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(CmdFigure, RepertoireRefusesBadSweepsBeforeDrawing) {
+  const fs::path out = Dir() / "repertoire.png";
+  fs::remove(out);
+  const fs::path bad = Dir() / "sweep_bad.csv";
+  std::ofstream(bad) << "set,index,heading_change_rad,path_length_m,fell_fraction\nslice,0,0.1,1,0\n";
+  HrlRun r = Hrl("figure repertoire --sweep a=" + bad.string() + " --path " + kPath1 + " --out " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("sweep_bad.csv:1: mean_speed_mps: missing column"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+  r = Hrl("figure repertoire --sweep " + bad.string() + " --out " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("is not LABEL=SWEEP_CSV"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  const fs::path good = Dir() / "sweep_good.csv";
+  std::ofstream(good) << "set,index,heading_change_rad,path_length_m,mean_speed_mps,fell_fraction\n"
+                         "slice,0,0.1,1,0.3,0\nslice,1,-0.4,1,0.3,0\n";
+  r = Hrl("figure repertoire --sweep a=" + good.string() + " --path " + kPath1 + " --out " + out.string());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out));
+}
+
 TEST(CmdFigure, ResultsWithoutTheRunsAFigureNeeds) {
   const fs::path results = Dir() / "results_empty";
   fs::create_directories(results);

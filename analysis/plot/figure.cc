@@ -476,7 +476,7 @@ PanelPlacement DrawPanel(plstream& pls, const Panel& p, const Figure& f, double 
   if (p.grid) {  // light, and under the data
     d.SetColor(Color{215, 215, 215});
     pls.width(0.8);
-    pls.box("g", 0, 0, "g", 0, 0);
+    pls.box("g", 0, 0, p.y_ticks ? "g" : "", 0, 0);
   }
   // Data units of y per data unit of x that are equally long on the page.
   const double y_per_x = ((yr.max - yr.min) / (top - bottom)) / ((xr.max - xr.min) / (right - left));
@@ -497,7 +497,7 @@ PanelPlacement DrawPanel(plstream& pls, const Panel& p, const Figure& f, double 
   }
   pls.width(1.0);
   pls.col0(kAxisColor);
-  pls.box("bcnst", 0, 0, "bcnstv", 0, 0);
+  pls.box("bcnst", 0, 0, p.y_ticks ? "bcnstv" : "bc", 0, 0);
   if (!p.x_label.empty()) pls.mtex("b", 2.8, 0.5, 0.5, Escape(p.x_label).c_str());
   if (!p.y_label.empty()) pls.mtex("l", 4.2, 0.5, 0.5, Escape(p.y_label).c_str());
   if (!p.title.empty()) pls.mtex("t", 0.9, 0.5, 0.5, Escape(p.title).c_str());

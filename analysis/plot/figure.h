@@ -108,6 +108,9 @@ struct Panel {
   std::optional<AxisRange> x_range, y_range;  // unset: from the data, with a margin
   bool equal_aspect = false;
   bool grid = false;
+  // false: no ticks or numbers on the y axis (rows of a chart that names its
+  // rows in text).
+  bool y_ticks = true;
   Color background = kWhite;                         // inside the axes
   LegendPosition legend = LegendPosition::kTopLeft;  // shown only if an element has a label
   // Room right of the axes, in text heights; unset: 2, plus the legend's

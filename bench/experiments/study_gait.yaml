@@ -136,3 +136,16 @@ stages:
     path: paths/path2.yaml
     latent_dim: 4
     pmtg: {frequency_coupling: 1}
+  # The same pre-training for 2 M env steps (its first 1 M are the 1 M run's,
+  # iteration for iteration): does a seed that learnt no right turn in 1 M
+  # learn one with more?
+  - name: pre_turn03_a40_fc1_2m
+    method: expert
+    task: expert_pretrain
+    seeds: [1]
+    sweep_seeds: [1]
+    max_env_steps: 2000000    # BUDGET: expert pre-training
+    no_progress_s: 0
+    ars: {top_directions: 8}
+    expert: {max_turn_rate_radps: 0.3, alpha: 40}
+    pmtg: {frequency_coupling: 1}

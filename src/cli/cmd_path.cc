@@ -9,54 +9,12 @@
 #include <vector>
 
 #include "cli/commands.h"
-#include "core/csv.h"
 #include "core/error.h"
 #include "task/path_io.h"
 #include "task/taut_curve.h"
 #include "task/turn_demand.h"
 
 namespace hrlq::cli {
-namespace {
-
-// The signed curvatures (heading change / path length, + left) that a
-// sweep's commands walk, over those that do not fall (fell_fraction < 0.5,
-// as the sweep's summary counts them).
-struct SweepBand {
-  double min_per_m = 0, max_per_m = 0;
-  int commands = 0, fallen = 0;
-  std::vector<SteadyCommand> steady;  // the commands that walk
-};
-
-SweepBand ReadSweepBand(const std::string& file) {
-  CsvSchema schema;
-  schema.required = {"heading_change_rad", "path_length_m", "mean_speed_mps", "fell_fraction"};
-  schema.text = {"set"};
-  schema.wanted = [](const std::string&) { return false; };  // only the required ones
-  const CsvTable t = ReadNumericCsv(file, schema);
-  const size_t h = t.Column("heading_change_rad"), l = t.Column("path_length_m"), v = t.Column("mean_speed_mps"),
-               f = t.Column("fell_fraction");
-  SweepBand b;
-  for (size_t r = 0; r < t.rows.size(); ++r) {
-    const auto& row = t.rows[r];
-    for (const size_t c : {l, v})
-      if (row[c] < 0) throw InputError(file, t.line_of_row[r], t.header[c], fmt::format("{} is negative", row[c]));
-    if (row[f] < 0 || row[f] > 1)
-      throw InputError(file, t.line_of_row[r], "fell_fraction", fmt::format("{} is not in [0, 1]", row[f]));
-    if (row[f] >= 0.5 || row[l] == 0 || row[v] == 0) {
-      ++b.fallen;
-      continue;
-    }
-    const double k = row[h] / row[l];
-    b.min_per_m = b.commands == 0 ? k : std::min(b.min_per_m, k);
-    b.max_per_m = b.commands == 0 ? k : std::max(b.max_per_m, k);
-    b.steady.push_back({k, row[v]});
-    ++b.commands;
-  }
-  if (t.rows.empty()) throw InputError(file, 0, "", "no commands (no rows)");
-  return b;
-}
-
-}  // namespace
 
 void RegisterPath(CLI::App& app) {
   CLI::App* path = app.add_subcommand("path", "Path files of the path-following task");
@@ -74,8 +32,8 @@ void RegisterPath(CLI::App& app) {
   AddRunner(check, [file, sweeps] {
     const auto p = LoadPathFile(*file);
     // Read every sweep before computing anything, so that a bad file fails first.
-    std::vector<SweepBand> bands;
-    for (const auto& s : *sweeps) bands.push_back(ReadSweepBand(s));
+    std::vector<SweepCommands> bands;
+    for (const auto& s : *sweeps) bands.push_back(ReadSweepCommands(s));
     const auto& c = p->curvature();
     constexpr double kDeg = 180.0 / 3.14159265358979323846;
     std::string out;
@@ -115,8 +73,8 @@ void RegisterPath(CLI::App& app) {
                        bound(demand.curvature_per_m), bound(demand.right_curvature_per_m),
                        bound(demand.left_curvature_per_m));
     for (size_t i = 0; i < bands.size(); ++i) {
-      const SweepBand& b = bands[i];
-      if (b.commands == 0) {
+      const SweepCommands& b = bands[i];
+      if (b.steady.empty()) {
         out += fmt::format("sweep {}: every one of its {} commands falls: unreachable\n", (*sweeps)[i], b.fallen);
         continue;
       }
@@ -129,7 +87,7 @@ void RegisterPath(CLI::App& app) {
       out += fmt::format(
           "sweep {}: curvature {:+.3f} .. {:+.3f} 1/m over {} commands ({} fall); over its steady "
           "commands, {}\n",
-          (*sweeps)[i], b.min_per_m, b.max_per_m, b.commands, b.fallen, verdict);
+          (*sweeps)[i], b.min_per_m, b.max_per_m, b.steady.size(), b.fallen, verdict);
     }
     std::fputs(out.c_str(), stdout);
     return 0;

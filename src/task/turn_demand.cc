@@ -1,5 +1,7 @@
 #include "task/turn_demand.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -9,6 +11,7 @@
 #include <queue>
 #include <vector>
 
+#include "core/csv.h"
 #include "core/error.h"
 
 namespace hrlq {
@@ -242,6 +245,34 @@ double FastestRoute(const Path& path, const std::vector<SteadyCommand>& commands
   if (kept.empty()) return TurnDemand::kUnreachable;
   Search search(path, options);
   return search.FastestRoute(kept);
+}
+
+SweepCommands ReadSweepCommands(const std::string& file) {
+  CsvSchema schema;
+  schema.required = {"heading_change_rad", "path_length_m", "mean_speed_mps", "fell_fraction"};
+  schema.text = {"set"};
+  schema.wanted = [](const std::string&) { return false; };  // only the required ones
+  const CsvTable t = ReadNumericCsv(file, schema);
+  if (t.rows.empty()) throw InputError(file, 0, "", "no commands (no rows)");
+  const size_t h = t.Column("heading_change_rad"), l = t.Column("path_length_m"), v = t.Column("mean_speed_mps"),
+               f = t.Column("fell_fraction");
+  SweepCommands out;
+  for (size_t r = 0; r < t.rows.size(); ++r) {
+    const auto& row = t.rows[r];
+    for (const size_t c : {l, v})
+      if (row[c] < 0) throw InputError(file, t.line_of_row[r], t.header[c], fmt::format("{} is negative", row[c]));
+    if (row[f] < 0 || row[f] > 1)
+      throw InputError(file, t.line_of_row[r], "fell_fraction", fmt::format("{} is not in [0, 1]", row[f]));
+    if (row[f] >= 0.5 || row[l] == 0 || row[v] == 0) {
+      ++out.fallen;
+      continue;
+    }
+    const double k = row[h] / row[l];
+    out.min_per_m = out.steady.empty() ? k : std::min(out.min_per_m, k);
+    out.max_per_m = out.steady.empty() ? k : std::max(out.max_per_m, k);
+    out.steady.push_back({k, row[v]});
+  }
+  return out;
 }
 
 TurnDemand ComputeTurnDemand(const Path& path, const TurnDemandOptions& options) {

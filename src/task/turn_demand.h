@@ -26,6 +26,7 @@
 // tolerance_per_m; a number is 0 when no turn that way is needed and +inf
 // when the goal is unreachable even at max_curvature_per_m. Deterministic.
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "task/path.h"
@@ -81,6 +82,19 @@ struct SteadyCommand {
 // level will find. Compare with the path's time limit.
 double FastestRoute(const Path& path, const std::vector<SteadyCommand>& commands,
                     const TurnDemandOptions& options = {});
+
+// A latent sweep's commands (hrl latent sweep's sweep.csv, or an expert's
+// steering sweep): those that walk (fell_fraction < 0.5, as the sweep's
+// summary counts them, and a path length and speed > 0) as steady commands,
+// in file order, with the range of their curvatures. Throws InputError
+// naming the file, line and column for a missing column, a negative length
+// or speed, a fell_fraction outside [0, 1], or no rows.
+struct SweepCommands {
+  std::vector<SteadyCommand> steady;
+  double min_per_m = 0, max_per_m = 0;  // of steady's curvatures (0 if none)
+  int fallen = 0;                       // commands left out
+};
+SweepCommands ReadSweepCommands(const std::string& file);
 
 TurnDemand ComputeTurnDemand(const Path& path, const TurnDemandOptions& options = {});
 
