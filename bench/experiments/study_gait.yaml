@@ -149,3 +149,13 @@ stages:
     ars: {top_directions: 8}
     expert: {max_turn_rate_radps: 0.3, alpha: 40}
     pmtg: {frequency_coupling: 1}
+  # Path 3 (generalisation) over the one low level that steers both ways
+  # (seed 2 of pre_turn03_a40_fc1), until the goal.
+  - name: expert_path3_a40_fc1
+    method: expert
+    path: paths/path3.yaml
+    init_from: pre_turn03_a40_fc1
+    freeze: [low_level]
+    seeds: [2]
+    sweep_seeds: [2]
+    stop_at_goal: true

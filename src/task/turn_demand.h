@@ -4,7 +4,7 @@
 // goal disc without leaving the region. A robot whose gait turns at rate w
 // while walking at speed v follows curvature w / v. If no command of a low
 // level turns right more tightly than a path's right demand, no high level
-// over it can reach that path's goal (paths/README.md, "How tightly a path
+// over it that holds its commands steady can reach that path's goal (paths/README.md, "How tightly a path
 // makes the robot turn"). The tautest curve (taut_curve.h) says how much
 // turning a path forces; this says how tight the turns must be.
 //
@@ -17,14 +17,17 @@
 // Method: reachability of the region by curves of bounded curvature
 // (Dubins-like), by a breadth-first search over states (x, y, heading). A
 // state moves by arcs of step_m with curvatures -kr, -3kr/4, ..., 0, ...,
-// kl (levels per side), computed exactly from its continuous state; a state
-// is dropped when its cell (cell_m x cell_m x 360 / heading_cells degrees)
-// was reached before, so the search under-approximates the reachable set and
-// each number is an upper bound, exact as the cells shrink. The end point of
-// each arc and its middle must be inside (a raster of the region,
-// raster_m, centres tested with Path::Inside). Bisection on the bound to
-// tolerance_per_m; a number is 0 when no turn that way is needed and +inf
-// when the goal is unreachable even at max_curvature_per_m. Deterministic.
+// kl (levels_per_side per side), computed exactly from its continuous
+// state; an arc must stay inside (its points every check_spacing_m, on a
+// raster of the region whose raster_m cells are tested at their centres with
+// Path::Inside) and end heading within 90 degrees of the centreline's
+// direction (no loops). A state is dropped when its cell (cell_m x cell_m x
+// 360 / heading_cells degrees) was reached before, so the search
+// under-approximates the reachable set and each number is an upper bound,
+// exact as the cells shrink. Bisection on the bound to tolerance_per_m; a
+// number is 0 when no turn that way is needed and +inf when the goal is
+// unreachable even at max_curvature_per_m. Deterministic; 1-5 s per
+// shipped path.
 #include <limits>
 #include <string>
 #include <vector>
