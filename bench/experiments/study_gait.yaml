@@ -159,3 +159,12 @@ stages:
     seeds: [2]
     sweep_seeds: [2]
     stop_at_goal: true
+  # path1_lr (left, then right) over the same both-ways low level, until the goal.
+  - name: expert_path1lr_a40_fc1
+    method: expert
+    path: paths/path1_lr.yaml
+    init_from: pre_turn03_a40_fc1
+    freeze: [low_level]
+    seeds: [2]
+    sweep_seeds: [2]
+    stop_at_goal: true

@@ -1,7 +1,6 @@
 // hrl path check FILE: validates a path file and summarises its geometry.
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -9,7 +8,6 @@
 #include <vector>
 
 #include "cli/commands.h"
-#include "core/error.h"
 #include "task/path_io.h"
 #include "task/taut_curve.h"
 #include "task/turn_demand.h"
@@ -27,13 +25,13 @@ void RegisterPath(CLI::App& app) {
   auto sweeps = std::make_shared<std::vector<std::string>>();
   check->add_option("FILE", *file, "path file (YAML)")->required();
   check->add_option("--sweep", *sweeps,
-                    "a latent or expert sweep's sweep.csv (hrl latent sweep): can a high level over that low level "
-                    "reach this path's goal, given the curvatures its commands walk? (repeatable)");
+                    "a latent or expert sweep's sweep.csv (hrl latent sweep): can that low level's fixed commands, "
+                    "held in turn, reach this path's goal within its time limit? (repeatable)");
   AddRunner(check, [file, sweeps] {
     const auto p = LoadPathFile(*file);
     // Read every sweep before computing anything, so that a bad file fails first.
-    std::vector<SweepCommands> bands;
-    for (const auto& s : *sweeps) bands.push_back(ReadSweepCommands(s));
+    std::vector<SweepCommands> commands;
+    for (const auto& s : *sweeps) commands.push_back(ReadSweepCommands(s));
     const auto& c = p->curvature();
     constexpr double kDeg = 180.0 / 3.14159265358979323846;
     std::string out;
@@ -72,8 +70,8 @@ void RegisterPath(CLI::App& app) {
     out += fmt::format("turn_demand: both ways {}; right {} with any left; left {} with any right\n",
                        bound(demand.curvature_per_m), bound(demand.right_curvature_per_m),
                        bound(demand.left_curvature_per_m));
-    for (size_t i = 0; i < bands.size(); ++i) {
-      const SweepCommands& b = bands[i];
+    for (size_t i = 0; i < commands.size(); ++i) {
+      const SweepCommands& b = commands[i];
       if (b.steady.empty()) {
         out += fmt::format("sweep {}: every one of its {} commands falls: unreachable\n", (*sweeps)[i], b.fallen);
         continue;
