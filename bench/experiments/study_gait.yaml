@@ -168,3 +168,13 @@ stages:
     seeds: [2]
     sweep_seeds: [2]
     stop_at_goal: true
+  # Twice the budget for flat on path 2, on the seed that got furthest
+  # (0.89; its final policy ran out of time at 0.86), until the goal.
+  - name: flat_path2_fc1_6m
+    method: flat
+    path: paths/path2.yaml
+    pmtg: {frequency_coupling: 1}
+    seeds: [2]
+    sweep_seeds: [2]
+    max_env_steps: 6000000    # BUDGET
+    stop_at_goal: true
