@@ -178,3 +178,12 @@ stages:
     sweep_seeds: [2]
     max_env_steps: 6000000    # BUDGET
     stop_at_goal: true
+  # More directions per update for flat on path 2 (seed 2), until the goal.
+  - name: flat_path2_fc1_n16
+    method: flat
+    path: paths/path2.yaml
+    pmtg: {frequency_coupling: 1}
+    seeds: [2]
+    sweep_seeds: [2]
+    ars: {num_directions: 16, top_directions: 8}
+    stop_at_goal: true
