@@ -31,9 +31,7 @@ PathSpec Arc(double radius_m, double arc_rad, int points, double width_m = 0.5) 
   return s;
 }
 
-std::shared_ptr<const Path> ShippedPath(const std::string& name) {
-  return LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/" + name);
-}
+using testing::ShippedPath;
 
 // Independent of Path's code: distance from q to the polyline and the cap tests.
 double DistanceToPolyline(const std::vector<Eigen::Vector2d>& p, const Eigen::Vector2d& q) {

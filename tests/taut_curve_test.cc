@@ -15,9 +15,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 using testing::Polyline;
 
-std::shared_ptr<const Path> ShippedPath(const std::string& name) {
-  return LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/" + name);
-}
+using testing::ShippedPath;
 
 TEST(TautCurve, StraightPathIsTheStraightLineToTheGoalDisc) {
   auto path = Path::Create(Polyline({{0, 0}, {4, 0}}, 0.5));

@@ -16,9 +16,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 using testing::Polyline;
 
-std::shared_ptr<const Path> ShippedPath(const std::string& name) {
-  return LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/" + name);
-}
+using testing::ShippedPath;
 
 // Coarser than the default, so that the shipped paths take a second.
 TurnDemandOptions Coarse() {
