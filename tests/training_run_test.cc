@@ -11,6 +11,7 @@
 
 #include "cli_fixture.h"
 #include "control/policy_io.h"
+#include "core/csv.h"
 #include "core/random.h"
 #include "expect_warnings.h"
 #include "io/yaml_fields.h"
@@ -349,6 +350,59 @@ TEST_F(TrainingRun, StopAtGoalEndsAtTheFirstEvaluationThatReachesTheGoal) {
   std::string error;
   EXPECT_FALSE(pre.IsValid(&error));
   EXPECT_THAT(error, HasSubstr("stop_at_goal: only a path task has a goal"));
+}
+
+// eval_time_limit_s: evaluation episodes (the learning curve and the
+// recorded final episode) run to their own limit, training episodes to
+// episode_time_limit_s; the perturbed episodes, hence the update and the
+// policy, are those of the run without it.
+TEST_F(TrainingRun, EvalTimeLimitLengthensOnlyTheEvaluationEpisodes) {
+  ThreadExecutor exec(1);
+  const RunOptions q = Quiet();
+  TrainingConfig c = Tiny("flat");  // training episodes of 0.3 s: 50 steps
+  c.max_iterations = 2;
+  c.ars.step_size = c.ars.noise_std = 1e-4;  // near the zero policy: the robot walks on for 0.9 s
+  EXPECT_EQ(TrainingConfigText(c).find("eval_time_limit_s"), std::string::npos);
+  RunTraining(c, dir_ / "plain", exec, q);
+  TrainingConfig longer = c;
+  longer.eval_time_limit_s = 0.9;  // 150 steps
+  EXPECT_NE(TrainingConfigText(longer).find("eval_time_limit_s: 0.9"), std::string::npos);
+  EXPECT_NE(TrainingConfigHash(longer), TrainingConfigHash(c));
+  RunTraining(longer, dir_ / "longer", exec, q);
+
+  const auto column = [](const fs::path& csv, const std::string& name) {
+    const CsvTable t = ReadNumericCsv(csv, {name});
+    std::vector<double> out;
+    for (const auto& row : t.rows) out.push_back(row[t.Column(name)]);
+    return out;
+  };
+  // Training steps: 2 iterations x 6 episodes x 50 steps in both (the robot
+  // neither falls nor leaves path 1 in 0.3 s); evaluation: 50 steps, then 150.
+  EXPECT_EQ(column(dir_ / "plain/progress.csv", "env_steps"), (std::vector<double>{300, 600}));
+  EXPECT_EQ(column(dir_ / "longer/progress.csv", "env_steps"), (std::vector<double>{300, 600}));
+  EXPECT_EQ(column(dir_ / "plain/progress.csv", "eval_env_steps"), (std::vector<double>{50, 100}));
+  EXPECT_EQ(column(dir_ / "longer/progress.csv", "eval_env_steps"), (std::vector<double>{150, 300}));
+  EXPECT_NE(column(dir_ / "plain/progress.csv", "eval_return"), column(dir_ / "longer/progress.csv", "eval_return"));
+  EXPECT_EQ(Read(dir_ / "plain/policy.json"), Read(dir_ / "longer/policy.json"));
+  // The recorded final episode is an evaluation episode: a header, the
+  // start and one row per step.
+  const auto lines = [this](const std::string& file) {
+    const std::string t = Read(dir_ / file);
+    return std::count(t.begin(), t.end(), '\n');
+  };
+  EXPECT_EQ(lines("plain/eval_trajectory.csv"), 52);
+  EXPECT_EQ(lines("longer/eval_trajectory.csv"), 152);
+
+  TrainingConfig pre = Tiny("expert");
+  pre.task = LearningTask::kExpertPretrain;
+  pre.eval_time_limit_s = 1;
+  std::string error;
+  EXPECT_FALSE(pre.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("eval_time_limit_s: only a path task"));
+  TrainingConfig negative = c;
+  negative.eval_time_limit_s = -1;
+  EXPECT_FALSE(negative.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("eval_time_limit_s: must be in [0, 3600]"));
 }
 
 TEST_F(TrainingRun, ARunWhoseInitialPolicyChangedIsRefused) {

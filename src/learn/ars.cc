@@ -291,7 +291,7 @@ std::vector<EpisodeJob> ArsEvaluationJobs(const ArsOptions& o, const ArsState& s
   std::vector<EpisodeJob> jobs;
   jobs.reserve(static_cast<size_t>(o.eval_episodes));
   for (int k = 0; k < o.eval_episodes; ++k)
-    jobs.push_back({state.params, ArsEvalEpisodeSeed(o, state.iteration - 1, k), false});
+    jobs.push_back({state.params, ArsEvalEpisodeSeed(o, state.iteration - 1, k), false, true});
   return jobs;
 }
 

@@ -48,7 +48,8 @@ std::vector<ThreadExecutor::Done> ThreadExecutor::RunQueue(const Problem& proble
       d.job = order[p];
       try {
         const EpisodeJob& job = jobs[d.job];
-        d.outcome = problem.Evaluate(job.params, norm, job.episode_seed, job.collect_obs_stats);
+        d.outcome = job.evaluation ? problem.EvaluateJudged(job.params, norm, job.episode_seed)
+                                   : problem.Evaluate(job.params, norm, job.episode_seed, job.collect_obs_stats);
       } catch (...) {
         d.error = std::current_exception();
       }

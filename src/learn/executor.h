@@ -51,11 +51,14 @@
 
 namespace hrlq {
 
-// One episode to run: Problem::Evaluate(params, norm, episode_seed, collect_obs_stats).
+// One episode to run: Problem::Evaluate(params, norm, episode_seed,
+// collect_obs_stats), or Problem::EvaluateJudged(params, norm, episode_seed)
+// for an evaluation episode.
 struct EpisodeJob {
   Eigen::VectorXd params;  // Problem::Dim()
   uint64_t episode_seed = 0;
   bool collect_obs_stats = false;  // ask for the visited observations (ARS V2)
+  bool evaluation = false;         // an evaluation episode (the learning curve's): run as judged
   // Expected cost, in any unit shared by the batch (e.g. the env steps of the
   // same slot in the previous batch); 0: unknown. Only when and where the job
   // runs depends on it, never its outcome.

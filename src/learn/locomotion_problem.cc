@@ -28,6 +28,7 @@ bool LocomotionProblemOptions::IsValid(std::string* error) const {
   if (!sim.IsValid(error)) return false;
   if (task == LearningTask::kPath && !path) return fail("task path: no path given");
   if (!path_task.IsValid(error)) return false;
+  if (eval_path_task && !eval_path_task->IsValid(error)) return false;
   if (task == LearningTask::kExpertPretrain && !expert.IsValid(error)) return false;
   for (const auto& b : frozen_blocks)
     if (b != "low_level" && b != "high_level")
@@ -73,13 +74,28 @@ ObsNormalisation LocomotionProblem::EffectiveNormalisation(const ObsNormalisatio
 
 EpisodeOutcome LocomotionProblem::Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm,
                                            uint64_t episode_seed, bool collect_obs_stats) const {
+  return Run(params, norm, episode_seed, collect_obs_stats, options_.path_task);
+}
+
+EpisodeOutcome LocomotionProblem::EvaluateJudged(const Eigen::VectorXd& params, const ObsNormalisation& norm,
+                                                 uint64_t episode_seed) const {
+  return Run(params, norm, episode_seed, false, JudgedTask());
+}
+
+const PathTaskOptions& LocomotionProblem::JudgedTask() const {
+  return options_.eval_path_task ? *options_.eval_path_task : options_.path_task;
+}
+
+EpisodeOutcome LocomotionProblem::Run(const Eigen::VectorXd& params, const ObsNormalisation& norm,
+                                      uint64_t episode_seed, bool collect_obs_stats,
+                                      const PathTaskOptions& task) const {
   const HierarchicalPolicy policy = base_.WithParameters(params);
   const ObsNormalisation n = EffectiveNormalisation(norm);
   MinitaurSim sim(model_, options_.sim);
   EpisodeOutcome out;
   if (options_.task == LearningTask::kPath) {
     RolloutOptions ro;
-    ro.task = options_.path_task;
+    ro.task = task;
     ro.collect_obs_stats = collect_obs_stats;
     ro.noise_seed = episode_seed;
     RolloutResult r = RunPathEpisode(policy, n, options_.path, sim, ro);
@@ -114,7 +130,7 @@ RolloutResult LocomotionProblem::RecordPathEpisode(const HierarchicalPolicy& pol
   HRLQ_CHECK(options_.task == LearningTask::kPath && options_.path, "RecordPathEpisode needs a path task");
   MinitaurSim sim(model_, options_.sim);
   RolloutOptions ro;
-  ro.task = options_.path_task;
+  ro.task = JudgedTask();
   ro.record_trajectory = true;
   ro.noise_seed = episode_seed;
   return RunPathEpisode(policy, policy.normalisation(), options_.path, sim, ro);

@@ -9,6 +9,7 @@
 // observation normalisation is the one stored with the base policy, whatever
 // ARS's running statistics say.
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -36,7 +37,11 @@ struct LocomotionProblemOptions {
   SimOptions sim;
   std::shared_ptr<const Path> path;  // kPath
   PathTaskOptions path_task;         // e.g. a shorter time limit for training
-  ExpertRewardOptions expert;        // kExpertPretrain
+  // The task of evaluation episodes (EvaluateJudged, RecordPathEpisode),
+  // e.g. the path file's time limit under longer training episodes; unset:
+  // path_task.
+  std::optional<PathTaskOptions> eval_path_task;
+  ExpertRewardOptions expert;  // kExpertPretrain
   // Parameter blocks held fixed at the base policy's values ("low_level",
   // "high_level").
   std::vector<std::string> frozen_blocks;
@@ -55,6 +60,8 @@ class LocomotionProblem : public Problem {
   Eigen::VectorXd FreeMask() const override { return free_mask_; }
   EpisodeOutcome Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm, uint64_t episode_seed,
                           bool collect_obs_stats) const override;
+  EpisodeOutcome EvaluateJudged(const Eigen::VectorXd& params, const ObsNormalisation& norm,
+                                uint64_t episode_seed) const override;
 
   const HierarchicalPolicy& base() const { return base_; }
   const LocomotionProblemOptions& options() const { return options_; }
@@ -64,10 +71,15 @@ class LocomotionProblem : public Problem {
   // The policy of `params` with normalisation `norm` (effective) and sample
   // count `count`, e.g. to save.
   HierarchicalPolicy MakePolicy(const Eigen::VectorXd& params, const ObsNormalisation& norm, int64_t count) const;
-  // One recorded episode of `policy` (for evaluation files and figures).
+  // One recorded evaluation episode of `policy` (for evaluation files and
+  // figures), under the judged task (eval_path_task if set).
   RolloutResult RecordPathEpisode(const HierarchicalPolicy& policy, uint64_t episode_seed) const;
 
  private:
+  EpisodeOutcome Run(const Eigen::VectorXd& params, const ObsNormalisation& norm, uint64_t episode_seed,
+                     bool collect_obs_stats, const PathTaskOptions& task) const;
+  const PathTaskOptions& JudgedTask() const;
+
   HierarchicalPolicy base_;
   LocomotionProblemOptions options_;
   std::shared_ptr<const RobotModel> model_;

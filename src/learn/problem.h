@@ -37,6 +37,14 @@ class Problem {
   // the same object, and deterministic in (params, norm, seed).
   virtual EpisodeOutcome Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm, uint64_t episode_seed,
                                   bool collect_obs_stats) const = 0;
+  // Runs one evaluation episode (the learning curve's, not a perturbed
+  // one), under the task as it is judged, which may differ from the
+  // training episodes' (e.g. training episodes longer than the path's time
+  // limit). Same contract as Evaluate; default: Evaluate without statistics.
+  virtual EpisodeOutcome EvaluateJudged(const Eigen::VectorXd& params, const ObsNormalisation& norm,
+                                        uint64_t episode_seed) const {
+    return Evaluate(params, norm, episode_seed, false);
+  }
 };
 
 }  // namespace hrlq

@@ -34,6 +34,10 @@ bool TrainingConfig::IsValid(std::string* e) const {
     return Fail(e, "task expert_pretrain: needs method expert");
   if (!(std::isfinite(episode_time_limit_s) && episode_time_limit_s >= 0))
     return Fail(e, "episode_time_limit_s: must be >= 0 (0: the path file's)");
+  if (!(std::isfinite(eval_time_limit_s) && eval_time_limit_s >= 0 && eval_time_limit_s <= 3600))
+    return Fail(e, "eval_time_limit_s: must be in [0, 3600] (0: as the training episodes)");
+  if (eval_time_limit_s > 0 && task != LearningTask::kPath)
+    return Fail(e, "eval_time_limit_s: only a path task has evaluation episodes with a time limit");
   if (!(std::isfinite(no_progress_s) && no_progress_s >= 0 && no_progress_s <= 3600))
     return Fail(e, "no_progress_s: must be in [0, 3600] (0: off)");
   if (!(std::isfinite(no_progress_m) && no_progress_m > 0 && no_progress_m <= 1000))
@@ -107,6 +111,8 @@ void VisitTrainingConfig(YamlFields& f, TrainingConfig* c) {
   f.Enum("task", &c->task, TaskNames());
   f.Field("path", &c->path);
   f.Field("episode_time_limit_s", &c->episode_time_limit_s);
+  if (f.reading() ? f.Has("eval_time_limit_s") : c->eval_time_limit_s != 0)
+    f.Field("eval_time_limit_s", &c->eval_time_limit_s);
   f.Field("no_progress_s", &c->no_progress_s);
   f.Field("no_progress_m", &c->no_progress_m);
   f.Field("init_policy", &c->init_policy);

@@ -30,8 +30,16 @@ struct TrainingConfig {
   // Task.
   LearningTask task = LearningTask::kPath;  // "path" | "expert_pretrain"
   std::string path;                         // path file (task path)
-  // Episode length for training, s; 0: the path file's time limit.
+  // Episode length, s, of training and (unless eval_time_limit_s is set)
+  // evaluation episodes; 0: the path file's time limit.
   double episode_time_limit_s = 0;
+  // Episode length of the evaluation episodes (the learning curve, the
+  // recorded final episode), s; 0: as the training episodes. With
+  // episode_time_limit_s longer than the path's limit and this at the
+  // path's, training episodes run on past the limit while the goal is
+  // judged within it. Written only when not 0 (hashes of configs without it
+  // stay).
+  double eval_time_limit_s = 0;
   // End an episode (training and evaluation) that has not advanced
   // no_progress_m along the path for no_progress_s seconds (0: never, the
   // paper's rule). See PathTaskOptions.

@@ -88,6 +88,10 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
   if (config.episode_time_limit_s > 0) po.path_task.time_limit_s = config.episode_time_limit_s;
   po.path_task.no_progress_s = config.no_progress_s;
   po.path_task.no_progress_m = config.no_progress_m;
+  if (config.eval_time_limit_s > 0) {
+    po.eval_path_task = po.path_task;
+    po.eval_path_task->time_limit_s = config.eval_time_limit_s;
+  }
   po.expert = config.expert;
   po.expert.control_period_s = config.sim.control_period_s;
   po.frozen_blocks = config.freeze;
