@@ -65,7 +65,7 @@ void RegisterLatent(CLI::App& app) {
   auto* sub = latent_app->add_subcommand(
       "sweep", "Run the low level alone under fixed latent commands over a grid; arrow field, tracks, summary");
   struct Args {
-    std::string policy, runs, out, axes = "0,1";
+    std::string policy, runs, out, axes = "0,1", label;
     latent::SweepOptions o;
   };
   auto a = std::make_shared<Args>();
@@ -75,6 +75,9 @@ void RegisterLatent(CLI::App& app) {
       "--runs", a->runs, "a stage's folder (seed<k>/policy.json, or one setting folder holding them): every seed");
   pol->excludes(runs);
   sub->add_option("--out", a->out, "output folder")->required();
+  sub->add_option("--label", a->label,
+                  "what the low level is, for the figures' titles (with --runs: 'LABEL, seed<k>'); default: the "
+                  "policy's folder name (seed<k>)");
   sub->add_option("--grid", a->o.grid, "lattice points per axis");
   sub->add_option("--steps", a->o.steps, "low-level steps per episode (the paper's 1000)");
   sub->add_option("--axes", a->axes, "the slice's two latent axes, i,j (k > 2)");
@@ -96,6 +99,12 @@ void RegisterLatent(CLI::App& app) {
         throw InputError("--axes", 0, "", fmt::format("'{}' is not i,j", a->axes));
       }
     }
+    if (a->label.find_first_not_of(" \t") == std::string::npos && !a->label.empty())
+      throw InputError("--label", 0, "", "must not be blank");
+    const auto name_of = [&](const fs::path& file) {
+      const std::string seed = figures::LabelFor(file);
+      return a->label.empty() ? seed : a->runs.empty() ? a->label : a->label + ", " + seed;
+    };
     const fs::path out(a->out);
     if (!a->policy.empty()) {
       const HierarchicalPolicy policy = LoadPolicy(a->policy);
@@ -106,7 +115,7 @@ void RegisterLatent(CLI::App& app) {
       const std::string problem = a->o.Problem(policy.spec().CommandDim());
       if (!problem.empty()) throw InputError(a->policy, 0, "", problem);
       CheckWritable(out);
-      SweepOne(policy, figures::LabelFor(a->policy), a->o, out);
+      SweepOne(policy, name_of(a->policy), a->o, out);
       return 0;
     }
     // Every seed of a stage: load and check them all before running any.
@@ -123,7 +132,7 @@ void RegisterLatent(CLI::App& app) {
     std::vector<latent::SeedSummary> seeds;
     for (size_t i = 0; i < files.size(); ++i) {
       const std::string name = figures::LabelFor(files[i]);
-      const latent::SweepResult r = SweepOne(policies[i], name, a->o, out / name);
+      const latent::SweepResult r = SweepOne(policies[i], name_of(files[i]), a->o, out / name);
       for (const auto& s : r.summaries) seeds.push_back({name, s});
     }
     WriteFileAtomic(out / "stage_summary.csv", latent::StageSummaryCsv(seeds));

@@ -81,4 +81,26 @@ TEST(CmdLatent, SmallSweepWritesItsFiles) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
 }
 
+// --label names the low level in the titles and the printed summary; a
+// blank one is refused before anything is written.
+TEST(CmdLatent, LabelNamesTheLowLevel) {
+  const fs::path lat = Dir() / "lat_label.json", out = Dir() / "labelled", log = Dir() / "labelled.out";
+  ASSERT_EQ(Hrl("policy init --method latent --latent-dim 2 --out " + lat.string()).first, 0);
+  fs::remove_all(out);
+  const std::string args = "latent sweep --policy " + lat.string() + " --grid 2 --steps 20 --starts 1 --out ";
+  auto [rc, err] = Hrl(args + out.string() + " --label '  '");
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(err.find("--label: must not be blank"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(out));
+  ASSERT_EQ(std::system((std::string(HRLQ_HRL_BINARY) + " " + args + out.string() + " --label 'coupled, path 1' > " +
+                         log.string() + " 2>&1")
+                            .c_str()),
+            0);
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find("coupled, path 1: latent policy, k = 2"), std::string::npos) << ss.str();
+  EXPECT_TRUE(fs::exists(out / "sweep_slice.png"));
+}
+
 }  // namespace
