@@ -368,8 +368,10 @@ LegendGrid BelowGrid(const Panel& p, double width_mm, double ht_mm) {
   LegendGrid g;
   if (n == 0) return g;
   // Measured on PLplot's cairo output: a character of legend text is about
-  // 0.75 of its height wide; the symbol area is 0.06 of the axes' width.
-  const double column_mm = (0.75 * static_cast<double>(labels.longest) + 3.5) * 0.85 * ht_mm + 0.06 * width_mm;
+  // 0.85 of its height wide (0.75 let a two-column legend of 26-character
+  // labels overflow its axes by 6%); the symbol area is 0.06 of the axes'
+  // width.
+  const double column_mm = (0.85 * static_cast<double>(labels.longest) + 3.5) * 0.85 * ht_mm + 0.06 * width_mm;
   g.columns =
       static_cast<int>(std::clamp(std::floor(width_mm / column_mm), 1.0, std::min(3.0, static_cast<double>(n))));
   g.rows = static_cast<int>((n + static_cast<size_t>(g.columns) - 1) / static_cast<size_t>(g.columns));
@@ -448,7 +450,7 @@ PanelPlacement DrawPanel(plstream& pls, const Panel& p, const Figure& f, double 
   }
   LegendGrid below;
   if (p.legend == LegendPosition::kBelow && Labels(p).count > 0) {
-    below = BelowGrid(p, x1 - x0, ht_mm);
+    below = BelowGrid(p, right - left, ht_mm);  // the legend is laid out under the axes, not the whole panel
     bottom += std::min(0.5 * (y1 - y0), LegendHeightMm(static_cast<size_t>(below.rows), ht_mm) +
                                             (p.x_label.empty() ? 1.0 : 2.0) * ht_mm);
   }
