@@ -127,6 +127,7 @@ hrlq_layer(learn DEPENDS core sim io task control
           learning_curve.cc learning_curve.h locomotion_problem.cc locomotion_problem.h
           problem.h run_folder.cc run_folder.h selection.cc selection.h stage_graph.cc stage_graph.h
           trainer.cc trainer.h training_config.cc training_config.h training_run.cc training_run.h
+          unicycle_problem.cc unicycle_problem.h
   OPTIONAL_SOURCES executor_mpi.cc
   PUBLIC_LIBS OpenMP::OpenMP_CXX)
 

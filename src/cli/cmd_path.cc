@@ -1,6 +1,10 @@
 // hrl path check FILE: validates a path file and summarises its geometry.
+// hrl path unicycle FILE: ARS on the paper's high level over an ideal
+// steering low level (learn/unicycle_problem.h): how many updates the path
+// needs of the policy class itself.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -8,6 +12,10 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/flag_checks.h"
+#include "core/error.h"
+#include "learn/executor.h"
+#include "learn/unicycle_problem.h"
 #include "task/path_io.h"
 #include "task/taut_curve.h"
 #include "task/turn_demand.h"
@@ -88,6 +96,75 @@ void RegisterPath(CLI::App& app) {
           (*sweeps)[i], b.min_per_m, b.max_per_m, b.steady.size(), b.fallen, verdict);
     }
     std::fputs(out.c_str(), stdout);
+    return 0;
+  });
+
+  CLI::App* uni = path->add_subcommand(
+      "unicycle",
+      "ARS on the paper's high level (linear in x, y, cos yaw, sin yaw; a steering command and a duration) over an "
+      "ideal low level, a unicycle at a fixed speed that turns at command x rate: updates and env steps until the "
+      "goal, per seed");
+  struct UniArgs {
+    std::string file;
+    UnicycleOptions o;
+    ArsOptions ars;
+    std::vector<uint64_t> seeds{1, 2, 3, 4, 5};
+    int64_t iterations = 300;
+    int threads = 0;
+  };
+  auto u = std::make_shared<UniArgs>();
+  u->ars.num_directions = 8;
+  u->ars.top_directions = 4;
+  u->ars.step_size = 0.015;
+  u->ars.noise_std = 0.03;
+  u->o.task.no_progress_s = 2;
+  uni->add_option("FILE", u->file, "path file (YAML)")->required();
+  uni->add_option("--speed", u->o.speed_mps, "the unicycle's speed, m/s")->check(PositiveAtMost(10));
+  uni->add_option("--turn-rate", u->o.max_turn_rate_radps, "its turn rate at command -1 / +1, rad/s")
+      ->check(PositiveAtMost(10));
+  uni->add_option("--seeds", u->seeds, "ARS seeds, one run each");
+  uni->add_option("--iterations", u->iterations, "ARS iterations at most, per seed")
+      ->check(CLI::Range(int64_t{1}, int64_t{100000}));
+  uni->add_option("--directions", u->ars.num_directions, "N")->check(CLI::Range(1, 10000));
+  uni->add_option("--top", u->ars.top_directions, "b <= N")->check(CLI::Range(1, 10000));
+  uni->add_option("--step-size", u->ars.step_size, "alpha")->check(PositiveAtMost(100));
+  uni->add_option("--noise", u->ars.noise_std, "nu")->check(PositiveAtMost(100));
+  uni->add_option("--no-progress-s", u->o.task.no_progress_s,
+                  "end an episode that has not advanced 0.1 m along the path for this long, s (0: never)")
+      ->check(FiniteRange(0, 3600));
+  uni->add_option("--threads", u->threads, "threads (results do not depend on it)")->check(CLI::Range(0, 1024));
+  AddRunner(uni, [u] {
+    std::string why;
+    if (!u->ars.IsValid(&why)) throw InputError("--top", 0, "", why);
+    const auto p = LoadPathFile(u->file);
+    const UnicycleProblem problem(p, u->o);
+    ThreadExecutor exec(u->threads);
+    fmt::print(
+        "{}: unicycle at {:g} m/s turning at up to {:g} rad/s (curvature {:.2f} 1/m); ARS V2 N {} b {} "
+        "step {:g} noise {:g}, at most {} iterations\n",
+        u->file, u->o.speed_mps, u->o.max_turn_rate_radps, u->o.max_turn_rate_radps / u->o.speed_mps,
+        u->ars.num_directions, u->ars.top_directions, u->ars.step_size, u->ars.noise_std, u->iterations);
+    int reached = 0;
+    std::vector<double> steps;
+    for (uint64_t seed : u->seeds) {
+      ArsOptions a = u->ars;
+      a.seed = seed;
+      const UnicycleTraining t = TrainUnicycle(problem, a, u->iterations, exec);
+      if (t.goal_iteration > 0) {
+        ++reached;
+        steps.push_back(static_cast<double>(t.goal_env_steps));
+        fmt::print("seed {}: goal at iteration {} ({:.3f} M env steps)\n", seed, t.goal_iteration,
+                   static_cast<double>(t.goal_env_steps) / 1e6);
+      } else {
+        steps.push_back(INFINITY);
+        fmt::print("seed {}: never in {} iterations (best progress {:.2f})\n", seed, t.iterations, t.best_progress);
+      }
+    }
+    std::sort(steps.begin(), steps.end());
+    const size_t n = steps.size();
+    const double median = n % 2 ? steps[n / 2] : 0.5 * (steps[n / 2 - 1] + steps[n / 2]);
+    fmt::print("reached the goal: {}/{}; median env steps until the goal: {}\n", reached, n,
+               std::isfinite(median) ? fmt::format("{:.3f} M", median / 1e6) : std::string("never"));
     return 0;
   });
 }
