@@ -22,6 +22,28 @@
 #             to practise the second bend before it is fast enough to reach
 #             it in 20 s.
 #
+# And the expert's pre-training (bench/README.md, "What the low levels can
+# steer"): with the coupled gait at alpha 40 and full steering at 0.3 rad/s
+# (study_gait.yaml's pre_turn03_a40_fc1) only seed 2 of 5 steers both ways;
+# seeds 3-5 walk at 0.40-0.57 m/s and hardly turn, as if the forward term
+# still won. Two ways to make turning worth more, one each, 5 seeds, 1 M env
+# steps, b = N:
+#
+#   pre_a20_fc1          the forward term's weight halved again (alpha 20)
+#   pre_turn015_a40_fc1  full steering reward at 0.15 rad/s instead of 0.3
+#                        (about what paths 1-3 need at 0.3 m/s: 0.38-0.46
+#                        1/m is 0.11-0.14 rad/s)
+#   pre_allb_turn03_fc0  study_expert.yaml's pre_allb_turn03 (alpha 80, full
+#                        steering at 0.3 rad/s, b = N) without the coupling,
+#                        where it steered both ways on seeds 1 and 2: on
+#                        seeds 3-5 (and seed 1 again, as a check that this
+#                        config reproduces it)
+#   pre_turn03_a40_fc1_3m  study_gait.yaml's pre_turn03_a40_fc1 for 3 M env
+#                        steps instead of 1 M, on the seeds that did not
+#                        steer both ways (3-5): in every coupled variant the
+#                        seed that steers (2) earns the highest return, so
+#                        the others may only need more updates
+#
 # Results: bench/README.md, "Levers for the second turn".
 #
 # Run from the repository root:   hrl batch bench/experiments/study_levers.yaml
@@ -66,3 +88,42 @@ stages:
     path: paths/path2.yaml
     episode_time_limit_s: 30
     eval_time_limit_s: 20
+  - name: pre_a20_fc1
+    method: expert
+    task: expert_pretrain
+    seeds: [1, 2, 3, 4, 5]
+    max_env_steps: 1000000    # BUDGET: expert pre-training
+    no_progress_s: 0
+    stop_at_goal: false
+    ars: {top_directions: 8}
+    expert: {max_turn_rate_radps: 0.3, alpha: 20}
+  - name: pre_turn015_a40_fc1
+    method: expert
+    task: expert_pretrain
+    seeds: [1, 2, 3, 4, 5]
+    max_env_steps: 1000000    # BUDGET: expert pre-training
+    no_progress_s: 0
+    stop_at_goal: false
+    ars: {top_directions: 8}
+    expert: {max_turn_rate_radps: 0.15, alpha: 40}
+  - name: pre_allb_turn03_fc0
+    method: expert
+    task: expert_pretrain
+    seeds: [1, 3, 4, 5]
+    sweep_seeds: [1]
+    max_env_steps: 1000000    # BUDGET: expert pre-training
+    no_progress_s: 0
+    stop_at_goal: false
+    ars: {top_directions: 8}
+    expert: {max_turn_rate_radps: 0.3}
+    pmtg: {frequency_coupling: 0}
+  - name: pre_turn03_a40_fc1_3m
+    method: expert
+    task: expert_pretrain
+    seeds: [3, 4, 5]
+    sweep_seeds: [3]
+    max_env_steps: 3000000    # BUDGET: expert pre-training
+    no_progress_s: 0
+    stop_at_goal: false
+    ars: {top_directions: 8}
+    expert: {max_turn_rate_radps: 0.3, alpha: 40}
