@@ -14,8 +14,8 @@
 namespace hrlq {
 namespace {
 
-using ::testing::HasSubstr;
 using hrlq::testing::Polyline;
+using ::testing::HasSubstr;
 
 ObsNormalisation Identity() { return {Eigen::VectorXd::Zero(4), Eigen::VectorXd::Ones(4)}; }
 
