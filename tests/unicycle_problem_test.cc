@@ -111,6 +111,9 @@ TEST_F(PathUnicycleCli, ReportsEachSeedAndRefusesBadFlags) {
   const auto top = Hrl("path unicycle " + path2 + " --top 9");
   EXPECT_EQ(top.status, 2);
   EXPECT_THAT(top.err, HasSubstr("top_directions"));
+  const auto seed = Hrl("path unicycle " + path2 + " --seeds 1 -1");
+  EXPECT_EQ(seed.status, 2);
+  EXPECT_THAT(seed.err, HasSubstr("--seeds"));
   const auto missing = Hrl("path unicycle no_such.yaml");
   EXPECT_EQ(missing.status, 2);
   EXPECT_THAT(missing.err, HasSubstr("no_such.yaml"));

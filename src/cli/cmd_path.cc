@@ -122,7 +122,7 @@ void RegisterPath(CLI::App& app) {
   uni->add_option("--speed", u->o.speed_mps, "the unicycle's speed, m/s")->check(PositiveAtMost(10));
   uni->add_option("--turn-rate", u->o.max_turn_rate_radps, "its turn rate at command -1 / +1, rad/s")
       ->check(PositiveAtMost(10));
-  uni->add_option("--seeds", u->seeds, "ARS seeds, one run each");
+  uni->add_option("--seeds", u->seeds, "ARS seeds, one run each")->check(SeedValue());
   uni->add_option("--iterations", u->iterations, "ARS iterations at most, per seed")
       ->check(CLI::Range(int64_t{1}, int64_t{100000}));
   uni->add_option("--directions", u->ars.num_directions, "N")->check(CLI::Range(1, 10000));
