@@ -1,0 +1,1 @@
+hrl figure curves --results results/study_levers --group path2 --paths-dir paths --title "Path 2 from scratch: two levers on the second turn" --width 900 --height 520 --out results/reference/study_levers/figures/curves_path2.png --out results/reference/study_levers/figures/curves_path2.pdf
