@@ -12,6 +12,16 @@
 
 namespace hrlq {
 
+namespace {
+PolicySpec ExpertSpec(const UnicycleOptions& o) {
+  PolicySpec spec;
+  spec.method = PolicyMethod::kExpert;
+  spec.min_duration_steps = o.min_duration_steps;
+  spec.max_duration_steps = o.max_duration_steps;
+  return spec;
+}
+}  // namespace
+
 bool UnicycleOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& m) {
     if (error) *error = m;
@@ -28,10 +38,13 @@ bool UnicycleOptions::IsValid(std::string* error) const {
 }
 
 UnicycleProblem::UnicycleProblem(std::shared_ptr<const Path> path, UnicycleOptions options)
-    : path_(std::move(path)), options_(std::move(options)) {
+    : path_(std::move(path)), options_(std::move(options)), high_level_(ExpertSpec(options_)) {
   HRLQ_CHECK(path_ != nullptr, "UnicycleProblem: no path");
   std::string why;
   if (!options_.IsValid(&why)) throw InputError("unicycle options", 0, "", why);
+  const ParameterBlock* w = high_level_.layout().Find("high_level.weights");
+  HRLQ_CHECK(w && w->offset == 0 && w->size == Dim(),
+             "UnicycleProblem: the expert's high level is not 2 x 4 at the front");
 }
 
 EpisodeOutcome UnicycleProblem::Evaluate(const Eigen::VectorXd& params, const ObsNormalisation& norm,
@@ -42,7 +55,15 @@ EpisodeOutcome UnicycleProblem::Evaluate(const Eigen::VectorXd& params, const Ob
 UnicycleEpisode UnicycleProblem::Run(const Eigen::VectorXd& params, const ObsNormalisation& norm,
                                      bool collect_obs_stats) const {
   HRLQ_CHECK(params.size() == Dim(), "UnicycleProblem: wrong parameter count");
-  const Eigen::Map<const Eigen::Matrix<double, kOutputs, kInputs, Eigen::RowMajor>> w(params.data());
+  // The expert's high level itself decides (its weights are the first
+  // block of its parameters); only the o_h part of the normalisation is read.
+  Eigen::VectorXd all = Eigen::VectorXd::Zero(high_level_.NumParameters());
+  all.head(Dim()) = params;
+  const HierarchicalPolicy policy = high_level_.WithParameters(all);
+  ObsNormalisation full{Eigen::VectorXd::Zero(policy.ObsStatsDim()), Eigen::VectorXd::Ones(policy.ObsStatsDim())};
+  full.mean.head(kInputs) = norm.mean.head(kInputs);
+  full.std.head(kInputs) = norm.std.head(kInputs);
+  PolicyState state = policy.NewState(full);
   PathTask task(path_, options_.task);
   Eigen::Vector2d xy = path_->start().xy;
   double yaw = path_->start().yaw_rad;
@@ -52,15 +73,12 @@ UnicycleEpisode UnicycleProblem::Run(const Eigen::VectorXd& params, const ObsNor
   const double dt = options_.control_period_s;
   double rate = 0;
   int left = 0;
-  Eigen::Vector4d o, n;
   for (int64_t step = 0; !task.done(); ++step) {
-    o << xy.x(), xy.y(), std::cos(yaw), std::sin(yaw);
-    if (collect_obs_stats) e.outcome.obs_stats.Push(o);
+    if (collect_obs_stats) e.outcome.obs_stats.Push(Eigen::Vector4d(xy.x(), xy.y(), std::cos(yaw), std::sin(yaw)));
     if (left == 0) {
-      n = (o - norm.mean.head<kInputs>()).cwiseQuotient(norm.std.head<kInputs>());
-      const Eigen::Vector2d y = w * n;
-      rate = -std::clamp(y[0], -1.0, 1.0) * options_.max_turn_rate_radps;
-      left = DurationFromOutput(y[1], options_.min_duration_steps, options_.max_duration_steps);
+      const HighLevelDecision d = policy.Decide({xy.x(), xy.y(), yaw, Eigen::Vector4d::Zero()}, &state);
+      rate = -d.command[0] * options_.max_turn_rate_radps;
+      left = d.duration_steps;
       ++e.decisions;
     }
     const double mid = yaw + 0.5 * rate * dt;

@@ -20,6 +20,7 @@
 // episode seed is unused (no noise).
 #include <memory>
 
+#include "control/hierarchical_policy.h"
 #include "learn/ars.h"
 #include "learn/executor.h"
 #include "learn/problem.h"
@@ -61,6 +62,7 @@ class UnicycleProblem : public Problem {
  private:
   std::shared_ptr<const Path> path_;
   UnicycleOptions options_;
+  HierarchicalPolicy high_level_;  // an expert policy: its high level decides, its low level is unused
 };
 
 // ARS on the problem from zero weights until the first evaluation that
