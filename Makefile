@@ -119,9 +119,11 @@ SWEEP_ARGS_smoke := --grid 3 --starts 1 --samples 4 --steps 200
 SWEEP_ARGS_quick := --grid 7 --starts 2 --samples 16
 RENDER_ARGS_smoke := --fps 10 --width 320 --height 240
 EXPERT_ARGS_smoke := --count 5 --steps 300
+EXPERT_SWEEP_ARGS_smoke := --steps 200
 SWEEP_ARGS := $(SWEEP_ARGS_$(SCALE))
 RENDER_ARGS := $(RENDER_ARGS_$(SCALE))
 EXPERT_ARGS := $(EXPERT_ARGS_$(SCALE))
+EXPERT_SWEEP_ARGS := $(EXPERT_SWEEP_ARGS_$(SCALE))
 REPLAY_SAMPLE := analysis/replay/samples/synthetic_run
 REPLAY_INPUTS := $(wildcard $(REPLAY_SAMPLE)/*) paths/bend_left.yaml
 
@@ -175,15 +177,24 @@ $(ST)/curves.done: $(ST)/train.sum $(EXP_PATHS) $(HRL)
 	  --title "Expert pre-training, $(EXPERIMENT)" --width 640 --out $(OUT)/curves/expert_pretrain.png
 	$(call END,curves)
 
-# 3. Latent-space sweeps: the 2-D latent setting of latent_path1 and its
-#    selected setting (the same one when k = 2 wins).
-$(ST)/sweeps.done: $(ST)/train.sum $(HRL)
+# 3. Latent-space sweeps: latent_path1's selected setting and its 2-D latent
+#    setting when it was run and not selected; the expert's pre-trained low
+#    levels over 21 steering inputs; then the route test (`hrl path check
+#    --sweep`): over each seed's steady commands, can any high level follow
+#    each path of the experiment, and how fast (sweeps/routes.md).
+$(ST)/sweeps.done: $(ST)/train.sum $(EXP_PATHS) $(HRL) $(PIPE)
 	$(call BEGIN,sweeps)
-	@set -e; K2=$$($(PIPE) setting $(OUT) latent_path1 _k2); W=$$($(PIPE) winner $(OUT) latent_path1); \
-	  $(RUN) sweeps $(HRL) latent sweep --runs $$K2 --out $(OUT)/sweeps/latent_path1_k2 $(SWEEP_ARGS) --threads $(THREADS); \
-	  if [ "$$W" != "$$K2" ]; then \
-	    $(RUN) sweeps $(HRL) latent sweep --runs $$W --out $(OUT)/sweeps/latent_path1_selected $(SWEEP_ARGS) --threads $(THREADS); \
-	  else rm -rf $(OUT)/sweeps/latent_path1_selected; echo "latent_path1 selected k = 2: one sweep"; fi
+	@set -e; W=$$($(PIPE) winner $(OUT) latent_path1); K2=$$($(PIPE) setting $(OUT) latent_path1 _k2 2>/dev/null || true); \
+	  $(RUN) sweeps $(HRL) latent sweep --runs $$W --out $(OUT)/sweeps/latent_path1_selected --label "latent_path1 $$(basename $$W)" \
+	    $(SWEEP_ARGS) --threads $(THREADS); \
+	  if [ -n "$$K2" ] && [ "$$K2" != "$$W" ]; then \
+	    $(RUN) sweeps $(HRL) latent sweep --runs $$K2 --out $(OUT)/sweeps/latent_path1_k2 --label "latent_path1 $$(basename $$K2)" \
+	      $(SWEEP_ARGS) --threads $(THREADS); \
+	  else rm -rf $(OUT)/sweeps/latent_path1_k2; echo "latent_path1: no 2-D setting besides the selected one"; fi; \
+	  EX=$$($(PIPE) winner $(OUT) expert_pretrain); \
+	  $(RUN) sweeps $(HRL) latent sweep --runs $$EX --out $(OUT)/sweeps/expert_pretrain --label "expert_pretrain" \
+	    --grid 21 --starts 1 $(EXPERT_SWEEP_ARGS) --threads $(THREADS); \
+	  $(RUN) sweeps $(PIPE) routes $(OUT) $(HRL) $(EXP_PATHS)
 	$(call END,sweeps)
 
 # 4. Rollouts on the paths (every method; every latent seed), the high-level

@@ -3,6 +3,7 @@
 // script (bench/pipeline/pipeline.sh) finds the runs a figure uses, keeps the
 // training's stamp when nothing changed, and writes the index page. The
 // pipeline itself is not run here (minutes; README.md gives its wall time).
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -139,6 +140,49 @@ TEST_F(PipelineScript, TrainingStampChangesOnlyWithTheOutputs) {
   fs::create_directories(dir_ / "empty/.pipeline");
   EXPECT_EQ(Pipe("stamp empty/.pipeline empty").status, 2);
   EXPECT_FALSE(fs::exists(dir_ / "empty/.pipeline/train.sum"));
+}
+
+// The route test of every sweep under sweeps/: the real `hrl path check
+// --sweep` on the shipped paths, one row per swept low level, the expert's
+// rates at inputs -1, 0, +1 read from its 1-D slice.
+TEST_F(PipelineScript, RouteTestTablesEverySweptLowLevelOnEveryPath) {
+  std::string expert =
+      "set,index,latent_0,heading_change_rad,path_length_m,mean_speed_mps,turning_rate_radps,"
+      "fell_fraction\n";
+  for (int i = 0; i <= 20; ++i) {  // curvature -0.7 l 1/m at 0.3 m/s over 1.8 m: both ways
+    const double l = (i - 10) / 10.0, k = -0.7 * l;
+    expert += fmt::format("slice,{},{},{},1.8,0.3,{},0\n", i, l, k * 1.8, k * 0.3);
+  }
+  Write("r/sweeps/expert_pretrain/seed1/sweep.csv", expert);
+  std::string left =
+      "set,index,latent_0,latent_1,heading_change_rad,path_length_m,mean_speed_mps,turning_rate_radps,"
+      "fell_fraction\n";
+  for (int i = 0; i < 5; ++i)  // left only, 0.1 .. 0.5 1/m
+    left +=
+        fmt::format("slice,{},{},0,{},1.8,0.3,{},0\n", i, 0.5 * i - 1, (0.1 + 0.1 * i) * 1.8, (0.1 + 0.1 * i) * 0.3);
+  left += "slice,5,1,1,0.1,0.2,0.05,0.01,1\n";  // fell
+  Write("r/sweeps/latent_path1_selected/seed2/sweep.csv", left);
+  const std::string src = HRLQ_SOURCE_DIR;
+  const ShellRun run = Pipe(std::string("routes r '") + HRLQ_HRL_BINARY + "' '" + src + "/paths/path1.yaml' '" + src +
+                            "/paths/path2.yaml'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("2 low levels, 2 paths"));
+  const std::string table = Read(dir_ / "r/sweeps/routes.md");
+  EXPECT_THAT(table,
+              HasSubstr("| low level | seed | rates at -1 / 0 / +1 (rad/s) | curvature (1/m) | path1 | path2 |"));
+  EXPECT_THAT(table, ::testing::ContainsRegex(
+                         "\\| expert_pretrain \\| 1 \\| \\+0\\.210 / [+-]0\\.000 / -0\\.210 \\| -0\\.700 \\.\\. "
+                         "\\+0\\.700 \\(0 of 21 fall\\) \\| [0-9.]+ s of 20 s \\| [0-9.]+ s of 20 s \\|"));
+  // Left only: path 2 turns right first.
+  EXPECT_THAT(table, ::testing::ContainsRegex("\\| latent_path1_selected \\| 2 \\|  \\| \\+0\\.100 \\.\\. \\+0\\.500 "
+                                              "\\(1 of 6 fall\\) \\| [^|]+ \\| no route \\|"));
+  // Nothing swept: an error, no table.
+  fs::remove_all(dir_ / "r/sweeps");
+  fs::create_directories(dir_ / "r/sweeps");
+  const ShellRun none = Pipe(std::string("routes r '") + HRLQ_HRL_BINARY + "' '" + src + "/paths/path1.yaml'");
+  EXPECT_EQ(none.status, 2);
+  EXPECT_THAT(none.err, HasSubstr("r/sweeps: no sweep.csv to test"));
+  EXPECT_FALSE(fs::exists(dir_ / "r/sweeps/routes.md"));
 }
 
 TEST_F(PipelineScript, StagesRecordTheirCommandsAndTheIndexShowsThem) {

@@ -1,7 +1,7 @@
 # The quick experiment (issue 13; the quick scale of `make reproduce-all`):
 # the paper's comparison at one setting per method, 5 seeds, with path 3 as a
-# check of generalisation. Hyper-parameters come from the learning-budget
-# study (bench/README.md, "Learning budget"); the full sweeps stay in
+# check of generalisation. Hyper-parameters come from the studies
+# (bench/README.md, "Learning budget"); the full sweeps stay in
 # bench/experiments/paper.yaml.
 #
 #   expert_pretrain            the expert's steering low level (5 seeds)
@@ -12,31 +12,44 @@
 #                              with their path-1 low levels frozen
 #   {flat,expert,latent}_path3 the same on path 3 (never used to choose)
 #
-# 52 runs, 19.5 M env steps: 1 M per expert pre-training, 0.5 M per path-1
-# run, 0.2 M per transfer run. Within the issue's 2.5 hours on the AMD EPYC
-# of 2026-12-17 (5,000-6,000 training env steps/s on 2 threads: 69 minutes
-# measured, with builds sharing the cores part of the time), not on the slowest 2-core machine this suite has run on (an Intel
-# Xeon at 2.0 GHz, 1,500-2,000 env steps/s: 2.7-3.6 h). 0.5 M per path-1 run is half
-# of what the study found not enough: at 1 M env steps no latent setting
-# reached the goal of the new path 1 on either sweep seed, so at this scale
-# the claims are expected to fail; bench/experiments/paper.yaml has the
-# budgets of a cluster. Hyper-parameters: the study's best (N 8, b 4, step
-# 0.015, noise 0.03, V2-t, the no-progress rule at 2 s); the expert's low
-# level on the paper's reward with b = N (bench/README.md, "A fair expert
-# baseline").
+# Re-planned on 2026-12-18 from the studies since the first quick run (0.5 M
+# per path-1 run, uncoupled gait: no method reached any goal):
+#   - frequency_coupling 1 for every method (study_gait.yaml: one frequency
+#     for all legs keeps the trot; with it flat and latent reach path 1's goal
+#     on both sweep seeds within 2.1 M env steps, uncoupled flat never did);
+#   - the expert's low level pre-trained with the coupled gait at alpha 40,
+#     full steering at 0.3 rad/s, b = N, for 3 M env steps (study_levers.yaml:
+#     at 1 M only seed 2 of 5 steered both ways, at 3 M seeds 4 and 5 too;
+#     seed 3 did not, seed 1 is first measured here);
+#   - path-1 budgets of 2 M env steps (the coupled runs reached the goal at
+#     0.43-2.07 M on the sweep seeds, the expert at 2.87 M on one);
+#   - stop_at_goal on the runs whose policy nothing reuses (flat and expert on
+#     every path, latent on paths 2 and 3): steps until the goal are those of
+#     the run without it, and the time is spent where it is needed. The
+#     latent path-1 runs train to their budget, as the paper's, since their
+#     low level is what the transfers reuse;
+#   - transfers at 0.5 M (over an ideal steering low level the paper's high
+#     level needs 0.37 M on path 2 and 0.29 M on path 3: `hrl path unicycle`).
+#
+# 52 runs, at most 64 M env steps (15 M of expert pre-training, 34 M on
+# path 1, 15 M of transfers; stop_at_goal makes it less). On the 2-core AMD
+# EPYC at 4,000-7,000 training env steps/s: bench/README.md, "The quick
+# experiment", has the wall time measured.
 #
 # Run from the repository root:   hrl batch bench/experiments/quick.yaml
 experiment: quick
-description: flat vs expert vs latent on path 1, transfer to paths 2 and 3, 5 seeds, one setting each
+description: flat vs expert vs latent on path 1, transfer to paths 2 and 3, 5 seeds, one setting each, coupled gait
 seeds: [1, 2, 3, 4, 5]
 sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
   max_iterations: 0
-  max_env_steps: 500000       # BUDGET: path-1 runs
+  max_env_steps: 2000000      # BUDGET: path-1 runs
   checkpoint_every: 5
   no_progress_s: 2            # the study: fewer steps per update, same goal criterion
   no_progress_m: 0.1
+  stop_at_goal: true
+  pmtg: {frequency_coupling: 1}
   ars:
     version: V2
     num_directions: 8
@@ -48,14 +61,15 @@ stages:
   - name: expert_pretrain
     method: expert
     task: expert_pretrain
-    max_env_steps: 1000000    # BUDGET: expert pre-training
+    max_env_steps: 3000000    # BUDGET: expert pre-training
     no_progress_s: 0          # no path: the rule does not apply
-    # The paper's reward (alpha 80, one command per episode) with every
-    # direction in the update (b = N): the top-b rule ranks directions by how
-    # easy their episode's command is, and under it one of two seeds learnt
-    # no left turn; with b = N both sweep seeds steer both ways
-    # (bench/README.md, "A fair expert baseline").
+    stop_at_goal: false       # no path, no goal
+    # The paper's reward with the forward term's weight halved (alpha 40),
+    # full steering at 0.3 rad/s and every direction in the update (b = N):
+    # bench/README.md, "A fair expert baseline" and "Levers for the second
+    # turn".
     ars: {top_directions: 8}
+    expert: {max_turn_rate_radps: 0.3, alpha: 40}
   - name: flat_path1
     method: flat
     path: paths/path1.yaml
@@ -67,37 +81,38 @@ stages:
   - name: latent_path1
     method: latent
     path: paths/path1.yaml
+    stop_at_goal: false       # its low level is reused: train to the budget
     grid:
-      latent_dim: [2, 4]
+      latent_dim: [2, 4]      # chosen on sweep seeds 1, 2 by `select`
   - name: flat_path2
-    max_env_steps: 200000     # BUDGET: transfer runs
+    max_env_steps: 500000     # BUDGET: transfer runs
     method: flat
     path: paths/path2.yaml
   - name: expert_path2
-    max_env_steps: 200000     # BUDGET: transfer runs
+    max_env_steps: 500000     # BUDGET: transfer runs
     method: expert
     path: paths/path2.yaml
     init_from: expert_pretrain
     freeze: [low_level]
   - name: latent_path2
-    max_env_steps: 200000     # BUDGET: transfer runs
+    max_env_steps: 500000     # BUDGET: transfer runs
     method: latent
     path: paths/path2.yaml
     init_from: latent_path1
     freeze: [low_level]
     inherit: [latent_dim, low_level_bias]
   - name: flat_path3
-    max_env_steps: 200000     # BUDGET: transfer runs
+    max_env_steps: 500000     # BUDGET: transfer runs
     method: flat
     path: paths/path3.yaml
   - name: expert_path3
-    max_env_steps: 200000     # BUDGET: transfer runs
+    max_env_steps: 500000     # BUDGET: transfer runs
     method: expert
     path: paths/path3.yaml
     init_from: expert_pretrain
     freeze: [low_level]
   - name: latent_path3
-    max_env_steps: 200000     # BUDGET: transfer runs
+    max_env_steps: 500000     # BUDGET: transfer runs
     method: latent
     path: paths/path3.yaml
     init_from: latent_path1

@@ -14,6 +14,8 @@
 #                                        the selected one's with its last part replaced, if it was run
 #   pipeline.sh runs OUT STAGE           the selected setting's run folders, comma-separated
 #   pipeline.sh first OUT STAGE          the first of them (lowest seed)
+#   pipeline.sh routes OUT HRL PATH...   the route test of every sweep under OUT/sweeps on the paths:
+#                                        OUT/sweeps/routes.md (and .csv)
 #   pipeline.sh index OUT SCALE EXPERIMENT STATE   write OUT/README.md
 #
 # STATE is results/<scale>/.pipeline; the environment gives PIPELINE_T0 (the
@@ -154,6 +156,81 @@ cmd_runs() {
   ls -d "$w"/seed* | sort -V | paste -sd, -
 }
 
+# --- the route test ------------------------------------------------------------
+
+# Turning rates (rad/s) at steering inputs -1, 0, +1 of a 1-D (expert) sweep's
+# slice; empty for a latent sweep (it has a latent_1 column).
+expert_rates() {
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; if ("latent_1" in col) exit }
+    $1 == "slice" { v = $col["latent_0"] + 0; r = $col["turning_rate_radps"]
+      if (v == -1) a = r; else if (v == 0) b = r; else if (v == 1) c = r }
+    END { if (!("latent_1" in col) && a != "" && b != "" && c != "") printf "%+.3f / %+.3f / %+.3f", a, b, c }' "$1"
+}
+
+cmd_routes() {
+  local out=$1 hrl=$2
+  shift 2
+  local sweeps=() p f line tmp
+  while IFS= read -r f; do sweeps+=("$f"); done < <(cd "$out" && find sweeps -name sweep.csv | LC_ALL=C sort -V)
+  ((${#sweeps[@]})) || die "$out/sweeps: no sweep.csv to test"
+  local args=()
+  for f in "${sweeps[@]}"; do args+=(--sweep "$out/$f"); done
+  declare -A verdict band
+  for p in "$@"; do
+    local i=0
+    while IFS= read -r line; do
+      if [[ $line == *"every one of its"* ]]; then
+        verdict[$p,$i]="every command falls"
+        band[$i]=$(sed -E 's/.*every one of its ([0-9]+) commands falls.*/none (\1 of \1 fall)/' <<< "$line")
+      else
+        if [[ $line == *"no route"* ]]; then verdict[$p,$i]="no route"
+        elif [[ $line == *"over the"*"limit: too slow"* ]]; then
+          verdict[$p,$i]=$(sed -E 's/.*fastest route ([0-9.]+) s, over the ([0-9.]+) s limit.*/\1 s: over the \2 s limit/' <<< "$line")
+        else verdict[$p,$i]=$(sed -E 's/.*fastest route ([0-9.]+) s of the ([0-9.]+) s limit.*/\1 s of \2 s/' <<< "$line"); fi
+        local steady fell
+        steady=$(sed -E 's/.* over ([0-9]+) commands \(([0-9]+) fall\).*/\1/' <<< "$line")
+        fell=$(sed -E 's/.* over ([0-9]+) commands \(([0-9]+) fall\).*/\2/' <<< "$line")
+        band[$i]="$(sed -E 's/^sweep .*: curvature ([^ ]+) \.\. ([^ ]+) 1\/m over .*/\1 .. \2/' <<< "$line") ($fell of $((steady + fell)) fall)"
+      fi
+      i=$((i + 1))
+    done < <("$hrl" path check "$p" "${args[@]}" | grep '^sweep ')
+    ((i == ${#sweeps[@]})) || die "$hrl path check $p: $i sweep lines for ${#sweeps[@]} sweeps"
+  done
+  tmp=$out/sweeps/routes.md.tmp.$$
+  {
+    printf '# The route test of the swept low levels
+
+'
+    printf 'For each low level swept under `sweeps/` (its seed'"'"'s `sweep.csv`), `hrl path check PATH --sweep`:
+'
+    printf 'the curvature band of its steady commands, and whether some sequence of those commands follows the
+'
+    printf 'path inside its region before the time limit (the fastest such route), or not. Rates at steering
+'
+    printf 'inputs -1 / 0 / +1 for the expert'"'"'s 1-D low levels (positive: left).
+
+'
+    printf '| low level | seed | rates at -1 / 0 / +1 (rad/s) | curvature (1/m) |'
+    for p in "$@"; do printf ' %s |' "$(basename "$p" .yaml)"; done
+    printf '
+|---|---|---|---|'
+    for p in "$@"; do printf -- '---|'; done
+    printf '
+'
+    local k=0
+    for f in "${sweeps[@]}"; do
+      local d seed; d=$(dirname "$f"); seed=$(basename "$d")
+      printf '| %s | %s | %s | %s |' "$(basename "$(dirname "$d")")" "${seed#seed}" "$(expert_rates "$out/$f")" "${band[$k]}"
+      for p in "$@"; do printf ' %s |' "${verdict[$p,$k]}"; done
+      printf '
+'
+      k=$((k + 1))
+    done
+  } > "$tmp"
+  mv "$tmp" "$out/sweeps/routes.md"
+  echo "wrote $out/sweeps/routes.md (${#sweeps[@]} low levels, $# paths)"
+}
+
 # --- the index page ----------------------------------------------------------
 
 md_images() {  # every PNG under a folder (relative to OUT), as Markdown images
@@ -234,7 +311,8 @@ cmd_index() {
     if [[ -f $out/summary.md ]]; then sed -e '1s/^# /### /' "$out/summary.md"; printf '\n'; fi
     md_stage "$state" curves "Learning curves (\`hrl figure curves\`)"
     md_images "$out" curves
-    md_stage "$state" sweeps "Latent-space sweeps (\`hrl latent sweep\`): a 2-D latent policy and the selected one"
+    md_stage "$state" sweeps "Latent-space sweeps (\`hrl latent sweep\`) and the route test: the selected latent setting (and a 2-D one), the expert's low levels"
+    if [[ -f $out/sweeps/routes.md ]]; then sed -e '1s/^# /### /' "$out/sweeps/routes.md"; printf '\n'; fi
     for d in "$out"/sweeps/*/; do
       [[ -f $d/stage_summary.txt ]] || continue
       printf '### %s\n\n```\n' "$(basename "$d")"
@@ -277,6 +355,7 @@ case $sub in
   setting) [[ $# -eq 3 ]] || die "setting OUT STAGE SUFFIX"; cmd_setting "$@" ;;
   first) [[ $# -eq 2 ]] || die "first OUT STAGE"; cmd_first "$@" ;;
   runs) [[ $# -eq 2 ]] || die "runs OUT STAGE"; cmd_runs "$@" ;;
+  routes) [[ $# -ge 3 ]] || die "routes OUT HRL PATH..."; cmd_routes "$@" ;;
   index) [[ $# -eq 4 ]] || die "index OUT SCALE EXPERIMENT STATE"; cmd_index "$@" ;;
   *) die "unknown subcommand '$sub'" ;;
 esac
