@@ -25,23 +25,29 @@ std::string AxisName(const SweepResult& r, SweepSet set, int which) {
 plot::Panel ArrowFieldPanel(const SweepResult& r, SweepSet set, const std::string& title) {
   plot::Panel p;
   p.title = title;
-  p.x_label = AxisName(r, set, 0);
-  p.y_label = AxisName(r, set, 1);
+  // k = 1 (the expert's steering input): one row of commands along x, and no
+  // second axis to name or number.
+  const bool one_d = r.latent_dim == 1 && set == SweepSet::kSlice;
+  p.x_label = one_d ? "steering input (-1 left, +1 right)" : AxisName(r, set, 0);
+  p.y_label = one_d ? "" : AxisName(r, set, 1);
+  p.y_ticks = !one_d;
   p.equal_aspect = true;
   p.legend = plot::LegendPosition::kNone;
   const auto pts = PointsOf(r, set);
   double umin = -1, umax = 1, vmin = -1, vmax = 1;
   for (const SweepPoint* q : pts)
     umin = std::min(umin, q->u), umax = std::max(umax, q->u), vmin = std::min(vmin, q->v), vmax = std::max(vmax, q->v);
-  // The longest arrow spans about one lattice spacing.
+  // The longest arrow spans about one lattice spacing (a row of commands: a
+  // quarter of its width, so that arrows overlap their neighbours but keep
+  // a readable length).
   const int n = std::max(2, static_cast<int>(std::lround(std::sqrt(static_cast<double>(pts.size())))));
-  const double spacing = (umax - umin) / (n - 1);
+  const double spacing = one_d ? 0.25 * (umax - umin) : (umax - umin) / (n - 1);
   double longest = 0;
   for (const SweepPoint* q : pts) longest = std::max(longest, std::hypot(q->forward_m, q->left_m));
   const double scale = longest > 0 ? 0.95 * spacing / longest : 0;
   const double pad = 0.6 * spacing;
   p.x_range = plot::AxisRange{umin - pad, umax + pad};
-  p.y_range = plot::AxisRange{vmin - pad, vmax + pad};
+  p.y_range = one_d ? plot::AxisRange{-1.2 * pad, 1.2 * pad} : plot::AxisRange{vmin - pad, vmax + pad};
   plot::Markers fallen;
   fallen.shape = plot::MarkerShape::kCross;
   fallen.color = plot::kGrey;

@@ -4,6 +4,7 @@
 
 #include "testing/temp_dir.h"
 
+#include <cmath>
 #include <filesystem>
 
 #include "testing/image_probe.h"
@@ -56,6 +57,38 @@ TEST(SweepFigures, ArrowsPointSeveralWaysInTheirColours) {
   EXPECT_EQ(img.Count(up, 50, pl.ColumnOf(0) - 3, pl.RowOf(0.55) - 3, pl.ColumnOf(0) + 4, pl.RowOf(0.55) + 4), 0);
   // The fallen centre: a grey cross, no arrow.
   EXPECT_GT(img.Count(plot::kGrey, 40, pl.ColumnOf(0) - 5, pl.RowOf(0) - 5, pl.ColumnOf(0) + 6, pl.RowOf(0) + 6), 3);
+}
+
+// The expert's one steering input: a row of arrows along x, no y axis to
+// number, the input named on x; the left command's arrow points left.
+TEST(SweepFigures, ARowOfSteeringInputsHasNoSecondAxis) {
+  SweepResult r;
+  r.latent_dim = 1;
+  for (int i = 0; i <= 4; ++i) {
+    SweepPoint p;
+    p.u = -1 + 0.5 * i, p.v = 0;
+    p.latent = Eigen::VectorXd::Constant(1, p.u);
+    p.forward_m = 1, p.left_m = -p.u;  // -1: 1 m to the left
+    r.points.push_back(p);
+  }
+  const plot::Panel p = ArrowFieldPanel(r, SweepSet::kSlice, "");
+  EXPECT_FALSE(p.y_ticks);
+  EXPECT_EQ(p.y_label, "");
+  EXPECT_EQ(p.x_label, "steering input (-1 left, +1 right)");
+  ASSERT_TRUE(p.y_range.has_value());
+  EXPECT_LT(p.y_range->max - p.y_range->min, 0.6 * (p.x_range->max - p.x_range->min));
+  EXPECT_TRUE(ArrowFieldPanel(Synthetic(), SweepSet::kSlice, "").y_ticks);
+  plot::Figure f;
+  f.width_px = 480, f.height_px = 240;
+  f.panels = {p};
+  const fs::path out = hrlq::testing::TempDir() / "hrlq_sweep_row.png";
+  const plot::PanelPlacement pl = plot::SaveFigure(f, out)[0];
+  ImageProbe img(out);
+  // The arrow of -1 (left) ends up and left of its command, none of its colour right of it.
+  const plot::Color c = plot::LatentColor(-1, 0);
+  const double d = 0.25 * 2 * 0.95 * 0.5 / std::sqrt(2.0);  // its head's offset along each axis
+  EXPECT_GT(img.Count(c, 50, pl.ColumnOf(-1 - d) - 3, pl.RowOf(d) - 3, pl.ColumnOf(-1 - d) + 4, pl.RowOf(d) + 4), 2);
+  EXPECT_EQ(img.Count(c, 50, pl.ColumnOf(-1 + d) - 3, pl.RowOf(d) - 3, pl.ColumnOf(-1 + d) + 4, pl.RowOf(d) + 4), 0);
 }
 
 TEST(SweepFigures, TracksUseTheArrowColours) {
