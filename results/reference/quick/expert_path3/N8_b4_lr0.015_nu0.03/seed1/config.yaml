@@ -21,8 +21,9 @@ ars:
   eval_episodes: 1
   pair_shares_episode_seed: true
 max_iterations: 0
-max_env_steps: 200000
+max_env_steps: 500000
 checkpoint_every: 5
+stop_at_goal: true
 sim:
   model:
     merge_fixed_links: true
@@ -77,3 +78,20 @@ expert:
   max_turn_rate_radps: 0.59999999999999998
   episode_steps: 1000
   antithetic_command: false
+pmtg:
+  leg_phase_offsets: [0, 0.5, 0.5, 0]
+  frequency_hz:
+    min: 0
+    default: 2.5
+    max: 3
+  intensity:
+    min: 0
+    default: 0.5
+    max: 1.5
+  swing_stance_ratio: 1
+  walking_height: 0.29999999999999999
+  swing_amplitude: 0.64000000000000001
+  lift_amplitude: 1.1499999999999999
+  stance_amplitude: -0.025000000000000001
+  residual_range: 0.14999999999999999
+  frequency_coupling: 1
