@@ -268,6 +268,50 @@ TEST_F(TrainingRun, ARandomInitialHighLevelComesFromTheSeed) {
   EXPECT_THAT(why, HasSubstr("a flat policy has no high level"));
 }
 
+// low_level_command_init_std: the low level's command columns start from
+// N(0, std^2) of a stream of the seed, its other weights from zero (after one
+// update they hold only ARS's step); absent from the config text at 0;
+// range-checked, refused for a flat policy and with a transferred low level.
+TEST_F(TrainingRun, ARandomInitialCommandMapComesFromTheSeed) {
+  EXPECT_EQ(TrainingConfigText(Tiny("latent")).find("low_level_command_init_std"), std::string::npos);
+  ThreadExecutor exec(1);
+  const RunOptions q = Quiet();
+  auto low_weights = [&](double std_dev, uint64_t seed, const std::string& name) {
+    TrainingConfig c = Tiny("latent");
+    c.max_iterations = 1;
+    c.low_level_command_init_std = std_dev;
+    c.ars.seed = seed;
+    RunTraining(c, dir_ / name, exec, q);
+    return Eigen::MatrixXd(LoadPolicy(dir_ / name / "policy.json").low_level().linear.weights());
+  };
+  const Eigen::MatrixXd a = low_weights(1, 11, "a"), b = low_weights(1, 11, "b"), other = low_weights(1, 12, "c");
+  const int k = Tiny("latent").latent_dim;
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a.rightCols(k), other.rightCols(k));
+  auto rms = [](const Eigen::MatrixXd& m) { return std::sqrt(m.squaredNorm() / static_cast<double>(m.size())); };
+  EXPECT_GT(rms(a.rightCols(k)), 0.6);
+  EXPECT_LT(rms(a.rightCols(k)), 1.5);
+  EXPECT_LT(rms(a.leftCols(a.cols() - k)), 0.1);
+  EXPECT_LT(rms(low_weights(0, 11, "zero").rightCols(k)), 0.1);
+
+  TrainingConfig c = Tiny("latent");
+  c.low_level_command_init_std = 0.25;
+  EXPECT_THAT(TrainingConfigText(c), HasSubstr("low_level_command_init_std: 0.25\n"));
+  std::string why;
+  c.low_level_command_init_std = 11;
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_THAT(why, HasSubstr("low_level_command_init_std: must be in [0, 10]"));
+  TrainingConfig flat = Tiny("flat");
+  flat.low_level_command_init_std = 0.3;
+  EXPECT_FALSE(flat.IsValid(&why));
+  EXPECT_THAT(why, HasSubstr("a flat policy has no command inputs"));
+  TrainingConfig transfer = Tiny("latent");
+  transfer.low_level_command_init_std = 0.3;
+  transfer.init_policy = "low.json";
+  EXPECT_FALSE(transfer.IsValid(&why));
+  EXPECT_THAT(why, HasSubstr("the low level comes from init_policy"));
+}
+
 TEST_F(TrainingRun, ALongerBudgetContinuesAFinishedRunAsIfItHadHadThatBudget) {
   ThreadExecutor exec(1);
   const RunOptions q = Quiet();

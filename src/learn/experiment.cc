@@ -72,6 +72,7 @@ bool IsConfigLeaf(const std::string& dotted) {
     TrainingConfig c;
     c.pmtg = PmtgOptions{};
     c.high_level_init_std = 1;
+    c.low_level_command_init_std = 1;
     c.stop_at_goal = true;
     return TrainingConfigToYaml(c);
   }();

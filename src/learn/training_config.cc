@@ -53,6 +53,13 @@ bool TrainingConfig::IsValid(std::string* e) const {
     return Fail(e, "high_level_init_std: must be in [0, 10]");
   if (high_level_init_std > 0 && method == PolicyMethod::kFlat)
     return Fail(e, "high_level_init_std: a flat policy has no high level");
+  if (!(std::isfinite(low_level_command_init_std) && low_level_command_init_std >= 0 &&
+        low_level_command_init_std <= 10))
+    return Fail(e, "low_level_command_init_std: must be in [0, 10]");
+  if (low_level_command_init_std > 0 && method == PolicyMethod::kFlat)
+    return Fail(e, "low_level_command_init_std: a flat policy has no command inputs");
+  if (low_level_command_init_std > 0 && !init_policy.empty())
+    return Fail(e, "low_level_command_init_std: the low level comes from init_policy");
   if (!init_policy.empty() && method == PolicyMethod::kFlat)
     return Fail(e, "init_policy: a flat policy has no low level to transfer");
   std::string sub;
@@ -118,6 +125,8 @@ void VisitTrainingConfig(YamlFields& f, TrainingConfig* c) {
   f.Field("init_policy", &c->init_policy);
   if (f.reading() ? f.Has("high_level_init_std") : c->high_level_init_std != 0)
     f.Field("high_level_init_std", &c->high_level_init_std);
+  if (f.reading() ? f.Has("low_level_command_init_std") : c->low_level_command_init_std != 0)
+    f.Field("low_level_command_init_std", &c->low_level_command_init_std);
   f.Field("freeze", &c->freeze);
   f.Section("ars", [&](YamlFields& a) { VisitArsOptions(a, &c->ars); });
   f.Field("max_iterations", &c->max_iterations);

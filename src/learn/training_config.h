@@ -55,6 +55,14 @@ struct TrainingConfig {
   // level changes nothing while those weights are 0. 0 (default): zeros, as
   // ARS starts. Written only when not 0 (hashes of configs without it stay).
   double high_level_init_std = 0;
+  // The low level's weights on the command inputs (the last CommandDim()
+  // columns of low_level.weights) drawn from N(0, std^2) (another stream of
+  // ars.seed) instead of zeros, the rest of the low level at zero: from the
+  // first update every command moves the PMTG's parameters, so the low level
+  // starts with a repertoire for ARS to shape rather than none. A new low
+  // level only (not with init_policy). 0 (default): zeros. Written only when
+  // not 0 (hashes of configs without it stay).
+  double low_level_command_init_std = 0;
   // Parameter blocks held fixed: [low_level] for transfer.
   std::vector<std::string> freeze;
   ArsOptions ars;

@@ -26,6 +26,7 @@ namespace {
 
 // DeriveSeed tag of the high level's random initial weights ("HLINIT").
 constexpr uint64_t kTagHighLevelInit = 0x484c494e4954ULL;
+constexpr uint64_t kTagLowLevelCommandInit = 0x4c4c434d44ULL;
 
 HierarchicalPolicy BasePolicy(const TrainingConfig& c) {
   PolicySpec spec;
@@ -52,6 +53,21 @@ HierarchicalPolicy BasePolicy(const TrainingConfig& c) {
     Eigen::VectorXd theta = policy.GetParameters();
     Rng rng(DeriveSeed(c.ars.seed, {kTagHighLevelInit}));
     for (int i = 0; i < block->size; ++i) theta[block->offset + i] = c.high_level_init_std * rng.Normal();
+    policy.SetParameters(theta);
+  }
+  if (c.low_level_command_init_std > 0 && policy.HasHighLevel()) {
+    const ParameterBlock* block = policy.layout().Find("low_level.weights");
+    HRLQ_CHECK(block != nullptr, "a policy has low_level.weights");
+    const int inputs = policy.spec().LowLevelInputs(), outputs = policy.spec().LowLevelOutputs();
+    const int k = policy.spec().CommandDim();
+    HRLQ_CHECK(block->size == inputs * outputs, "low_level.weights is outputs x inputs");
+    Eigen::VectorXd theta = policy.GetParameters();
+    Rng rng(DeriveSeed(c.ars.seed, {kTagLowLevelCommandInit}));
+    // Row-major (linear_policy.h): W(r, col) at r * inputs + col; the command
+    // is the last k inputs.
+    for (int r = 0; r < outputs; ++r)
+      for (int j = 0; j < k; ++j)
+        theta[block->offset + r * inputs + (inputs - k + j)] = c.low_level_command_init_std * rng.Normal();
     policy.SetParameters(theta);
   }
   return policy;
