@@ -99,9 +99,11 @@ TEST(Aggregate, FilesWithNanAndInf) {
   const std::vector<StageRuns> runs = {Runs("latent_path2", "latent", {Seed(200, 3)}),
                                        Runs("flat_path2", "flat", {Seed(0, 1), Seed(0, 3)})};
   const std::string curves = CurvesCsv(runs);
-  EXPECT_THAT(curves, HasSubstr("method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds\n"
-                                "latent,latent_path2,100,1,NaN,0.25,1\n"));
-  EXPECT_THAT(curves, HasSubstr("flat,flat_path2,400,2,1,1,2\n"));
+  EXPECT_THAT(
+      curves,
+      HasSubstr("method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds,n_held_at_goal\n"
+                "latent,latent_path2,100,1,NaN,0.25,1,0\n"));
+  EXPECT_THAT(curves, HasSubstr("flat,flat_path2,400,2,1,1,2,0\n"));
   std::vector<StageSummary> sums;
   for (const auto& r : runs) sums.push_back(SummariseStage(r));
   const std::string summary = SummaryCsv(sums);

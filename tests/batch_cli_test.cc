@@ -112,8 +112,10 @@ stages:
     EXPECT_TRUE(fs::exists(res / f)) << f;
   const std::string winner = Read(res / "p1/selection.json");
   const std::string curves1 = Read(res / "curves_path1.csv"), curves2 = Read(res / "curves_path2.csv");
-  EXPECT_THAT(curves2, StartsWith("method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds\n"
-                                  "latent,p2,"));
+  EXPECT_THAT(
+      curves2,
+      StartsWith("method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds,n_held_at_goal\n"
+                 "latent,p2,"));
   // Path 2 starts from path 1's policies of the same seed.
   bool found = false;
   for (const auto& d : fs::directory_iterator(res / "p2"))

@@ -154,9 +154,10 @@ TEST_F(Batch, RunsSweepThenWinnerThenDependentStage) {
   EXPECT_THAT(Read("p1/selection.md"), HasSubstr("**Winner: `" + kHi + "`**"));
   // Curves: the winner's seeds 1-3, on the common range of env steps.
   const std::string curves = Read("curves_path1.csv");
-  EXPECT_THAT(curves,
-              HasSubstr("method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds\n"
-                        "latent,p1,203,6.02,"));  // first step with all seeds: 200 + seed 3
+  EXPECT_THAT(
+      curves,
+      HasSubstr("method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds,n_held_at_goal\n"
+                "latent,p1,203,6.02,"));  // first step with all seeds: 200 + seed 3
   // The last point: seed 1's last step (the smallest); seeds 2, 3 hold their
   // second evaluation: 2 + {3.01, 2.02, 2.03}.
   EXPECT_THAT(Read("curves_path2.csv"), HasSubstr("latent,p2,601,4.353333333333333,"));
@@ -321,7 +322,12 @@ TEST_F(Batch, NanEvaluationsAreHeldOver) {
   EXPECT_THAT(curves, Not(HasSubstr("NaN")));
   EXPECT_THAT(curves, HasSubstr("\nlatent,p1,203,6.02,"));
   EXPECT_THAT(curves, HasSubstr("\nlatent,p1,601,6.6866666666666665,"));
-  EXPECT_EQ(std::count(curves.begin(), curves.end(), '\n'), 3);  // header and two points
+  // Every seed's last evaluation reached the goal, so the range runs to the
+  // last seed's last step (603) with the others holding theirs: header and
+  // points 203, 601, 602, 603; at 603 all three hold iteration 3,
+  // 5 + {3.01, 3.02, 3.03}, seeds 1 and 2 past their last step.
+  EXPECT_THAT(curves, HasSubstr("\nlatent,p1,603,8.020000000000001,0.005773502691896135,0.8019999999999999,3,2\n"));
+  EXPECT_EQ(std::count(curves.begin(), curves.end(), '\n'), 5);
 }
 
 TEST_F(Batch, NonRootRankFollowsTheRootsDecisions) {

@@ -120,6 +120,41 @@ TEST(LearningCurve, AggregateHoldsLastEvaluationOnTheCommonRange) {
   }
 }
 
+// stop_at_goal: a seed whose last evaluation reached the goal stopped there;
+// it holds that evaluation to the end of the seeds still training, instead
+// of cutting every seed's curve at its stop. A seed that stopped short of
+// the goal (its budget) still ends the range.
+TEST(LearningCurve, AggregateHoldsASeedThatStoppedAtTheGoal) {
+  const LearningCurve stopped = Curve({100, 200}, {1, 5}, {0, 1});
+  const LearningCurve running = Curve({100, 200, 300, 400}, {2, 3, 4, 6});
+  const auto pts = AggregateCurves({stopped, running});
+  std::vector<double> grid, mean;
+  std::vector<int> held;
+  for (const auto& p : pts) {
+    grid.push_back(p.env_steps);
+    mean.push_back(p.mean_eval_return);
+    held.push_back(p.n_held_at_goal);
+    EXPECT_EQ(p.n_seeds, 2);
+  }
+  EXPECT_EQ(grid, (std::vector<double>{100, 200, 300, 400}));
+  EXPECT_EQ(mean, (std::vector<double>{1.5, 4, 4.5, 5.5}));
+  EXPECT_EQ(held, (std::vector<int>{0, 0, 1, 1}));
+  // Every seed at the goal: the range runs to the last of them.
+  const LearningCurve late = Curve({100, 200, 300}, {2, 3, 7}, {0, 0, 1});
+  const auto both = AggregateCurves({stopped, late});
+  ASSERT_EQ(both.size(), 3u);
+  EXPECT_EQ(both.back().env_steps, 300);
+  EXPECT_EQ(both.back().mean_eval_return, 6);
+  // A seed that reached the goal once and then lost it ends where it stopped.
+  const LearningCurve lost = Curve({100, 200}, {1, 5}, {1, 0});
+  EXPECT_EQ(AggregateCurves({lost, running}).back().env_steps, 200);
+  // A task without a goal holds nothing: the range ends at the first seed's end.
+  EXPECT_EQ(AggregateCurves({stopped, running}, /*has_goal=*/false).back().env_steps, 200);
+  EXPECT_TRUE(EndsAtTheGoal(stopped));
+  EXPECT_FALSE(EndsAtTheGoal(lost));
+  EXPECT_FALSE(EndsAtTheGoal(Curve({}, {})));
+}
+
 TEST(LearningCurve, AggregateLeavesOutSeedsWithoutEvaluations) {
   const LearningCurve a = Curve({10, 20}, {1, 2});
   const LearningCurve none = Curve({10, 20, 30}, {kNaN, kNaN, kNaN});

@@ -108,12 +108,12 @@ std::vector<StepsRatio> LatentStepsRatios(const std::vector<StageSummary>& summa
 
 std::string CurvesCsv(const std::vector<StageRuns>& runs) {
   std::ostringstream out;
-  CsvWriter w(out,
-              {"method", "stage", "env_steps", "mean_eval_return", "se_eval_return", "mean_eval_progress", "n_seeds"});
+  CsvWriter w(out, {"method", "stage", "env_steps", "mean_eval_return", "se_eval_return", "mean_eval_progress",
+                    "n_seeds", "n_held_at_goal"});
   for (const auto& r : runs)
-    for (const CurvePoint& p : AggregateCurves(r.curves))
+    for (const CurvePoint& p : AggregateCurves(r.curves, r.has_goal))
       w.Row({MethodName(r.method), r.stage, p.env_steps, p.mean_eval_return, p.se_eval_return, p.mean_eval_progress,
-             p.n_seeds});
+             p.n_seeds, p.n_held_at_goal});
   return out.str();
 }
 

@@ -6,7 +6,9 @@
 //                      and standard error over seeds on the common grid of
 //                      AggregateCurves (learn/learning_curve.h). Columns
 //                      method,stage,env_steps,mean_eval_return,se_eval_return,
-//                      mean_eval_progress,n_seeds.
+//                      mean_eval_progress,n_seeds,n_held_at_goal (seeds
+//                      that stopped at the goal hold their last evaluation
+//                      to the end of the others).
 //   summary.csv        one row per stage: env steps to path completion (the
 //                      first evaluation that reached the goal) as median,
 //                      quartiles, min and max over seeds, a seed that never

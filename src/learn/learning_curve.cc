@@ -123,9 +123,15 @@ double Quantile(std::vector<double> x, double q) {
   return x[lo] + frac * (x[hi] - x[lo]);
 }
 
-std::vector<CurvePoint> AggregateCurves(const std::vector<LearningCurve>& seeds) {
+bool EndsAtTheGoal(const LearningCurve& c) {
+  for (size_t i = c.eval_success.size(); i-- > 0;)
+    if (std::isfinite(c.eval_return[i])) return EvalReachedGoal(c.eval_success[i]);
+  return false;
+}
+
+std::vector<CurvePoint> AggregateCurves(const std::vector<LearningCurve>& seeds, bool has_goal) {
   std::vector<const LearningCurve*> used;
-  double start = -kInf, end = kInf;
+  double start = -kInf, end = kInf, end_at_goal = -kInf;
   for (const auto& c : seeds) {
     double first = kNaN;
     for (size_t i = 0; i < c.env_steps.size(); ++i)
@@ -136,8 +142,13 @@ std::vector<CurvePoint> AggregateCurves(const std::vector<LearningCurve>& seeds)
     if (std::isnan(first)) continue;  // never evaluated
     used.push_back(&c);
     start = std::max(start, first);
-    end = std::min(end, c.final_env_steps());
+    if (has_goal && EndsAtTheGoal(c))
+      end_at_goal = std::max(end_at_goal, c.final_env_steps());
+    else
+      end = std::min(end, c.final_env_steps());
   }
+  // Only seeds that stopped at the goal: the curve runs to the last of them.
+  if (end == kInf) end = end_at_goal;
   std::vector<CurvePoint> out;
   if (used.empty() || start > end) return out;
   std::vector<double> grid;
@@ -154,9 +165,11 @@ std::vector<CurvePoint> AggregateCurves(const std::vector<LearningCurve>& seeds)
   for (double s : grid) {
     r.clear();
     p.clear();
+    int held = 0;
     for (Hold& h : holds) {
       h.To(s);
       if (h.last < 0) continue;  // cannot happen from `start` on; kept for safety
+      if (s > h.curve->final_env_steps()) ++held;
       r.push_back(h.curve->eval_return[h.last]);
       const double prog = h.curve->eval_progress[h.last];
       if (std::isfinite(prog)) p.push_back(prog);
@@ -164,6 +177,7 @@ std::vector<CurvePoint> AggregateCurves(const std::vector<LearningCurve>& seeds)
     CurvePoint pt;
     pt.env_steps = s;
     pt.n_seeds = static_cast<int>(r.size());
+    pt.n_held_at_goal = held;
     pt.mean_eval_return = Mean(r);
     pt.se_eval_return = StandardError(r);
     pt.mean_eval_progress = Mean(p);

@@ -9,8 +9,13 @@
 // ars.eval_episodes = 0) hold the previous value. The grid is every env-step
 // count at which some seed evaluated, from the first count at which every
 // seed has a value to the smallest final env-step count of the seeds: the
-// range all seeds cover, so every point averages the same seeds. Seeds with
-// no finite evaluation at all are left out (n_seeds says how many remain).
+// range all seeds cover, so every point averages the same seeds. A seed whose
+// last evaluation reached the goal (EndsAtTheGoal: a run with stop_at_goal
+// that stopped there) does not end the range: its policy is final, so it
+// holds that evaluation to the end of the others (n_held_at_goal counts such
+// seeds at each point); when every seed ended at the goal the range runs to
+// the last of them. Seeds with no finite evaluation at all are left out
+// (n_seeds says how many remain).
 // Env steps are the run's own training steps: a run starting from another
 // run's policy (transfer) counts from 0.
 #include <cstdint>
@@ -54,6 +59,8 @@ inline bool EvalReachedGoal(double eval_success) { return eval_success > 0.5; }
 // noise is not a success); +infinity if none (never reached the goal within
 // its budget).
 double StepsToSuccess(const LearningCurve& c);
+// Whether the last finite evaluation of `c` reached the goal (EvalReachedGoal).
+bool EndsAtTheGoal(const LearningCurve& c);
 
 // Statistics over seeds.
 double Mean(std::span<const double> x);           // NaN if empty
@@ -69,9 +76,12 @@ struct CurvePoint {
   double se_eval_return = 0;  // NaN with one seed
   double mean_eval_progress = 0;
   int n_seeds = 0;
+  int n_held_at_goal = 0;  // of n_seeds, those past their last step, holding a goal evaluation
 };
 // The seeds' mean curve and its standard error on the common grid described
 // at the top of this file.
-std::vector<CurvePoint> AggregateCurves(const std::vector<LearningCurve>& seeds);
+// has_goal false (a task without a goal, as expert_pretrain, whose
+// evaluations count every episode a success): no seed holds.
+std::vector<CurvePoint> AggregateCurves(const std::vector<LearningCurve>& seeds, bool has_goal = true);
 
 }  // namespace hrlq
