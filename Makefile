@@ -181,7 +181,8 @@ $(ST)/curves.done: $(ST)/train.sum $(EXP_PATHS) $(HRL)
 #    setting when it was run and not selected; the expert's pre-trained low
 #    levels over 21 steering inputs; then the route test (`hrl path check
 #    --sweep`): over each seed's steady commands, can any high level follow
-#    each path of the experiment, and how fast (sweeps/routes.md).
+#    each path of the experiment, and how fast (sweeps/routes.md; and
+#    sweeps/routes.csv, one row per low level and path, `hrl path check --csv`).
 $(ST)/sweeps.done: $(ST)/train.sum $(EXP_PATHS) $(HRL) $(PIPE)
 	$(call BEGIN,sweeps)
 	@set -e; W=$$($(PIPE) winner $(OUT) latent_path1); K2=$$($(PIPE) setting $(OUT) latent_path1 _k2 2>/dev/null || true); \

@@ -93,6 +93,25 @@ TEST_F(PathCli, SweepBandVerdict) {
   EXPECT_THAT(r.out, HasSubstr("left.csv: curvature +0.350 .. +0.500 1/m over 2 commands (0 fall); over its steady "
                                "commands, no route: unreachable\n"));
 
+  // --csv: the same verdicts, one row per sweep; every command fallen is
+  // its own verdict; without --sweep it is refused and nothing is written.
+  const std::string fallen = Write("fallen.csv", header + "slice,0,-1,0,-1,1,0,0.7,2,0.3,0.1,1\n");
+  const std::string table = (dir_ / "routes.csv").string();
+  const HrlRun c = Hrl("path check '" + path2 + "' --sweep '" + both + "' --sweep '" + left + "' --sweep '" + fallen +
+                       "' --csv '" + table + "'");
+  ASSERT_EQ(c.status, 0) << c.err;
+  const std::string rows = Read(table);
+  EXPECT_THAT(rows, StartsWith("path,sweep,commands,fallen,curvature_min_per_m,curvature_max_per_m,fastest_route_s,"
+                               "time_limit_s,verdict\n"));
+  EXPECT_THAT(rows, ::testing::ContainsRegex("\npath2,[^,]*both.csv,4,1,-0.6[0-9]*,0.7[0-9]*,[0-9.]+,20,reachable\n"));
+  EXPECT_THAT(rows, ::testing::ContainsRegex("\npath2,[^,]*left.csv,2,0,0.35[0-9]*,0.5[0-9]*,inf,20,no_route\n"));
+  EXPECT_THAT(rows, HasSubstr("fallen.csv,1,1,NaN,NaN,NaN,20,all_fall\n"));
+  const std::string nothing = (dir_ / "nothing.csv").string();
+  const HrlRun bare = Hrl("path check '" + path2 + "' --csv '" + nothing + "'");
+  EXPECT_EQ(bare.status, 2);
+  EXPECT_THAT(bare.err, HasSubstr("--csv: needs at least one --sweep"));
+  EXPECT_FALSE(fs::exists(nothing));
+
   const std::string missing = Write("missing.csv", "set,index,path_length_m,fell_fraction\nslice,0,1,0\n");
   const std::string negative = Write("negative.csv", header + "slice,0,-1,0,-1,1,0,0.7,-2,0.3,0.1,0\n");
   for (const auto& [file, expect] : {std::pair{missing, ":1: heading_change_rad: missing column"},

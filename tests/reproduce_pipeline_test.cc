@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -25,6 +26,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::StartsWith;
 
 struct Cwd {  // the shipped files' relative paths are relative to the repository root
   explicit Cwd(const fs::path& to) : from(fs::current_path()) { fs::current_path(to); }
@@ -167,6 +169,13 @@ TEST_F(PipelineScript, RouteTestTablesEverySweptLowLevelOnEveryPath) {
                             "/paths/path2.yaml'");
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_THAT(run.out, HasSubstr("2 low levels, 2 paths"));
+  // routes.csv: one row per low level and path, sweeps relative to OUT.
+  const std::string csv = Read(dir_ / "r/sweeps/routes.csv");
+  EXPECT_THAT(csv, StartsWith("path,sweep,commands,fallen,"));
+  EXPECT_THAT(csv, HasSubstr("\npath2,sweeps/latent_path1_selected/seed2/sweep.csv,6,1,"));
+  EXPECT_THAT(csv, HasSubstr(",no_route\n"));
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);  // header, 2 x 2 rows
+  EXPECT_FALSE(fs::exists(dir_ / "r/sweeps/routes.tmp"));
   const std::string table = Read(dir_ / "r/sweeps/routes.md");
   EXPECT_THAT(table,
               HasSubstr("| low level | seed | rates at -1 / 0 / +1 (rad/s) | curvature (1/m) | path1 | path2 |"));

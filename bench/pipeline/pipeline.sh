@@ -170,65 +170,64 @@ expert_rates() {
 cmd_routes() {
   local out=$1 hrl=$2
   shift 2
-  local sweeps=() p f line tmp
+  local sweeps=() f tmp i=0 n
   while IFS= read -r f; do sweeps+=("$f"); done < <(cd "$out" && find sweeps -name sweep.csv | LC_ALL=C sort -V)
   ((${#sweeps[@]})) || die "$out/sweeps: no sweep.csv to test"
   local args=()
   for f in "${sweeps[@]}"; do args+=(--sweep "$out/$f"); done
-  declare -A verdict band
-  for p in "$@"; do
-    local i=0
-    while IFS= read -r line; do
-      if [[ $line == *"every one of its"* ]]; then
-        verdict[$p,$i]="every command falls"
-        band[$i]=$(sed -E 's/.*every one of its ([0-9]+) commands falls.*/none (\1 of \1 fall)/' <<< "$line")
-      else
-        if [[ $line == *"no route"* ]]; then verdict[$p,$i]="no route"
-        elif [[ $line == *"over the"*"limit: too slow"* ]]; then
-          verdict[$p,$i]=$(sed -E 's/.*fastest route ([0-9.]+) s, over the ([0-9.]+) s limit.*/\1 s: over the \2 s limit/' <<< "$line")
-        else verdict[$p,$i]=$(sed -E 's/.*fastest route ([0-9.]+) s of the ([0-9.]+) s limit.*/\1 s of \2 s/' <<< "$line"); fi
-        local steady fell
-        steady=$(sed -E 's/.* over ([0-9]+) commands \(([0-9]+) fall\).*/\1/' <<< "$line")
-        fell=$(sed -E 's/.* over ([0-9]+) commands \(([0-9]+) fall\).*/\2/' <<< "$line")
-        band[$i]="$(sed -E 's/^sweep .*: curvature ([^ ]+) \.\. ([^ ]+) 1\/m over .*/\1 .. \2/' <<< "$line") ($fell of $((steady + fell)) fall)"
-      fi
-      i=$((i + 1))
-    done < <("$hrl" path check "$p" "${args[@]}" | grep '^sweep ')
-    ((i == ${#sweeps[@]})) || die "$hrl path check $p: $i sweep lines for ${#sweeps[@]} sweeps"
+  tmp=$out/sweeps/routes.tmp.$$
+  rm -rf "$tmp"
+  mkdir -p "$tmp"
+  trap "rm -rf '$tmp'" EXIT
+  # One CSV per path (hrl path check --csv: one row per sweep, in order);
+  # routes.csv is all of them, routes.md the table of them.
+  for f in "$@"; do
+    "$hrl" path check "$f" "${args[@]}" --csv "$tmp/$i.csv" > /dev/null
+    n=$(($(wc -l < "$tmp/$i.csv") - 1))
+    ((n == ${#sweeps[@]})) || die "$hrl path check $f: $n rows for ${#sweeps[@]} sweeps"
+    i=$((i + 1))
   done
-  tmp=$out/sweeps/routes.md.tmp.$$
+  # The sweep column relative to OUT, as the table's.
+  { head -n 1 "$tmp/0.csv"; for ((k = 0; k < i; k++)); do tail -n +2 "$tmp/$k.csv"; done; } |
+    awk -F, -v OFS=, -v pre="$out/" 'NR > 1 && index($2, pre) == 1 { $2 = substr($2, length(pre) + 1) } 1' \
+      > "$tmp/routes.csv"
   {
-    printf '# The route test of the swept low levels
-
-'
-    printf 'For each low level swept under `sweeps/` (its seed'"'"'s `sweep.csv`), `hrl path check PATH --sweep`:
-'
-    printf 'the curvature band of its steady commands, and whether some sequence of those commands follows the
-'
-    printf 'path inside its region before the time limit (the fastest such route), or not. Rates at steering
-'
-    printf 'inputs -1 / 0 / +1 for the expert'"'"'s 1-D low levels (positive: left).
-
-'
+    printf '# The route test of the swept low levels\n\n'
+    printf 'For each low level swept under `sweeps/` (its seed'"'"'s `sweep.csv`), `hrl path check PATH --sweep`:\n'
+    printf 'the curvature band of its steady commands, and whether some sequence of those commands follows the\n'
+    printf 'path inside its region before the time limit (the fastest such route), or not. Rates at steering\n'
+    printf 'inputs -1 / 0 / +1 for the expert'"'"'s 1-D low levels (positive: left). The same, one row per low\n'
+    printf 'level and path: `routes.csv`.\n\n'
     printf '| low level | seed | rates at -1 / 0 / +1 (rad/s) | curvature (1/m) |'
-    for p in "$@"; do printf ' %s |' "$(basename "$p" .yaml)"; done
-    printf '
-|---|---|---|---|'
-    for p in "$@"; do printf -- '---|'; done
-    printf '
-'
-    local k=0
+    for f in "$@"; do printf ' %s |' "$(basename "$f" .yaml)"; done
+    printf '\n|---|---|---|---|'
+    for f in "$@"; do printf -- '---|'; done
+    printf '\n'
+    local k=0 d seed
     for f in "${sweeps[@]}"; do
-      local d seed; d=$(dirname "$f"); seed=$(basename "$d")
-      printf '| %s | %s | %s | %s |' "$(basename "$(dirname "$d")")" "${seed#seed}" "$(expert_rates "$out/$f")" "${band[$k]}"
-      for p in "$@"; do printf ' %s |' "${verdict[$p,$k]}"; done
-      printf '
-'
+      d=$(dirname "$f"); seed=$(basename "$d")
+      printf '| %s | %s | %s |' "$(basename "$(dirname "$d")")" "${seed#seed}" "$(expert_rates "$out/$f")"
+      # Row k + 2 of every path's CSV is this sweep: the band from the first.
+      awk -F, -v row=$((k + 2)) 'FNR == 1 { for (c = 1; c <= NF; c++) col[$c] = c; next }
+        FNR != row { next }
+        { v = $col["verdict"]; n = $col["commands"]; fell = $col["fallen"] }
+        FNR == row && FILENAME == ARGV[1] {
+          if (v == "all_fall") printf " none (%d of %d fall) |", n, n
+          else printf " %+.3f .. %+.3f (%d of %d fall) |", $col["curvature_min_per_m"], $col["curvature_max_per_m"], fell, n }
+        { t = $col["fastest_route_s"] + 0; lim = $col["time_limit_s"] + 0
+          if (v == "reachable") printf " %.1f s of %g s |", t, lim
+          else if (v == "too_slow") printf " %.1f s: over the %g s limit |", t, lim
+          else if (v == "no_route") printf " no route |"
+          else printf " every command falls |" }' $(for ((j = 0; j < i; j++)); do echo "$tmp/$j.csv"; done)
+      printf '\n'
       k=$((k + 1))
     done
-  } > "$tmp"
-  mv "$tmp" "$out/sweeps/routes.md"
-  echo "wrote $out/sweeps/routes.md (${#sweeps[@]} low levels, $# paths)"
+  } > "$tmp/routes.md"
+  mv "$tmp/routes.csv" "$out/sweeps/routes.csv"
+  mv "$tmp/routes.md" "$out/sweeps/routes.md"
+  rm -rf "$tmp"
+  trap - EXIT
+  echo "wrote $out/sweeps/routes.md and routes.csv (${#sweeps[@]} low levels, $# paths)"
 }
 
 # --- the index page ----------------------------------------------------------

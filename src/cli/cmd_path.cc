@@ -7,12 +7,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli/commands.h"
 #include "cli/flag_checks.h"
+#include "core/atomic_file.h"
+#include "core/csv.h"
 #include "core/error.h"
 #include "learn/executor.h"
 #include "learn/unicycle_problem.h"
@@ -21,6 +25,9 @@
 #include "task/turn_demand.h"
 
 namespace hrlq::cli {
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
 
 void RegisterPath(CLI::App& app) {
   CLI::App* path = app.add_subcommand("path", "Path files of the path-following task");
@@ -35,7 +42,13 @@ void RegisterPath(CLI::App& app) {
   check->add_option("--sweep", *sweeps,
                     "a latent or expert sweep's sweep.csv (hrl latent sweep): can that low level's fixed commands, "
                     "held in turn, reach this path's goal within its time limit? (repeatable)");
-  AddRunner(check, [file, sweeps] {
+  auto csv = std::make_shared<std::string>();
+  check->add_option("--csv", *csv,
+                    "also write the route test of each --sweep to this CSV file, one row per sweep: path, sweep, "
+                    "commands, fallen, curvature_min_per_m, curvature_max_per_m, fastest_route_s (inf: no route; "
+                    "NaN: every command falls), time_limit_s, verdict (reachable, too_slow, no_route, all_fall)");
+  AddRunner(check, [file, sweeps, csv] {
+    if (!csv->empty() && sweeps->empty()) throw InputError("--csv", 0, "", "needs at least one --sweep");
     const auto p = LoadPathFile(*file);
     // Read every sweep before computing anything, so that a bad file fails first.
     std::vector<SweepCommands> commands;
@@ -78,13 +91,24 @@ void RegisterPath(CLI::App& app) {
     out += fmt::format("turn_demand: both ways {}; right {} with any left; left {} with any right\n",
                        bound(demand.curvature_per_m), bound(demand.right_curvature_per_m),
                        bound(demand.left_curvature_per_m));
+    std::ostringstream table;
+    CsvWriter rows(table,
+                   {"path", "sweep", "commands", "fallen", "curvature_min_per_m", "curvature_max_per_m",
+                    "fastest_route_s", "time_limit_s", "verdict"},
+                   CsvWriter::Text::kPlain);
     for (size_t i = 0; i < commands.size(); ++i) {
       const SweepCommands& b = commands[i];
+      const int n = static_cast<int>(b.steady.size()) + b.fallen;
       if (b.steady.empty()) {
         out += fmt::format("sweep {}: every one of its {} commands falls: unreachable\n", (*sweeps)[i], b.fallen);
+        rows.Row({p->name(), (*sweeps)[i], n, b.fallen, kNaN, kNaN, kNaN, p->time_limit_s(), "all_fall"});
         continue;
       }
       const double t = FastestRoute(*p, b.steady);
+      rows.Row({p->name(), (*sweeps)[i], n, b.fallen, b.min_per_m, b.max_per_m, t, p->time_limit_s(),
+                !std::isfinite(t)        ? "no_route"
+                : t <= p->time_limit_s() ? "reachable"
+                                         : "too_slow"});
       const std::string verdict =
           !std::isfinite(t) ? std::string("no route: unreachable")
           : t <= p->time_limit_s()
@@ -96,6 +120,7 @@ void RegisterPath(CLI::App& app) {
           (*sweeps)[i], b.min_per_m, b.max_per_m, b.steady.size(), b.fallen, verdict);
     }
     std::fputs(out.c_str(), stdout);
+    if (!csv->empty()) WriteFileAtomic(*csv, table.str());
     return 0;
   });
 
