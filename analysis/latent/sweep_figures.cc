@@ -63,8 +63,11 @@ plot::Panel ArrowFieldPanel(const SweepResult& r, SweepSet set, const std::strin
     a.x1 = q->u + 0.5 * dx, a.y1 = q->v + 0.5 * dy;
     a.color = plot::LatentColor(std::clamp(q->u, -1.0, 1.0), std::clamp(q->v, -1.0, 1.0));
     a.width = 2.0;
-    a.head_fraction = 0.35;
-    a.min_head = 0.12 * spacing;
+    // A row's commands are closer than its arrows are long: heads of at most
+    // about half the commands' spacing, so that neighbours' heads stay apart.
+    a.head_fraction = one_d ? 0.15 : 0.35;
+    a.min_head =
+        one_d ? 0.45 * (umax - umin) / std::max<double>(1, static_cast<double>(pts.size()) - 1) : 0.12 * spacing;
     p.Add(a);
   }
   if (!fallen.x.empty()) {
