@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -18,6 +19,8 @@ std::vector<CurveSeries> ReadCurvesCsv(const std::filesystem::path& file) {
   if (t.rows.empty()) throw InputError(file.string(), 0, "", "no rows");
   const size_t c_steps = t.Column("env_steps"), c_mean = t.Column("mean_eval_return"),
                c_se = t.Column("se_eval_return"), c_n = t.Column("n_seeds");
+  const bool has_held = std::find(t.header.begin(), t.header.end(), "n_held_at_goal") != t.header.end();
+  const size_t c_held = has_held ? t.Column("n_held_at_goal") : 0;
   std::vector<CurveSeries> out;
   for (size_t r = 0; r < t.rows.size(); ++r) {
     const std::string& stage = t.Text(r, "stage");
@@ -37,6 +40,13 @@ std::vector<CurveSeries> ReadCurvesCsv(const std::filesystem::path& file) {
     const double se = t.rows[r][c_se];
     s.se_return_m.push_back(std::isnan(se) ? 0.0 : se);  // one seed: no band
     s.n_seeds = std::max(s.n_seeds, static_cast<int>(t.rows[r][c_n]));
+    if (has_held) {
+      const double held = t.rows[r][c_held];
+      if (!(held >= 0 && held <= t.rows[r][c_n] && held == std::floor(held)))
+        throw InputError(file.string(), t.line_of_row[r], "n_held_at_goal",
+                         fmt::format("{} is not a count of at most n_seeds ({})", held, t.rows[r][c_n]));
+      s.held_at_goal.push_back(static_cast<int>(held));
+    }
   }
   return out;
 }
@@ -97,6 +107,24 @@ plot::Panel LearningCurvePanel(const std::vector<CurveSeries>& series, const Cur
       line.y.push_back(s.mean_return_m[i]);
     }
     p.Add(line);
+  }
+  // Where a seed stops at the goal: the held count goes up.
+  bool labelled = false;
+  for (size_t k = 0; k < series.size(); ++k) {
+    const CurveSeries& s = series[k];
+    plot::Markers stops;
+    stops.shape = plot::MarkerShape::kDiamond;
+    stops.color = plot::kBlack;  // on its method's curve; black stands out on every colour
+    stops.size = 1.2;
+    for (size_t i = 0; i < s.held_at_goal.size(); ++i)
+      if (s.held_at_goal[i] > (i == 0 ? 0 : s.held_at_goal[i - 1])) {
+        stops.x.push_back(s.env_steps[i] * scale);
+        stops.y.push_back(s.mean_return_m[i]);
+      }
+    if (stops.x.empty()) continue;
+    if (!labelled) stops.label = "a seed stops at the goal (held after)";
+    labelled = true;
+    p.Add(stops);
   }
   if (o.goal_return_m) {
     plot::RefLine goal;

@@ -2,7 +2,9 @@
 // The paper's learning-curve figure from an experiment's aggregates
 // (curves_<path>.csv, written by `hrl batch`): one panel per path, eval return
 // against training env steps, per method the mean over seeds with a shaded
-// standard-error band, and the return that means "reached the goal".
+// standard-error band, and the return that means "reached the goal". Where
+// a seed stopped at the goal (stop_at_goal) and the mean goes on over it
+// holding its last evaluation, a diamond on the curve marks the point.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -18,6 +20,9 @@ struct CurveSeries {
   std::string method, stage;
   std::vector<double> env_steps, mean_return_m, se_return_m;
   int n_seeds = 0;  // the largest count on the grid
+  // Per point, the seeds that stopped at the goal and hold their last
+  // evaluation (column n_held_at_goal; empty in files written before it).
+  std::vector<int> held_at_goal;
 };
 
 // The stages of a curves_<group>.csv in file order. Throws InputError naming

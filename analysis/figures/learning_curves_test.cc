@@ -86,6 +86,39 @@ TEST(LearningCurves, StagesOfOneMethodAreToldApart) {
   EXPECT_EQ(lines[1].style, plot::LineStyle::kDashed);
 }
 
+// n_held_at_goal: a diamond on the curve where a seed stops at the goal (the
+// count goes up), one legend entry for all of them; files without the column
+// draw none; a count above n_seeds is an error naming its line.
+TEST(LearningCurves, SeedsStoppingAtTheGoalAreMarked) {
+  const auto series = ReadCurvesCsv(Write("held.csv",
+                                          "method,stage,env_steps,mean_eval_return,se_eval_return,n_seeds,"
+                                          "n_held_at_goal\n"
+                                          "flat,f,1,1,0,3,0\nflat,f,2,2,0,3,1\nflat,f,3,2.5,0,3,1\nflat,f,4,3,0,3,2\n"
+                                          "latent,l,1,1,0,3,0\nlatent,l,2,1,0,3,0\n"));
+  ASSERT_EQ(series.size(), 2u);
+  EXPECT_EQ(series[0].held_at_goal, (std::vector<int>{0, 1, 1, 2}));
+  const plot::Panel p = LearningCurvePanel(series, CurvePanelOptions{});
+  std::vector<plot::Markers> marks;
+  for (const auto& e : p.elements)
+    if (const auto* m = std::get_if<plot::Markers>(&e)) marks.push_back(*m);
+  ASSERT_EQ(marks.size(), 1u);  // latent: no seed stopped
+  EXPECT_EQ(marks[0].x, (std::vector<double>{2e-6, 4e-6}));
+  EXPECT_EQ(marks[0].y, (std::vector<double>{2, 3}));
+  EXPECT_TRUE(hrlq::testing::Near(marks[0].color, plot::kBlack, 0));
+  EXPECT_EQ(marks[0].label, "a seed stops at the goal (held after)");
+  for (const auto& e : LearningCurvePanel(ReadCurvesCsv(Write("c.csv", kCurves)), CurvePanelOptions{}).elements)
+    EXPECT_FALSE(std::holds_alternative<plot::Markers>(e));
+  try {
+    ReadCurvesCsv(Write("over.csv",
+                        "method,stage,env_steps,mean_eval_return,se_eval_return,n_seeds,n_held_at_goal\n"
+                        "flat,f,1,1,0,2,0\nflat,f,2,1,0,2,3\n"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "n_held_at_goal");
+    EXPECT_EQ(e.line(), 3);
+  }
+}
+
 TEST(LearningCurves, MeanLinesBandsGoalAndLegendDrawn) {
   CurvePanelOptions o;
   o.goal_return_m = 4.0;
