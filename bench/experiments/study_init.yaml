@@ -19,8 +19,8 @@
 #   latent_path3_ll03     the same on path 3
 #   latent_path1lr_ll03   on path1_lr, whose right turn cannot be skipped
 #   pre_ll03              quick's expert pre-training with a random initial
-#                         steering column, for seed 3 (the seed whose
-#                         pre-training turns only right at 3 M)
+#                         steering column, 5 seeds (seed 3 first: its
+#                         pre-training turns only right at 3 M without it)
 #
 # Run from the repository root:   hrl batch bench/experiments/study_init.yaml
 experiment: study_init
@@ -69,7 +69,7 @@ stages:
   - name: pre_ll03
     method: expert
     task: expert_pretrain
-    seeds: [3]
+    seeds: [3, 1, 2, 4, 5]    # seed 3 first: the one that turns only right without it
     sweep_seeds: [3]
     no_progress_s: 0
     ars: {top_directions: 8}
