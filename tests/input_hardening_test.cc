@@ -236,8 +236,16 @@ TEST_F(Hardening, RunNamesAreFolderNamesAndResumeNeverLosesRows) {
              EXPECT_FALSE(fs::exists(dir_ / "w/results"));
            }},
           {"name with a slash", "train {d}/slash.yaml --quiet", 2, "name: 'a/b' must be one folder name"},
+          // With --out the name names no folder: a path of folder names (a
+          // batch run's own config.yaml) is accepted, '..' in it is not.
+          {"name climbing out, with --out", "train {d}/escape.yaml --out {d}/esc --quiet", 2,
+           "{d}/escape.yaml:1: name: '../../../escaped_run': '..' is not a folder name",
+           [&] { EXPECT_FALSE(fs::exists(dir_ / "esc")); }},
       },
       (dir_ / "w/x/y").string());
+  const auto batch_name = Hrl("train " + Path("slash.yaml") + " --out " + Path("slash_run") + " --quiet --threads 1");
+  EXPECT_EQ(batch_name.status, 0) << batch_name.err;
+  EXPECT_TRUE(fs::exists(dir_ / "slash_run/policy.json"));
   fs::remove(dir_ / "run/progress.csv");
   RunTable({
       {"resume without progress.csv", "train {d}/longer.yaml --out {d}/run --quiet --threads 1", 2,

@@ -18,6 +18,7 @@
 #                         path 2 (0.5 M, stop at goal), as quick's transfers
 #   latent_path3_ll03     the same on path 3
 #   latent_path1lr_ll03   on path1_lr, whose right turn cannot be skipped
+#   latent_path{2,3}_lr_ll03  its low level transferred to paths 2 and 3
 #   pre_ll03              quick's expert pre-training with a random initial
 #                         steering column, 5 seeds (seed 3 first: its
 #                         pre-training turns only right at 3 M without it)
@@ -81,3 +82,22 @@ stages:
     latent_dim: 4
     high_level_init_std: 0.3
     low_level_command_init_std: 0.3
+  # The path1_lr low level under a new high level on paths 2 and 3, as the
+  # path-1 transfers above (its seed 1 is the first latent low level with a
+  # steady route on both: bench/README.md, "A random initial command map").
+  - name: latent_path2_lr_ll03
+    max_env_steps: 500000     # BUDGET: transfer runs
+    stop_at_goal: true
+    method: latent
+    path: paths/path2.yaml
+    init_from: latent_path1lr_ll03
+    freeze: [low_level]
+    inherit: [latent_dim, low_level_bias]
+  - name: latent_path3_lr_ll03
+    max_env_steps: 500000     # BUDGET: transfer runs
+    stop_at_goal: true
+    method: latent
+    path: paths/path3.yaml
+    init_from: latent_path1lr_ll03
+    freeze: [low_level]
+    inherit: [latent_dim, low_level_bias]

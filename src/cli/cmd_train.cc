@@ -29,7 +29,7 @@ void RegisterTrain(CLI::App& app) {
   sub->add_flag("--quiet", a->quiet, "no progress lines");
   sub->add_flag("--restart", a->restart, "discard a previous run in the folder and start over");
   AddRunner(sub, [a] {
-    TrainingConfig config = LoadStandaloneTrainingConfig(a->config);
+    TrainingConfig config = LoadStandaloneTrainingConfig(a->config, /*name_is_folder=*/a->out.empty());
     // The path file now, so that its error names the config and its line
     // (as hrl batch's do), not only the path file.
     if (config.task == LearningTask::kPath) {

@@ -169,11 +169,23 @@ TrainingConfig TrainingConfigFromYaml(const YAML::Node& node, const std::string&
 
 TrainingConfig LoadTrainingConfig(const std::string& path) { return TrainingConfigFromYaml(LoadYamlFile(path), path); }
 
-TrainingConfig LoadStandaloneTrainingConfig(const std::string& path) {
+TrainingConfig LoadStandaloneTrainingConfig(const std::string& path, bool name_is_folder) {
   const YAML::Node node = LoadYamlFile(path);
   TrainingConfig c = TrainingConfigFromYaml(node, path);
   std::string why;
-  if (!IsFolderName(c.name, &why)) {
+  bool ok = IsFolderName(c.name, &why);
+  if (!ok && !name_is_folder && c.name.find('/') != std::string::npos) {
+    ok = true;  // every part a folder name, as hrl batch's <experiment>/<stage>/<setting>/seed<k>
+    for (size_t start = 0; ok && start <= c.name.size();) {
+      const size_t end = std::min(c.name.find('/', start), c.name.size());
+      if (!IsFolderName(std::string_view(c.name).substr(start, end - start), &why)) {
+        why = fmt::format("'{}': {}", c.name, why);
+        ok = false;
+      }
+      start = end + 1;
+    }
+  }
+  if (!ok) {
     YamlFields f(node, path, "");
     throw InputError(path, f.LineOf("name"), "name", why);
   }

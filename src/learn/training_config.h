@@ -99,8 +99,11 @@ TrainingConfig TrainingConfigFromYaml(const YAML::Node& node, const std::string&
 TrainingConfig LoadTrainingConfig(const std::string& path);
 // A config file given to `hrl train`: as LoadTrainingConfig, and its name
 // must be one folder name (it becomes results/train/<name>; hrl batch names
-// its runs <experiment>/<stage>/<setting>/seed<k> from checked parts).
-TrainingConfig LoadStandaloneTrainingConfig(const std::string& path);
+// its runs <experiment>/<stage>/<setting>/seed<k> from checked parts). With
+// `name_is_folder` false (hrl train --out: the name names no folder) it may
+// also be such a path of folder names, so that a batch run's own
+// config.yaml trains (or continues) that run.
+TrainingConfig LoadStandaloneTrainingConfig(const std::string& path, bool name_is_folder = true);
 YAML::Node TrainingConfigToYaml(const TrainingConfig& c);
 std::string TrainingConfigText(const TrainingConfig& c);  // the YAML, as saved
 // 16 hex digits (FNV-1a 64 of TrainingConfigText), identifies a config.
