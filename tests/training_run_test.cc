@@ -55,6 +55,16 @@ HierarchicalPolicy LatentPolicy() {
   return HierarchicalPolicy(spec);
 }
 
+// The policy after one iteration of `c` (seed `seed`) on one thread, trained
+// into `dir`: the random-initialisation tests read their weights from it.
+HierarchicalPolicy AfterOneIteration(TrainingConfig c, uint64_t seed, const fs::path& dir) {
+  ThreadExecutor exec(1);
+  c.max_iterations = 1;
+  c.ars.seed = seed;
+  RunTraining(c, dir, exec, Quiet());
+  return LoadPolicy(dir / "policy.json");
+}
+
 using hrlq::testing::ProgressWithoutWallClock;
 
 TEST_F(TrainingRun, OneAndTwoThreadsGiveTheSameCurveAndPolicy) {
@@ -235,16 +245,11 @@ TEST_F(TrainingRun, APmtgSectionSetsThePmtgAndATransferCarriesIt) {
 // text at 0; range-checked, and refused for a flat policy.
 TEST_F(TrainingRun, ARandomInitialHighLevelComesFromTheSeed) {
   EXPECT_EQ(TrainingConfigText(Tiny("latent")).find("high_level_init_std"), std::string::npos);
-  ThreadExecutor exec(1);
-  const RunOptions q = Quiet();
   auto high_weights = [&](double std_dev, uint64_t seed, const std::string& name) {
     TrainingConfig c = Tiny("latent");
-    c.max_iterations = 1;
     c.high_level_init_std = std_dev;
-    c.ars.seed = seed;
     c.freeze = {"high_level"};
-    RunTraining(c, dir_ / name, exec, q);
-    return Eigen::VectorXd(LoadPolicy(dir_ / name / "policy.json").high_level().linear.weights().reshaped());
+    return Eigen::VectorXd(AfterOneIteration(c, seed, dir_ / name).high_level().linear.weights().reshaped());
   };
   const Eigen::VectorXd a = high_weights(0.3, 11, "a"), b = high_weights(0.3, 11, "b"),
                         other = high_weights(0.3, 12, "c");
@@ -274,15 +279,10 @@ TEST_F(TrainingRun, ARandomInitialHighLevelComesFromTheSeed) {
 // range-checked, refused for a flat policy and with a transferred low level.
 TEST_F(TrainingRun, ARandomInitialCommandMapComesFromTheSeed) {
   EXPECT_EQ(TrainingConfigText(Tiny("latent")).find("low_level_command_init_std"), std::string::npos);
-  ThreadExecutor exec(1);
-  const RunOptions q = Quiet();
   auto low_weights = [&](double std_dev, uint64_t seed, const std::string& name) {
     TrainingConfig c = Tiny("latent");
-    c.max_iterations = 1;
     c.low_level_command_init_std = std_dev;
-    c.ars.seed = seed;
-    RunTraining(c, dir_ / name, exec, q);
-    return Eigen::MatrixXd(LoadPolicy(dir_ / name / "policy.json").low_level().linear.weights());
+    return Eigen::MatrixXd(AfterOneIteration(c, seed, dir_ / name).low_level().linear.weights());
   };
   const Eigen::MatrixXd a = low_weights(1, 11, "a"), b = low_weights(1, 11, "b"), other = low_weights(1, 12, "c");
   const int k = Tiny("latent").latent_dim;
