@@ -111,7 +111,7 @@ hrlq_layer(io DEPENDS core sim
   PUBLIC_LIBS yaml-cpp nlohmann_json::nlohmann_json)
 
 hrlq_layer(task DEPENDS core io
-  SOURCES path.cc path.h path_io.cc path_io.h path_task.cc path_task.h taut_curve.cc taut_curve.h
+  SOURCES path.cc path.h path_design.cc path_design.h path_io.cc path_io.h path_task.cc path_task.h taut_curve.cc taut_curve.h
           turn_demand.cc turn_demand.h)
 
 hrlq_layer(control DEPENDS core sim io task

@@ -23,7 +23,7 @@ using hrlq::testing::HrlRun;
 using PathCli = hrlq::testing::CliTest;
 
 TEST_F(PathCli, ShippedPathsPass) {
-  for (const char* name : {"path1", "path2"}) {
+  for (const char* name : {"path1", "path2", "path3", "path1_lr", "path1_l75", "bend_left", "s_right_left"}) {
     const HrlRun r = Hrl(std::string("path check '") + HRLQ_SOURCE_DIR + "/paths/" + name + ".yaml'");
     EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(r.err, "");
@@ -122,6 +122,45 @@ TEST_F(PathCli, SweepBandVerdict) {
     EXPECT_THAT(bad.err, HasSubstr(file + expect));
     EXPECT_EQ(bad.out, "");
   }
+}
+
+// `hrl path generate` writes the profile's path file after validating it; a
+// bad segment or a path that would not load writes nothing and keeps what was
+// there.
+TEST_F(PathCli, GenerateWritesOnlyAValidPath) {
+  const std::string file = (dir_ / "made.yaml").string();
+  const std::string profile =
+      "--segment straight:0.3 --segment left:75:0.9:0.4 --segment straight:0.6 --segment right:65:1.2:0.4 "
+      "--segment straight:1.2";
+  const HrlRun ok = Hrl("path generate " + profile + " --description 'seventy-five: \"a\" #1' --out '" + file + "'");
+  ASSERT_EQ(ok.status, 0) << ok.err;
+  EXPECT_THAT(ok.out, HasSubstr("29 control points, centreline 5.500 m, turning left 78.5 deg, right 68.3 deg"));
+  const HrlRun check = Hrl("path check '" + file + "'");
+  ASSERT_EQ(check.status, 0) << check.err;
+  EXPECT_THAT(check.out, HasSubstr("name: made\n"));  // the file's stem
+  EXPECT_THAT(check.out, HasSubstr("description: seventy-five: \"a\" #1\n"));
+  // The same geometry as the shipped candidate path 1, made the same way.
+  const HrlRun shipped = Hrl("path check '" + Source("paths/path1_l75.yaml") + "'");
+  auto geometry = [](const std::string& out) { return out.substr(out.find("length_m:")); };
+  EXPECT_EQ(geometry(check.out), geometry(shipped.out));
+  const std::string before = Read(file);
+  struct Case {
+    std::string args, expect;
+  } bad[] = {
+      {"--segment straight:1 --segment left:45:1:1",
+       "hrl: error: --segment: 'left:45:1:1': the two ramps alone turn 57.3 degrees, more than the turn's 45"},
+      {"--segment straight:x", "hrl: error: --segment: 'straight:x': the length must be a number"},
+      // A radius of 0.2 m folds a region 0.55 m wide.
+      {"--segment straight:1 --segment left:90:5:0", "hrl: error: " + file + ":"},
+  };
+  for (const auto& c : bad) {
+    const HrlRun r = Hrl("path generate " + c.args + " --out '" + file + "'");
+    EXPECT_EQ(r.status, 2) << c.args;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_THAT(r.err, StartsWith(c.expect)) << c.args;
+    EXPECT_EQ(Read(file), before) << c.args;
+  }
+  EXPECT_EQ(Hrl("path generate --out '" + file + "'").status, 2);  // --segment is required
 }
 
 TEST_F(PathCli, HelpAndUsage) {
