@@ -5,7 +5,8 @@
 # centreline and of the tautest curve through the region, the right-turn
 # demand) and the env steps until the goal of ARS on the paper's high level
 # over an ideal steering low level (`hrl path unicycle`, seeds 1-5, at most
-# 300 iterations).
+# 300 iterations), over the pose (the paper's input) and over the path frame
+# (`--input path`, not the paper's: offset, arc length, heading error).
 #
 #   bench/path_grid.sh [OUT_DIR]      (from the repository root; default
 #                                      results/path_grid; about 3 minutes)
@@ -21,20 +22,23 @@ out=${1:-results/path_grid}
 mkdir -p "$out/paths"
 tmp=$(mktemp "$out/path_grid.csv.XXXXXX")
 trap 'rm -f "$tmp"' EXIT
-echo "path,first_turn_deg,second_turn_deg,length_m,left_deg,right_deg,taut_left_deg,taut_right_deg,right_demand_per_m,unicycle_reached,unicycle_median_env_steps" > "$tmp"
+echo "path,first_turn_deg,second_turn_deg,length_m,left_deg,right_deg,taut_left_deg,taut_right_deg,right_demand_per_m,unicycle_reached,unicycle_median_env_steps,path_frame_reached,path_frame_median_env_steps" > "$tmp"
 row() {  # FILE FIRST SECOND
-  local f=$1 check uni
+  local f=$1 check uni frame
   check=$("$hrl" path check "$f")
   uni=$("$hrl" path unicycle "$f" --threads "${THREADS:-0}" --iterations 300 | tail -n 1)
-  awk -v name="$(basename "$f" .yaml)" -v first="$2" -v second="$3" -v uni="$uni" '
+  frame=$("$hrl" path unicycle "$f" --threads "${THREADS:-0}" --iterations 300 --input path | tail -n 1)
+  awk -v name="$(basename "$f" .yaml)" -v first="$2" -v second="$3" -v uni="$uni" -v frame="$frame" '
     /^length_m:/ { len = $2 }
     /^turning_deg:/ { gsub(",", ""); l = $3; r = $5 }
     /^tautest_curve:/ { gsub(",", ""); tl = $6; tr = $9 }
     /^turn_demand:/ { for (i = 1; i <= NF; i++) if ($i == "right") { dr = $(i + 1); break } }
+    # "reached the goal: 5/5; median env steps until the goal: 0.672 M" (or "never")
+    function reached(line, u) { split(line, u, " "); sub(";", "", u[4]); return u[4] }
+    function median(line, u, n) { n = split(line, u, " "); return line ~ /never$/ ? "never" : sprintf("%.0f", u[n - 1] * 1e6) }
     END {
-      n = split(uni, u, " "); reached = u[4]; sub(";", "", reached)
-      median = uni ~ /never$/ ? "never" : sprintf("%.0f", u[n - 1] * 1e6)
-      printf "%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", name, first, second, len, l, r, tl, tr, dr, reached, median }' <<< "$check"
+      printf "%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", name, first, second, len, l, r, tl, tr, dr,
+        reached(uni), median(uni), reached(frame), median(frame) }' <<< "$check"
 }
 for first in 45 60 75 90; do
   for second in 45 65 90; do

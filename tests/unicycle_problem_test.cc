@@ -39,6 +39,43 @@ TEST(UnicycleProblem, ZeroWeightsWalkStraightToTheGoal) {
   EXPECT_EQ(e.outcome.obs_stats.count(), e.outcome.env_steps);
 }
 
+// The path frame (offset, arc length, heading error) does not change when
+// the whole task is turned, the pose does; on a path along +x it is the pose
+// with the arc length for x (the centreline begins 0.3 m behind the start).
+TEST(UnicycleProblem, ThePathFrameTurnsWithThePath) {
+  PathSpec along_x = Polyline({{-0.3, 0}, {2.0, 0}});
+  along_x.start.xy = {0, 0};
+  PathSpec along_y = Polyline({{0, -0.3}, {0, 2.0}});
+  along_y.start = {{0, 0}, 3.14159265358979323846 / 2};
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(8);
+  w[2] = -0.2;  // a slight left turn at the start (command -0.2 cos of the first input's 3rd entry)
+  auto run = [&](const PathSpec& spec, UnicycleInput input) {
+    UnicycleOptions o;
+    o.input = input;
+    return UnicycleProblem(Path::Create(spec), o).Run(w, Identity(), true);
+  };
+  const UnicycleEpisode px = run(along_x, UnicycleInput::kPose), fx = run(along_x, UnicycleInput::kPathFrame);
+  const UnicycleEpisode py = run(along_y, UnicycleInput::kPose), fy = run(along_y, UnicycleInput::kPathFrame);
+  // The same episode in the path frame whichever way the path points.
+  EXPECT_EQ(fx.outcome.env_steps, fy.outcome.env_steps);
+  EXPECT_NEAR(fx.outcome.episode_return, fy.outcome.episode_return, 1e-9);
+  EXPECT_EQ(fx.decisions, fy.decisions);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(fx.outcome.obs_stats.mean()[i], fy.outcome.obs_stats.mean()[i], 1e-9) << i;
+    EXPECT_NEAR(fx.outcome.obs_stats.m2()[i], fy.outcome.obs_stats.m2()[i], 1e-6) << i;
+  }
+  // Along +x the path frame is the pose, arc length for x: the same episode.
+  EXPECT_EQ(px.outcome.env_steps, fx.outcome.env_steps);
+  EXPECT_NEAR(px.outcome.episode_return, fx.outcome.episode_return, 1e-9);
+  EXPECT_NEAR(fx.outcome.obs_stats.mean()[1], px.outcome.obs_stats.mean()[0] + 0.3, 1e-9);
+  EXPECT_NEAR(fx.outcome.obs_stats.mean()[0], px.outcome.obs_stats.mean()[1], 1e-9);
+  EXPECT_GT(fx.outcome.obs_stats.mean()[0], 0.01);  // the left turn drifts it left of the centreline
+  for (int i = 2; i < 4; ++i) EXPECT_NEAR(fx.outcome.obs_stats.mean()[i], px.outcome.obs_stats.mean()[i], 1e-9);
+  // Along +y the pose is not: its cos yaw starts at 0, not 1, so the same
+  // weights steer otherwise.
+  EXPECT_GT(std::abs(py.outcome.obs_stats.mean()[2] - px.outcome.obs_stats.mean()[2]), 0.5);
+}
+
 // A command held for one duration turns along an arc of radius v / w.
 TEST(UnicycleProblem, AHeldCommandFollowsItsArc) {
   PathSpec spec = Polyline({{-1, 0}, {20, 0}}, 10.0);
@@ -114,6 +151,13 @@ TEST_F(PathUnicycleCli, ReportsEachSeedAndRefusesBadFlags) {
   const auto seed = Hrl("path unicycle " + path2 + " --seeds 1 -1");
   EXPECT_EQ(seed.status, 2);
   EXPECT_THAT(seed.err, HasSubstr("--seeds"));
+  const auto frame = Hrl("path unicycle " + path2 + " --seeds 3 --iterations 100 --input path");
+  EXPECT_EQ(frame.status, 0) << frame.err;
+  EXPECT_THAT(frame.out, HasSubstr("high level over the path frame"));
+  EXPECT_THAT(frame.out, HasSubstr("seed 3: "));
+  const auto input = Hrl("path unicycle " + path2 + " --input world");
+  EXPECT_EQ(input.status, 2);
+  EXPECT_THAT(input.err, HasSubstr("--input"));
   const auto missing = Hrl("path unicycle no_such.yaml");
   EXPECT_EQ(missing.status, 2);
   EXPECT_THAT(missing.err, HasSubstr("no_such.yaml"));

@@ -212,6 +212,7 @@ void RegisterPath(CLI::App& app) {
     std::vector<uint64_t> seeds{1, 2, 3, 4, 5};
     int64_t iterations = 300;
     int threads = 0;
+    std::string input = "pose";
   };
   auto u = std::make_shared<UniArgs>();
   u->ars.num_directions = 8;
@@ -233,17 +234,23 @@ void RegisterPath(CLI::App& app) {
   uni->add_option("--no-progress-s", u->o.task.no_progress_s,
                   "end an episode that has not advanced 0.1 m along the path for this long, s (0: never)")
       ->check(FiniteRange(0, 3600));
+  uni->add_option("--input", u->input,
+                  "what the high level sees: pose (the paper's: x, y, cos yaw, sin yaw) or path (not the paper's: "
+                  "lateral offset, arc length, cos and sin of the heading error, in the path's frame)")
+      ->check(CLI::IsMember({"pose", "path"}));
   uni->add_option("--threads", u->threads, "threads (results do not depend on it)")->check(CLI::Range(0, 1024));
   AddRunner(uni, [u] {
     std::string why;
     if (!u->ars.IsValid(&why)) throw InputError("--top", 0, "", why);
     const auto p = LoadPathFile(u->file);
+    u->o.input = u->input == "path" ? UnicycleInput::kPathFrame : UnicycleInput::kPose;
     const UnicycleProblem problem(p, u->o);
     ThreadExecutor exec(u->threads);
     fmt::print(
-        "{}: unicycle at {:g} m/s turning at up to {:g} rad/s (curvature {:.2f} 1/m); ARS V2 N {} b {} "
-        "step {:g} noise {:g}, at most {} iterations\n",
+        "{}: unicycle at {:g} m/s turning at up to {:g} rad/s (curvature {:.2f} 1/m); high level over the {}; ARS "
+        "V2 N {} b {} step {:g} noise {:g}, at most {} iterations\n",
         u->file, u->o.speed_mps, u->o.max_turn_rate_radps, u->o.max_turn_rate_radps / u->o.speed_mps,
+        u->o.input == UnicycleInput::kPose ? "pose (x, y, yaw)" : "path frame (offset, arc length, heading error)",
         u->ars.num_directions, u->ars.top_directions, u->ars.step_size, u->ars.noise_std, u->iterations);
     int reached = 0;
     std::vector<double> steps;

@@ -73,10 +73,20 @@ UnicycleEpisode UnicycleProblem::Run(const Eigen::VectorXd& params, const ObsNor
   const double dt = options_.control_period_s;
   double rate = 0;
   int left = 0;
+  // The high level's view, as a pose: the high level makes [a, b, cos c,
+  // sin c] of it (the world pose, or the path frame: offset, arc length,
+  // heading error).
+  auto view = [&]() -> PolicyObservation {
+    if (options_.input == UnicycleInput::kPose) return {xy.x(), xy.y(), yaw, Eigen::Vector4d::Zero()};
+    const PathProjection p = path_->Project(xy);
+    return {p.lateral_m, p.s_m, yaw - path_->HeadingAt(p.s_m), Eigen::Vector4d::Zero()};
+  };
   for (int64_t step = 0; !task.done(); ++step) {
-    if (collect_obs_stats) e.outcome.obs_stats.Push(Eigen::Vector4d(xy.x(), xy.y(), std::cos(yaw), std::sin(yaw)));
+    const PolicyObservation seen = view();
+    if (collect_obs_stats)
+      e.outcome.obs_stats.Push(Eigen::Vector4d(seen.x_m, seen.y_m, std::cos(seen.yaw_rad), std::sin(seen.yaw_rad)));
     if (left == 0) {
-      const HighLevelDecision d = policy.Decide({xy.x(), xy.y(), yaw, Eigen::Vector4d::Zero()}, &state);
+      const HighLevelDecision d = policy.Decide(seen, &state);
       rate = -d.command[0] * options_.max_turn_rate_radps;
       left = d.duration_steps;
       ++e.decisions;

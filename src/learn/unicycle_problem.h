@@ -3,7 +3,8 @@
 // how hard a path is for the policy class itself, apart from any gait.
 //
 // The high level is the hierarchical policies' (control/hierarchical_policy.h):
-// linear, no bias, over the normalised o_h = [x, y, cos yaw, sin yaw] (ARS V2
+// linear, no bias, over the normalised o_h = [x, y, cos yaw, sin yaw] (or
+// the path frame's four numbers, UnicycleInput below) (ARS V2
 // normalises it from the perturbed episodes), outputs a steering command
 // clip(y_0, -1, 1) (-1 far left, +1 far right, as the expert's) and a
 // duration DurationFromOutput(y_1, 100, 700) low-level steps, decided when
@@ -29,6 +30,16 @@
 
 namespace hrlq {
 
+// What the high level observes. kPose is the paper's o_h, [x, y, cos yaw,
+// sin yaw] in the world. kPathFrame (not the paper's; a measurement of how
+// much of a path's cost is the input's) is the same four numbers in the
+// path's frame: [lateral offset from the centreline (m, + left), arc length
+// of the closest centreline point (m), cos and sin of the heading error
+// (heading - the centreline's heading there)]. A linear map of the path frame
+// is a feedback on the offset and the heading error plus a schedule along
+// the path, which no linear map of the pose is once the path turns.
+enum class UnicycleInput { kPose, kPathFrame };
+
 struct UnicycleOptions {
   double speed_mps = 0.3;            // (0, 10]
   double max_turn_rate_radps = 0.2;  // turn rate at command +-1, (0, 10]
@@ -36,6 +47,7 @@ struct UnicycleOptions {
   int min_duration_steps = 100;      // the paper's [100, 700]
   int max_duration_steps = 700;
   PathTaskOptions task;  // e.g. the no-progress rule
+  UnicycleInput input = UnicycleInput::kPose;
 
   bool IsValid(std::string* error) const;
 };
