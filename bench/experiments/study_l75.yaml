@@ -14,7 +14,8 @@
 #
 # The expert runs start from the quick's pre-trained low levels (committed:
 # results/reference/quick/expert_pretrain/), one stage per seed, since a
-# hand-written init_policy is one file for all of a stage's seeds.
+# hand-written init_policy is one file for all of a stage's seeds; seeds 3-5
+# were added after the first ten runs, on the expert only.
 #
 # Run from the repository root:   hrl batch bench/experiments/study_l75.yaml
 experiment: study_l75
@@ -73,4 +74,25 @@ stages:
     method: expert
     path: paths/path1_l75.yaml
     init_policy: results/reference/quick/expert_pretrain/N8_b8_lr0.015_nu0.03/seed2/policy.json
+    freeze: [low_level]
+  - name: expert_l75_seed3
+    seeds: [3]
+    sweep_seeds: [3]
+    method: expert
+    path: paths/path1_l75.yaml
+    init_policy: results/reference/quick/expert_pretrain/N8_b8_lr0.015_nu0.03/seed3/policy.json
+    freeze: [low_level]
+  - name: expert_l75_seed4
+    seeds: [4]
+    sweep_seeds: [4]
+    method: expert
+    path: paths/path1_l75.yaml
+    init_policy: results/reference/quick/expert_pretrain/N8_b8_lr0.015_nu0.03/seed4/policy.json
+    freeze: [low_level]
+  - name: expert_l75_seed5
+    seeds: [5]
+    sweep_seeds: [5]
+    method: expert
+    path: paths/path1_l75.yaml
+    init_policy: results/reference/quick/expert_pretrain/N8_b8_lr0.015_nu0.03/seed5/policy.json
     freeze: [low_level]
