@@ -150,6 +150,8 @@ TEST_F(PathCli, GenerateWritesOnlyAValidPath) {
       {"--segment straight:1 --segment left:45:1:1",
        "hrl: error: --segment: 'left:45:1:1': the two ramps alone turn 57.3 degrees, more than the turn's 45"},
       {"--segment straight:x", "hrl: error: --segment: 'straight:x': the length must be a number"},
+      {"--segment straight:1000 --segment left:360:0.0005:0",
+       "hrl: error: --segment: the profile is 13566 m long; at most 10000 m"},
       // A radius of 0.2 m folds a region 0.55 m wide.
       {"--segment straight:1 --segment left:90:5:0", "hrl: error: " + file + ":"},
   };

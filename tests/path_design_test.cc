@@ -102,6 +102,7 @@ TEST(PathDesign, TurnsTurnByTheirAngleWithOrWithoutRamps) {
   const double hold1 = (75 * kPi / 180 - 0.9 * 0.4) / 0.9, hold2 = (65 * kPi / 180 - 1.2 * 0.4) / 1.2;
   const double arc = 0.8 + hold1 + 0.6 + 0.8 + hold2;
   EXPECT_NEAR(static_cast<double>(r.size() - 1) * 0.001, arc, 2e-3);
+  EXPECT_NEAR(ProfileLength({Parse("left:75:0.9:0.4"), Parse("straight:0.6"), Parse("right:65:1.2:0.4")}), arc, 1e-12);
 }
 
 // The shipped candidate path 1 is what its comment says it is: its control

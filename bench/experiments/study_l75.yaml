@@ -14,8 +14,9 @@
 #
 # The expert runs start from the quick's pre-trained low levels (committed:
 # results/reference/quick/expert_pretrain/), one stage per seed, since a
-# hand-written init_policy is one file for all of a stage's seeds; seeds 3-5
-# were added after the first ten runs, on the expert only.
+# hand-written init_policy is one file for all of a stage's seeds. Seeds 3-5
+# of every method on path1_l75 were added after the first ten runs; the
+# transfers stay on seeds 1 and 2.
 #
 # Run from the repository root:   hrl batch bench/experiments/study_l75.yaml
 experiment: study_l75
@@ -40,11 +41,13 @@ defaults:
     eval_episodes: 1
 stages:
   - name: latent_l75
+    seeds: [1, 2, 3, 4, 5]
     method: latent
     path: paths/path1_l75.yaml
     latent_dim: 4
     stop_at_goal: false       # its low level is reused: train to the budget
   - name: latent_l75_path2
+    seeds: [1, 2]             # the transfers of the sweep seeds only
     max_env_steps: 500000     # BUDGET: transfer runs
     method: latent
     path: paths/path2.yaml
@@ -52,6 +55,7 @@ stages:
     freeze: [low_level]
     inherit: [latent_dim, low_level_bias]
   - name: latent_l75_path3
+    seeds: [1, 2]             # the transfers of the sweep seeds only
     max_env_steps: 500000     # BUDGET: transfer runs
     method: latent
     path: paths/path3.yaml
@@ -59,6 +63,7 @@ stages:
     freeze: [low_level]
     inherit: [latent_dim, low_level_bias]
   - name: flat_l75
+    seeds: [1, 2, 3, 4, 5]
     method: flat
     path: paths/path1_l75.yaml
   - name: expert_l75_seed1

@@ -160,6 +160,12 @@ void RegisterPath(CLI::App& app) {
       profile.push_back(s);
       list += " --segment " + text;
     }
+    // 10 km is far beyond any path of the task; the curve is integrated every
+    // millimetre, so a longer profile is most likely a typo.
+    constexpr double kMaxProfileM = 10000;
+    if (const double length = ProfileLength(profile); length > kMaxProfileM)
+      throw InputError("--segment", 0, "",
+                       fmt::format("the profile is {:.0f} m long; at most {:g} m", length, kMaxProfileM));
     const std::vector<Eigen::Vector2d> curve = CurveFromSegments(profile, g->spacing_m);
     const std::string name = g->name.empty() ? std::filesystem::path(g->out).stem().string() : g->name;
     std::string text =

@@ -37,7 +37,8 @@ namespace hrlq {
 // of the closest centreline point (m), cos and sin of the heading error
 // (heading - the centreline's heading there)]. A linear map of the path frame
 // is a feedback on the offset and the heading error plus a schedule along
-// the path, which no linear map of the pose is once the path turns.
+// the path; a linear map of the pose can be one only while the path heads
+// roughly one way.
 enum class UnicycleInput { kPose, kPathFrame };
 
 struct UnicycleOptions {

@@ -63,6 +63,13 @@ bool ParseCurvatureSegment(const std::string& text, CurvatureSegment* out, std::
   return true;
 }
 
+double ProfileLength(const std::vector<CurvatureSegment>& segments) {
+  double length = 0;
+  for (const CurvatureSegment& s : segments)
+    length += s.turn ? s.ramp_m + std::abs(s.angle_rad) / s.curvature_per_m : s.length_m;
+  return length;
+}
+
 std::vector<Eigen::Vector2d> CurveFromSegments(const std::vector<CurvatureSegment>& segments, double spacing_m,
                                                double step_m) {
   HRLQ_CHECK(!segments.empty() && spacing_m > 0 && step_m > 0 && step_m <= spacing_m,

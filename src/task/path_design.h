@@ -36,6 +36,10 @@ struct CurvatureSegment {
 // turn whose ramps alone turn more than DEG (k r > DEG in radians).
 bool ParseCurvatureSegment(const std::string& text, CurvatureSegment* out, std::string* error);
 
+// Arc length of the profile, m: straights plus each turn's two ramps and
+// its hold.
+double ProfileLength(const std::vector<CurvatureSegment>& segments);
+
 // The curve of the profile, integrated every step_m, as points every
 // spacing_m (see the top). The first point is the origin. Needs at least one
 // segment, spacing_m > 0 and 0 < step_m <= spacing_m.
