@@ -142,25 +142,23 @@ TEST_F(PathUnicycleCli, ReportsEachSeedAndRefusesBadFlags) {
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("seed 3: goal at iteration"));
   EXPECT_THAT(r.out, HasSubstr("reached the goal: 1/1"));
-  const auto bad = Hrl("path unicycle " + path2 + " --speed 0");
-  EXPECT_EQ(bad.status, 2);
-  EXPECT_THAT(bad.err, HasSubstr("--speed"));
-  const auto top = Hrl("path unicycle " + path2 + " --top 9");
-  EXPECT_EQ(top.status, 2);
-  EXPECT_THAT(top.err, HasSubstr("top_directions"));
-  const auto seed = Hrl("path unicycle " + path2 + " --seeds 1 -1");
-  EXPECT_EQ(seed.status, 2);
-  EXPECT_THAT(seed.err, HasSubstr("--seeds"));
+  // Over the path frame path 2 takes about 20 updates (bench/README.md).
   const auto frame = Hrl("path unicycle " + path2 + " --seeds 3 --iterations 100 --input path");
   EXPECT_EQ(frame.status, 0) << frame.err;
   EXPECT_THAT(frame.out, HasSubstr("high level over the path frame"));
-  EXPECT_THAT(frame.out, HasSubstr("seed 3: "));
-  const auto input = Hrl("path unicycle " + path2 + " --input world");
-  EXPECT_EQ(input.status, 2);
-  EXPECT_THAT(input.err, HasSubstr("--input"));
-  const auto missing = Hrl("path unicycle no_such.yaml");
-  EXPECT_EQ(missing.status, 2);
-  EXPECT_THAT(missing.err, HasSubstr("no_such.yaml"));
+  EXPECT_THAT(frame.out, HasSubstr("seed 3: goal at iteration"));
+  struct Bad {
+    std::string args, expect;
+  } bad[] = {{path2 + " --speed 0", "--speed"},
+             {path2 + " --top 9", "top_directions"},
+             {path2 + " --seeds 1 -1", "--seeds"},
+             {path2 + " --input world", "--input"},
+             {"no_such.yaml", "no_such.yaml"}};
+  for (const auto& b : bad) {
+    const auto r2 = Hrl("path unicycle " + b.args);
+    EXPECT_EQ(r2.status, 2) << b.args;
+    EXPECT_THAT(r2.err, HasSubstr(b.expect)) << b.args;
+  }
 }
 
 }  // namespace

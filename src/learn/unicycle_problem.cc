@@ -82,10 +82,14 @@ UnicycleEpisode UnicycleProblem::Run(const Eigen::VectorXd& params, const ObsNor
     return {p.lateral_m, p.s_m, yaw - path_->HeadingAt(p.s_m), Eigen::Vector4d::Zero()};
   };
   for (int64_t step = 0; !task.done(); ++step) {
-    const PolicyObservation seen = view();
+    // Only the steps that decide or collect statistics need the view (the
+    // path frame costs a projection).
+    const bool decide = left == 0;
+    PolicyObservation seen;
+    if (decide || collect_obs_stats) seen = view();
     if (collect_obs_stats)
       e.outcome.obs_stats.Push(Eigen::Vector4d(seen.x_m, seen.y_m, std::cos(seen.yaw_rad), std::sin(seen.yaw_rad)));
-    if (left == 0) {
+    if (decide) {
       const HighLevelDecision d = policy.Decide(seen, &state);
       rate = -d.command[0] * options_.max_turn_rate_radps;
       left = d.duration_steps;
