@@ -35,7 +35,8 @@ TEST_F(PolicyCli, InitWritesALoadableZeroPolicy) {
   for (const Case& c : {Case{"--method latent", PolicyMethod::kLatent, 4, 276},
                         Case{"--method latent --latent-dim 2", PolicyMethod::kLatent, 2, 236},
                         Case{"--method expert", PolicyMethod::kExpert, 1, 216},
-                        Case{"--method flat --low-level-bias", PolicyMethod::kFlat, 0, 272}}) {
+                        Case{"--method flat --low-level-bias", PolicyMethod::kFlat, 0, 272},
+                        Case{"--method expert --high-level-input path", PolicyMethod::kExpert, 1, 216}}) {
     const std::string file = Path("p.json");
     ASSERT_EQ(Hrl("policy init " + c.flags + " --out " + file), 0) << c.flags << ": " << err_;
     const HierarchicalPolicy p = LoadPolicy(file);
@@ -49,6 +50,9 @@ TEST_F(PolicyCli, InitWritesALoadableZeroPolicy) {
     ASSERT_EQ(Hrl("policy show " + file), 0) << err_;
     EXPECT_NE(out_.find(std::string(MethodName(c.method)) + " policy"), std::string::npos) << out_;
     EXPECT_NE(out_.find("parameters: " + std::to_string(c.parameters)), std::string::npos) << out_;
+    const bool path_frame = c.flags.find("--high-level-input path") != std::string::npos;
+    EXPECT_EQ(p.spec().high_level_input, path_frame ? HighLevelInput::kPathFrame : HighLevelInput::kPose) << c.flags;
+    EXPECT_EQ(out_.find("high level sees the path frame") != std::string::npos, path_frame) << out_;
   }
 }
 
@@ -60,7 +64,8 @@ TEST_F(PolicyCli, BadFlagsExitTwoAndWriteNothing) {
       {"--method latent --latent-dim 17", "--latent-dim: 17 is not in [1, 16]"},
       {"--method flat --latent-dim 4", "--latent-dim: applies only to --method latent, not flat"},
       {"--method flat --high-level-bias", "--high-level-bias: a flat policy has no high level"},
-      {"--method latent --latent-dim four", ""},  // CLI11's own message
+      {"--method latent --latent-dim four", ""},      // CLI11's own message
+      {"--method latent --high-level-input world", ""},  // CLI11's own message
   };
   for (const auto& [flags, message] : cases) {
     EXPECT_EQ(Hrl("policy init " + flags + " --out " + file), 2) << flags;

@@ -5,8 +5,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
+#include "control/policy_io.h"
 #include "core/error.h"
 
 namespace hrlq {
@@ -110,6 +112,30 @@ TEST(Experiment, DependentStageInheritsTheWinnersLatentDim) {
   EXPECT_EQ(run.init_policy, "out/latent_path1/N8_b4_lr0.02_nu0.03_k2/seed3/policy.json");
   EXPECT_EQ(run.freeze, (std::vector<std::string>{"low_level"}));
   EXPECT_EQ(RunDir("out", "latent_path2", "X", 3), "out/latent_path2/X/seed3");
+}
+
+// A hand-written init_policy with "{seed}" names each seed's own file: the
+// runs get their seed's, and every seed's file must load (the one missing is
+// named).
+TEST(Experiment, AnInitPolicyPatternNamesEachSeedsFile) {
+  EXPECT_EQ(InitPolicyForSeed("r/seed{seed}/p{seed}.json", 12), "r/seed12/p12.json");
+  EXPECT_EQ(InitPolicyForSeed("r/policy.json", 12), "r/policy.json");
+  const std::string dir = ::testing::TempDir() + "init_pattern";
+  std::filesystem::create_directories(dir + "/seed1");
+  std::filesystem::create_directories(dir + "/seed2");
+  PolicySpec spec;
+  spec.method = PolicyMethod::kExpert;
+  SavePolicy(HierarchicalPolicy(spec), dir + "/seed1/policy.json");
+  const std::string text =
+      "experiment: t\nseeds: [1, 2]\nstages:\n  - name: e\n    method: expert\n    path: " + kPath1 +
+      "\n    max_iterations: 1\n    init_policy: " + dir + "/seed{seed}/policy.json\n    freeze: [low_level]\n";
+  EXPECT_THAT(ErrorOf(text), HasSubstr("stages[0].init_policy: policy file: " + dir + "/seed2/policy.json"));
+  SavePolicy(HierarchicalPolicy(spec), dir + "/seed2/policy.json");
+  const Experiment e = ParseExperiment(text, "exp.yaml");
+  const StageSettings s = ExpandSettings(e, e.stages[0], nullptr);
+  for (uint64_t seed : {1, 2})
+    EXPECT_EQ(RunConfig(e, e.stages[0], s.settings[0], seed, "out", "").init_policy,
+              dir + "/seed" + std::to_string(seed) + "/policy.json");
 }
 
 TEST(Experiment, SettingIdsForOtherAxes) {

@@ -344,6 +344,34 @@ TEST(PolicyIo, FrequencyCouplingIsOptionalAndWrittenOnlyWhenSet) {
   }
 }
 
+// high_level_input came later too: absent reads as the pose and the pose is
+// not written; "path" round-trips for a hierarchical and a flat policy;
+// anything else is named. A low level transfers under either input (it never
+// sees the pose).
+TEST(PolicyIo, HighLevelInputIsOptionalAndWrittenOnlyForThePathFrame) {
+  Json j = Valid();
+  ASSERT_FALSE(j.contains("high_level_input"));
+  EXPECT_EQ(ParsePolicy(j.dump(), "policy.json").spec().high_level_input, HighLevelInput::kPose);
+  for (PolicyMethod m : {PolicyMethod::kLatent, PolicyMethod::kFlat}) {
+    PolicySpec spec;
+    spec.method = m;
+    EXPECT_EQ(SerialisePolicy(HierarchicalPolicy(spec, "mem")).find("\"high_level_input\""), std::string::npos);
+    spec.high_level_input = HighLevelInput::kPathFrame;
+    const std::string text = SerialisePolicy(HierarchicalPolicy(spec, "mem"));
+    EXPECT_NE(text.find("\"high_level_input\": \"path\""), std::string::npos);
+    EXPECT_EQ(ParsePolicy(text, "policy.json").spec().high_level_input, HighLevelInput::kPathFrame);
+    if (m == PolicyMethod::kLatent) {
+      PolicySpec pose = spec;
+      pose.high_level_input = HighLevelInput::kPose;
+      EXPECT_EQ(TransferLowLevel(ParseLowLevel(text, "low.json"), pose).spec().high_level_input, HighLevelInput::kPose);
+    }
+  }
+  j["high_level_input"] = "world";
+  EXPECT_EQ(LoadError(j.dump()), "policy.json: high_level_input: unknown input 'world' (expected pose or path)");
+  j["high_level_input"] = 3;
+  EXPECT_THAT(LoadError(j.dump()), ::testing::StartsWith("policy.json: high_level_input: "));
+}
+
 TEST(PolicyIo, TransferNamesTheFirstPmtgLeafThatDiffers) {
   PolicySpec latent;
   latent.method = PolicyMethod::kLatent;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <sstream>
 
 #include "core/csv.h"
@@ -75,6 +76,49 @@ TEST(Rollout, HighLevelRunsExactlyWhenAlgorithmOneSays) {
     EXPECT_EQ(s.command, r.decisions[k - 1].command) << "step " << s.step;
   }
   EXPECT_EQ(k, r.decisions.size());
+}
+
+// Under high_level_input kPathFrame the high level sees the path frame of
+// the base pose (PolicyView), and the decisions still record the world pose:
+// latent 0 = arc length, latent 1 = 10 x lateral offset, d = 100.
+TEST(Rollout, APathFrameHighLevelSeesArcLengthAndOffset) {
+  Fixture f;
+  PolicySpec spec;
+  spec.method = PolicyMethod::kLatent;
+  spec.latent_dim = 2;
+  spec.high_level_bias = true;
+  spec.high_level_input = HighLevelInput::kPathFrame;
+  HierarchicalPolicy policy(spec);
+  PolicyLevel hl = policy.high_level();
+  RowMatrixXd w = RowMatrixXd::Zero(3, 4);
+  w(0, 1) = 1.0;   // latent 0 from the arc length
+  w(1, 0) = 10.0;  // latent 1 from the lateral offset
+  hl.linear.SetWeights(w);
+  hl.linear.SetBias(Eigen::Vector3d(0, 0, -1));
+  policy.SetHighLevel(hl);
+  RolloutOptions ro;
+  ro.task.time_limit_s = 4.0;
+  const RolloutResult r = RunPathEpisode(policy, policy.normalisation(), Path1(), f.sim, ro);
+  ASSERT_GE(r.decisions.size(), 5u);
+  double s_max = 0;
+  for (const HighLevelRecord& d : r.decisions) {
+    const PathFramePose p = Path1()->PathFrameOf(Eigen::Vector2d(d.x_m, d.y_m), d.yaw_rad);
+    EXPECT_DOUBLE_EQ(d.command[0], std::clamp(p.s_m, -1.0, 1.0)) << d.step;
+    EXPECT_DOUBLE_EQ(d.command[1], std::clamp(10.0 * p.lateral_m, -1.0, 1.0)) << d.step;
+    EXPECT_EQ(d.duration_steps, 100);
+    s_max = std::max(s_max, p.s_m);
+  }
+  // The robot walked, and what was recorded is the world pose, not the frame.
+  EXPECT_GT(s_max, 0.02);
+  const Eigen::Vector2d start = Path1()->start().xy;
+  EXPECT_LT((Eigen::Vector2d(r.decisions[0].x_m, r.decisions[0].y_m) - start).norm(), 0.05);
+  PolicySpec pose = spec;
+  pose.high_level_input = HighLevelInput::kPose;
+  const PolicyObservation o = PolicyView(pose, *Path1(), Eigen::Vector2d(1.5, -2), 0.25, Eigen::Vector4d::Ones());
+  EXPECT_EQ(o.x_m, 1.5);
+  EXPECT_EQ(o.y_m, -2);
+  EXPECT_EQ(o.yaw_rad, 0.25);
+  EXPECT_EQ(o.imu, Eigen::Vector4d::Ones());
 }
 
 TEST(Rollout, ReturnsAddUpAndTheEpisodeEnds) {

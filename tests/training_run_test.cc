@@ -312,6 +312,33 @@ TEST_F(TrainingRun, ARandomInitialCommandMapComesFromTheSeed) {
   EXPECT_THAT(why, HasSubstr("the low level comes from init_policy"));
 }
 
+// high_level_input: absent from the config text for the pose, "path" reaches
+// the trained policy (flat too) and its file; refused for the pre-training,
+// which has no path.
+TEST_F(TrainingRun, AHighLevelInputReachesThePolicy) {
+  EXPECT_EQ(TrainingConfigText(Tiny("latent")).find("high_level_input"), std::string::npos);
+  for (const std::string method : {"latent", "flat"}) {
+    TrainingConfig c = Tiny(method);
+    c.high_level_input = HighLevelInput::kPathFrame;
+    EXPECT_THAT(TrainingConfigText(c), HasSubstr("high_level_input: path\n"));
+    EXPECT_EQ(TrainingConfigFromYaml(YAML::Load(TrainingConfigText(c)), "c.yaml").high_level_input,
+              HighLevelInput::kPathFrame);
+    EXPECT_EQ(AfterOneIteration(c, 11, dir_ / method).spec().high_level_input, HighLevelInput::kPathFrame) << method;
+  }
+  TrainingConfig pre = Tiny("expert");
+  pre.task = LearningTask::kExpertPretrain;
+  pre.high_level_input = HighLevelInput::kPathFrame;
+  std::string why;
+  EXPECT_FALSE(pre.IsValid(&why));
+  EXPECT_THAT(why, HasSubstr("high_level_input: the path frame needs task path"));
+  try {
+    TrainingConfigFromYaml(LoadYamlString("name: c\npath: p.yaml\nhigh_level_input: world\n", "c.yaml"), "c.yaml");
+    FAIL() << "an unknown input was accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("c.yaml:3: high_level_input"));
+  }
+}
+
 TEST_F(TrainingRun, ALongerBudgetContinuesAFinishedRunAsIfItHadHadThatBudget) {
   ThreadExecutor exec(1);
   const RunOptions q = Quiet();

@@ -49,13 +49,13 @@ TEST(UnicycleProblem, ThePathFrameTurnsWithThePath) {
   along_y.start = {{0, 0}, 3.14159265358979323846 / 2};
   Eigen::VectorXd w = Eigen::VectorXd::Zero(8);
   w[2] = -0.2;  // a slight left turn at the start (command -0.2 cos of the first input's 3rd entry)
-  auto run = [&](const PathSpec& spec, UnicycleInput input) {
+  auto run = [&](const PathSpec& spec, HighLevelInput input) {
     UnicycleOptions o;
     o.input = input;
     return UnicycleProblem(Path::Create(spec), o).Run(w, Identity(), true);
   };
-  const UnicycleEpisode px = run(along_x, UnicycleInput::kPose), fx = run(along_x, UnicycleInput::kPathFrame);
-  const UnicycleEpisode py = run(along_y, UnicycleInput::kPose), fy = run(along_y, UnicycleInput::kPathFrame);
+  const UnicycleEpisode px = run(along_x, HighLevelInput::kPose), fx = run(along_x, HighLevelInput::kPathFrame);
+  const UnicycleEpisode py = run(along_y, HighLevelInput::kPose), fy = run(along_y, HighLevelInput::kPathFrame);
   // The same episode in the path frame whichever way the path points.
   EXPECT_EQ(fx.outcome.env_steps, fy.outcome.env_steps);
   EXPECT_NEAR(fx.outcome.episode_return, fy.outcome.episode_return, 1e-9);

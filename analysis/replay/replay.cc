@@ -31,8 +31,9 @@ bool ReplayOptions::IsValid(std::string* error) const {
   return marker.IsValid(error) && align.IsValid(error) && sim.IsValid(error);
 }
 
-std::vector<HighLevelRecord> ReconstructDecisions(const HierarchicalPolicy& policy, const PoseTrack& track,
-                                                  double end_s, double rate_hz, double latency_s) {
+std::vector<HighLevelRecord> ReconstructDecisions(const HierarchicalPolicy& policy, const Path& path,
+                                                  const PoseTrack& track, double end_s, double rate_hz,
+                                                  double latency_s) {
   std::vector<HighLevelRecord> out;
   if (!policy.HasHighLevel() || track.empty()) return out;
   const double dt = policy.spec().pmtg.control_period_s;
@@ -44,17 +45,14 @@ std::vector<HighLevelRecord> ReconstructDecisions(const HierarchicalPolicy& poli
     int i = track.LastAtOrBefore(t_pose + 1e-9);
     if (i < 0) i = 0;  // nothing delivered yet: the first pose
     const Pose3& p = track.poses[i];
-    PolicyObservation o;
-    o.x_m = p.position.x();
-    o.y_m = p.position.y();
-    o.yaw_rad = p.Yaw();
+    const PolicyObservation o = PolicyView(policy.spec(), path, p.position.head<2>(), p.Yaw());
     const HighLevelDecision d = policy.Decide(o, &s);
     HighLevelRecord r;
     r.step = step;
     r.t_s = t;
-    r.x_m = o.x_m;
-    r.y_m = o.y_m;
-    r.yaw_rad = o.yaw_rad;
+    r.x_m = p.position.x();
+    r.y_m = p.position.y();
+    r.yaw_rad = p.Yaw();
     r.command = d.command;
     r.duration_steps = d.duration_steps;
     out.push_back(r);
@@ -112,7 +110,8 @@ RealRun ReconstructRealRun(const HierarchicalPolicy& policy, const Path& path, c
       run.track.poses.push_back(q);
     }
   }
-  run.decisions = ReconstructDecisions(policy, run.track, run.track.t_s.back(), o.high_level_rate_hz, o.latency_s);
+  run.decisions =
+      ReconstructDecisions(policy, path, run.track, run.track.t_s.back(), o.high_level_rate_hz, o.latency_s);
   return run;
 }
 

@@ -115,9 +115,12 @@ RealRun ReconstructRealRun(const HierarchicalPolicy& policy, const Path& path, c
                            const Eigen::Vector2d& offset_m, const ReplayOptions& options,
                            const std::string& segment_name);
 
-// The high level's decisions over [0, end_s] given a pose track (path frame).
-std::vector<HighLevelRecord> ReconstructDecisions(const HierarchicalPolicy& policy, const PoseTrack& track,
-                                                  double end_s, double rate_hz, double latency_s);
+// The high level's decisions over [0, end_s] given a pose track (in the path
+// file's coordinates), each pose handed over as a rollout does (PolicyView:
+// the pose, or for a path-frame policy its frame on `path`).
+std::vector<HighLevelRecord> ReconstructDecisions(const HierarchicalPolicy& policy, const Path& path,
+                                                  const PoseTrack& track, double end_s, double rate_hz,
+                                                  double latency_s);
 
 SegmentResult ReplaySegment(const HierarchicalPolicy& policy, std::shared_ptr<const Path> path,
                             const SegmentInput& segment, int segment_index, const ReplayOptions& options);

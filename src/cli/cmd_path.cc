@@ -249,14 +249,14 @@ void RegisterPath(CLI::App& app) {
     std::string why;
     if (!u->ars.IsValid(&why)) throw InputError("--top", 0, "", why);
     const auto p = LoadPathFile(u->file);
-    u->o.input = u->input == "path" ? UnicycleInput::kPathFrame : UnicycleInput::kPose;
+    u->o.input = u->input == "path" ? HighLevelInput::kPathFrame : HighLevelInput::kPose;
     const UnicycleProblem problem(p, u->o);
     ThreadExecutor exec(u->threads);
     fmt::print(
         "{}: unicycle at {:g} m/s turning at up to {:g} rad/s (curvature {:.2f} 1/m); high level over the {}; ARS "
         "V2 N {} b {} step {:g} noise {:g}, at most {} iterations\n",
         u->file, u->o.speed_mps, u->o.max_turn_rate_radps, u->o.max_turn_rate_radps / u->o.speed_mps,
-        u->o.input == UnicycleInput::kPose ? "pose (x, y, yaw)" : "path frame (offset, arc length, heading error)",
+        u->o.input == HighLevelInput::kPose ? "pose (x, y, yaw)" : "path frame (offset, arc length, heading error)",
         u->ars.num_directions, u->ars.top_directions, u->ars.step_size, u->ars.noise_std, u->iterations);
     int reached = 0;
     std::vector<double> steps;

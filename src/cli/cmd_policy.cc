@@ -18,6 +18,7 @@ struct InitArgs {
   std::string out;
   bool high_level_bias = false;
   bool low_level_bias = false;
+  std::string high_level_input = "pose";
 };
 
 PolicySpec SpecFromFlags(const InitArgs& a, bool latent_dim_given) {
@@ -37,6 +38,7 @@ PolicySpec SpecFromFlags(const InitArgs& a, bool latent_dim_given) {
     throw InputError("--high-level-bias", 0, "", "a flat policy has no high level");
   spec.high_level_bias = a.high_level_bias;
   spec.low_level_bias = a.low_level_bias;
+  spec.high_level_input = a.high_level_input == "path" ? HighLevelInput::kPathFrame : HighLevelInput::kPose;
   return spec;
 }
 
@@ -51,6 +53,9 @@ int Show(const std::string& file) {
   fmt::print("{}: {} policy", file, MethodName(s.method));
   if (s.method == PolicyMethod::kLatent) fmt::print(", latent dimension {}", s.latent_dim);
   if (s.method == PolicyMethod::kExpert) fmt::print(", steering command");
+  if (s.high_level_input == HighLevelInput::kPathFrame)
+    fmt::print(", {} sees the path frame (offset, arc length, heading error)",
+               p.HasHighLevel() ? "high level" : "policy");
   fmt::print("\n");
   if (p.HasHighLevel()) {
     fmt::print("  high level: {}\n", LevelSummary(p.high_level()));
@@ -85,6 +90,9 @@ void RegisterPolicy(CLI::App& app) {
   init->add_option("--out", args->out, "Policy file to write (JSON)")->required();
   init->add_flag("--high-level-bias", args->high_level_bias, "Give the high level a bias");
   init->add_flag("--low-level-bias", args->low_level_bias, "Give the low level a bias");
+  init->add_option("--high-level-input", args->high_level_input,
+                   "What the high level (flat: its pose inputs) sees: pose (the paper's) or path (the path frame)")
+      ->check(CLI::IsMember({"pose", "path"}));
   AddRunner(init, [args, latent] {
     const HierarchicalPolicy p(SpecFromFlags(*args, latent->count() > 0), "flags");
     CheckOutputPath(args->out);

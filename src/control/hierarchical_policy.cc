@@ -68,6 +68,14 @@ std::optional<PolicyMethod> ParseMethod(const std::string& name) {
   return std::nullopt;
 }
 
+const char* HighLevelInputName(HighLevelInput i) { return i == HighLevelInput::kPathFrame ? "path" : "pose"; }
+
+const std::vector<std::pair<std::string, HighLevelInput>>& HighLevelInputNames() {
+  static const std::vector<std::pair<std::string, HighLevelInput>> names = {{"pose", HighLevelInput::kPose},
+                                                                            {"path", HighLevelInput::kPathFrame}};
+  return names;
+}
+
 int DurationFromOutput(double y, int min_steps, int max_steps) {
   const double u = ClipUnit(y);
   const double d = min_steps + (u + 1.0) * 0.5 * (max_steps - min_steps);

@@ -13,7 +13,16 @@
 //          low-level action).
 //
 // Observation layouts (all sizes fixed by the method and k):
-//   o_h, high level (4):  x_m, y_m, cos(yaw), sin(yaw)   (world frame, m)
+//   o_h, high level (4):  x_m, y_m, cos(yaw), sin(yaw)   (world frame, m),
+//                         the paper's; or, with high_level_input kPathFrame
+//                         (not the paper's, a declared variant), the same
+//                         four numbers in the path's frame: lateral offset
+//                         (m, + left), arc length (m), cos and sin of the
+//                         heading error (task/path.h, PathFramePose). The
+//                         flat policy's first four inputs follow the same
+//                         setting. The policy reads PolicyObservation's pose
+//                         fields either way; the rollout fills them
+//                         (control/rollout.h, PolicyView).
 //   TG phases (8):        sin phi_0, cos phi_0, ..., sin phi_3, cos phi_3
 //   IMU (4):              roll, pitch (rad), roll rate, pitch rate (rad/s),
 //                         as RobotObservation::Imu()
@@ -72,6 +81,11 @@ namespace hrlq {
 
 enum class PolicyMethod { kFlat, kExpert, kLatent };
 
+// What o_h is (see above): the world pose (the paper's) or the path frame.
+enum class HighLevelInput { kPose, kPathFrame };
+const char* HighLevelInputName(HighLevelInput i);  // "pose", "path"
+const std::vector<std::pair<std::string, HighLevelInput>>& HighLevelInputNames();
+
 const char* MethodName(PolicyMethod m);  // "flat", "expert", "latent"
 // Every method with its name, in that order (for readers of configs).
 const std::vector<std::pair<std::string, PolicyMethod>>& MethodNames();
@@ -103,6 +117,9 @@ struct PolicySpec {
   // parameters and a non-zero-mean search start.
   bool high_level_bias = false;
   bool low_level_bias = false;
+  // o_h (flat: its first four inputs): the world pose or the path frame.
+  // Only what the rollout hands the policy depends on it, not the shapes.
+  HighLevelInput high_level_input = HighLevelInput::kPose;
   PmtgOptions pmtg;
 
   bool IsValid(std::string* error) const;
@@ -122,7 +139,9 @@ struct PolicySpec {
 // What a rollout hands the policy at each low-level step.
 struct PolicyObservation {
   // Position and heading of the robot in the world (ground truth or motion
-  // capture): what the high level (or the flat policy) sees.
+  // capture): what the high level (or the flat policy) sees. Under
+  // HighLevelInput::kPathFrame, the same pose in the path's frame: lateral
+  // offset, arc length, heading error (PolicyView fills them).
   double x_m = 0, y_m = 0, yaw_rad = 0;
   // On-board IMU: roll, pitch (rad), roll rate, pitch rate (rad/s).
   Eigen::Vector4d imu = Eigen::Vector4d::Zero();

@@ -89,6 +89,16 @@ PolicySpec ReadSpec(const Reader& r, const Json& root, bool low_level_only) {
 
   PolicySpec spec;
   spec.method = *method;
+  if (root.contains("high_level_input")) {  // optional (added later): absent = pose
+    const std::string input = r.String(root, "", "high_level_input");
+    bool known = false;
+    for (const auto& [name, value] : HighLevelInputNames())
+      if (name == input) {
+        spec.high_level_input = value;
+        known = true;
+      }
+    if (!known) r.Fail("high_level_input", fmt::format("unknown input '{}' (expected pose or path)", input));
+  }
   const Json& dims = r.Object(root, "", "dimensions");
   const int64_t command_dim = r.Integer(dims, "dimensions", "command_dim");
   switch (spec.method) {
@@ -213,6 +223,7 @@ std::string SerialisePolicy(const HierarchicalPolicy& policy) {
   root["format"] = kFormatName;
   root["format_version"] = kPolicyFormatVersion;
   root["method"] = MethodName(s.method);
+  if (s.high_level_input != HighLevelInput::kPose) root["high_level_input"] = HighLevelInputName(s.high_level_input);
   Json dims = Json::object();
   dims["command_dim"] = s.CommandDim();
   dims["high_level_inputs"] = s.HighLevelInputs();

@@ -4,6 +4,9 @@
 // {
 //   "format": "hrlq-policy", "format_version": 1,
 //   "method": "latent",                 // flat | expert | latent
+//   "high_level_input": "path",         // optional (added later): pose (the
+//                                       // paper's o_h, also when absent; not
+//                                       // written) or path (its path frame)
 //   "dimensions": {                     // checked against method + command_dim
 //     "command_dim": 4,                 // latent: k (1..16); expert: 1; flat: 0
 //     "high_level_inputs": 4, "high_level_outputs": 5,   // 0, 0 for flat
@@ -27,7 +30,8 @@
 //   "low_level": { same; normaliser over its first 12 inputs (flat: 16) }
 // }
 //
-// Every field is required (but pmtg.frequency_coupling). Loading checks each
+// Every field is required (but pmtg.frequency_coupling and
+// high_level_input). Loading checks each
 // one and reports the first problem as one InputError line, "policy.json:
 // low_level.weights: expected 16 x 20 = 320 values, found 319"; a JSON syntax
 // error gives the line and byte ("policy.json:3: invalid JSON at byte 57:
@@ -69,7 +73,9 @@ TransferableLowLevel LoadLowLevel(const std::filesystem::path& path);
 TransferableLowLevel ParseLowLevel(const std::string& text, const std::string& source);
 
 // A policy with `low` as its low level and a zero high level (mean 0, std 1).
-// `spec` sets the new high level's settings (durations, bias); its method,
+// `spec` sets the new high level's settings (durations, bias, input: a low
+// level does not see the pose, so a path-frame high level may reuse one
+// trained under a pose high level and the other way round); its method,
 // command dimension, low-level bias and PMTG settings must equal the low
 // level's (InputError naming the first difference). Default: the file's spec.
 // A trainer then freezes the low level: layout().FreeMask({"low_level"}), and

@@ -47,6 +47,13 @@ TrajectorySample Sample(const MinitaurSim& sim, int64_t step, const PolicyObserv
 
 }  // namespace
 
+PolicyObservation PolicyView(const PolicySpec& spec, const Path& path, const Eigen::Vector2d& xy, double yaw_rad,
+                             const Eigen::Vector4d& imu) {
+  if (spec.high_level_input == HighLevelInput::kPose) return {xy.x(), xy.y(), yaw_rad, imu};
+  const PathFramePose f = path.PathFrameOf(xy, yaw_rad);
+  return {f.lateral_m, f.s_m, f.heading_error_rad, imu};
+}
+
 RolloutResult RunPathEpisode(const HierarchicalPolicy& policy, const ObsNormalisation& norm,
                              std::shared_ptr<const Path> path_ptr, MinitaurSim& sim, const RolloutOptions& options) {
   const Path& path = *path_ptr;
@@ -66,7 +73,9 @@ RolloutResult RunPathEpisode(const HierarchicalPolicy& policy, const ObsNormalis
     r.trajectory.push_back(s);
   }
   while (!task.done()) {
-    const PolicyObservation o = Observe(sim);
+    const PolicyObservation world = Observe(sim);
+    const PolicyObservation o =
+        PolicyView(policy.spec(), path, Eigen::Vector2d(world.x_m, world.y_m), world.yaw_rad, world.imu);
     if (options.collect_obs_stats) {
       policy.RawObservation(o, state, raw);
       r.obs_stats.Push(raw);
@@ -76,9 +85,9 @@ RolloutResult RunPathEpisode(const HierarchicalPolicy& policy, const ObsNormalis
       HighLevelRecord d;
       d.step = state.steps - 1;
       d.t_s = sim.time_s();
-      d.x_m = o.x_m;
-      d.y_m = o.y_m;
-      d.yaw_rad = o.yaw_rad;
+      d.x_m = world.x_m;
+      d.y_m = world.y_m;
+      d.yaw_rad = world.yaw_rad;
       d.command = step.decision.command;
       d.duration_steps = step.decision.duration_steps;
       r.decisions.push_back(std::move(d));

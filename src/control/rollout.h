@@ -7,6 +7,7 @@
 // Per low-level step of a path episode:
 //   o = {base x, y, yaw (ground truth, as motion capture gives the robot),
 //        IMU (on-board, delayed and noisy as the simulation's sensors)}
+//       (under HighLevelInput::kPathFrame the pose in the path's frame: PolicyView)
 //   [statistics: push the 16 raw values the policy normalises]
 //   step = policy.Step(o)      -- the high level decides when d reaches 0
 //   sim.Step(step motor angles)
@@ -62,7 +63,9 @@ struct TrajectorySample {
 struct HighLevelRecord {
   int64_t step = 0;  // low-level step at which the high level ran
   double t_s = 0;
-  double x_m = 0, y_m = 0, yaw_rad = 0;  // what it saw
+  // The robot's base pose then, world frame: what it saw, or under
+  // HighLevelInput::kPathFrame the pose whose path frame it saw.
+  double x_m = 0, y_m = 0, yaw_rad = 0;
   Eigen::VectorXd command;
   int duration_steps = 0;
 };
@@ -79,6 +82,14 @@ struct RolloutResult {
   RunningStats obs_stats;                    // when collect_obs_stats
   std::vector<TrajectorySample> trajectory;  // when record_trajectory
 };
+
+// What a policy is handed of a robot at world pose (xy, yaw) with IMU `imu`:
+// the pose itself (the paper's o_h), or under spec.high_level_input
+// kPathFrame the pose's path frame on `path` (Path::PathFrameOf: lateral
+// offset, arc length, heading error in x_m, y_m, yaw_rad). Every caller that
+// feeds a policy a pose on a path goes through it (rollouts, replays).
+PolicyObservation PolicyView(const PolicySpec& spec, const Path& path, const Eigen::Vector2d& xy, double yaw_rad,
+                             const Eigen::Vector4d& imu = Eigen::Vector4d::Zero());
 
 // Runs one path episode. `sim` is reset to the path's start pose. Checks that
 // the policy's PMTG period equals the simulation's control period.

@@ -74,6 +74,7 @@ bool IsConfigLeaf(const std::string& dotted) {
     c.high_level_init_std = 1;
     c.low_level_command_init_std = 1;
     c.stop_at_goal = true;
+    c.high_level_input = HighLevelInput::kPathFrame;
     return TrainingConfigToYaml(c);
   }();
   const YAML::Node n = AtPath(defaults, dotted);
@@ -161,6 +162,17 @@ std::vector<uint64_t> WinnerSeeds(const ExperimentStage& stage) {
   return out;
 }
 
+std::string InitPolicyForSeed(const std::string& init_policy, uint64_t seed) {
+  static const std::string kPattern = "{seed}";
+  std::string out = init_policy;
+  for (size_t at = out.find(kPattern); at != std::string::npos; at = out.find(kPattern, at)) {
+    const std::string k = std::to_string(seed);
+    out.replace(at, kPattern.size(), k);
+    at += k.size();
+  }
+  return out;
+}
+
 TrainingConfig RunConfig(const Experiment& e, const ExperimentStage& stage, const StageSetting& setting, uint64_t seed,
                          const fs::path& results_dir, const std::string& dependency_setting_id) {
   TrainingConfig c = setting.config;
@@ -169,6 +181,8 @@ TrainingConfig RunConfig(const Experiment& e, const ExperimentStage& stage, cons
   if (!stage.init_from.empty()) {
     HRLQ_CHECK(!dependency_setting_id.empty(), "RunConfig: a stage with init_from needs the dependency's setting");
     c.init_policy = (RunDir(results_dir, stage.init_from, dependency_setting_id, seed) / "policy.json").string();
+  } else {
+    c.init_policy = InitPolicyForSeed(c.init_policy, seed);
   }
   return c;
 }

@@ -168,10 +168,17 @@ std::filesystem::path RunDir(const std::filesystem::path& results_dir, const std
 
 // The config of one run: the setting's, named "<experiment>/<stage>/<setting>/seed<k>",
 // ars.seed = k, and with init_from, init_policy = the policy.json of the
-// dependency's run for k (its winning setting `dependency_setting_id`).
+// dependency's run for k (its winning setting `dependency_setting_id`);
+// without it, a hand-written init_policy with "{seed}" in it names each
+// seed's own file (InitPolicyForSeed).
 TrainingConfig RunConfig(const Experiment& experiment, const ExperimentStage& stage, const StageSetting& setting,
                          uint64_t seed, const std::filesystem::path& results_dir,
                          const std::string& dependency_setting_id);
+
+// A hand-written init_policy for seed k: every "{seed}" replaced by k (so
+// that one stage reuses each seed's own low level from another experiment's
+// results); a name without it is every seed's.
+std::string InitPolicyForSeed(const std::string& init_policy, uint64_t seed);
 
 // Seeds run with the winning setting: sweep_seeds, then seeds not among them.
 std::vector<uint64_t> WinnerSeeds(const ExperimentStage& stage);

@@ -114,15 +114,18 @@ void CheckStageRuns(const Experiment& e, const std::vector<YAML::Node>& stage_no
                            "path file: " + std::string(ie.what()));
         }
       }
-      if (st.init_from.empty() && !c.init_policy.empty() && !files_checked.count("policy:" + c.init_policy)) {
-        files_checked["policy:" + c.init_policy] = true;
-        try {
-          LoadLowLevel(c.init_policy);
-        } catch (const InputError& ie) {
-          throw InputError(source, FieldLine(st, stage_nodes[i], defaults, "init_policy"), field + ".init_policy",
-                           "policy file: " + std::string(ie.what()));
+      if (st.init_from.empty() && !c.init_policy.empty())
+        for (uint64_t seed : WinnerSeeds(st)) {  // "{seed}" names a file per seed
+          const std::string file = InitPolicyForSeed(c.init_policy, seed);
+          if (files_checked.count("policy:" + file)) continue;
+          files_checked["policy:" + file] = true;
+          try {
+            LoadLowLevel(file);
+          } catch (const InputError& ie) {
+            throw InputError(source, FieldLine(st, stage_nodes[i], defaults, "init_policy"), field + ".init_policy",
+                             "policy file: " + std::string(ie.what()));
+          }
         }
-      }
     }
   }
 }

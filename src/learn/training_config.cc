@@ -32,6 +32,8 @@ bool TrainingConfig::IsValid(std::string* e) const {
   if (task == LearningTask::kPath && path.empty()) return Fail(e, "path: required for task path");
   if (task == LearningTask::kExpertPretrain && method != PolicyMethod::kExpert)
     return Fail(e, "task expert_pretrain: needs method expert");
+  if (high_level_input != HighLevelInput::kPose && task != LearningTask::kPath)
+    return Fail(e, "high_level_input: the path frame needs task path (the pre-training has no path)");
   if (!(std::isfinite(episode_time_limit_s) && episode_time_limit_s >= 0))
     return Fail(e, "episode_time_limit_s: must be >= 0 (0: the path file's)");
   if (!(std::isfinite(eval_time_limit_s) && eval_time_limit_s >= 0 && eval_time_limit_s <= 3600))
@@ -115,6 +117,8 @@ void VisitTrainingConfig(YamlFields& f, TrainingConfig* c) {
   f.Field("latent_dim", &c->latent_dim);
   f.Field("high_level_bias", &c->high_level_bias);
   f.Field("low_level_bias", &c->low_level_bias);
+  if (f.reading() ? f.Has("high_level_input") : c->high_level_input != HighLevelInput::kPose)
+    f.Enum("high_level_input", &c->high_level_input, HighLevelInputNames());
   f.Enum("task", &c->task, TaskNames());
   f.Field("path", &c->path);
   f.Field("episode_time_limit_s", &c->episode_time_limit_s);

@@ -27,6 +27,11 @@ struct TrainingConfig {
   int latent_dim = 4;                           // latent only
   bool high_level_bias = false;
   bool low_level_bias = false;
+  // What the high level (flat: its first four inputs) sees: "pose", the
+  // paper's world pose, or "path", the pose in the path's frame (a declared
+  // variant; PolicySpec::high_level_input). Task path only. Written only
+  // when not pose (hashes of configs without it stay).
+  HighLevelInput high_level_input = HighLevelInput::kPose;
   // Task.
   LearningTask task = LearningTask::kPath;  // "path" | "expert_pretrain"
   std::string path;                         // path file (task path)

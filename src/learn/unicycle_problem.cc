@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "control/hierarchical_policy.h"
+#include "control/rollout.h"
 #include "core/checks.h"
 #include "core/error.h"
 #include "learn/learning_curve.h"
@@ -18,6 +19,7 @@ PolicySpec ExpertSpec(const UnicycleOptions& o) {
   spec.method = PolicyMethod::kExpert;
   spec.min_duration_steps = o.min_duration_steps;
   spec.max_duration_steps = o.max_duration_steps;
+  spec.high_level_input = o.input;
   return spec;
 }
 }  // namespace
@@ -73,20 +75,12 @@ UnicycleEpisode UnicycleProblem::Run(const Eigen::VectorXd& params, const ObsNor
   const double dt = options_.control_period_s;
   double rate = 0;
   int left = 0;
-  // The high level's view, as a pose: the high level makes [a, b, cos c,
-  // sin c] of it (the world pose, or the path frame: offset, arc length,
-  // heading error).
-  auto view = [&]() -> PolicyObservation {
-    if (options_.input == UnicycleInput::kPose) return {xy.x(), xy.y(), yaw, Eigen::Vector4d::Zero()};
-    const PathProjection p = path_->Project(xy);
-    return {p.lateral_m, p.s_m, yaw - path_->HeadingAt(p.s_m), Eigen::Vector4d::Zero()};
-  };
   for (int64_t step = 0; !task.done(); ++step) {
     // Only the steps that decide or collect statistics need the view (the
     // path frame costs a projection).
     const bool decide = left == 0;
     PolicyObservation seen;
-    if (decide || collect_obs_stats) seen = view();
+    if (decide || collect_obs_stats) seen = PolicyView(policy.spec(), *path_, xy, yaw);
     if (collect_obs_stats)
       e.outcome.obs_stats.Push(Eigen::Vector4d(seen.x_m, seen.y_m, std::cos(seen.yaw_rad), std::sin(seen.yaw_rad)));
     if (decide) {

@@ -4,7 +4,7 @@
 //
 // The high level is the hierarchical policies' (control/hierarchical_policy.h):
 // linear, no bias, over the normalised o_h = [x, y, cos yaw, sin yaw] (or
-// the path frame's four numbers, UnicycleInput below) (ARS V2
+// the path frame's four numbers, UnicycleOptions::input) (ARS V2
 // normalises it from the perturbed episodes), outputs a steering command
 // clip(y_0, -1, 1) (-1 far left, +1 far right, as the expert's) and a
 // duration DurationFromOutput(y_1, 100, 700) low-level steps, decided when
@@ -30,17 +30,6 @@
 
 namespace hrlq {
 
-// What the high level observes. kPose is the paper's o_h, [x, y, cos yaw,
-// sin yaw] in the world. kPathFrame (not the paper's; a measurement of how
-// much of a path's cost is the input's) is the same four numbers in the
-// path's frame: [lateral offset from the centreline (m, + left), arc length
-// of the closest centreline point (m), cos and sin of the heading error
-// (heading - the centreline's heading there)]. A linear map of the path frame
-// is a feedback on the offset and the heading error plus a schedule along
-// the path; a linear map of the pose can be one only while the path heads
-// roughly one way.
-enum class UnicycleInput { kPose, kPathFrame };
-
 struct UnicycleOptions {
   double speed_mps = 0.3;            // (0, 10]
   double max_turn_rate_radps = 0.2;  // turn rate at command +-1, (0, 10]
@@ -48,7 +37,14 @@ struct UnicycleOptions {
   int min_duration_steps = 100;      // the paper's [100, 700]
   int max_duration_steps = 700;
   PathTaskOptions task;  // e.g. the no-progress rule
-  UnicycleInput input = UnicycleInput::kPose;
+  // What the high level observes, as the robot's policies
+  // (control/hierarchical_policy.h): kPose is the paper's o_h, [x, y, cos
+  // yaw, sin yaw] in the world; kPathFrame (not the paper's) the same four
+  // numbers in the path's frame. A linear map of the path frame is a feedback
+  // on the offset and the heading error plus a schedule along the path; a
+  // linear map of the pose can be one only while the path heads roughly one
+  // way.
+  HighLevelInput input = HighLevelInput::kPose;
 
   bool IsValid(std::string* error) const;
 };

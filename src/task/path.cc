@@ -577,4 +577,9 @@ double Path::HeadingAt(double s_m) const {
   return std::atan2(t.y(), t.x());
 }
 
+PathFramePose Path::PathFrameOf(const Eigen::Vector2d& xy, double yaw_rad) const {
+  const PathProjection p = Project(xy);
+  return {p.lateral_m, p.s_m, yaw_rad - HeadingAt(p.s_m)};
+}
+
 }  // namespace hrlq

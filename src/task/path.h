@@ -77,6 +77,15 @@ struct PathProjection {
   int segment = 0;  // the closest segment: [sample(segment), sample(segment + 1)]
 };
 
+// A pose in the path's frame (PathFrameOf): the closest centreline point's
+// arc length, the signed offset from it and the heading relative to the
+// centreline's there. Invariant under any rigid motion of path and pose.
+struct PathFramePose {
+  double lateral_m = 0;          // PathProjection::lateral_m (+ left of the direction of travel)
+  double s_m = 0;                // PathProjection::s_m
+  double heading_error_rad = 0;  // yaw - HeadingAt(s_m), not wrapped (its cos and sin are what count)
+};
+
 struct CurvatureSummary {
   // Largest curvature of the sampled centreline, 1/m (circle through each
   // vertex and its two neighbours); 0 for a straight path.
@@ -148,6 +157,8 @@ class Path {
   // Centreline point and heading (rad) at arc length s_m, clamped to [0, Length()].
   Eigen::Vector2d PointAt(double s_m) const;
   double HeadingAt(double s_m) const;
+  // The pose (xy, yaw) in the path's frame: one Project().
+  PathFramePose PathFrameOf(const Eigen::Vector2d& xy, double yaw_rad) const;
 
   const CurvatureSummary& curvature() const { return curvature_; }
   // Signed curvature at each sample, 1/m (+ turning left); 0 at the ends.
