@@ -64,7 +64,7 @@ TEST_F(PolicyCli, BadFlagsExitTwoAndWriteNothing) {
       {"--method latent --latent-dim 17", "--latent-dim: 17 is not in [1, 16]"},
       {"--method flat --latent-dim 4", "--latent-dim: applies only to --method latent, not flat"},
       {"--method flat --high-level-bias", "--high-level-bias: a flat policy has no high level"},
-      {"--method latent --latent-dim four", ""},      // CLI11's own message
+      {"--method latent --latent-dim four", ""},         // CLI11's own message
       {"--method latent --high-level-input world", ""},  // CLI11's own message
   };
   for (const auto& [flags, message] : cases) {
