@@ -121,6 +121,7 @@ TEST(Experiment, AnInitPolicyPatternNamesEachSeedsFile) {
   EXPECT_EQ(InitPolicyForSeed("r/seed{seed}/p{seed}.json", 12), "r/seed12/p12.json");
   EXPECT_EQ(InitPolicyForSeed("r/policy.json", 12), "r/policy.json");
   const std::string dir = ::testing::TempDir() + "init_pattern";
+  std::filesystem::remove_all(dir);  // seed 2's file from an earlier run
   std::filesystem::create_directories(dir + "/seed1");
   std::filesystem::create_directories(dir + "/seed2");
   PolicySpec spec;
