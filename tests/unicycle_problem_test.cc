@@ -6,9 +6,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "cli_fixture.h"
+#include "core/atomic_file.h"
 #include "path_specs.h"
 
 namespace hrlq {
@@ -143,16 +145,28 @@ TEST_F(PathUnicycleCli, ReportsEachSeedAndRefusesBadFlags) {
   EXPECT_THAT(r.out, HasSubstr("seed 3: goal at iteration"));
   EXPECT_THAT(r.out, HasSubstr("reached the goal: 1/1"));
   // Over the path frame path 2 takes about 20 updates (bench/README.md).
-  const auto frame = Hrl("path unicycle " + path2 + " --seeds 3 --iterations 100 --input path");
+  // With --csv, one row per seed says the same as the text.
+  const std::string csv = Path("uni.csv");
+  const auto frame = Hrl("path unicycle " + path2 + " --seeds 3 4 --iterations 100 --input path --csv " + csv);
   EXPECT_EQ(frame.status, 0) << frame.err;
   EXPECT_THAT(frame.out, HasSubstr("high level over the path frame"));
   EXPECT_THAT(frame.out, HasSubstr("seed 3: goal at iteration"));
+  const std::string table = ReadFileOrThrow(csv);
+  EXPECT_THAT(table, ::testing::StartsWith("path,input,speed_mps,turn_rate_radps,seed,reached,goal_iteration,"
+                                           "goal_env_steps,iterations,best_progress\n"));
+  EXPECT_THAT(table, HasSubstr(",path,0.3,0.2,3,1,"));
+  EXPECT_THAT(table, HasSubstr(",path,0.3,0.2,4,"));
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 3);
+  // A bad flag leaves an existing CSV as it was.
+  EXPECT_EQ(Hrl("path unicycle " + path2 + " --speed 0 --csv " + csv).status, 2);
+  EXPECT_EQ(ReadFileOrThrow(csv), table);
   struct Bad {
     std::string args, expect;
   } bad[] = {{path2 + " --speed 0", "--speed"},
              {path2 + " --top 9", "top_directions"},
              {path2 + " --seeds 1 -1", "--seeds"},
              {path2 + " --input world", "--input"},
+             {path2 + " --csv " + dir_.string(), "is a directory"},
              {"no_such.yaml", "no_such.yaml"}};
   for (const auto& b : bad) {
     const auto r2 = Hrl("path unicycle " + b.args);

@@ -219,6 +219,7 @@ void RegisterPath(CLI::App& app) {
     int64_t iterations = 300;
     int threads = 0;
     std::string input = "pose";
+    std::string csv;
   };
   auto u = std::make_shared<UniArgs>();
   u->ars.num_directions = 8;
@@ -245,9 +246,13 @@ void RegisterPath(CLI::App& app) {
                   "lateral offset, arc length, cos and sin of the heading error, in the path's frame)")
       ->check(CLI::IsMember({"pose", "path"}));
   uni->add_option("--threads", u->threads, "threads (results do not depend on it)")->check(CLI::Range(0, 1024));
+  uni->add_option("--csv", u->csv,
+                  "also write one row per seed to this CSV file: path, input, speed_mps, turn_rate_radps, seed, "
+                  "reached (0/1), goal_iteration, goal_env_steps (-1: never), iterations, best_progress");
   AddRunner(uni, [u] {
     std::string why;
     if (!u->ars.IsValid(&why)) throw InputError("--top", 0, "", why);
+    if (!u->csv.empty()) CheckOutputPath(u->csv);
     const auto p = LoadPathFile(u->file);
     u->o.input = u->input == "path" ? HighLevelInput::kPathFrame : HighLevelInput::kPose;
     const UnicycleProblem problem(p, u->o);
@@ -260,10 +265,18 @@ void RegisterPath(CLI::App& app) {
         u->ars.num_directions, u->ars.top_directions, u->ars.step_size, u->ars.noise_std, u->iterations);
     int reached = 0;
     std::vector<double> steps;
+    std::ostringstream table;
+    CsvWriter rows(table,
+                   {"path", "input", "speed_mps", "turn_rate_radps", "seed", "reached", "goal_iteration",
+                    "goal_env_steps", "iterations", "best_progress"},
+                   CsvWriter::Text::kPlain);
     for (uint64_t seed : u->seeds) {
       ArsOptions a = u->ars;
       a.seed = seed;
       const UnicycleTraining t = TrainUnicycle(problem, a, u->iterations, exec);
+      rows.Row({p->name(), HighLevelInputName(u->o.input), u->o.speed_mps, u->o.max_turn_rate_radps,
+                static_cast<int64_t>(seed), t.goal_iteration > 0 ? 1 : 0, t.goal_iteration, t.goal_env_steps,
+                t.iterations, t.best_progress});
       if (t.goal_iteration > 0) {
         ++reached;
         steps.push_back(static_cast<double>(t.goal_env_steps));
@@ -279,6 +292,7 @@ void RegisterPath(CLI::App& app) {
     const double median = n % 2 ? steps[n / 2] : 0.5 * (steps[n / 2 - 1] + steps[n / 2]);
     fmt::print("reached the goal: {}/{}; median env steps until the goal: {}\n", reached, n,
                std::isfinite(median) ? fmt::format("{:.3f} M", median / 1e6) : std::string("never"));
+    if (!u->csv.empty()) WriteFileAtomic(u->csv, table.str());
     return 0;
   });
 }
