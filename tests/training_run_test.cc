@@ -11,6 +11,7 @@
 
 #include "cli_fixture.h"
 #include "control/policy_io.h"
+#include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/random.h"
 #include "expect_warnings.h"
@@ -369,6 +370,17 @@ TEST_F(TrainingRun, ALongerBudgetContinuesAFinishedRunAsIfItHadHadThatBudget) {
     EXPECT_THAT(std::string(e.what()), HasSubstr("already went to 4 iterations"));
   }
   EXPECT_EQ(Read(dir_ / "extended/progress.csv"), before);
+  // The folder's own config.yaml edited to ask for more continues the run
+  // too (its budgets are the manifest's, not the edited file's).
+  RunTraining(shorter, dir_ / "edited", exec, q);
+  TrainingConfig edited = LoadTrainingConfig((dir_ / "edited/config.yaml").string());
+  edited.max_iterations = 4;
+  WriteFileAtomic(dir_ / "edited/config.yaml", TrainingConfigText(edited));
+  const RunOutcome e =
+      RunTraining(LoadTrainingConfig((dir_ / "edited/config.yaml").string()), dir_ / "edited", exec, q);
+  EXPECT_EQ(e.status, RunStatus::kFinished);
+  EXPECT_EQ(e.iterations, 4);
+  EXPECT_EQ(Read(dir_ / "long/policy.json"), Read(dir_ / "edited/policy.json"));
 }
 
 // stop_at_goal: a run on a path short enough for the first evaluation to

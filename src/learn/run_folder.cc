@@ -7,6 +7,7 @@
 #include <charconv>
 #include <ctime>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -42,6 +43,7 @@ nlohmann::json MachineJson() {
 
 RunFolderInfo ReadRunFolder(const fs::path& run_dir) {
   RunFolderInfo info;
+  std::optional<int64_t> manifest_iterations, manifest_env_steps;
   const fs::path m = run_dir / "manifest.json";
   if (!fs::exists(m)) return info;
   try {
@@ -51,6 +53,8 @@ RunFolderInfo ReadRunFolder(const fs::path& run_dir) {
     info.iterations = j.value("iterations", int64_t{0});
     info.init_policy_hash = j.value("init_policy_hash", "");
     info.path_hash = j.value("path_hash", "");
+    if (j.contains("max_iterations")) manifest_iterations = j.at("max_iterations").get<int64_t>();
+    if (j.contains("max_env_steps")) manifest_env_steps = j.at("max_env_steps").get<int64_t>();
   } catch (const nlohmann::json::exception& e) {
     throw InputError(m.string(), 0, "", std::string("corrupt manifest: ") + e.what());
   }
@@ -58,7 +62,12 @@ RunFolderInfo ReadRunFolder(const fs::path& run_dir) {
   // folder whose config no longer reads is simply not extensible).
   try {
     if (fs::exists(run_dir / "config.yaml")) {
-      const TrainingConfig saved = LoadTrainingConfig((run_dir / "config.yaml").string());
+      TrainingConfig saved = LoadTrainingConfig((run_dir / "config.yaml").string());
+      // The budgets the run was trained to are the manifest's: a config.yaml
+      // edited in the folder to ask for more is then a longer budget (the
+      // run continues), not the run's own config (which would say finished).
+      if (manifest_iterations) saved.max_iterations = *manifest_iterations;
+      if (manifest_env_steps) saved.max_env_steps = *manifest_env_steps;
       info.budget_free_hash = TrainingConfigBudgetFreeHash(saved);
       info.resolved_hash = TrainingConfigHash(saved);
     }
