@@ -23,22 +23,33 @@ mkdir -p "$out/paths"
 tmp=$(mktemp "$out/path_grid.csv.XXXXXX")
 trap 'rm -f "$tmp"' EXIT
 echo "path,first_turn_deg,second_turn_deg,length_m,left_deg,right_deg,taut_left_deg,taut_right_deg,right_demand_per_m,unicycle_reached,unicycle_median_env_steps,path_frame_reached,path_frame_median_env_steps" > "$tmp"
+# Seeds reached and median env steps until the goal ("never" when the median
+# seed did not reach it) from `hrl path unicycle --csv`'s rows.
+unicycle() {  # FILE [FLAGS...]
+  local f=$1 csv
+  shift
+  csv=$(mktemp "$out/unicycle.csv.XXXXXX")
+  "$hrl" path unicycle "$f" --threads "${THREADS:-0}" --iterations 300 --csv "$csv" "$@" > /dev/null
+  awk -F, 'NR > 1 { n++; if ($6 == 1) { r++; s[n] = $8 } else s[n] = "inf" }
+    END {
+      # sort the steps (inf last), then take the median
+      for (i = 1; i <= n; i++) for (j = i + 1; j <= n; j++)
+        if (s[j] != "inf" && (s[i] == "inf" || s[j] + 0 < s[i] + 0)) { t = s[i]; s[i] = s[j]; s[j] = t }
+      m = n % 2 ? s[(n + 1) / 2] : (s[n / 2] == "inf" || s[n / 2 + 1] == "inf" ? "inf" : (s[n / 2] + s[n / 2 + 1]) / 2)
+      printf "%d/%d,%s", r, n, m == "inf" ? "never" : sprintf("%.0f", m) }' "$csv"
+  rm -f "$csv"
+}
 row() {  # FILE FIRST SECOND
   local f=$1 check uni frame
   check=$("$hrl" path check "$f")
-  uni=$("$hrl" path unicycle "$f" --threads "${THREADS:-0}" --iterations 300 | tail -n 1)
-  frame=$("$hrl" path unicycle "$f" --threads "${THREADS:-0}" --iterations 300 --input path | tail -n 1)
+  uni=$(unicycle "$f")
+  frame=$(unicycle "$f" --input path)
   awk -v name="$(basename "$f" .yaml)" -v first="$2" -v second="$3" -v uni="$uni" -v frame="$frame" '
     /^length_m:/ { len = $2 }
     /^turning_deg:/ { gsub(",", ""); l = $3; r = $5 }
     /^tautest_curve:/ { gsub(",", ""); tl = $6; tr = $9 }
     /^turn_demand:/ { for (i = 1; i <= NF; i++) if ($i == "right") { dr = $(i + 1); break } }
-    # "reached the goal: 5/5; median env steps until the goal: 0.672 M" (or "never")
-    function reached(line, u) { split(line, u, " "); sub(";", "", u[4]); return u[4] }
-    function median(line, u, n) { n = split(line, u, " "); return line ~ /never$/ ? "never" : sprintf("%.0f", u[n - 1] * 1e6) }
-    END {
-      printf "%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", name, first, second, len, l, r, tl, tr, dr,
-        reached(uni), median(uni), reached(frame), median(frame) }' <<< "$check"
+    END { printf "%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", name, first, second, len, l, r, tl, tr, dr, uni, frame }' <<< "$check"
 }
 for first in 45 60 75 90; do
   for second in 45 65 90; do
