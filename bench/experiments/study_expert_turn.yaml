@@ -1,0 +1,30 @@
+# A tighter left turn for the expert's pre-training (issue 13; bench/README.md,
+# "A path-frame input, beyond the paper"): over the path frame the expert
+# reaches path 1's goal on exactly the seeds whose pre-trained low level has
+# a steady route there, and seed 1's turns left at most +0.41 1/m, short of
+# path 1's 0.46 1/m. Here the quick's pre-training of seed 1 asks for full
+# steering at 0.45 rad/s instead of 0.3 (everything else the quick's).
+#
+# Run from the repository root:   hrl batch bench/experiments/study_expert_turn.yaml
+experiment: study_expert_turn
+description: the quick's expert pre-training of seed 1 with full steering at 0.45 rad/s
+seeds: [1]
+sweep_seeds: [1]
+select: {by: final_eval_return, last_evals: 5}
+defaults:
+  max_iterations: 0
+  checkpoint_every: 5
+  pmtg: {frequency_coupling: 1}
+  ars:
+    version: V2
+    num_directions: 8
+    top_directions: 8
+    step_size: 0.015
+    noise_std: 0.03
+    eval_episodes: 1
+stages:
+  - name: expert_pretrain
+    method: expert
+    task: expert_pretrain
+    max_env_steps: 3000000    # BUDGET: the quick's pre-training
+    expert: {max_turn_rate_radps: 0.45, alpha: 40}
