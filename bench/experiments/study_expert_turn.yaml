@@ -7,8 +7,8 @@
 #
 # Run from the repository root:   hrl batch bench/experiments/study_expert_turn.yaml
 experiment: study_expert_turn
-description: the quick's expert pre-training of seed 1 with full steering at 0.45 rad/s
-seeds: [1]
+description: the quick's expert pre-training with full steering at 0.45 rad/s, and the path-frame expert over it
+seeds: [1, 2, 3, 4, 5]
 sweep_seeds: [1]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
@@ -28,3 +28,14 @@ stages:
     task: expert_pretrain
     max_env_steps: 3000000    # BUDGET: the quick's pre-training
     expert: {max_turn_rate_radps: 0.45, alpha: 40}
+  - name: expert_path1_pathframe
+    method: expert
+    path: paths/path1.yaml
+    init_from: expert_pretrain
+    freeze: [low_level]
+    high_level_input: path    # the variant of study_pathframe.yaml
+    max_env_steps: 2000000    # BUDGET: path-1 runs (the quick's)
+    no_progress_s: 2
+    no_progress_m: 0.1
+    stop_at_goal: true
+    ars: {top_directions: 4}

@@ -1,4 +1,4 @@
-name: study_expert_turn/expert_path1_pathframe/seed1
+name: study_expert_turn/expert_path1_pathframe/N8_b4_lr0.015_nu0.03/seed1
 method: expert
 latent_dim: 4
 high_level_bias: false
