@@ -2,8 +2,10 @@
 # "A path-frame input, beyond the paper"): over the path frame the expert
 # reaches path 1's goal on exactly the seeds whose pre-trained low level has
 # a steady route there, and seed 1's turns left at most +0.41 1/m, short of
-# path 1's 0.46 1/m. Here the quick's pre-training of seed 1 asks for full
-# steering at 0.45 rad/s instead of 0.3 (everything else the quick's).
+# path 1's 0.46 1/m. Here the quick's pre-training asks for full steering at
+# 0.45 rad/s instead of 0.3 (everything else the quick's), on the 5 seeds;
+# then the path-frame expert of study_pathframe.yaml over those low levels
+# on path 1 (its seed-1 run was trained first, by hand, and moved in here).
 #
 # Run from the repository root:   hrl batch bench/experiments/study_expert_turn.yaml
 experiment: study_expert_turn
