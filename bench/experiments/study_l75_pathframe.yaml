@@ -16,7 +16,11 @@
 # depend on path 1: they are study_pathframe.yaml's.
 #
 # Stages in the order they run: latent on path1_l75 and its transfers first
-# (claim 2), then flat and expert on path1_l75 (claim 1).
+# (claim 2), then flat and expert on path1_l75 (claim 1). Run so far: only
+# latent_l75 (2026-12-18). Its five low levels turn only left, so the route
+# test decides the transfers before they run, and a path 1 on which latent
+# reaches no goal cannot carry claim 1: the batch was stopped there
+# (results/reference/study_l75_pathframe/; `hrl batch` of this file resumes).
 #
 # Run from the repository root:   hrl batch bench/experiments/study_l75_pathframe.yaml
 experiment: study_l75_pathframe
