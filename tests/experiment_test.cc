@@ -294,7 +294,15 @@ TEST(Experiment, ShippedExperimentsAreValid) {
       EXPECT_EQ(e.Find("expert_path2")->init_from, "expert_pretrain") << f;
     }) << f;
   }
-  EXPECT_NO_THROW(LoadExperiment("bench/experiments/study_stall.yaml"));
+  // Every other shipped file too (the studies): each is checked in full,
+  // including the policy files a stage reuses, which must be committed.
+  size_t checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator("bench/experiments")) {
+    if (entry.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW(LoadExperiment(entry.path().string())) << entry.path();
+    ++checked;
+  }
+  EXPECT_GE(checked, files.size() + 1);
   std::filesystem::current_path(cwd);
 }
 

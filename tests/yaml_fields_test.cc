@@ -126,6 +126,28 @@ TEST(YamlFields, UnknownFieldsNameTheClosestSpelling) {
   EXPECT_THAT(ErrorOf("colour: red\n"), HasSubstr("opts.yaml:1: colour: unknown field; known fields: kd, iterations"));
 }
 
+TEST(YamlFields, AFieldReadOnlyWhenPresentIsStillSuggested) {
+  // A visitor that reads `kd` twice and `fast` only when it is there (as
+  // optional fields written only away from their default are read).
+  auto error_of = [](const std::string& text) -> std::string {
+    const YAML::Node n = LoadYamlString(text, "opts.yaml");
+    Options o;
+    YamlFields f(n, "opts.yaml", "");
+    f.Field("kd", &o.kd);
+    f.Field("kd", &o.kd);
+    if (f.Has("fast")) f.Field("fast", &o.fast);
+    try {
+      f.Finish();
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(error_of("kd: 1\nfsat: true\n"),
+            "opts.yaml:2: fsat: unknown field (did you mean 'fast'?); known fields: kd, fast");
+  EXPECT_EQ(error_of("kd: 1\nfast: true\n"), "");
+}
+
 TEST(YamlFields, RepeatedKeysAreRefusedAnywhereInTheFile) {
   EXPECT_EQ(ErrorOf("kd: 1\niterations: 2\nkd: 3\n"), "opts.yaml:3: kd: repeated field (first on line 1)");
   EXPECT_EQ(ErrorOf("inner:\n  rate: 1\n  rate: 2\n"), "opts.yaml:3: inner.rate: repeated field (first on line 2)");

@@ -137,7 +137,9 @@ void YamlFields::Fail(const char* key, const std::string& problem) const {
 }
 
 bool YamlFields::Has(const char* key) const {
-  if (!reading() || !node_ || !node_.IsMap()) return false;
+  if (!reading()) return false;
+  asked_.emplace_back(key);
+  if (!node_ || !node_.IsMap()) return false;
   const YAML::Node& map = node_;
   return static_cast<bool>(map[key]);
 }
@@ -289,8 +291,14 @@ void YamlFields::Finish() {
   if (!reading() || !node_ || !node_.IsMap()) return;
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string k = NodeText(it->first);
-    if (std::find(seen_.begin(), seen_.end(), k) == seen_.end())
-      throw InputError(source_, it->first.Mark().line + 1, Path(k.c_str()), UnknownFieldMessage(k, seen_));
+    if (std::find(seen_.begin(), seen_.end(), k) == seen_.end()) {
+      // The fields read, then those only asked about, each once.
+      std::vector<std::string> known;
+      for (const auto* list : {&seen_, &asked_})
+        for (const auto& key : *list)
+          if (std::find(known.begin(), known.end(), key) == known.end()) known.push_back(key);
+      throw InputError(source_, it->first.Mark().line + 1, Path(k.c_str()), UnknownFieldMessage(k, known));
+    }
   }
 }
 

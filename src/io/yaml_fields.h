@@ -51,7 +51,10 @@ class YamlFields {
   // required one is missed: throws for an unknown key and then for the first
   // absent `required` key ("missing required field", at the mapping's line).
   void Keys(const std::vector<std::string>& required, const std::vector<std::string>& optional);
-  // Whether the mapping has `key` (reading; false when writing).
+  // Whether the mapping has `key` (reading; false when writing). A key asked
+  // about is known to the unknown-field message even when absent, so that a
+  // field read only when present (e.g. `if (f.Has("x")) f.Field("x", ...)`)
+  // is still suggested for a misspelling of it.
   bool Has(const char* key) const;
 
   // Reading: throws InputError for keys not visited. Call after all Field()s.
@@ -75,6 +78,7 @@ class YamlFields {
   std::string source_;
   std::string prefix_;
   std::vector<std::string> seen_;
+  mutable std::vector<std::string> asked_;  // keys Has() was asked about
 };
 
 // A struct written as a mapping through its visitor (the same function that
