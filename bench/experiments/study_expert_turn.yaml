@@ -6,6 +6,7 @@
 # 0.45 rad/s instead of 0.3 (everything else the quick's), on the 5 seeds;
 # then the path-frame expert of study_pathframe.yaml over those low levels
 # on path 1 (its seed-1 run was trained first, by hand, and moved in here).
+# Result: 0 of 5 reach path 1's goal (over the quick's low levels: 3 of 5).
 #
 # Run from the repository root:   hrl batch bench/experiments/study_expert_turn.yaml
 experiment: study_expert_turn
