@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 
@@ -296,13 +297,16 @@ TEST(Experiment, ShippedExperimentsAreValid) {
   }
   // Every other shipped file too (the studies): each is checked in full,
   // including the policy files a stage reuses, which must be committed.
-  size_t checked = 0;
+  size_t others = 0;
   for (const auto& entry : std::filesystem::directory_iterator("bench/experiments")) {
-    if (entry.path().extension() != ".yaml") continue;
-    EXPECT_NO_THROW(LoadExperiment(entry.path().string())) << entry.path();
-    ++checked;
+    const std::string f = entry.path().string();
+    if (entry.path().extension() != ".yaml" ||
+        std::any_of(files.begin(), files.end(), [&](const auto& fs) { return f == fs.first; }))
+      continue;
+    EXPECT_NO_THROW(LoadExperiment(f)) << f;
+    ++others;
   }
-  EXPECT_GE(checked, files.size() + 1);
+  EXPECT_GE(others, 1u);  // study_stall.yaml at least
   std::filesystem::current_path(cwd);
 }
 
