@@ -30,6 +30,10 @@
 #     low level is what the transfers reuse;
 #   - transfers at 0.5 M (over an ideal steering low level the paper's high
 #     level needs 0.37 M on path 2 and 0.29 M on path 3: `hrl path unicycle`).
+#   - the expert's high level (8 weights over the frozen low level) at ARS
+#     step 0.03, twice the others' (study_rest.yaml, 2026-12-18: on path 1
+#     it reaches the goal on 2 seeds of 5 within 2 M env steps, at 0.015 on
+#     none; N 16 and b 8 on 1). Flat and latent keep 0.015.
 #
 # 52 runs, at most 64 M env steps (15 M of expert pre-training, 34 M on
 # path 1, 15 M of transfers; stop_at_goal makes it less). On the 2-core AMD
@@ -78,6 +82,7 @@ stages:
     path: paths/path1.yaml
     init_from: expert_pretrain
     freeze: [low_level]
+    ars: {step_size: 0.03}    # the expert's high level (study_rest.yaml)
   - name: latent_path1
     method: latent
     path: paths/path1.yaml
@@ -94,6 +99,7 @@ stages:
     path: paths/path2.yaml
     init_from: expert_pretrain
     freeze: [low_level]
+    ars: {step_size: 0.03}    # the expert's high level (study_rest.yaml)
   - name: latent_path2
     max_env_steps: 500000     # BUDGET: transfer runs
     method: latent
@@ -111,6 +117,7 @@ stages:
     path: paths/path3.yaml
     init_from: expert_pretrain
     freeze: [low_level]
+    ars: {step_size: 0.03}    # the expert's high level (study_rest.yaml)
   - name: latent_path3
     max_env_steps: 500000     # BUDGET: transfer runs
     method: latent
