@@ -256,6 +256,141 @@ TEST(HierarchicalPolicy, ExpertTakesAScalarSteeringCommand) {
   EXPECT_EQ(s.command[0], -1.0);
 }
 
+// The mirror image (legs 0 <-> 2, 1 <-> 3) of a PMTG state and of 16 outputs.
+PmtgState MirroredPhases(const PmtgState& p) {
+  PmtgState m = p;
+  for (int leg = 0; leg < 4; ++leg) {
+    const int other = (leg + 2) % 4;
+    m.phase_rad[leg] = p.phase_rad[other];
+    m.sin_phase[leg] = p.sin_phase[other];
+    m.cos_phase[leg] = p.cos_phase[other];
+  }
+  return m;
+}
+
+Vec16 MirroredOutputs(const Vec16& u) {
+  Vec16 m;
+  for (int leg = 0; leg < 4; ++leg) {
+    const int other = (leg + 2) % 4;
+    m[2 * leg] = u[2 * other];
+    m[2 * leg + 1] = u[2 * other + 1];
+    m[8 + leg] = u[8 + other];
+    m[12 + leg] = u[12 + other];
+  }
+  return m;
+}
+
+TEST(HierarchicalPolicy, MirroredExpertActsAsItsOwnMirrorImage) {
+  for (bool bias : {false, true}) {
+    PolicySpec spec = Spec(PolicyMethod::kExpert, 1, false, bias);
+    HierarchicalPolicy plain(spec);
+    spec.low_level_mirror = true;
+    HierarchicalPolicy mirrored(spec);
+    plain.SetParameters(RandomVector(plain.NumParameters(), 11, 0.5));
+    mirrored.SetParameters(plain.GetParameters());
+    const ObsNormalisation norm = RandomNormalisation(5);
+    double plain_asymmetry = 0;
+    for (int trial = 0; trial < 20; ++trial) {
+      Rng rng(100 + trial);
+      PolicyState s = mirrored.NewState(norm), sm = mirrored.NewState(norm);
+      for (int leg = 0; leg < 4; ++leg) {
+        s.pmtg.phase_rad[leg] = rng.Uniform(0, 2 * M_PI);
+        s.pmtg.sin_phase[leg] = std::sin(s.pmtg.phase_rad[leg]);
+        s.pmtg.cos_phase[leg] = std::cos(s.pmtg.phase_rad[leg]);
+      }
+      sm.pmtg = MirroredPhases(s.pmtg);
+      const double l = rng.Uniform(-1, 1);
+      mirrored.SetCommand(&s, Eigen::VectorXd::Constant(1, l));
+      mirrored.SetCommand(&sm, Eigen::VectorXd::Constant(1, -l));
+      PolicyObservation o;
+      for (int i = 0; i < 4; ++i) o.imu[i] = rng.Normal() * 0.2;
+      PolicyObservation om = o;
+      om.imu[0] = -o.imu[0];  // roll
+      om.imu[2] = -o.imu[2];  // roll rate
+      PolicyState p = plain.NewState(norm), pm = plain.NewState(norm);
+      p.pmtg = s.pmtg;
+      pm.pmtg = sm.pmtg;
+      p.command = s.command;
+      pm.command = sm.command;
+      const Vec16 a = mirrored.Act(o, &s).outputs, am = mirrored.Act(om, &sm).outputs;
+      const Vec16 want = MirroredOutputs(a);
+      for (int i = 0; i < 16; ++i) EXPECT_NEAR(am[i], want[i], 1e-12) << "output " << i << ", trial " << trial;
+      // The unmirrored policy with the same weights is not symmetric, and
+      // the mirrored one is the average of it and its mirror image.
+      const Vec16 b = plain.Act(o, &p).outputs, bm = plain.Act(om, &pm).outputs;
+      plain_asymmetry = std::max(plain_asymmetry, (bm - MirroredOutputs(b)).cwiseAbs().maxCoeff());
+      const Vec16 average = 0.5 * (b + MirroredOutputs(bm));
+      for (int i = 0; i < 16; ++i) EXPECT_NEAR(a[i], average[i], 1e-12) << "output " << i;
+      // The TGs then advance by the mirrored parameters: the next states are
+      // mirror images too.
+      const PmtgState next = MirroredPhases(s.pmtg);
+      for (int leg = 0; leg < 4; ++leg) EXPECT_NEAR(sm.pmtg.phase_rad[leg], next.phase_rad[leg], 1e-12);
+    }
+    EXPECT_GT(plain_asymmetry, 0.1);
+  }
+  PolicySpec latent = Spec(PolicyMethod::kLatent, 4);
+  latent.low_level_mirror = true;
+  EXPECT_THROW(HierarchicalPolicy{latent}, InputError);
+}
+
+// In simulation: the mirrored low level turns one way at +l and the other way
+// at -l. Not by the same amount: the simulated robot is not left-right
+// symmetric (the public model's legs are not mirror images of each other:
+// bench/README.md, "A mirror-symmetric expert low level"), so from the
+// mirror image of the start (the trot with the right legs leading) the turn
+// at -l is the opposite of the turn at +l in sign only.
+double TurnOf(const HierarchicalPolicy& p, double command) {
+  static const auto model = RobotModel::Create();
+  MinitaurSim sim(model, SimOptions::Preset("default"));
+  sim.Reset();
+  PolicyState s = p.NewState(Identity());
+  p.SetCommand(&s, Eigen::VectorXd::Constant(1, command));
+  double last = sim.TrueRollPitchYaw().z(), turned = 0;
+  for (int t = 0; t < 1000; ++t) {
+    PolicyObservation o;
+    o.imu = sim.Observe().Imu();
+    sim.Step(p.Act(o, &s).motor_angles());
+    EXPECT_FALSE(sim.HasFallen()) << "command " << command << ", step " << t;
+    const double now = sim.TrueRollPitchYaw().z();
+    turned += std::remainder(now - last, 2 * M_PI);
+    last = now;
+  }
+  return turned;
+}
+
+TEST(HierarchicalPolicy, MirroredExpertTurnsBothWaysInSimulation) {
+  PolicySpec spec = Spec(PolicyMethod::kExpert, 1);
+  spec.low_level_mirror = true;
+  RowMatrixXd w = RowMatrixXd::Zero(16, 13);
+  w(12, 12) = 0.6;  // intensity of the front-left leg grows with the command
+  w(13, 12) = 0.6;  // and of the back-left leg
+  HierarchicalPolicy p(spec);
+  PolicyLevel ll = p.low_level();
+  ll.linear.SetWeights(w);
+  p.SetLowLevel(ll);
+  PolicySpec mirrored_start = spec;
+  mirrored_start.pmtg.leg_phase_offsets = Eigen::Vector4d(0.5, 0.0, 0.0, 0.5);
+  HierarchicalPolicy pm(mirrored_start);
+  pm.SetLowLevel(ll);
+  const double plus = TurnOf(p, 1.0), minus = TurnOf(pm, -1.0);
+  std::printf("turn over 6 s at +1: %+.4f rad; at -1 from the mirrored start: %+.4f rad\n", plus, minus);
+  // +1 raises the left legs' intensity (they push harder in stance: a left
+  // turn) and lowers the right legs'; -1 the reverse.
+  EXPECT_GT(plus, 0.05);
+  EXPECT_LT(minus, -0.05);
+  // Without the mirror the same weights modulate the left legs only, and
+  // lowering their intensity hardly turns the robot: no right turn at -1.
+  spec.low_level_mirror = false;
+  mirrored_start.low_level_mirror = false;
+  HierarchicalPolicy q(spec), qm(mirrored_start);
+  q.SetLowLevel(ll);
+  qm.SetLowLevel(ll);
+  const double q_plus = TurnOf(q, 1.0), q_minus = TurnOf(qm, -1.0);
+  std::printf("without the mirror: %+.4f rad and %+.4f rad\n", q_plus, q_minus);
+  EXPECT_GT(q_plus, 0.05);
+  EXPECT_GT(q_minus, -0.02);
+}
+
 TEST(HierarchicalPolicy, OnlyTheHighLevelSeesThePoseOnlyTheLowLevelTheImu) {
   for (PolicyMethod m : {PolicyMethod::kLatent, PolicyMethod::kExpert}) {
     HierarchicalPolicy p(Spec(m, 4));

@@ -372,6 +372,36 @@ TEST(PolicyIo, HighLevelInputIsOptionalAndWrittenOnlyForThePathFrame) {
   EXPECT_THAT(LoadError(j.dump()), ::testing::StartsWith("policy.json: high_level_input: "));
 }
 
+TEST(PolicyIo, LowLevelMirrorIsOptionalWrittenOnlyWhenSetAndComesWithTheLowLevel) {
+  PolicySpec expert;
+  expert.method = PolicyMethod::kExpert;
+  const std::string plain = SerialisePolicy(HierarchicalPolicy(expert, "mem"));
+  EXPECT_EQ(plain.find("low_level_mirror"), std::string::npos);
+  EXPECT_FALSE(ParsePolicy(plain, "policy.json").spec().low_level_mirror);
+  PolicySpec mirrored = expert;
+  mirrored.low_level_mirror = true;
+  const std::string text = SerialisePolicy(HierarchicalPolicy(mirrored, "mem"));
+  EXPECT_NE(text.find("\"low_level_mirror\": true"), std::string::npos);
+  EXPECT_TRUE(ParsePolicy(text, "policy.json").spec().low_level_mirror);
+  // A high-level stage over a mirrored low level gets the mirror from the
+  // file, without asking; one that asks cannot take an unmirrored low level.
+  EXPECT_TRUE(TransferLowLevel(ParseLowLevel(text, "low.json"), expert).spec().low_level_mirror);
+  try {
+    TransferLowLevel(ParseLowLevel(plain, "low.json"), mirrored);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "low.json: low_level_mirror: the new policy has a mirrored low level, the transferred low level none "
+                 "(it was trained without low_level_mirror)");
+  }
+  Json j = Valid(PolicyMethod::kLatent);
+  j["low_level_mirror"] = true;
+  EXPECT_EQ(LoadError(j.dump()), "policy.json: low_level_mirror: only an expert low level can be mirrored, not latent");
+  j = Json::parse(text);
+  j["low_level_mirror"] = "yes";
+  EXPECT_THAT(LoadError(j.dump()), ::testing::StartsWith("policy.json: low_level_mirror: expected true or false"));
+}
+
 TEST(PolicyIo, TransferNamesTheFirstPmtgLeafThatDiffers) {
   PolicySpec latent;
   latent.method = PolicyMethod::kLatent;

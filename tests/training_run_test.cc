@@ -594,5 +594,40 @@ TEST_F(TrainingRun, ExpertPretrainingRuns) {
   EXPECT_EQ(p.method(), PolicyMethod::kExpert);
 }
 
+// low_level_mirror: absent from the config text unless set, refused for
+// flat and latent, in the pre-trained policy file, and carried by the
+// transfer to a high-level run whose config does not mention it.
+TEST_F(TrainingRun, AMirroredExpertLowLevelIsPreTrainedAndTransferred) {
+  EXPECT_EQ(TrainingConfigText(Tiny("expert")).find("low_level_mirror"), std::string::npos);
+  auto error = [](const std::string& text) {
+    try {
+      TrainingConfigFromYaml(LoadYamlString(text, "c.yaml"), "c.yaml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(error("name: c\npath: p.yaml\nmethod: latent\nlow_level_mirror: true\n"),
+              HasSubstr("low_level_mirror: only the expert's low level can be mirrored"));
+  EXPECT_THAT(error("name: c\npath: p.yaml\nmethod: expert\nlow_level_mirror: 1\n"), HasSubstr("low_level_mirror"));
+
+  TrainingConfig c = Tiny("expert");
+  c.task = LearningTask::kExpertPretrain;
+  c.path.clear();
+  c.expert.episode_steps = 60;
+  c.low_level_mirror = true;
+  EXPECT_THAT(TrainingConfigText(c), HasSubstr("low_level_mirror: true"));
+  ThreadExecutor exec(1);
+  const RunOptions q = Quiet();
+  RunTraining(c, dir_ / "pre", exec, q);
+  EXPECT_TRUE(LoadPolicy(dir_ / "pre/policy.json").spec().low_level_mirror);
+
+  TrainingConfig t = Tiny("expert");
+  t.init_policy = (dir_ / "pre/policy.json").string();
+  t.freeze = {"low_level"};
+  RunTraining(t, dir_ / "high", exec, q);
+  EXPECT_TRUE(LoadPolicy(dir_ / "high/policy.json").spec().low_level_mirror);
+}
+
 }  // namespace
 }  // namespace hrlq

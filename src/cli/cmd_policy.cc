@@ -18,6 +18,7 @@ struct InitArgs {
   std::string out;
   bool high_level_bias = false;
   bool low_level_bias = false;
+  bool low_level_mirror = false;
   std::string high_level_input = "pose";
 };
 
@@ -34,10 +35,13 @@ PolicySpec SpecFromFlags(const InitArgs& a, bool latent_dim_given) {
   } else if (latent_dim_given) {
     throw InputError("--latent-dim", 0, "", fmt::format("applies only to --method latent, not {}", a.method));
   }
+  if (a.low_level_mirror && spec.method != PolicyMethod::kExpert)
+    throw InputError("--low-level-mirror", 0, "", fmt::format("applies only to --method expert, not {}", a.method));
   if (a.high_level_bias && !spec.HasHighLevel())
     throw InputError("--high-level-bias", 0, "", "a flat policy has no high level");
   spec.high_level_bias = a.high_level_bias;
   spec.low_level_bias = a.low_level_bias;
+  spec.low_level_mirror = a.low_level_mirror;
   spec.high_level_input = a.high_level_input == "path" ? HighLevelInput::kPathFrame : HighLevelInput::kPose;
   return spec;
 }
@@ -53,6 +57,7 @@ int Show(const std::string& file) {
   fmt::print("{}: {} policy", file, MethodName(s.method));
   if (s.method == PolicyMethod::kLatent) fmt::print(", latent dimension {}", s.latent_dim);
   if (s.method == PolicyMethod::kExpert) fmt::print(", steering command");
+  if (s.low_level_mirror) fmt::print(", mirror-symmetric low level");
   if (s.high_level_input == HighLevelInput::kPathFrame)
     fmt::print(", {} sees the path frame (offset, arc length, heading error)",
                p.HasHighLevel() ? "high level" : "policy");
@@ -90,6 +95,8 @@ void RegisterPolicy(CLI::App& app) {
   init->add_option("--out", args->out, "Policy file to write (JSON)")->required();
   init->add_flag("--high-level-bias", args->high_level_bias, "Give the high level a bias");
   init->add_flag("--low-level-bias", args->low_level_bias, "Give the low level a bias");
+  init->add_flag("--low-level-mirror", args->low_level_mirror,
+                 "Expert only: a mirror-symmetric low level (a declared variant, not the paper's)");
   init->add_option("--high-level-input", args->high_level_input,
                    "What the high level (flat: its pose inputs) sees: pose (the paper's) or path (the path frame)")
       ->check(CLI::IsMember({"pose", "path"}));

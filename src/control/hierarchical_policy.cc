@@ -44,6 +44,28 @@ void CheckLevelShape(const PolicyLevel& l, int inputs, int outputs, bool bias, i
              std::string(name) + ": normaliser std must be finite and > 0, mean finite");
 }
 
+// The mirror images of the low level's raw inputs and of its outputs (see
+// PolicySpec::low_level_mirror). Leg order FL, BL, FR, BR: the mirror swaps
+// legs 0 and 2, 1 and 3.
+void MirrorLowLevelRaw(Eigen::Ref<Eigen::VectorXd> z) {
+  // TG phases: (sin, cos) per leg, 2 entries per leg.
+  for (int leg = 0; leg < 2; ++leg)
+    for (int j = 0; j < 2; ++j) std::swap(z[2 * leg + j], z[2 * (leg + 2) + j]);
+  // IMU: roll, pitch, roll rate, pitch rate; the mirror negates the rolls.
+  z[kPmtgStateDim + 0] = -z[kPmtgStateDim + 0];
+  z[kPmtgStateDim + 2] = -z[kPmtgStateDim + 2];
+}
+
+void MirrorLowLevelOutputs(Eigen::Ref<Eigen::VectorXd> u) {
+  // Residuals: (swing, extension) per leg, then frequency per leg, then
+  // intensity per leg.
+  for (int leg = 0; leg < 2; ++leg) {
+    for (int j = 0; j < 2; ++j) std::swap(u[2 * leg + j], u[2 * (leg + 2) + j]);
+    std::swap(u[2 * kNumLegs + leg], u[2 * kNumLegs + leg + 2]);
+    std::swap(u[3 * kNumLegs + leg], u[3 * kNumLegs + leg + 2]);
+  }
+}
+
 }  // namespace
 
 const char* MethodName(PolicyMethod m) {
@@ -85,6 +107,12 @@ int DurationFromOutput(double y, int min_steps, int max_steps) {
 bool PolicySpec::IsValid(std::string* error) const {
   std::string local;
   std::string* e = error ? error : &local;
+  if (low_level_mirror && method != PolicyMethod::kExpert) {
+    *e = fmt::format(
+        "low_level_mirror: only an expert low level can be mirrored (its command is a steering value), not {}",
+        MethodName(method));
+    return false;
+  }
   if (method == PolicyMethod::kLatent && (latent_dim < 1 || latent_dim > kMaxLatentDim)) {
     *e = fmt::format("latent_dim: {} is not in [1, {}]", latent_dim, kMaxLatentDim);
     return false;
@@ -238,6 +266,10 @@ PolicyState HierarchicalPolicy::NewState(const ObsNormalisation& norm) const {
   s.high_y = Eigen::VectorXd::Zero(spec_.HighLevelOutputs());
   s.low_z = Eigen::VectorXd::Zero(spec_.LowLevelInputs());
   s.low_y = Eigen::VectorXd::Zero(spec_.LowLevelOutputs());
+  if (spec_.low_level_mirror) {
+    s.mirror_z = Eigen::VectorXd::Zero(spec_.LowLevelInputs());
+    s.mirror_y = Eigen::VectorXd::Zero(spec_.LowLevelOutputs());
+  }
   Reset(&s);
   return s;
 }
@@ -271,7 +303,8 @@ void HierarchicalPolicy::CheckState(const PolicyState& s) const {
   // A state from NewState of a policy with the same spec; anything else would
   // index past the scratch buffers.
   HRLQ_CHECK(s.low_z.size() == spec_.LowLevelInputs() && s.high_z.size() == spec_.HighLevelInputs() &&
-                 s.command.size() == spec_.CommandDim() && s.norm.mean.size() == kObsStatsDim,
+                 s.command.size() == spec_.CommandDim() && s.norm.mean.size() == kObsStatsDim &&
+                 (!spec_.low_level_mirror || s.mirror_z.size() == spec_.LowLevelInputs()),
              fmt::format("PolicyState was not made by NewState() of this {} policy", MethodName(method())));
 }
 
@@ -305,11 +338,24 @@ LowLevelAction HierarchicalPolicy::Act(const PolicyObservation& o, PolicyState* 
   z.segment(at + kPmtgStateDim, kImuDim) = o.imu;
   const int normalised = at + kPmtgStateDim + kImuDim;
   const int first_stat = kObsStatsDim - normalised;  // 4 (hierarchical) or 0 (flat)
+  if (spec_.low_level_mirror) {
+    // The mirrored observation, normalised with the same statistics, and the
+    // negated command (expert: one steering value).
+    Eigen::VectorXd& zm = s->mirror_z;
+    zm = z;
+    MirrorLowLevelRaw(zm.head(normalised));
+    zm.head(normalised).array() = (zm.head(normalised).array() - mean.segment(first_stat, normalised).array()) /
+                                  std.segment(first_stat, normalised).array();
+    zm.tail(spec_.CommandDim()) = -s->command;
+    low_.linear.Apply(zm, s->mirror_y);
+    MirrorLowLevelOutputs(s->mirror_y);
+  }
   z.head(normalised).array() = (z.head(normalised).array() - mean.segment(first_stat, normalised).array()) /
                                std.segment(first_stat, normalised).array();
   if (HasHighLevel()) z.tail(spec_.CommandDim()) = s->command;
 
   low_.linear.Apply(z, s->low_y);
+  if (spec_.low_level_mirror) s->low_y = 0.5 * (s->low_y + s->mirror_y);
   LowLevelAction a;
   a.outputs = s->low_y;
   a.pmtg = pmtg_.Step(a.outputs, &s->pmtg);

@@ -117,6 +117,22 @@ struct PolicySpec {
   // parameters and a non-zero-mean search start.
   bool high_level_bias = false;
   bool low_level_bias = false;
+  // Expert only, not the paper's (a declared variant): a low level that is
+  // mirror-symmetric by construction. The robot is left-right symmetric, so
+  // a steering policy should turn right at +l as it turns left at -l; an
+  // unconstrained linear low level can settle on one turning direction for
+  // some seeds (bench/README.md, "A fair expert baseline"). With this set the
+  // low level acts as the average of its linear map and the mirror image of
+  // that map:
+  //   u(o, l) = 1/2 [ f(o, l) + M_a f(M_o o, -l) ],  f = W normalise(.) (+ b),
+  // where M_o swaps the left and right legs' TG phases (leg 0 <-> 2,
+  // 1 <-> 3) and negates roll and roll rate, and M_a swaps the left and right
+  // legs' residuals and TG parameters. Then u(M_o o, -l) = M_a u(o, l)
+  // exactly: the command's sign says which way to turn, whatever the weights.
+  // The policy is still linear in its parameters (a linear map of W); ARS
+  // searches W, of which only the symmetric part acts. A low level brings the
+  // setting with it when it is transferred.
+  bool low_level_mirror = false;
   // o_h (flat: its first four inputs): the world pose or the path frame.
   // Only what the rollout hands the policy depends on it, not the shapes.
   HighLevelInput high_level_input = HighLevelInput::kPose;
@@ -173,6 +189,7 @@ struct PolicyState {
   ObsNormalisation norm;  // this rollout's normalisation (ObsStatsDim())
   // Scratch, so that a step does not allocate.
   Eigen::VectorXd high_z, high_y, low_z, low_y;
+  Eigen::VectorXd mirror_z, mirror_y;  // the mirrored branch (low_level_mirror)
 };
 
 // One level: a linear policy and the statistics that normalise its inputs.

@@ -99,6 +99,11 @@ PolicySpec ReadSpec(const Reader& r, const Json& root, bool low_level_only) {
       }
     if (!known) r.Fail("high_level_input", fmt::format("unknown input '{}' (expected pose or path)", input));
   }
+  if (root.contains("low_level_mirror")) {  // optional (added later): absent = false
+    spec.low_level_mirror = r.Bool(r.Field(root, "", "low_level_mirror"), "low_level_mirror");
+    if (spec.low_level_mirror && spec.method != PolicyMethod::kExpert)
+      r.Fail("low_level_mirror", fmt::format("only an expert low level can be mirrored, not {}", method_name));
+  }
   const Json& dims = r.Object(root, "", "dimensions");
   const int64_t command_dim = r.Integer(dims, "dimensions", "command_dim");
   switch (spec.method) {
@@ -224,6 +229,7 @@ std::string SerialisePolicy(const HierarchicalPolicy& policy) {
   root["format_version"] = kPolicyFormatVersion;
   root["method"] = MethodName(s.method);
   if (s.high_level_input != HighLevelInput::kPose) root["high_level_input"] = HighLevelInputName(s.high_level_input);
+  if (s.low_level_mirror) root["low_level_mirror"] = true;  // optional (added later): absent = false
   Json dims = Json::object();
   dims["command_dim"] = s.CommandDim();
   dims["high_level_inputs"] = s.HighLevelInputs();
@@ -337,7 +343,13 @@ HierarchicalPolicy TransferLowLevel(const TransferableLowLevel& low, const std::
     differ("low_level.bias", s.low_level_bias ? "a bias" : "no bias", low.spec.low_level_bias ? "a bias" : "no bias");
   std::string field, ours, theirs;
   if (PmtgDiffers(s.pmtg, low.spec.pmtg, &field, &ours, &theirs)) differ("pmtg." + field, ours, theirs);
-  HierarchicalPolicy policy(s, source);
+  // The mirror is part of what the low level computes: it comes with it. A
+  // spec that asks for it cannot take an unmirrored low level.
+  if (s.low_level_mirror && !low.spec.low_level_mirror)
+    differ("low_level_mirror", "a mirrored low level", "none (it was trained without low_level_mirror)");
+  PolicySpec with_low = s;
+  with_low.low_level_mirror = low.spec.low_level_mirror;
+  HierarchicalPolicy policy(with_low, source);
   policy.SetLowLevel(low.level);
   return policy;
 }

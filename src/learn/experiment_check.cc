@@ -69,6 +69,8 @@ void CheckStageRuns(const Experiment& e, const std::vector<YAML::Node>& stage_no
           why = fmt::format("latent_dim is {} here, {} there (inherit it)", a.latent_dim, b.latent_dim);
         else if (a.low_level_bias != b.low_level_bias)
           why = "low_level_bias differs (inherit it)";
+        else if (a.low_level_mirror && !b.low_level_mirror)
+          why = "low_level_mirror is set here but not on the stage that trains the low level";
         else if (a.sim.control_period_s != b.sim.control_period_s)
           why = "sim.control_period_s differs";
         if (!why.empty())

@@ -29,6 +29,10 @@ bool TrainingConfig::IsValid(std::string* e) const {
   if (name.empty()) return Fail(e, "name: must not be empty");
   if (method == PolicyMethod::kLatent && (latent_dim < 1 || latent_dim > kMaxLatentDim))
     return Fail(e, fmt::format("latent_dim: must be in [1, {}], got {}", kMaxLatentDim, latent_dim));
+  if (low_level_mirror && method != PolicyMethod::kExpert)
+    return Fail(e, fmt::format("low_level_mirror: only the expert's low level can be mirrored (its command is a "
+                               "steering value), not {}'s",
+                               MethodName(method)));
   if (task == LearningTask::kPath && path.empty()) return Fail(e, "path: required for task path");
   if (task == LearningTask::kExpertPretrain && method != PolicyMethod::kExpert)
     return Fail(e, "task expert_pretrain: needs method expert");
@@ -117,6 +121,7 @@ void VisitTrainingConfig(YamlFields& f, TrainingConfig* c) {
   f.Field("latent_dim", &c->latent_dim);
   f.Field("high_level_bias", &c->high_level_bias);
   f.Field("low_level_bias", &c->low_level_bias);
+  if (f.reading() ? f.Has("low_level_mirror") : c->low_level_mirror) f.Field("low_level_mirror", &c->low_level_mirror);
   if (f.reading() ? f.Has("high_level_input") : c->high_level_input != HighLevelInput::kPose)
     f.Enum("high_level_input", &c->high_level_input, HighLevelInputNames());
   f.Enum("task", &c->task, TaskNames());

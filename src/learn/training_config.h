@@ -27,6 +27,11 @@ struct TrainingConfig {
   int latent_dim = 4;                           // latent only
   bool high_level_bias = false;
   bool low_level_bias = false;
+  // Expert only: a mirror-symmetric low level (PolicySpec::low_level_mirror,
+  // a declared variant, not the paper's). Set on the pre-training; a stage
+  // that reuses the low level gets it from the policy file. Written only when
+  // true (hashes of configs without it stay).
+  bool low_level_mirror = false;
   // What the high level (flat: its first four inputs) sees: "pose", the
   // paper's world pose, or "path", the pose in the path's frame (a declared
   // variant; PolicySpec::high_level_input). Task path only. Written only

@@ -34,6 +34,7 @@ HierarchicalPolicy BasePolicy(const TrainingConfig& c) {
   if (spec.method == PolicyMethod::kLatent) spec.latent_dim = c.latent_dim;
   spec.high_level_bias = c.high_level_bias && spec.HasHighLevel();
   spec.low_level_bias = c.low_level_bias;
+  spec.low_level_mirror = c.low_level_mirror;
   spec.high_level_input = c.high_level_input;
   if (c.pmtg) spec.pmtg = *c.pmtg;
   spec.pmtg.control_period_s = c.sim.control_period_s;
