@@ -13,6 +13,11 @@
 # level on path 1 (2 M) and on the transfers to paths 2 and 3 (0.5 M), ARS
 # step 0.03.
 #
+# Result (2026-12-22): all 5 low levels steer both ways (the quick's: 4); the
+# expert over them reaches path 1's goal on 3 of 5 seeds (quick: 2), path 2's
+# on 3 (quick: 2), path 3's on none at 0.5 M and on 1 at 1 M, exactly over
+# the low levels with a route there.
+#
 # Run from the repository root:   hrl batch bench/experiments/study_mirror.yaml
 experiment: study_mirror
 description: the quick's expert with a mirror-symmetric low level (pre-training, path 1, paths 2 and 3)
@@ -59,6 +64,15 @@ stages:
     ars: {step_size: 0.03}
   - name: expert_path3
     max_env_steps: 500000     # BUDGET: transfer runs (the quick's)
+    method: expert
+    path: paths/path3.yaml
+    init_from: expert_pretrain
+    freeze: [low_level]
+    ars: {step_size: 0.03}
+  # Path 3 at twice the transfer budget: at 0.5 M the seeds with a route
+  # there come to 0.87-0.93 of it in 22-28 updates.
+  - name: expert_path3_1m
+    max_env_steps: 1000000    # BUDGET: twice the quick's transfer
     method: expert
     path: paths/path3.yaml
     init_from: expert_pretrain
