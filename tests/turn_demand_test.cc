@@ -89,6 +89,23 @@ TEST(TurnDemand, MirroredPathSwapsLeftAndRight) {
   EXPECT_NEAR(m.curvature_per_m, d.curvature_per_m, 0.03);
 }
 
+// The shipped probe path1_mirror.yaml is path1.yaml mirrored (y -> -y), so
+// that a run on it measures the robot's left-right symmetry and nothing else.
+TEST(TurnDemand, ShippedPath1MirrorIsPath1Mirrored) {
+  const PathSpec a = ShippedPath("path1.yaml")->spec();
+  const PathSpec b = ShippedPath("path1_mirror.yaml")->spec();
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (size_t i = 0; i < a.points.size(); ++i) {
+    EXPECT_EQ(b.points[i].x(), a.points[i].x()) << i;
+    EXPECT_EQ(b.points[i].y(), -a.points[i].y()) << i;
+  }
+  EXPECT_EQ(b.start.xy.y(), -a.start.xy.y());
+  EXPECT_EQ(b.start.yaw_rad, -a.start.yaw_rad);
+  EXPECT_EQ(b.width_m, a.width_m);
+  EXPECT_EQ(b.time_limit_s, a.time_limit_s);
+  EXPECT_EQ(b.goal_radius_m, a.goal_radius_m);
+}
+
 // On every shipped path: a side needs no turn exactly when the tautest
 // curve does not turn that way; bounding both sides by one number needs at
 // least what either side needs alone; the number found reaches the goal.
