@@ -338,20 +338,22 @@ LowLevelAction HierarchicalPolicy::Act(const PolicyObservation& o, PolicyState* 
   z.segment(at + kPmtgStateDim, kImuDim) = o.imu;
   const int normalised = at + kPmtgStateDim + kImuDim;
   const int first_stat = kObsStatsDim - normalised;  // 4 (hierarchical) or 0 (flat)
+  auto normalise = [&](Eigen::VectorXd& v) {
+    v.head(normalised).array() = (v.head(normalised).array() - mean.segment(first_stat, normalised).array()) /
+                                 std.segment(first_stat, normalised).array();
+  };
   if (spec_.low_level_mirror) {
     // The mirrored observation, normalised with the same statistics, and the
-    // negated command (expert: one steering value).
+    // negated command (expert: one steering value; no pose inputs).
     Eigen::VectorXd& zm = s->mirror_z;
-    zm = z;
+    zm.head(normalised) = z.head(normalised);
     MirrorLowLevelRaw(zm.head(normalised));
-    zm.head(normalised).array() = (zm.head(normalised).array() - mean.segment(first_stat, normalised).array()) /
-                                  std.segment(first_stat, normalised).array();
+    normalise(zm);
     zm.tail(spec_.CommandDim()) = -s->command;
     low_.linear.Apply(zm, s->mirror_y);
     MirrorLowLevelOutputs(s->mirror_y);
   }
-  z.head(normalised).array() = (z.head(normalised).array() - mean.segment(first_stat, normalised).array()) /
-                               std.segment(first_stat, normalised).array();
+  normalise(z);
   if (HasHighLevel()) z.tail(spec_.CommandDim()) = s->command;
 
   low_.linear.Apply(z, s->low_y);
