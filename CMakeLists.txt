@@ -226,6 +226,8 @@ endforeach()
 # ---------------------------------------------------------------------------
 if(HRLQ_WITH_ANALYSIS AND EXISTS ${CMAKE_SOURCE_DIR}/analysis/CMakeLists.txt)
   add_subdirectory(analysis)
+  # The steering probe measures steering authority (analysis/steering).
+  target_link_libraries(steering_probe PRIVATE hrlq_steering)
 endif()
 
 # ---------------------------------------------------------------------------

@@ -103,7 +103,7 @@ Scores RunAll(const SimOptions& o, double duration_s, int starts, double start_o
   // Open-loop gaits are chaotic (a change in the last digit moves a 5 s walk
   // by centimetres), so a setting is judged by the mean over these starts, in
   // the robot's start frame: chaos averages out, a systematic bias does not.
-  const Pmtg pmtg(PmtgOptions{});
+  const Pmtg pmtg(PmtgOptions::PerLegDefaults());
   for (const auto& g : Gaits(pmtg)) {
     GaitResult r;
     int n = 0;

@@ -17,21 +17,33 @@
 // legs' phase offsets from the gait's (rad; pi = a leg half a cycle off) and
 // the legs' mean frequencies: whether the low level holds a gait.
 //
+// --authority: the steering authority of a TG configuration
+// (analysis/steering/steering_authority.h): the fastest turn each way that
+// constant outputs reach without a fall, with its speed; --table does it for
+// every TG configuration of bench/README.md's table and writes --csv.
+//
 //   steering_probe [--gait trot] [--coupling 0] [--preset default]
 //   steering_probe --policy results/.../policy.json
+//   steering_probe --authority [--generator tg_simple] [--integrators decoupled]
+//                  [--walking-heights front_back] [--ratio variable] [--filter 1]
+//   steering_probe --table --csv results/steering_authority.csv [--threads 2]
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "control/pmtg.h"
 #include "control/policy_io.h"
+#include "core/atomic_file.h"
+#include "core/csv.h"
 #include "core/error.h"
 #include "sim/minitaur_sim.h"
 #include "sim/robot_model.h"
 #include "sim/sim_options.h"
+#include "steering/steering_authority.h"
 
 using namespace hrlq;
 
@@ -136,6 +148,48 @@ void FixedCommands(MinitaurSim& sim, const HierarchicalPolicy& policy) {
   }
 }
 
+// The TG configurations of bench/README.md's steering-authority table.
+std::vector<PmtgOptions> TableConfigurations(const std::string& gait) {
+  std::vector<PmtgOptions> all;
+  for (double c : {1.0, 0.0}) {
+    PmtgOptions p = PmtgOptions::PerLegDefaults();
+    p.frequency_coupling = c;
+    all.push_back(p);
+  }
+  struct Row {
+    LegCoupling integrators, heights;
+    bool ratio;
+    int filter;
+  };
+  const Row rows[] = {{LegCoupling::kDecoupled, LegCoupling::kFrontBack, true, 1},
+                      {LegCoupling::kDecoupled, LegCoupling::kLeftRight, true, 1},
+                      {LegCoupling::kDecoupled, LegCoupling::kDiagonal, true, 1},
+                      {LegCoupling::kDecoupled, LegCoupling::kFrontBack, true, 0},
+                      {LegCoupling::kDiagonal, LegCoupling::kDecoupled, true, 1},
+                      {LegCoupling::kAllCoupled, LegCoupling::kAllCoupled, true, 1}};
+  for (const Row& r : rows) {
+    PmtgOptions p;
+    p.integrator_coupling = r.integrators;
+    p.walking_height_coupling = r.heights;
+    p.variable_swing_stance = r.ratio;
+    p.filter_order = r.filter;
+    all.push_back(p);
+  }
+  for (PmtgOptions& p : all) p.leg_phase_offsets = *GaitPhaseOffsets(gait);
+  return all;
+}
+
+void PrintAuthority(const std::string& name, const steering::AuthorityResult& r) {
+  const auto one = [](const steering::ConstantOutcome& c) {
+    return fmt::format("{:+.3f} rad/s at {:.3f} m/s{} ({})", c.turn_rate_radps, c.speed_mps, c.fell ? ", FELL" : "",
+                       c.label);
+  };
+  fmt::print("{}\n  zero outputs: {}\n  best lever left:  {}\n  best lever right: {}\n", name, one(r.zero),
+             one(r.lever_left), one(r.lever_right));
+  fmt::print("  best left:  {}\n  best right: {}\n  fell: {} of {} candidates\n", one(r.best_left), one(r.best_right),
+             r.fallen, r.candidates.size());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -146,9 +200,66 @@ int main(int argc, char** argv) {
   app.add_option("--coupling", coupling, "PMTG frequency_coupling (open loop)")->check(CLI::Range(0.0, 1.0));
   app.add_option("--preset", preset, "simulation preset")->check(CLI::IsMember(SimOptions::PresetNames()));
   app.add_option("--policy", policy_file, "a latent or expert policy file: its low level under fixed commands");
+  bool authority = false, table = false;
+  std::string generator = "tg_simple", integrators = "decoupled", heights = "front_back", ratio = "variable", csv;
+  int filter = 1;
+  steering::AuthorityOptions ao;
+  app.add_flag("--authority", authority, "steering authority of one TG configuration (the flags below)");
+  app.add_flag("--table", table, "steering authority of every TG configuration of bench/README.md's table");
+  app.add_option("--generator", generator, "tg_simple or per_leg")->check(CLI::IsMember({"tg_simple", "per_leg"}));
+  std::vector<std::string> modes;
+  for (const auto& [n, e] : LegCouplingNames()) modes.push_back(n);
+  app.add_option("--integrators", integrators, "tg_simple integrator coupling")->check(CLI::IsMember(modes));
+  app.add_option("--walking-heights", heights, "tg_simple walking-height coupling")->check(CLI::IsMember(modes));
+  app.add_option("--ratio", ratio, "tg_simple swing/stance ratio")->check(CLI::IsMember({"variable", "fixed"}));
+  app.add_option("--filter", filter, "tg_simple action filter order (0 = off)")->check(CLI::Range(0, 2));
+  app.add_option("--steps", ao.steps, "control steps per candidate")->check(CLI::Range(1, 100000));
+  app.add_option("--samples", ao.random_samples, "random constant outputs")->check(CLI::Range(0, 100000));
+  app.add_option("--rounds", ao.refine_rounds, "local-search rounds each way")->check(CLI::Range(0, 1000));
+  app.add_option("--batch", ao.refine_batch, "candidates per round")->check(CLI::Range(1, 1000));
+  app.add_option("--seed", ao.seed, "seed of the random candidates");
+  app.add_option("--threads", ao.threads, "candidates in parallel (results do not depend on it)")
+      ->check(CLI::Range(1, 1024));
+  app.add_option("--csv", csv, "--table: write the table here (CSV)");
   CLI11_PARSE(app, argc, argv);
   try {
     const SimOptions so = SimOptions::Preset(preset);
+    ao.sim = so;
+    if (table) {
+      std::ostringstream text;
+      CsvWriter rows(text,
+                     {"configuration", "preset", "zero_turn_radps", "zero_speed_mps", "lever_left_radps", "lever_left",
+                      "lever_right_radps", "lever_right", "left_radps", "left_speed_mps", "left", "right_radps",
+                      "right_speed_mps", "right", "fallen", "candidates"},
+                     CsvWriter::Text::kQuoted);
+      for (const PmtgOptions& p : TableConfigurations(gait)) {
+        const std::string name = steering::ConfigurationName(p);
+        const steering::AuthorityResult r = steering::MeasureAuthority(p, ao);
+        PrintAuthority(name, r);
+        rows.Row({name, preset, r.zero.turn_rate_radps, r.zero.speed_mps, r.lever_left.turn_rate_radps,
+                  r.lever_left.label, r.lever_right.turn_rate_radps, r.lever_right.label, r.best_left.turn_rate_radps,
+                  r.best_left.speed_mps, r.best_left.label, r.best_right.turn_rate_radps, r.best_right.speed_mps,
+                  r.best_right.label, r.fallen, static_cast<int64_t>(r.candidates.size())});
+      }
+      if (!csv.empty()) WriteFileAtomic(csv, text.str());
+      return 0;
+    }
+    if (authority) {
+      PmtgOptions p = generator == "per_leg" ? PmtgOptions::PerLegDefaults() : PmtgOptions{};
+      p.leg_phase_offsets = *GaitPhaseOffsets(gait);
+      if (generator == "per_leg") {
+        p.frequency_coupling = coupling;
+      } else {
+        for (const auto& [n, e] : LegCouplingNames()) {
+          if (n == integrators) p.integrator_coupling = e;
+          if (n == heights) p.walking_height_coupling = e;
+        }
+        p.variable_swing_stance = ratio == "variable";
+        p.filter_order = filter;
+      }
+      PrintAuthority(steering::ConfigurationName(p), steering::MeasureAuthority(p, ao));
+      return 0;
+    }
     MinitaurSim sim(RobotModel::Create(so.model), so);
     if (!policy_file.empty()) {
       const HierarchicalPolicy policy = LoadPolicy(policy_file);
@@ -156,7 +267,7 @@ int main(int argc, char** argv) {
         throw InputError(policy_file, 0, "method", "a flat policy has no command");
       FixedCommands(sim, policy);
     } else {
-      PmtgOptions o;
+      PmtgOptions o = PmtgOptions::PerLegDefaults();
       o.leg_phase_offsets = *GaitPhaseOffsets(gait);
       o.frequency_coupling = coupling;
       OpenLoop(sim, o);

@@ -1,16 +1,29 @@
-# Path 1: mostly left, as the paper's first path: a long left bend of 90
-# degrees, then a right bend of 50 degrees (the paper: the task "requires the
-# robot to steer left and right at different angles"). Training path of all
-# three methods; its low levels are reused on path 2 and path 3.
+# Path 1 (since 2026-12-23; the geometry of paths/path1_l75.yaml, the
+# candidate of 2026-12-18; the earlier path 1 is paths/path1_v1.yaml), 75
+# left then 65 right:
+# mostly left, as the paper's first path, with a right turn that cannot be
+# skipped, and a first turn the paper's high level can learn.
+# Why: the paper's high level is linear in (x, y, cos yaw, sin yaw). Over an
+# ideal steering low level (`hrl path unicycle`, 5 seeds) it reaches the goal
+# of paths/path1_v1.yaml (90 left first) only after 3.5-4.3 M env steps and of
+# paths/path1_lr.yaml (110 left first) after 4.8 M, against 0.37 M on path 2
+# and 0.29 M on path 3, whose first turns are 60 and 45 degrees. Measured on
+# generated L-then-R paths, the cost follows the first turn: 0.36-0.38 M at
+# 60 degrees, 0.84-0.95 M at 75 (curvature 0.75 /m), 3.8 M or never at 90,
+# whatever the second turn (bench/README.md, "A path 1 the paper's high level
+# can learn"). Here: 0.67 M. And paths/path1_v1.yaml's right bend can be
+# skipped (its tautest curve turns 0 degrees right), so its low levels learn
+# no right turn; here the tautest curve turns 52 degrees left and 30 right.
 # The region begins 0.3 m behind the start pose, so that the robot settling
 # or stepping back a little at the start does not end the episode.
 # Control points every 0.2 m of arc along a curve of given curvature k(s):
-# straight for 0.3 m; 90 degrees left over 2.6 m (k ramps up over 0.5 m as a
-# half cosine, holds 0.75 /m, ramps down over 0.5 m); straight 0.1 m; 50
-# degrees right over 1.5 m (ramps 0.4 m, holds -0.79 /m); straight 0.1 m.
-# Smallest radius about 1.3 m; 4.6 m of centreline ahead of the start.
+# straight for 0.3 m; 75 degrees left (k ramps up over 0.4 m as a half
+# cosine, holds 0.9 /m, ramps down over 0.4 m); straight 0.6 m; 65 degrees
+# right (ramps 0.4 m, holds -1.2 /m); straight 1.2 m.
+# Smallest radius 0.68 m (`hrl path check`); 5.2 m of centreline ahead of the
+# start.
 name: path1
-description: 4.6 m ahead of the start, 90 degrees left then 50 degrees right
+description: 5.2 m ahead of the start, 75 degrees left then 65 degrees right
 width_m: 0.55
 centreline:
   control_points:
@@ -19,27 +32,30 @@ centreline:
     - [0.000, 0.000]
     - [0.200, 0.000]
     - [0.400, 0.000]
-    - [0.600, 0.004]
-    - [0.798, 0.028]
-    - [0.991, 0.079]
-    - [1.175, 0.159]
-    - [1.344, 0.266]
-    - [1.495, 0.396]
-    - [1.626, 0.547]
-    - [1.732, 0.717]
-    - [1.812, 0.900]
-    - [1.863, 1.093]
-    - [1.887, 1.291]
-    - [1.891, 1.491]
-    - [1.891, 1.691]
-    - [1.893, 1.891]
-    - [1.910, 2.090]
-    - [1.957, 2.284]
-    - [2.034, 2.469]
-    - [2.140, 2.638]
-    - [2.270, 2.790]
-    - [2.419, 2.923]
-    - [2.572, 3.052]
+    - [0.600, 0.008]
+    - [0.796, 0.044]
+    - [0.983, 0.114]
+    - [1.154, 0.217]
+    - [1.305, 0.349]
+    - [1.429, 0.505]
+    - [1.523, 0.681]
+    - [1.587, 0.871]
+    - [1.640, 1.064]
+    - [1.692, 1.257]
+    - [1.743, 1.450]
+    - [1.795, 1.643]
+    - [1.852, 1.835]
+    - [1.937, 2.015]
+    - [2.062, 2.171]
+    - [2.221, 2.292]
+    - [2.404, 2.372]
+    - [2.598, 2.417]
+    - [2.795, 2.452]
+    - [2.992, 2.486]
+    - [3.189, 2.521]
+    - [3.386, 2.556]
+    - [3.583, 2.590]
+    - [3.780, 2.625]
   resolution_m: 0.02
 start: {x: 0, y: 0, yaw_deg: 0}
 goal_radius_m: 0.275

@@ -95,6 +95,18 @@ TEST(Aggregate, LatentRatiosPerPath) {
   EXPECT_TRUE(std::isnan(both[0].ratio_min));
 }
 
+// A run that reached the goal once and whose final policy no longer does:
+// counted in n_reached, not in n_final_reached.
+TEST(Aggregate, FinalPolicySuccessIsTheLastEvaluations) {
+  LearningCurve lost = Seed(200, 5);
+  lost.eval_success.back() = 0;  // reached at 200 and 300, not at the end
+  const StageSummary s = SummariseStage(Runs("latent_path1", "latent", {Seed(200, 5), lost, Seed(0, 1)}));
+  EXPECT_EQ(s.n_reached, 2);
+  EXPECT_EQ(s.n_final_reached, 1);
+  EXPECT_THAT(SummaryMarkdown("x", {s}, {}, {}), HasSubstr("| 2/3 | 1/3 |"));
+  EXPECT_THAT(SummaryCsv({s}), HasSubstr(",1\n"));
+}
+
 TEST(Aggregate, FilesWithNanAndInf) {
   const std::vector<StageRuns> runs = {Runs("latent_path2", "latent", {Seed(200, 3)}),
                                        Runs("flat_path2", "flat", {Seed(0, 1), Seed(0, 3)})};
@@ -107,8 +119,8 @@ TEST(Aggregate, FilesWithNanAndInf) {
   std::vector<StageSummary> sums;
   for (const auto& r : runs) sums.push_back(SummariseStage(r));
   const std::string summary = SummaryCsv(sums);
-  EXPECT_THAT(summary, HasSubstr("path2,flat,flat_path2,N8_b4,2,0,2,inf,inf,inf,inf,inf,2,1,1\n"));
-  EXPECT_THAT(summary, HasSubstr("path2,latent,latent_path2,N8_b4,1,1,0,200,200,200,200,200,3,NaN,1\n"));
+  EXPECT_THAT(summary, HasSubstr("path2,flat,flat_path2,N8_b4,2,0,2,inf,inf,inf,inf,inf,2,1,1,0\n"));
+  EXPECT_THAT(summary, HasSubstr("path2,latent,latent_path2,N8_b4,1,1,0,200,200,200,200,200,3,NaN,1,1\n"));
   StageRuns pre = Runs("expert_pretrain", "expert", {Seed(100, 1)});
   pre.group = "expert_pretrain";
   pre.has_goal = false;
@@ -122,7 +134,7 @@ TEST(Aggregate, FilesWithNanAndInf) {
   EXPECT_EQ(files.size(), 4u);  // curves_path2.csv, summary.csv, ratios.csv, summary.md
   EXPECT_EQ(ReadFileOrThrow(dir / "curves_path2.csv"), curves);
   const std::string md = ReadFileOrThrow(dir / "summary.md");
-  EXPECT_THAT(md, HasSubstr("| path2 | flat | flat_path2 | `N8_b4` | 2 | 0/2 | never |"));
+  EXPECT_THAT(md, HasSubstr("| path2 | flat | flat_path2 | `N8_b4` | 2 | 0/2 | 0/2 | never |"));
   EXPECT_THAT(md, HasSubstr("Not included (final runs not all finished): latent_path1"));
   fs::remove_all(dir);
 }

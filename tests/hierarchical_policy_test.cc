@@ -240,7 +240,9 @@ TEST(HierarchicalPolicy, FlatSeesPoseAndSensorsAllNormalised) {
 }
 
 TEST(HierarchicalPolicy, ExpertTakesAScalarSteeringCommand) {
-  HierarchicalPolicy p(Spec(PolicyMethod::kExpert));
+  PolicySpec spec = Spec(PolicyMethod::kExpert);
+  spec.pmtg = PmtgOptions::PerLegDefaults();  // per-leg intensity outputs
+  HierarchicalPolicy p(spec);
   PolicyLevel ll = p.low_level();
   RowMatrixXd w = RowMatrixXd::Zero(16, 13);
   w(12, 12) = 1;  // intensity of leg 0 follows the steering command
@@ -256,7 +258,8 @@ TEST(HierarchicalPolicy, ExpertTakesAScalarSteeringCommand) {
   EXPECT_EQ(s.command[0], -1.0);
 }
 
-// The mirror image (legs 0 <-> 2, 1 <-> 3) of a PMTG state and of 16 outputs.
+// The mirror image (legs 0 <-> 2, 1 <-> 3) of a PMTG state (both generators;
+// tg_simple with its default decoupled integrators, integrator k = leg k).
 PmtgState MirroredPhases(const PmtgState& p) {
   PmtgState m = p;
   for (int leg = 0; leg < 4; ++leg) {
@@ -264,12 +267,22 @@ PmtgState MirroredPhases(const PmtgState& p) {
     m.phase_rad[leg] = p.phase_rad[other];
     m.sin_phase[leg] = p.sin_phase[other];
     m.cos_phase[leg] = p.cos_phase[other];
+    m.integrator_phase_rad[leg] = p.integrator_phase_rad[other];
+    m.walking_height[leg] = p.walking_height[other];
   }
   return m;
 }
 
-Vec16 MirroredOutputs(const Vec16& u) {
+// The mirror image of 16 outputs, written out here for the per-leg layout
+// (independently of Pmtg::MirrorAction); tg_simple's goes through it (its
+// own test is in pmtg_test.cc).
+Vec16 MirroredOutputs(const PmtgOptions& o, const Vec16& u) {
   Vec16 m;
+  if (o.generator == TgGenerator::kTgSimple) {
+    Eigen::VectorXd x = u;
+    Pmtg(o).MirrorAction(x);
+    return x;
+  }
   for (int leg = 0; leg < 4; ++leg) {
     const int other = (leg + 2) % 4;
     m[2 * leg] = u[2 * other];
@@ -281,53 +294,55 @@ Vec16 MirroredOutputs(const Vec16& u) {
 }
 
 TEST(HierarchicalPolicy, MirroredExpertActsAsItsOwnMirrorImage) {
-  for (bool bias : {false, true}) {
-    PolicySpec spec = Spec(PolicyMethod::kExpert, 1, false, bias);
-    HierarchicalPolicy plain(spec);
-    spec.low_level_mirror = true;
-    HierarchicalPolicy mirrored(spec);
-    plain.SetParameters(RandomVector(plain.NumParameters(), 11, 0.5));
-    mirrored.SetParameters(plain.GetParameters());
-    const ObsNormalisation norm = RandomNormalisation(5);
-    double plain_asymmetry = 0;
-    for (int trial = 0; trial < 20; ++trial) {
-      Rng rng(100 + trial);
-      PolicyState s = mirrored.NewState(norm), sm = mirrored.NewState(norm);
-      for (int leg = 0; leg < 4; ++leg) {
-        s.pmtg.phase_rad[leg] = rng.Uniform(0, 2 * M_PI);
-        s.pmtg.sin_phase[leg] = std::sin(s.pmtg.phase_rad[leg]);
-        s.pmtg.cos_phase[leg] = std::cos(s.pmtg.phase_rad[leg]);
+  for (const PmtgOptions& tg : {PmtgOptions::PerLegDefaults(), PmtgOptions{}})
+    for (bool bias : {false, true}) {
+      PolicySpec spec = Spec(PolicyMethod::kExpert, 1, false, bias);
+      spec.pmtg = tg;
+      HierarchicalPolicy plain(spec);
+      spec.low_level_mirror = true;
+      HierarchicalPolicy mirrored(spec);
+      plain.SetParameters(RandomVector(plain.NumParameters(), 11, 0.5));
+      mirrored.SetParameters(plain.GetParameters());
+      const ObsNormalisation norm = RandomNormalisation(5);
+      double plain_asymmetry = 0;
+      for (int trial = 0; trial < 20; ++trial) {
+        Rng rng(100 + trial);
+        PolicyState s = mirrored.NewState(norm), sm = mirrored.NewState(norm);
+        for (int leg = 0; leg < 4; ++leg) {
+          s.pmtg.phase_rad[leg] = rng.Uniform(0, 2 * M_PI);
+          s.pmtg.sin_phase[leg] = std::sin(s.pmtg.phase_rad[leg]);
+          s.pmtg.cos_phase[leg] = std::cos(s.pmtg.phase_rad[leg]);
+        }
+        sm.pmtg = MirroredPhases(s.pmtg);
+        const double l = rng.Uniform(-1, 1);
+        mirrored.SetCommand(&s, Eigen::VectorXd::Constant(1, l));
+        mirrored.SetCommand(&sm, Eigen::VectorXd::Constant(1, -l));
+        PolicyObservation o;
+        for (int i = 0; i < 4; ++i) o.imu[i] = rng.Normal() * 0.2;
+        PolicyObservation om = o;
+        om.imu[0] = -o.imu[0];  // roll
+        om.imu[2] = -o.imu[2];  // roll rate
+        PolicyState p = plain.NewState(norm), pm = plain.NewState(norm);
+        p.pmtg = s.pmtg;
+        pm.pmtg = sm.pmtg;
+        p.command = s.command;
+        pm.command = sm.command;
+        const Vec16 a = mirrored.Act(o, &s).outputs, am = mirrored.Act(om, &sm).outputs;
+        const Vec16 want = MirroredOutputs(tg, a);
+        for (int i = 0; i < 16; ++i) EXPECT_NEAR(am[i], want[i], 1e-12) << "output " << i << ", trial " << trial;
+        // The unmirrored policy with the same weights is not symmetric, and
+        // the mirrored one is the average of it and its mirror image.
+        const Vec16 b = plain.Act(o, &p).outputs, bm = plain.Act(om, &pm).outputs;
+        plain_asymmetry = std::max(plain_asymmetry, (bm - MirroredOutputs(tg, b)).cwiseAbs().maxCoeff());
+        const Vec16 average = 0.5 * (b + MirroredOutputs(tg, bm));
+        for (int i = 0; i < 16; ++i) EXPECT_NEAR(a[i], average[i], 1e-12) << "output " << i;
+        // The TGs then advance by the mirrored parameters: the next states are
+        // mirror images too.
+        const PmtgState next = MirroredPhases(s.pmtg);
+        for (int leg = 0; leg < 4; ++leg) EXPECT_NEAR(sm.pmtg.phase_rad[leg], next.phase_rad[leg], 1e-12);
       }
-      sm.pmtg = MirroredPhases(s.pmtg);
-      const double l = rng.Uniform(-1, 1);
-      mirrored.SetCommand(&s, Eigen::VectorXd::Constant(1, l));
-      mirrored.SetCommand(&sm, Eigen::VectorXd::Constant(1, -l));
-      PolicyObservation o;
-      for (int i = 0; i < 4; ++i) o.imu[i] = rng.Normal() * 0.2;
-      PolicyObservation om = o;
-      om.imu[0] = -o.imu[0];  // roll
-      om.imu[2] = -o.imu[2];  // roll rate
-      PolicyState p = plain.NewState(norm), pm = plain.NewState(norm);
-      p.pmtg = s.pmtg;
-      pm.pmtg = sm.pmtg;
-      p.command = s.command;
-      pm.command = sm.command;
-      const Vec16 a = mirrored.Act(o, &s).outputs, am = mirrored.Act(om, &sm).outputs;
-      const Vec16 want = MirroredOutputs(a);
-      for (int i = 0; i < 16; ++i) EXPECT_NEAR(am[i], want[i], 1e-12) << "output " << i << ", trial " << trial;
-      // The unmirrored policy with the same weights is not symmetric, and
-      // the mirrored one is the average of it and its mirror image.
-      const Vec16 b = plain.Act(o, &p).outputs, bm = plain.Act(om, &pm).outputs;
-      plain_asymmetry = std::max(plain_asymmetry, (bm - MirroredOutputs(b)).cwiseAbs().maxCoeff());
-      const Vec16 average = 0.5 * (b + MirroredOutputs(bm));
-      for (int i = 0; i < 16; ++i) EXPECT_NEAR(a[i], average[i], 1e-12) << "output " << i;
-      // The TGs then advance by the mirrored parameters: the next states are
-      // mirror images too.
-      const PmtgState next = MirroredPhases(s.pmtg);
-      for (int leg = 0; leg < 4; ++leg) EXPECT_NEAR(sm.pmtg.phase_rad[leg], next.phase_rad[leg], 1e-12);
+      EXPECT_GT(plain_asymmetry, 0.1);
     }
-    EXPECT_GT(plain_asymmetry, 0.1);
-  }
   PolicySpec latent = Spec(PolicyMethod::kLatent, 4);
   latent.low_level_mirror = true;
   EXPECT_THROW(HierarchicalPolicy{latent}, InputError);
@@ -360,6 +375,7 @@ double TurnOf(const HierarchicalPolicy& p, double command) {
 
 TEST(HierarchicalPolicy, MirroredExpertTurnsBothWaysInSimulation) {
   PolicySpec spec = Spec(PolicyMethod::kExpert, 1);
+  spec.pmtg = PmtgOptions::PerLegDefaults();  // outputs 12..15: per-leg intensity
   spec.low_level_mirror = true;
   RowMatrixXd w = RowMatrixXd::Zero(16, 13);
   w(12, 12) = 0.6;  // intensity of the front-left leg grows with the command

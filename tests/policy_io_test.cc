@@ -30,6 +30,7 @@ HierarchicalPolicy RandomPolicy(PolicyMethod m, int k, bool bias, uint64_t seed)
   spec.high_level_bias = bias && m != PolicyMethod::kFlat;
   spec.low_level_bias = bias;
   spec.min_duration_steps = 150;
+  spec.pmtg = PmtgOptions::PerLegDefaults();  // the per-leg format (files without "generator")
   spec.pmtg.walking_height = 0.35;
   spec.pmtg.frequency_hz.default_value = 1.75;
   HierarchicalPolicy p(spec);
@@ -324,6 +325,7 @@ TEST(PolicyIo, FrequencyCouplingIsOptionalAndWrittenOnlyWhenSet) {
 
   PolicySpec spec;
   spec.method = PolicyMethod::kLatent;
+  spec.pmtg = PmtgOptions::PerLegDefaults();
   EXPECT_EQ(SerialisePolicy(HierarchicalPolicy(spec, "mem")).find("frequency_coupling"), std::string::npos);
   spec.pmtg.frequency_coupling = 0.75;
   const std::string text = SerialisePolicy(HierarchicalPolicy(spec, "mem"));
@@ -405,6 +407,7 @@ TEST(PolicyIo, LowLevelMirrorIsOptionalWrittenOnlyWhenSetAndComesWithTheLowLevel
 TEST(PolicyIo, TransferNamesTheFirstPmtgLeafThatDiffers) {
   PolicySpec latent;
   latent.method = PolicyMethod::kLatent;
+  latent.pmtg = PmtgOptions::PerLegDefaults();
   const HierarchicalPolicy p(latent, "mem");
   const TransferableLowLevel low = ParseLowLevel(SerialisePolicy(p), "low.json");
   PolicySpec spec = low.spec;
@@ -424,6 +427,63 @@ TEST(PolicyIo, TransferNamesTheFirstPmtgLeafThatDiffers) {
     EXPECT_STREQ(e.what(),
                  "low.json: pmtg.leg_phase_offsets: the new policy has [0, 0.25, 0.5, 0], the transferred low level "
                  "[0, 0.5, 0.5, 0]");
+  }
+}
+
+}  // namespace
+}  // namespace hrlq
+
+namespace hrlq {
+namespace {
+
+// The published TG (tg_simple, the default): its file names the generator,
+// every one of its settings round-trips, a per-leg file (no "generator")
+// still loads as per_leg, and a transfer across generators is refused
+// naming pmtg.generator.
+TEST(PolicyIo, TgSimpleRoundTripsAndPerLegFilesKeepTheirMeaning) {
+  PolicySpec spec;
+  spec.method = PolicyMethod::kLatent;
+  spec.pmtg.walking_height_coupling = LegCoupling::kDiagonal;
+  spec.pmtg.filter_order = 2;
+  spec.pmtg.filter_cutoff_hz = 4.5;
+  spec.pmtg.time_scale_hz.max = 2.75;
+  spec.pmtg.intensity_rate_cap = 0.05;
+  const std::string text = SerialisePolicy(HierarchicalPolicy(spec, "mem"));
+  EXPECT_NE(text.find("\"generator\": \"tg_simple\""), std::string::npos);
+  EXPECT_EQ(text.find("frequency_hz"), std::string::npos);  // per-leg fields are not written
+  const PolicySpec back = ParsePolicy(text, "p.json").spec();
+  EXPECT_EQ(back.pmtg.generator, TgGenerator::kTgSimple);
+  EXPECT_EQ(back.pmtg.walking_height_coupling, LegCoupling::kDiagonal);
+  EXPECT_EQ(back.pmtg.filter_order, 2);
+  EXPECT_EQ(back.pmtg.filter_cutoff_hz, 4.5);
+  EXPECT_EQ(back.pmtg.time_scale_hz.max, 2.75);
+  EXPECT_EQ(back.pmtg.intensity_rate_cap, 0.05);
+  EXPECT_EQ(SerialisePolicy(HierarchicalPolicy(back, "mem")), text);
+
+  Json j = Json::parse(text);
+  j["pmtg"]["integrator_coupling"] = "diagonall";
+  EXPECT_THAT(LoadError(j.dump()), ::testing::StartsWith("policy.json: pmtg.integrator_coupling: unknown value"));
+  j = Json::parse(text);
+  j["pmtg"].erase("filter_order");
+  EXPECT_EQ(LoadError(j.dump()), "policy.json: pmtg.filter_order: missing field");
+  j = Json::parse(text);
+  j["pmtg"]["walking_height_coupling"] = "decoupled";  // 4 + 1 + 4 + 1 = 10 parameters
+  EXPECT_THAT(LoadError(j.dump()), ::testing::StartsWith("policy.json: pmtg.walking_height_coupling:"));
+
+  // A per-leg file: no generator key, read as per_leg.
+  const Json old = Valid();
+  ASSERT_FALSE(old["pmtg"].contains("generator"));
+  EXPECT_EQ(ParsePolicy(old.dump(), "old.json").spec().pmtg.generator, TgGenerator::kPerLeg);
+
+  // Transfer across generators.
+  const TransferableLowLevel low = ParseLowLevel(old.dump(), "low.json");
+  PolicySpec other = low.spec;
+  other.pmtg = PmtgOptions{};
+  try {
+    TransferLowLevel(low, other);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "low.json: pmtg.generator: the new policy has tg_simple, the transferred low level per_leg");
   }
 }
 

@@ -125,7 +125,11 @@ TEST(TautCurve, ShippedPaths) {
     EXPECT_LE(t.left_turn_deg, path->curvature().left_turn_deg + 1);
     EXPECT_LE(t.right_turn_deg, path->curvature().right_turn_deg + 1);
   }
-  EXPECT_LT(ComputeTautCurve(*ShippedPath("path1.yaml")).right_turn_deg, 5);
+  // The first path 1 could be done turning one way; path 1 cannot (the
+  // paper's task "requires the robot to steer left and right").
+  EXPECT_LT(ComputeTautCurve(*ShippedPath("path1_v1.yaml")).right_turn_deg, 5);
+  EXPECT_GE(ComputeTautCurve(*ShippedPath("path1.yaml")).right_turn_deg, 20);
+  EXPECT_GE(ComputeTautCurve(*ShippedPath("path1.yaml")).left_turn_deg, 20);
   EXPECT_GT(ComputeTautCurve(*ShippedPath("path1_lr.yaml")).right_turn_deg, 25);
   EXPECT_GT(ComputeTautCurve(*ShippedPath("path2.yaml")).right_turn_deg, 25);
   EXPECT_GT(ComputeTautCurve(*ShippedPath("path3.yaml")).right_turn_deg, 25);

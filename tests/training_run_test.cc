@@ -208,7 +208,18 @@ TEST_F(TrainingRun, APmtgSectionSetsThePmtgAndATransferCarriesIt) {
   ASSERT_TRUE(read.pmtg.has_value());
   EXPECT_EQ(read.pmtg->frequency_coupling, 1.0);
   EXPECT_EQ(read.pmtg->leg_phase_offsets, Eigen::Vector4d(0, 0.25, 0.5, 0.75));
-  EXPECT_EQ(read.pmtg->walking_height, PmtgOptions{}.walking_height);
+  // A pmtg section without `generator` is the per-leg TG, from its defaults.
+  EXPECT_EQ(read.pmtg->generator, TgGenerator::kPerLeg);
+  EXPECT_EQ(read.pmtg->walking_height, PmtgOptions::PerLegDefaults().walking_height);
+  EXPECT_EQ(read.pmtg->residual_range, PmtgOptions::PerLegDefaults().residual_range);
+  const TrainingConfig simple = parse("{generator: tg_simple, walking_height_coupling: left_right}");
+  EXPECT_EQ(simple.pmtg->generator, TgGenerator::kTgSimple);
+  EXPECT_EQ(simple.pmtg->walking_height_coupling, LegCoupling::kLeftRight);
+  EXPECT_EQ(simple.pmtg->residual_range, PmtgOptions{}.residual_range);
+  EXPECT_EQ(TrainingConfigHash(TrainingConfigFromYaml(TrainingConfigToYaml(simple), "again")),
+            TrainingConfigHash(simple));
+  EXPECT_THAT(error("{generator: tg_simple, frequency_coupling: 1}"),
+              HasSubstr("pmtg.frequency_coupling: unknown field"));
   EXPECT_EQ(TrainingConfigHash(TrainingConfigFromYaml(TrainingConfigToYaml(read), "again")), TrainingConfigHash(read));
   EXPECT_THAT(error("{frequency_couplin: 1}"),
               HasSubstr("c.yaml:3: pmtg.frequency_couplin: unknown field (did you mean 'frequency_coupling'?)"));
@@ -220,7 +231,7 @@ TEST_F(TrainingRun, APmtgSectionSetsThePmtgAndATransferCarriesIt) {
   ThreadExecutor exec(1);
   const RunOptions q = Quiet();
   TrainingConfig c = Tiny("latent");
-  c.pmtg = PmtgOptions{};
+  c.pmtg = PmtgOptions::PerLegDefaults();
   c.pmtg->frequency_coupling = 1;
   RunTraining(c, dir_ / "coupled", exec, q);
   EXPECT_EQ(LoadPolicy(dir_ / "coupled/policy.json").spec().pmtg.frequency_coupling, 1.0);
@@ -231,7 +242,7 @@ TEST_F(TrainingRun, APmtgSectionSetsThePmtgAndATransferCarriesIt) {
   t.freeze = {"low_level"};
   RunTraining(t, dir_ / "transfer", exec, q);
   EXPECT_EQ(LoadPolicy(dir_ / "transfer/policy.json").spec().pmtg.frequency_coupling, 1.0);
-  t.pmtg = PmtgOptions{};
+  t.pmtg = PmtgOptions::PerLegDefaults();
   try {
     RunTraining(t, dir_ / "transfer_default", exec, q);
     FAIL();

@@ -89,10 +89,11 @@ TEST(TurnDemand, MirroredPathSwapsLeftAndRight) {
   EXPECT_NEAR(m.curvature_per_m, d.curvature_per_m, 0.03);
 }
 
-// The shipped probe path1_mirror.yaml is path1.yaml mirrored (y -> -y), so
-// that a run on it measures the robot's left-right symmetry and nothing else.
+// The shipped probe path1_mirror.yaml is the first path 1 (path1_v1.yaml)
+// mirrored (y -> -y), so that a run on it measures the robot's left-right
+// symmetry and nothing else.
 TEST(TurnDemand, ShippedPath1MirrorIsPath1Mirrored) {
-  const PathSpec a = ShippedPath("path1.yaml")->spec();
+  const PathSpec a = ShippedPath("path1_v1.yaml")->spec();
   const PathSpec b = ShippedPath("path1_mirror.yaml")->spec();
   ASSERT_EQ(a.points.size(), b.points.size());
   for (size_t i = 0; i < a.points.size(); ++i) {

@@ -77,6 +77,12 @@ double HoldAt(const figures::CurveSeries& c, double steps, const std::vector<dou
   return ys[static_cast<size_t>(it - c.env_steps.begin()) - 1];
 }
 
+// " (final policy 2/5)" beside a reached count, when the file has it.
+std::string FinalPolicies(const SummaryRow& s) {
+  if (std::isnan(s.n_final_reached_goal)) return "";
+  return fmt::format(" (final policy {}/{})", FormatDouble(s.n_final_reached_goal), FormatDouble(s.n_seeds));
+}
+
 }  // namespace
 
 std::vector<SummaryRow> ReadSummaryCsv(const fs::path& file) {
@@ -102,6 +108,13 @@ std::vector<SummaryRow> ReadSummaryCsv(const fs::path& file) {
       throw InputError(
           file.string(), s.line, "n_reached_goal",
           fmt::format("{} seeds reached the goal of {}", FormatDouble(s.n_reached_goal), FormatDouble(s.n_seeds)));
+    // Added later (files before it lack the column): NaN when absent.
+    s.n_final_reached_goal =
+        tb.t.HasColumn("n_final_reached_goal") ? NonNegativeCount(tb, r, "n_final_reached_goal", true) : kNaN;
+    if (s.n_final_reached_goal > s.n_seeds)
+      throw InputError(file.string(), s.line, "n_final_reached_goal",
+                       fmt::format("{} final policies reached the goal of {}", FormatDouble(s.n_final_reached_goal),
+                                   FormatDouble(s.n_seeds)));
     s.steps_to_goal_median = tb.Get(r, "steps_to_goal_median");
     s.final_eval_return_mean = tb.Get(r, "final_eval_return_mean");
     s.final_eval_return_se = tb.Get(r, "final_eval_return_se");
@@ -180,7 +193,7 @@ std::vector<Claim> EvaluateClaims(const Results& r, const ClaimOptions& o) {
       methods.insert(s.method);
       const bool ok = enough(s.n_reached_goal, s.n_seeds);
       all = all && ok;
-      parts.push_back(fmt::format("{} {}", s.stage, Fraction(s.n_reached_goal, s.n_seeds)));
+      parts.push_back(fmt::format("{} {}{}", s.stage, Fraction(s.n_reached_goal, s.n_seeds), FinalPolicies(s)));
     }
     c.evaluable = methods.count("flat") && methods.count("expert") && methods.count("latent");
     c.holds = c.evaluable && all;
@@ -205,7 +218,7 @@ std::vector<Claim> EvaluateClaims(const Results& r, const ClaimOptions& o) {
     for (const SummaryRow& s : r.summary) {
       if (s.path != p || s.method != "latent") continue;
       c.holds = c.holds && enough(s.n_reached_goal, s.n_seeds);
-      parts.push_back(fmt::format("{} reached {}", s.stage, Fraction(s.n_reached_goal, s.n_seeds)));
+      parts.push_back(fmt::format("{} reached {}{}", s.stage, Fraction(s.n_reached_goal, s.n_seeds), FinalPolicies(s)));
     }
     int others = 0;
     for (const RatioRow& x : r.ratios) {

@@ -21,8 +21,9 @@ namespace hrlq::compare {
 struct SummaryRow {
   std::string path, method, stage, setting;
   double n_seeds = 0;
-  double n_reached_goal = 0;                                    // NaN for tasks without a goal (expert_pretrain)
-  double steps_to_goal_median = 0;                              // inf: never
+  double n_reached_goal = 0;        // NaN for tasks without a goal (expert_pretrain)
+  double n_final_reached_goal = 0;  // seeds whose final policy reaches it; NaN without a goal or in older files
+  double steps_to_goal_median = 0;  // inf: never
   double final_eval_return_mean = 0, final_eval_return_se = 0;  // se NaN with one seed
   int line = 0;
 };

@@ -22,6 +22,9 @@ HierarchicalPolicy Latent(int k) {
   PolicySpec spec;
   spec.method = PolicyMethod::kLatent;
   spec.latent_dim = k;
+  // The weights below are laid out for the per-leg TG's outputs (and keep the
+  // robot on its feet for the test's 40 steps).
+  spec.pmtg = PmtgOptions::PerLegDefaults();
   HierarchicalPolicy p(spec);
   // Latent 0 drives the left legs' outputs, latent 1 the right ones, so
   // that commands differ in how the robot moves.

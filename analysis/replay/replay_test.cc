@@ -24,6 +24,9 @@ std::shared_ptr<const Path> Path1() { return LoadPathFile(std::string(HRLQ_SOURC
 HierarchicalPolicy RandomPolicy(uint64_t seed) {
   PolicySpec spec;
   spec.latent_dim = 2;
+  // The TG of the episodes these tests were written for (seed 8's episode
+  // makes two decisions within 4 s on it).
+  spec.pmtg = PmtgOptions::PerLegDefaults();
   HierarchicalPolicy p(spec);
   Rng rng(seed);
   Eigen::VectorXd w(p.NumParameters());

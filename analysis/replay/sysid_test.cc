@@ -14,7 +14,12 @@ TEST(SysId, MovesTowardsTheEmulatorsPerturbationAndClosesTheHeldOutGap) {
   HardwareEmulatorOptions eo;  // friction 0.6, strength 0.9, PD latency 3 + 4 ms
   eo.time_limit_s = 1.6;
   eo.drop_rate_per_s = 0;
-  const EmulatedRun run = EmulateHardware(HierarchicalPolicy{PolicySpec{}}, path, SimOptions::Preset("default"), eo);
+  // The per-leg TG's zero policy: over tg_simple's (the default) first second
+  // the fit does not move strength at all (fitted 1, one Ceres iteration,
+  // seen 2026-12-23): its gait does not load the motors enough to show it.
+  PolicySpec spec;
+  spec.pmtg = PmtgOptions::PerLegDefaults();
+  const EmulatedRun run = EmulateHardware(HierarchicalPolicy{spec}, path, SimOptions::Preset("default"), eo);
   // Strength alone (each parameter costs simulations per iteration; the
   // three-parameter fit is in the README's measurements). With the zero
   // policy's first second, latency and friction are barely observable

@@ -11,6 +11,7 @@ seeds: [1, 2]
 sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
+  pmtg: {generator: per_leg}  # the TG these results used (the default before tg_simple)
   max_iterations: 0
   max_env_steps: 1000000      # BUDGET: every run
   checkpoint_every: 5
@@ -28,18 +29,18 @@ stages:
   - name: latent_step
     method: latent
     latent_dim: 4
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     ars: {step_size: 0.03}
   # Half the directions (and of the top ones): twice the updates per env step.
   - name: latent_dirs
     method: latent
     latent_dim: 4
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     ars: {num_directions: 4, top_directions: 2}
   # The flat baseline at the baseline's settings.
   - name: flat_path1
     method: flat
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
   # The expert's low level with antithetic commands (expert.antithetic_command:
   # the command for the first half of each episode, its negation for the
   # second), at the paper's alpha (80) and budget: with one command per
@@ -51,7 +52,7 @@ stages:
     expert: {antithetic_command: true}
   - name: expert_path1
     method: expert
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     init_from: expert_pretrain
     freeze: [low_level]
   # Antithetic commands with the steering term weighted twice as much (alpha

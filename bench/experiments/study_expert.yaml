@@ -16,6 +16,7 @@ seeds: [1, 2]
 sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
+  pmtg: {generator: per_leg}  # the TG these results used (the default before tg_simple)
   method: expert
   task: expert_pretrain
   max_iterations: 0

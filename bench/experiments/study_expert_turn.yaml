@@ -33,7 +33,7 @@ stages:
     expert: {max_turn_rate_radps: 0.45, alpha: 40}
   - name: expert_path1_pathframe
     method: expert
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     init_from: expert_pretrain
     freeze: [low_level]
     high_level_input: path    # the variant of study_pathframe.yaml

@@ -38,7 +38,7 @@ stages:
   # flat and expert on neither: the same three runs with coupling 1.
   - name: latent_path1_fc1
     method: latent
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     latent_dim: 4
     pmtg: {frequency_coupling: 1}
   # The expert's low level as study_long's pre_allb_turn03 (full steering at
@@ -54,12 +54,12 @@ stages:
     pmtg: {frequency_coupling: 1}
   - name: expert_path1_fc1
     method: expert
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     init_from: pre_turn03_fc1
     freeze: [low_level]
   - name: flat_path1_fc1
     method: flat
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     pmtg: {frequency_coupling: 1}
   # The latent channel's saddle: with both levels starting at zero every
   # command is 0, so the low level's command weights get no signal until the
@@ -89,7 +89,7 @@ stages:
     pmtg: {frequency_coupling: 1}
   - name: expert_path1_a40_fc1
     method: expert
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     init_from: pre_turn03_a40_fc1
     freeze: [low_level]
   # A steadier success measure: IMU noise (roll and pitch 0.01 rad, their
@@ -102,7 +102,7 @@ stages:
   # with a mean return of 3.5-3.6 against 2.4-2.8.
   - name: latent_path1_fc1_noise
     method: latent
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     latent_dim: 4
     pmtg: {frequency_coupling: 1}
     sim: {sensors: {noise_rpy_rad: 0.01, noise_rate_radps: 0.05}}

@@ -47,7 +47,7 @@ defaults:
 stages:
   - name: latent_path1_ll03
     method: latent
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     latent_dim: 4
     high_level_init_std: 0.3
     low_level_command_init_std: 0.3

@@ -6,9 +6,9 @@
 # paths 2 and 3, as the quick's transfers.
 #
 # Why: over an ideal steering low level the paper's high level (linear in
-# x, y, cos yaw, sin yaw) needs 3.5-4.3 M env steps on paths/path1.yaml (90
+# x, y, cos yaw, sin yaw) needs 3.5-4.3 M env steps on paths/path1_v1.yaml (90
 # degrees left first) and 0.67 M on path1_l75 (`hrl path unicycle`), 0.37 M
-# and 0.29 M on paths 2 and 3; and paths/path1.yaml's right bend can be
+# and 0.29 M on paths 2 and 3; and paths/path1_v1.yaml's right bend can be
 # skipped, so its latent low levels learnt no right turn, which paths 2 and
 # 3 need.
 #

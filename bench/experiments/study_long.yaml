@@ -12,6 +12,7 @@ seeds: [1, 2]
 sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
+  pmtg: {generator: per_leg}  # the TG these results used (the default before tg_simple)
   max_iterations: 0
   max_env_steps: 3000000      # BUDGET: path-1 runs
   checkpoint_every: 5
@@ -29,12 +30,12 @@ stages:
   # quick.yaml); the selection compares them at 3 M.
   - name: latent_path1
     method: latent
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     grid:
       latent_dim: [4, 2]
   - name: flat_path1
     method: flat
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
   # quick.yaml's fair expert: the paper's reward with b = N, 1 M env steps.
   - name: expert_pretrain
     method: expert
@@ -44,7 +45,7 @@ stages:
     ars: {top_directions: 8}
   - name: expert_path1
     method: expert
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     init_from: expert_pretrain
     freeze: [low_level]
   # Transfer (the paper's claim 2), 1 M env steps per run: flat from scratch;
@@ -98,6 +99,6 @@ stages:
     expert: {max_turn_rate_radps: 0.3}
   - name: expert_turn03_path1
     method: expert
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     init_from: pre_allb_turn03
     freeze: [low_level]

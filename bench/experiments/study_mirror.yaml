@@ -51,7 +51,7 @@ stages:
     expert: {max_turn_rate_radps: 0.3, alpha: 40}
   - name: expert_path1
     method: expert
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     init_from: expert_pretrain
     freeze: [low_level]
     ars: {step_size: 0.03}

@@ -45,67 +45,67 @@ defaults:
 stages:
   - name: flat_path1_t15
     method: flat
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     episode_time_limit_s: 15  # THE CHANGE
     eval_time_limit_s: 20
   - name: latent_path1_t15
     method: latent
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     latent_dim: 4
     episode_time_limit_s: 15  # THE CHANGE
     eval_time_limit_s: 20
   - name: expert_path1_t15
     method: expert
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     init_policy: results/reference/quick/expert_pretrain/N8_b8_lr0.015_nu0.03/seed{seed}/policy.json
     freeze: [low_level]
     episode_time_limit_s: 15  # THE CHANGE
     eval_time_limit_s: 20
   - name: flat_path1_np0
     method: flat
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     no_progress_s: 0          # THE CHANGE
   - name: expert_path1_np0
     method: expert
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     init_policy: results/reference/quick/expert_pretrain/N8_b8_lr0.015_nu0.03/seed{seed}/policy.json
     freeze: [low_level]
     no_progress_s: 0          # THE CHANGE
   - name: expert_path1_n16b8
     method: expert
     seeds: [1, 2, 3, 4, 5]    # seed 2 reached the goal (2026-12-18): all five
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     init_policy: results/reference/quick/expert_pretrain/N8_b8_lr0.015_nu0.03/seed{seed}/policy.json
     freeze: [low_level]
     ars: {num_directions: 16, top_directions: 8}   # THE CHANGE
   - name: expert_path1_step03
     method: expert
     seeds: [1, 2, 3, 4, 5]    # seed 2 reached the goal (2026-12-18): all five
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     init_policy: results/reference/quick/expert_pretrain/N8_b8_lr0.015_nu0.03/seed{seed}/policy.json
     freeze: [low_level]
     ars: {step_size: 0.03}    # THE CHANGE
   - name: expert_path1_noise015
     method: expert
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     init_policy: results/reference/quick/expert_pretrain/N8_b8_lr0.015_nu0.03/seed{seed}/policy.json
     freeze: [low_level]
     ars: {noise_std: 0.015}   # THE CHANGE
   - name: flat_path1_wh02
     method: flat
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     pmtg: {walking_height: 0.2}   # THE CHANGE
   - name: latent_path1_wh02
     method: latent
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     latent_dim: 4
     pmtg: {walking_height: 0.2}   # THE CHANGE
   - name: flat_path1_int07
     method: flat
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     pmtg: {intensity: {default: 0.7}}   # THE CHANGE
   - name: latent_path1_int07
     method: latent
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     latent_dim: 4
     pmtg: {intensity: {default: 0.7}}   # THE CHANGE

@@ -11,6 +11,7 @@ seeds: [1, 2]
 sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
+  pmtg: {generator: per_leg}  # the TG these results used (the default before tg_simple)
   max_iterations: 0
   max_env_steps: 1000000     # BUDGET (part 1 ran to 600000; raised to 1 M, its runs continued)
   checkpoint_every: 10
@@ -25,7 +26,7 @@ stages:
   - name: latent_path1
     method: latent
     latent_dim: 4
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     grid:
       no_progress_s: [2, 0]
   # The expert's low level with the steering term weighted twice as much as
@@ -38,12 +39,12 @@ stages:
     expert: {alpha: 40}
   - name: flat_path1
     method: flat
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     grid:
       no_progress_s: [0, 2]
   - name: expert_path1
     method: expert
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     init_from: expert_pretrain
     freeze: [low_level]
     grid:

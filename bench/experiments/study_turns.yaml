@@ -17,6 +17,7 @@ seeds: [1, 2]
 sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
+  pmtg: {generator: per_leg}  # the TG these results used (the default before tg_simple)
   max_iterations: 0
   max_env_steps: 3000000      # BUDGET: path-1 runs
   checkpoint_every: 5

@@ -32,13 +32,13 @@ defaults:
 stages:
   - name: flat_path1
     method: flat
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
   - name: latent_path1
     method: latent
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     latent_dim: 4             # the quick's selection
   - name: expert_path1
     method: expert
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     init_policy: results/reference/quick/expert_pretrain/N8_b8_lr0.015_nu0.03/seed{seed}/policy.json
     freeze: [low_level]

@@ -36,11 +36,11 @@ defaults:
 stages:
   - name: latent_path1
     method: latent
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     latent_dim: 4             # the quick's selection
   - name: flat_path1
     method: flat
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
   - name: expert_pretrain
     method: expert
     task: expert_pretrain
@@ -51,6 +51,6 @@ stages:
     expert: {max_turn_rate_radps: 0.3, alpha: 40}
   - name: expert_path1
     method: expert
-    path: paths/path1.yaml
+    path: paths/path1_v1.yaml
     init_from: expert_pretrain
     freeze: [low_level]

@@ -1,5 +1,6 @@
 // hrl policy init | show: create a zero-initialised policy file, or describe one.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <filesystem>
 #include <memory>
@@ -70,13 +71,13 @@ int Show(const std::string& file) {
   fmt::print("  parameters: {}\n", p.NumParameters());
   for (const auto& b : p.layout().blocks())
     fmt::print("    {:<20} offset {:>5}  size {:>5}\n", b.name, b.offset, b.size);
-  const PmtgOptions& o = s.pmtg;
-  fmt::print(
-      "  pmtg: control period {} s, leg phase offsets [{}, {}, {}, {}], frequency [{}, {}, {}] Hz, "
-      "intensity [{}, {}, {}], residual range {}\n",
-      o.control_period_s, o.leg_phase_offsets[0], o.leg_phase_offsets[1], o.leg_phase_offsets[2],
-      o.leg_phase_offsets[3], o.frequency_hz.min, o.frequency_hz.default_value, o.frequency_hz.max, o.intensity.min,
-      o.intensity.default_value, o.intensity.max, o.residual_range);
+  // Every setting, the generator's name first (a file without it is per_leg).
+  std::string settings =
+      std::string("generator ") + (s.pmtg.generator == TgGenerator::kTgSimple ? "tg_simple" : "per_leg");
+  for (const auto& [name, value] : PmtgSettings(s.pmtg))
+    if (name != "generator") settings += ", " + name + " " + value;
+  fmt::print("  pmtg: {}\n", settings);
+  fmt::print("  pmtg outputs: {}\n", fmt::join(Pmtg(s.pmtg).OutputNames(), " "));
   return 0;
 }
 

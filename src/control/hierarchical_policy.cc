@@ -56,16 +56,6 @@ void MirrorLowLevelRaw(Eigen::Ref<Eigen::VectorXd> z) {
   z[kPmtgStateDim + 2] = -z[kPmtgStateDim + 2];
 }
 
-void MirrorLowLevelOutputs(Eigen::Ref<Eigen::VectorXd> u) {
-  // Residuals: (swing, extension) per leg, then frequency per leg, then
-  // intensity per leg.
-  for (int leg = 0; leg < 2; ++leg) {
-    for (int j = 0; j < 2; ++j) std::swap(u[2 * leg + j], u[2 * (leg + 2) + j]);
-    std::swap(u[2 * kNumLegs + leg], u[2 * kNumLegs + leg + 2]);
-    std::swap(u[3 * kNumLegs + leg], u[3 * kNumLegs + leg + 2]);
-  }
-}
-
 }  // namespace
 
 const char* MethodName(PolicyMethod m) {
@@ -351,7 +341,7 @@ LowLevelAction HierarchicalPolicy::Act(const PolicyObservation& o, PolicyState* 
     normalise(zm);
     zm.tail(spec_.CommandDim()) = -s->command;
     low_.linear.Apply(zm, s->mirror_y);
-    MirrorLowLevelOutputs(s->mirror_y);
+    pmtg_.MirrorAction(s->mirror_y);
   }
   normalise(z);
   if (HasHighLevel()) z.tail(spec_.CommandDim()) = s->command;

@@ -48,7 +48,18 @@ class TextFields {
   void Field(const char* key, Eigen::Vector4d* v) {
     leaves_.emplace_back(JoinField(prefix_, key), fmt::format("[{}, {}, {}, {}]", (*v)[0], (*v)[1], (*v)[2], (*v)[3]));
   }
+  void Field(const char* key, int* v) { leaves_.emplace_back(JoinField(prefix_, key), fmt::format("{}", *v)); }
+  void Field(const char* key, bool* v) { leaves_.emplace_back(JoinField(prefix_, key), *v ? "true" : "false"); }
   void FieldWithDefault(const char* key, double* v, double /*default_value*/) { Field(key, v); }
+  template <class E>
+  void Enum(const char* key, E* v, const std::vector<std::pair<std::string, E>>& names) {
+    for (const auto& [name, e] : names)
+      if (e == *v) leaves_.emplace_back(JoinField(prefix_, key), name);
+  }
+  template <class E>
+  void EnumWithDefault(const char* key, E* v, const std::vector<std::pair<std::string, E>>& names, E /*default*/) {
+    Enum(key, v, names);
+  }
   void Section(const char* key, const std::function<void(TextFields&)>& visit) {
     TextFields sub(JoinField(prefix_, key));
     visit(sub);
@@ -309,6 +320,13 @@ TransferableLowLevel ParseLowLevel(const std::string& text, const std::string& s
 
 TransferableLowLevel LoadLowLevel(const std::filesystem::path& path) {
   return ParseLowLevel(ReadFileOrThrow(path), path.string());
+}
+
+std::vector<std::pair<std::string, std::string>> PmtgSettings(const PmtgOptions& o) {
+  TextFields t;
+  PmtgOptions copy = o;
+  VisitPmtgOptions(t, &copy);
+  return t.leaves();
 }
 
 namespace {

@@ -22,6 +22,13 @@
 //            "stance_amplitude": -0.025, "residual_range": 0.15,
 //            "frequency_coupling": 1},  // optional (added later): absent = 0,
 //                                       // and 0 is not written
+//            // That is the per_leg TG (no "generator" key). The default TG
+//            // writes "generator": "tg_simple" and its own fields
+//            // (control/pmtg.h, VisitPmtgOptions): integrator_coupling,
+//            // walking_height_coupling, time_scale_hz/intensity/
+//            // walking_height/swing_stance_bounds {min, max},
+//            // variable_swing_stance, swing_stance_ratio, the rate caps,
+//            // filter_order, filter_cutoff_hz.
 //   "high_level": {                     // absent for flat
 //     "normaliser": {"mean": [4 values], "std": [4 values], "count": 0},
 //     "weights": {"rows": 5, "cols": 4, "values": [20 values, row-major]},
@@ -30,7 +37,7 @@
 //   "low_level": { same; normaliser over its first 12 inputs (flat: 16) }
 // }
 //
-// Every field is required (but pmtg.frequency_coupling and
+// Every field is required (but pmtg.generator, pmtg.frequency_coupling and
 // high_level_input). Loading checks each
 // one and reports the first problem as one InputError line, "policy.json:
 // low_level.weights: expected 16 x 20 = 320 values, found 319"; a JSON syntax
@@ -42,6 +49,8 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "control/hierarchical_policy.h"
 
@@ -70,6 +79,10 @@ struct TransferableLowLevel {
 };
 // Throws InputError for a flat policy (nothing to transfer) or a bad file.
 TransferableLowLevel LoadLowLevel(const std::filesystem::path& path);
+
+// Every PMTG setting as (dotted name, shortest round-trip text), in the
+// policy file's field order (`hrl policy show` prints them).
+std::vector<std::pair<std::string, std::string>> PmtgSettings(const PmtgOptions& o);
 TransferableLowLevel ParseLowLevel(const std::string& text, const std::string& source);
 
 // A policy with `low` as its low level and a zero high level (mean 0, std 1).

@@ -275,6 +275,14 @@ class JsonReadFields {
     }
     r_.Fail(JoinField(path_, key), fmt::format("unknown value {} (expected one of: {})", j.dump(), all));
   }
+  // An enum added to a format after its first files: absent = the default.
+  template <class E>
+  void EnumWithDefault(const char* key, E* v, const std::vector<std::pair<std::string, E>>& names, E default_value) {
+    if (object_.contains(key))
+      Enum(key, v, names);
+    else
+      *v = default_value;
+  }
   void Section(const char* key, const std::function<void(JsonReadFields&)>& visit) {
     JsonReadFields sub(r_, r_.Object(object_, path_, key), JoinField(path_, key));
     visit(sub);
@@ -309,6 +317,10 @@ class JsonWriteFields {
   void Enum(const char* key, E* v, const std::vector<std::pair<std::string, E>>& names) {
     for (const auto& [name, e] : names)
       if (e == *v) (*out_)[key] = name;
+  }
+  template <class E>
+  void EnumWithDefault(const char* key, E* v, const std::vector<std::pair<std::string, E>>& names, E default_value) {
+    if (*v != default_value) Enum(key, v, names);
   }
   void Section(const char* key, const std::function<void(JsonWriteFields&)>& visit) {
     Json sub = Json::object();

@@ -47,16 +47,19 @@ StageSummary SummariseStage(const StageRuns& r) {
     const double f = FinalEvalReturn(c, 1);
     finals_ok = finals_ok && std::isfinite(f);
     finals.push_back(f);
-    // The progress of the same evaluation as the final return.
+    // The progress and success of the same evaluation as the final return:
+    // whether the run's final policy reaches the goal.
     for (size_t i = c.eval_return.size(); i-- > 0;)
       if (std::isfinite(c.eval_return[i])) {
         if (std::isfinite(c.eval_progress[i])) progress.push_back(c.eval_progress[i]);
+        if (i < c.eval_success.size() && c.eval_success[i] >= 1) ++s.n_final_reached;
         break;
       }
   }
   if (!s.has_goal) {
     s.steps.assign(s.steps.size(), kNaN);
     s.n_reached = 0;
+    s.n_final_reached = 0;
   }
   s.steps_median = Quantile(s.steps, 0.5);
   s.steps_q1 = Quantile(s.steps, 0.25);
@@ -119,14 +122,16 @@ std::string CurvesCsv(const std::vector<StageRuns>& runs) {
 
 std::string SummaryCsv(const std::vector<StageSummary>& summaries) {
   std::ostringstream out;
-  CsvWriter w(out, {"path", "method", "stage", "setting", "n_seeds", "n_reached_goal", "n_never_reached_goal",
-                    "steps_to_goal_median", "steps_to_goal_q1", "steps_to_goal_q3", "steps_to_goal_min",
-                    "steps_to_goal_max", "final_eval_return_mean", "final_eval_return_se", "final_eval_progress_mean"});
+  CsvWriter w(out,
+              {"path", "method", "stage", "setting", "n_seeds", "n_reached_goal", "n_never_reached_goal",
+               "steps_to_goal_median", "steps_to_goal_q1", "steps_to_goal_q3", "steps_to_goal_min", "steps_to_goal_max",
+               "final_eval_return_mean", "final_eval_return_se", "final_eval_progress_mean", "n_final_reached_goal"});
   for (const auto& x : summaries)
     w.Row({x.group, MethodName(x.method), x.stage, x.setting, x.n_seeds,
            x.has_goal ? CsvCell(x.n_reached) : CsvCell(kNaN),
            x.has_goal ? CsvCell(x.n_seeds - x.n_reached) : CsvCell(kNaN), x.steps_median, x.steps_q1, x.steps_q3,
-           x.steps_min, x.steps_max, x.final_eval_return_mean, x.final_eval_return_se, x.final_eval_progress_mean});
+           x.steps_min, x.steps_max, x.final_eval_return_mean, x.final_eval_return_se, x.final_eval_progress_mean,
+           x.has_goal ? CsvCell(x.n_final_reached) : CsvCell(kNaN)});
   return out.str();
 }
 
@@ -150,15 +155,16 @@ std::string SummaryMarkdown(const std::string& experiment, const std::vector<Sta
       "(infinite), so "
       "the median is \"never\" when half of the seeds or more never did. Final eval return: the "
       "last "
-      "evaluation of each seed, mean and standard error over seeds.\n\n";
+      "evaluation of each seed, mean and standard error over seeds. Final policy at goal: seeds whose last "
+      "evaluation (the final policy; with stop_at_goal, the one that stopped the run) reached the goal.\n\n";
   md +=
-      "| path | method | stage | setting | seeds | reached goal | steps to goal: median | IQR | "
-      "min - max | "
-      "final eval return |\n|---|---|---|---|---|---|---|---|---|---|\n";
+      "| path | method | stage | setting | seeds | reached goal | final policy at goal | steps to goal: median | "
+      "IQR | min - max | final eval return |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& x : summaries)
-    md += fmt::format("| {} | {} | {} | `{}` | {} | {} | {} | {} - {} | {} - {} | {} ± {} |\n", x.group,
+    md += fmt::format("| {} | {} | {} | `{}` | {} | {} | {} | {} | {} - {} | {} - {} | {} ± {} |\n", x.group,
                       MethodName(x.method), x.stage, x.setting, x.n_seeds,
-                      x.has_goal ? fmt::format("{}/{}", x.n_reached, x.n_seeds) : "n/a", Cell(x.steps_median),
+                      x.has_goal ? fmt::format("{}/{}", x.n_reached, x.n_seeds) : "n/a",
+                      x.has_goal ? fmt::format("{}/{}", x.n_final_reached, x.n_seeds) : "n/a", Cell(x.steps_median),
                       Cell(x.steps_q1), Cell(x.steps_q3), Cell(x.steps_min), Cell(x.steps_max),
                       Cell(x.final_eval_return_mean), Cell(x.final_eval_return_se));
   if (!ratios.empty()) {

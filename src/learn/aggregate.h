@@ -15,7 +15,9 @@
 //                      reached it counting as +infinity (it needed more than
 //                      its budget; "inf" in the file), how many did (NaN for
 //                      tasks without a goal, e.g. expert_pretrain); the
-//                      final eval return's mean and standard error over seeds.
+//                      final eval return's mean and standard error over seeds;
+//                      n_final_reached_goal: seeds whose last evaluation (the
+//                      final policy, the one transfers reuse) reached it.
 //   ratios.csv         per path, the latent method's steps to completion over
 //                      each other method's: the ratio of the medians, and its
 //                      range over every pairing of a latent seed with a seed
@@ -52,7 +54,8 @@ struct StageSummary {
   std::string group, setting;
   bool has_goal = true;
   int n_seeds = 0;
-  int n_reached = 0;  // seeds whose evaluations reached the goal
+  int n_reached = 0;        // seeds whose evaluations reached the goal (at least once)
+  int n_final_reached = 0;  // seeds whose last evaluation (the final policy) reached it
   // Env steps to the first evaluation that reached the goal, over all seeds
   // (never = +inf).
   double steps_median = 0, steps_q1 = 0, steps_q3 = 0, steps_min = 0, steps_max = 0;

@@ -68,17 +68,26 @@ bool IsSafeName(const std::string& s) { return IsFolderName(s); }
 // Whether `dotted` names a leaf of the TrainingConfig YAML (e.g. "ars.step_size").
 bool IsConfigLeaf(const std::string& dotted) {
   // With the optional sections present, so that their fields count.
-  static const YAML::Node defaults = [] {
-    TrainingConfig c;
-    c.pmtg = PmtgOptions{};
-    c.high_level_init_std = 1;
-    c.low_level_command_init_std = 1;
-    c.stop_at_goal = true;
-    c.high_level_input = HighLevelInput::kPathFrame;
-    return TrainingConfigToYaml(c);
+  // Both generators' pmtg fields count (a pmtg section names its generator).
+  static const std::vector<YAML::Node> defaults = [] {
+    std::vector<YAML::Node> all;
+    for (const PmtgOptions& p : {PmtgOptions::TgSimpleDefaults(), PmtgOptions::PerLegDefaults()}) {
+      TrainingConfig c;
+      c.pmtg = p;
+      c.high_level_init_std = 1;
+      c.low_level_command_init_std = 1;
+      c.stop_at_goal = true;
+      c.high_level_input = HighLevelInput::kPathFrame;
+      all.push_back(TrainingConfigToYaml(c));
+    }
+    return all;
   }();
-  const YAML::Node n = AtPath(defaults, dotted);
-  return n.IsDefined() && !n.IsMap();
+  if (dotted == "pmtg.generator") return true;
+  for (const YAML::Node& d : defaults) {
+    const YAML::Node n = AtPath(d, dotted);
+    if (n.IsDefined() && !n.IsMap()) return true;
+  }
+  return false;
 }
 
 std::vector<uint64_t> ReadSeeds(const YAML::Node& n, const std::string& source, const std::string& field) {

@@ -97,6 +97,21 @@ class PmtgYamlFields {
     if (std::string(key) != "control_period_s") f_.Field(key, v);
   }
   void FieldWithDefault(const char* key, double* v, double /*default_value*/) { f_.Field(key, v); }
+  void Field(const char* key, int* v) { f_.Field(key, v); }
+  void Field(const char* key, bool* v) { f_.Field(key, v); }
+  template <class E>
+  void Enum(const char* key, E* v, const std::vector<std::pair<std::string, E>>& names) {
+    f_.Enum(key, v, names);
+  }
+  // Reading: absent = the default (a pmtg section without `generator` is
+  // per_leg); writing: only a value other than the default.
+  template <class E>
+  void EnumWithDefault(const char* key, E* v, const std::vector<std::pair<std::string, E>>& names, E default_value) {
+    if (f_.reading() ? f_.Has(key) : *v != default_value)
+      f_.Enum(key, v, names);
+    else if (f_.reading())
+      *v = default_value;
+  }
   void Field(const char* key, Eigen::Vector4d* v) {
     std::vector<double> list(v->data(), v->data() + 4);
     f_.Field(key, &list);
@@ -114,6 +129,13 @@ class PmtgYamlFields {
   YamlFields& f_;
 };
 }  // namespace
+
+static PmtgOptions PmtgSectionDefaults(const YAML::Node& section) {
+  if (section.IsMap() && section["generator"] && section["generator"].IsScalar() &&
+      section["generator"].Scalar() == "tg_simple")
+    return PmtgOptions::TgSimpleDefaults();
+  return PmtgOptions::PerLegDefaults();
+}
 
 void VisitTrainingConfig(YamlFields& f, TrainingConfig* c) {
   f.Field("name", &c->name);
@@ -153,7 +175,9 @@ void VisitTrainingConfig(YamlFields& f, TrainingConfig* c) {
   }
   f.Section("expert", [&](YamlFields& x) { VisitExpertRewardOptions(x, &c->expert); });
   if (f.reading() ? f.Has("pmtg") : c->pmtg.has_value()) {
-    if (!c->pmtg) c->pmtg = PmtgOptions{};
+    // A pmtg section starts from the defaults of the generator it names
+    // (none named: per_leg, as every config written before tg_simple).
+    if (!c->pmtg) c->pmtg = PmtgSectionDefaults(f.Raw("pmtg"));
     f.Section("pmtg", [&](YamlFields& p) {
       PmtgYamlFields pf(p);
       VisitPmtgOptions(pf, &*c->pmtg);
