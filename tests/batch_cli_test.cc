@@ -76,6 +76,70 @@ TEST_F(BatchCli, DryRunOfTheSmokeExperiment) {
   EXPECT_FALSE(fs::exists(Results()));
 }
 
+// Everything a run checks about the low level it reuses (method, shapes, bias,
+// PMTG settings, mirror) is checked when the experiment is loaded: the dry
+// run and the batch refuse the stage before any run, with the run's own
+// message, and write nothing.
+TEST_F(BatchCli, DryRunRefusesEveryTransferTheRunWouldRefuse) {
+  ASSERT_EQ(Hrl("policy init --method latent --out '" + Path("latent.json") + "'").status, 0);
+  ASSERT_EQ(Hrl("policy init --method expert --out '" + Path("expert.json") + "'").status, 0);
+  const std::string latent = Path("latent.json"), expert = Path("expert.json");
+  struct Case {
+    std::string name, fields, policy, expect;  // fields: YAML flow-map entries
+  } cases[] = {
+      {"pmtg", "method: latent, pmtg: {frequency_coupling: 0.5}", latent, "pmtg.frequency_coupling: the new policy"},
+      {"latent_dim", "method: latent, latent_dim: 2", latent, "dimensions.command_dim: the new policy has 2"},
+      {"method", "method: expert", latent, "method: the new policy has expert, the transferred low level latent"},
+      {"bias", "method: latent, low_level_bias: true", latent, "low_level.bias: the new policy has a bias"},
+      {"mirror", "method: expert, low_level_mirror: true", expert, "low_level_mirror: the new policy has a mirrored"},
+  };
+  for (const auto& c : cases) {
+    const std::string common = "{" + c.fields + ", path: " + kPath1 + ", init_policy: " + c.policy +
+                               ", max_iterations: 1, ars: {num_directions: 1, top_directions: 1}}";
+    // The run's message.
+    const std::string config = Write(c.name + "_train.yaml", "{name: t, " + common.substr(1) + "\n");
+    const HrlRun run = Hrl("train '" + config + "' --out '" + Path(c.name + "_run") + "' --quiet");
+    ASSERT_EQ(run.status, 2) << c.name << ": " << run.err;
+    ASSERT_THAT(run.err, StartsWith("hrl: error: " + c.policy + ": " + c.expect)) << c.name;
+    const std::string message = run.err.substr(std::string("hrl: error: ").size());
+    EXPECT_FALSE(fs::exists(Path(c.name + "_run"))) << c.name;
+    // The same stage in an experiment: refused by the dry run and the batch.
+    const std::string exp =
+        Write(c.name + ".yaml", "experiment: x\nseeds: [1]\ndefaults: " + common + "\nstages:\n  - name: s\n");
+    for (const std::string flag : {" --dry-run", ""}) {
+      const HrlRun r = Hrl("batch '" + exp + "' --results '" + Results() + "'" + flag);
+      EXPECT_EQ(r.status, 2) << c.name << flag << ": " << r.err;
+      EXPECT_EQ(Lines(r.err), 1) << r.err;
+      EXPECT_THAT(r.err, StartsWith("hrl: error: " + exp + ":3: stages[0].init_policy: ")) << c.name << flag;
+      EXPECT_THAT(r.err, HasSubstr(message)) << c.name << flag;
+      EXPECT_EQ(r.out, "") << c.name << flag;
+      EXPECT_FALSE(fs::exists(Results())) << c.name << flag;
+    }
+  }
+  // A low level from another stage (init_from), not trained yet: its PMTG is
+  // the stage's, and the planned policy file is named as the run would name it.
+  const std::string exp = Write("init_from.yaml",
+                                "experiment: x\nseeds: [1]\n"
+                                "defaults: {max_iterations: 1, ars: {num_directions: 1, "
+                                "top_directions: 1}}\nstages:\n"
+                                "  - name: a\n    method: latent\n    path: " +
+                                    kPath1 + "\n  - name: b\n    method: latent\n    path: " + kPath1 +
+                                    "\n    init_from: a\n    pmtg: {frequency_coupling: 0.5}\n");
+  const HrlRun dry = Hrl("batch '" + exp + "' --dry-run", dir_.string());
+  EXPECT_EQ(dry.status, 2) << dry.err;
+  EXPECT_THAT(dry.err, StartsWith("hrl: error: " + exp + ":11: stages[1].init_from: the low level of a"));
+  // The run of b, given the policy file a's run will write (a zero one here).
+  const std::string planned = "results/x/a/N1_b1_lr0.02_nu0.03_k4/seed1/policy.json";
+  EXPECT_THAT(dry.err, HasSubstr(planned + ": pmtg.frequency_coupling: the new policy has 0.5"));
+  fs::create_directories(dir_ / fs::path(planned).parent_path());
+  ASSERT_EQ(Hrl("policy init --method latent --out " + planned, dir_.string()).status, 0);
+  Write("b.yaml", "name: b\nmethod: latent\npath: " + kPath1 + "\ninit_policy: " + planned +
+                      "\npmtg: {frequency_coupling: 0.5}\nmax_iterations: 1\n");
+  const HrlRun run = Hrl("train b.yaml --out b_run --quiet", dir_.string());
+  ASSERT_EQ(run.status, 2) << run.err;
+  EXPECT_THAT(dry.err, HasSubstr(run.err.substr(std::string("hrl: error: ").size(), run.err.size() - 13)));
+}
+
 TEST_F(BatchCli, TinyExperimentEndToEndAndAgain) {
   std::string text = R"(experiment: tiny
 seeds: [1, 2]

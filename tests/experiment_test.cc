@@ -235,7 +235,8 @@ TEST(Experiment, MalformedFilesGiveOneLineNamingFileLineAndField) {
            "  - name: b\n    method: latent\n    path: " + kPath1 + "\n    init_from: a\n    inherit: []\n",
        "exp.yaml:11: stages[1].init_from: the low level of a (setting N16_b8_lr0.02_nu0.03_k2) "
        "cannot be reused by "
-       "setting N16_b8_lr0.02_nu0.03_k4: latent_dim is 4 here, 2 there (inherit it)"},
+       "setting N16_b8_lr0.02_nu0.03_k4: results/t/a/N16_b8_lr0.02_nu0.03_k2/seed1/policy.json: "
+       "dimensions.command_dim: the new policy has 4, the transferred low level 2"},
       {"init_policy with init_from",
        head + flat + "  - name: b\n    method: latent\n    path: " + kPath1 +
            "\n    init_from: flat\n    init_policy: x\n",

@@ -37,6 +37,10 @@ void CheckStageRuns(const Experiment& e, const std::vector<YAML::Node>& stage_no
   const int n = static_cast<int>(e.stages.size());
   std::vector<std::vector<StageSetting>> possible(n);
   std::map<std::string, bool> files_checked;
+  std::map<std::string, TransferableLowLevel> low_levels;  // init_policy files, by name
+  // Per stage, per setting id: the policy its runs start from (zero weights),
+  // whose low level a stage with init_from reuses.
+  std::vector<std::map<std::string, HierarchicalPolicy>> outputs(n);
   for (int i : e.order) {
     const ExperimentStage& st = e.stages[i];
     const std::string field = StageField(st);
@@ -55,28 +59,22 @@ void CheckStageRuns(const Experiment& e, const std::vector<YAML::Node>& stage_no
       }
     }
     if (st.init_dep >= 0) {
-      // The low level comes from init_from's winner: its shape must fit. With
-      // inherit_from = init_from, the setting came from that very winner;
-      // otherwise any of init_from's settings may meet any of these.
+      // The low level comes from init_from's winner: it must fit, by the very
+      // check the run makes at its start (StartingPolicy), with its message.
+      // With inherit_from = init_from, the setting came from that very
+      // winner; otherwise any of init_from's settings may meet any of these.
       const ExperimentStage& d = e.stages[st.init_dep];
       auto check = [&](const StageSetting& w, const StageSetting& s) {
-        const TrainingConfig& a = s.config;
-        const TrainingConfig& b = w.config;
-        std::string why;
-        if (a.method != b.method)
-          why = fmt::format("method is {} here, {} there", MethodName(a.method), MethodName(b.method));
-        else if (a.method == PolicyMethod::kLatent && a.latent_dim != b.latent_dim)
-          why = fmt::format("latent_dim is {} here, {} there (inherit it)", a.latent_dim, b.latent_dim);
-        else if (a.low_level_bias != b.low_level_bias)
-          why = "low_level_bias differs (inherit it)";
-        else if (a.low_level_mirror && !b.low_level_mirror)
-          why = "low_level_mirror is set here but not on the stage that trains the low level";
-        else if (a.sim.control_period_s != b.sim.control_period_s)
-          why = "sim.control_period_s differs";
-        if (!why.empty())
+        const std::string planned =
+            (RunDir(e.results_dir, d.name, w.id, WinnerSeeds(d).front()) / "policy.json").string();
+        const TransferableLowLevel low = PlannedLowLevel(outputs[st.init_dep].at(w.id), planned);
+        try {
+          outputs[i].emplace(s.id, StartingPolicy(s.config, &low));
+        } catch (const InputError& ie) {
           throw InputError(source, KeyLine(stage_nodes[i], "init_from"), field + ".init_from",
                            fmt::format("the low level of {} (setting {}) cannot be reused by setting {}: {}", d.name,
-                                       w.id, s.id, why));
+                                       w.id, s.id, ie.what()));
+        }
       };
       for (const auto& [w, s] : pairs) {
         if (st.inherit_dep == st.init_dep) {
@@ -116,18 +114,30 @@ void CheckStageRuns(const Experiment& e, const std::vector<YAML::Node>& stage_no
                            "path file: " + std::string(ie.what()));
         }
       }
-      if (st.init_from.empty() && !c.init_policy.empty())
+      if (st.init_from.empty() && !c.init_policy.empty()) {
         for (uint64_t seed : WinnerSeeds(st)) {  // "{seed}" names a file per seed
           const std::string file = InitPolicyForSeed(c.init_policy, seed);
-          if (files_checked.count("policy:" + file)) continue;
-          files_checked["policy:" + file] = true;
+          const int line = FieldLine(st, stage_nodes[i], defaults, "init_policy");
+          auto low = low_levels.find(file);
+          if (low == low_levels.end()) {
+            try {
+              low = low_levels.emplace(file, LoadLowLevel(file)).first;
+            } catch (const InputError& ie) {
+              throw InputError(source, line, field + ".init_policy", "policy file: " + std::string(ie.what()));
+            }
+          }
+          // The check the run makes at its start, with its message.
           try {
-            LoadLowLevel(file);
+            outputs[i].emplace(s.id, StartingPolicy(c, &low->second));
           } catch (const InputError& ie) {
-            throw InputError(source, FieldLine(st, stage_nodes[i], defaults, "init_policy"), field + ".init_policy",
-                             "policy file: " + std::string(ie.what()));
+            throw InputError(
+                source, line, field + ".init_policy",
+                fmt::format("setting {}, seed {}: the low level cannot be reused: {}", s.id, seed, ie.what()));
           }
         }
+      } else if (st.init_dep < 0) {
+        outputs[i].emplace(s.id, StartingPolicy(c, nullptr));
+      }
     }
   }
 }

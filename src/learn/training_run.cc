@@ -29,26 +29,10 @@ constexpr uint64_t kTagHighLevelInit = 0x484c494e4954ULL;
 constexpr uint64_t kTagLowLevelCommandInit = 0x4c4c434d44ULL;
 
 HierarchicalPolicy BasePolicy(const TrainingConfig& c) {
-  PolicySpec spec;
-  spec.method = c.method;
-  if (spec.method == PolicyMethod::kLatent) spec.latent_dim = c.latent_dim;
-  spec.high_level_bias = c.high_level_bias && spec.HasHighLevel();
-  spec.low_level_bias = c.low_level_bias;
-  spec.low_level_mirror = c.low_level_mirror;
-  spec.high_level_input = c.high_level_input;
-  if (c.pmtg) spec.pmtg = *c.pmtg;
-  spec.pmtg.control_period_s = c.sim.control_period_s;
-  HierarchicalPolicy policy(spec, "config");
-  if (!c.init_policy.empty()) {
+  HierarchicalPolicy policy = c.init_policy.empty() ? StartingPolicy(c, nullptr) : [&] {
     const TransferableLowLevel low = LoadLowLevel(c.init_policy);
-    // Without a pmtg section the low level brings its own PMTG, but for the
-    // control period, which is the sim's (TransferLowLevel names a mismatch).
-    if (!c.pmtg) {
-      spec.pmtg = low.spec.pmtg;
-      spec.pmtg.control_period_s = c.sim.control_period_s;
-    }
-    policy = TransferLowLevel(low, spec);
-  }
+    return StartingPolicy(c, &low);
+  }();
   if (c.high_level_init_std > 0 && policy.HasHighLevel()) {
     const ParameterBlock* block = policy.layout().Find("high_level.weights");
     HRLQ_CHECK(block != nullptr, "a policy with a high level has high_level.weights");
@@ -76,6 +60,35 @@ HierarchicalPolicy BasePolicy(const TrainingConfig& c) {
 }
 
 }  // namespace
+
+HierarchicalPolicy StartingPolicy(const TrainingConfig& c, const TransferableLowLevel* low) {
+  PolicySpec spec;
+  spec.method = c.method;
+  if (spec.method == PolicyMethod::kLatent) spec.latent_dim = c.latent_dim;
+  spec.high_level_bias = c.high_level_bias && spec.HasHighLevel();
+  spec.low_level_bias = c.low_level_bias;
+  spec.low_level_mirror = c.low_level_mirror;
+  spec.high_level_input = c.high_level_input;
+  if (c.pmtg) spec.pmtg = *c.pmtg;
+  spec.pmtg.control_period_s = c.sim.control_period_s;
+  if (!low) return HierarchicalPolicy(spec, "config");
+  // Without a pmtg section the low level brings its own PMTG, but for the
+  // control period, which is the sim's (TransferLowLevel names a mismatch).
+  if (!c.pmtg) {
+    spec.pmtg = low->spec.pmtg;
+    spec.pmtg.control_period_s = c.sim.control_period_s;
+  }
+  return TransferLowLevel(*low, spec);
+}
+
+TransferableLowLevel PlannedLowLevel(const HierarchicalPolicy& policy, const std::string& source) {
+  TransferableLowLevel low;
+  low.spec = policy.spec();
+  low.spec.high_level_bias = false;
+  low.level = policy.low_level();
+  low.source = source;
+  return low;
+}
 
 RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Executor& executor,
                        const RunOptions& options) {

@@ -26,6 +26,7 @@
 #include <functional>
 #include <string>
 
+#include "control/policy_io.h"
 #include "learn/executor.h"
 #include "learn/run_folder.h"
 #include "learn/trainer.h"
@@ -55,6 +56,19 @@ struct RunOutcome {
   int64_t resumed_from_iteration = -1;  // -1: fresh start
   std::filesystem::path policy_file;
 };
+
+// The policy a run of `config` starts from, before any random initial
+// weights: a new one of the config's shapes, or, with `low` (what the
+// config's init_policy holds), `low` under a new high level. The one place
+// that decides whether a low level fits a config: throws InputError naming
+// low.source and the first field that differs (TransferLowLevel), the
+// message a run gives at its start and the experiment check before any run.
+HierarchicalPolicy StartingPolicy(const TrainingConfig& config, const TransferableLowLevel* low);
+
+// The low level `policy` would hand to a transfer, as if read from `source`:
+// for checking a stage against a dependency's policy that is not trained yet
+// (its shapes and PMTG are known from its config; its weights do not matter).
+TransferableLowLevel PlannedLowLevel(const HierarchicalPolicy& policy, const std::string& source);
 
 // Runs (or resumes, or skips) the run of `config` in `run_dir`. Collective
 // under MPI: every rank calls it; only the root writes.
