@@ -189,6 +189,15 @@ endif()
 # The layer checks, and proof that they catch a back edge: an include of an
 # undeclared layer, and a symbol needed from one (two tiny fixture archives).
 hrlq_layer_tests()
+
+# The README's "Your first study" walkthrough (its own code blocks, in order)
+# and every examples/ config, at a tiny budget from a clean folder, so that
+# the docs cannot drift from the program (tests/docs/walkthrough_test.py).
+foreach(mode readme examples)
+  add_test(NAME docs_${mode} COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/docs/walkthrough_test.py ${mode}
+                                     ${CMAKE_SOURCE_DIR} $<TARGET_FILE:hrl>)
+  set_tests_properties(docs_${mode} PROPERTIES TIMEOUT 300)
+endforeach()
 add_test(NAME layers_catch_include_back_edge
   COMMAND ${CMAKE_COMMAND} -DMODE=includes -DLAYER=control -DALLOWED=control,core,sim,io,task
           -DFILES=${CMAKE_SOURCE_DIR}/tests/layers/back_edge_include.h

@@ -1,7 +1,10 @@
 // hrl train: one ARS training run from a YAML config into a run folder.
 #include <fmt/format.h>
 
+#include <optional>
+
 #include "cli/commands.h"
+#include "cli/flag_checks.h"
 #include "core/error.h"
 #include "io/yaml_fields.h"
 #include "learn/executor.h"
@@ -17,6 +20,7 @@ void RegisterTrain(CLI::App& app) {
     int threads = 0;
     bool quiet = false, restart = false;
     int64_t max_iterations = -1;
+    std::optional<uint64_t> seed;
   };
   auto a = std::make_shared<Args>();
   sub->add_option("config", a->config, "training config (YAML; see bench/EXPERIMENTS.md)")
@@ -26,6 +30,10 @@ void RegisterTrain(CLI::App& app) {
   sub->add_option("--threads", a->threads, "threads per process (default: all cores)")->check(CLI::Range(0, 1024));
   sub->add_option("--max-iterations", a->max_iterations, "override the config's iteration budget")
       ->check(CLI::Range(int64_t{1}, int64_t{1} << 40));
+  sub->add_option("--seed", a->seed,
+                  "override the config's ars.seed (the run's one root seed; the default run folder becomes "
+                  "results/train/<name>_seed<S>)")
+      ->check(SeedValue());
   sub->add_flag("--quiet", a->quiet, "no progress lines");
   sub->add_flag("--restart", a->restart, "discard a previous run in the folder and start over");
   AddRunner(sub, [a] {
@@ -41,6 +49,11 @@ void RegisterTrain(CLI::App& app) {
       }
     }
     if (a->max_iterations > 0) config.max_iterations = a->max_iterations;
+    if (a->seed) {
+      config.ars.seed = *a->seed;
+      // Runs of other seeds are other runs: each its own folder by default.
+      if (a->out.empty()) config.name += fmt::format("_seed{}", *a->seed);
+    }
     const std::string out = a->out.empty() ? "results/train/" + config.name : a->out;
     const auto mpi = MpiIfLaunched();
     auto executor = MakeExecutor(a->threads);

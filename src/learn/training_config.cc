@@ -181,6 +181,9 @@ TrainingConfig LoadTrainingConfig(const std::string& path) { return TrainingConf
 TrainingConfig LoadStandaloneTrainingConfig(const std::string& path, bool name_is_folder) {
   const YAML::Node node = LoadYamlFile(path);
   TrainingConfig c = TrainingConfigFromYaml(node, path);
+  // Without a name, the file's: two configs in one folder train into two
+  // run folders, results/train/<file name without .yaml>.
+  if (!node.IsMap() || !node["name"]) c.name = fs::path(path).stem().string();
   std::string why;
   bool ok = IsFolderName(c.name, &why);
   if (!ok && !name_is_folder && c.name.find('/') != std::string::npos) {
@@ -224,6 +227,8 @@ std::string Fnv1a64(const std::string& bytes) {
 }  // namespace
 
 std::string TrainingConfigHash(const TrainingConfig& c) { return Fnv1a64(TrainingConfigText(c)); }
+
+std::string FileHashOfText(const std::string& text) { return Fnv1a64(text); }
 
 std::string TrainingConfigBudgetFreeHash(const TrainingConfig& c) {
   TrainingConfig free = c;

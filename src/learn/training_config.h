@@ -107,8 +107,9 @@ void VisitTrainingConfig(YamlFields& f, TrainingConfig* c);
 // Throws InputError naming the file, line and field.
 TrainingConfig TrainingConfigFromYaml(const YAML::Node& node, const std::string& source);
 TrainingConfig LoadTrainingConfig(const std::string& path);
-// A config file given to `hrl train`: as LoadTrainingConfig, and its name
-// must be one folder name (it becomes results/train/<name>; hrl batch names
+// A config file given to `hrl train`: as LoadTrainingConfig; without a
+// `name` field its name is the file's without the extension
+// (examples/flat.yaml: flat). The name must be one folder name (it becomes results/train/<name>; hrl batch names
 // its runs <experiment>/<stage>/<setting>/seed<k> from checked parts). With
 // `name_is_folder` false (hrl train --out: the name names no folder) it may
 // also be such a path of folder names, so that a batch run's own
@@ -123,6 +124,8 @@ std::string TrainingConfigHash(const TrainingConfig& c);
 // two configs with the same budget-free hash train the same sequence of
 // iterations, one just stops later.
 std::string TrainingConfigBudgetFreeHash(const TrainingConfig& c);
+// 16 hex digits (FNV-1a 64) of `text`, as TrainingConfigHash hashes a config's.
+std::string FileHashOfText(const std::string& text);
 // 16 hex digits (FNV-1a 64) of a file's bytes; "" if it cannot be read.
 std::string FileHash(const std::filesystem::path& file);
 // 16 hex digits (FNV-1a 64) of the geometry a path file describes: its parsed
