@@ -1,5 +1,8 @@
 #include "compare/compare.h"
 
+#include "figures/run_curves.h"
+#include "learn/aggregate.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -134,6 +137,45 @@ std::vector<RatioRow> ReadRatiosCsv(const fs::path& file) {
   return out;
 }
 
+Results ResultsFromRunFolders(const std::vector<fs::path>& dirs, const std::vector<std::string>& labels) {
+  Results r;
+  if (!dirs.empty()) r.dir = dirs.size() == 1 ? dirs.front() : dirs.front().parent_path();
+  const std::vector<figures::RunSeries> series = figures::LoadRunSeries(dirs, labels);
+  std::vector<StageSummary> summaries;
+  for (const auto& s : series) {
+    summaries.push_back(SummariseStage(s.runs));
+    const StageSummary& x = summaries.back();
+    SummaryRow row;
+    row.path = x.group;
+    row.method = MethodName(x.method);
+    row.stage = x.stage;
+    row.setting = x.setting;
+    row.n_seeds = x.n_seeds;
+    row.n_reached_goal = x.has_goal ? x.n_reached : std::numeric_limits<double>::quiet_NaN();
+    row.steps_to_goal_median = x.steps_median;
+    row.final_eval_return_mean = x.final_eval_return_mean;
+    row.final_eval_return_se = x.final_eval_return_se;
+    r.summary.push_back(row);
+    if (!r.curves.count(x.group)) r.curves[x.group] = figures::CurvesOf(series, x.group);
+  }
+  for (const StepsRatio& q : LatentStepsRatios(summaries)) {
+    RatioRow row;
+    row.path = q.group;
+    row.latent_stage = q.latent_stage;
+    row.other_stage = q.other_stage;
+    row.other_method = MethodName(q.other_method);
+    row.steps_ratio_of_medians = q.ratio_of_medians;
+    row.steps_ratio_min = q.ratio_min;
+    row.steps_ratio_max = q.ratio_max;
+    row.latent_reached = q.latent_reached;
+    row.latent_seeds = q.latent_seeds;
+    row.other_reached = q.other_reached;
+    row.other_seeds = q.other_seeds;
+    r.ratios.push_back(row);
+  }
+  return r;
+}
+
 Results LoadResults(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
@@ -141,6 +183,23 @@ Results LoadResults(const fs::path& dir) {
   Results r;
   r.dir = dir;
   const fs::path summary = dir / "summary.csv";
+  // Run folders (hrl train's, or one run of a batch), not an experiment's
+  // aggregates: aggregated here as hrl batch would, each run a stage named by
+  // its run name.
+  if (!fs::exists(summary, ec) &&
+      (figures::IsRunFolder(dir) || !std::any_of(fs::directory_iterator(dir), {}, [](const auto& e) {
+         return e.path().filename().string().starts_with("curves_");
+       }))) {
+    std::vector<fs::path> runs;
+    try {
+      runs = figures::RunFoldersIn(dir);
+    } catch (const InputError&) {
+      throw InputError(summary.string(), 0, "",
+                       "no summary.csv and no run folders: not an experiment folder of hrl batch (or not aggregated "
+                       "yet), nor a run folder or a folder of them");
+    }
+    return ResultsFromRunFolders(runs, {});
+  }
   if (!fs::exists(summary, ec))
     throw InputError(summary.string(), 0, "",
                      "no summary.csv: not an experiment folder of hrl batch, or not aggregated yet");

@@ -50,7 +50,13 @@ struct Results {
 std::vector<SummaryRow> ReadSummaryCsv(const std::filesystem::path& file);
 std::vector<RatioRow> ReadRatiosCsv(const std::filesystem::path& file);
 // summary.csv is required; ratios.csv and the curves are read when present.
+// A run folder, or a folder of run folders (hrl train's results/train),
+// instead: ResultsFromRunFolders of its runs.
 Results LoadResults(const std::filesystem::path& dir);
+// Run folders aggregated as hrl batch would (learn/aggregate.h): each a stage
+// named by its run name (figures/run_curves.h; runs given one label are seeds
+// of one stage), its path a group.
+Results ResultsFromRunFolders(const std::vector<std::filesystem::path>& dirs, const std::vector<std::string>& labels);
 
 // The claims the comparison checks, as issue 13 states them.
 struct ClaimOptions {

@@ -1,7 +1,7 @@
 # Figures of rollouts and training: the top-down path figure, the high-level
 # timeline, learning curves, the expert's steering figure; the `hrl figure`
 # subcommand.
-add_library(hrlq_figures STATIC path_figure.cc figure_inputs.cc learning_curves.cc timeline.cc expert_figure.cc
+add_library(hrlq_figures STATIC path_figure.cc figure_inputs.cc learning_curves.cc run_curves.cc timeline.cc expert_figure.cc
             repertoire_figure.cc)
 target_include_directories(hrlq_figures PUBLIC ${CMAKE_SOURCE_DIR}/analysis)
 target_link_libraries(hrlq_figures PUBLIC hrlq hrlq_plot)

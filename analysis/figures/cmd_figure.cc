@@ -1,11 +1,13 @@
 // hrl figure: figures from run folders, trajectory CSVs, policies and an
 // experiment's aggregates. Thin: flags -> figures library -> files.
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,7 +22,9 @@
 #include "figures/learning_curves.h"
 #include "figures/path_figure.h"
 #include "figures/repertoire_figure.h"
+#include "figures/run_curves.h"
 #include "figures/timeline.h"
+#include "learn/training_config.h"
 #include "plot/figure.h"
 #include "task/path_io.h"
 #include "task/turn_demand.h"
@@ -43,11 +47,13 @@ void Save(const plot::Figure& f, const std::vector<std::string>& outs) {
   }
 }
 
-// "paths/path1.yaml=a.csv,b.csv" -> ("paths/path1.yaml", {"a.csv", "b.csv"}).
+// "paths/path1.yaml=a.csv,b.csv" -> ("paths/path1.yaml", {"a.csv", "b.csv"});
+// a bare "paths/path1.yaml" -> the path alone.
 std::pair<std::string, std::vector<std::string>> SplitPanel(const std::string& spec) {
   const size_t eq = spec.find('=');
+  if (eq == std::string::npos && !spec.empty()) return {spec, {}};
   if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size())
-    throw InputError("--panel", 0, "", fmt::format("'{}' is not PATH_FILE=ITEM[,ITEM...]", spec));
+    throw InputError("--panel", 0, "", fmt::format("'{}' is not PATH_FILE[=ITEM[,ITEM...]]", spec));
   std::vector<std::string> items;
   std::string rest = spec.substr(eq + 1);
   size_t start = 0;
@@ -76,8 +82,9 @@ void RegisterFigurePath(CLI::App* figure) {
                   "best (the emptiest corner) | outside (right of each panel) | below (under each panel) | none")
       ->check(CLI::IsMember({"best", "outside", "below", "none"}));
   sub->add_option("--panel", a->panels,
-                  "PATH_FILE=ITEM[,ITEM...]: one panel per path; an item is a trajectory CSV, a run folder "
-                  "(its eval_trajectory.csv) or a policy file run on the path (repeat for side-by-side panels)")
+                  "PATH_FILE[=ITEM[,ITEM...]]: one panel per path (the path alone without items); an item is a "
+                  "trajectory CSV, a run folder (its eval_trajectory.csv) or a policy file run on the path (repeat "
+                  "for side-by-side panels)")
       ->required();
   sub->add_option("--label", a->labels, "legend labels, in item order over all panels (default: seed<k> or file stem)");
   sub->add_option("--seed", a->seed, "sensor-noise seed of the episodes run from policy files")
@@ -90,13 +97,27 @@ void RegisterFigurePath(CLI::App* figure) {
     f.cols = static_cast<int>(a->panels.size());
     f.width_px = a->width > 0 ? a->width : 560 * f.cols;
     f.height_px = a->height > 0 ? a->height : 480;
-    size_t label_index = 0;
+    // Every item first, so that default labels can be made unique.
+    std::vector<std::shared_ptr<const Path>> paths;
+    std::vector<std::vector<figures::LabelledTrajectory>> loaded;
+    std::vector<figures::LabelledTrajectory*> all;
     for (const std::string& spec : a->panels) {
       const auto [path_file, items] = SplitPanel(spec);
-      const auto path = LoadPathFile(path_file);
+      paths.push_back(LoadPathFile(path_file));
+      loaded.emplace_back();
+      for (const std::string& item : items)
+        loaded.back().push_back(figures::LoadTrajectoryItem(item, paths.back(), a->seed));
+    }
+    for (auto& panel : loaded)
+      for (auto& t : panel) all.push_back(&t);
+    if (!a->labels.empty() && a->labels.size() != all.size())
+      throw InputError("--label", 0, "", fmt::format("{} labels for {} items", a->labels.size(), all.size()));
+    figures::MakeLabelsUnique(all);
+    size_t label_index = 0;
+    for (size_t k = 0; k < a->panels.size(); ++k) {
+      const auto& path = paths[k];
       std::vector<figures::RolloutTrace> traces;
-      for (const std::string& item : items) {
-        figures::LabelledTrajectory t = figures::LoadTrajectoryItem(item, path, a->seed);
+      for (const auto& t : loaded[k]) {
         const std::string label = label_index < a->labels.size() ? a->labels[label_index] : t.label;
         ++label_index;
         traces.push_back(figures::TraceFromTrajectory(t.trajectory, label));
@@ -108,8 +129,6 @@ void RegisterFigurePath(CLI::App* figure) {
                                          : plot::LegendPosition::kBest;
       f.panels.push_back(figures::PathPanel(*path, traces, po));
     }
-    if (!a->labels.empty() && a->labels.size() != label_index)
-      throw InputError("--label", 0, "", fmt::format("{} labels for {} items", a->labels.size(), label_index));
     Save(f, a->outs);
     return 0;
   });
@@ -127,23 +146,92 @@ std::vector<std::string> CurveGroups(const fs::path& dir) {
   return groups;
 }
 
+// The goal line of a panel: from the path file the runs' config records,
+// else <paths_dir>/<group>.yaml; said on stderr when neither can be read.
+std::optional<double> GoalLine(const std::string& group, const std::vector<std::string>& recorded,
+                               const std::string& recorded_in, const std::string& paths_dir) {
+  for (const std::string& file : recorded)
+    if (!file.empty() && fs::exists(file)) return figures::GoalReturnM(*LoadPathFile(file));
+  const fs::path fallback = fs::path(paths_dir) / (group + ".yaml");
+  if (fs::exists(fallback)) return figures::GoalReturnM(*LoadPathFile(fallback.string()));
+  spdlog::warn(
+      "no goal line on panel {}: its path file {} is not found{} nor {}; run from the folder the runs were "
+      "trained in, or give --paths-dir",
+      group, recorded.empty() ? std::string("(not recorded)") : recorded.front(),
+      recorded_in.empty() ? std::string() : " (recorded in " + recorded_in + ")", fallback.string());
+  return std::nullopt;
+}
+
+// The path files recorded by the runs of a batch experiment's stages (their
+// config.yaml), for the goal line of a curves_<group>.csv panel.
+std::vector<std::string> RecordedPaths(const fs::path& results, const std::vector<figures::CurveSeries>& series,
+                                       std::string* recorded_in) {
+  std::vector<std::string> out;
+  for (const auto& s : series) {
+    const fs::path stage = results / s.stage;
+    if (!fs::is_directory(stage)) continue;
+    for (const fs::path& run : figures::RunFoldersIn(stage)) {
+      const TrainingConfig c = LoadTrainingConfig((run / "config.yaml").string());
+      if (c.task != LearningTask::kPath) break;
+      out.push_back(c.path);
+      if (recorded_in->empty()) *recorded_in = (run / "config.yaml").string();
+      break;
+    }
+  }
+  return out;
+}
+
 void RegisterFigureCurves(CLI::App* figure) {
   auto* sub = figure->add_subcommand(
-      "curves", "Learning curves of an experiment: one panel per path, mean over seeds with a standard-error band");
+      "curves",
+      "Learning curves of an experiment (--results) or of run folders (--run): one panel per path, mean over seeds "
+      "with a standard-error band");
   struct Args {
     std::string results, paths_dir = "paths", title;
-    std::vector<std::string> groups, outs;
+    std::vector<std::string> groups, outs, runs, labels;
     int width = 0, height = 0;
   };
   auto a = std::make_shared<Args>();
-  sub->add_option("--results", a->results, "experiment folder holding curves_<path>.csv (hrl batch)")->required();
+  auto* results = sub->add_option("--results", a->results,
+                                  "experiment folder holding curves_<path>.csv (hrl batch), or a folder of run "
+                                  "folders (hrl train's results/train: each run a series)");
+  auto* runs = sub->add_option("--run", a->runs,
+                               "a run folder (hrl train or one run of hrl batch); repeat for several, on one or "
+                               "several paths");
+  results->excludes(runs);
+  sub->add_option("--label", a->labels,
+                  "with --run: a legend label per run, in order; runs given one label are seeds of one series "
+                  "(mean and standard error)");
   sub->add_option("--group", a->groups, "the paths (or tasks) to draw, one panel each (default: every path)");
-  sub->add_option("--paths-dir", a->paths_dir, "folder of <path>.yaml, for the goal return line");
+  sub->add_option("--paths-dir", a->paths_dir,
+                  "folder of <path>.yaml, for the goal return line when the runs' recorded path file is not found");
   sub->add_option("--title", a->title, "figure title");
   AddOutputOptions(sub, a->outs, a->width, a->height);
   AddRunner(sub, [a] {
+    if (a->results.empty() && a->runs.empty())
+      throw InputError("--results", 0, "", "give --results (an experiment folder) or --run (run folders)");
+    if (!a->labels.empty() && a->runs.empty())
+      throw InputError("--label", 0, "", "labels name --run folders (an experiment's stages are labelled by name)");
+    // Run folders: given, or a folder of them without an experiment's curves.
+    std::vector<fs::path> run_dirs(a->runs.begin(), a->runs.end());
+    if (!a->results.empty() && CurveGroups(a->results).empty() && !fs::exists(fs::path(a->results) / "summary.csv")) {
+      try {
+        run_dirs = figures::RunFoldersIn(a->results);
+      } catch (const InputError&) {
+        // With --group, the missing curves_<group>.csv is named below.
+        if (a->groups.empty())
+          throw InputError(a->results, 0, "",
+                           "no curves_<path>.csv here (written by hrl batch when stages finish), and no run folders");
+      }
+    }
+    std::vector<figures::RunSeries> series;
     std::vector<std::string> groups = a->groups;
-    if (groups.empty()) {
+    if (!run_dirs.empty()) {
+      series = figures::LoadRunSeries(run_dirs, a->labels);
+      if (groups.empty())
+        for (const auto& s : series)
+          if (std::find(groups.begin(), groups.end(), s.runs.group) == groups.end()) groups.push_back(s.runs.group);
+    } else if (groups.empty()) {
       for (const std::string& g : CurveGroups(a->results))
         if (g != "expert_pretrain") groups.push_back(g);
       if (groups.empty())
@@ -155,17 +243,33 @@ void RegisterFigureCurves(CLI::App* figure) {
     f.width_px = a->width > 0 ? a->width : 520 * f.cols;
     f.height_px = a->height > 0 ? a->height : 420;
     for (const std::string& g : groups) {
-      const fs::path file = fs::path(a->results) / ("curves_" + g + ".csv");
-      if (!fs::exists(file)) throw InputError(file.string(), 0, "", "missing: no learning curves for " + g);
+      std::vector<figures::CurveSeries> curves;
+      std::vector<std::string> recorded;
+      std::string recorded_in;
+      bool has_goal = g != "expert_pretrain";
+      if (!run_dirs.empty()) {
+        curves = figures::CurvesOf(series, g);
+        if (curves.empty()) throw InputError("--group", 0, "", "no run on " + g);
+        for (const auto& s : series)
+          if (s.runs.group == g) {
+            recorded.push_back(s.path_file);
+            if (recorded_in.empty()) recorded_in = (s.dirs.front() / "config.yaml").string();
+            has_goal = s.runs.has_goal;
+          }
+      } else {
+        const fs::path file = fs::path(a->results) / ("curves_" + g + ".csv");
+        if (!fs::exists(file)) throw InputError(file.string(), 0, "", "missing: no learning curves for " + g);
+        curves = figures::ReadCurvesCsv(file);
+        if (has_goal) recorded = RecordedPaths(a->results, curves, &recorded_in);
+      }
       figures::CurvePanelOptions o;
       o.title = g;
-      const fs::path path_file = fs::path(a->paths_dir) / (g + ".yaml");
-      if (fs::exists(path_file)) o.goal_return_m = figures::GoalReturnM(*LoadPathFile(path_file));
-      f.panels.push_back(figures::LearningCurvePanel(figures::ReadCurvesCsv(file), o));
+      if (has_goal) o.goal_return_m = GoalLine(g, recorded, recorded_in, a->paths_dir);
+      f.panels.push_back(figures::LearningCurvePanel(curves, o));
       // A path's return is metres along it; the pre-training's is its reward.
-      if (g == "expert_pretrain")
+      if (!has_goal)
         f.panels.back().y_label = "eval return (steering reward)";
-      else if (!fs::exists(path_file))
+      else if (!o.goal_return_m)
         f.panels.back().y_label = "eval return";
     }
     Save(f, a->outs);

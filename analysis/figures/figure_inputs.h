@@ -27,4 +27,8 @@ LabelledTrajectory LoadTrajectoryItem(const std::string& item, const std::shared
 // (".../seed3/eval_trajectory.csv" -> "seed3"), otherwise the file's stem.
 std::string LabelFor(const std::filesystem::path& file);
 
+// Default labels that read alike (two run folders' "seed1") made unique: each
+// of those gets the folders above it until they differ ("a/seed1", "b/seed1").
+void MakeLabelsUnique(const std::vector<LabelledTrajectory*>& items);
+
 }  // namespace hrlq::figures

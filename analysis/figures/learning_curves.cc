@@ -100,8 +100,12 @@ plot::Panel LearningCurvePanel(const std::vector<CurveSeries>& series, const Cur
     line.color = colors[k];
     line.width = 2.0;
     if (repeat[k]) line.style = plot::LineStyle::kDashed;
-    line.label = per_method[s.method] > 1 ? fmt::format("{}: {} ({} seeds)", s.method, s.stage, s.n_seeds)
-                                          : fmt::format("{} ({} seeds)", s.method, s.n_seeds);
+    // The stage names what was trained (a transfer is not a run from
+    // scratch); the method too where the stage's name does not say it.
+    const std::string seeds = fmt::format("{} seed{}", s.n_seeds, s.n_seeds == 1 ? "" : "s");
+    line.label = s.stage.empty() || s.stage == s.method        ? fmt::format("{} ({})", s.method, seeds)
+                 : s.stage.find(s.method) != std::string::npos ? fmt::format("{} ({})", s.stage, seeds)
+                                                               : fmt::format("{} ({}, {})", s.stage, s.method, seeds);
     for (size_t i = 0; i < s.env_steps.size(); ++i) {
       line.x.push_back(s.env_steps[i] * scale);
       line.y.push_back(s.mean_return_m[i]);

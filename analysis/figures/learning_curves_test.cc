@@ -65,20 +65,22 @@ TEST(LearningCurves, BadFilesAreNamed) {
 }
 
 // Two stages of one method on a panel: told apart by stage in the legend,
-// colour and dash; a method with one stage keeps its plain label and colour.
+// colour and dash; a method with one stage keeps its colour. The legend names
+// the stage (a transfer is not a run from scratch), and the method where the
+// stage's name does not.
 TEST(LearningCurves, StagesOfOneMethodAreToldApart) {
   const std::vector<CurveSeries> series =
       ReadCurvesCsv(Write("two.csv",
                           "method,stage,env_steps,mean_eval_return,se_eval_return,n_seeds\n"
-                          "latent,lat_a,1,1,0,2\nlatent,lat_b,1,2,0,2\nflat,fl,1,3,0,2\n"));
+                          "latent,lat_a,1,1,0,2\nlatent,latent_b,1,2,0,2\nflat,fl,1,3,0,1\n"));
   const plot::Panel p = LearningCurvePanel(series, CurvePanelOptions{});
   std::vector<plot::Line> lines;
   for (const auto& e : p.elements)
     if (const auto* l = std::get_if<plot::Line>(&e)) lines.push_back(*l);
   ASSERT_EQ(lines.size(), 3u);
-  EXPECT_EQ(lines[0].label, "latent: lat_a (2 seeds)");
-  EXPECT_EQ(lines[1].label, "latent: lat_b (2 seeds)");
-  EXPECT_EQ(lines[2].label, "flat (2 seeds)");
+  EXPECT_EQ(lines[0].label, "lat_a (latent, 2 seeds)");
+  EXPECT_EQ(lines[1].label, "latent_b (2 seeds)");
+  EXPECT_EQ(lines[2].label, "fl (flat, 1 seed)");
   EXPECT_TRUE(hrlq::testing::Near(lines[0].color, MethodColor("latent"), 0));
   EXPECT_FALSE(hrlq::testing::Near(lines[1].color, lines[0].color, 40));
   EXPECT_TRUE(hrlq::testing::Near(lines[2].color, MethodColor("flat"), 0));

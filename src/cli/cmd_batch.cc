@@ -4,11 +4,13 @@
 #include <fmt/format.h>
 
 #include <exception>
+#include <filesystem>
 
 #include "cli/commands.h"
 #include "core/error.h"
 #include "learn/batch.h"
 #include "learn/executor.h"
+#include "learn/run_folder.h"
 
 namespace hrlq::cli {
 
@@ -20,7 +22,7 @@ void RegisterBatch(CLI::App& app) {
                                  "curves (see bench/EXPERIMENTS.md)");
   struct Args {
     std::string file, results;
-    std::vector<std::string> only;
+    std::vector<std::string> only, adopt;
     int threads = 0;
     bool quiet = false, dry_run = false, aggregate_only = false;
   };
@@ -34,6 +36,9 @@ void RegisterBatch(CLI::App& app) {
       ->excludes(dry);
   sub->add_option("--only", a->only, "run only this stage (repeatable); its dependencies must be finished")
       ->allow_extra_args(false);
+  sub->add_option("--adopt", a->adopt,
+                  "a finished run folder (hrl train's), or a folder of them: a run of the batch with the same "
+                  "config but for its name is copied from it instead of trained (repeatable)");
   sub->add_option("--threads", a->threads, "threads per process (default: all cores)")->check(CLI::Range(0, 1024));
   sub->add_flag("--quiet", a->quiet, "no per-iteration lines");
   sub->add_option("--results", a->results, "the experiment's results folder (default: the file's results_dir)");
@@ -46,6 +51,14 @@ void RegisterBatch(CLI::App& app) {
       o.dry_run = a->dry_run;
       o.aggregate_only = a->aggregate_only;
       o.results_dir = a->results;
+      if (executor->IsRoot()) {
+        std::vector<std::filesystem::path> dirs;
+        for (const std::string& d : a->adopt) {
+          const auto found = RunFoldersIn(d);
+          dirs.insert(dirs.end(), found.begin(), found.end());
+        }
+        o.adopt = AdoptableRuns(dirs);
+      }
       const BatchResult r = RunBatchFile(a->file, o, *executor, a->quiet);
       if (executor->IsRoot() && !o.dry_run && !o.aggregate_only)
         fmt::print("[batch] {} runs trained, {} already finished\n", r.trained, r.already_finished);

@@ -278,6 +278,9 @@ std::vector<std::string> Batch::PlanLines() {
       partial += state == RunState::kPartial;
       todo += state == RunState::kToDo;
       std::string line = fmt::format("  {:<5} {}  {}", role, DirOf(i, set, seed).string(), ToString(state));
+      if (state == RunState::kToDo)
+        if (const AdoptableRun* a = FindAdoptable(o_.adopt, ConfigOf(i, set, seed)))
+          line += " (adopts the finished run " + a->dir.string() + ")";
       if (state == RunState::kDone) line += fmt::format(" ({} iterations)", iterations);
       if (state == RunState::kPartial) line += fmt::format(" ({} iterations logged)", iterations);
       lines.push_back(line);
@@ -332,12 +335,24 @@ void Batch::DoRun(int i, const StageSetting& s, uint64_t seed, bool sweep, Batch
   br.dir = DirOf(i, s, seed);
   const TrainingConfig config = ConfigOf(i, s, seed);
   int64_t iterations = 0;
-  br.before = static_cast<RunState>(
-      RootDecides([&]() -> int64_t { return static_cast<int64_t>(Probe(config, br.dir, &iterations)); }));
+  std::string adopted;
+  br.before = static_cast<RunState>(RootDecides([&]() -> int64_t {
+    RunState state = Probe(config, br.dir, &iterations);
+    if (state == RunState::kToDo)
+      if (const AdoptableRun* a = FindAdoptable(o_.adopt, config)) {
+        AdoptRunFolder(a->dir, config, br.dir);
+        adopted = a->dir.string();
+        state = Probe(config, br.dir, &iterations);
+        HRLQ_CHECK(state == RunState::kDone, "an adopted run is the finished run of its config");
+      }
+    return static_cast<int64_t>(state);
+  }));
   ++calls_done_;
   const std::string name = fmt::format("{}/{}/seed{}", br.stage, br.setting, seed);
   const std::string counter = fmt::format("[batch {}/{}]", calls_done_, std::max(calls_total_, calls_done_));
-  if (br.before == RunState::kDone)
+  if (!adopted.empty())
+    Print(fmt::format("{} {}: adopted the finished run {} (the same config)", counter, name, adopted));
+  else if (br.before == RunState::kDone)
     Print(fmt::format("{} {}: already finished", counter, name));
   else
     Print(fmt::format(

@@ -51,6 +51,11 @@ struct BatchOptions {
   bool dry_run = false;
   // No runs: only the aggregation, from the finished final runs.
   bool aggregate_only = false;
+  // Finished runs trained elsewhere (hrl train's run folders): a run of the
+  // batch whose folder is empty and whose config is one of these but for its
+  // name (RunIdentityHash) is copied from it (AdoptRunFolder) instead of
+  // trained. The dry run names the run it would adopt.
+  std::vector<AdoptableRun> adopt;
   // The experiment's folder, instead of the file's results_dir.
   std::filesystem::path results_dir;
   // Whether this process writes files and prints (Executor::IsRoot()).

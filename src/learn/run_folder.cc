@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <charconv>
 #include <ctime>
 #include <fstream>
@@ -123,6 +124,96 @@ FolderMatch MatchRunFolder(const TrainingConfig& config, const RunFolderInfo& in
         "budget now asked for (max_iterations {}, max_env_steps {}); a shorter run needs another folder",
         info.checkpoint_iteration, info.checkpoint_env_steps, config.max_iterations, config.max_env_steps));
   return FolderMatch::kLongerBudget;
+}
+
+bool IsRunFolder(const fs::path& dir) {
+  std::error_code ec;
+  return fs::is_directory(dir, ec) && fs::exists(dir / "manifest.json", ec) && fs::exists(dir / "config.yaml", ec);
+}
+
+std::vector<fs::path> RunFoldersIn(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw InputError(dir.string(), 0, "", fs::exists(dir, ec) ? "not a folder" : "no such folder");
+  if (IsRunFolder(dir)) return {dir};
+  std::vector<fs::path> out;
+  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator(); ++it)
+    if (it->is_directory() && IsRunFolder(it->path())) {
+      out.push_back(it->path());
+      it.disable_recursion_pending();
+    }
+  std::sort(out.begin(), out.end());
+  if (out.empty())
+    throw InputError(dir.string(), 0, "", "no run folders here (a run folder holds manifest.json and config.yaml)");
+  return out;
+}
+
+std::string RunIdentityHash(const TrainingConfig& config) {
+  TrainingConfig c = config;
+  c.name.clear();
+  if (!c.init_policy.empty()) c.init_policy = "bytes " + FileHash(c.init_policy);
+  if (!c.path.empty()) c.path = "geometry " + PathGeometryHash(c.path);
+  return FileHashOfText(TrainingConfigText(c));
+}
+
+std::vector<AdoptableRun> AdoptableRuns(const std::vector<fs::path>& dirs) {
+  std::vector<AdoptableRun> out;
+  for (const fs::path& dir : dirs) {
+    const RunFolderInfo info = ReadRunFolder(dir);
+    auto skip = [&](const std::string& why) { spdlog::warn("{}: not adopted: {}", dir.string(), why); };
+    if (info.status != "finished") {
+      skip(info.status.empty() ? "no manifest" : "the run is " + info.status + ", not finished");
+      continue;
+    }
+    TrainingConfig c;
+    try {
+      c = LoadTrainingConfig((dir / "config.yaml").string());
+    } catch (const std::exception& e) {
+      skip(std::string("its config does not read: ") + e.what());
+      continue;
+    }
+    if (TrainingConfigHash(c) != info.config_hash && info.resolved_hash != info.config_hash) {
+      skip("its config.yaml is not the config the run was trained with (the manifest's config_hash differs)");
+      continue;
+    }
+    std::string why;
+    if (MatchRunFolder(c, info, &why) != FolderMatch::kSame) {
+      skip(why);
+      continue;
+    }
+    out.push_back({dir, RunIdentityHash(c)});
+  }
+  return out;
+}
+
+const AdoptableRun* FindAdoptable(const std::vector<AdoptableRun>& runs, const TrainingConfig& config) {
+  if (runs.empty()) return nullptr;
+  const std::string id = RunIdentityHash(config);
+  for (const AdoptableRun& r : runs)
+    if (r.identity == id) return &r;
+  return nullptr;
+}
+
+void AdoptRunFolder(const fs::path& from, const TrainingConfig& config, const fs::path& to) {
+  nlohmann::json manifest;
+  try {
+    manifest = nlohmann::json::parse(ReadFileOrThrow(from / "manifest.json"));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError((from / "manifest.json").string(), 0, "", std::string("corrupt manifest: ") + e.what());
+  }
+  manifest["config_hash"] = TrainingConfigHash(config);
+  manifest["name"] = config.name;
+  manifest["adopted_from"] = from.string();
+  CreateOutputFolder(to);
+  for (const auto& e : fs::directory_iterator(from)) {
+    const std::string name = e.path().filename().string();
+    if (!e.is_regular_file() || name == "manifest.json" || name == "config.yaml" ||
+        name.find(".tmp.") != std::string::npos)
+      continue;
+    WriteFileAtomic(to / name, ReadFileOrThrow(e.path()));
+  }
+  WriteFileAtomic(to / "config.yaml", TrainingConfigText(config));
+  WriteFileAtomic(to / "manifest.json", manifest.dump(2) + "\n");
 }
 
 std::string KeptProgressRows(const fs::path& progress_csv, const std::vector<std::string>& header, bool resumed,

@@ -48,6 +48,37 @@ RunFolderInfo ReadRunFolder(const std::filesystem::path& run_dir);
 enum class FolderMatch { kEmpty, kSame, kLongerBudget, kOther };
 FolderMatch MatchRunFolder(const TrainingConfig& config, const RunFolderInfo& info, std::string* why);
 
+// Whether `dir` is a run folder (it holds manifest.json and config.yaml).
+bool IsRunFolder(const std::filesystem::path& dir);
+// `dir` itself if it is a run folder, else the run folders below it (any
+// depth, not inside a run folder), in name order; InputError naming `dir`
+// if it is not a folder or holds none.
+std::vector<std::filesystem::path> RunFoldersIn(const std::filesystem::path& dir);
+
+// What makes two runs the same run whatever they are called: the config
+// without its name, with the path file by its geometry (PathGeometryHash)
+// and the initial policy by its bytes (FileHash). 16 hex digits.
+std::string RunIdentityHash(const TrainingConfig& config);
+
+// A finished run another command trained (hrl train's results/train/<name>)
+// that a batch can take as one of its runs instead of training it again.
+struct AdoptableRun {
+  std::filesystem::path dir;
+  std::string identity;  // RunIdentityHash of its config
+};
+// The finished runs among `dirs` whose folder is consistent (the manifest's
+// config hash is its config.yaml's, and the path and initial policy it was
+// trained on are unchanged); the others are left out, each with a warning.
+std::vector<AdoptableRun> AdoptableRuns(const std::vector<std::filesystem::path>& dirs);
+// The first of `runs` that is the run of `config`, or nullptr.
+const AdoptableRun* FindAdoptable(const std::vector<AdoptableRun>& runs, const TrainingConfig& config);
+// Copies the run folder `from` into the empty `to` as the run of `config`
+// (the same run under another name): its files as they are, but config.yaml
+// (config's text) and the manifest (config_hash and name of `config`,
+// "adopted_from": `from`). Written atomically, file by file, the manifest
+// last, so that an interrupted adoption leaves no finished-looking folder.
+void AdoptRunFolder(const std::filesystem::path& from, const TrainingConfig& config, const std::filesystem::path& to);
+
 // The text of progress.csv to keep when resuming at checkpoint iteration
 // `iteration`: the header and the rows of iterations 1..iteration, as they
 // are (evaluation cells may be NaN). Throws InputError, before anything is
