@@ -46,6 +46,10 @@ plot::Panel PathPanel(const Path& path, const std::vector<RolloutTrace>& traces,
     ymin = std::min(ymin, q.y()), ymax = std::max(ymax, q.y());
   };
   for (const auto& q : outline) grow(q);
+  // The goal disc whole (it may reach past the region's end).
+  const double gr = path.goal_radius_m();
+  grow(path.goal() - Eigen::Vector2d(gr, gr));
+  grow(path.goal() + Eigen::Vector2d(gr, gr));
   for (const RolloutTrace& t : traces)
     for (const auto& q : t.xy) grow(q);
   p.x_range = plot::AxisRange{xmin - o.margin_m, xmax + o.margin_m};

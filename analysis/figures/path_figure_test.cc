@@ -72,6 +72,40 @@ TEST(PathFigure, RegionTraceAndDecisionsWhereTheDataPutsThem) {
   EXPECT_GT(img.Count(TraceColor(0), 40, pl.left_px, pl.top_px, mid_c, mid_r), 10);
 }
 
+// The goal disc is drawn whole where it reaches past the region (a wide goal
+// at the end of the L): the axes hold it, and its colour is at its far edge.
+TEST(PathFigure, TheGoalDiscIsNotCutAtTheAxes) {
+  PathSpec s;
+  s.name = "L";
+  s.kind = CentrelineKind::kPolyline;
+  s.width_m = 0.4;
+  s.points = {{0, 0}, {2, 0}, {2, 1.5}};
+  s.start.xy = {0.05, 0};
+  s.goal_radius_m = 0.5;
+  const auto path = Path::Create(s);
+  PathPanelOptions o;
+  plot::Figure f;  // the default size of hrl figure path, one panel
+  f.width_px = 560, f.height_px = 480;
+  f.panels = {PathPanel(*path, {}, o)};
+  const plot::PanelPlacement pl = plot::SaveFigure(f, Out("goal.png"))[0];
+  const Eigen::Vector2d g = path->goal();
+  EXPECT_LE(pl.y_range.min, g.y() - 0.5);
+  EXPECT_GE(pl.y_range.max, g.y() + 0.5);
+  EXPECT_GE(pl.x_range.max, g.x() + 0.5);
+  ImageProbe img(Out("goal.png"));
+  // The disc's outline (the goal's colour, opaque) at its top, right and
+  // left edges, off the region: inside the axes, and drawn.
+  for (const Eigen::Vector2d& q : {Eigen::Vector2d(g.x(), g.y() + 0.5), Eigen::Vector2d(g.x() + 0.5, g.y()),
+                                   Eigen::Vector2d(g.x() - 0.5, g.y())}) {
+    EXPECT_GT(pl.RowOf(q.y()), pl.top_px + 1);
+    EXPECT_LT(pl.ColumnOf(q.x()), pl.right_px - 1);
+    EXPECT_GT(
+        img.Count(o.goal, 50, pl.ColumnOf(q.x()) - 3, pl.RowOf(q.y()) - 3, pl.ColumnOf(q.x()) + 4, pl.RowOf(q.y()) + 4),
+        2)
+        << q.transpose();
+  }
+}
+
 TEST(PathFigure, TwoPanelsShareNothingButTheirFigure) {
   const auto path = LPath();
   RolloutTrace a, b;
@@ -88,7 +122,9 @@ TEST(PathFigure, TwoPanelsShareNothingButTheirFigure) {
   EXPECT_GT(img.Count(TraceColor(0), 40, pl[0].ColumnOf(1.0) - 2, pl[0].RowOf(0.0) - 2, pl[0].ColumnOf(1.0) + 3,
                       pl[0].RowOf(0.0) + 3),
             3);
-  EXPECT_TRUE(Near(img.At(pl[1].ColumnOf(1.0), pl[1].RowOf(0.0)), o.region, 40));  // b is not there
+  // b is not there (off the dashed centreline, whose dashes fall where the
+  // axis range puts them)
+  EXPECT_TRUE(Near(img.At(pl[1].ColumnOf(1.0), pl[1].RowOf(0.1)), o.region, 40));
   EXPECT_GT(img.Count(TraceColor(0), 40, pl[1].ColumnOf(2.0) - 2, pl[1].RowOf(0.7) - 2, pl[1].ColumnOf(2.0) + 3,
                       pl[1].RowOf(0.7) + 3),
             3);

@@ -12,6 +12,7 @@
 #include "control/rollout.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/progress_line.h"
 #include "core/random.h"
 #include "sim/minitaur_sim.h"
 
@@ -115,6 +116,8 @@ SweepResult RunLatentSweep(const HierarchicalPolicy& policy, const SweepOptions&
 
   SweepResult r;
   r.latent_dim = k;
+  r.steps = o.steps;
+  r.episode_s = o.steps * o.sim.control_period_s;
   r.axes = o.axes;
   // k = 1 (the expert's steering input): one row, u = the input, v = 0.
   for (int j = 0; j < (k == 1 ? 1 : o.grid); ++j)  // rows: v from -1 up; columns: u from -1 right
@@ -157,6 +160,7 @@ SweepResult RunLatentSweep(const HierarchicalPolicy& policy, const SweepOptions&
   const auto model = RobotModel::Create(o.sim.model);
   const ObsNormalisation norm = policy.normalisation();
   int done = 0;
+  ProgressLine progress("latent sweep: episodes", n_eps);
 #pragma omp parallel num_threads(std::max(1, o.threads))
   {
     std::unique_ptr<MinitaurSim> sim;
@@ -173,9 +177,7 @@ SweepResult RunLatentSweep(const HierarchicalPolicy& policy, const SweepOptions&
 #pragma omp critical
       {
         ++done;
-        if (done % std::max(1, n_eps / 20) == 0 || done == n_eps)
-          fmt::print(stderr, "\rlatent sweep: {}/{} episodes", done, n_eps);
-        if (done == n_eps) fmt::print(stderr, "\n");
+        progress.Report(done, std::max(1, n_eps / 20));
       }
     }
   }

@@ -88,6 +88,8 @@ struct SweepSummary {
 
 struct SweepResult {
   int latent_dim = 0;
+  int steps = 0;         // low-level steps per episode
+  double episode_s = 0;  // their duration, s (steps x the control period)
   std::array<int, 2> axes{0, 1};
   std::vector<SweepPoint> points;  // slice first, then cube
   std::vector<SweepSummary> summaries;

@@ -70,6 +70,27 @@ plot::Panel ArrowFieldPanel(const SweepResult& r, SweepSet set, const std::strin
         one_d ? 0.45 * (umax - umin) / std::max<double>(1, static_cast<double>(pts.size()) - 1) : 0.12 * spacing;
     p.Add(a);
   }
+  // The arrows' length scale, below the commands: a round length walked, as
+  // long as the arrows draw it, and the episode it was walked in.
+  if (scale > 0) {
+    double bar_m = 0.1;
+    for (double c : {0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0})
+      if (c <= 0.6 * longest) bar_m = c;
+    const double y = p.y_range->min - 0.35 * spacing;
+    p.y_range->min -= 0.7 * spacing;
+    plot::Arrow bar;
+    bar.x0 = umin, bar.y0 = y, bar.x1 = umin + bar_m * scale, bar.y1 = y;
+    bar.color = plot::kBlack;
+    bar.width = 2.0;
+    bar.head_fraction = 0.25;
+    p.Add(bar);
+    plot::Text t;
+    t.x = bar.x1 + 0.15 * spacing, t.y = y;
+    t.text = r.episode_s > 0 ? fmt::format("{:g} m walked in {:g} s ({} steps)", bar_m, r.episode_s, r.steps)
+                             : fmt::format("{:g} m walked", bar_m);
+    t.size = 0.9;
+    p.Add(t);
+  }
   if (!fallen.x.empty()) {
     fallen.label = "fell";
     p.legend = plot::LegendPosition::kOutsideRight;
@@ -81,7 +102,9 @@ plot::Panel ArrowFieldPanel(const SweepResult& r, SweepSet set, const std::strin
 plot::Panel TracksPanel(const SweepResult& r, SweepSet set, const std::string& title) {
   plot::Panel p;
   p.title = title;
-  p.x_label = "right of the start heading (m)";
+  // Tracks in the start frame, the start heading up the page: a track that
+  // turns left runs to negative x.
+  p.x_label = "sideways from the start heading (m; + right, - left)";
   p.y_label = "ahead of the start (m)";
   p.equal_aspect = true;
   p.grid = true;
@@ -117,10 +140,13 @@ plot::Figure SweepFigure(const SweepResult& r, SweepSet set, const std::string& 
   f.cols = 2;
   f.width_px = 1100, f.height_px = 520;
   f.title = title;
-  f.panels = {
-      ArrowFieldPanel(r, set,
-                      set == SweepSet::kSlice ? "where each command goes" : "where each command goes (cube sample)"),
-      TracksPanel(r, set, "tracks, same colours")};
+  f.panels = {ArrowFieldPanel(r, set,
+                              (set == SweepSet::kSlice ? std::string("where each command goes")
+                                                       : std::string("where each command goes (cube sample)")) +
+                                  (r.episode_s > 0 ? fmt::format(" in {:g} s", r.episode_s) : std::string())),
+              TracksPanel(r, set,
+                          r.episode_s > 0 ? fmt::format("tracks over {:g} s, same colours", r.episode_s)
+                                          : std::string("tracks, same colours"))};
   return f;
 }
 

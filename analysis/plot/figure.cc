@@ -436,35 +436,73 @@ void DrawLegend(plstream& pls, const Panel& p, double text_scale, const AxisRang
   pls.schr(0, text_scale);
 }
 
+// Text broken at spaces into lines that fit `width_mm` at text height
+// `ht_mm`; a word longer than a line stays whole. A character is taken as
+// 0.65 of the height wide: measured on PLplot's cairo output, a title of
+// mixed text averages 0.59 (the margin keeps a line of wider letters inside).
+std::vector<std::string> WrapText(const std::string& text, double width_mm, double ht_mm) {
+  const size_t fit = static_cast<size_t>(std::max(8.0, std::floor(width_mm / (0.65 * ht_mm))));
+  std::vector<std::string> lines;
+  std::string line;
+  size_t at = 0;
+  while (at < text.size()) {
+    size_t end = text.find(' ', at);
+    if (end == std::string::npos) end = text.size();
+    const std::string word = text.substr(at, end - at);
+    if (!line.empty() && line.size() + 1 + word.size() > fit) {
+      lines.push_back(line);
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + word;
+    at = end + 1;
+  }
+  if (!line.empty() || lines.empty()) lines.push_back(line);
+  return lines;
+}
+
 // Draws one panel into the page rectangle [x0, x1] x [y0, y1] (mm).
 PanelPlacement DrawPanel(plstream& pls, const Panel& p, const Figure& f, double x0, double x1, double y0, double y1) {
   PLFLT def_mm = 0, ht_mm = 0;
   pls.gchr(def_mm, ht_mm);
   // Room for tick labels and axis labels, and the title.
   double left = x0 + 7.0 * ht_mm, right = x1 - 2.0 * ht_mm;
-  double bottom = y0 + 5.0 * ht_mm, top = y1 - (p.title.empty() ? 1.5 : 3.0) * ht_mm;
+  double bottom = y0 + 5.0 * ht_mm;
   if (p.right_margin_chars) {
     right = x1 - *p.right_margin_chars * ht_mm;
   } else if (p.legend == LegendPosition::kOutsideRight) {
     right -= std::min(0.45 * (x1 - x0), (0.7 * static_cast<double>(Labels(p).longest) + 6.0) * ht_mm);
   }
+  // A title wider than the axes wraps onto further lines, each 1.5 text
+  // heights above the last: centred over the axes, no line reaches past
+  // their sides into the next panel or off the page.
+  const std::vector<std::string> title_lines =
+      p.title.empty() ? std::vector<std::string>{} : WrapText(p.title, right - left, ht_mm);
+  const double title_extra = title_lines.size() > 1 ? 1.5 * static_cast<double>(title_lines.size() - 1) : 0.0;
+  double top = y1 - (p.title.empty() ? 1.5 : 3.0 + title_extra) * ht_mm;
   LegendGrid below;
+  double legend_h = 0;  // room under the axes for a kBelow legend, mm
   if (p.legend == LegendPosition::kBelow && Labels(p).count > 0) {
     below = BelowGrid(p, right - left, ht_mm);  // the legend is laid out under the axes, not the whole panel
-    bottom += std::min(0.5 * (y1 - y0), LegendHeightMm(static_cast<size_t>(below.rows), ht_mm) +
-                                            (p.x_label.empty() ? 1.0 : 2.0) * ht_mm);
+    legend_h = std::min(0.5 * (y1 - y0), LegendHeightMm(static_cast<size_t>(below.rows), ht_mm) +
+                                             (p.x_label.empty() ? 1.0 : 2.0) * ht_mm);
   }
   const AxisRange xr = ResolvedXRange(p), yr = ResolvedYRange(p);
   if (p.equal_aspect) {
+    // The axes as large as the data's aspect allows. A legend below takes the
+    // room the aspect leaves free first (a wide path leaves rows of it), and
+    // shrinks the axes only by what it needs beyond that.
     const double w = right - left, h = top - bottom;
     const double data_aspect = (yr.max - yr.min) / (xr.max - xr.min);
-    if (h / w > data_aspect) {
+    if (w * data_aspect + legend_h <= h) {
       const double nh = w * data_aspect;
-      bottom += 0.5 * (h - nh), top = bottom + nh;
+      bottom += legend_h + 0.5 * (h - nh - legend_h), top = bottom + nh;
     } else {
-      const double nw = h / data_aspect;
+      bottom += legend_h;
+      const double nw = (h - legend_h) / data_aspect;
       left += 0.5 * (w - nw), right = left + nw;
     }
+  } else {
+    bottom += legend_h;
   }
   pls.svpa(left, right, bottom, top);
   pls.wind(xr.min, xr.max, yr.min, yr.max);
@@ -502,7 +540,9 @@ PanelPlacement DrawPanel(plstream& pls, const Panel& p, const Figure& f, double 
   pls.box("bcnst", 0, 0, p.y_ticks ? "bcnstv" : "bc", 0, 0);
   if (!p.x_label.empty()) pls.mtex("b", 2.8, 0.5, 0.5, Escape(p.x_label).c_str());
   if (!p.y_label.empty()) pls.mtex("l", 4.2, 0.5, 0.5, Escape(p.y_label).c_str());
-  if (!p.title.empty()) pls.mtex("t", 0.9, 0.5, 0.5, Escape(p.title).c_str());
+  for (size_t k = 0; k < title_lines.size(); ++k)
+    pls.mtex("t", 0.9 + 1.5 * static_cast<double>(title_lines.size() - 1 - k), 0.5, 0.5,
+             Escape(title_lines[k]).c_str());
   DrawLegend(pls, p, f.text_scale, xr, yr, below);
 
   PLFLT nx0, nx1, ny0, ny1;
@@ -613,11 +653,15 @@ std::vector<PanelPlacement> SaveFigure(const Figure& f, const std::filesystem::p
     pls->gchr(def_mm, ht_mm);
     double top = py1;
     if (!f.title.empty()) {
+      // Wrapped to the page's width (a long title is not clipped), each line
+      // 1.5 of its heights below the last.
       pls->col0(kAxisColor);
       pls->schr(0, 1.2 * f.text_scale);
-      pls->mtex("t", -1.6, 0.5, 0.5, Escape(f.title).c_str());
+      const std::vector<std::string> lines = WrapText(f.title, 0.96 * (px1 - px0), 1.2 * ht_mm);
+      for (size_t k = 0; k < lines.size(); ++k)
+        pls->mtex("t", -1.6 - 1.5 * static_cast<double>(k), 0.5, 0.5, Escape(lines[k]).c_str());
       pls->schr(0, f.text_scale);
-      top -= 2.6 * ht_mm;
+      top -= (2.6 + 1.8 * static_cast<double>(lines.size() - 1)) * ht_mm;
     }
     const double cell_w = (px1 - px0) / f.cols, cell_h = (top - py0) / f.rows;
     for (size_t i = 0; i < f.panels.size(); ++i) {

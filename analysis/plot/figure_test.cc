@@ -126,6 +126,76 @@ TEST(Figure, LegendBelowLeavesTheAxesToTheData) {
   EXPECT_GT(with.Count(kBlack, 90, pl.left_px, pl.bottom_px + 18, pl.right_px, pl.bottom_px + 30), 5);
 }
 
+// A wide equal-aspect panel (a path seen from above) leaves rows free above
+// and below its axes: a legend below goes there, and the axes keep the size
+// they have without it (they do not shrink to make room they already have).
+TEST(Figure, LegendBelowAWideEqualAspectPanelKeepsItsSize) {
+  const fs::path dir = TempDir("legend_below_wide");
+  Figure f;
+  f.width_px = 560, f.height_px = 480;  // hrl figure path's default for one panel
+  Panel p;
+  p.x_range = AxisRange{0, 4};
+  p.y_range = AxisRange{0, 1.5};
+  p.x_label = "x (m)";
+  p.equal_aspect = true;
+  p.legend = LegendPosition::kBelow;
+  p.Add(Polygon{.x = {0, 4, 4, 0}, .y = {0, 0, 1.5, 1.5}, .fill = kDark, .label = "region"});
+  for (int i = 0; i < 4; ++i)
+    p.Add(Line{
+        .x = {0, 4}, .y = {0.3 * i, 0.3 * i}, .color = i == 2 ? kBlue : kRed, .label = "seed" + std::to_string(i)});
+  f.panels = {p};
+  const PanelPlacement pl = SaveFigure(f, dir / "below.png")[0];
+  f.panels[0].legend = LegendPosition::kNone;
+  const PanelPlacement bare = SaveFigure(f, dir / "none.png")[0];
+  EXPECT_NEAR(pl.right_px - pl.left_px, bare.right_px - bare.left_px, 1.0);
+  EXPECT_NEAR(pl.bottom_px - pl.top_px, bare.bottom_px - bare.top_px, 1.0);
+  // The legend is drawn under the axes, inside the image.
+  ImageProbe with(dir / "below.png");
+  EXPECT_GT(with.Count(kBlue, 60, 0, pl.bottom_px + 30, f.width_px - 1, f.height_px - 1), 10);
+}
+
+// A title longer than the figure is wide wraps instead of running off the
+// page: at the default sizes of the figure commands, no text pixel in the
+// image's outer columns, and every word drawn (the title band holds dark
+// pixels on several lines). Panel titles alike, within their axes.
+TEST(Figure, LongTitlesWrapInsteadOfBeingClipped) {
+  const std::string title =
+      "Learning curves of my first study on the right-then-left path, flat from scratch against a latent "
+      "high level over a committed low level (mean over seeds)";
+  for (const auto& [w, h] : {std::pair{520, 420}, std::pair{560, 480}, std::pair{1040, 420}}) {
+    Figure f;
+    f.width_px = w, f.height_px = h;
+    f.cols = w > 600 ? 2 : 1;
+    f.title = title;
+    for (int c = 0; c < f.cols; ++c) {
+      Panel p = SquarePanel();
+      p.title = "a panel title that is itself longer than its axes are wide, as a path's description";
+      f.panels.push_back(p);
+    }
+    const fs::path out = TempDir("title") / "title.png";
+    const std::vector<PanelPlacement> placed = SaveFigure(f, out);
+    ImageProbe img(out);
+    const Color ink{0, 0, 0};
+    // Nothing at the page's left and right edges (3 px).
+    EXPECT_EQ(img.Count(ink, 100, 0, 0, 3, placed[0].top_px), 0) << w;
+    EXPECT_EQ(img.Count(ink, 100, w - 3, 0, w, placed[0].top_px), 0) << w;
+    // The title's lines: text in several bands of rows above the axes.
+    int bands = 0;
+    bool in_text = false;
+    for (int row = 0; row < static_cast<int>(placed[0].top_px) - 2; ++row) {
+      const bool text = img.Count(ink, 100, 0, row, w, row + 1) > 0;
+      bands += text && !in_text;
+      in_text = text;
+    }
+    EXPECT_GE(bands, 3) << w;  // the figure title on 2 lines or more, and the panel title
+    // Panel titles stay over their own axes, not into the next panel.
+    if (f.cols == 2) {
+      const double gap0 = placed[0].right_px + 2, gap1 = placed[1].left_px - 30;
+      EXPECT_EQ(img.Count(ink, 100, gap0, placed[0].top_px - 40, gap1, placed[0].top_px - 8), 0);
+    }
+  }
+}
+
 TEST(Figure, BandsAreTranslucentAndMarkersDrawn) {
   const fs::path dir = TempDir("band");
   Figure f;

@@ -11,6 +11,7 @@
 #include "cli/commands.h"
 #include "cli/flag_checks.h"
 #include "core/error.h"
+#include "core/progress_line.h"
 #include "figures/figure_inputs.h"
 #include "render/frame_output.h"
 #include "render/scene_renderer.h"
@@ -22,6 +23,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Poses on the composite still are at least this far apart (the Minitaur's
+// body with its legs is about 0.4 m long), so that none covers another.
+constexpr double kCompositeSpacingM = 0.45;
+
 void RegisterRender(CLI::App& app) {
   auto* sub =
       app.add_subcommand("render", "Off-screen 3-D replay of an episode (OSMesa): PNG frames, video, composite still");
@@ -30,7 +35,7 @@ void RegisterRender(CLI::App& app) {
     uint64_t seed = 0;
     double fps = 30;
     int width = 640, height = 480, composite = 6;
-    bool no_frames = false;
+    bool frames = false, no_frames = false;
   };
   auto a = std::make_shared<Args>();
   sub->add_option("--replay", a->item,
@@ -45,9 +50,14 @@ void RegisterRender(CLI::App& app) {
   sub->add_option("--height", a->height, "frame height, px")->check(CLI::Range(16, 4096));
   sub->add_option("--camera", a->camera, "follow | overhead")->check(CLI::IsMember({"follow", "overhead"}));
   sub->add_option("--video", a->video, "video file name in the output folder (.mp4 or .avi; empty: none)");
-  sub->add_option("--composite", a->composite, "poses on the composite still (overhead; 0: none)")
+  sub->add_option(
+         "--composite", a->composite,
+         "at most this many poses on the composite still (overhead, evenly along the track and at least 0.45 m "
+         "apart, each with its time; 0: none)")
       ->check(CLI::Range(0, 50));
-  sub->add_flag("--no-frames", a->no_frames, "do not write PNG frames");
+  auto* frames = sub->add_flag("--frames", a->frames,
+                               "also write every frame as a PNG (frame_00000.png ...; a few MB per episode)");
+  sub->add_flag("--no-frames", a->no_frames, "no PNG frames (the default; kept for old scripts)")->excludes(frames);
   AddRunner(sub, [a] {
     const auto path = LoadPathFile(a->path);
     const figures::LabelledTrajectory t = figures::LoadTrajectoryItem(a->item, path, a->seed);
@@ -73,13 +83,13 @@ void RegisterRender(CLI::App& app) {
     if (!a->video.empty())
       video = std::make_unique<render::VideoFile>(out / a->video, 1.0 / (every * dt), a->width, a->height);
     const auto t0 = std::chrono::steady_clock::now();
+    ProgressLine progress("render: frame", static_cast<long>(poses.size()));
     for (size_t i = 0; i < poses.size(); ++i) {
       const auto& img = renderer.Render({poses[i]});
-      if (!a->no_frames) render::SavePng(img, a->width, a->height, out / fmt::format("frame_{:05d}.png", i));
+      if (a->frames) render::SavePng(img, a->width, a->height, out / fmt::format("frame_{:05d}.png", i));
       if (video) video->Add(img);
-      if (i % 30 == 0 || i + 1 == poses.size()) fmt::print(stderr, "\rrender: frame {}/{}", i + 1, poses.size());
+      progress.Report(static_cast<long>(i + 1), 30);
     }
-    fmt::print(stderr, "\n");
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     fmt::print("{} frames ({:.1f} s of episode at {:.1f} frames/s) in {:.1f} s\n", poses.size(),
                poses.back().t_s - poses.front().t_s, 1.0 / (every * dt), wall);
@@ -88,17 +98,31 @@ void RegisterRender(CLI::App& app) {
       fmt::print("wrote {} (codec {}{})\n", (out / a->video).string(), video->codec(),
                  video->codec() == "avc1" || video->codec() == "MJPG" ? "" : ", the H.264 encoder is missing here");
     }
-    if (!a->no_frames) fmt::print("wrote {}/frame_*.png\n", out.string());
+    if (a->frames) fmt::print("wrote {}/frame_*.png\n", out.string());
     if (a->composite > 0) {
       render::RenderOptions co = ro;
       co.camera = render::CameraMode::kOverhead;
       co.width_px = std::max(a->width, 960), co.height_px = std::max(a->height, 720);
       render::SceneRenderer still(model, path, co);
-      std::vector<render::RobotPose> some;
-      for (int k = 0; k < a->composite; ++k)
-        some.push_back(poses[(poses.size() - 1) * k / std::max(1, a->composite - 1)]);
-      render::SavePng(still.Render(some), co.width_px, co.height_px, out / "composite.png");
-      fmt::print("wrote {}\n", (out / "composite.png").string());
+      const std::vector<render::RobotPose> some = render::CompositePoses(poses, a->composite, kCompositeSpacingM);
+      std::vector<uint8_t> image = still.Render(some);
+      // Each pose's time beside it, and a length scale: what the still is
+      // of, without the video.
+      std::vector<render::ImageLabel> labels;
+      for (const render::RobotPose& p : some)
+        if (const auto px = still.PixelOf(p.base + Eigen::Vector3d(0, 0.3, 0)))
+          labels.push_back({px->x(), px->y(), fmt::format("{:.1f} s", p.t_s)});
+      std::vector<render::ImageSegment> bar;
+      const Eigen::Vector3d at = some.front().base - Eigen::Vector3d(0, 0.55, some.front().base.z());
+      const auto b0 = still.PixelOf(at), b1 = still.PixelOf(at + Eigen::Vector3d(1, 0, 0));
+      if (b0 && b1) {
+        bar.push_back({b0->x(), b0->y(), b1->x(), b1->y()});
+        labels.push_back({0.5 * (b0->x() + b1->x()), 0.5 * (b0->y() + b1->y()) + 22, "1 m"});
+      }
+      render::DrawOverlay(&image, co.width_px, co.height_px, labels, bar);
+      render::SavePng(image, co.width_px, co.height_px, out / "composite.png");
+      fmt::print("wrote {} ({} poses, {:.1f} s to {:.1f} s, at least {:g} m apart; times beside them, a 1 m scale)\n",
+                 (out / "composite.png").string(), some.size(), some.front().t_s, some.back().t_s, kCompositeSpacingM);
     }
     return 0;
   });

@@ -1,5 +1,8 @@
 #include "render/frame_output.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -31,6 +34,34 @@ void SavePng(const std::vector<uint8_t>& rgb, int width, int height, const std::
     WriteFileAtomic(out, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
   } catch (const std::exception& e) {
     throw InputError(out.string(), 0, "", std::string("cannot write: ") + e.what());
+  }
+}
+
+void DrawOverlay(std::vector<uint8_t>* rgb, int width, int height, const std::vector<ImageLabel>& labels,
+                 const std::vector<ImageSegment>& segments) {
+  HRLQ_CHECK(rgb->size() == static_cast<size_t>(width) * height * 3, "image size mismatch");
+  cv::Mat m(height, width, CV_8UC3, rgb->data());  // drawn in place, RGB order
+  const double scale = std::max(0.45, height / 1200.0);
+  const int thick = std::max(1, static_cast<int>(std::lround(2 * scale)));
+  for (const ImageSegment& g : segments) {
+    const cv::Point a(static_cast<int>(std::lround(g.col0)), static_cast<int>(std::lround(g.row0)));
+    const cv::Point b(static_cast<int>(std::lround(g.col1)), static_cast<int>(std::lround(g.row1)));
+    cv::line(m, a, b, cv::Scalar(255, 255, 255), thick + 4, cv::LINE_AA);
+    cv::line(m, a, b, cv::Scalar(20, 20, 20), thick + 1, cv::LINE_AA);
+    for (const cv::Point& end : {a, b}) {  // end ticks
+      cv::line(m, end - cv::Point(0, 6 * thick), end + cv::Point(0, 6 * thick), cv::Scalar(20, 20, 20), thick + 1,
+               cv::LINE_AA);
+    }
+  }
+  for (const ImageLabel& l : labels) {
+    int base = 0;
+    const cv::Size size = cv::getTextSize(l.text, cv::FONT_HERSHEY_SIMPLEX, scale, thick, &base);
+    const cv::Point at(static_cast<int>(std::lround(l.col - 0.5 * size.width)),
+                       static_cast<int>(std::lround(l.row + 0.5 * size.height)));
+    const cv::Rect box(at.x - 4, at.y - size.height - 4, size.width + 8, size.height + base + 6);
+    cv::Mat roi = m(box & cv::Rect(0, 0, width, height));
+    roi = 0.25 * roi + 0.75 * cv::Scalar(255, 255, 255);  // a light box, so that text reads on any ground
+    cv::putText(m, l.text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(20, 20, 20), thick, cv::LINE_AA);
   }
 }
 

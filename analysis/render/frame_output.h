@@ -12,6 +12,18 @@ namespace hrlq::render {
 // RGB, rows top first.
 void SavePng(const std::vector<uint8_t>& rgb, int width, int height, const std::filesystem::path& out);
 
+// Text and lines drawn over an image (RGB, rows top first): the composite
+// still's time stamps and length scale.
+struct ImageLabel {
+  double col = 0, row = 0;  // the text's centre, px
+  std::string text;
+};
+struct ImageSegment {
+  double col0 = 0, row0 = 0, col1 = 0, row1 = 0;  // px
+};
+void DrawOverlay(std::vector<uint8_t>* rgb, int width, int height, const std::vector<ImageLabel>& labels,
+                 const std::vector<ImageSegment>& segments);
+
 // A video file: .mp4 with H.264 (avc1), else MPEG-4 part 2 (mp4v) where the
 // encoder is missing; .avi with MJPG. codec() says which was used.
 class VideoFile {

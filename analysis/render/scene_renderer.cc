@@ -1,5 +1,7 @@
 #include "render/scene_renderer.h"
 
+#include <optional>
+
 #include <GL/gl.h>
 #include <GL/osmesa.h>
 #include <fmt/format.h>
@@ -148,6 +150,9 @@ struct SceneRenderer::Impl {
   std::vector<uint8_t> rgba, rgb;
   Eigen::Vector3d light_dir = Eigen::Vector3d(0.45, 0.3, 1.0).normalized();  // towards the light
   Eigen::Vector2d scene_min{-1, -1}, scene_max{5, 3};
+  // The last render's camera, for PixelOf.
+  Eigen::Vector3d eye = Eigen::Vector3d::Zero(), target = Eigen::Vector3d::UnitX(), up = Eigen::Vector3d::UnitZ();
+  bool rendered = false;
 
   void DrawRobot(const RobotPose& pose, bool shadow) {
     const auto& bodies = model->bodies();
@@ -252,6 +257,42 @@ SceneRenderer::~SceneRenderer() {
   if (impl_ && impl_->ctx) OSMesaDestroyContext(impl_->ctx);
 }
 
+std::vector<RobotPose> CompositePoses(const std::vector<RobotPose>& poses, int count, double min_spacing_m) {
+  std::vector<RobotPose> out;
+  if (poses.empty() || count < 1) return out;
+  auto ground = [](const RobotPose& p) { return Eigen::Vector2d(p.base.x(), p.base.y()); };
+  double length = 0;
+  for (size_t i = 1; i < poses.size(); ++i) length += (ground(poses[i]) - ground(poses[i - 1])).norm();
+  const double spacing = std::max(min_spacing_m, count > 1 ? length / (count - 1) : length + 1);
+  out.push_back(poses.front());
+  double since = 0;
+  for (size_t i = 1; i < poses.size() && static_cast<int>(out.size()) < count; ++i) {
+    since += (ground(poses[i]) - ground(poses[i - 1])).norm();
+    // The last pose is taken a little short of a full spacing (rounding of
+    // the track's length), but never closer than min_spacing_m.
+    const bool last = i + 1 == poses.size();
+    if (since >= spacing - 1e-9 || (last && (ground(poses[i]) - ground(out.back())).norm() >= min_spacing_m)) {
+      out.push_back(poses[i]);
+      since = 0;
+    }
+  }
+  return out;
+}
+
+std::optional<Eigen::Vector2d> SceneRenderer::PixelOf(const Eigen::Vector3d& world) const {
+  const Impl& m = *impl_;
+  if (!m.rendered) return std::nullopt;
+  // The look-at frame and the symmetric frustum of Render, by hand.
+  const Eigen::Vector3d f = (m.target - m.eye).normalized(), s = f.cross(m.up).normalized(), u = s.cross(f);
+  const Eigen::Vector3d d = world - m.eye;
+  const double depth = f.dot(d);
+  if (depth <= 0) return std::nullopt;
+  const double t = std::tan(0.5 * options_.fov_y_deg * std::numbers::pi / 180);
+  const double aspect = static_cast<double>(options_.width_px) / options_.height_px;
+  const double x_ndc = s.dot(d) / (depth * t * aspect), y_ndc = u.dot(d) / (depth * t);
+  return Eigen::Vector2d(0.5 * (x_ndc + 1) * options_.width_px, 0.5 * (1 - y_ndc) * options_.height_px);
+}
+
 const std::vector<uint8_t>& SceneRenderer::Render(const std::vector<RobotPose>& robots) {
   Impl& m = *impl_;
   OSMesaMakeCurrent(m.ctx, m.rgba.data(), GL_UNSIGNED_BYTE, options_.width_px, options_.height_px);
@@ -291,6 +332,7 @@ const std::vector<uint8_t>& SceneRenderer::Render(const std::vector<RobotPose>& 
   glFrustum(-top * aspect, top * aspect, -top, top, near_m, far_m);
   glMatrixMode(GL_MODELVIEW);
   LookAt(eye, target, up);
+  m.eye = eye, m.target = target, m.up = up, m.rendered = true;
 
   // Light (directional, set after the view so that it is fixed in the world).
   const GLfloat light_pos[4] = {static_cast<GLfloat>(m.light_dir.x()), static_cast<GLfloat>(m.light_dir.y()),

@@ -12,6 +12,8 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "control/rollout.h"
@@ -46,6 +48,14 @@ struct RobotPose {
 std::vector<RobotPose> PosesFromTrajectory(std::shared_ptr<const RobotModel> model, const TrajectoryCsv& trajectory,
                                            int every);
 
+// At most `count` of `poses` for a composite still, evenly spread along the
+// base's track and at least `min_spacing_m` apart on the ground, so that no
+// two overlap: the first, then each pose that far along from the last taken
+// (spacing: the track's length over count - 1, or min_spacing_m if more),
+// and the last when it is that far from the one before. A robot that stayed
+// within min_spacing_m of its start gives one pose.
+std::vector<RobotPose> CompositePoses(const std::vector<RobotPose>& poses, int count, double min_spacing_m);
+
 class SceneRenderer {
  public:
   // `path` may be null (no region drawn). Throws std::runtime_error if no GL
@@ -59,6 +69,10 @@ class SceneRenderer {
   // composite still); the follow camera follows the last. Returns the image:
   // RGB, 3 bytes per pixel, rows top first.
   const std::vector<uint8_t>& Render(const std::vector<RobotPose>& robots);
+  // Where a world point lands in the last image rendered (column, row in
+  // pixels from the top left), for labels drawn over it; none before the
+  // first render or behind the camera.
+  std::optional<Eigen::Vector2d> PixelOf(const Eigen::Vector3d& world) const;
   const RenderOptions& options() const { return options_; }
 
  private:

@@ -130,3 +130,35 @@ TEST(SceneRenderer, VideoHasItsFrames) {
 
 }  // namespace
 }  // namespace hrlq::render
+
+namespace hrlq::render {
+namespace {
+
+// The composite still's poses: spread along the track, never closer than the
+// spacing (no pose covers another), the first always; a robot that stood
+// still gives one.
+TEST(CompositePoses, SpreadAlongTheTrackAndNeverOverlapping) {
+  std::vector<RobotPose> poses;
+  for (int i = 0; i <= 200; ++i) {
+    RobotPose p;
+    p.t_s = 0.03 * i;
+    p.base = Eigen::Vector3d(0.01 * i, 0, 0.2);  // 2 m along x
+    poses.push_back(p);
+  }
+  const std::vector<RobotPose> six = CompositePoses(poses, 6, 0.45);
+  ASSERT_GE(six.size(), 4u);
+  EXPECT_LE(six.size(), 6u);
+  EXPECT_EQ(six.front().t_s, 0.0);
+  for (size_t i = 1; i < six.size(); ++i) EXPECT_GE(six[i].base.x() - six[i - 1].base.x(), 0.45 - 1e-9) << i;
+  // Far more track than poses: evenly spread, the last near the end.
+  const std::vector<RobotPose> three = CompositePoses(poses, 3, 0.45);
+  ASSERT_EQ(three.size(), 3u);
+  EXPECT_NEAR(three[1].base.x(), 1.0, 0.011);
+  EXPECT_NEAR(three[2].base.x(), 2.0, 0.011);
+  std::vector<RobotPose> still(50, poses.front());
+  EXPECT_EQ(CompositePoses(still, 6, 0.45).size(), 1u);
+  EXPECT_TRUE(CompositePoses({}, 6, 0.45).empty());
+}
+
+}  // namespace
+}  // namespace hrlq::render
