@@ -153,13 +153,17 @@ TEST_F(PathCli, GenerateWritesOnlyAValidPath) {
       {"--segment straight:1000 --segment left:360:0.0005:0",
        "hrl: error: --segment: the profile is 13566 m long; at most 10000 m"},
       // A radius of 0.2 m folds a region 0.55 m wide.
-      {"--segment straight:1 --segment left:90:5:0", "hrl: error: " + file + ":"},
+      // The error is the profile's; the file it would have been is named as not written.
+      {"--segment straight:1 --segment left:90:5:0",
+       "hrl: error: --segment: the path these segments make is not valid ("},
   };
   for (const auto& c : bad) {
     const HrlRun r = Hrl("path generate " + c.args + " --out '" + file + "'");
     EXPECT_EQ(r.status, 2) << c.args;
     EXPECT_EQ(Lines(r.err), 1) << r.err;
     EXPECT_THAT(r.err, StartsWith(c.expect)) << c.args;
+    if (c.expect.find("not valid") != std::string::npos)
+      EXPECT_THAT(r.err, HasSubstr("; nothing was written to " + file + "\n")) << r.err;
     EXPECT_EQ(Read(file), before) << c.args;
   }
   EXPECT_EQ(Hrl("path generate --out '" + file + "'").status, 2);  // --segment is required

@@ -111,6 +111,11 @@ TEST_F(TrainingRun, TransferLeavesTheLowLevelUntouchedBitForBit) {
             0);
   EXPECT_EQ(std::memcmp(a.obs_mean.data(), b.obs_mean.data(), sizeof(double) * b.obs_mean.size()), 0);
   EXPECT_EQ(std::memcmp(a.obs_std.data(), b.obs_std.data(), sizeof(double) * b.obs_std.size()), 0);
+  // The count of samples the frozen statistics came from stays too (the
+  // high level's is this run's).
+  EXPECT_EQ(a.obs_count, 1234);
+  EXPECT_NE(after.high_level().obs_count, 1234);
+  EXPECT_GT(after.high_level().obs_count, 0);
   // The high level did train.
   EXPECT_GT(after.high_level().linear.weights().norm(), 0.0);
 }

@@ -28,7 +28,11 @@ void RegisterEval(CLI::App& app) {
   sub->add_option("--policy", a->policy, "policy file (JSON)")->required()->check(CLI::ExistingFile);
   sub->add_option("--path", a->path, "path file (YAML)")->required()->check(CLI::ExistingFile);
   sub->add_option("--episodes", a->episodes, "number of episodes")->check(CLI::Range(1, 100000));
-  sub->add_option("--seed", a->seed, "root seed of the episodes' sensor noise")->check(SeedValue());
+  sub->add_option("--seed", a->seed,
+                  "root seed of the episodes' sensor noise; the seed is all that differs between episodes, so "
+                  "without sensor noise (the default presets have none; sensors.noise_* in --sim-config) every "
+                  "episode is the same whatever the seed")
+      ->check(SeedValue());
   sub->add_option("--trajectory", a->trajectory, "CSV of the first episode, one row per low-level step");
   sub->add_option("--time-limit", a->time_limit, "episode length, s (default: the path file's)")
       ->check(PositiveAtMost(kMaxSimDurationS));
@@ -52,6 +56,14 @@ void RegisterEval(CLI::App& app) {
     eo.record_first = !a->trajectory.empty() || extra_output;
     fmt::print("{} policy {} on path {} ({:.2f} m)\n", MethodName(policy.method()), a->policy, path->name(),
                path->Length());
+    const SensorOptions& sn = options.sensors;
+    const bool noise = sn.noise_motor_angle_rad > 0 || sn.noise_motor_velocity_radps > 0 || sn.noise_rpy_rad > 0 ||
+                       sn.noise_rate_radps > 0;
+    if (a->episodes > 1 && !noise)
+      fmt::print(
+          "no sensor noise in this simulation: the {} episodes are identical, whatever --seed (the seed only draws "
+          "the noise; set sensors.noise_* in a --sim-config to vary them)\n",
+          a->episodes);
     fmt::print("{:>7} {:>10} {:>12} {:>9} {:>6} {:>10} {:>11}\n", "episode", "return_m", "along_path_m", "progress",
                "goal", "decisions", "end");
     const EvaluationSummary s = EvaluateOnPath(policy, path, options, eo, [&](int e, const RolloutResult& r) {

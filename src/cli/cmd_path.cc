@@ -198,7 +198,15 @@ void RegisterPath(CLI::App& app) {
         g->goal_radius_m, g->time_limit_s);
     // The file's own reader decides whether it is a valid path (a region that
     // folds or overlaps itself, a goal disc over the start, ...).
-    const auto made = ParsePathYaml(text, g->out);
+    std::shared_ptr<const Path> made;
+    try {
+      made = ParsePathYaml(text, g->out);
+    } catch (const InputError& e) {
+      // The error is the profile's, not the file's: nothing was written.
+      throw InputError("--segment", 0, "",
+                       fmt::format("the path these segments make is not valid ({}{}); nothing was written to {}",
+                                   e.field().empty() ? "" : e.field() + ": ", e.problem(), g->out));
+    }
     WriteFileAtomic(g->out, text);
     fmt::print("wrote {}: {} control points, centreline {:.3f} m, turning left {:.1f} deg, right {:.1f} deg\n", g->out,
                curve.size() + (g->behind_m > 0 ? 2 : 0), made->Length(), made->curvature().left_turn_deg,

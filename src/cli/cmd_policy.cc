@@ -70,13 +70,10 @@ int Show(const std::string& file) {
   fmt::print("  parameters: {}\n", p.NumParameters());
   for (const auto& b : p.layout().blocks())
     fmt::print("    {:<20} offset {:>5}  size {:>5}\n", b.name, b.offset, b.size);
-  const PmtgOptions& o = s.pmtg;
-  fmt::print(
-      "  pmtg: control period {} s, leg phase offsets [{}, {}, {}, {}], frequency [{}, {}, {}] Hz, "
-      "intensity [{}, {}, {}], residual range {}\n",
-      o.control_period_s, o.leg_phase_offsets[0], o.leg_phase_offsets[1], o.leg_phase_offsets[2],
-      o.leg_phase_offsets[3], o.frequency_hz.min, o.frequency_hz.default_value, o.frequency_hz.max, o.intensity.min,
-      o.intensity.default_value, o.intensity.max, o.residual_range);
+  // Every setting of the PMTG, through its visitor (frequency_coupling too).
+  std::string pmtg;
+  for (const auto& [name, value] : PmtgSettings(s.pmtg)) pmtg += (pmtg.empty() ? "" : ", ") + name + " " + value;
+  fmt::print("  pmtg: {}\n", pmtg);
   return 0;
 }
 

@@ -311,6 +311,13 @@ TransferableLowLevel LoadLowLevel(const std::filesystem::path& path) {
   return ParseLowLevel(ReadFileOrThrow(path), path.string());
 }
 
+std::vector<std::pair<std::string, std::string>> PmtgSettings(const PmtgOptions& options) {
+  TextFields t;
+  PmtgOptions o = options;
+  VisitPmtgOptions(t, &o);
+  return t.leaves();
+}
+
 namespace {
 // The first PMTG setting that differs: its name and both values, or false.
 bool PmtgDiffers(const PmtgOptions& a, const PmtgOptions& b, std::string* field, std::string* va, std::string* vb) {

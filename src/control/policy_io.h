@@ -72,6 +72,11 @@ struct TransferableLowLevel {
 TransferableLowLevel LoadLowLevel(const std::filesystem::path& path);
 TransferableLowLevel ParseLowLevel(const std::string& text, const std::string& source);
 
+// Every PMTG setting as (dotted name, shortest round-trip text), in the
+// visitor's order (VisitPmtgOptions): what `hrl policy show` prints and what
+// a transfer compares, whatever the trajectory generator's fields are.
+std::vector<std::pair<std::string, std::string>> PmtgSettings(const PmtgOptions& options);
+
 // A policy with `low` as its low level and a zero high level (mean 0, std 1).
 // `spec` sets the new high level's settings (durations, bias, input: a low
 // level does not see the pose, so a path-frame high level may reuse one

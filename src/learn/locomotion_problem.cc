@@ -123,6 +123,19 @@ HierarchicalPolicy LocomotionProblem::MakePolicy(const Eigen::VectorXd& params, 
                                                  int64_t count) const {
   HierarchicalPolicy p = base_.WithParameters(params);
   p.SetNormalisation(EffectiveNormalisation(norm), count);
+  // A frozen level keeps its normaliser whole: mean and std (above) and the
+  // sample count they came from, so that a reader checking that the low
+  // level stayed frozen finds it unchanged.
+  for (const auto& b : options_.frozen_blocks)
+    if (b == "low_level") {
+      PolicyLevel low = p.low_level();
+      low.obs_count = base_.low_level().obs_count;
+      p.SetLowLevel(low);
+    } else if (b == "high_level" && p.HasHighLevel()) {
+      PolicyLevel high = p.high_level();
+      high.obs_count = base_.high_level().obs_count;
+      p.SetHighLevel(high);
+    }
   return p;
 }
 
