@@ -89,7 +89,7 @@ include(cmake/layers.cmake)
 
 hrlq_layer(core
   SOURCES atomic_file.cc atomic_file.h checks.cc checks.h csv.cc csv.h error.cc error.h
-          obs_normalisation.h random.h running_stats.h
+          obs_normalisation.h progress_line.h random.h running_stats.h
   PUBLIC_LIBS Eigen3::Eigen fmt::fmt spdlog::spdlog)
 target_include_directories(hrlq_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(hrlq_core hrlq_version)

@@ -134,8 +134,10 @@ class Reliability : public hrlq::testing::CliTest {
   }
 
   std::string FigureArgs(const fs::path& png, const std::string& results = "") const {
+    // The paths for the goal lines (else a warning that there are none).
     return "figure curves --results '" + (results.empty() ? Source("results/reference/paper") : results) +
-           "' --width 320 --height 240 --out '" + png.string() + "'";
+           "' --paths-dir '" + Source("results/reference/paper/paths") + "' --width 320 --height 240 --out '" +
+           png.string() + "'";
   }
 
   void EvalTrapped(Trap trap) {

@@ -72,17 +72,35 @@ SegmentResult Segment() {
 
 TEST(ReplayFigures, RealAndSimulatedRunsWhereTheDataPutsThem) {
   const auto path = Straight();
-  const plot::Figure f = HardwareFigure({Segment()}, *path, 480, 300);
+  plot::Figure f = HardwareFigure({Segment()}, *path, 480, 300);
+  // Where the traces are drawn, not where the legend goes: the emptiest
+  // corner (kBest) moves with the axis ranges (the path panel holds its goal
+  // disc whole), and may sit over a stretch of trace.
+  f.panels[0].legend = plot::LegendPosition::kNone;
   const auto pl = plot::SaveFigure(f, Out("hw.png"))[0];
   ImageProbe img(Out("hw.png"));
   auto count = [&](double x, double y, const plot::Color& c) {
     return img.Count(c, 40, pl.ColumnOf(x) - 2, pl.RowOf(y) - 2, pl.ColumnOf(x) + 3, pl.RowOf(y) + 3);
   };
-  const plot::Color real = figures::TraceColor(0), sim{120, 150, 200};
+  const plot::Color real = figures::TraceColor(0);
   EXPECT_GT(count(2.0, 0.15, real), 2);
   EXPECT_EQ(count(2.0, -0.15, real), 0);
-  EXPECT_GT(count(2.0, -0.15, sim), 1);
-  EXPECT_EQ(count(2.0, 0.15, sim), 0);
+  // The simulated line is 1 px wide and antialiased: where the pixel grid
+  // splits it over two rows, its colour is half mixed with the dark region
+  // under it, so it is looked for as its hue (blue over red, on the grey
+  // region) along 0.4 m of it, only at its own y.
+  auto bluish = [&](double y) {
+    int n = 0;
+    for (int col = static_cast<int>(pl.ColumnOf(1.8)); col < static_cast<int>(pl.ColumnOf(2.2)); ++col)
+      for (int row = static_cast<int>(pl.RowOf(y)) - 2; row <= static_cast<int>(pl.RowOf(y)) + 2; ++row) {
+        const plot::Color c = img.At(col, row);
+        n += c.b > c.r + 25 && c.b > 90;
+      }
+    return n;
+  };
+  EXPECT_GT(bluish(-0.15), 10);
+  EXPECT_EQ(bluish(0.15), 0);
+  EXPECT_EQ(bluish(0.0), 0);  // the centreline is grey
 }
 
 TEST(ReplayFigures, TimelineHoldsEachCommandUntilTheNextDecision) {
