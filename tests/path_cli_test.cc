@@ -162,8 +162,9 @@ TEST_F(PathCli, GenerateWritesOnlyAValidPath) {
     EXPECT_EQ(r.status, 2) << c.args;
     EXPECT_EQ(Lines(r.err), 1) << r.err;
     EXPECT_THAT(r.err, StartsWith(c.expect)) << c.args;
-    if (c.expect.find("not valid") != std::string::npos)
+    if (c.expect.find("not valid") != std::string::npos) {
       EXPECT_THAT(r.err, HasSubstr("; nothing was written to " + file + "\n")) << r.err;
+    }
     EXPECT_EQ(Read(file), before) << c.args;
   }
   EXPECT_EQ(Hrl("path generate --out '" + file + "'").status, 2);  // --segment is required

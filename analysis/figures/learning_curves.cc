@@ -110,6 +110,14 @@ plot::Panel LearningCurvePanel(const std::vector<CurveSeries>& series, const Cur
       line.x.push_back(s.env_steps[i] * scale);
       line.y.push_back(s.mean_return_m[i]);
     }
+    // A curve of one evaluation (a run of one iteration) is a point: drawn
+    // as a dot, since a line through one point shows nothing.
+    if (line.x.size() == 1) {
+      plot::Markers dot;
+      dot.x = line.x, dot.y = line.y;
+      dot.color = line.color;
+      p.Add(dot);
+    }
     p.Add(line);
   }
   // Where a seed stops at the goal: the held count goes up.

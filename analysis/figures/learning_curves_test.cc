@@ -64,6 +64,23 @@ TEST(LearningCurves, BadFilesAreNamed) {
                InputError);
 }
 
+// A curve of one evaluation is drawn as a dot in its colour (a line through
+// one point would draw nothing), and still has its legend entry.
+TEST(LearningCurves, ACurveOfOnePointIsADot) {
+  const std::vector<CurveSeries> series = ReadCurvesCsv(
+      Write("one.csv", "method,stage,env_steps,mean_eval_return,se_eval_return,n_seeds\nflat,fl,100,1.5,0,1\n"));
+  const plot::Panel p = LearningCurvePanel(series, CurvePanelOptions{});
+  int dots = 0, labelled_lines = 0;
+  for (const auto& e : p.elements) {
+    if (const auto* m = std::get_if<plot::Markers>(&e)) {
+      dots += m->x.size() == 1 && hrlq::testing::Near(m->color, MethodColor("flat"), 0);
+    }
+    if (const auto* l = std::get_if<plot::Line>(&e)) labelled_lines += !l->label.empty();
+  }
+  EXPECT_EQ(dots, 1);
+  EXPECT_EQ(labelled_lines, 1);
+}
+
 // Two stages of one method on a panel: told apart by stage in the legend,
 // colour and dash; a method with one stage keeps its colour. The legend names
 // the stage (a transfer is not a run from scratch), and the method where the
