@@ -112,17 +112,22 @@ void RegisterRender(CLI::App& app) {
       for (const render::RobotPose& p : some)
         if (const auto px = still.PixelOf(p.base + Eigen::Vector3d(0, 0.3, 0)))
           labels.push_back({px->x(), px->y(), fmt::format("{:.1f} s", p.t_s)});
+      // The scale in the bottom-left corner: 1 m on the ground at the path's
+      // middle (the overhead camera is tilted a little, so it holds there).
       std::vector<render::ImageSegment> bar;
-      const Eigen::Vector3d at = some.front().base - Eigen::Vector3d(0, 0.55, some.front().base.z());
-      const auto b0 = still.PixelOf(at), b1 = still.PixelOf(at + Eigen::Vector3d(1, 0, 0));
+      const Eigen::Vector2d mid = path->samples()[path->samples().size() / 2];
+      const auto b0 = still.PixelOf(Eigen::Vector3d(mid.x(), mid.y(), 0)),
+                 b1 = still.PixelOf(Eigen::Vector3d(mid.x() + 1, mid.y(), 0));
       if (b0 && b1) {
-        bar.push_back({b0->x(), b0->y(), b1->x(), b1->y()});
-        labels.push_back({0.5 * (b0->x() + b1->x()), 0.5 * (b0->y() + b1->y()) + 22, "1 m"});
+        const double px = (*b1 - *b0).norm(), row = co.height_px - 0.06 * co.height_px, col = 0.04 * co.width_px;
+        bar.push_back({col, row, col + px, row});
+        labels.push_back({col + 0.5 * px, row - 0.04 * co.height_px, "1 m"});
       }
       render::DrawOverlay(&image, co.width_px, co.height_px, labels, bar);
       render::SavePng(image, co.width_px, co.height_px, out / "composite.png");
-      fmt::print("wrote {} ({} poses, {:.1f} s to {:.1f} s, at least {:g} m apart; times beside them, a 1 m scale)\n",
-                 (out / "composite.png").string(), some.size(), some.front().t_s, some.back().t_s, kCompositeSpacingM);
+      fmt::print("wrote {} ({} pose{}, {:.1f} s to {:.1f} s, at least {:g} m apart; times beside them, a 1 m scale)\n",
+                 (out / "composite.png").string(), some.size(), some.size() == 1 ? "" : "s", some.front().t_s,
+                 some.back().t_s, kCompositeSpacingM);
     }
     return 0;
   });

@@ -58,8 +58,10 @@ void DrawOverlay(std::vector<uint8_t>* rgb, int width, int height, const std::ve
     const cv::Size size = cv::getTextSize(l.text, cv::FONT_HERSHEY_SIMPLEX, scale, thick, &base);
     const cv::Point at(static_cast<int>(std::lround(l.col - 0.5 * size.width)),
                        static_cast<int>(std::lround(l.row + 0.5 * size.height)));
-    const cv::Rect box(at.x - 4, at.y - size.height - 4, size.width + 8, size.height + base + 6);
-    cv::Mat roi = m(box & cv::Rect(0, 0, width, height));
+    const cv::Rect box = cv::Rect(at.x - 4, at.y - size.height - 4, size.width + 8, size.height + base + 6) &
+                         cv::Rect(0, 0, width, height);
+    if (box.empty()) continue;  // wholly outside the image: nothing to draw
+    cv::Mat roi = m(box);
     roi = 0.25 * roi + 0.75 * cv::Scalar(255, 255, 255);  // a light box, so that text reads on any ground
     cv::putText(m, l.text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(20, 20, 20), thick, cv::LINE_AA);
   }

@@ -162,3 +162,29 @@ TEST(CompositePoses, SpreadAlongTheTrackAndNeverOverlapping) {
 
 }  // namespace
 }  // namespace hrlq::render
+
+namespace hrlq::render {
+namespace {
+
+// Labels and a scale bar over an image: text dark on a light box where it
+// is, nothing else changed; a label partly or wholly outside is clipped or
+// left out, never an error.
+TEST(DrawOverlay, LabelsAndBarsWhereTheyAreAndNothingOutside) {
+  const int w = 200, h = 100;
+  std::vector<uint8_t> rgb(static_cast<size_t>(w) * h * 3, 60);  // dark grey
+  DrawOverlay(&rgb, w, h, {{50, 30, "1.3 s"}, {-500, -500, "far away"}, {198, 98, "edge"}}, {{20, 80, 120, 80}});
+  auto at = [&](int col, int row) { return rgb[(static_cast<size_t>(row) * w + col) * 3]; };
+  int light = 0, dark = 0;
+  for (int row = 20; row < 40; ++row)
+    for (int col = 30; col < 70; ++col) {
+      light += at(col, row) > 180;
+      dark += at(col, row) < 40;
+    }
+  EXPECT_GT(light, 50);        // the box
+  EXPECT_GT(dark, 10);         // the text
+  EXPECT_LT(at(70, 80), 40);   // the bar, dark on its white outline
+  EXPECT_EQ(at(150, 10), 60);  // elsewhere untouched
+}
+
+}  // namespace
+}  // namespace hrlq::render
