@@ -5,6 +5,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <memory>
 #include <numbers>
 #include <sstream>
@@ -157,28 +158,37 @@ SweepResult RunLatentSweep(const HierarchicalPolicy& policy, const SweepOptions&
   const auto model = RobotModel::Create(o.sim.model);
   const ObsNormalisation norm = policy.normalisation();
   int done = 0;
+  // An exception must not leave the OpenMP region: each is kept with its
+  // episode and the first by index rethrown after it.
+  std::vector<std::exception_ptr> errors(n_eps);
 #pragma omp parallel num_threads(std::max(1, o.threads))
   {
     std::unique_ptr<MinitaurSim> sim;
 #pragma omp for schedule(dynamic, 1)
     for (int e = 0; e < n_eps; ++e) {
-      if (!sim) sim = std::make_unique<MinitaurSim>(model, o.sim);
-      const int c = e / o.starts, s = e % o.starts;
-      Pose2 start;
-      start.yaw_rad = WrapPi(2 * std::numbers::pi * s / o.starts);
-      const FixedCommandEpisode ep =
-          RunFixedCommandEpisode(policy, norm, *sim, r.points[c].latent, o.steps, start,
-                                 DeriveSeed(o.seed, {kTagNoise, static_cast<uint64_t>(c), static_cast<uint64_t>(s)}));
-      outcomes[e] = Measure(ep, start, o.trajectory_every);
+      try {
+        if (!sim) sim = std::make_unique<MinitaurSim>(model, o.sim);
+        const int c = e / o.starts, s = e % o.starts;
+        Pose2 start;
+        start.yaw_rad = WrapPi(2 * std::numbers::pi * s / o.starts);
+        const FixedCommandEpisode ep =
+            RunFixedCommandEpisode(policy, norm, *sim, r.points[c].latent, o.steps, start,
+                                   DeriveSeed(o.seed, {kTagNoise, static_cast<uint64_t>(c), static_cast<uint64_t>(s)}));
+        outcomes[e] = Measure(ep, start, o.trajectory_every);
 #pragma omp critical
-      {
-        ++done;
-        if (done % std::max(1, n_eps / 20) == 0 || done == n_eps)
-          fmt::print(stderr, "\rlatent sweep: {}/{} episodes", done, n_eps);
-        if (done == n_eps) fmt::print(stderr, "\n");
+        {
+          ++done;
+          if (done % std::max(1, n_eps / 20) == 0 || done == n_eps)
+            fmt::print(stderr, "\rlatent sweep: {}/{} episodes", done, n_eps);
+          if (done == n_eps) fmt::print(stderr, "\n");
+        }
+      } catch (...) {
+        errors[e] = std::current_exception();
       }
     }
   }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
 
   for (size_t c = 0; c < r.points.size(); ++c) {
     SweepPoint& p = r.points[c];

@@ -13,6 +13,7 @@
 #include <string_view>
 
 #include "core/atomic_file.h"
+#include "core/checks.h"
 #include "core/error.h"
 
 namespace hrlq::plot {
@@ -61,8 +62,13 @@ int PlStyle(LineStyle s) {
 struct Bounds {
   double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin;
   double ymin = xmin, ymax = -xmin;
-  void X(double v) { xmin = std::min(xmin, v), xmax = std::max(xmax, v); }
-  void Y(double v) { ymin = std::min(ymin, v), ymax = std::max(ymax, v); }
+  bool has_bad = false;  // a value that cannot be drawn (kMaxDrawable)
+  double bad = 0;
+  void Check(double v) {
+    if (!(std::abs(v) <= kMaxDrawable) && !has_bad) has_bad = true, bad = v;
+  }
+  void X(double v) { Check(v), xmin = std::min(xmin, v), xmax = std::max(xmax, v); }
+  void Y(double v) { Check(v), ymin = std::min(ymin, v), ymax = std::max(ymax, v); }
   void Xs(const std::vector<double>& v) {
     for (double d : v) X(d);
   }
@@ -571,7 +577,22 @@ std::string FigureProblem(const Figure& f) {
   return "";
 }
 
+std::string FigureDataProblem(const Figure& f) {
+  for (size_t i = 0; i < f.panels.size(); ++i) {
+    const Panel& p = f.panels[i];
+    Bounds b = DataBounds(p);
+    for (const auto& r : {p.x_range, p.y_range})
+      if (r) b.Check(r->min), b.Check(r->max);
+    if (b.has_bad)
+      return fmt::format("panel {}: the value {} is not a finite number within +-{}", i + 1, CompactNumber(b.bad),
+                         CompactNumber(kMaxDrawable));
+  }
+  return "";
+}
+
 std::vector<PanelPlacement> SaveFigure(const Figure& f, const std::filesystem::path& out) {
+  const std::string data = FigureDataProblem(f);
+  if (!data.empty()) throw InputError(out.string(), 0, "", "cannot draw the figure: " + data);
   const std::string problem = FigureProblem(f);
   HRLQ_CHECK(problem.empty(), problem);
   const std::string device = DeviceFor(out);

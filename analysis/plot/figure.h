@@ -148,6 +148,16 @@ AxisRange ResolvedYRange(const Panel& panel);
 // problem, or an empty string.
 std::string FigureProblem(const Figure& figure);
 
+// Beyond this magnitude a coordinate cannot be drawn: an axis range computed
+// from it overflows or collapses to one double (PLplot then draws nothing).
+inline constexpr double kMaxDrawable = 1e12;
+
+// The first coordinate (or explicit axis bound) that is not finite or beyond
+// +-kMaxDrawable, as "panel P: ..."; "" if every one can be drawn. The data
+// of a figure come from the user's files: SaveFigure checks this before
+// drawing and throws an InputError naming the output (exit status 2).
+std::string FigureDataProblem(const Figure& figure);
+
 // Where a panel's axes landed in the image: the plotting area in pixels
 // (origin top left, y down) and the data ranges at its edges. Maps data to
 // pixels (tests check that things are drawn where the data puts them).

@@ -5,9 +5,13 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <new>
+#include <string>
 
 #include "cli/commands.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "hrlq/version.h"
 
@@ -40,6 +44,59 @@ bool UnknownSubcommand(CLI::App& app, int argc, char** argv) {
   }
   return false;
 }
+
+// A message as one printable line: a control character (a NUL or escape
+// from a file, a newline) is shown as \xNN, never echoed to the terminal.
+std::string Printable(const char* what) {
+  std::string out;
+  for (const char* c = what; *c; ++c) {
+    const auto u = static_cast<unsigned char>(*c);
+    if (u < 0x20 || u == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02X", u);
+      out += hex;
+    } else {
+      out += *c;
+    }
+  }
+  return out;
+}
+
+// Every exception ends as one line and an exit status, never an abort:
+// InputError (the user's input) and std::bad_alloc (more memory than this
+// machine has: the input or a flag asks for too much) exit with status 2,
+// anything else is an internal error (status 1).
+int Report(std::exception_ptr e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const hrlq::InputError& x) {
+    std::fprintf(stderr, "hrl: error: %s\n", Printable(x.what()).c_str());
+    return hrlq::kExitInputError;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "hrl: error: out of memory (an input or a size flag asks for more than this machine has)\n");
+    return hrlq::kExitInputError;
+  } catch (const std::exception& x) {
+    std::fprintf(stderr, "hrl: internal error: %s (please report it)\n", Printable(x.what()).c_str());
+    return hrlq::kExitInternalError;
+  } catch (...) {
+    std::fprintf(stderr, "hrl: internal error: an unknown exception (please report it)\n");
+    return hrlq::kExitInternalError;
+  }
+}
+
+// An exception that cannot reach main (thrown in a thread, an OpenMP region,
+// a destructor): the same line, the open temporaries removed, no abort.
+[[noreturn]] void Terminate() {
+  const std::exception_ptr e = std::current_exception();
+  int status = hrlq::kExitInternalError;
+  if (e)
+    status = Report(e);
+  else
+    std::fprintf(stderr, "hrl: internal error: std::terminate without an exception (please report it)\n");
+  std::fflush(stderr);
+  hrlq::RemoveOpenTemporaries();
+  std::_Exit(status);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -47,6 +104,8 @@ int main(int argc, char** argv) {
   // the command's report.
   spdlog::set_default_logger(spdlog::stderr_logger_mt("hrl"));
   spdlog::set_pattern("hrl: %l: %v");
+  std::set_terminate(Terminate);
+  hrlq::ExitOnCheckFailure("hrl", &hrlq::RemoveOpenTemporaries);
   CLI::App app{"hrl: hierarchical RL for quadruped locomotion (Minitaur, PMTG, ARS)"};
   app.set_version_flag("--version", std::string(hrlq::kVersion) + " (" + hrlq::kGitDescribe + ")");
   app.require_subcommand(1);
@@ -62,16 +121,12 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // One line, like every other input error.
-    std::fprintf(stderr, "hrl: error: %s (see --help)\n", e.what());
+    std::fprintf(stderr, "hrl: error: %s (see --help)\n", Printable(e.what()).c_str());
     return hrlq::kExitInputError;
   }
   try {
     return hrlq::cli::RunSelected(app);
-  } catch (const hrlq::InputError& e) {
-    std::fprintf(stderr, "hrl: error: %s\n", e.what());
-    return hrlq::kExitInputError;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hrl: error: %s\n", e.what());
-    return 1;
+  } catch (...) {
+    return Report(std::current_exception());
   }
 }

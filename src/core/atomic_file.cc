@@ -31,9 +31,13 @@ std::array<TempSlot, kSlots> g_slots;
 struct sigaction g_previous[2];
 constexpr int kSignals[2] = {SIGINT, SIGTERM};
 
-extern "C" void RemoveTemporariesAndReraise(int sig) {
+void UnlinkOpenTemporaries() {
   for (auto& s : g_slots)
     if (s.state.load() == 2) ::unlink(s.path);
+}
+
+extern "C" void RemoveTemporariesAndReraise(int sig) {
+  UnlinkOpenTemporaries();
   // Hand the signal on as if we had never been here: the previous handler
   // (or the default action, which ends the process).
   for (int i = 0; i < 2; ++i)
@@ -132,6 +136,8 @@ void EnsureParent(const fs::path& path) {
   if (ec) OutputFail(path, "cannot create its folder " + path.parent_path().string() + ": " + ec.message());
 }
 }  // namespace
+
+void RemoveOpenTemporaries() { UnlinkOpenTemporaries(); }
 
 std::string TemporaryNamePrefix(const fs::path& path) { return path.filename().string() + ".tmp." + HostTag() + "."; }
 

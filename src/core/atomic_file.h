@@ -55,6 +55,11 @@ class AtomicOutputFile {
   bool committed_ = false;
 };
 
+// Removes every temporary of an AtomicOutputFile open now (what SIGINT and
+// SIGTERM do): for a process about to end without unwinding (a failed check,
+// std::terminate). Async-signal-safe.
+void RemoveOpenTemporaries();
+
 // Reads a whole file; throws InputError(path, 0, "", why) if it is absent,
 // a directory or unreadable.
 std::string ReadFileOrThrow(const std::filesystem::path& path);

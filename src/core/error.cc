@@ -26,8 +26,28 @@ InputError::InputError(std::string source, int line, std::string field, std::str
       field_(std::move(field)),
       problem_(std::move(problem)) {}
 
+namespace {
+const char* g_exit_program = nullptr;  // set by ExitOnCheckFailure
+void (*g_exit_cleanup)() = nullptr;
+}  // namespace
+
+void ExitOnCheckFailure(const char* program, void (*cleanup)()) {
+  g_exit_program = program;
+  g_exit_cleanup = cleanup;
+}
+
 void CheckFailed(const char* expr, const char* file, int line, const std::string& msg) {
-  std::fprintf(stderr, "hrlq: internal check failed at %s:%d: %s: %s\n", file, line, expr, msg.c_str());
+  std::string text = msg;
+  for (char& c : text)
+    if (c == '\n' || c == '\r') c = ' ';
+  if (g_exit_program) {
+    std::fprintf(stderr, "%s: internal error: check failed at %s:%d: %s: %s (please report it)\n", g_exit_program, file,
+                 line, expr, text.c_str());
+    std::fflush(stderr);
+    if (g_exit_cleanup) g_exit_cleanup();
+    std::_Exit(kExitInternalError);
+  }
+  std::fprintf(stderr, "hrlq: internal check failed at %s:%d: %s: %s\n", file, line, expr, text.c_str());
   std::abort();
 }
 

@@ -3,13 +3,18 @@
 //
 // An InputError is what a user sees: one line naming the source (file or flag),
 // where in it (line, field) and what is wrong. The CLI prints it and exits with
-// status kExitInputError. Programmer errors use HRLQ_CHECK, which aborts.
+// status kExitInputError. Programmer errors use HRLQ_CHECK, which aborts (in
+// the library, its tests and the fuzz targets) or, in the `hrl` program
+// (ExitOnCheckFailure), prints one line and exits with kExitInternalError:
+// no input may make the program abort.
 #include <stdexcept>
 #include <string>
 
 namespace hrlq {
 
 inline constexpr int kExitInputError = 2;
+// A genuine internal error (a failed HRLQ_CHECK, an unexpected exception).
+inline constexpr int kExitInternalError = 1;
 
 class InputError : public std::runtime_error {
  public:
@@ -30,6 +35,12 @@ class InputError : public std::runtime_error {
 };
 
 [[noreturn]] void CheckFailed(const char* expr, const char* file, int line, const std::string& msg);
+
+// From now on a failed HRLQ_CHECK prints "<program>: internal error: ..." (one
+// line, naming the source file and line of the check), runs `cleanup` (which
+// must be async-signal-safe, e.g. RemoveOpenTemporaries) and exits with
+// kExitInternalError instead of aborting. For main() only.
+void ExitOnCheckFailure(const char* program, void (*cleanup)());
 
 }  // namespace hrlq
 

@@ -1,0 +1,130 @@
+// The classes of failure of the second hostile probe of `hrl` and its
+// readers, one table per class, each case run through the real program: no
+// input aborts it, inputs are regular files within a size cap, memory is
+// bounded up front, every float flag refuses NaN and infinity, numbers read
+// from files have the flags' ranges.
+#include <fmt/format.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdint>
+#include <functional>
+#include <regex>
+
+#include "cli_fixture.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+namespace hrlq {
+namespace {
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+struct Case {
+  std::string what;
+  std::string args;     // "{d}" stands for the test directory, "{s}" for the source tree
+  int status;           // expected exit status
+  std::string message;  // expected in stderr ("" for none)
+  std::function<void()> setup = nullptr;
+  std::string cwd = "";  // run in this folder ("" for the test's)
+};
+
+class HostileInput : public hrlq::testing::CliTest {
+ protected:
+  std::string D(std::string s) const {
+    s = std::regex_replace(s, std::regex("\\{d\\}"), dir_.string());
+    return std::regex_replace(s, std::regex("\\{s\\}"), std::string(HRLQ_SOURCE_DIR));
+  }
+  // Each case: the expected status, one line of stderr, never a signal or an
+  // abort (status -1 or 134), the message.
+  void RunTable(const std::vector<Case>& cases, int timeout_s = 60) {
+    for (const Case& c : cases) {
+      SCOPED_TRACE(c.what + ": hrl " + D(c.args));
+      if (c.setup) c.setup();
+      const auto r = Hrl(D(c.args), c.cwd, timeout_s);
+      EXPECT_EQ(r.status, c.status) << r.err;
+      if (!c.message.empty()) {
+        EXPECT_THAT(r.err, HasSubstr(D(c.message)));
+      }
+      if (c.status != 0) {
+        EXPECT_EQ(Lines(r.err), 1) << "one line: " << r.err;
+        EXPECT_THAT(r.err, Not(HasSubstr("terminate called"))) << r.err;
+      }
+    }
+  }
+  bool HasAnalysis() const { return Hrl("figure --help").status == 0; }
+  void Write(const std::string& name, const std::string& text) const {
+    std::ofstream f(dir_ / name, std::ios::binary);
+    f << text;
+  }
+  // A trajectory CSV of a short real episode with the column `column` of
+  // every row after the header set to `value`.
+  // clean.csv: a real trajectory of 0.1 s.
+  void CleanTrajectory() const {
+    ASSERT_EQ(Hrl("policy init --method flat --out " + (dir_ / "flat.json").string()).status, 0);
+    ASSERT_EQ(Hrl("eval --policy " + (dir_ / "flat.json").string() + " --path " + Source("paths/path1.yaml") +
+                  " --time-limit 0.1 --trajectory " + (dir_ / "clean.csv").string())
+                  .status,
+              0);
+  }
+  void TrajectoryWith(const std::string& name, const std::string& column, const std::string& value) const {
+    CleanTrajectory();
+    std::istringstream in(Read(dir_ / "clean.csv"));
+    std::string line, out;
+    int col = -1;
+    for (int row = 0; std::getline(in, line); ++row) {
+      std::vector<std::string> cells;
+      std::stringstream ls(line);
+      for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+      if (row == 0) {
+        for (size_t i = 0; i < cells.size(); ++i)
+          if (cells[i] == column) col = static_cast<int>(i);
+        ASSERT_GE(col, 0) << column;
+      } else {
+        cells[col] = value;
+      }
+      for (size_t i = 0; i < cells.size(); ++i) out += (i ? "," : "") + cells[i];
+      out += "\n";
+    }
+    Write(name, out);
+  }
+};
+
+// No input makes the program abort: the catch-all at main (hrl's Report and
+// Terminate: InputError and out-of-memory exit 2, anything else 1, one line),
+// HRLQ_CHECK exiting instead of aborting in the program, exceptions kept
+// inside OpenMP regions, and figure values checked before drawing.
+TEST_F(HostileInput, NoInputAbortsTheProgram) {
+  if (!HasAnalysis()) GTEST_SKIP() << "built without the analysis tools";
+  ASSERT_EQ(Hrl(D("policy init --method latent --out {d}/latent.json")).status, 0);
+  const std::string curves_header =
+      "method,stage,env_steps,mean_eval_return,se_eval_return,mean_eval_progress,n_seeds\n";
+  RunTable({
+      {"means and errors of +-1e308 overflow the band", "figure curves --results {d}/big --out {d}/big.png", 2,
+       "{d}/big.png: cannot draw the figure: panel 1: the value",
+       [&] {
+         fs::create_directories(dir_ / "big");
+         std::ofstream(dir_ / "big" / "curves_p.csv")
+             << curves_header << "flat,flat_p,100,1e308,1e308,0.5,2\nflat,flat_p,200,-1e308,1e308,0.5,2\n";
+       }},
+      {"a trajectory at x = 1e308", "figure path --panel {s}/paths/path1.yaml={d}/far.csv --out {d}/far.png", 2,
+       "{d}/far.png: cannot draw the figure: panel 1: the value 1e+308",
+       [&] { TrajectoryWith("far.csv", "com_x", "1e308"); }},
+      {"a latent sweep of 2e9 steps per episode",
+       "latent sweep --policy {d}/latent.json --out {d}/sw --steps 2000000000", 2, "--steps"},
+      {"a latent sweep of 1e9 cube samples", "latent sweep --policy {d}/latent.json --out {d}/sw --samples 1000000000",
+       2, "--samples"},
+  });
+  EXPECT_FALSE(fs::exists(dir_ / "big.png"));
+  EXPECT_FALSE(fs::exists(dir_ / "far.png"));
+}
+
+}  // namespace
+}  // namespace hrlq
