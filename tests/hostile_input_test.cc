@@ -126,5 +126,72 @@ TEST_F(HostileInput, NoInputAbortsTheProgram) {
   EXPECT_FALSE(fs::exists(dir_ / "far.png"));
 }
 
+// Every input is read through one bounded opener (ReadFileOrThrow with its
+// InputKind, core/atomic_file.h): what is not a regular file is refused
+// without being read or waited on, and each kind has a size cap. One case
+// per kind of input and way in: a file on the command line, one named inside
+// a config, a replay file's entries.
+TEST_F(HostileInput, InputsAreRegularFilesWithinTheirSizeCap) {
+  ASSERT_EQ(::mkfifo((dir_ / "fifo").c_str(), 0600), 0);
+  fs::create_directories(dir_ / "folder");
+  // Sparse files just over each cap (no disk blocks): refused from their size.
+  auto sparse = [&](const std::string& name, uintmax_t bytes) {
+    std::ofstream(dir_ / name) << "x";
+    fs::resize_file(dir_ / name, bytes);
+  };
+  sparse("big.yaml", (4u << 20) + 1);
+  sparse("big.json", (16u << 20) + 1);
+  sparse("big.csv", (256u << 20) + 1);
+  const std::string path1 = Source("paths/path1.yaml");
+  auto train_config = [&](const std::string& init) {
+    Write("train.yaml", "name: t\nmethod: latent\npath: " + path1 + "\ninit_policy: " + init +
+                            "\nfreeze: [low_level]\nmax_iterations: 1\n");
+  };
+  std::vector<Case> cases = {
+      {"a FIFO as a path file", "path check {d}/fifo", 2, "{d}/fifo: is a FIFO; an input must be a regular file"},
+      {"a device as a path file", "path check /dev/zero", 2, "/dev/zero: is a device; an input must be a regular file"},
+      {"a folder as a path file", "path check {d}/folder", 2, "{d}/folder: is a directory"},
+      {"a path file over 4 MiB", "path check {d}/big.yaml", 2,
+       "{d}/big.yaml: 4194305 bytes; a config file may have at most 4194304 bytes"},
+      {"a FIFO as a policy", "policy show {d}/fifo", 2, "{d}/fifo: is a FIFO"},
+      {"a device as a policy", "policy show /dev/zero", 2, "/dev/zero: is a device"},
+      {"a policy over 16 MiB", "policy show {d}/big.json", 2, "a policy or checkpoint file may have at most"},
+      {"a device as a training config", "train /dev/zero", 2, "/dev/zero: is a device"},
+      {"a FIFO as a training config", "train {d}/fifo", 2, "{d}/fifo: is a FIFO"},
+      {"a device as init_policy", "train {d}/train.yaml --out {d}/run", 2, "/dev/zero: is a device",
+       [&] { train_config("/dev/zero"); }},
+      {"a FIFO as init_policy", "train {d}/train.yaml --out {d}/run", 2, "{d}/fifo: is a FIFO",
+       [&] { train_config((dir_ / "fifo").string()); }},
+      {"a device as a sim config", "sim --gait sine --duration 0.1 --out {d}/s.csv --sim-config /dev/zero", 2,
+       "/dev/zero: is a device"},
+      {"a device as motor commands", "sim --commands /dev/zero --out {d}/s.csv", 2, "/dev/zero: is a device"},
+      {"a CSV over 256 MiB as motor commands", "sim --commands {d}/big.csv --out {d}/s.csv", 2,
+       "a CSV file may have at most 268435456 bytes"},
+      {"a device as an experiment", "batch /dev/zero --dry-run", 2, "/dev/zero: is a device"},
+  };
+  if (HasAnalysis()) {
+    const std::string sample = Source("analysis/replay/samples/synthetic_run");
+    for (const auto& [what, file] : std::vector<std::pair<std::string, std::string>>{
+             {"device", "/dev/zero"}, {"FIFO", (dir_ / "fifo").string()}}) {
+      cases.push_back({"a " + what + " as a robot log", "log show " + file, 2, file + ": is a"});
+      cases.push_back({"a " + what + " as a sysid log", "sysid --robot-log " + file, 2, file + ": is a"});
+      cases.push_back({"a " + what + " in a replay file's entries", "replay --replay-file {d}/replay.yaml --out {d}/r",
+                       2, file + ": is a", [this, file, sample] {
+                         Write("replay.yaml",
+                               "policy: " + sample + "/policy.json\npath: " + Source("paths/bend_left.yaml") +
+                                   "\nsegments:\n  - name: a\n    runs:\n      - {robot_log: " + file + "}\n");
+                       }});
+      cases.push_back(
+          {"a " + what + " as a replay file", "replay --replay-file " + file + " --out {d}/r", 2, file + ": is a"});
+    }
+    cases.push_back({"a robot log over 256 MiB", "log show {d}/big.pb", 2, "a robot log may have at most 268435456",
+                     [&] { sparse("big.pb", (256u << 20) + 1); }});
+  }
+  // Each case within seconds: nothing is read for ever or waited on.
+  RunTable(cases, 20);
+  EXPECT_FALSE(fs::exists(dir_ / "run"));
+  EXPECT_FALSE(fs::exists(dir_ / "r"));
+}
+
 }  // namespace
 }  // namespace hrlq

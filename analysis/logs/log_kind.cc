@@ -29,7 +29,7 @@ AnyLog ReadAnyLog(const std::string& path, const MocapFlags& flags) {
   AnyLog l;
   const MocapFormat declared = flags.Format();
   if (!flags.layout.empty()) l.layout = ReadMarkerLayout(flags.layout);
-  const std::string bytes = ReadFileOrThrow(path);
+  const std::string bytes = ReadFileOrThrow(path, InputKind::kRobotLog);
   if (LooksLikeMocapCsv(bytes))
     l.mocap = ParseMocapCsv(bytes, path, declared, l.layout ? &*l.layout : nullptr);
   else

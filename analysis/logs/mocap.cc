@@ -108,7 +108,7 @@ MarkerLayout ParseMarkerLayout(const std::string& text, const std::string& sourc
 }
 
 MarkerLayout ReadMarkerLayout(const std::filesystem::path& path) {
-  return ParseMarkerLayout(ReadFileOrThrow(path), path.string());
+  return ParseMarkerLayout(ReadFileOrThrow(path, InputKind::kConfig), path.string());
 }
 
 std::string FormatMarkerLayout(const MarkerLayout& layout) {
@@ -245,7 +245,7 @@ MocapLog ParseMocapCsv(const std::string& text, const std::string& source, const
 }
 
 MocapLog ReadMocapCsv(const std::filesystem::path& path, const MocapFormat& declared, const MarkerLayout* layout) {
-  return ParseMocapCsv(ReadFileOrThrow(path), path.string(), declared, layout);
+  return ParseMocapCsv(ReadFileOrThrow(path, InputKind::kTable), path.string(), declared, layout);
 }
 
 std::string FormatMocapCsv(const MocapLog& log, const MocapFormat& format) {

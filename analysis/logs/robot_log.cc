@@ -91,7 +91,9 @@ RobotLog ParseRobotLog(const std::string& bytes, const std::string& source) {
   return log;
 }
 
-RobotLog ReadRobotLog(const std::filesystem::path& path) { return ParseRobotLog(ReadFileOrThrow(path), path.string()); }
+RobotLog ReadRobotLog(const std::filesystem::path& path) {
+  return ParseRobotLog(ReadFileOrThrow(path, InputKind::kRobotLog), path.string());
+}
 
 std::string SerialiseRobotLog(const RobotLog& log) {
   pb::MinitaurEpisode episode;

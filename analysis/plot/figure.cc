@@ -647,7 +647,7 @@ std::vector<PanelPlacement> SaveFigure(const Figure& f, const std::filesystem::p
       placements.push_back(DrawPanel(*pls, f.panels[i], f, x0, x0 + cell_w, y1 - cell_h, y1));
     }
     pls.reset();  // plend1: flushes and closes the file
-    const std::string bytes = ReadFileOrThrow(tmp);
+    const std::string bytes = ReadFileOrThrow(tmp, InputKind::kOwnOutput);
     if (!CompleteFigureFile(bytes, device))
       throw InputError(out.string(), 0, "", "write failed: the figure came out incomplete (is the disk full?)");
     WriteFileAtomic(out, bytes);

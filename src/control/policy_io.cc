@@ -283,7 +283,7 @@ HierarchicalPolicy ParsePolicy(const std::string& text, const std::string& sourc
 }
 
 HierarchicalPolicy LoadPolicy(const std::filesystem::path& path) {
-  return ParsePolicy(ReadFileOrThrow(path), path.string());
+  return ParsePolicy(ReadFileOrThrow(path, InputKind::kPolicy), path.string());
 }
 
 TransferableLowLevel ParseLowLevel(const std::string& text, const std::string& source) {
@@ -308,7 +308,7 @@ TransferableLowLevel ParseLowLevel(const std::string& text, const std::string& s
 }
 
 TransferableLowLevel LoadLowLevel(const std::filesystem::path& path) {
-  return ParseLowLevel(ReadFileOrThrow(path), path.string());
+  return ParseLowLevel(ReadFileOrThrow(path, InputKind::kPolicy), path.string());
 }
 
 namespace {

@@ -1,6 +1,8 @@
 #include "core/atomic_file.h"
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <array>
@@ -230,17 +232,77 @@ void WriteFileAtomic(const fs::path& path, std::string_view contents) {
   f.Commit();
 }
 
-std::string ReadFileOrThrow(const fs::path& path) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw InputError(path.string(), 0, "", "is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw InputError(
-        path.string(), 0, "",
-        fs::exists(path, ec) ? std::string("cannot open file: ") + std::strerror(errno) : "cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+const char* InputKindName(InputKind kind) {
+  switch (kind) {
+    case InputKind::kConfig: return "config file";
+    case InputKind::kPolicy: return "policy or checkpoint file";
+    case InputKind::kTable: return "CSV file";
+    case InputKind::kRobotLog: return "robot log";
+    case InputKind::kUrdf: return "robot description";
+    case InputKind::kOwnOutput: return "output file";
+  }
+  return "file";
 }
+
+uint64_t InputSizeCap(InputKind kind) {
+  constexpr uint64_t kMiB = uint64_t{1} << 20;
+  switch (kind) {
+    case InputKind::kConfig: return 4 * kMiB;
+    case InputKind::kPolicy: return 16 * kMiB;
+    case InputKind::kTable: return 256 * kMiB;
+    case InputKind::kRobotLog: return 256 * kMiB;
+    case InputKind::kUrdf: return 16 * kMiB;
+    case InputKind::kOwnOutput: return 1024 * kMiB;
+  }
+  return 0;
+}
+
+std::string ReadFileOrThrow(const fs::path& path, InputKind kind) {
+  const std::string name = path.string();
+  // O_NONBLOCK: opening a FIFO without a writer returns at once (it is then
+  // refused below) instead of waiting for one; no effect on a regular file.
+  const int fd = ::open(name.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    const int err = errno;
+    if (err == ENOENT) throw InputError(name, 0, "", "cannot open file");
+    throw InputError(name, 0, "", std::string("cannot open file: ") + std::strerror(err));
+  }
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw InputError(name, 0, "", std::string("cannot read file: ") + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw InputError(name, 0, "", "is a directory, not a file");
+  if (!S_ISREG(st.st_mode)) {
+    const char* what = S_ISFIFO(st.st_mode)                         ? "a FIFO"
+                       : S_ISSOCK(st.st_mode)                       ? "a socket"
+                       : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device"
+                                                                    : "not a regular file";
+    throw InputError(name, 0, "", std::string("is ") + what + "; an input must be a regular file");
+  }
+  const uint64_t cap = InputSizeCap(kind);
+  auto too_large = [&](uint64_t bytes, bool at_least) {
+    return InputError(name, 0, "",
+                      std::string(at_least ? "more than " : "") + std::to_string(bytes) + " bytes; a " +
+                          InputKindName(kind) + " may have at most " + std::to_string(cap) + " bytes");
+  };
+  if (static_cast<uint64_t>(st.st_size) > cap) throw too_large(static_cast<uint64_t>(st.st_size), false);
+  // Read at most cap + 1 bytes, whatever the size said (a file may grow).
+  std::string out;
+  out.reserve(static_cast<size_t>(st.st_size));
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw InputError(name, 0, "", std::string("cannot read file: ") + std::strerror(errno));
+    if (n == 0) break;
+    out.append(buf, static_cast<size_t>(n));
+    if (out.size() > cap) throw too_large(cap, true);
+  }
+  return out;
+}
+
+std::string ReadFileOrThrow(const fs::path& path) { return ReadFileOrThrow(path, InputKind::kOwnOutput); }
 
 }  // namespace hrlq

@@ -10,6 +10,7 @@
 // <name>.tmp.<host>.<pid>.<n>; SIGINT and SIGTERM remove the ones open at the
 // time, and a write removes those of its target left by dead processes of the
 // same host (SIGKILL, power loss).
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -60,8 +61,32 @@ class AtomicOutputFile {
 // std::terminate). Async-signal-safe.
 void RemoveOpenTemporaries();
 
-// Reads a whole file; throws InputError(path, 0, "", why) if it is absent,
-// a directory or unreadable.
+// What an input file is, for the cap on its size. Every reader of a user's
+// file reads it through ReadFileOrThrow with its kind, so that no input (a
+// device, a FIFO, a huge file) is read without a bound:
+//
+//   kind        files                                                cap
+//   kConfig     YAML: paths, experiments, training and sim configs,   4 MiB
+//               marker layouts, replay files
+//   kPolicy     JSON: policies, ARS checkpoints, manifests            16 MiB
+//   kTable      CSV: trajectories, progress, curves, motor commands,  256 MiB
+//               motion captures
+//   kRobotLog   protobuf robot logs                                   256 MiB
+//   kUrdf       robot descriptions                                    16 MiB
+//   kOwnOutput  a file this process has just written (a figure)       1 GiB
+//
+// Each cap is 10-100 times the largest file of its kind the project writes
+// or ships (tests/README.md, "Bounded inputs").
+enum class InputKind { kConfig, kPolicy, kTable, kRobotLog, kUrdf, kOwnOutput };
+const char* InputKindName(InputKind kind);  // "config file", ...
+uint64_t InputSizeCap(InputKind kind);      // bytes
+
+// Reads a whole regular file of `kind`; throws InputError(path, 0, "", why)
+// if it is absent, unreadable, not a regular file (a directory, device, FIFO
+// or socket: refused without reading or blocking; a symbolic link is
+// followed) or larger than the kind's cap.
+std::string ReadFileOrThrow(const std::filesystem::path& path, InputKind kind);
+// A file this process (or a test) has just written: kOwnOutput.
 std::string ReadFileOrThrow(const std::filesystem::path& path);
 
 }  // namespace hrlq

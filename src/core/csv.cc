@@ -176,11 +176,11 @@ CsvTable ParseNumericCsv(const std::string& text, const std::string& source, con
 
 CsvTable ReadNumericCsv(const std::filesystem::path& path, const std::vector<std::string>& required,
                         const std::vector<std::string>& nan_allowed, const std::vector<std::string>& text_columns) {
-  return ParseNumericCsv(ReadFileOrThrow(path), path.string(), required, nan_allowed, text_columns);
+  return ParseNumericCsv(ReadFileOrThrow(path, InputKind::kTable), path.string(), required, nan_allowed, text_columns);
 }
 
 CsvTable ReadNumericCsv(const std::filesystem::path& path, const CsvSchema& schema) {
-  return ParseNumericCsv(ReadFileOrThrow(path), path.string(), schema);
+  return ParseNumericCsv(ReadFileOrThrow(path, InputKind::kTable), path.string(), schema);
 }
 
 }  // namespace hrlq

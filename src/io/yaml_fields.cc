@@ -372,6 +372,8 @@ YAML::Node LoadYamlString(const std::string& text, const std::string& source) {
   return root;
 }
 
-YAML::Node LoadYamlFile(const std::string& path) { return LoadYamlString(ReadFileOrThrow(path), path); }
+YAML::Node LoadYamlFile(const std::string& path) {
+  return LoadYamlString(ReadFileOrThrow(path, InputKind::kConfig), path);
+}
 
 }  // namespace hrlq

@@ -111,7 +111,7 @@ void SaveArsCheckpoint(const std::filesystem::path& path, const ArsCheckpoint& c
 
 ArsCheckpoint LoadArsCheckpoint(const std::filesystem::path& path) {
   const std::string source = path.string();
-  const json j = ParseStrictJson<json>(ReadFileOrThrow(path), source, "an ARS checkpoint");
+  const json j = ParseStrictJson<json>(ReadFileOrThrow(path, InputKind::kPolicy), source, "an ARS checkpoint");
   const Reader r(source);
   const json& format = r.Field(j, "", "format");
   if (format != kFormat) r.Fail("format", fmt::format("expected \"{}\", found {}", kFormat, format.dump()));

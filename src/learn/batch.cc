@@ -8,6 +8,7 @@
 #include <fstream>
 #include <optional>
 #include <set>
+#include <sstream>
 
 #include "core/atomic_file.h"
 #include "core/checks.h"
@@ -139,7 +140,7 @@ class Batch {
     // An interrupted run's manifest holds the iteration it started from; its
     // progress file tells how far it got.
     if (iterations && fs::exists(dir / "progress.csv")) {
-      std::ifstream in(dir / "progress.csv");
+      std::istringstream in(ReadFileOrThrow(dir / "progress.csv", InputKind::kTable));
       int64_t rows = -1;  // the header
       for (std::string line; std::getline(in, line);) rows += !line.empty();
       *iterations = std::max(*iterations, rows);

@@ -507,6 +507,6 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
   return e;
 }
 
-Experiment LoadExperiment(const fs::path& file) { return ParseExperiment(ReadFileOrThrow(file), file.string()); }
+Experiment LoadExperiment(const fs::path& file) { return ParseExperiment(ReadFileOrThrow(file, InputKind::kConfig), file.string()); }
 
 }  // namespace hrlq

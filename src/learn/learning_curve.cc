@@ -56,7 +56,7 @@ LearningCurve ParseLearningCurve(const std::string& text, const std::string& sou
 }
 
 LearningCurve ReadLearningCurve(const std::filesystem::path& progress_csv) {
-  return ParseLearningCurve(ReadFileOrThrow(progress_csv), progress_csv.string());
+  return ParseLearningCurve(ReadFileOrThrow(progress_csv, InputKind::kTable), progress_csv.string());
 }
 
 double FinalEvalReturn(const LearningCurve& c, int last_evals) {

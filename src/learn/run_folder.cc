@@ -47,7 +47,7 @@ RunFolderInfo ReadRunFolder(const fs::path& run_dir) {
   const fs::path m = run_dir / "manifest.json";
   if (!fs::exists(m)) return info;
   try {
-    const auto j = nlohmann::json::parse(ReadFileOrThrow(m));
+    const auto j = nlohmann::json::parse(ReadFileOrThrow(m, InputKind::kPolicy));
     info.status = j.value("status", "");
     info.config_hash = j.value("config_hash", "");
     info.iterations = j.value("iterations", int64_t{0});
@@ -138,7 +138,7 @@ std::string KeptProgressRows(const fs::path& progress_csv, const std::vector<std
   // Rows are kept as text (evaluation cells may be NaN): those whose
   // iteration (first cell) is within the checkpoint.
   int64_t kept_rows = 0;
-  std::istringstream in(ReadFileOrThrow(progress_csv));
+  std::istringstream in(ReadFileOrThrow(progress_csv, InputKind::kTable));
   std::string line;
   std::getline(in, line);  // header
   while (std::getline(in, line)) {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "control/hierarchical_policy.h"
+#include "core/atomic_file.h"
 #include "core/checks.h"
 #include "core/error.h"
 #include "io/sim_config.h"
@@ -250,11 +251,11 @@ std::string PathGeometryHash(const std::string& path_file) {
 }
 
 std::string FileHash(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return "";
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return Fnv1a64(ss.str());
+  try {
+    return Fnv1a64(ReadFileOrThrow(file, InputKind::kPolicy));  // an init_policy
+  } catch (const InputError&) {
+    return "";
+  }
 }
 
 }  // namespace hrlq

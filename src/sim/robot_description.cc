@@ -211,7 +211,7 @@ RobotDescription ParseUrdf(const std::string& xml, const std::string& source, In
 
 RobotDescription LoadMinitaurDescription(const std::string& urdf_file, InertiaSource inertia) {
   if (urdf_file.empty()) return ParseUrdf(EmbeddedMinitaurUrdf(), "<embedded minitaur.urdf>", inertia);
-  return ParseUrdf(ReadFileOrThrow(urdf_file), urdf_file, inertia);
+  return ParseUrdf(ReadFileOrThrow(urdf_file, InputKind::kUrdf), urdf_file, inertia);
 }
 
 }  // namespace hrlq

@@ -137,7 +137,7 @@ std::shared_ptr<const Path> ParsePathYaml(std::string_view text, const std::stri
 }
 
 std::shared_ptr<const Path> LoadPathFile(const std::filesystem::path& file) {
-  return ParsePathYaml(ReadFileOrThrow(file), file.string());
+  return ParsePathYaml(ReadFileOrThrow(file, InputKind::kConfig), file.string());
 }
 
 }  // namespace hrlq
