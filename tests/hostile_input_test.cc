@@ -193,5 +193,58 @@ TEST_F(HostileInput, InputsAreRegularFilesWithinTheirSizeCap) {
   EXPECT_FALSE(fs::exists(dir_ / "r"));
 }
 
+// Memory is bounded by limits checked before anything is allocated: JSON and
+// YAML nesting depth (kMaxJsonDepth, kMaxYamlDepth: the strict readers), a
+// robot log's steps and motor states counted on the wire (kMaxLogSteps,
+// kMaxLogMotorStates), every size flag of the latent sweep (its Problem()).
+TEST_F(HostileInput, NestingCountsAndSizeFlagsAreBounded) {
+  std::string deep_json = "{\"method\": ";
+  for (int i = 0; i < 100000; ++i) deep_json += "{\"a\": ";
+  deep_json += "1" + std::string(100000, '}') + "}";
+  std::string deep_list = std::string(100000, '[') + std::string(100000, ']');
+  std::string deep_yaml = "name: ";
+  for (int i = 0; i < 100000; ++i) deep_yaml += "{a: ";
+  deep_yaml += "1" + std::string(100000, '}') + "\n";
+  std::vector<Case> cases = {
+      {"a policy of 10^5 nested objects", "policy show {d}/deep.json", 2, "{d}/deep.json: method.a.a",
+       [&] { Write("deep.json", deep_json); }},
+      {"a policy of 10^5 nested arrays", "policy show {d}/list.json", 2, "nested deeper than 32 levels",
+       [&] { Write("list.json", deep_list); }},
+      {"a path of 10^5 nested maps", "path check {d}/deep.yaml", 2, "{d}/deep.yaml:1: nested deeper than 32 levels",
+       [&] { Write("deep.yaml", deep_yaml); }},
+      {"a training config of 10^5 nested lists", "train {d}/list.yaml", 2, "nested deeper than 32 levels",
+       [&] { Write("list.yaml", "name: " + deep_list + "\n"); }},
+  };
+  if (HasAnalysis()) {
+    ASSERT_EQ(Hrl(D("policy init --method latent --out {d}/latent.json")).status, 0);
+    // 20 MB of empty steps (field 1, length 0): 10^7 steps on the wire.
+    std::string empty_steps;
+    for (int i = 0; i < 10000000; ++i) empty_steps += std::string("\x0a\x00", 2);
+    // One step of 10^6 empty motor states (its field 5).
+    std::string motors;
+    for (int i = 0; i < 1000000; ++i) motors += std::string("\x2a\x00", 2);
+    std::string one_step = "\x0a";
+    for (uint64_t n = motors.size();; n >>= 7) {
+      one_step += static_cast<char>((n & 0x7f) | (n >> 7 ? 0x80 : 0));
+      if (!(n >> 7)) break;
+    }
+    one_step += motors;
+    cases.push_back({"a robot log of 10^7 empty steps", "log show {d}/steps.pb", 2,
+                     "{d}/steps.pb: more than 500000 steps", [this, empty_steps] { Write("steps.pb", empty_steps); }});
+    cases.push_back({"a robot step of 10^6 motor states", "log show {d}/motors.pb", 2,
+                     "{d}/motors.pb: step 0: more than 64 motor states",
+                     [this, one_step] { Write("motors.pb", one_step); }});
+    for (const auto& [flag, value] : std::vector<std::pair<std::string, std::string>>{
+             {"--steps", "2000000000"}, {"--samples", "1000000000"}, {"--samples", "-1"}, {"--threads", "100000"}})
+      cases.push_back({"latent sweep " + flag + " " + value,
+                       "latent sweep --policy {d}/latent.json --out {d}/sw " + flag + " " + value, 2, flag});
+    cases.push_back({"a latent sweep whose tracks would not fit",
+                     "latent sweep --policy {d}/latent.json --out {d}/sw --grid 101 --starts 64 --steps 10000", 2,
+                     "track points, more than 10000000"});
+  }
+  RunTable(cases, 30);
+  EXPECT_FALSE(fs::exists(dir_ / "sw"));
+}
+
 }  // namespace
 }  // namespace hrlq

@@ -91,11 +91,21 @@ const char* ToString(SweepSet s) { return s == SweepSet::kSlice ? "slice" : "cub
 
 std::string SweepOptions::Problem(int k) const {
   if (grid < 2 || grid > 101) return fmt::format("--grid: {} is not in [2, 101]", grid);
-  if (steps < 1) return fmt::format("--steps: {} is not >= 1", steps);
+  if (steps < 1 || steps > kMaxSweepSteps) return fmt::format("--steps: {} is not in [1, {}]", steps, kMaxSweepSteps);
   if (starts < 1 || starts > 64) return fmt::format("--starts: {} is not in [1, 64]", starts);
-  if (cube_samples < 0) return "--samples: must be >= 0";
+  if (cube_samples < 0 || cube_samples > kMaxSweepSamples)
+    return fmt::format("--samples: {} is not in [0, {}]", cube_samples, kMaxSweepSamples);
   if (corners && k > 10) return fmt::format("--corners: 2^{} vertices are too many (k <= 10)", k);
   if (trajectory_every < 1) return "trajectory_every must be >= 1";
+  if (threads < 0 || threads > 1024) return fmt::format("--threads: {} is not in [0, 1024]", threads);
+  // Memory: every episode's kept track, bounded before anything is allocated.
+  const int64_t commands = int64_t{grid} * grid + (k > 2 ? cube_samples + (corners ? int64_t{1} << k : 0) : 0);
+  const int64_t points = commands * starts * (steps / trajectory_every + 1);
+  if (points > kMaxSweepTrackPoints)
+    return fmt::format(
+        "--steps: {} commands x {} starts x {} steps keep {} track points, more than {} (fewer "
+        "--samples, --grid, --starts or --steps)",
+        commands, starts, steps, points, kMaxSweepTrackPoints);
   for (int a : axes)
     if (k > 1 && (a < 0 || a >= k))
       return fmt::format("--axes: axis {} is past the policy's latent dimension k = {} (axes are 0 .. {})", a, k,

@@ -27,6 +27,13 @@
 
 namespace hrlq::latent {
 
+// Bounds of the sweep's size flags, checked before anything is allocated. A
+// kept track point takes 16 bytes in memory and about 40 in tracks.csv (built
+// in memory before it is written): at most kMaxSweepTrackPoints, 560 MB.
+inline constexpr int kMaxSweepSteps = 100000;    // 100 s of low-level steps per episode
+inline constexpr int kMaxSweepSamples = 100000;  // random commands over the cube
+inline constexpr int64_t kMaxSweepTrackPoints = 10000000;
+
 struct SweepOptions {
   int grid = 9;                   // points per axis of the lattice (>= 2)
   int steps = 1000;               // low-level steps per episode (the paper's 1000)

@@ -33,9 +33,69 @@ bool AllFinite(const RobotLogStep& s) {
          s.angle.allFinite() && s.velocity.allFinite() && s.torque.allFinite() && s.action.allFinite();
 }
 
+// Protocol-buffer wire format, enough to count fields without parsing:
+// tag = varint (field << 3 | wire type); type 0 varint, 1 8 bytes, 2 length
+// + bytes, 5 4 bytes. False if the bytes end early or use another type (the
+// parser then reports them).
+struct Wire {
+  const uint8_t* p;
+  const uint8_t* end;
+  bool Varint(uint64_t* v) {
+    *v = 0;
+    for (int shift = 0; shift < 64 && p < end; shift += 7) {
+      const uint8_t b = *p++;
+      *v |= static_cast<uint64_t>(b & 0x7f) << shift;
+      if (!(b & 0x80)) return true;
+    }
+    return false;
+  }
+  // Next field: its number, and for a length-delimited one its bytes.
+  bool Next(uint64_t* field, Wire* sub) {
+    uint64_t tag = 0, n = 0;
+    if (!Varint(&tag)) return false;
+    *field = tag >> 3;
+    *sub = Wire{p, p};
+    switch (tag & 7) {
+      case 0: return Varint(&n);
+      case 1: n = 8; break;
+      case 5: n = 4; break;
+      case 2:
+        if (!Varint(&n)) return false;
+        break;
+      default: return false;
+    }
+    if (n > static_cast<uint64_t>(end - p)) return false;
+    if ((tag & 7) == 2) *sub = Wire{p, p + n};
+    p += n;
+    return true;
+  }
+};
+
+// Memory bound: the steps (field 1) and each step's motor states (its field
+// 5) are counted before anything is allocated.
+void CheckCounts(const std::string& bytes, const std::string& source) {
+  Wire top{reinterpret_cast<const uint8_t*>(bytes.data()),
+           reinterpret_cast<const uint8_t*>(bytes.data()) + bytes.size()};
+  int64_t steps = 0;
+  uint64_t field = 0;
+  Wire step{nullptr, nullptr};
+  while (top.p < top.end && top.Next(&field, &step)) {
+    if (field != 1) continue;
+    if (++steps > kMaxLogSteps)
+      throw InputError(source, 0, "", fmt::format("more than {} steps (the most a log may have)", kMaxLogSteps));
+    int motors = 0;
+    Wire inner{nullptr, nullptr};
+    while (step.p < step.end && step.Next(&field, &inner))
+      if (field == 5 && ++motors > kMaxLogMotorStates)
+        throw InputError(source, 0, fmt::format("step {}", steps - 1),
+                         fmt::format("more than {} motor states (expected {})", kMaxLogMotorStates, kLogMotors));
+  }
+}
+
 }  // namespace
 
 RobotLog ParseRobotLog(const std::string& bytes, const std::string& source) {
+  CheckCounts(bytes, source);
   pb::MinitaurEpisode episode;
   if (!episode.ParseFromString(bytes))
     throw InputError(source, 0, "", "not a MinitaurEpisode protocol buffer (parse failed: corrupt or truncated)");

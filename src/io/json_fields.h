@@ -181,6 +181,8 @@ class JsonReader {
 // characters in keys and strings (a NUL garbles messages). `what` names the
 // expected content for an empty file ("a JSON policy"). Errors: one
 // InputError with the line of a syntax error.
+inline constexpr int kMaxJsonDepth = 32;  // objects and arrays inside one another
+
 template <class Json>
 Json ParseStrictJson(const std::string& text, const std::string& source, const std::string& what) {
   struct Check {
@@ -193,8 +195,13 @@ Json ParseStrictJson(const std::string& text, const std::string& source, const s
         throw InputError(source, 0, last_key,
                          fmt::format("control character (code {}) in '{}'", static_cast<int>(s[at]), s.substr(0, at)));
     }
-    bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, Json& parsed) {
+    bool operator()(int depth, nlohmann::json::parse_event_t event, Json& parsed) {
       using E = nlohmann::json::parse_event_t;
+      // Nesting is bounded before it costs anything: each level copies the
+      // field path of the one above (quadratic in the depth), and the
+      // project's files nest 5 levels at most.
+      if ((event == E::object_start || event == E::array_start) && depth >= kMaxJsonDepth)
+        throw InputError(source, 0, last_key, fmt::format("nested deeper than {} levels", kMaxJsonDepth));
       if (event == E::object_start) {
         objects.push_back({last_key, {}});
       } else if (event == E::object_end) {

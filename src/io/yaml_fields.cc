@@ -328,14 +328,22 @@ class StrictnessCheck : public YAML::EventHandler {
   }
   void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
     Node(mark);
+    Deeper(mark);
   }
-  void OnSequenceEnd() override {}
+  void OnSequenceEnd() override { --depth_; }
   void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
     Node(mark);
+    Deeper(mark);
   }
-  void OnMapEnd() override {}
+  void OnMapEnd() override { --depth_; }
 
  private:
+  // Nesting is bounded while the events stream, before yaml-cpp builds the
+  // (recursive) tree; the project's files nest 4 levels at most.
+  void Deeper(const YAML::Mark& mark) {
+    if (++depth_ > kMaxYamlDepth)
+      throw InputError(source_, mark.line + 1, "", fmt::format("nested deeper than {} levels", kMaxYamlDepth));
+  }
   void Node(const YAML::Mark& mark) const {
     if (documents_ > 1) SecondDocument(mark);
   }
@@ -344,6 +352,7 @@ class StrictnessCheck : public YAML::EventHandler {
   }
   const std::string& source_;
   int documents_ = 0;
+  int depth_ = 0;
   YAML::Mark second_start_;
 };
 }  // namespace

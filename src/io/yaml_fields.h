@@ -110,8 +110,10 @@ void CheckNoRepeatedKeys(const YAML::Node& n, const std::string& source, const s
 // What no YAML file of the project may hold, checked on the parser's events
 // before any tree is built: aliases (*name; their expansion is exponential,
 // "billion laughs"), more than one document (the rest would be silently
-// ignored) and control characters in a scalar (a NUL in a quoted name). Every
-// YAML entry point calls it. Throws InputError naming the file and line.
+// ignored), control characters in a scalar (a NUL in a quoted name) and
+// nesting deeper than kMaxYamlDepth (yaml-cpp builds its tree recursively).
+// Every YAML entry point calls it. Throws InputError naming the file and line.
+inline constexpr int kMaxYamlDepth = 32;
 void CheckYamlText(const std::string& text, const std::string& source);
 
 // One line for a YAML parse error: "file:line: YAML syntax error: ...".
