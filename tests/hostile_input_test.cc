@@ -246,5 +246,67 @@ TEST_F(HostileInput, NestingCountsAndSizeFlagsAreBounded) {
   EXPECT_FALSE(fs::exists(dir_ / "sw"));
 }
 
+// Every float flag of every command refuses NaN, infinity and a number that
+// overflows a double, whatever the command's other flags: the flags come from
+// the program's own help (every subcommand, recursively), so a new float flag
+// is tested without being listed here. RegisterAll also refuses to start if
+// one lacks the shared checks (cli/flag_checks.h, FloatFlagWithoutCheck).
+TEST_F(HostileInput, EveryFloatFlagRefusesNanAndInfinity) {
+  struct Flag {
+    std::string command, name;
+    int values = 1;
+  };
+  std::vector<Flag> flags;
+  std::vector<std::string> todo = {""};
+  const std::regex option(R"(^\s+(?:-\w,)?(--[\w-]+)\s+FLOAT\b.*?(?:x (\d+))?\s*$)");
+  while (!todo.empty()) {
+    const std::string cmd = todo.back();
+    todo.pop_back();
+    const auto help = Hrl(cmd + " --help");
+    ASSERT_EQ(help.status, 0) << cmd << ": " << help.err;
+    std::istringstream in(help.out);
+    bool subcommands = false;
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("Subcommands:", 0) == 0) {
+        subcommands = true;
+        continue;
+      }
+      if (line.empty() || line[0] != ' ') subcommands = false;
+      std::smatch m;
+      if (subcommands && std::regex_search(line, m, std::regex(R"(^  (\S+))")))
+        todo.push_back(cmd.empty() ? m[1].str() : cmd + " " + m[1].str());
+      else if (std::regex_search(line, m, option))
+        flags.push_back({cmd, m[1].str(), m[2].matched ? std::stoi(m[2].str()) : 1});
+    }
+  }
+  // The enumeration found the flags it must (not a vacuous pass).
+  auto has = [&](const std::string& cmd, const std::string& name) {
+    return std::any_of(flags.begin(), flags.end(), [&](const Flag& f) { return f.command == cmd && f.name == name; });
+  };
+  EXPECT_TRUE(has("eval", "--time-limit"));
+  EXPECT_TRUE(has("path unicycle", "--step-size"));
+  if (HasAnalysis()) {
+    EXPECT_TRUE(has("render", "--fps"));
+    EXPECT_TRUE(has("emulate-hardware", "--clock-offset"));
+    EXPECT_TRUE(has("emulate-hardware", "--frame-shift"));
+    EXPECT_GE(flags.size(), 30u);
+  }
+  // NaN and infinity for every flag; -inf and an overflowing number for the
+  // first (the same shared check, which every float flag carries: above).
+  for (size_t i = 0; i < flags.size(); ++i)
+    for (const std::string& v :
+         i == 0 ? std::vector<std::string>{"nan", "inf", "-inf", "1e999"} : std::vector<std::string>{"nan", "inf"}) {
+      const Flag& f = flags[i];
+      std::string args = f.command + " " + f.name;
+      for (int k = 0; k < f.values; ++k) args += " " + v;
+      SCOPED_TRACE("hrl " + args);
+      const auto r = Hrl(args, "", 30);
+      EXPECT_EQ(r.status, 2) << r.err;
+      EXPECT_EQ(Lines(r.err), 1) << r.err;
+      EXPECT_THAT(r.err, HasSubstr(f.name)) << r.err;
+      EXPECT_THAT(r.err, HasSubstr("'" + v + "'")) << r.err;
+    }
+}
+
 }  // namespace
 }  // namespace hrlq

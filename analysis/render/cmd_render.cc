@@ -40,7 +40,7 @@ void RegisterRender(CLI::App& app) {
   sub->add_option("--path", a->path, "path file (YAML)")->required();
   sub->add_option("--seed", a->seed, "sensor-noise seed when re-running a policy")->check(hrlq::cli::SeedValue());
   sub->add_option("--out", a->out, "output folder")->required();
-  sub->add_option("--fps", a->fps, "frames per second of episode time")->check(CLI::Range(1.0, 166.0));
+  sub->add_option("--fps", a->fps, "frames per second of episode time")->check(cli::FiniteRange(1.0, 166.0));
   sub->add_option("--width", a->width, "frame width, px")->check(CLI::Range(16, 4096));
   sub->add_option("--height", a->height, "frame height, px")->check(CLI::Range(16, 4096));
   sub->add_option("--camera", a->camera, "follow | overhead")->check(CLI::IsMember({"follow", "overhead"}));

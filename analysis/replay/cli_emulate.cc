@@ -8,6 +8,7 @@
 #include "control/policy_io.h"
 #include "io/sim_config.h"
 #include "replay/emulator.h"
+#include "sim/motor_commands.h"
 #include "task/path_io.h"
 
 namespace hrlq::replay {
@@ -31,18 +32,26 @@ void RegisterEmulate(CLI::App& app) {
   sub->add_option("--sim-config", a->sim_config, "nominal YAML simulation config")->check(CLI::ExistingFile);
   auto& o = a->o;
   sub->add_option("--seed", o.seed, "seed of the robot's and the capture's noise")->check(hrlq::cli::SeedValue());
-  sub->add_option("--time-limit", o.time_limit_s, "episode length, s")->check(CLI::PositiveNumber);
-  sub->add_option("--ground-friction", o.ground_friction, "ground friction (nominal 1): foot slip");
-  sub->add_option("--motor-strength", o.motor_strength_ratio, "motor strength ratio (nominal 1)");
-  sub->add_option("--extra-latency", o.extra_latency_s, "added actuation and sensing latency, s");
-  sub->add_option("--drop-rate", o.drop_rate_per_s, "communication drops per second");
+  sub->add_option("--time-limit", o.time_limit_s, "episode length, s")->check(cli::PositiveAtMost(kMaxSimDurationS));
+  sub->add_option("--ground-friction", o.ground_friction, "ground friction (nominal 1): foot slip")
+      ->check(cli::PositiveAtMost(10));
+  sub->add_option("--motor-strength", o.motor_strength_ratio, "motor strength ratio (nominal 1)")
+      ->check(cli::PositiveAtMost(10));
+  sub->add_option("--extra-latency", o.extra_latency_s, "added actuation and sensing latency, s")
+      ->check(cli::FiniteRange(0, 1));
+  sub->add_option("--drop-rate", o.drop_rate_per_s, "communication drops per second")->check(cli::FiniteRange(0, 1000));
   sub->add_option("--no-position", a->no_position, "log no base position (zeros), as most hardware");
-  sub->add_option("--capture-rate", o.capture_rate_hz, "motion-capture frame rate, Hz");
-  sub->add_option("--clock-offset", o.clock_offset_s, "mocap clock at the robot's t = 0, s");
-  sub->add_option("--clock-drift", o.clock_drift, "relative clock rate error");
-  sub->add_option("--frame-yaw", o.frame_yaw_rad, "mocap frame rotation from the path frame, rad");
-  sub->add_option("--frame-shift", a->shift, "mocap frame shift x y, m")->expected(2);
-  sub->add_option("--marker-noise", o.marker_noise_m, "marker noise, m (1 sigma)");
+  sub->add_option("--capture-rate", o.capture_rate_hz, "motion-capture frame rate, Hz")
+      ->check(cli::PositiveAtMost(2000));
+  sub->add_option("--clock-offset", o.clock_offset_s, "mocap clock at the robot's t = 0, s")
+      ->check(cli::FiniteRange(-1e6, 1e6));
+  sub->add_option("--clock-drift", o.clock_drift, "relative clock rate error")->check(cli::FiniteRange(-0.01, 0.01));
+  sub->add_option("--frame-yaw", o.frame_yaw_rad, "mocap frame rotation from the path frame, rad")
+      ->check(cli::FiniteRange(-10, 10));
+  sub->add_option("--frame-shift", a->shift, "mocap frame shift x y, m")
+      ->expected(2)
+      ->check(cli::FiniteRange(-1e4, 1e4));
+  sub->add_option("--marker-noise", o.marker_noise_m, "marker noise, m (1 sigma)")->check(cli::FiniteRange(0, 1));
   cli::AddRunner(sub, [a] {
     if (a->shift.size() == 2) a->o.frame_shift_m = {a->shift[0], a->shift[1]};
     a->o.log_position = !a->no_position;

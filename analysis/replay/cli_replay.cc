@@ -39,12 +39,15 @@ void RegisterReplay(CLI::App& app) {
   sub->add_option("--policy", a->policy, "policy file (JSON)")->check(CLI::ExistingFile);
   sub->add_option("--path", a->path, "path file (YAML)")->check(CLI::ExistingFile);
   sub->add_option("--out", a->out, "output folder")->required();
-  sub->add_option("--rate", a->rate, "rate of poses to the high level, Hz (0: every sample)");
-  sub->add_option("--latency", a->latency, "age of the pose the high level sees, s");
-  sub->add_option("--sim-runs", a->sim_runs, "simulated runs per segment");
+  sub->add_option("--rate", a->rate, "rate of poses to the high level, Hz (0: every sample)")
+      ->check(cli::FiniteRange(0, 1000));
+  sub->add_option("--latency", a->latency, "age of the pose the high level sees, s")->check(cli::FiniteRange(0, 10));
+  sub->add_option("--sim-runs", a->sim_runs, "simulated runs per segment")->check(CLI::Range(0, 1000));
   sub->add_option("--seed", a->seed, "root seed of the simulated runs' noise")->check(hrlq::cli::SeedValue());
-  sub->add_option("--sim-imu-noise", a->imu_noise, "simulated IMU angle noise, rad (1 sigma)");
-  sub->add_option("--sim-imu-rate-noise", a->rate_noise, "simulated IMU rate noise, rad/s (1 sigma)");
+  sub->add_option("--sim-imu-noise", a->imu_noise, "simulated IMU angle noise, rad (1 sigma)")
+      ->check(cli::FiniteRange(0, 1));
+  sub->add_option("--sim-imu-rate-noise", a->rate_noise, "simulated IMU rate noise, rad/s (1 sigma)")
+      ->check(cli::FiniteRange(0, 10));
   sub->add_option("--preset", a->preset, "simulation preset")->check(CLI::IsMember(SimOptions::PresetNames()));
   sub->add_option("--sim-config", a->sim_config, "YAML simulation config")->check(CLI::ExistingFile);
   sub->add_flag("--no-figures", a->no_figures, "skip hardware.png, timeline.png, motors.png");

@@ -3,9 +3,11 @@
 #include <fmt/ranges.h>
 
 #include "cli/commands.h"
+#include "cli/flag_checks.h"
 #include "core/atomic_file.h"
 #include "io/sim_config.h"
 #include "replay/sysid.h"
+#include "sim/motor_commands.h"
 
 namespace hrlq::replay {
 namespace {
@@ -19,10 +21,11 @@ void RegisterSysId(CLI::App& app) {
   auto a = std::make_shared<Args>();
   sub->add_option("--robot-log", a->log, "robot log (MinitaurEpisode protobuf)")->required()->check(CLI::ExistingFile);
   sub->add_option("--params", a->o.parameters, "parameters: strength, kp, kd, latency, friction")->delimiter(',');
-  sub->add_option("--fit-start", a->o.fit_start_s, "fit window start, s");
-  sub->add_option("--fit-end", a->o.fit_end_s, "fit window end, s");
-  sub->add_option("--test-end", a->o.test_end_s, "held-out window end, s (it starts at --fit-end)");
-  sub->add_option("--iterations", a->o.max_iterations, "Ceres iterations");
+  sub->add_option("--fit-start", a->o.fit_start_s, "fit window start, s")->check(cli::FiniteRange(0, kMaxSimDurationS));
+  sub->add_option("--fit-end", a->o.fit_end_s, "fit window end, s")->check(cli::FiniteRange(0, kMaxSimDurationS));
+  sub->add_option("--test-end", a->o.test_end_s, "held-out window end, s (it starts at --fit-end)")
+      ->check(cli::FiniteRange(0, kMaxSimDurationS));
+  sub->add_option("--iterations", a->o.max_iterations, "Ceres iterations")->check(CLI::Range(1, 100000));
   sub->add_option("--preset", a->preset, "nominal simulation preset")->check(CLI::IsMember(SimOptions::PresetNames()));
   sub->add_option("--sim-config", a->sim_config, "nominal YAML simulation config")->check(CLI::ExistingFile);
   sub->add_option("--out", a->out, "write the result (YAML) here");

@@ -5,6 +5,9 @@
 #include <string>
 #include <utility>
 
+#include "cli/flag_checks.h"
+#include "core/error.h"
+
 namespace hrlq::cli {
 namespace {
 std::vector<std::pair<CLI::App*, Runner>>& Table() {
@@ -55,6 +58,8 @@ void RegisterAll(CLI::App& app) {
   std::sort(extensions.begin(), extensions.end(),
             [](const Extension& a, const Extension& b) { return a.first < b.first; });
   for (const auto& [name, register_fn] : extensions) register_fn(app);
+  const std::string unchecked = FloatFlagWithoutCheck(app);
+  HRLQ_CHECK(unchecked.empty(), unchecked + " takes a float without the shared checks (cli/flag_checks.h)");
 }
 
 int RunSelected(CLI::App& /*app*/) {

@@ -12,6 +12,10 @@
 
 namespace hrlq::cli {
 
+// The name of the validators below: every option of type FLOAT carries one
+// (CheckFloatFlags, run on the whole command tree at start-up).
+inline constexpr const char* kFiniteCheck = "finite-range";
+
 // A finite number in [lo, hi]; "nan", "inf" and out-of-range values fail.
 inline CLI::Validator FiniteRange(double lo, double hi) {
   return CLI::Validator(
@@ -26,7 +30,7 @@ inline CLI::Validator FiniteRange(double lo, double hi) {
           return "'" + s + "' is not in [" + CompactNumber(lo) + ", " + CompactNumber(hi) + "]";
         return "";
       },
-      "NUMBER in [" + CompactNumber(lo) + ", " + CompactNumber(hi) + "]");
+      "NUMBER in [" + CompactNumber(lo) + ", " + CompactNumber(hi) + "]", kFiniteCheck);
 }
 
 // A positive finite number no larger than hi ((0, hi]).
@@ -41,7 +45,7 @@ inline CLI::Validator PositiveAtMost(double hi) {
         if (!(x > 0)) return "'" + s + "' is not in (0, " + CompactNumber(hi) + "]";
         return "";
       },
-      "NUMBER in (0, " + CompactNumber(hi) + "]");
+      "NUMBER in (0, " + CompactNumber(hi) + "]", kFiniteCheck);
 }
 
 // A seed: an integer in [0, 2^64). CLI11 would wrap "-1" and saturate
@@ -56,6 +60,26 @@ inline CLI::Validator SeedValue() {
         return "";
       },
       "UINT64");
+}
+
+// Every option taking a float, in `app` and its subcommands, has a
+// FiniteRange or PositiveAtMost check: CLI11's own parsing takes "nan",
+// "inf" and 1e309. Returns "hrl render --fps" for the first that has none,
+// "" if all have one. RegisterAll fails the program on one.
+inline std::string FloatFlagWithoutCheck(const CLI::App& app, const std::string& path = "hrl") {
+  for (const CLI::Option* o : app.get_options()) {
+    if (o->get_type_name().rfind("FLOAT", 0) != 0) continue;
+    bool checked = false;
+    try {
+      const_cast<CLI::Option*>(o)->get_validator(kFiniteCheck);
+      checked = true;
+    } catch (const CLI::OptionNotFound&) {
+    }
+    if (!checked) return path + " " + o->get_name();
+  }
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    if (const std::string s = FloatFlagWithoutCheck(*sub, path + " " + sub->get_name()); !s.empty()) return s;
+  return "";
 }
 
 }  // namespace hrlq::cli
