@@ -246,6 +246,75 @@ TEST_F(HostileInput, NestingCountsAndSizeFlagsAreBounded) {
   EXPECT_FALSE(fs::exists(dir_ / "sw"));
 }
 
+// A protocol-buffer varint.
+std::string Varint(uint64_t v) {
+  std::string s;
+  for (; v >> 7; v >>= 7) s += static_cast<char>((v & 0x7f) | 0x80);
+  return s + static_cast<char>(v);
+}
+// A MinitaurEpisode of valid steps at the given times (seconds, nanos).
+std::string RobotLogAt(const std::vector<std::pair<int64_t, int32_t>>& times) {
+  std::string out;
+  for (const auto& [sec, ns] : times) {
+    const std::string time = "\x08" + Varint(static_cast<uint64_t>(sec)) + "\x10" + Varint(static_cast<uint32_t>(ns));
+    std::string step = "\x0a" + Varint(time.size()) + time;
+    for (int m = 0; m < 8; ++m) step += std::string("\x2a\x00", 2);
+    step += "\x30\x01";
+    out += "\x0a" + Varint(step.size()) + step;
+  }
+  return out;
+}
+
+// Numbers read from files have the flags' ranges (core/limits.h, shared by
+// the flag checks and the readers): a path's time_limit_s and a training
+// config's episode limits at most kMaxEpisodeS like `--time-limit`; a robot
+// log's times in [0, kMaxEpisodeS], like the windows of `hrl sysid`.
+TEST_F(HostileInput, FileNumbersHaveTheFlagsRanges) {
+  const std::string path1 = Read(Source("paths/path1.yaml"));
+  auto path_with = [&](const std::string& name, const std::string& from, const std::string& to) {
+    std::string text = path1;
+    const size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    Write(name, text.replace(at, from.size(), to));
+  };
+  std::vector<Case> cases = {
+      {"a path's time_limit_s of 1e300 s", "path check {d}/long.yaml", 2,
+       "{d}/long.yaml:46: time_limit_s: must be in (0, 3600] s, got 1e+300",
+       [&] { path_with("long.yaml", "time_limit_s: 20", "time_limit_s: 1e300"); }},
+      {"a path's time_limit_s of 3601 s", "path check {d}/hour.yaml", 2, "must be in (0, 3600] s, got 3601",
+       [&] { path_with("hour.yaml", "time_limit_s: 20", "time_limit_s: 3601"); }},
+      {"path generate --time-limit 3601", "path generate --segment straight:1 --time-limit 3601 --out {d}/g.yaml", 2,
+       "--time-limit"},
+      {"a training config's episode_time_limit_s of 1e9", "train {d}/t.yaml --out {d}/run", 2,
+       "episode_time_limit_s: must be in [0, 3600]",
+       [&] {
+         Write("t.yaml", "name: t\nmethod: flat\npath: " + Source("paths/path1.yaml") +
+                             "\nepisode_time_limit_s: 1e9\nmax_iterations: 1\n");
+       }},
+  };
+  if (HasAnalysis()) {
+    for (const auto& [what, times] : std::vector<std::pair<std::string, std::vector<std::pair<int64_t, int32_t>>>>{
+             {"a step at t = 1e9 s", {{0, 0}, {1000000000, 0}}},
+             {"a step at 2^63 - 1 s", {{0, 0}, {INT64_MAX, 0}}},
+             {"a step at a negative time", {{-5, 0}, {0, 0}}},
+         }) {
+      const std::string file = "log" + std::to_string(cases.size()) + ".pb";
+      const std::string log = RobotLogAt(times);
+      cases.push_back({what + " (log show)", "log show {d}/" + file, 2, "{d}/" + file + ": step ",
+                       [this, file, log] { Write(file, log); }});
+      cases.push_back({what + " (replay)",
+                       "replay --robot-log {d}/" + file + " --policy {d}/flat.json --path " +
+                           Source("paths/path1.yaml") + " --out {d}/r",
+                       2, "s is outside [0, 3600] s", [this] {
+                         ASSERT_EQ(Hrl("policy init --method flat --out " + (dir_ / "flat.json").string()).status, 0);
+                       }});
+    }
+  }
+  RunTable(cases, 30);
+  EXPECT_FALSE(fs::exists(dir_ / "r"));
+  EXPECT_FALSE(fs::exists(dir_ / "run"));
+}
+
 // Every float flag of every command refuses NaN, infinity and a number that
 // overflows a double, whatever the command's other flags: the flags come from
 // the program's own help (every subcommand, recursively), so a new float flag

@@ -7,8 +7,10 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/checks.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/limits.h"
 #include "minitaur_log.pb.h"
 
 namespace hrlq::logs {
@@ -125,6 +127,11 @@ RobotLog ParseRobotLog(const std::string& bytes, const std::string& source) {
     if (sa.time().nanos() < 0 || sa.time().nanos() >= 1000000000)
       Fail(source, i, fmt::format("time.nanos {} outside [0, 999999999]", sa.time().nanos()));
     s.t_s = static_cast<double>(sa.time().seconds()) + 1e-9 * sa.time().nanos();
+    // The flags' range (core/limits.h): a replay simulates up to the last time.
+    if (!FiniteInRange(s.t_s, 0, kMaxEpisodeS))
+      Fail(source, i,
+           fmt::format("time {} s is outside [0, {}] s (a log's times count from the robot's reset)",
+                       CompactNumber(s.t_s), kMaxEpisodeS));
     s.base_position = Vec(sa.base_position());
     s.base_rpy = Vec(sa.base_orientation());
     s.base_rpy_rate = Vec(sa.base_angular_vel());

@@ -21,6 +21,7 @@
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/limits.h"
 #include "learn/executor.h"
 #include "learn/unicycle_problem.h"
 #include "task/path_design.h"
@@ -150,7 +151,7 @@ void RegisterPath(CLI::App& app) {
       ->check(FiniteRange(0, 1000));
   gen->add_option("--spacing", g->spacing_m, "arc length between control points, m")->check(FiniteRange(0.01, 10));
   gen->add_option("--goal-radius", g->goal_radius_m, "goal radius, m")->check(PositiveAtMost(1000));
-  gen->add_option("--time-limit", g->time_limit_s, "episode length, s")->check(PositiveAtMost(1e6));
+  gen->add_option("--time-limit", g->time_limit_s, "episode length, s")->check(PositiveAtMost(kMaxEpisodeS));
   AddRunner(gen, [g] {
     std::vector<CurvatureSegment> profile;
     std::string why, list;

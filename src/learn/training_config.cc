@@ -11,6 +11,7 @@
 #include "core/atomic_file.h"
 #include "core/checks.h"
 #include "core/error.h"
+#include "core/limits.h"
 #include "io/sim_config.h"
 #include "task/path_io.h"
 
@@ -39,10 +40,10 @@ bool TrainingConfig::IsValid(std::string* e) const {
     return Fail(e, "task expert_pretrain: needs method expert");
   if (high_level_input != HighLevelInput::kPose && task != LearningTask::kPath)
     return Fail(e, "high_level_input: the path frame needs task path (the pre-training has no path)");
-  if (!(std::isfinite(episode_time_limit_s) && episode_time_limit_s >= 0))
-    return Fail(e, "episode_time_limit_s: must be >= 0 (0: the path file's)");
-  if (!(std::isfinite(eval_time_limit_s) && eval_time_limit_s >= 0 && eval_time_limit_s <= 3600))
-    return Fail(e, "eval_time_limit_s: must be in [0, 3600] (0: as the training episodes)");
+  if (!FiniteInRange(episode_time_limit_s, 0, kMaxEpisodeS))
+    return Fail(e, fmt::format("episode_time_limit_s: must be in [0, {}] (0: the path file's)", kMaxEpisodeS));
+  if (!FiniteInRange(eval_time_limit_s, 0, kMaxEpisodeS))
+    return Fail(e, fmt::format("eval_time_limit_s: must be in [0, {}] (0: as the training episodes)", kMaxEpisodeS));
   if (eval_time_limit_s > 0 && task != LearningTask::kPath)
     return Fail(e, "eval_time_limit_s: only a path task has evaluation episodes with a time limit");
   if (!(std::isfinite(no_progress_s) && no_progress_s >= 0 && no_progress_s <= 3600))

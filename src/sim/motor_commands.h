@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/limits.h"
 #include "sim/minitaur_sim.h"
 
 namespace hrlq {
@@ -42,7 +43,7 @@ std::vector<std::string> MotorColumnNames();
 // the run by returning false.
 // The longest open-loop run, s: the bound of `hrl sim --duration` and of a
 // command file's implied duration (its last t + 1 s).
-inline constexpr double kMaxSimDurationS = 3600.0;
+inline constexpr double kMaxSimDurationS = kMaxEpisodeS;  // core/limits.h
 
 void RunOpenLoop(MinitaurSim& sim, const std::function<Vec8(double)>& command, double duration_s, std::ostream& out,
                  const std::function<bool(const MinitaurSim&)>& on_step = {});

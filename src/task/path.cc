@@ -7,7 +7,9 @@
 #include <limits>
 #include <numeric>
 
+#include "core/checks.h"
 #include "core/error.h"
+#include "core/limits.h"
 
 namespace hrlq {
 namespace {
@@ -91,8 +93,9 @@ bool CheckScalars(const PathSpec& spec, PathSpecProblem* problem) {
       return Fail(problem, "centreline.resolution_m", -1, -1,
                   fmt::format("must be in [0.0001, width_m / 4 = {}] m, got {}", w / 4, r));
   }
-  if (!(std::isfinite(spec.time_limit_s) && spec.time_limit_s > 0))
-    return Fail(problem, "time_limit_s", -1, -1, fmt::format("must be a finite number > 0, got {}", spec.time_limit_s));
+  if (!(FiniteInRange(spec.time_limit_s, 0, kMaxEpisodeS) && spec.time_limit_s > 0))
+    return Fail(problem, "time_limit_s", -1, -1,
+                fmt::format("must be in (0, {}] s, got {}", kMaxEpisodeS, CompactNumber(spec.time_limit_s)));
   if (spec.goal_radius_m && !(std::isfinite(*spec.goal_radius_m) && *spec.goal_radius_m > 0))
     return Fail(problem, "goal_radius_m", -1, -1,
                 fmt::format("must be a finite number > 0, got {}", *spec.goal_radius_m));

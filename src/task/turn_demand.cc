@@ -19,6 +19,10 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// Bounds of the search's grids (see Search).
+constexpr double kMaxRasterCells = 2e6;
+constexpr double kMaxSearchStates = 8e6;
+
 struct State {
   double x, y, heading;
 };
@@ -36,19 +40,35 @@ class Search {
       lo = lo.cwiseMin(p);
       hi = hi.cwiseMax(p);
     }
+    // The search scales with the path: over a region whose raster or state
+    // grid would pass kMaxRasterCells or kMaxSearchStates, every length of
+    // the search (raster, cell, step, check spacing) grows by one factor,
+    // so memory and time stay bounded (about 100 MB and 20 s) and the
+    // result is coarser in proportion. Every shipped path is far below the
+    // bounds (at most 0.15 M raster cells and 3.5 M states): factor 1.
+    {
+      const Eigen::Vector2d ext = hi - lo;
+      const double m0 = 2 * std::max(o.raster_m, o.cell_m);
+      const double area = (ext.x() + 2 * m0) * (ext.y() + 2 * m0);
+      const double f = std::max({1.0, std::sqrt(area / (o.raster_m * o.raster_m) / kMaxRasterCells),
+                                 std::sqrt(area / (o.cell_m * o.cell_m) * o.heading_cells / kMaxSearchStates)});
+      if (f > 1) o_.raster_m *= f, o_.cell_m *= f, o_.step_m *= f, o_.check_spacing_m *= f;
+    }
+    // The unscaled margin: a scaled one could reach past the path's own grid,
+    // where each Path::Inside is a search over every segment.
     const double margin = 2 * std::max(o.raster_m, o.cell_m);
     origin_ = lo - Eigen::Vector2d::Constant(margin);
     const Eigen::Vector2d size = hi - lo + Eigen::Vector2d::Constant(2 * margin);
-    rx_ = static_cast<int>(std::ceil(size.x() / o.raster_m));
-    ry_ = static_cast<int>(std::ceil(size.y() / o.raster_m));
+    rx_ = static_cast<int>(std::ceil(size.x() / o_.raster_m));
+    ry_ = static_cast<int>(std::ceil(size.y() / o_.raster_m));
     inside_.resize(static_cast<size_t>(rx_) * ry_);
     for (int j = 0; j < ry_; ++j)
       for (int i = 0; i < rx_; ++i) {
-        const Eigen::Vector2d c = origin_ + Eigen::Vector2d((i + 0.5) * o.raster_m, (j + 0.5) * o.raster_m);
+        const Eigen::Vector2d c = origin_ + Eigen::Vector2d((i + 0.5) * o_.raster_m, (j + 0.5) * o_.raster_m);
         inside_[static_cast<size_t>(j) * rx_ + i] = path.Inside(c) ? 1 : 0;
       }
-    cx_ = static_cast<int>(std::ceil(size.x() / o.cell_m));
-    cy_ = static_cast<int>(std::ceil(size.y() / o.cell_m));
+    cx_ = static_cast<int>(std::ceil(size.x() / o_.cell_m));
+    cy_ = static_cast<int>(std::ceil(size.y() / o_.cell_m));
   }
 
   bool Inside(double x, double y) const {

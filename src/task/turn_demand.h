@@ -27,7 +27,10 @@
 // exact as the cells shrink. Bisection on the bound to tolerance_per_m; a
 // number is 0 when no turn that way is needed and +inf when the goal is
 // unreachable even at max_curvature_per_m. Deterministic; 1-5 s per
-// shipped path.
+// shipped path. It scales with the path: over a region that would need more
+// than 2 M raster cells or 8 M states, raster_m, cell_m, step_m and
+// check_spacing_m grow by one factor (memory and time stay bounded, the
+// answer is coarser in proportion); no shipped path comes near.
 #include <limits>
 #include <string>
 #include <vector>
