@@ -315,6 +315,46 @@ TEST_F(HostileInput, FileNumbersHaveTheFlagsRanges) {
   EXPECT_FALSE(fs::exists(dir_ / "run"));
 }
 
+// Contradictions are refused, never resolved by "the last wins": a capture's
+// directive given twice (ParseMocapCsv), a parameter fitted twice
+// (SysIdOptions::IsValid), a replay segment ending before the path begins
+// (ReadReplayFile), ARS step sizes and noise beyond the flags' bounds
+// (ArsOptions::IsValid, kMaxArsStepSize and kMaxArsNoiseStd).
+TEST_F(HostileInput, ContradictionsAreRefused) {
+  auto train = [&](const std::string& ars) {
+    Write("t.yaml", "name: t\nmethod: flat\npath: " + Source("paths/path1.yaml") +
+                        "\nepisode_time_limit_s: 0.2\nars: {num_directions: 1, top_directions: 1, eval_episodes: 0, " +
+                        ars + "}\nmax_iterations: 1\n");
+  };
+  std::vector<Case> cases = {
+      {"ARS step size 1e300", "train {d}/t.yaml --out {d}/run", 2, "step_size: must be in (0, 100], got 1e+300",
+       [&] { train("step_size: 1e300"); }},
+      {"ARS noise 1e300", "train {d}/t.yaml --out {d}/run", 2, "noise_std: must be in (0, 100], got 1e+300",
+       [&] { train("noise_std: 1e300"); }},
+  };
+  if (HasAnalysis()) {
+    const std::string sample = Source("analysis/replay/samples/synthetic_run");
+    const std::string mocap = Read(sample + "/mocap.csv");
+    cases.push_back({"a capture declaring its units twice", "log show {d}/twice.csv", 2,
+                     "{d}/twice.csv:4: units: declared again (first on line 3)", [this, mocap] {
+                       Write("twice.csv", std::string(mocap).insert(mocap.find("# up"), "# units: m\n"));
+                     }});
+    cases.push_back({"a sysid parameter given twice",
+                     "sysid --robot-log " + sample + "/robot_log.pb --params kp,strength,kp", 2,
+                     "parameter 'kp' given twice"});
+    cases.push_back({"a replay segment ending at -1 m", "replay --replay-file {d}/replay.yaml --out {d}/r", 2,
+                     "segments[0].end_m: must be in [0, 1e6] m, got -1", [this, sample] {
+                       Write("replay.yaml",
+                             "policy: " + sample + "/policy.json\npath: " + Source("paths/bend_left.yaml") +
+                                 "\nsegments:\n  - name: a\n    end_m: -1\n    runs:\n      - {robot_log: " + sample +
+                                 "/robot_log.pb}\n");
+                     }});
+  }
+  RunTable(cases, 60);
+  EXPECT_FALSE(fs::exists(dir_ / "run"));
+  EXPECT_FALSE(fs::exists(dir_ / "r"));
+}
+
 // Every float flag of every command refuses NaN, infinity and a number that
 // overflows a double, whatever the command's other flags: the flags come from
 // the program's own help (every subcommand, recursively), so a new float flag

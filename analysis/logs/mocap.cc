@@ -140,6 +140,10 @@ MocapLog ParseMocapCsv(const std::string& text, const std::string& source, const
       const size_t colon = body.find(':');
       if (colon == std::string::npos) continue;  // a plain comment
       const std::string key = Trim(body.substr(0, colon)), value = Trim(body.substr(colon + 1));
+      // A directive given twice contradicts itself or repeats: refused,
+      // never "the last wins".
+      if (directive_line.count(key) && key != "synthetic")
+        throw InputError(source, lineno, key, fmt::format("declared again (first on line {})", directive_line[key]));
       directive_line[key] = lineno;
       auto bad = [&](const char* allowed) {
         throw InputError(source, lineno, key, fmt::format("unknown value '{}' (one of: {})", value, allowed));

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/atomic_file.h"
+#include "core/checks.h"
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/random.h"
@@ -471,6 +472,8 @@ ReplayFile ReadReplayFile(const std::filesystem::path& file, const SimOptions& s
     double end_m = NAN;
     if (segs[i]["end_m"]) {
       sf.Field("end_m", &end_m);
+      // Arc length along the path, m: the path's own bound on coordinates.
+      if (!FiniteInRange(end_m, 0, 1e6)) sf.Fail("end_m", fmt::format("must be in [0, 1e6] m, got {}", end_m));
       seg.end_m = end_m;
     }
     const YAML::Node runs = sf.Raw("runs");

@@ -21,6 +21,12 @@ bool SysIdOptions::IsValid(std::string* error) const {
     *error = "no parameters to fit";
     return false;
   }
+  for (size_t i = 0; i < parameters.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (parameters[i] == parameters[j]) {
+        *error = fmt::format("parameter '{}' given twice", parameters[i]);
+        return false;
+      }
   if (!(fit_start_s >= 0 && fit_end_s > fit_start_s && test_end_s > fit_end_s)) {
     *error = fmt::format("windows must satisfy 0 <= fit start < fit end < test end, got {}, {}, {}", fit_start_s,
                          fit_end_s, test_end_s);

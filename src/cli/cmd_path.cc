@@ -237,8 +237,8 @@ void RegisterPath(CLI::App& app) {
       ->check(CLI::Range(int64_t{1}, int64_t{100000}));
   uni->add_option("--directions", u->ars.num_directions, "N")->check(CLI::Range(1, 10000));
   uni->add_option("--top", u->ars.top_directions, "b <= N")->check(CLI::Range(1, 10000));
-  uni->add_option("--step-size", u->ars.step_size, "alpha")->check(PositiveAtMost(100));
-  uni->add_option("--noise", u->ars.noise_std, "nu")->check(PositiveAtMost(100));
+  uni->add_option("--step-size", u->ars.step_size, "alpha")->check(PositiveAtMost(kMaxArsStepSize));
+  uni->add_option("--noise", u->ars.noise_std, "nu")->check(PositiveAtMost(kMaxArsNoiseStd));
   uni->add_option("--no-progress-s", u->o.task.no_progress_s,
                   "end an episode that has not advanced 0.1 m along the path for this long, s (0: never)")
       ->check(FiniteRange(0, 3600));

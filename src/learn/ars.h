@@ -90,6 +90,11 @@ std::optional<ArsVersion> ArsVersionFromString(std::string_view s);
 // parameter vectors and two episodes in memory; 10^4 is far past the paper's
 // settings and fails with a named field instead of std::bad_alloc.
 inline constexpr int kMaxArsDirections = 10000;
+// Bounds of alpha and nu in a file or a flag (TrainingConfig::IsValid, hrl
+// path unicycle): the project uses 0.005-0.05; far beyond, a step's norm
+// overflows. (ArsOptions::IsValid takes any finite positive value.)
+inline constexpr double kMaxArsStepSize = 100;
+inline constexpr double kMaxArsNoiseStd = 100;
 
 struct ArsOptions {
   ArsVersion version = ArsVersion::kV2;

@@ -72,6 +72,14 @@ bool TrainingConfig::IsValid(std::string* e) const {
     return Fail(e, "init_policy: a flat policy has no low level to transfer");
   std::string sub;
   if (!ars.IsValid(&sub)) return Fail(e, "ars." + sub);
+  // A file's alpha and nu have the flags' bounds (hrl path unicycle): beyond
+  // them a step's norm overflows and the run "finishes" with infinite values.
+  if (!(ars.step_size <= kMaxArsStepSize))
+    return Fail(
+        e, fmt::format("ars.step_size: must be in (0, {}], got {}", kMaxArsStepSize, CompactNumber(ars.step_size)));
+  if (!(ars.noise_std <= kMaxArsNoiseStd))
+    return Fail(
+        e, fmt::format("ars.noise_std: must be in (0, {}], got {}", kMaxArsNoiseStd, CompactNumber(ars.noise_std)));
   if (max_iterations < 0 || max_env_steps < 0) return Fail(e, "max_iterations / max_env_steps: must be >= 0");
   if (max_iterations == 0 && max_env_steps == 0)
     return Fail(e, "max_iterations, max_env_steps: give at least one budget");
