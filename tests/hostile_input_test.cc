@@ -355,6 +355,40 @@ TEST_F(HostileInput, ContradictionsAreRefused) {
   EXPECT_FALSE(fs::exists(dir_ / "r"));
 }
 
+// A run that failed at its final write (here eval_trajectory.csv, a folder in
+// the way) and is run again once the cause is gone trains nothing more: its
+// final evaluation is the one in progress.csv (FinalFromProgress), on the
+// console and in the manifest, not 0.
+TEST_F(HostileInput, AResumeAfterAFailedFinalWriteReportsTheRealFinalReturn) {
+  Write("t.yaml", "name: t\nmethod: flat\npath: " + Source("paths/path1.yaml") +
+                      "\nepisode_time_limit_s: 0.3\nars: {num_directions: 1, top_directions: 1, eval_episodes: 1}\n"
+                      "max_iterations: 2\n");
+  fs::create_directories(dir_ / "run" / "eval_trajectory.csv");
+  ASSERT_EQ(Hrl(D("train {d}/t.yaml --out {d}/run --threads 1"), "", 120).status, 2);
+  fs::remove(dir_ / "run" / "eval_trajectory.csv");
+  const auto r = Hrl(D("train {d}/t.yaml --out {d}/run --threads 1"), "", 120);
+  ASSERT_EQ(r.status, 0) << r.err;
+  // The last row's eval_return, as the program prints it.
+  std::istringstream csv(Read(dir_ / "run" / "progress.csv"));
+  std::string header, line, last;
+  std::getline(csv, header);
+  while (std::getline(csv, line))
+    if (!line.empty()) last = line;
+  std::vector<std::string> names, cells;
+  for (std::stringstream h(header); std::getline(h, line, ',');) names.push_back(line);
+  for (std::stringstream l(last); std::getline(l, line, ',');) cells.push_back(line);
+  const auto col = std::find(names.begin(), names.end(), "eval_return") - names.begin();
+  ASSERT_LT(static_cast<size_t>(col), cells.size());
+  const double final_return = std::stod(cells[col]);
+  ASSERT_NE(final_return, 0.0) << "the test needs a non-zero evaluation";
+  EXPECT_THAT(r.out + r.err, HasSubstr(fmt::format("final eval return {:.3f}", final_return)));
+  const auto manifest = nlohmann::json::parse(Read(dir_ / "run" / "manifest.json"));
+  EXPECT_EQ(manifest["status"], "finished");
+  // As exact as progress.csv's text holds it.
+  EXPECT_NEAR(manifest["final_eval_return"].get<double>(), final_return, 1e-9 * std::abs(final_return));
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "run" / "eval_trajectory.csv"));
+}
+
 // Every float flag of every command refuses NaN, infinity and a number that
 // overflows a double, whatever the command's other flags: the flags come from
 // the program's own help (every subcommand, recursively), so a new float flag

@@ -75,6 +75,17 @@ HierarchicalPolicy BasePolicy(const TrainingConfig& c) {
   return policy;
 }
 
+// The last row of a run's progress.csv: its env steps and final evaluation
+// (what a call that trained nothing reports).
+void FinalFromProgress(const fs::path& progress_csv, RunOutcome* outcome) {
+  if (!fs::exists(progress_csv)) return;
+  const LearningCurve c = ReadLearningCurve(progress_csv);  // accepts NaN evaluations
+  if (c.empty()) return;
+  outcome->env_steps = static_cast<int64_t>(c.env_steps.back());
+  outcome->final_eval_return = c.eval_return.back();
+  outcome->final_eval_progress = c.eval_progress.back();
+}
+
 }  // namespace
 
 RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Executor& executor,
@@ -123,14 +134,7 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
   if (match == FolderMatch::kSame && info.status == "finished") {
     outcome.status = RunStatus::kAlreadyFinished;
     outcome.iterations = info.iterations;
-    if (fs::exists(progress_csv)) {
-      const LearningCurve c = ReadLearningCurve(progress_csv);  // accepts NaN evaluations
-      if (!c.empty()) {
-        outcome.env_steps = static_cast<int64_t>(c.env_steps.back());
-        outcome.final_eval_return = c.eval_return.back();
-        outcome.final_eval_progress = c.eval_progress.back();
-      }
-    }
+    FinalFromProgress(progress_csv, &outcome);
     print(fmt::format("[{}] already finished ({} iterations)", label, info.iterations));
     return outcome;
   }
@@ -265,6 +269,11 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
     if (!summary.iterations.empty()) {
       outcome.final_eval_return = summary.iterations.back().eval_return;
       outcome.final_eval_progress = summary.iterations.back().eval_progress;
+    } else if (root) {
+      // Nothing left to train (a run that failed after its last iteration,
+      // at a final write, resumed): its last evaluation is in progress.csv.
+      FinalFromProgress(progress_csv, &outcome);
+      outcome.env_steps = summary.state.env_steps;
     }
     outcome.wall_s = summary.wall_s;
     if (root && po.task == LearningTask::kPath) {
