@@ -88,7 +88,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS src/sim/minitaur.
 include(cmake/layers.cmake)
 
 hrlq_layer(core
-  SOURCES atomic_file.cc atomic_file.h checks.cc checks.h csv.cc csv.h error.cc error.h
+  SOURCES atomic_file.cc atomic_file.h checks.cc checks.h csv.cc csv.h error.cc error.h folder_lock.cc folder_lock.h
           limits.h
           obs_normalisation.h random.h running_stats.h
   PUBLIC_LIBS Eigen3::Eigen fmt::fmt spdlog::spdlog)

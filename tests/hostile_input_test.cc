@@ -20,6 +20,7 @@
 #include "cli_fixture.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/folder_lock.h"
 
 namespace hrlq {
 namespace {
@@ -387,6 +388,47 @@ TEST_F(HostileInput, AResumeAfterAFailedFinalWriteReportsTheRealFinalReturn) {
   // As exact as progress.csv's text holds it.
   EXPECT_NEAR(manifest["final_eval_return"].get<double>(), final_return, 1e-9 * std::abs(final_return));
   EXPECT_TRUE(fs::is_regular_file(dir_ / "run" / "eval_trajectory.csv"));
+}
+
+// One writer per folder (FolderLock, core/folder_lock.h): while a process
+// holds a run, results or render folder, `hrl train`, `hrl batch` and `hrl
+// render` into it stop at once with "folder in use by process P on host H";
+// once it is released they run, and leave no lock file behind.
+TEST_F(HostileInput, OneWriterPerFolder) {
+  char host[256] = {0};
+  ASSERT_EQ(::gethostname(host, sizeof host - 1), 0);
+  const std::string holder = fmt::format("folder in use by process {} on host {}", ::getpid(), host);
+  Write("t.yaml", "name: t\nmethod: flat\npath: " + Source("paths/path1.yaml") +
+                      "\nepisode_time_limit_s: 0.2\nars: {num_directions: 1, top_directions: 1, eval_episodes: 0}\n"
+                      "max_iterations: 1\n");
+  {
+    const FolderLock held(dir_ / "run");
+    EXPECT_THROW(FolderLock(dir_ / "run"), InputError);  // a second holder, even in this process
+    const FolderLock results(dir_ / "res");
+    std::vector<Case> cases = {
+        {"train into a held run folder", "train {d}/t.yaml --out {d}/run", 2, "{d}/run: " + holder},
+        {"batch into a held results folder",
+         "batch " + Source("bench/experiments/smoke_all.yaml") + " --results {d}/res --threads 1", 2,
+         "{d}/res: " + holder, nullptr, HRLQ_SOURCE_DIR},
+    };
+    if (HasAnalysis()) {
+      CleanTrajectory();
+      fs::create_directories(dir_ / "frames");
+      cases.push_back({"render into a held folder",
+                       "render --replay {d}/clean.csv --path " + Source("paths/path1.yaml") +
+                           " --out {d}/frames --fps 10 --width 64 --height 48",
+                       2, "{d}/frames: folder in use by process", [] {}});
+    }
+    const FolderLock frames(dir_ / "frames");
+    RunTable(cases, 60);
+    EXPECT_FALSE(fs::exists(dir_ / "run" / "manifest.json"));
+    EXPECT_TRUE(fs::is_empty(dir_ / "frames") || !fs::exists(dir_ / "frames" / "frame_00000.png"));
+  }
+  const auto r = Hrl(D("train {d}/t.yaml --out {d}/run --threads 1"), "", 120);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "run" / "manifest.json"));
+  EXPECT_FALSE(fs::exists(FolderLock::LockFileOf(dir_ / "run")));
+  EXPECT_EQ(FolderLock::LockFileOf(dir_ / "run"), dir_ / ".run.hrl.lock");
 }
 
 // Every float flag of every command refuses NaN, infinity and a number that

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <exception>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -13,6 +14,7 @@
 #include "core/atomic_file.h"
 #include "core/checks.h"
 #include "core/error.h"
+#include "core/folder_lock.h"
 #include "learn/aggregate.h"
 #include "learn/learning_curve.h"
 #include "task/path_io.h"
@@ -464,6 +466,14 @@ BatchResult Batch::Run() {
       st_[st->index].selected = true;
     }
   }
+  // One writer per results folder (core/folder_lock.h), held by the root
+  // before it reads any run folder; a dry run only reads.
+  std::unique_ptr<FolderLock> lock;
+  if (!o_.dry_run)
+    RootDecides([&]() -> int64_t {
+      lock = std::make_unique<FolderLock>(results_);
+      return 0;
+    });
   // The plan: settings and winners as far as they can be known now; every
   // known run folder is checked.
   for (int i : e_.order) {

@@ -4,7 +4,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "control/policy_io.h"
@@ -12,6 +14,7 @@
 #include "core/checks.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/folder_lock.h"
 #include "core/random.h"
 #include "hrlq/version.h"
 #include "learn/ars_checkpoint.h"
@@ -126,6 +129,20 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
   po.frozen_blocks = config.freeze;
   const LocomotionProblem problem(BasePolicy(config), po);
 
+  // One writer per run folder (core/folder_lock.h): the root holds it from
+  // before it reads the folder's state until the run's last write.
+  // Under MPI every rank learns whether the root has it.
+  std::unique_ptr<FolderLock> lock;
+  std::exception_ptr lock_error;
+  if (root) try {
+      lock = std::make_unique<FolderLock>(run_dir);
+    } catch (...) {
+      lock_error = std::current_exception();
+    }
+  if (executor.ShareFromRoot(lock_error ? 1 : 0)) {
+    if (lock_error) std::rethrow_exception(lock_error);
+    throw InputError(run_dir.string(), 0, "", "stopped: the root process could not lock the folder");
+  }
   RunFolderInfo info = ReadRunFolder(run_dir);
   std::string why;
   const FolderMatch match = options.restart ? FolderMatch::kEmpty : MatchRunFolder(config, info, &why);
