@@ -21,6 +21,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/folder_lock.h"
+#include "core/staged_folder.h"
 
 namespace hrlq {
 namespace {
@@ -429,6 +430,90 @@ TEST_F(HostileInput, OneWriterPerFolder) {
   EXPECT_TRUE(fs::exists(dir_ / "run" / "manifest.json"));
   EXPECT_FALSE(fs::exists(FolderLock::LockFileOf(dir_ / "run")));
   EXPECT_EQ(FolderLock::LockFileOf(dir_ / "run"), dir_ / ".run.hrl.lock");
+}
+
+// A multi-file result is written into a staging folder and swapped in whole
+// (StagedFolder, core/staged_folder.h; used by render, replay and latent
+// sweep): unfinished, the old result stays as it was and the staging folder
+// goes; one left by a killed process is removed by the next writer.
+TEST_F(HostileInput, MultiFileOutputsAreStaged) {
+  const fs::path out = dir_ / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "old_a.txt") << "old a";
+  std::ofstream(out / "old_b.txt") << "old b";
+  auto staging_left = [&] {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(dir_)) n += e.path().filename().string().rfind(".out.staging.", 0) == 0;
+    return n;
+  };
+  {
+    StagedFolder staged(out);
+    std::ofstream(staged.dir() / "new_a.txt") << "new a";
+    // Not committed (an error half-way): the old result is untouched.
+  }
+  EXPECT_EQ(Read(out / "old_a.txt"), "old a");
+  EXPECT_FALSE(fs::exists(out / "new_a.txt"));
+  EXPECT_EQ(staging_left(), 0);
+  {
+    StagedFolder staged(out);
+    std::ofstream(staged.dir() / "new_a.txt") << "new a";
+    staged.Commit();
+  }
+  EXPECT_EQ(Read(out / "new_a.txt"), "new a");
+  EXPECT_FALSE(fs::exists(out / "old_a.txt"));  // whole, never mixed
+  EXPECT_FALSE(fs::exists(out / "old_b.txt"));
+  EXPECT_EQ(staging_left(), 0);
+  // A first result: a plain rename; a file in the way is refused.
+  {
+    StagedFolder staged(dir_ / "fresh");
+    std::ofstream(staged.dir() / "x") << "x";
+    staged.Commit();
+  }
+  EXPECT_EQ(Read(dir_ / "fresh" / "x"), "x");
+  std::ofstream(dir_ / "file") << "f";
+  EXPECT_THROW(StagedFolder(dir_ / "file"), InputError);
+  // A staging folder of a process of this host that no longer runs is
+  // removed by the next writer.
+  const std::string host = TemporaryNamePrefix(out).substr(std::string("out.tmp.").size());
+  int dead = 0;
+  for (int pid = 4194301; pid > 4000000 && !dead; --pid)
+    if (::kill(pid, 0) != 0 && errno == ESRCH) dead = pid;
+  ASSERT_GT(dead, 0);
+  const fs::path stale = dir_ / (".out.staging." + host + std::to_string(dead));
+  fs::create_directories(stale);
+  { StagedFolder staged(out); }
+  EXPECT_FALSE(fs::exists(stale));
+
+  // Through the program: a render stopped by SIGTERM leaves either the old
+  // frames or all the new ones, and no staging folder after the next run.
+  if (!HasAnalysis()) return;
+  ASSERT_EQ(Hrl(D("policy init --method flat --out {d}/flat.json")).status, 0);
+  ASSERT_EQ(Hrl(D("eval --policy {d}/flat.json --path " + Source("paths/path1.yaml") +
+                  " --time-limit 3 --trajectory {d}/traj.csv"))
+                .status,
+            0);
+  const std::string render = "render --replay {d}/traj.csv --path " + Source("paths/path1.yaml") +
+                             " --out {d}/frames --fps 60 --width 64 --height 48";
+  ASSERT_EQ(Hrl(D(render + " --composite 0")).status, 0);
+  std::vector<std::string> first;
+  for (const auto& e : fs::directory_iterator(dir_ / "frames")) first.push_back(e.path().filename().string());
+  std::sort(first.begin(), first.end());
+  ASSERT_GT(first.size(), 20u);
+  const std::string frame0 = Read(dir_ / "frames" / first[0]);
+  // Stopped after 1 s, with a composite added so the new result differs.
+  Hrl(D(render + " --composite 3"), "", 1);  // timeout sends SIGTERM after 1 s
+  std::vector<std::string> now;
+  for (const auto& e : fs::directory_iterator(dir_ / "frames")) now.push_back(e.path().filename().string());
+  std::sort(now.begin(), now.end());
+  if (fs::exists(dir_ / "frames" / "composite.png")) {
+    EXPECT_EQ(now.size(), first.size() + 1);  // all of the new result
+  } else {
+    EXPECT_EQ(now, first);  // all of the old one
+    EXPECT_EQ(Read(dir_ / "frames" / first[0]), frame0);
+  }
+  ASSERT_EQ(Hrl(D(render + " --composite 0")).status, 0);
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".staging."), std::string::npos) << e.path();
 }
 
 // Every float flag of every command refuses NaN, infinity and a number that

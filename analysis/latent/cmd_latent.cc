@@ -12,6 +12,8 @@
 #include "control/policy_io.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/folder_lock.h"
+#include "core/staged_folder.h"
 #include "figures/figure_inputs.h"
 #include "latent/latent_sweep.h"
 #include "latent/stage_sweep.h"
@@ -33,8 +35,9 @@ void CheckWritable(const fs::path& dir) {
   fs::remove(probe, ec);
 }
 
+// Writes into `out`; `shown` is the folder the user will find them in.
 latent::SweepResult SweepOne(const HierarchicalPolicy& policy, const std::string& name, const latent::SweepOptions& o,
-                             const fs::path& out) {
+                             const fs::path& out, const fs::path& shown) {
   if (policy.method() == PolicyMethod::kExpert)
     fmt::print("{}: expert policy, steering input swept over [-1, 1]\n", name);
   else
@@ -54,7 +57,7 @@ latent::SweepResult SweepOne(const HierarchicalPolicy& policy, const std::string
     plot::SaveFigure(latent::SweepFigure(r, latent::SweepSet::kCube, name + ": sample of the latent cube"),
                      out / "sweep_cube.png");
   fmt::print("{}", text);
-  fmt::print("wrote {}/ (sweep.csv, tracks.csv, summary.csv, summary.txt, sweep_*.png)\n", out.string());
+  fmt::print("wrote {}/ (sweep.csv, tracks.csv, summary.csv, summary.txt, sweep_*.png)\n", shown.string());
   return r;
 }
 
@@ -114,8 +117,12 @@ void RegisterLatent(CLI::App& app) {
                                      MethodName(policy.method())));
       const std::string problem = a->o.Problem(policy.spec().CommandDim());
       if (!problem.empty()) throw InputError(a->policy, 0, "", problem);
-      CheckWritable(out);
-      SweepOne(policy, name_of(a->policy), a->o, out);
+      CheckWritable(out.parent_path().empty() ? fs::path(".") : out.parent_path());
+      // One writer; every file staged and swapped in whole (core/staged_folder.h).
+      const FolderLock lock(out);
+      StagedFolder staged(out);
+      SweepOne(policy, name_of(a->policy), a->o, staged.dir(), out);
+      staged.Commit();
       return 0;
     }
     // Every seed of a stage: load and check them all before running any.
@@ -128,16 +135,19 @@ void RegisterLatent(CLI::App& app) {
       const std::string problem = a->o.Problem(policies.back().spec().CommandDim());
       if (!problem.empty()) throw InputError(f.string(), 0, "", problem);
     }
-    CheckWritable(out);
+    CheckWritable(out.parent_path().empty() ? fs::path(".") : out.parent_path());
+    const FolderLock lock(out);
+    StagedFolder staged(out);
     std::vector<latent::SeedSummary> seeds;
     for (size_t i = 0; i < files.size(); ++i) {
       const std::string name = figures::LabelFor(files[i]);
-      const latent::SweepResult r = SweepOne(policies[i], name_of(files[i]), a->o, out / name);
+      const latent::SweepResult r = SweepOne(policies[i], name_of(files[i]), a->o, staged.dir() / name, out / name);
       for (const auto& s : r.summaries) seeds.push_back({name, s});
     }
-    WriteFileAtomic(out / "stage_summary.csv", latent::StageSummaryCsv(seeds));
+    WriteFileAtomic(staged.dir() / "stage_summary.csv", latent::StageSummaryCsv(seeds));
     const std::string text = latent::StageSummaryText(seeds);
-    WriteFileAtomic(out / "stage_summary.txt", text);
+    WriteFileAtomic(staged.dir() / "stage_summary.txt", text);
+    staged.Commit();
     fmt::print("{}wrote {}/stage_summary.csv\n", text, out.string());
     return 0;
   });

@@ -11,6 +11,8 @@
 #include "cli/commands.h"
 #include "cli/flag_checks.h"
 #include "core/error.h"
+#include "core/folder_lock.h"
+#include "core/staged_folder.h"
 #include "figures/figure_inputs.h"
 #include "render/frame_output.h"
 #include "render/scene_renderer.h"
@@ -64,6 +66,11 @@ void RegisterRender(CLI::App& app) {
       if (!probe) throw InputError("--out", 0, "", fmt::format("cannot write into {}", out.string()));
     }
     fs::remove(out / ".hrl_write_probe", ec);
+    const FolderLock lock(out);  // one writer per folder: frames of two renders never mix
+    // Frames, video and composite go to a staging folder swapped in at the
+    // end: a render stopped half-way leaves the old result whole.
+    StagedFolder staged(out);
+    const fs::path dir = staged.dir();
 
     render::RenderOptions ro;
     ro.width_px = a->width, ro.height_px = a->height;
@@ -71,11 +78,11 @@ void RegisterRender(CLI::App& app) {
     render::SceneRenderer renderer(model, path, ro);
     std::unique_ptr<render::VideoFile> video;
     if (!a->video.empty())
-      video = std::make_unique<render::VideoFile>(out / a->video, 1.0 / (every * dt), a->width, a->height);
+      video = std::make_unique<render::VideoFile>(dir / a->video, 1.0 / (every * dt), a->width, a->height);
     const auto t0 = std::chrono::steady_clock::now();
     for (size_t i = 0; i < poses.size(); ++i) {
       const auto& img = renderer.Render({poses[i]});
-      if (!a->no_frames) render::SavePng(img, a->width, a->height, out / fmt::format("frame_{:05d}.png", i));
+      if (!a->no_frames) render::SavePng(img, a->width, a->height, dir / fmt::format("frame_{:05d}.png", i));
       if (video) video->Add(img);
       if (i % 30 == 0 || i + 1 == poses.size()) fmt::print(stderr, "\rrender: frame {}/{}", i + 1, poses.size());
     }
@@ -83,12 +90,7 @@ void RegisterRender(CLI::App& app) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     fmt::print("{} frames ({:.1f} s of episode at {:.1f} frames/s) in {:.1f} s\n", poses.size(),
                poses.back().t_s - poses.front().t_s, 1.0 / (every * dt), wall);
-    if (video) {
-      video->Finish();
-      fmt::print("wrote {} (codec {}{})\n", (out / a->video).string(), video->codec(),
-                 video->codec() == "avc1" || video->codec() == "MJPG" ? "" : ", the H.264 encoder is missing here");
-    }
-    if (!a->no_frames) fmt::print("wrote {}/frame_*.png\n", out.string());
+    if (video) video->Finish();
     if (a->composite > 0) {
       render::RenderOptions co = ro;
       co.camera = render::CameraMode::kOverhead;
@@ -97,9 +99,14 @@ void RegisterRender(CLI::App& app) {
       std::vector<render::RobotPose> some;
       for (int k = 0; k < a->composite; ++k)
         some.push_back(poses[(poses.size() - 1) * k / std::max(1, a->composite - 1)]);
-      render::SavePng(still.Render(some), co.width_px, co.height_px, out / "composite.png");
-      fmt::print("wrote {}\n", (out / "composite.png").string());
+      render::SavePng(still.Render(some), co.width_px, co.height_px, dir / "composite.png");
     }
+    staged.Commit();
+    if (video)
+      fmt::print("wrote {} (codec {}{})\n", (out / a->video).string(), video->codec(),
+                 video->codec() == "avc1" || video->codec() == "MJPG" ? "" : ", the H.264 encoder is missing here");
+    if (!a->no_frames) fmt::print("wrote {}/frame_*.png\n", out.string());
+    if (a->composite > 0) fmt::print("wrote {}\n", (out / "composite.png").string());
     return 0;
   });
 }

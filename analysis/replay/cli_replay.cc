@@ -5,6 +5,8 @@
 #include "cli/flag_checks.h"
 #include "control/policy_io.h"
 #include "core/error.h"
+#include "core/folder_lock.h"
+#include "core/staged_folder.h"
 #include "io/sim_config.h"
 #include "logs/log_kind.h"
 #include "replay/replay.h"
@@ -105,8 +107,13 @@ void RegisterReplay(CLI::App& app) {
         else
           fmt::print("  {}: pose from the robot log; {} decisions\n", rr.name, rr.decisions.size());
     }
-    WriteReplay(results, *path, policy.spec().CommandDim(), a->out);
-    if (!a->no_figures) WriteReplayFigures(results, *path, policy.spec().CommandDim(), a->out, a->pdf);
+    // Every file into a staging folder, swapped in whole at the end: a replay
+    // refused on its last file writes nothing.
+    const FolderLock lock(a->out);
+    StagedFolder staged(a->out);
+    WriteReplay(results, *path, policy.spec().CommandDim(), staged.dir());
+    if (!a->no_figures) WriteReplayFigures(results, *path, policy.spec().CommandDim(), staged.dir(), a->pdf);
+    staged.Commit();
     fmt::print(
         "wrote {}/ (metrics.csv, spread.csv, decisions.csv, trajectories, alignment.yaml, summary.txt, figures)\n",
         a->out);
