@@ -516,6 +516,34 @@ TEST_F(HostileInput, MultiFileOutputsAreStaged) {
     EXPECT_EQ(e.path().filename().string().find(".staging."), std::string::npos) << e.path();
 }
 
+// The video is a file of the output folder: a path out of it is refused; a
+// link or folder in the old result's place is replaced with the result, the
+// link's target untouched.
+TEST_F(HostileInput, TheVideoFollowsTheOutputRules) {
+  if (!HasAnalysis()) GTEST_SKIP() << "built without the analysis tools";
+  CleanTrajectory();
+  const std::string render = "render --replay {d}/clean.csv --path " + Source("paths/path1.yaml") +
+                             " --out {d}/frames --fps 10 --width 64 --height 48 --no-frames";
+  RunTable({
+      {"a video up and out", render + " --video ../x.mp4", 2, "--video: '../x.mp4' must be a file name inside --out"},
+      {"an absolute video path", render + " --video {d}/x.mp4", 2, "must be a file name inside --out"},
+      {"a video in a subfolder", render + " --video a/x.mp4", 2, "must be a file name inside --out"},
+  });
+  EXPECT_FALSE(fs::exists(dir_ / "x.mp4"));
+  fs::create_directories(dir_ / "frames");
+  std::ofstream(dir_ / "target") << "keep";
+  fs::create_symlink(dir_ / "target", dir_ / "frames" / "v.avi");
+  const auto r = Hrl(D(render + " --video v.avi"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(Read(dir_ / "target"), "keep");
+  EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(dir_ / "frames" / "v.avi")));
+  fs::remove(dir_ / "frames" / "v.avi");
+  fs::create_directories(dir_ / "frames" / "v.avi");
+  const auto r2 = Hrl(D(render + " --video v.avi"));
+  ASSERT_EQ(r2.status, 0) << r2.err;
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "frames" / "v.avi"));
+}
+
 // Every float flag of every command refuses NaN, infinity and a number that
 // overflows a double, whatever the command's other flags: the flags come from
 // the program's own help (every subcommand, recursively), so a new float flag

@@ -10,6 +10,7 @@
 
 #include "cli/commands.h"
 #include "cli/flag_checks.h"
+#include "core/checks.h"
 #include "core/error.h"
 #include "core/folder_lock.h"
 #include "core/staged_folder.h"
@@ -51,6 +52,10 @@ void RegisterRender(CLI::App& app) {
       ->check(CLI::Range(0, 50));
   sub->add_flag("--no-frames", a->no_frames, "do not write PNG frames");
   AddRunner(sub, [a] {
+    // The video is one of the output folder's files, never a path out of it.
+    std::string why;
+    if (!a->video.empty() && !IsFolderName(a->video, &why))
+      throw InputError("--video", 0, "", fmt::format("'{}' must be a file name inside --out: {}", a->video, why));
     const auto path = LoadPathFile(a->path);
     const figures::LabelledTrajectory t = figures::LoadTrajectoryItem(a->item, path, a->seed);
     const auto model = RobotModel::Create(SimOptions{}.model);
