@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/checks.h"
 #include "core/csv.h"
 #include "core/error.h"
 #include "io/yaml_fields.h"
@@ -97,6 +98,12 @@ MarkerLayout ParseMarkerLayout(const std::string& text, const std::string& sourc
     mf.Finish();
     if (!m["id"]) mf.Fail("id", "missing required field");
     if (pos.size() != 3) mf.Fail("position", fmt::format("expected [x, y, z] in m, got {} numbers", pos.size()));
+    // On the robot's body, m: a marker metres away is a unit or sign mistake,
+    // refused before a solver tries to fit it.
+    for (double x : pos)
+      if (!FiniteInRange(x, -kMaxMarkerOffsetM, kMaxMarkerOffsetM))
+        mf.Fail("position", fmt::format("{} m is beyond {} m of the body frame's origin (positions are in m)",
+                                        CompactNumber(x), kMaxMarkerOffsetM));
     if (layout.IndexOf(id) >= 0) mf.Fail("id", fmt::format("marker id {} appears twice", id));
     layout.ids.push_back(id);
     layout.body_positions.emplace_back(pos[0], pos[1], pos[2]);

@@ -70,6 +70,8 @@ struct MocapLog {
 
 // Marker positions in the robot's body frame (x forward, y left, z up; m).
 // YAML: markers: [{id: 3, position: [0.1, 0.05, 0.02]}, ...], min_markers: 3
+// Each coordinate within kMaxMarkerOffsetM of the origin (the robot is 0.4 m).
+inline constexpr double kMaxMarkerOffsetM = 2.0;
 struct MarkerLayout {
   std::string source;
   std::vector<int> ids;
