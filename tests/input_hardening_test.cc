@@ -153,13 +153,10 @@ TEST_F(Hardening, NumbersNaNInfinitiesSeedsSizesDivergenceDurations) {
       {"num_directions 1e9", "train {d}/huge_n.yaml --out {d}/r4 --quiet", 2,
        "ars.num_directions: must be in [1, 10000], got 1000000000", [&] { EXPECT_FALSE(fs::exists(dir_ / "r4")); }},
       {"window_steps 2e9", "train {d}/window.yaml --out {d}/r5 --quiet", 2, "expert.window_steps"},
-      {"step size 1e308 diverges", "train {d}/diverges.yaml --out {d}/div --quiet", 2,
-       "run diverges ({d}/div): training diverged in iteration 1: parameter 0 is inf after the update",
-       [&] {
-         EXPECT_THAT(Manifest("div"), HasSubstr("\"status\": \"failed\""));
-         EXPECT_THAT(Manifest("div"), HasSubstr("ars.step_size is likely too large"));
-         EXPECT_FALSE(fs::exists(dir_ / "div/policy.json"));
-       }},
+      // Refused before training, at the flags' bound (it used to diverge in
+      // iteration 1; RunArsIteration's divergence check is tested in ars_test).
+      {"step size 1e308", "train {d}/diverges.yaml --out {d}/div --quiet", 2,
+       "ars.step_size: must be in (0, 100], got 1e+308", [&] { EXPECT_FALSE(fs::exists(dir_ / "div/policy.json")); }},
       {"command time 4000", "sim --commands {d}/late.csv --out {d}/good.csv", 2,
        "{d}/late.csv:3: t: 4000 s is too late: a run simulates at most 3600 s",
        [&] { EXPECT_EQ(Read(dir_ / "good.csv"), "kept\n"); }},

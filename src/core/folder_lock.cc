@@ -45,7 +45,12 @@ std::filesystem::path FolderLock::LockFileOf(const std::filesystem::path& dir) {
 
 FolderLock::FolderLock(const std::filesystem::path& dir) : file_(LockFileOf(dir)) {
   if (dir.empty()) throw InputError("''", 0, "", "the output folder name is empty");
-  CreateOutputFolder(file_.parent_path());
+  try {
+    CreateOutputFolder(file_.parent_path());
+  } catch (const InputError&) {
+    CreateOutputFolder(dir);  // names `dir` and what is in its way, like any output folder
+    throw;
+  }
   const std::string name = file_.string();
   for (;;) {
     const int fd = ::open(name.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
