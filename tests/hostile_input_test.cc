@@ -22,6 +22,7 @@
 #include "core/error.h"
 #include "core/folder_lock.h"
 #include "core/staged_folder.h"
+#include "sim/motor_commands.h"
 
 namespace hrlq {
 namespace {
@@ -542,6 +543,27 @@ TEST_F(HostileInput, TheVideoFollowsTheOutputRules) {
   const auto r2 = Hrl(D(render + " --video v.avi"));
   ASSERT_EQ(r2.status, 0) << r2.err;
   EXPECT_TRUE(fs::is_regular_file(dir_ / "frames" / "v.avi"));
+}
+
+// Checks that came too late: a marker layout's positions are bounded when it
+// is read (kMaxMarkerOffsetM), so a 1e300 m layout is one line before any
+// solver runs.
+TEST_F(HostileInput, ALayoutIsCheckedWhenRead) {
+  if (!HasAnalysis()) GTEST_SKIP() << "built without the analysis tools";
+  const std::string sample = Source("analysis/replay/samples/synthetic_run");
+  std::string layout = Read(sample + "/layout.yaml");
+  const std::string first = "[0.15, 0.05, 0.05]";
+  ASSERT_NE(layout.find(first), std::string::npos);
+  layout.replace(layout.find(first), first.size(), "[1e300, 0.05, 0.05]");
+  Write("layout.yaml", layout);
+  RunTable({{"a layout at 1e300 m", "log show " + sample + "/mocap.csv --layout {d}/layout.yaml", 2,
+             "{d}/layout.yaml:6: markers[0].position: 1e+300 m is beyond 2 m of the body frame's origin"},
+            {"a replay with it",
+             "replay --robot-log " + sample + "/robot_log.pb --mocap " + sample +
+                 "/mocap.csv --layout {d}/layout.yaml --policy " + sample + "/policy.json --path " +
+                 Source("paths/bend_left.yaml") + " --out {d}/r",
+             2, "m is beyond 2 m of the body frame's origin"}});
+  EXPECT_FALSE(fs::exists(dir_ / "r"));
 }
 
 // Every float flag of every command refuses NaN, infinity and a number that
