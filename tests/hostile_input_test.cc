@@ -566,6 +566,25 @@ TEST_F(HostileInput, ALayoutIsCheckedWhenRead) {
   EXPECT_FALSE(fs::exists(dir_ / "r"));
 }
 
+// The smaller ones: a capture with a UTF-8 byte-order mark is read as a
+// capture; a control character from a file is never echoed into the error
+// line (main prints \xNN).
+TEST_F(HostileInput, SmallerOnes) {
+  if (!HasAnalysis()) GTEST_SKIP() << "built without the analysis tools";
+  const std::string sample = Source("analysis/replay/samples/synthetic_run");
+  Write("bom.csv", "\xEF\xBB\xBF" + Read(sample + "/mocap.csv"));
+  const auto bom = Hrl(D("log show {d}/bom.csv"));
+  EXPECT_EQ(bom.status, 0) << bom.err;
+  EXPECT_THAT(bom.out, HasSubstr("motion capture"));
+  std::string commands = "t";
+  for (const auto& n : MotorColumnNames()) commands += "," + n;
+  Write("nul.csv", commands + "\n0,1,2,3,4,5,6,7,8\n1," + std::string("1\0\x1b[2J", 6) + ",2,3,4,5,6,7,8\n");
+  const auto nul = Hrl(D("sim --commands {d}/nul.csv --out {d}/s.csv"));
+  EXPECT_EQ(nul.status, 2) << nul.err;
+  EXPECT_EQ(Lines(nul.err), 1) << nul.err;
+  for (char c : nul.err) EXPECT_TRUE(c == '\n' || static_cast<unsigned char>(c) >= 0x20) << static_cast<int>(c);
+}
+
 // Every float flag of every command refuses NaN, infinity and a number that
 // overflows a double, whatever the command's other flags: the flags come from
 // the program's own help (every subcommand, recursively), so a new float flag

@@ -19,7 +19,9 @@ MocapFormat MocapFlags::Format() const {
 }
 
 bool LooksLikeMocapCsv(const std::string& bytes) {
-  const size_t first = bytes.find_first_not_of(" \t\r\n");
+  // A UTF-8 byte-order mark (spreadsheets write one) before the text.
+  const size_t bom = bytes.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+  const size_t first = bytes.find_first_not_of(" \t\r\n", bom);
   if (first == std::string::npos) return false;
   if (bytes[first] == '#') return true;
   return bytes.compare(first, 6, "time_s") == 0;

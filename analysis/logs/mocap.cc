@@ -128,8 +128,10 @@ std::string FormatMarkerLayout(const MarkerLayout& layout) {
   return o;
 }
 
-MocapLog ParseMocapCsv(const std::string& text, const std::string& source, const MocapFormat& declared,
+MocapLog ParseMocapCsv(const std::string& with_bom, const std::string& source, const MocapFormat& declared,
                        const MarkerLayout* layout) {
+  // A UTF-8 byte-order mark (spreadsheets write one) is not part of the text.
+  const std::string text = with_bom.compare(0, 3, "\xEF\xBB\xBF") == 0 ? with_bom.substr(3) : with_bom;
   // Directives: "# key: value" comment lines before the header.
   MocapFormat ff;
   std::map<std::string, int> directive_line;
