@@ -507,6 +507,8 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
   return e;
 }
 
-Experiment LoadExperiment(const fs::path& file) { return ParseExperiment(ReadFileOrThrow(file, InputKind::kConfig), file.string()); }
+Experiment LoadExperiment(const fs::path& file) {
+  return ParseExperiment(ReadFileOrThrow(file, InputKind::kConfig), file.string());
+}
 
 }  // namespace hrlq

@@ -77,7 +77,9 @@ MotorCommandTable ParseMotorCommands(const std::string& text, const std::string&
   return out;
 }
 
-MotorCommandTable LoadMotorCommands(const std::string& path) { return ParseMotorCommands(ReadFileOrThrow(path, InputKind::kTable), path); }
+MotorCommandTable LoadMotorCommands(const std::string& path) {
+  return ParseMotorCommands(ReadFileOrThrow(path, InputKind::kTable), path);
+}
 
 void RunOpenLoop(MinitaurSim& sim, const std::function<Vec8(double)>& command, double duration_s, std::ostream& out,
                  const std::function<bool(const MinitaurSim&)>& on_step) {
