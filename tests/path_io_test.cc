@@ -206,7 +206,9 @@ TEST(PathIo, ValueRanges) {
   ExpectError(Replace(Valid(), "resolution_m: 0.02", "resolution_m: 0.2"), 9, "centreline.resolution_m",
               "must be in [0.0001, width_m / 4");
   ExpectError(Replace(Valid(), "time_limit_s: 15", "time_limit_s: 0"), 12, "time_limit_s",
-              "must be a finite number > 0");
+              "must be in (0, 3600] s, got 0");
+  ExpectError(Replace(Valid(), "time_limit_s: 15", "time_limit_s: 1e300"), 12, "time_limit_s",
+              "must be in (0, 3600] s, got 1e+300");
   ExpectError(Replace(Valid(), "goal_radius_m: 0.3", "goal_radius_m: -1"), 11, "goal_radius_m",
               "must be a finite number > 0");
   ExpectError(Replace(Valid(), "goal_radius_m: 0.3", "goal_radius_m: 5"), 11, "goal_radius_m",

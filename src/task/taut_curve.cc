@@ -86,7 +86,12 @@ TautCurve ComputeTautCurve(const Path& path) {
   const double h = path.half_width_m();
   const double s0 = path.Project(start).s_m;
   const int n = static_cast<int>(v.size());
-  const double ds = std::min(0.02, h / 4);
+  // Cross-sections every 2 cm (a quarter of the half-width on narrow paths),
+  // farther apart on a path so long that they would pass kMaxPortals: the
+  // work and memory scale with the path up to that bound (a straight stretch
+  // needs none between its ends; the shipped paths have about 500).
+  constexpr double kMaxPortals = 2e6;
+  const double ds = std::max(std::min(0.02, h / 4), path.Length() / kMaxPortals);
   constexpr double kFanStep = 5 * kPi / 180;
 
   std::vector<Eigen::Vector2d> t(n - 1);
