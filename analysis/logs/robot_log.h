@@ -69,8 +69,9 @@ struct RobotLogSummary {
 RobotLog ReadRobotLog(const std::filesystem::path& path);
 // At most kMaxLogSteps steps, each with at most kMaxLogMotorStates motor
 // states: counted on the wire before the message is parsed, so that memory
-// stays within about 1.1 kB per step (protobuf's objects and ours), 550 MB at
-// most, whatever the bytes (60 MB of empty steps would be 30 million).
+// stays within about 1.7 kB per step (protobuf's objects and ours; `hrl log
+// show` peaks at 0.98 GB on 500,000 full steps, tests/README.md), whatever
+// the bytes (60 MB of empty steps would be 30 million).
 inline constexpr int kMaxLogSteps = 500000;
 inline constexpr int kMaxLogMotorStates = 64;
 RobotLog ParseRobotLog(const std::string& bytes, const std::string& source);
