@@ -5,6 +5,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <memory>
 #include <numbers>
 #include <sstream>
@@ -91,11 +92,21 @@ const char* ToString(SweepSet s) { return s == SweepSet::kSlice ? "slice" : "cub
 
 std::string SweepOptions::Problem(int k) const {
   if (grid < 2 || grid > 101) return fmt::format("--grid: {} is not in [2, 101]", grid);
-  if (steps < 1) return fmt::format("--steps: {} is not >= 1", steps);
+  if (steps < 1 || steps > kMaxSweepSteps) return fmt::format("--steps: {} is not in [1, {}]", steps, kMaxSweepSteps);
   if (starts < 1 || starts > 64) return fmt::format("--starts: {} is not in [1, 64]", starts);
-  if (cube_samples < 0) return "--samples: must be >= 0";
+  if (cube_samples < 0 || cube_samples > kMaxSweepSamples)
+    return fmt::format("--samples: {} is not in [0, {}]", cube_samples, kMaxSweepSamples);
   if (corners && k > 10) return fmt::format("--corners: 2^{} vertices are too many (k <= 10)", k);
   if (trajectory_every < 1) return "trajectory_every must be >= 1";
+  if (threads < 0 || threads > 1024) return fmt::format("--threads: {} is not in [0, 1024]", threads);
+  // Memory: every episode's kept track, bounded before anything is allocated.
+  const int64_t commands = int64_t{grid} * grid + (k > 2 ? cube_samples + (corners ? int64_t{1} << k : 0) : 0);
+  const int64_t points = commands * starts * (steps / trajectory_every + 1);
+  if (points > kMaxSweepTrackPoints)
+    return fmt::format(
+        "--steps: {} commands x {} starts x {} steps keep {} track points, more than {} (fewer "
+        "--samples, --grid, --starts or --steps)",
+        commands, starts, steps, points, kMaxSweepTrackPoints);
   for (int a : axes)
     if (k > 1 && (a < 0 || a >= k))
       return fmt::format("--axes: axis {} is past the policy's latent dimension k = {} (axes are 0 .. {})", a, k,
@@ -161,26 +172,35 @@ SweepResult RunLatentSweep(const HierarchicalPolicy& policy, const SweepOptions&
   const ObsNormalisation norm = policy.normalisation();
   int done = 0;
   ProgressLine progress("latent sweep: episodes", n_eps);
+  // An exception must not leave the OpenMP region: each is kept with its
+  // episode and the first by index rethrown after it.
+  std::vector<std::exception_ptr> errors(n_eps);
 #pragma omp parallel num_threads(std::max(1, o.threads))
   {
     std::unique_ptr<MinitaurSim> sim;
 #pragma omp for schedule(dynamic, 1)
     for (int e = 0; e < n_eps; ++e) {
-      if (!sim) sim = std::make_unique<MinitaurSim>(model, o.sim);
-      const int c = e / o.starts, s = e % o.starts;
-      Pose2 start;
-      start.yaw_rad = WrapPi(2 * std::numbers::pi * s / o.starts);
-      const FixedCommandEpisode ep =
-          RunFixedCommandEpisode(policy, norm, *sim, r.points[c].latent, o.steps, start,
-                                 DeriveSeed(o.seed, {kTagNoise, static_cast<uint64_t>(c), static_cast<uint64_t>(s)}));
-      outcomes[e] = Measure(ep, start, o.trajectory_every);
+      try {
+        if (!sim) sim = std::make_unique<MinitaurSim>(model, o.sim);
+        const int c = e / o.starts, s = e % o.starts;
+        Pose2 start;
+        start.yaw_rad = WrapPi(2 * std::numbers::pi * s / o.starts);
+        const FixedCommandEpisode ep =
+            RunFixedCommandEpisode(policy, norm, *sim, r.points[c].latent, o.steps, start,
+                                   DeriveSeed(o.seed, {kTagNoise, static_cast<uint64_t>(c), static_cast<uint64_t>(s)}));
+        outcomes[e] = Measure(ep, start, o.trajectory_every);
 #pragma omp critical
-      {
-        ++done;
-        progress.Report(done, std::max(1, n_eps / 20));
+        {
+          ++done;
+          progress.Report(done, std::max(1, n_eps / 20));
+        }
+      } catch (...) {
+        errors[e] = std::current_exception();
       }
     }
   }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
 
   for (size_t c = 0; c < r.points.size(); ++c) {
     SweepPoint& p = r.points[c];

@@ -19,7 +19,9 @@ MocapFormat MocapFlags::Format() const {
 }
 
 bool LooksLikeMocapCsv(const std::string& bytes) {
-  const size_t first = bytes.find_first_not_of(" \t\r\n");
+  // A UTF-8 byte-order mark (spreadsheets write one) before the text.
+  const size_t bom = bytes.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+  const size_t first = bytes.find_first_not_of(" \t\r\n", bom);
   if (first == std::string::npos) return false;
   if (bytes[first] == '#') return true;
   return bytes.compare(first, 6, "time_s") == 0;
@@ -29,7 +31,7 @@ AnyLog ReadAnyLog(const std::string& path, const MocapFlags& flags) {
   AnyLog l;
   const MocapFormat declared = flags.Format();
   if (!flags.layout.empty()) l.layout = ReadMarkerLayout(flags.layout);
-  const std::string bytes = ReadFileOrThrow(path);
+  const std::string bytes = ReadFileOrThrow(path, InputKind::kRobotLog);
   if (LooksLikeMocapCsv(bytes))
     l.mocap = ParseMocapCsv(bytes, path, declared, l.layout ? &*l.layout : nullptr);
   else

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/checks.h"
 #include "core/csv.h"
 #include "core/error.h"
 #include "io/yaml_fields.h"
@@ -97,6 +98,12 @@ MarkerLayout ParseMarkerLayout(const std::string& text, const std::string& sourc
     mf.Finish();
     if (!m["id"]) mf.Fail("id", "missing required field");
     if (pos.size() != 3) mf.Fail("position", fmt::format("expected [x, y, z] in m, got {} numbers", pos.size()));
+    // On the robot's body, m: a marker metres away is a unit or sign mistake,
+    // refused before a solver tries to fit it.
+    for (double x : pos)
+      if (!FiniteInRange(x, -kMaxMarkerOffsetM, kMaxMarkerOffsetM))
+        mf.Fail("position", fmt::format("{} m is beyond {} m of the body frame's origin (positions are in m)",
+                                        CompactNumber(x), kMaxMarkerOffsetM));
     if (layout.IndexOf(id) >= 0) mf.Fail("id", fmt::format("marker id {} appears twice", id));
     layout.ids.push_back(id);
     layout.body_positions.emplace_back(pos[0], pos[1], pos[2]);
@@ -108,7 +115,7 @@ MarkerLayout ParseMarkerLayout(const std::string& text, const std::string& sourc
 }
 
 MarkerLayout ReadMarkerLayout(const std::filesystem::path& path) {
-  return ParseMarkerLayout(ReadFileOrThrow(path), path.string());
+  return ParseMarkerLayout(ReadFileOrThrow(path, InputKind::kConfig), path.string());
 }
 
 std::string FormatMarkerLayout(const MarkerLayout& layout) {
@@ -121,8 +128,10 @@ std::string FormatMarkerLayout(const MarkerLayout& layout) {
   return o;
 }
 
-MocapLog ParseMocapCsv(const std::string& text, const std::string& source, const MocapFormat& declared,
+MocapLog ParseMocapCsv(const std::string& with_bom, const std::string& source, const MocapFormat& declared,
                        const MarkerLayout* layout) {
+  // A UTF-8 byte-order mark (spreadsheets write one) is not part of the text.
+  const std::string text = with_bom.compare(0, 3, "\xEF\xBB\xBF") == 0 ? with_bom.substr(3) : with_bom;
   // Directives: "# key: value" comment lines before the header.
   MocapFormat ff;
   std::map<std::string, int> directive_line;
@@ -140,6 +149,10 @@ MocapLog ParseMocapCsv(const std::string& text, const std::string& source, const
       const size_t colon = body.find(':');
       if (colon == std::string::npos) continue;  // a plain comment
       const std::string key = Trim(body.substr(0, colon)), value = Trim(body.substr(colon + 1));
+      // A directive given twice contradicts itself or repeats: refused,
+      // never "the last wins".
+      if (directive_line.count(key) && key != "synthetic")
+        throw InputError(source, lineno, key, fmt::format("declared again (first on line {})", directive_line[key]));
       directive_line[key] = lineno;
       auto bad = [&](const char* allowed) {
         throw InputError(source, lineno, key, fmt::format("unknown value '{}' (one of: {})", value, allowed));
@@ -245,7 +258,7 @@ MocapLog ParseMocapCsv(const std::string& text, const std::string& source, const
 }
 
 MocapLog ReadMocapCsv(const std::filesystem::path& path, const MocapFormat& declared, const MarkerLayout* layout) {
-  return ParseMocapCsv(ReadFileOrThrow(path), path.string(), declared, layout);
+  return ParseMocapCsv(ReadFileOrThrow(path, InputKind::kTable), path.string(), declared, layout);
 }
 
 std::string FormatMocapCsv(const MocapLog& log, const MocapFormat& format) {

@@ -10,8 +10,11 @@
 
 #include "cli/commands.h"
 #include "cli/flag_checks.h"
+#include "core/checks.h"
 #include "core/error.h"
 #include "core/progress_line.h"
+#include "core/folder_lock.h"
+#include "core/staged_folder.h"
 #include "figures/figure_inputs.h"
 #include "render/frame_output.h"
 #include "render/scene_renderer.h"
@@ -45,7 +48,7 @@ void RegisterRender(CLI::App& app) {
   sub->add_option("--path", a->path, "path file (YAML)")->required();
   sub->add_option("--seed", a->seed, "sensor-noise seed when re-running a policy")->check(hrlq::cli::SeedValue());
   sub->add_option("--out", a->out, "output folder")->required();
-  sub->add_option("--fps", a->fps, "frames per second of episode time")->check(CLI::Range(1.0, 166.0));
+  sub->add_option("--fps", a->fps, "frames per second of episode time")->check(cli::FiniteRange(1.0, 166.0));
   sub->add_option("--width", a->width, "frame width, px")->check(CLI::Range(16, 4096));
   sub->add_option("--height", a->height, "frame height, px")->check(CLI::Range(16, 4096));
   sub->add_option("--camera", a->camera, "follow | overhead")->check(CLI::IsMember({"follow", "overhead"}));
@@ -59,6 +62,10 @@ void RegisterRender(CLI::App& app) {
                                "also write every frame as a PNG (frame_00000.png ...; a few MB per episode)");
   sub->add_flag("--no-frames", a->no_frames, "no PNG frames (the default; kept for old scripts)")->excludes(frames);
   AddRunner(sub, [a] {
+    // The video is one of the output folder's files, never a path out of it.
+    std::string why;
+    if (!a->video.empty() && !IsFolderName(a->video, &why))
+      throw InputError("--video", 0, "", fmt::format("'{}' must be a file name inside --out: {}", a->video, why));
     const auto path = LoadPathFile(a->path);
     const figures::LabelledTrajectory t = figures::LoadTrajectoryItem(a->item, path, a->seed);
     const auto model = RobotModel::Create(SimOptions{}.model);
@@ -74,6 +81,11 @@ void RegisterRender(CLI::App& app) {
       if (!probe) throw InputError("--out", 0, "", fmt::format("cannot write into {}", out.string()));
     }
     fs::remove(out / ".hrl_write_probe", ec);
+    const FolderLock lock(out);  // one writer per folder: frames of two renders never mix
+    // Frames, video and composite go to a staging folder swapped in at the
+    // end: a render stopped half-way leaves the old result whole.
+    StagedFolder staged(out);
+    const fs::path dir = staged.dir();
 
     render::RenderOptions ro;
     ro.width_px = a->width, ro.height_px = a->height;
@@ -81,24 +93,20 @@ void RegisterRender(CLI::App& app) {
     render::SceneRenderer renderer(model, path, ro);
     std::unique_ptr<render::VideoFile> video;
     if (!a->video.empty())
-      video = std::make_unique<render::VideoFile>(out / a->video, 1.0 / (every * dt), a->width, a->height);
+      video = std::make_unique<render::VideoFile>(dir / a->video, 1.0 / (every * dt), a->width, a->height);
     const auto t0 = std::chrono::steady_clock::now();
     ProgressLine progress("render: frame", static_cast<long>(poses.size()));
     for (size_t i = 0; i < poses.size(); ++i) {
       const auto& img = renderer.Render({poses[i]});
-      if (a->frames) render::SavePng(img, a->width, a->height, out / fmt::format("frame_{:05d}.png", i));
+      if (a->frames) render::SavePng(img, a->width, a->height, dir / fmt::format("frame_{:05d}.png", i));
       if (video) video->Add(img);
       progress.Report(static_cast<long>(i + 1), 30);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     fmt::print("{} frames ({:.1f} s of episode at {:.1f} frames/s) in {:.1f} s\n", poses.size(),
                poses.back().t_s - poses.front().t_s, 1.0 / (every * dt), wall);
-    if (video) {
-      video->Finish();
-      fmt::print("wrote {} (codec {}{})\n", (out / a->video).string(), video->codec(),
-                 video->codec() == "avc1" || video->codec() == "MJPG" ? "" : ", the H.264 encoder is missing here");
-    }
-    if (a->frames) fmt::print("wrote {}/frame_*.png\n", out.string());
+    if (video) video->Finish();
+    std::string composite_note;
     if (a->composite > 0) {
       render::RenderOptions co = ro;
       co.camera = render::CameraMode::kOverhead;
@@ -124,11 +132,17 @@ void RegisterRender(CLI::App& app) {
         labels.push_back({col + 0.5 * px, row - 0.04 * co.height_px, "1 m"});
       }
       render::DrawOverlay(&image, co.width_px, co.height_px, labels, bar);
-      render::SavePng(image, co.width_px, co.height_px, out / "composite.png");
-      fmt::print("wrote {} ({} pose{}, {:.1f} s to {:.1f} s, at least {:g} m apart; times beside them, a 1 m scale)\n",
+      render::SavePng(image, co.width_px, co.height_px, dir / "composite.png");
+      composite_note = fmt::format("wrote {} ({} pose{}, {:.1f} s to {:.1f} s, at least {:g} m apart; times beside them, a 1 m scale)\n",
                  (out / "composite.png").string(), some.size(), some.size() == 1 ? "" : "s", some.front().t_s,
                  some.back().t_s, kCompositeSpacingM);
     }
+    staged.Commit();
+    if (video)
+      fmt::print("wrote {} (codec {}{})\n", (out / a->video).string(), video->codec(),
+                 video->codec() == "avc1" || video->codec() == "MJPG" ? "" : ", the H.264 encoder is missing here");
+    if (a->frames) fmt::print("wrote {}/frame_*.png\n", out.string());
+    if (!composite_note.empty()) fmt::print("{}", composite_note);
     return 0;
   });
 }

@@ -21,6 +21,7 @@
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/limits.h"
 #include "learn/executor.h"
 #include "learn/unicycle_problem.h"
 #include "task/path_design.h"
@@ -150,7 +151,7 @@ void RegisterPath(CLI::App& app) {
       ->check(FiniteRange(0, 1000));
   gen->add_option("--spacing", g->spacing_m, "arc length between control points, m")->check(FiniteRange(0.01, 10));
   gen->add_option("--goal-radius", g->goal_radius_m, "goal radius, m")->check(PositiveAtMost(1000));
-  gen->add_option("--time-limit", g->time_limit_s, "episode length, s")->check(PositiveAtMost(1e6));
+  gen->add_option("--time-limit", g->time_limit_s, "episode length, s")->check(PositiveAtMost(kMaxEpisodeS));
   AddRunner(gen, [g] {
     std::vector<CurvatureSegment> profile;
     std::string why, list;
@@ -244,8 +245,8 @@ void RegisterPath(CLI::App& app) {
       ->check(CLI::Range(int64_t{1}, int64_t{100000}));
   uni->add_option("--directions", u->ars.num_directions, "N")->check(CLI::Range(1, 10000));
   uni->add_option("--top", u->ars.top_directions, "b <= N")->check(CLI::Range(1, 10000));
-  uni->add_option("--step-size", u->ars.step_size, "alpha")->check(PositiveAtMost(100));
-  uni->add_option("--noise", u->ars.noise_std, "nu")->check(PositiveAtMost(100));
+  uni->add_option("--step-size", u->ars.step_size, "alpha")->check(PositiveAtMost(kMaxArsStepSize));
+  uni->add_option("--noise", u->ars.noise_std, "nu")->check(PositiveAtMost(kMaxArsNoiseStd));
   uni->add_option("--no-progress-s", u->o.task.no_progress_s,
                   "end an episode that has not advanced 0.1 m along the path for this long, s (0: never)")
       ->check(FiniteRange(0, 3600));

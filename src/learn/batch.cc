@@ -6,12 +6,15 @@
 #include <cmath>
 #include <exception>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <set>
+#include <sstream>
 
 #include "core/atomic_file.h"
 #include "core/checks.h"
 #include "core/error.h"
+#include "core/folder_lock.h"
 #include "learn/aggregate.h"
 #include "learn/learning_curve.h"
 #include "task/path_io.h"
@@ -139,7 +142,7 @@ class Batch {
     // An interrupted run's manifest holds the iteration it started from; its
     // progress file tells how far it got.
     if (iterations && fs::exists(dir / "progress.csv")) {
-      std::ifstream in(dir / "progress.csv");
+      std::istringstream in(ReadFileOrThrow(dir / "progress.csv", InputKind::kTable));
       int64_t rows = -1;  // the header
       for (std::string line; std::getline(in, line);) rows += !line.empty();
       *iterations = std::max(*iterations, rows);
@@ -478,6 +481,14 @@ BatchResult Batch::Run() {
       st_[st->index].selected = true;
     }
   }
+  // One writer per results folder (core/folder_lock.h), held by the root
+  // before it reads any run folder; a dry run only reads.
+  std::unique_ptr<FolderLock> lock;
+  if (!o_.dry_run)
+    RootDecides([&]() -> int64_t {
+      lock = std::make_unique<FolderLock>(results_);
+      return 0;
+    });
   // The plan: settings and winners as far as they can be known now; every
   // known run folder is checked.
   for (int i : e_.order) {

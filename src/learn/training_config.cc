@@ -8,8 +8,10 @@
 #include <sstream>
 
 #include "control/hierarchical_policy.h"
+#include "core/atomic_file.h"
 #include "core/checks.h"
 #include "core/error.h"
+#include "core/limits.h"
 #include "io/sim_config.h"
 #include "task/path_io.h"
 
@@ -38,10 +40,10 @@ bool TrainingConfig::IsValid(std::string* e) const {
     return Fail(e, "task expert_pretrain: needs method expert");
   if (high_level_input != HighLevelInput::kPose && task != LearningTask::kPath)
     return Fail(e, "high_level_input: the path frame needs task path (the pre-training has no path)");
-  if (!(std::isfinite(episode_time_limit_s) && episode_time_limit_s >= 0))
-    return Fail(e, "episode_time_limit_s: must be >= 0 (0: the path file's)");
-  if (!(std::isfinite(eval_time_limit_s) && eval_time_limit_s >= 0 && eval_time_limit_s <= 3600))
-    return Fail(e, "eval_time_limit_s: must be in [0, 3600] (0: as the training episodes)");
+  if (!FiniteInRange(episode_time_limit_s, 0, kMaxEpisodeS))
+    return Fail(e, fmt::format("episode_time_limit_s: must be in [0, {}] (0: the path file's)", kMaxEpisodeS));
+  if (!FiniteInRange(eval_time_limit_s, 0, kMaxEpisodeS))
+    return Fail(e, fmt::format("eval_time_limit_s: must be in [0, {}] (0: as the training episodes)", kMaxEpisodeS));
   if (eval_time_limit_s > 0 && task != LearningTask::kPath)
     return Fail(e, "eval_time_limit_s: only a path task has evaluation episodes with a time limit");
   if (!(std::isfinite(no_progress_s) && no_progress_s >= 0 && no_progress_s <= 3600))
@@ -70,6 +72,14 @@ bool TrainingConfig::IsValid(std::string* e) const {
     return Fail(e, "init_policy: a flat policy has no low level to transfer");
   std::string sub;
   if (!ars.IsValid(&sub)) return Fail(e, "ars." + sub);
+  // A file's alpha and nu have the flags' bounds (hrl path unicycle): beyond
+  // them a step's norm overflows and the run "finishes" with infinite values.
+  if (!(ars.step_size <= kMaxArsStepSize))
+    return Fail(
+        e, fmt::format("ars.step_size: must be in (0, {}], got {}", kMaxArsStepSize, CompactNumber(ars.step_size)));
+  if (!(ars.noise_std <= kMaxArsNoiseStd))
+    return Fail(
+        e, fmt::format("ars.noise_std: must be in (0, {}], got {}", kMaxArsNoiseStd, CompactNumber(ars.noise_std)));
   if (max_iterations < 0 || max_env_steps < 0) return Fail(e, "max_iterations / max_env_steps: must be >= 0");
   if (max_iterations == 0 && max_env_steps == 0)
     return Fail(e, "max_iterations, max_env_steps: give at least one budget");
@@ -279,11 +289,11 @@ std::string PathGeometryHash(const std::string& path_file) {
 }
 
 std::string FileHash(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return "";
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return Fnv1a64(ss.str());
+  try {
+    return Fnv1a64(ReadFileOrThrow(file, InputKind::kPolicy));  // an init_policy
+  } catch (const InputError&) {
+    return "";
+  }
 }
 
 }  // namespace hrlq

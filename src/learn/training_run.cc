@@ -4,7 +4,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "control/policy_io.h"
@@ -12,6 +14,7 @@
 #include "core/checks.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/folder_lock.h"
 #include "core/random.h"
 #include "hrlq/version.h"
 #include "learn/ars_checkpoint.h"
@@ -57,6 +60,17 @@ HierarchicalPolicy BasePolicy(const TrainingConfig& c) {
     policy.SetParameters(theta);
   }
   return policy;
+}
+
+// The last row of a run's progress.csv: its env steps and final evaluation
+// (what a call that trained nothing reports).
+void FinalFromProgress(const fs::path& progress_csv, RunOutcome* outcome) {
+  if (!fs::exists(progress_csv)) return;
+  const LearningCurve c = ReadLearningCurve(progress_csv);  // accepts NaN evaluations
+  if (c.empty()) return;
+  outcome->env_steps = static_cast<int64_t>(c.env_steps.back());
+  outcome->final_eval_return = c.eval_return.back();
+  outcome->final_eval_progress = c.eval_progress.back();
 }
 
 }  // namespace
@@ -128,6 +142,20 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
   po.frozen_blocks = config.freeze;
   const LocomotionProblem problem(BasePolicy(config), po);
 
+  // One writer per run folder (core/folder_lock.h): the root holds it from
+  // before it reads the folder's state until the run's last write.
+  // Under MPI every rank learns whether the root has it.
+  std::unique_ptr<FolderLock> lock;
+  std::exception_ptr lock_error;
+  if (root) try {
+      lock = std::make_unique<FolderLock>(run_dir);
+    } catch (...) {
+      lock_error = std::current_exception();
+    }
+  if (executor.ShareFromRoot(lock_error ? 1 : 0)) {
+    if (lock_error) std::rethrow_exception(lock_error);
+    throw InputError(run_dir.string(), 0, "", "stopped: the root process could not lock the folder");
+  }
   RunFolderInfo info = ReadRunFolder(run_dir);
   std::string why;
   const FolderMatch match = options.restart ? FolderMatch::kEmpty : MatchRunFolder(config, info, &why);
@@ -136,14 +164,7 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
   if (match == FolderMatch::kSame && info.status == "finished") {
     outcome.status = RunStatus::kAlreadyFinished;
     outcome.iterations = info.iterations;
-    if (fs::exists(progress_csv)) {
-      const LearningCurve c = ReadLearningCurve(progress_csv);  // accepts NaN evaluations
-      if (!c.empty()) {
-        outcome.env_steps = static_cast<int64_t>(c.env_steps.back());
-        outcome.final_eval_return = c.eval_return.back();
-        outcome.final_eval_progress = c.eval_progress.back();
-      }
-    }
+    FinalFromProgress(progress_csv, &outcome);
     print(fmt::format("[{}] already finished ({} iterations)", label, info.iterations));
     return outcome;
   }
@@ -278,6 +299,11 @@ RunOutcome RunTraining(const TrainingConfig& config, const fs::path& run_dir, Ex
     if (!summary.iterations.empty()) {
       outcome.final_eval_return = summary.iterations.back().eval_return;
       outcome.final_eval_progress = summary.iterations.back().eval_progress;
+    } else if (root) {
+      // Nothing left to train (a run that failed after its last iteration,
+      // at a final write, resumed): its last evaluation is in progress.csv.
+      FinalFromProgress(progress_csv, &outcome);
+      outcome.env_steps = summary.state.env_steps;
     }
     outcome.wall_s = summary.wall_s;
     if (root && po.task == LearningTask::kPath) {
