@@ -12,8 +12,8 @@
 #include "cli/flag_checks.h"
 #include "core/checks.h"
 #include "core/error.h"
-#include "core/progress_line.h"
 #include "core/folder_lock.h"
+#include "core/progress_line.h"
 #include "core/staged_folder.h"
 #include "figures/figure_inputs.h"
 #include "render/frame_output.h"
@@ -133,9 +133,10 @@ void RegisterRender(CLI::App& app) {
       }
       render::DrawOverlay(&image, co.width_px, co.height_px, labels, bar);
       render::SavePng(image, co.width_px, co.height_px, dir / "composite.png");
-      composite_note = fmt::format("wrote {} ({} pose{}, {:.1f} s to {:.1f} s, at least {:g} m apart; times beside them, a 1 m scale)\n",
-                 (out / "composite.png").string(), some.size(), some.size() == 1 ? "" : "s", some.front().t_s,
-                 some.back().t_s, kCompositeSpacingM);
+      composite_note = fmt::format(
+          "wrote {} ({} pose{}, {:.1f} s to {:.1f} s, at least {:g} m apart; times beside them, a 1 m scale)\n",
+          (out / "composite.png").string(), some.size(), some.size() == 1 ? "" : "s", some.front().t_s, some.back().t_s,
+          kCompositeSpacingM);
     }
     staged.Commit();
     if (video)

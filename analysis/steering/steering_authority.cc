@@ -92,8 +92,7 @@ std::string AuthorityOptions::Problem() const {
   return "";
 }
 
-ConstantOutcome RunConstant(const PmtgOptions& pmtg_options, const SimOptions& sim_options, const Vec16& u,
-                            int steps) {
+ConstantOutcome RunConstant(const PmtgOptions& pmtg_options, const SimOptions& sim_options, const Vec16& u, int steps) {
   const Pmtg pmtg(pmtg_options);
   MinitaurSim sim(RobotModel::Create(sim_options.model), sim_options);
   return Run(pmtg, sim, u, steps);
@@ -137,7 +136,8 @@ AuthorityResult MeasureAuthority(const PmtgOptions& pmtg_options, const Authorit
   for (int j = 0; j < o.random_samples; ++j) {
     Rng rng(DeriveSeed(o.seed, {kTagRandomSample, static_cast<uint64_t>(j)}));
     ConstantOutcome& c = batch[static_cast<size_t>(j)];
-    for (int i = 0; i < kPmtgActionDim; ++i) c.u[i] = names[static_cast<size_t>(i)] == "unused" ? 0.0 : rng.Uniform(-1, 1);
+    for (int i = 0; i < kPmtgActionDim; ++i)
+      c.u[i] = names[static_cast<size_t>(i)] == "unused" ? 0.0 : rng.Uniform(-1, 1);
     c.label = fmt::format("random {}", j);
   }
   Evaluate(pmtg, o, model, &batch);
@@ -160,7 +160,8 @@ AuthorityResult MeasureAuthority(const PmtgOptions& pmtg_options, const Authorit
     for (int round = 0; round < o.refine_rounds; ++round) {
       std::vector<ConstantOutcome> trial(static_cast<size_t>(o.refine_batch));
       for (int j = 0; j < o.refine_batch; ++j) {
-        Rng rng(DeriveSeed(o.seed, {kTagRefine, left ? 0u : 1u, static_cast<uint64_t>(round), static_cast<uint64_t>(j)}));
+        Rng rng(
+            DeriveSeed(o.seed, {kTagRefine, left ? 0u : 1u, static_cast<uint64_t>(round), static_cast<uint64_t>(j)}));
         ConstantOutcome& c = trial[static_cast<size_t>(j)];
         for (int i = 0; i < kPmtgActionDim; ++i)
           c.u[i] = names[static_cast<size_t>(i)] == "unused"
