@@ -87,7 +87,8 @@ TEST_F(BatchCli, DryRunRefusesEveryTransferTheRunWouldRefuse) {
   struct Case {
     std::string name, fields, policy, expect;  // fields: YAML flow-map entries
   } cases[] = {
-      {"pmtg", "method: latent, pmtg: {frequency_coupling: 0.5}", latent, "pmtg.frequency_coupling: the new policy"},
+      {"pmtg", "method: latent, pmtg: {generator: tg_simple, filter_order: 2}", latent,
+       "pmtg.filter_order: the new policy has 2, the transferred low level 1"},
       {"latent_dim", "method: latent, latent_dim: 2", latent, "dimensions.command_dim: the new policy has 2"},
       {"method", "method: expert", latent, "method: the new policy has expert, the transferred low level latent"},
       {"bias", "method: latent, low_level_bias: true", latent, "low_level.bias: the new policy has a bias"},
@@ -124,17 +125,17 @@ TEST_F(BatchCli, DryRunRefusesEveryTransferTheRunWouldRefuse) {
                                 "top_directions: 1}}\nstages:\n"
                                 "  - name: a\n    method: latent\n    path: " +
                                     kPath1 + "\n  - name: b\n    method: latent\n    path: " + kPath1 +
-                                    "\n    init_from: a\n    pmtg: {frequency_coupling: 0.5}\n");
+                                    "\n    init_from: a\n    pmtg: {generator: tg_simple, filter_order: 2}\n");
   const HrlRun dry = Hrl("batch '" + exp + "' --dry-run", dir_.string());
   EXPECT_EQ(dry.status, 2) << dry.err;
   EXPECT_THAT(dry.err, StartsWith("hrl: error: " + exp + ":11: stages[1].init_from: the low level of a"));
   // The run of b, given the policy file a's run will write (a zero one here).
   const std::string planned = "results/x/a/N1_b1_lr0.02_nu0.03_k4/seed1/policy.json";
-  EXPECT_THAT(dry.err, HasSubstr(planned + ": pmtg.frequency_coupling: the new policy has 0.5"));
+  EXPECT_THAT(dry.err, HasSubstr(planned + ": pmtg.filter_order: the new policy has 2"));
   fs::create_directories(dir_ / fs::path(planned).parent_path());
   ASSERT_EQ(Hrl("policy init --method latent --out " + planned, dir_.string()).status, 0);
   Write("b.yaml", "name: b\nmethod: latent\npath: " + kPath1 + "\ninit_policy: " + planned +
-                      "\npmtg: {frequency_coupling: 0.5}\nmax_iterations: 1\n");
+                      "\npmtg: {generator: tg_simple, filter_order: 2}\nmax_iterations: 1\n");
   const HrlRun run = Hrl("train b.yaml --out b_run --quiet", dir_.string());
   ASSERT_EQ(run.status, 2) << run.err;
   EXPECT_THAT(dry.err, HasSubstr(run.err.substr(std::string("hrl: error: ").size(), run.err.size() - 13)));

@@ -172,8 +172,15 @@ TEST_F(FirstStudy, EvalSaysWhenItsEpisodesAreIdenticalAndPolicyShowPrintsEveryPm
   EXPECT_THAT(Here("eval --help").out, HasSubstr("every episode is the same whatever the seed"));
   r = Here("policy show p.json");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_THAT(r.out, HasSubstr("frequency_coupling "));
-  EXPECT_THAT(r.out, HasSubstr("  pmtg: control_period_s "));
+  EXPECT_THAT(r.out, HasSubstr("  pmtg: generator tg_simple, control_period_s "));
+  EXPECT_THAT(r.out, HasSubstr(", filter_cutoff_hz 3,"));
+  // A per-leg policy (no generator in its file) shows its per-leg settings,
+  // frequency_coupling among them.
+  r = Here("policy show " + std::string(HRLQ_SOURCE_DIR) +
+           "/results/reference/quick/latent_path1/N8_b4_lr0.015_nu0.03_k4/seed1/policy.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("  pmtg: generator per_leg, control_period_s "));
+  EXPECT_THAT(r.out, HasSubstr("frequency_coupling 1"));
 }
 
 }  // namespace

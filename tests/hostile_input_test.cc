@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <functional>
 #include <regex>
+#include <sstream>
 
 #include "cli_fixture.h"
 #include "core/atomic_file.h"
@@ -57,7 +58,12 @@ class HostileInput : public hrlq::testing::CliTest {
         EXPECT_THAT(r.err, HasSubstr(D(c.message)));
       }
       if (c.status != 0) {
-        EXPECT_EQ(Lines(r.err), 1) << "one line: " << r.err;
+        // One error line (warnings before it, "hrl: warning: ...", aside).
+        std::string errors;
+        std::istringstream lines(r.err);
+        for (std::string line; std::getline(lines, line);)
+          if (line.rfind("hrl: warning:", 0) != 0) errors += line + "\n";
+        EXPECT_EQ(Lines(errors), 1) << "one line: " << r.err;
         EXPECT_THAT(r.err, Not(HasSubstr("terminate called"))) << r.err;
       }
     }
@@ -273,7 +279,7 @@ std::string RobotLogAt(const std::vector<std::pair<int64_t, int32_t>>& times) {
 // config's episode limits at most kMaxEpisodeS like `--time-limit`; a robot
 // log's times in [0, kMaxEpisodeS], like the windows of `hrl sysid`.
 TEST_F(HostileInput, FileNumbersHaveTheFlagsRanges) {
-  const std::string path1 = Read(Source("paths/path1.yaml"));
+  const std::string path1 = Read(Source("paths/path1_v1.yaml"));
   auto path_with = [&](const std::string& name, const std::string& from, const std::string& to) {
     std::string text = path1;
     const size_t at = text.find(from);
@@ -282,7 +288,7 @@ TEST_F(HostileInput, FileNumbersHaveTheFlagsRanges) {
   };
   std::vector<Case> cases = {
       {"a path's time_limit_s of 1e300 s", "path check {d}/long.yaml", 2,
-       "{d}/long.yaml:46: time_limit_s: must be in (0, 3600] s, got 1e+300",
+       "{d}/long.yaml:51: time_limit_s: must be in (0, 3600] s, got 1e+300",
        [&] { path_with("long.yaml", "time_limit_s: 20", "time_limit_s: 1e300"); }},
       {"a path's time_limit_s of 3601 s", "path check {d}/hour.yaml", 2, "must be in (0, 3600] s, got 3601",
        [&] { path_with("hour.yaml", "time_limit_s: 20", "time_limit_s: 3601"); }},
@@ -494,7 +500,7 @@ TEST_F(HostileInput, MultiFileOutputsAreStaged) {
                 .status,
             0);
   const std::string render = "render --replay {d}/traj.csv --path " + Source("paths/path1.yaml") +
-                             " --out {d}/frames --fps 60 --width 64 --height 48";
+                             " --out {d}/frames --fps 60 --width 64 --height 48 --frames";
   ASSERT_EQ(Hrl(D(render + " --composite 0")).status, 0);
   std::vector<std::string> first;
   for (const auto& e : fs::directory_iterator(dir_ / "frames")) first.push_back(e.path().filename().string());
