@@ -205,5 +205,104 @@ TEST(MinitaurSim, FallsWhenTheLegsGiveWay) {
   EXPECT_TRUE(fell);
 }
 
+// Sweeps the front-left leg backwards (its two motors turned in opposite
+// joint directions, under a PD torque, no gravity, the robot in the air)
+// through where the base's left side box is, and returns the deepest a point
+// of its lower legs got inside that box, m, and the most self-contact points
+// seen.
+std::pair<double, int> SweepLegThroughTheBody(bool self_collision, bool merge_fixed_links) {
+  ModelOptions mo;
+  mo.merge_fixed_links = merge_fixed_links;
+  auto model = RobotModel::Create(mo);
+  PhysicsOptions po;
+  po.gravity_mps2 = 0;
+  po.self_collision = self_collision;
+  World w(model, po);
+  w.SetResetPose();
+  // The base's side box on the left (+y) from the description, in the base link frame.
+  const LinkDescription& base = model->description().links[0];
+  const CollisionShape* box = nullptr;
+  for (const auto& c : base.collisions)
+    if (c.kind == CollisionShape::Kind::kBox && c.origin.translation().y() > 0.05) box = &c;
+  EXPECT_NE(box, nullptr);
+  if (!box) return {0, 0};
+  const Vec8 q0 = w.MotorJointAngles();
+  double deepest = 0;
+  int contacts = 0;
+  for (int i = 0; i < 750; ++i) {  // 1.5 s at 2 rad/s
+    Vec8 target = q0;
+    target[0] += 2.0 * w.time_s();
+    target[1] -= 2.0 * w.time_s();
+    const Vec8 tau = (2.0 * (target - w.MotorJointAngles()) - 0.05 * w.MotorJointVelocities()).cwiseMax(-3).cwiseMin(3);
+    w.SetMotorTorques(tau);
+    w.Step();
+    const Eigen::Isometry3d in_box = (w.LinkPose(base.name) * box->origin).inverse();
+    for (const char* leg : {"lower_leg_front_leftL_link", "lower_leg_front_leftR_link"})
+      for (int k = 0; k <= 20; ++k) {
+        const Eigen::Vector3d p = in_box * (w.LinkPose(leg) * Eigen::Vector3d(0, 0, 0.01 * k));
+        deepest = std::max(deepest, (0.5 * box->box_size - p.cwiseAbs()).minCoeff());
+      }
+    contacts = std::max(contacts, w.SelfContacts());
+  }
+  return {deepest, contacts};
+}
+
+// Without self-collision the lower legs pass through the body; with it they
+// are stopped at its surface, with pybullet's 26 links and with merged ones.
+TEST(World, SelfCollisionStopsALegThatWouldPassThroughTheBody) {
+  for (bool merged : {true, false}) {
+    const auto [through, none] = SweepLegThroughTheBody(false, merged);
+    EXPECT_GT(through, 0.02) << "merged " << merged;  // the box is 0.05 m high: through its middle
+    EXPECT_EQ(none, 0);
+    const auto [deepest, contacts] = SweepLegThroughTheBody(true, merged);
+    EXPECT_LT(deepest, 0.002) << "merged " << merged;
+    EXPECT_GT(contacts, 0);
+  }
+}
+
+// Standing with self-collision on: the upper legs rest against the chassis
+// plates (as in pybullet) but nothing is pushed apart: the same height as
+// without, within a millimetre, and no fall.
+TEST(World, SelfCollisionStandsAsWithout) {
+  double height[2] = {0, 0};
+  for (bool sc : {false, true}) {
+    SimOptions o;
+    o.physics.self_collision = sc;
+    MinitaurSim sim(Model(o), o);
+    sim.Reset();
+    for (int i = 0; i < 300; ++i) {
+      sim.Step(Vec8::Constant(MinitaurLayout::kResetMotorAngle));
+      ASSERT_FALSE(sim.HasFallen()) << "self_collision " << sc << ", step " << i;
+    }
+    EXPECT_GT(sim.world().GroundContacts(), 0);
+    if (!sc) EXPECT_EQ(sim.world().SelfContacts(), 0);
+    height[sc] = sim.TrueBase().position.z();
+  }
+  EXPECT_NEAR(height[1], height[0], 1e-3);
+}
+
+// Bullet's friction cone, the ground box and pybullet's inertia rule each
+// change a walk (the options reach the simulation).
+TEST(World, ContactOptionsChangeTheGait) {
+  auto walk = [](const SimOptions& o) {
+    MinitaurSim sim(Model(o), o);
+    sim.Reset();
+    SineGaitOptions g;
+    while (sim.time_s() < 1.0) sim.Step(SineGaitCommand(g, sim.time_s()));
+    return sim.TrueBase().position;
+  };
+  const SimOptions base;
+  const Eigen::Vector3d p = walk(base);
+  SimOptions cone = base;
+  cone.physics.cone_friction = !base.physics.cone_friction;
+  SimOptions ground = base;
+  ground.physics.ground_shape =
+      base.physics.ground_shape == GroundShape::kBox ? GroundShape::kPlane : GroundShape::kBox;
+  SimOptions inertia = base;
+  inertia.model.inertia =
+      base.model.inertia == InertiaSource::kPybullet ? InertiaSource::kCollisionShapes : InertiaSource::kPybullet;
+  for (const SimOptions* o : {&cone, &ground, &inertia}) EXPECT_GT((walk(*o) - p).norm(), 1e-6);
+}
+
 }  // namespace
 }  // namespace hrlq

@@ -139,6 +139,30 @@ TEST(RobotDescription, InertiaTagsEqualTheCollisionShapeRule) {
   EXPECT_NEAR(bare.inertia(0, 0), 0.25 / 12 * 2 * 0.002 * 0.002, 1e-15);
 }
 
+// pybullet's own rule: a link whose one shape sits at its inertial frame gets
+// the bare shape's inertia. These are the values pybullet reports for the
+// Minitaur (getDynamicsInfo, pybullet 3.2.7): motors 2.00747e-4 / 3.58827e-4,
+// upper legs 5.08333e-5 / 8.33333e-7; the lower legs (shape off the link's
+// origin) and the base (three shapes) as the compound rule.
+TEST(RobotDescription, PybulletInertiaRuleGivesPybulletsValues) {
+  const RobotDescription py = LoadMinitaurDescription("", InertiaSource::kPybullet);
+  const RobotDescription compound = LoadMinitaurDescription("", InertiaSource::kCollisionShapes);
+  const auto& motor = py.links[py.FindLink("motor_front_rightR_link")];
+  // (pybullet's values as it reports them, to 7 digits.)
+  EXPECT_NEAR(motor.inertia(0, 0), 2.007466586368e-4, 2e-11);
+  EXPECT_NEAR(motor.inertia(1, 1), 2.007466586368e-4, 2e-11);
+  EXPECT_NEAR(motor.inertia(2, 2), 3.588266523136e-4, 2e-11);
+  const auto& upper = py.links[py.FindLink("upper_leg_front_rightR_link")];
+  EXPECT_NEAR(upper.inertia(0, 0), 5.0833333e-5, 1e-12);
+  EXPECT_NEAR(upper.inertia(2, 2), 8.3333333e-7, 1e-12);
+  for (const char* same :
+       {"lower_leg_front_rightR_link", "base_chassis_link", "chassis_left", "motor_front_leftR_link"}) {
+    const int i = py.FindLink(same);
+    EXPECT_NEAR((py.links[i].inertia - compound.links[i].inertia).norm(), 0, 1e-15) << same;
+  }
+  EXPECT_GT((motor.inertia - compound.links[compound.FindLink("motor_front_rightR_link")].inertia).norm(), 1e-6);
+}
+
 TEST(RobotDescription, ContactTagsAreRead) {
   const auto& d = Ours();
   const auto& ll = d.links[d.FindLink("lower_leg_front_leftL_link")];

@@ -36,12 +36,15 @@ TEST(SimConfig, EveryFieldRoundTripsThroughYaml) {
   // skipped would show.
   SimOptions o;
   o.model.merge_fixed_links = !o.model.merge_fixed_links;
-  o.model.inertia = InertiaSource::kFile;
   o.model.ground_contact = GroundContact::kLowerLegs;
   o.physics.time_step_s = 0.0005;
   o.physics.solver_iterations = 77;
   o.physics.ground_friction = 0.8125;
   o.physics.planar_loops = !o.physics.planar_loops;
+  o.physics.self_collision = !o.physics.self_collision;
+  o.physics.cone_friction = !o.physics.cone_friction;
+  o.physics.ground_shape = o.physics.ground_shape == GroundShape::kBox ? GroundShape::kPlane : GroundShape::kBox;
+  o.model.inertia = InertiaSource::kPybullet;
   o.motor.kp = 1.375;
   o.motor.kd = 0.0175;
   o.sensors.pd_latency_s = 0.002;
@@ -54,7 +57,10 @@ TEST(SimConfig, EveryFieldRoundTripsThroughYaml) {
   const SimOptions back = SimOptionsFromYaml(SimOptionsToYaml(o), "sim.yaml");
   EXPECT_EQ(Dump(back), Dump(o));
   EXPECT_NE(Dump(back), Dump(SimOptions()));
-  EXPECT_EQ(back.model.inertia, InertiaSource::kFile);
+  EXPECT_EQ(back.model.inertia, InertiaSource::kPybullet);
+  EXPECT_EQ(back.physics.self_collision, o.physics.self_collision);
+  EXPECT_EQ(back.physics.cone_friction, o.physics.cone_friction);
+  EXPECT_EQ(back.physics.ground_shape, o.physics.ground_shape);
   EXPECT_EQ(back.model.ground_contact, GroundContact::kLowerLegs);
   EXPECT_EQ(back.physics.time_step_s, 0.0005);
   EXPECT_EQ(back.physics.solver_iterations, 77);
@@ -72,6 +78,53 @@ TEST(SimConfig, APresetIsTheStartAndFieldsOverrideIt) {
   EXPECT_NE(Dump(expected), Dump(SimOptions()));
   expected.physics.solver_iterations = 90;
   EXPECT_EQ(Dump(o), Dump(expected));
+}
+
+// The fields added since v1 (PhysicsV1): a physics section without them
+// reads as v1 did, whatever today's defaults; a config without a physics
+// section, or one that names a preset, starts from the defaults or the preset.
+TEST(SimConfig, APhysicsSectionWithoutTheNewFieldsReadsAsV1) {
+  const SimOptions o = SimOptionsFromYaml(YAML::Load("physics:\n  solver_iterations: 30\n"), "sim.yaml");
+  EXPECT_EQ(o.physics.solver_iterations, 30);
+  EXPECT_EQ(o.physics.self_collision, PhysicsV1::kSelfCollision);
+  EXPECT_EQ(o.physics.cone_friction, PhysicsV1::kConeFriction);
+  EXPECT_EQ(o.physics.ground_shape, PhysicsV1::kGroundShape);
+  // Given, they are read.
+  const SimOptions given = SimOptionsFromYaml(
+      YAML::Load("physics:\n  self_collision: true\n  cone_friction: false\n  ground_shape: box\n"), "sim.yaml");
+  EXPECT_TRUE(given.physics.self_collision);
+  EXPECT_FALSE(given.physics.cone_friction);
+  EXPECT_EQ(given.physics.ground_shape, GroundShape::kBox);
+  // No physics section: today's defaults.
+  const SimOptions none = SimOptionsFromYaml(YAML::Load("settle_s: 0.3\n"), "sim.yaml");
+  EXPECT_EQ(none.physics.self_collision, SimOptions().physics.self_collision);
+  EXPECT_EQ(none.physics.cone_friction, SimOptions().physics.cone_friction);
+  // A preset's values stay when a physics section overrides other fields.
+  const SimOptions py =
+      SimOptionsFromYaml(YAML::Load("preset: pybullet\nphysics:\n  solver_iterations: 90\n"), "sim.yaml");
+  EXPECT_EQ(py.physics.self_collision, SimOptions::Preset("pybullet").physics.self_collision);
+  EXPECT_EQ(py.physics.cone_friction, SimOptions::Preset("pybullet").physics.cone_friction);
+  EXPECT_NE(py.physics.cone_friction, PhysicsV1::kConeFriction);
+  EXPECT_THAT(ErrorOf("physics:\n  ground_shape: hill\n").problem(), HasSubstr("plane, box"));
+}
+
+// A config of v1's settings is written as it was before the new fields (so
+// its text, and a run's config hash, are unchanged); other values are written.
+TEST(SimConfig, V1SettingsAreWrittenWithoutTheNewFields) {
+  const std::string v1 = Dump(SimOptions::Preset("v1"));
+  for (const char* key : {"self_collision", "cone_friction", "ground_shape"}) {
+    EXPECT_EQ(v1.find(key), std::string::npos) << key;
+    EXPECT_NE(Dump(SimOptions::Preset("pybullet")).find(key), std::string::npos) << key;
+  }
+  EXPECT_EQ(Dump(SimOptionsFromYaml(SimOptionsToYaml(SimOptions::Preset("v1")), "sim.yaml")), v1);
+  EXPECT_EQ(Dump(SimOptionsFromYaml(SimOptionsToYaml(SimOptions::Preset("pybullet")), "sim.yaml")),
+            Dump(SimOptions::Preset("pybullet")));
+  // A committed resolved config (v1) reads as v1 and is written back unchanged.
+  const std::string committed = std::string(HRLQ_SOURCE_DIR) + "/tests/fuzz/seeds/sim_config/resolved.yaml";
+  const SimOptions c = LoadSimOptions(committed);
+  EXPECT_EQ(c.physics.cone_friction, PhysicsV1::kConeFriction);
+  EXPECT_EQ(c.physics.self_collision, PhysicsV1::kSelfCollision);
+  EXPECT_EQ(Dump(c).find("cone_friction"), std::string::npos);
 }
 
 TEST(SimConfig, AnUnknownPresetNamesTheFileLineAndField) {

@@ -92,6 +92,25 @@ Eigen::Matrix3d InertiaFromCollisionShapes(double mass, const std::vector<Collis
   return inertia;
 }
 
+Eigen::Matrix3d InertiaOfBareShape(double mass, const CollisionShape& s) {
+  Eigen::Vector3d l = Eigen::Vector3d::Zero();  // box side lengths, m
+  switch (s.kind) {
+    case CollisionShape::Kind::kBox: l = s.box_size; break;  // a box's margin lies inside its extents
+    case CollisionShape::Kind::kCylinder:
+      // The hull's cached bounds hold its margin, its bounding box adds one and
+      // the inertia rule another.
+      l = 2 *
+          (Eigen::Vector3d(s.radius_m, s.radius_m, 0.5 * s.length_m) + Eigen::Vector3d::Constant(3 * kCollisionMargin));
+      break;
+    case CollisionShape::Kind::kSphere: return Eigen::Matrix3d::Identity() * 0.4 * mass * s.radius_m * s.radius_m;
+  }
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+  inertia(0, 0) = mass / 12.0 * (l.y() * l.y() + l.z() * l.z());
+  inertia(1, 1) = mass / 12.0 * (l.x() * l.x() + l.z() * l.z());
+  inertia(2, 2) = mass / 12.0 * (l.x() * l.x() + l.y() * l.y());
+  return inertia;
+}
+
 int RobotDescription::FindLink(const std::string& n) const {
   for (size_t i = 0; i < links.size(); ++i)
     if (links[i].name == n) return static_cast<int>(i);
@@ -172,6 +191,16 @@ RobotDescription ParseUrdf(const std::string& xml, const std::string& source, In
       throw InputError(source, 0, "link " + l->name + "/inertial/mass", "negative or not finite");
     if (inertia_source == InertiaSource::kCollisionShapes)
       ld.inertia = InertiaFromCollisionShapes(ld.mass_kg, ld.collisions);
+    if (inertia_source == InertiaSource::kPybullet) {
+      const Eigen::Isometry3d inertial = l->inertial ? ToIsometry(l->inertial->origin) : Eigen::Isometry3d::Identity();
+      if (ld.collisions.size() == 1 &&
+          (inertial.inverse() * ld.collisions[0].origin).isApprox(Eigen::Isometry3d::Identity(), 1e-12)) {
+        const Eigen::Matrix3d r = inertial.linear();
+        ld.inertia = r * InertiaOfBareShape(ld.mass_kg, ld.collisions[0]) * r.transpose();
+      } else {
+        ld.inertia = InertiaFromCollisionShapes(ld.mass_kg, ld.collisions);
+      }
+    }
     if (auto it = contacts.find(l->name); it != contacts.end()) ld.contact = it->second;
     index[l->name] = static_cast<int>(d.links.size());
     d.links.push_back(std::move(ld));

@@ -54,6 +54,13 @@ enum class InertiaSource {
   kCollisionShapes,
   // The <inertial> tags of the file.
   kFile,
+  // pybullet's rule exactly: as kCollisionShapes, except that a link whose one
+  // collision shape sits at its inertial frame gets that shape's own inertia
+  // (pybullet then uses the bare shape, not a compound): a box its solid-box
+  // inertia without margins, a cylinder (a convex hull) the box inertia of its
+  // bounds grown by three margins on each side. For the Minitaur it changes the
+  // motors' and upper legs' inertia by 4-31% (the values pybullet reports).
+  kPybullet,
 };
 
 struct RobotDescription {
@@ -78,6 +85,9 @@ RobotDescription LoadMinitaurDescription(const std::string& urdf_file = "",
 
 // The inertia rule of pybullet for a link's shapes (see InertiaSource).
 Eigen::Matrix3d InertiaFromCollisionShapes(double mass, const std::vector<CollisionShape>& shapes);
+// pybullet's inertia of one bare shape about its own origin, in its axes
+// (InertiaSource::kPybullet).
+Eigen::Matrix3d InertiaOfBareShape(double mass, const CollisionShape& shape);
 
 // Collision margin Bullet and pybullet use for these shapes, m.
 inline constexpr double kCollisionMargin = 0.001;

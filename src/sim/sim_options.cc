@@ -44,6 +44,8 @@ bool PhysicsOptions::IsValid(std::string* e) const {
     return Fail(e, fmt::format("physics.ground_friction = {}: must be >= 0", ground_friction));
   if (!(Finite(ground_restitution) && ground_restitution >= 0 && ground_restitution <= 1))
     return Fail(e, fmt::format("physics.ground_restitution = {}: must be in [0, 1]", ground_restitution));
+  if (ground_shape != GroundShape::kPlane && ground_shape != GroundShape::kBox)
+    return Fail(e, fmt::format("physics.ground_shape = {}: must be plane or box", static_cast<int>(ground_shape)));
   return true;
 }
 
@@ -123,11 +125,33 @@ SimOptions SimOptions::Preset(const std::string& name) {
     o.motor.kd = 0.02;
     o.sensors.pd_latency_s = 0;
     o.sensors.control_latency_s = 0;
+    // The rest of what the public environment does (bench/README.md, turning
+    // fidelity): no friction cone (enableConeFriction=0), self-collision (its
+    // default self_collision_enabled=True), pybullet's default multibody
+    // damping (remove_default_joint_damping=False), its plane.urdf box, its
+    // inertia rule, and its reset: 100 physics steps holding the reset pose.
+    o.physics.cone_friction = false;
+    o.physics.self_collision = true;
+    o.physics.body_damping = 0.04;
+    o.physics.ground_shape = GroundShape::kBox;
+    o.model.inertia = InertiaSource::kPybullet;
+    o.settle_s = 0.2;
     return o;
   }
-  throw InputError("--preset", 0, "", "unknown preset '" + name + "' (default, high_fidelity, pybullet)");
+  if (name == "v1") {
+    // The defaults before the turning fidelity study (bench/README.md), kept
+    // so that anything run with them can be run again.
+    o.physics.cone_friction = PhysicsV1::kConeFriction;
+    o.physics.self_collision = PhysicsV1::kSelfCollision;
+    o.physics.ground_shape = PhysicsV1::kGroundShape;
+    o.physics.body_damping = 0;
+    o.model.inertia = InertiaSource::kCollisionShapes;
+    o.settle_s = 0.5;
+    return o;
+  }
+  throw InputError("--preset", 0, "", "unknown preset '" + name + "' (default, high_fidelity, pybullet, v1)");
 }
 
-std::vector<std::string> SimOptions::PresetNames() { return {"default", "high_fidelity", "pybullet"}; }
+std::vector<std::string> SimOptions::PresetNames() { return {"default", "high_fidelity", "pybullet", "v1"}; }
 
 }  // namespace hrlq

@@ -10,6 +10,26 @@
 
 namespace hrlq {
 
+// The ground's collision shape.
+enum class GroundShape {
+  kPlane,  // an infinite plane z = 0 (one contact point per touching shape and step)
+  kBox,    // pybullet's plane.urdf: a 30 x 30 x 10 m box with its top at z = 0, whose
+           // box-box contacts give a lower leg's end up to four points at once
+};
+
+// Fields added after the first settings ("v1", the defaults until the turning
+// fidelity study against the public simulator; bench/README.md): a config
+// that has a `physics` section without one of them keeps v1's value, so every
+// committed run config and experiment reads as it did; only the C++ defaults
+// (and a config with no physics section, or one that names a preset) give
+// today's. The writer leaves them out while they hold v1's value, so a v1
+// config is written as it was. These are v1's values:
+struct PhysicsV1 {
+  static constexpr bool kSelfCollision = false;
+  static constexpr bool kConeFriction = true;
+  static constexpr GroundShape kGroundShape = GroundShape::kPlane;
+};
+
 struct PhysicsOptions {
   // Physics step, s. Smaller is more accurate and proportionally slower.
   double time_step_s = 0.002;
@@ -56,6 +76,24 @@ struct PhysicsOptions {
   // Use the URDF's soft contact (stiffness 1e4 N/m, damping 10 N s/m on the
   // lower legs) rather than rigid contact.
   bool soft_contact = true;
+  // Ground shape (pybullet: the box of its plane.urdf).
+  GroundShape ground_shape = PhysicsV1::kGroundShape;
+  // Collisions between the robot's own links, as pybullet's
+  // URDF_USE_SELF_COLLISION (which the public Minitaur environment turns on by
+  // default): every pair of URDF links collides except a link and its parent
+  // link. The rule is applied to the links' shapes, so merged fixed links
+  // change nothing: an upper leg (merged into its motor's body) still touches
+  // its chassis plate (in the base's body), as in pybullet, where that contact
+  // shapes several gaits (bench/README.md). The two lower legs of a leg, which
+  // the knee loop joins at the toe, are exempt as well (pybullet checks them;
+  // 5 mm apart, they never touch). Costs narrow-phase tests of nearby pairs.
+  bool self_collision = PhysicsV1::kSelfCollision;
+  // Bullet's implicit friction cone: the two friction rows of a contact solved
+  // together and clipped to a circle of radius mu N. Off, each row is clipped
+  // to +-mu N on its own (a square), as in the public Minitaur environment
+  // (enableConeFriction=0). It is the main difference between our gaits and
+  // the public simulator's (bench/README.md, turning fidelity).
+  bool cone_friction = PhysicsV1::kConeFriction;
 
   bool IsValid(std::string* error) const;
 };
@@ -127,10 +165,19 @@ struct SimOptions {
 // Enum(key, E*, names) and Section(key, visit).
 template <class Fields>
 void VisitSimOptions(Fields& f, SimOptions* o) {
+  // A physics section read without a preset starts from v1's values of the
+  // fields added since (see PhysicsV1).
+  const bool physics_is_v1 = f.reading() && f.Has("physics") && !f.Has("preset");
+  // Such a field is written only when it differs from v1's value.
+  auto since_v1 = [](Fields& p, const char* key, auto* v, auto v1, auto visit) {
+    if (p.reading() ? p.Has(key) : *v != v1) visit(p, key, v);
+  };
   f.Section("model", [&](Fields& m) {
     m.Field("merge_fixed_links", &o->model.merge_fixed_links);
     m.Enum("inertia", &o->model.inertia,
-           {{"collision_shapes", InertiaSource::kCollisionShapes}, {"file", InertiaSource::kFile}});
+           {{"collision_shapes", InertiaSource::kCollisionShapes},
+            {"file", InertiaSource::kFile},
+            {"pybullet", InertiaSource::kPybullet}});
     m.Enum("ground_contact", &o->model.ground_contact,
            {{"all", GroundContact::kAll},
             {"legs_and_body", GroundContact::kLegsAndBody},
@@ -158,6 +205,17 @@ void VisitSimOptions(Fields& f, SimOptions* o) {
     p.Field("ground_friction", &x.ground_friction);
     p.Field("ground_restitution", &x.ground_restitution);
     p.Field("soft_contact", &x.soft_contact);
+    if (physics_is_v1) {
+      x.ground_shape = PhysicsV1::kGroundShape;
+      x.self_collision = PhysicsV1::kSelfCollision;
+      x.cone_friction = PhysicsV1::kConeFriction;
+    }
+    since_v1(p, "ground_shape", &x.ground_shape, PhysicsV1::kGroundShape, [](Fields& q, const char* k, GroundShape* v) {
+      q.Enum(k, v, {{"plane", GroundShape::kPlane}, {"box", GroundShape::kBox}});
+    });
+    auto field = [](Fields& q, const char* k, bool* v) { q.Field(k, v); };
+    since_v1(p, "self_collision", &x.self_collision, PhysicsV1::kSelfCollision, field);
+    since_v1(p, "cone_friction", &x.cone_friction, PhysicsV1::kConeFriction, field);
   });
   f.Section("motor", [&](Fields& m) {
     MotorOptions& x = o->motor;

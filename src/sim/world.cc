@@ -1,5 +1,6 @@
 #include "sim/world.h"
 
+#include <BulletCollision/CollisionDispatch/btCompoundCompoundCollisionAlgorithm.h>
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
@@ -8,6 +9,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyPoint2Point.h>
 #include <btBulletDynamicsCommon.h>
 
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 
@@ -91,9 +93,36 @@ PlanarLoopConstraint : public btMultiBodyConstraint {
   btVector3 pivot_a_, pivot_b_, axis_in_a_;
 };
 
+// A body's collider that also skips the bodies in `exempt` (Bullet's own
+// ignore list is not consulted by multibody link colliders).
+class RobotLinkCollider : public btMultiBodyLinkCollider {
+ public:
+  using btMultiBodyLinkCollider::btMultiBodyLinkCollider;
+  std::vector<const btCollisionObject*> exempt;
+  bool checkCollideWithOverride(const btCollisionObject* co) const override {
+    if (std::find(exempt.begin(), exempt.end(), co) != exempt.end()) return false;
+    return btMultiBodyLinkCollider::checkCollideWithOverride(co);
+  }
+};
+
+// pybullet's self-collision rule at the level of URDF links: two shapes of
+// the robot collide unless one's link is the other's parent link. Each shape
+// of the robot carries its link (user index) and that link's parent (user
+// index 2); other shapes carry -1. Bullet asks this of every pair of child
+// shapes of two compounds with AABB trees, i.e. only of self-collision pairs
+// (the ground is never a compound).
+bool UrdfLinksMayCollide(const btCollisionShape* a, const btCollisionShape* b) {
+  const int la = a->getUserIndex(), lb = b->getUserIndex();
+  if (la < 0 || lb < 0) return true;
+  return a->getUserIndex2() != lb && b->getUserIndex2() != la;
+}
+
 void SetGlobalsOnce() {
   static std::once_flag once;
-  std::call_once(once, [] { gDbvtMargin = btScalar(0); });
+  std::call_once(once, [] {
+    gDbvtMargin = btScalar(0);
+    gCompoundCompoundChildShapePairCallback = UrdfLinksMayCollide;
+  });
 }
 
 }  // namespace
@@ -107,9 +136,9 @@ struct World::Impl {
 
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::unique_ptr<btMultiBody> body;
-  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
+  std::vector<std::unique_ptr<RobotLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> loops;
-  std::unique_ptr<btStaticPlaneShape> ground_shape;
+  std::unique_ptr<btCollisionShape> ground_shape;
   std::unique_ptr<btCollisionObject> ground;
   btAlignedObjectArray<btQuaternion> scratch_q;
   btAlignedObjectArray<btVector3> scratch_v;
@@ -121,11 +150,14 @@ struct World::Impl {
     if (ground) world.removeCollisionObject(ground.get());
   }
 
-  btCollisionShape* MakeShape(const ModelBody& b) {
+  // `self_collision`: with the AABB tree that makes Bullet filter pairs of
+  // child shapes (UrdfLinksMayCollide); without, as before it existed.
+  btCollisionShape* MakeShape(const ModelBody& b, bool self_collision) {
     if (b.shapes.empty()) return nullptr;
-    auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false);
+    auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/self_collision);
     compound->setMargin(kCollisionMargin);
-    for (const auto& s : b.shapes) {
+    for (size_t k = 0; k < b.shapes.size(); ++k) {
+      const CollisionShape& s = b.shapes[k];
       std::unique_ptr<btCollisionShape> child;
       switch (s.kind) {
         case CollisionShape::Kind::kBox:
@@ -147,6 +179,8 @@ struct World::Impl {
         case CollisionShape::Kind::kSphere: child = std::make_unique<btSphereShape>(s.radius_m); break;
       }
       child->setMargin(kCollisionMargin);
+      child->setUserIndex(b.shape_link[k]);
+      child->setUserIndex2(b.shape_link_parent[k]);
       compound->addChildShape(Bt(s.origin), child.get());
       shapes.push_back(std::move(child));
     }
@@ -174,6 +208,7 @@ World::World(std::shared_ptr<const RobotModel> model, const PhysicsOptions& opti
   si.m_erp = options_.loop_erp;
   si.m_numNonContactInnerIterations = options_.loop_inner_iterations;
   if (!options_.warmstarting) si.m_solverMode &= ~SOLVER_USE_WARMSTARTING;
+  if (!options_.cone_friction) si.m_solverMode |= SOLVER_DISABLE_IMPLICIT_CONE_FRICTION;
   // Warm starting of multibody contacts is a separate switch in Bullet 3
   // (off by default, and off in pybullet).
   if (options_.articulated_warmstarting_factor > 0) {
@@ -181,9 +216,16 @@ World::World(std::shared_ptr<const RobotModel> model, const PhysicsOptions& opti
     si.m_articulatedWarmstartingFactor = options_.articulated_warmstarting_factor;
   }
 
-  // Ground: a static plane z = 0.
-  impl_->ground_shape = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0);
+  // Ground: a static plane z = 0, or pybullet's box with its top there.
   impl_->ground = std::make_unique<btCollisionObject>();
+  if (options_.ground_shape == GroundShape::kBox) {
+    constexpr double kHalfSide = 15, kHalfDepth = 5;  // m
+    impl_->ground_shape = std::make_unique<btBoxShape>(btVector3(kHalfSide, kHalfSide, kHalfDepth));
+    impl_->ground_shape->setMargin(kCollisionMargin);
+    impl_->ground->setWorldTransform(btTransform(btQuaternion::getIdentity(), btVector3(0, 0, -kHalfDepth)));
+  } else {
+    impl_->ground_shape = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0);
+  }
   impl_->ground->setCollisionShape(impl_->ground_shape.get());
   impl_->ground->setFriction(options_.ground_friction);
   impl_->ground->setRestitution(options_.ground_restitution);
@@ -197,12 +239,16 @@ World::World(std::shared_ptr<const RobotModel> model, const PhysicsOptions& opti
   btMultiBody* mb = impl_->body.get();
   for (int i = 1; i <= n; ++i) {
     const ModelBody& b = bodies[i];
+    // With self-collision a body and its parent body are checked too (their
+    // shapes of URDF links that are not parent and child may touch); the rule
+    // is applied to the links' shapes (UrdfLinksMayCollide).
+    const bool exempt_parent = !options_.self_collision;
     if (b.fixed_joint) {
       mb->setupFixed(i - 1, b.mass_kg, Bt(b.inertia_diag), b.parent - 1, Bt(b.rot_parent_to_this),
-                     Bt(b.parent_com_to_pivot), Bt(b.pivot_to_com), true);
+                     Bt(b.parent_com_to_pivot), Bt(b.pivot_to_com), exempt_parent);
     } else {
       mb->setupRevolute(i - 1, b.mass_kg, Bt(b.inertia_diag), b.parent - 1, Bt(b.rot_parent_to_this), Bt(b.axis),
-                        Bt(b.parent_com_to_pivot), Bt(b.pivot_to_com), true);
+                        Bt(b.parent_com_to_pivot), Bt(b.pivot_to_com), exempt_parent);
     }
     mb->getLink(i - 1).m_jointDamping = 0;
     mb->getLink(i - 1).m_jointFriction = 0;
@@ -210,16 +256,16 @@ World::World(std::shared_ptr<const RobotModel> model, const PhysicsOptions& opti
   mb->finalizeMultiDof();
   mb->setLinearDamping(options_.body_damping);
   mb->setAngularDamping(options_.body_damping);
-  mb->setHasSelfCollision(false);
+  mb->setHasSelfCollision(options_.self_collision);
   mb->setCanSleep(false);
   w.addMultiBody(mb);
 
   // Colliders: one compound shape per body, in the body (COM) frame.
   for (int i = 0; i <= n; ++i) {
     const ModelBody& b = bodies[i];
-    btCollisionShape* shape = impl_->MakeShape(b);
+    btCollisionShape* shape = impl_->MakeShape(b, options_.self_collision);
     if (!shape) continue;
-    auto col = std::make_unique<btMultiBodyLinkCollider>(mb, i - 1);
+    auto col = std::make_unique<RobotLinkCollider>(mb, i - 1);
     col->setCollisionShape(shape);
     const double mu = b.contact.present ? b.contact.lateral_friction : 0.5;
     col->setFriction(mu);
@@ -228,7 +274,7 @@ World::World(std::shared_ptr<const RobotModel> model, const PhysicsOptions& opti
       col->setContactStiffnessAndDamping(b.contact.stiffness, b.contact.damping);
     if (options_.friction_anchors && b.contact.present)
       col->setCollisionFlags(col->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
-    const int mask = b.touches_ground ? kGroundGroup : 0;
+    const int mask = (b.touches_ground ? kGroundGroup : 0) | (options_.self_collision ? kRobotGroup : 0);
     w.addCollisionObject(col.get(), kRobotGroup, mask);
     if (i == 0)
       mb->setBaseCollider(col.get());
@@ -237,8 +283,20 @@ World::World(std::shared_ptr<const RobotModel> model, const PhysicsOptions& opti
     impl_->colliders.push_back(std::move(col));
   }
 
-  // Knee loop closures.
+  // Knee loop closures. The two lower legs of a loop do not collide with
+  // each other: the loop joins them at the toe.
+  auto collider_of = [&](int body) -> RobotLinkCollider* {
+    for (auto& c : impl_->colliders)
+      if (c->m_link == body - 1) return c.get();
+    return nullptr;
+  };
   for (const LoopClosure& lc : model_->loops()) {
+    RobotLinkCollider* ca = collider_of(lc.body_a);
+    RobotLinkCollider* cb = collider_of(lc.body_b);
+    if (ca && cb) {
+      ca->exempt.push_back(cb);
+      cb->exempt.push_back(ca);
+    }
     std::unique_ptr<btMultiBodyConstraint> c;
     if (options_.planar_loops)
       c = std::make_unique<PlanarLoopConstraint>(mb, lc.body_a - 1, lc.body_b - 1, Bt(lc.pivot_a), Bt(lc.pivot_b),
@@ -368,15 +426,33 @@ double World::LoopClosureError() const {
   return worst;
 }
 
-int World::GroundContacts() const {
+namespace {
+// Touching contact points of the manifolds that `pick` selects.
+template <class Pick>
+int CountContacts(btDispatcher* d, Pick pick) {
   int n = 0;
-  auto* d = impl_->world.getDispatcher();
   for (int i = 0; i < d->getNumManifolds(); ++i) {
     const btPersistentManifold* m = d->getManifoldByIndexInternal(i);
+    if (!pick(m)) continue;
     for (int j = 0; j < m->getNumContacts(); ++j)
       if (m->getContactPoint(j).getDistance() <= 0) ++n;
   }
   return n;
+}
+}  // namespace
+
+int World::GroundContacts() const {
+  const btCollisionObject* ground = impl_->ground.get();
+  return CountContacts(impl_->world.getDispatcher(), [ground](const btPersistentManifold* m) {
+    return m->getBody0() == ground || m->getBody1() == ground;
+  });
+}
+
+int World::SelfContacts() const {
+  const btCollisionObject* ground = impl_->ground.get();
+  return CountContacts(impl_->world.getDispatcher(), [ground](const btPersistentManifold* m) {
+    return m->getBody0() != ground && m->getBody1() != ground;
+  });
 }
 
 int World::LastSolverIterations() const {

@@ -57,6 +57,8 @@ class World {
   double LoopClosureError() const;
   // Number of contact points between robot and ground after the last step.
   int GroundContacts() const;
+  // Number of contact points between two bodies of the robot (self-collision).
+  int SelfContacts() const;
   // Solver iterations used by the last step (the solver may exit early).
   int LastSolverIterations() const;
   // World pose of a body's frame (its principal COM frame).
