@@ -275,7 +275,9 @@ TEST(World, SelfCollisionStandsAsWithout) {
       ASSERT_FALSE(sim.HasFallen()) << "self_collision " << sc << ", step " << i;
     }
     EXPECT_GT(sim.world().GroundContacts(), 0);
-    if (!sc) EXPECT_EQ(sim.world().SelfContacts(), 0);
+    if (!sc) {
+      EXPECT_EQ(sim.world().SelfContacts(), 0);
+    }
     height[sc] = sim.TrueBase().position.z();
   }
   EXPECT_NEAR(height[1], height[0], 1e-3);
