@@ -31,6 +31,7 @@ seeds: [1, 2, 3, 4, 5]      # the 5 statistical runs of the figures
 sweep_seeds: [1, 2]         # hyper-parameters are compared on these
 select: {by: final_eval_return, last_evals: 5}   # mean of the last 5 evaluations
 defaults:
+  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
   max_iterations: 0           # no iteration limit: the budget is in env steps
   max_env_steps: 1000000      # BUDGET: path-1 runs
   checkpoint_every: 10

@@ -15,6 +15,7 @@ seeds: [1, 2, 3, 4, 5]
 sweep_seeds: [1]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
+  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
   max_iterations: 0
   checkpoint_every: 5
   pmtg: {frequency_coupling: 1}

@@ -53,6 +53,7 @@ seeds: [1, 2]
 sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
+  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
   max_iterations: 0
   max_env_steps: 3000000      # BUDGET: path runs
   checkpoint_every: 5

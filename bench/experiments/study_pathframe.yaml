@@ -27,6 +27,7 @@ seeds: [1, 2, 3, 4, 5]
 sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
+  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
   max_iterations: 0
   max_env_steps: 2000000      # BUDGET: path-1 runs (the quick's)
   checkpoint_every: 5

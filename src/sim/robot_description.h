@@ -59,7 +59,7 @@ enum class InertiaSource {
   // (pybullet then uses the bare shape, not a compound): a box its solid-box
   // inertia without margins, a cylinder (a convex hull) the box inertia of its
   // bounds grown by three margins on each side. For the Minitaur it changes the
-  // motors' and upper legs' inertia by 4-31% (the values pybullet reports).
+  // motors' and upper legs' inertia by 4-44% (the values pybullet reports).
   kPybullet,
 };
 

@@ -140,9 +140,6 @@ std::shared_ptr<const RobotModel> RobotModel::FromDescription(RobotDescription d
       for (auto s : l.collisions) {
         s.origin = gr.link_in_root[k] * s.origin;
         b.shapes.push_back(s);
-        b.shape_link.push_back(gr.links[k]);
-        const int j = joint_of_child[gr.links[k]];
-        b.shape_link_parent.push_back(j < 0 ? -1 : d.joints[j].parent);
       }
       if (l.contact.present && !b.contact.present) b.contact = l.contact;
     }

@@ -59,9 +59,6 @@ struct ModelBody {
   bool has_limits = false;
   double lower = 0, upper = 0;
   std::vector<CollisionShape> shapes;  // this body frame
-  // For each shape, the description link it belongs to and that link's parent
-  // link (-1 for the root): what pybullet's self-collision rule looks at.
-  std::vector<int> shape_link, shape_link_parent;
   ContactProperties contact;
   bool touches_ground = false;
 };

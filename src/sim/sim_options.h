@@ -2,7 +2,8 @@
 // Options of the simulation: physics, actuation, sensing and timing. Plain
 // structs with documented defaults and IsValid(), in the Ceres style. The
 // defaults are the project's chosen settings (see bench/README.md, fidelity
-// study); Preset() gives the named alternatives.
+// study and turning fidelity); Preset() gives the named alternatives, "v1"
+// the defaults before the turning fidelity study.
 #include <string>
 #include <vector>
 
@@ -76,24 +77,31 @@ struct PhysicsOptions {
   // Use the URDF's soft contact (stiffness 1e4 N/m, damping 10 N s/m on the
   // lower legs) rather than rigid contact.
   bool soft_contact = true;
-  // Ground shape (pybullet: the box of its plane.urdf).
+  // Ground shape. pybullet's plane.urdf is a box, on which a lower leg's end
+  // gets its contact points at once (on the plane, one a step): with
+  // pybullet's numerics the trajectories stay with the public simulator's
+  // longer on the box; with the defaults' they do not (bench/README.md,
+  // turning fidelity).
   GroundShape ground_shape = PhysicsV1::kGroundShape;
-  // Collisions between the robot's own links, as pybullet's
+  // Collisions between the robot's own bodies, as pybullet's
   // URDF_USE_SELF_COLLISION (which the public Minitaur environment turns on by
-  // default): every pair of URDF links collides except a link and its parent
-  // link. The rule is applied to the links' shapes, so merged fixed links
-  // change nothing: an upper leg (merged into its motor's body) still touches
-  // its chassis plate (in the base's body), as in pybullet, where that contact
-  // shapes several gaits (bench/README.md). The two lower legs of a leg, which
-  // the knee loop joins at the toe, are exempt as well (pybullet checks them;
-  // 5 mm apart, they never touch). Costs narrow-phase tests of nearby pairs.
+  // default): every pair collides except a body and its parent body, and the
+  // two lower legs of a leg, which the knee loop joins at the toe (pybullet
+  // checks that pair; 5 mm apart, they never touch). With the URDF's 26 links
+  // this is pybullet's rule. Merged fixed links exempt more: a merged body and
+  // its parent hold URDF links that pybullet lets touch, e.g. an upper leg
+  // (in its motor's body) and its chassis plate (in the base's). pybullet's
+  // contact there shapes several gaits; checked between a body and its
+  // parent, Bullet's contact on one multibody answers differently and the
+  // gaits fall apart (bench/README.md, turning fidelity), so it is left out.
+  // Costs narrow-phase tests of nearby pairs.
   bool self_collision = PhysicsV1::kSelfCollision;
   // Bullet's implicit friction cone: the two friction rows of a contact solved
   // together and clipped to a circle of radius mu N. Off, each row is clipped
   // to +-mu N on its own (a square), as in the public Minitaur environment
   // (enableConeFriction=0). It is the main difference between our gaits and
-  // the public simulator's (bench/README.md, turning fidelity).
-  bool cone_friction = PhysicsV1::kConeFriction;
+  // the public simulator's (bench/README.md, turning fidelity); v1: on.
+  bool cone_friction = false;
 
   bool IsValid(std::string* error) const;
 };
@@ -153,7 +161,12 @@ struct SimOptions {
   //                  URDF, solver as pybullet sets it (no contact warm start, no
   //                  friction anchors)
   //  "pybullet"      as the public pybullet environment builds it: 26 links,
-  //                  2 ms step, 60 iterations, 10 ms control step
+  //                  2 ms step, 60 iterations, 10 ms control step, no friction
+  //                  cone, self-collision, damping 0.04, its ground box and
+  //                  inertia rule, 0.2 s of settling (bench/README.md, turning
+  //                  fidelity)
+  //  "v1"            the defaults before the turning fidelity study (friction
+  //                  cone, plane ground): what the committed results ran with
   static SimOptions Preset(const std::string& name);
   static std::vector<std::string> PresetNames();
 };

@@ -1,6 +1,5 @@
 #include "sim/world.h"
 
-#include <BulletCollision/CollisionDispatch/btCompoundCompoundCollisionAlgorithm.h>
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
@@ -105,24 +104,9 @@ class RobotLinkCollider : public btMultiBodyLinkCollider {
   }
 };
 
-// pybullet's self-collision rule at the level of URDF links: two shapes of
-// the robot collide unless one's link is the other's parent link. Each shape
-// of the robot carries its link (user index) and that link's parent (user
-// index 2); other shapes carry -1. Bullet asks this of every pair of child
-// shapes of two compounds with AABB trees, i.e. only of self-collision pairs
-// (the ground is never a compound).
-bool UrdfLinksMayCollide(const btCollisionShape* a, const btCollisionShape* b) {
-  const int la = a->getUserIndex(), lb = b->getUserIndex();
-  if (la < 0 || lb < 0) return true;
-  return a->getUserIndex2() != lb && b->getUserIndex2() != la;
-}
-
 void SetGlobalsOnce() {
   static std::once_flag once;
-  std::call_once(once, [] {
-    gDbvtMargin = btScalar(0);
-    gCompoundCompoundChildShapePairCallback = UrdfLinksMayCollide;
-  });
+  std::call_once(once, [] { gDbvtMargin = btScalar(0); });
 }
 
 }  // namespace
@@ -150,14 +134,11 @@ struct World::Impl {
     if (ground) world.removeCollisionObject(ground.get());
   }
 
-  // `self_collision`: with the AABB tree that makes Bullet filter pairs of
-  // child shapes (UrdfLinksMayCollide); without, as before it existed.
-  btCollisionShape* MakeShape(const ModelBody& b, bool self_collision) {
+  btCollisionShape* MakeShape(const ModelBody& b) {
     if (b.shapes.empty()) return nullptr;
-    auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/self_collision);
+    auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false);
     compound->setMargin(kCollisionMargin);
-    for (size_t k = 0; k < b.shapes.size(); ++k) {
-      const CollisionShape& s = b.shapes[k];
+    for (const auto& s : b.shapes) {
       std::unique_ptr<btCollisionShape> child;
       switch (s.kind) {
         case CollisionShape::Kind::kBox:
@@ -179,8 +160,6 @@ struct World::Impl {
         case CollisionShape::Kind::kSphere: child = std::make_unique<btSphereShape>(s.radius_m); break;
       }
       child->setMargin(kCollisionMargin);
-      child->setUserIndex(b.shape_link[k]);
-      child->setUserIndex2(b.shape_link_parent[k]);
       compound->addChildShape(Bt(s.origin), child.get());
       shapes.push_back(std::move(child));
     }
@@ -239,16 +218,14 @@ World::World(std::shared_ptr<const RobotModel> model, const PhysicsOptions& opti
   btMultiBody* mb = impl_->body.get();
   for (int i = 1; i <= n; ++i) {
     const ModelBody& b = bodies[i];
-    // With self-collision a body and its parent body are checked too (their
-    // shapes of URDF links that are not parent and child may touch); the rule
-    // is applied to the links' shapes (UrdfLinksMayCollide).
-    const bool exempt_parent = !options_.self_collision;
+    // The last argument exempts a body and its parent from colliding
+    // (self-collision; pybullet's rule).
     if (b.fixed_joint) {
       mb->setupFixed(i - 1, b.mass_kg, Bt(b.inertia_diag), b.parent - 1, Bt(b.rot_parent_to_this),
-                     Bt(b.parent_com_to_pivot), Bt(b.pivot_to_com), exempt_parent);
+                     Bt(b.parent_com_to_pivot), Bt(b.pivot_to_com), true);
     } else {
       mb->setupRevolute(i - 1, b.mass_kg, Bt(b.inertia_diag), b.parent - 1, Bt(b.rot_parent_to_this), Bt(b.axis),
-                        Bt(b.parent_com_to_pivot), Bt(b.pivot_to_com), exempt_parent);
+                        Bt(b.parent_com_to_pivot), Bt(b.pivot_to_com), true);
     }
     mb->getLink(i - 1).m_jointDamping = 0;
     mb->getLink(i - 1).m_jointFriction = 0;
@@ -263,7 +240,7 @@ World::World(std::shared_ptr<const RobotModel> model, const PhysicsOptions& opti
   // Colliders: one compound shape per body, in the body (COM) frame.
   for (int i = 0; i <= n; ++i) {
     const ModelBody& b = bodies[i];
-    btCollisionShape* shape = impl_->MakeShape(b, options_.self_collision);
+    btCollisionShape* shape = impl_->MakeShape(b);
     if (!shape) continue;
     auto col = std::make_unique<RobotLinkCollider>(mb, i - 1);
     col->setCollisionShape(shape);
