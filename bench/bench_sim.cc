@@ -21,7 +21,7 @@ using namespace hrlq;
 
 namespace {
 
-const std::vector<std::string> kPresets = {"default", "pybullet", "high_fidelity"};
+const std::vector<std::string> kPresets = {"default", "pybullet", "high_fidelity", "v1"};
 
 void BareWorld(benchmark::State& state) {
   const SimOptions o = SimOptions::Preset(kPresets[state.range(0)]);
@@ -78,7 +78,7 @@ void Environment(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BareWorld)->DenseRange(0, 2)->UseRealTime()->MinTime(3.0);
-BENCHMARK(Environment)->DenseRange(0, 2)->UseRealTime()->MinTime(3.0);
+BENCHMARK(BareWorld)->DenseRange(0, 3)->UseRealTime()->MinTime(3.0);
+BENCHMARK(Environment)->DenseRange(0, 3)->UseRealTime()->MinTime(3.0);
 BENCHMARK(Environment)->Arg(0)->Threads(1)->Threads(2)->UseRealTime()->MinTime(5.0);
 BENCHMARK_MAIN();

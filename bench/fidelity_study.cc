@@ -336,11 +336,19 @@ std::vector<Candidate> GaitCandidates() {
   lever("no body damping", [](SimOptions* o) { o->physics.body_damping = 0; });
   lever("inertia collision_shapes", [](SimOptions* o) { o->model.inertia = InertiaSource::kCollisionShapes; });
   lever("settling 0.5 s", [](SimOptions* o) { o->settle_s = 0.5; });
+  lever("merged fixed links", [](SimOptions* o) { o->model.merge_fixed_links = true; });
+  lever("merged fixed links, no self-collision", [](SimOptions* o) {
+    o->model.merge_fixed_links = true;
+    o->physics.self_collision = false;
+  });
   const SimOptions v1 = SimOptions::Preset("v1");
   c.push_back({"v1 (the defaults before this study)", at_env(v1)});
   SimOptions v1_cone = v1;
   v1_cone.physics.cone_friction = false;
   c.push_back({"v1, no friction cone", at_env(v1_cone)});
+  SimOptions v1_cone_box = v1_cone;
+  v1_cone_box.physics.ground_shape = GroundShape::kBox;
+  c.push_back({"v1, no friction cone, ground box", at_env(v1_cone_box)});
   SimOptions v1_all = v1_cone;  // and the rest of what the pybullet preset changed
   v1_all.physics.self_collision = env.physics.self_collision;
   v1_all.physics.body_damping = env.physics.body_damping;
@@ -348,15 +356,9 @@ std::vector<Candidate> GaitCandidates() {
   v1_all.model.inertia = env.model.inertia;
   v1_all.settle_s = env.settle_s;
   c.push_back({"v1 + pybullet's contact, body and reset", at_env(v1_all)});
-  SimOptions v1_all_keep_settle = v1_all;
-  v1_all_keep_settle.settle_s = v1.settle_s;
-  c.push_back({"v1 + pybullet's contact and body (settling 0.5 s)", at_env(v1_all_keep_settle)});
-  SimOptions v1_no_sc = v1_all_keep_settle;
-  v1_no_sc.physics.self_collision = false;
-  c.push_back({"v1 + pybullet's contact and body, no self-collision", at_env(v1_no_sc)});
-  SimOptions v1_no_anchor = v1_all_keep_settle;
-  v1_no_anchor.physics.friction_anchors = false;
-  c.push_back({"v1 + pybullet's contact and body, no friction anchors", at_env(v1_no_anchor)});
+  SimOptions v1_all_no_sc = v1_all;
+  v1_all_no_sc.physics.self_collision = false;
+  c.push_back({"v1 + pybullet's contact, body and reset, no self-collision", at_env(v1_all_no_sc)});
   c.push_back({"defaults", at_env(SimOptions())});
   return c;
 }
@@ -539,6 +541,13 @@ int main(int argc, char** argv) {
   pyb.control_period_s = 0.006;  // everyone at the paper's 6 ms control period
   pyb.motor = SimOptions().motor;
   pyb.sensors = SimOptions().sensors;
+  // Numerics only: the physical model of the defaults (part 2 compares models).
+  pyb.physics.self_collision = SimOptions().physics.self_collision;
+  pyb.physics.body_damping = SimOptions().physics.body_damping;
+  pyb.physics.ground_shape = SimOptions().physics.ground_shape;
+  pyb.physics.cone_friction = SimOptions().physics.cone_friction;
+  pyb.model.inertia = SimOptions().model.inertia;
+  pyb.settle_s = SimOptions().settle_s;
   cands.push_back({"pybullet build: 26 links, 2 ms, 60 it", pyb});
   SimOptions lever = pyb;
   lever.model.merge_fixed_links = true;
