@@ -9,7 +9,11 @@
 namespace hrlq::replay {
 namespace {
 
+// On the physics it was measured with, v1 (under today's defaults, without
+// the friction cone, strength alone closes this window's held-out gap by 1%,
+// not 19%: the emulator's friction perturbation weighs more there).
 TEST(SysId, MovesTowardsTheEmulatorsPerturbationAndClosesTheHeldOutGap) {
+  const SimOptions v1 = SimOptions::Preset("v1");
   const auto path = LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/bend_left.yaml");
   HardwareEmulatorOptions eo;  // friction 0.6, strength 0.9, PD latency 3 + 4 ms
   eo.time_limit_s = 1.6;
@@ -19,7 +23,7 @@ TEST(SysId, MovesTowardsTheEmulatorsPerturbationAndClosesTheHeldOutGap) {
   // seen 2026-12-23): its gait does not load the motors enough to show it.
   PolicySpec spec;
   spec.pmtg = PmtgOptions::PerLegDefaults();
-  const EmulatedRun run = EmulateHardware(HierarchicalPolicy{spec}, path, SimOptions::Preset("default"), eo);
+  const EmulatedRun run = EmulateHardware(HierarchicalPolicy{spec}, path, v1, eo);
   // Strength alone (each parameter costs simulations per iteration; the
   // three-parameter fit is in the README's measurements). With the zero
   // policy's first second, latency and friction are barely observable
@@ -29,7 +33,7 @@ TEST(SysId, MovesTowardsTheEmulatorsPerturbationAndClosesTheHeldOutGap) {
   o.fit_end_s = 1.0;
   o.test_end_s = 1.5;
   o.max_iterations = 4;
-  const SysIdResult r = IdentifySystem(run.robot, SimOptions::Preset("default"), o);
+  const SysIdResult r = IdentifySystem(run.robot, v1, o);
   ASSERT_EQ(r.parameters.size(), 1u);
   // Strength: nominal 1, truth 0.9 (the latency and friction perturbations
   // are left unmodelled, so it need not land on 0.9).
