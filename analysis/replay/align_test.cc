@@ -32,7 +32,10 @@ Emulated Emulate(bool log_position, uint64_t seed, double time_limit_s = 4) {
   e.options.seed = seed;
   const auto path = WidePath();
   const HierarchicalPolicy policy{PolicySpec{}};  // zero weights: the TGs' own gait
-  e.run = EmulateHardware(policy, path, SimOptions::Preset("default"), e.options);
+  // On v1 physics: under the defaults (no friction cone) the zero policy's
+  // gait with the emulator's perturbations falls after 2.8 s (seen
+  // 2026-12-23), and the 10 s test needs the whole episode.
+  e.run = EmulateHardware(policy, path, SimOptions::Preset("v1"), e.options);
   return e;
 }
 
