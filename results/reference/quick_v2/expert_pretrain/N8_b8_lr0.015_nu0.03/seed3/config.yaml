@@ -49,6 +49,7 @@ sim:
     ground_friction: 1
     ground_restitution: 0
     soft_contact: true
+    cone_friction: false
   motor:
     kp: 1
     kd: 0.014999999999999999
