@@ -521,6 +521,21 @@ TEST_F(HostileInput, MultiFileOutputsAreStaged) {
   ASSERT_EQ(Hrl(D(render + " --composite 0")).status, 0);
   for (const auto& e : fs::directory_iterator(dir_))
     EXPECT_EQ(e.path().filename().string().find(".staging."), std::string::npos) << e.path();
+
+  // A figure in several formats is one output (SaveFigureFiles): its PDF
+  // refused (a folder in its place) leaves the PNG as it was.
+  Write("fig.png", "old figure");
+  fs::create_directories(dir_ / "fig.pdf");
+  const auto fig = Hrl(D("figure path --panel " + Source("paths/path1.yaml") + " --out {d}/fig.png --out {d}/fig.pdf"));
+  EXPECT_EQ(fig.status, 2) << fig.err;
+  EXPECT_THAT(fig.err, HasSubstr("fig.pdf"));
+  EXPECT_EQ(Read(dir_ / "fig.png"), "old figure");
+  fs::remove(dir_ / "fig.pdf");
+  const auto fig2 =
+      Hrl(D("figure path --panel " + Source("paths/path1.yaml") + " --out {d}/fig.png --out {d}/fig.pdf"));
+  EXPECT_EQ(fig2.status, 0) << fig2.err;
+  EXPECT_NE(Read(dir_ / "fig.png"), "old figure");
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "fig.pdf"));
 }
 
 // The video is a file of the output folder: a path out of it is refused; a
@@ -572,6 +587,75 @@ TEST_F(HostileInput, ALayoutIsCheckedWhenRead) {
   EXPECT_FALSE(fs::exists(dir_ / "r"));
 }
 
+// Checks come before the work, and the work scales with the input: an
+// output path the file system cannot hold (with the staging, lock and
+// temporary names beside it) is refused when the flag is read
+// (OutputPathCheck, attached by RegisterAll to every output flag) or when a
+// batch plans its run folders (RunDir), before anything trains or runs; a
+// long capture aligns in time linear in its length (the offset search looks
+// only at the frames within the robot log's span).
+TEST_F(HostileInput, ChecksComeBeforeTheWorkAndTheWorkScales) {
+  const std::string long_name(300, 'a');
+  std::vector<Case> cases = {
+      {"eval --trajectory with a 300-byte name",
+       "eval --policy {d}/flat.json --path " + Source("paths/path1.yaml") + " --trajectory {d}/" + long_name + ".csv",
+       2, "--trajectory: its name 'aaaa",
+       [&] { ASSERT_EQ(Hrl("policy init --method flat --out " + (dir_ / "flat.json").string()).status, 0); }},
+      {"train --out with a 300-byte name", "train {d}/t.yaml --out {d}/" + long_name, 2, "at most 160 per name",
+       [&] {
+         Write("t.yaml", "name: t\nmethod: flat\npath: " + Source("paths/path1.yaml") + "\nmax_iterations: 1\n");
+       }},
+      {"batch --results with a 300-byte name",
+       "batch " + Source("bench/experiments/smoke.yaml") + " --results {d}/" + long_name + " --dry-run", 2,
+       "--results: its name", nullptr, std::string(HRLQ_SOURCE_DIR)},
+      {"an experiment's results_dir with a 300-byte name", "batch {d}/e.yaml --dry-run", 2,
+       "run folder s/N2_b1_lr0.02_nu0.03/seed1: its name 'aaaa",
+       [&] {
+         Write("e.yaml", "experiment: e\nresults_dir: " + (dir_ / long_name).string() +
+                             "\nseeds: [1]\ndefaults:\n  max_iterations: 1\n  ars: {num_directions: 2, "
+                             "top_directions: 1, step_size: 0.02, noise_std: 0.03}\nstages:\n  - name: s\n    "
+                             "method: flat\n    path: " +
+                             Source("paths/path1.yaml") + "\n");
+       }},
+  };
+  RunTable(cases, 30);
+  std::error_code ec;  // the name is too long to ask about: nothing may be there
+  EXPECT_FALSE(fs::exists(dir_ / long_name, ec));
+  if (!HasAnalysis()) return;
+  // A capture of 400,000 rows (the sample's motion repeated, 35 minutes of
+  // capture clock) against the sample's 15 s robot log: before, the offset
+  // search visited every frame for every candidate offset (10^5 rows 3.7 s,
+  // 4 x 10^5 rows 31.9 s and growing quadratically); now about 5 s, well
+  // within the 20 s this case is given (a bound on stalling, not a speed
+  // target: that is bench/).
+  const std::string sample = Source("analysis/replay/samples/synthetic_run");
+  std::istringstream in(Read(sample + "/mocap.csv"));
+  std::string header, line;
+  std::vector<std::pair<double, std::string>> rows;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    if (line[0] == '#' || line.rfind("time", 0) == 0) {
+      header += line + "\n";
+      continue;
+    }
+    const size_t comma = line.find(',');
+    rows.push_back({std::stod(line.substr(0, comma)), line.substr(comma)});
+  }
+  ASSERT_GT(rows.size(), 1000u);
+  const double span = rows.back().first - rows.front().first + 0.01;
+  std::string capture = header;
+  for (size_t k = 0; k < 400000; ++k)
+    capture += fmt::format("{:.6f}{}\n", rows[k % rows.size()].first + static_cast<double>(k / rows.size()) * span,
+                           rows[k % rows.size()].second);
+  Write("long_capture.csv", capture);
+  const auto r = Hrl(D("replay --robot-log " + sample + "/robot_log.pb --mocap {d}/long_capture.csv --layout " +
+                       sample + "/layout.yaml --policy " + sample + "/policy.json --path " +
+                       Source("paths/bend_left.yaml") + " --sim-runs 1 --out {d}/long_replay"),
+                     "", 20);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "long_replay"));
+}
+
 // The smaller ones: a capture with a UTF-8 byte-order mark is read as a
 // capture; a control character from a file is never echoed into the error
 // line (main prints \xNN).
@@ -589,6 +673,43 @@ TEST_F(HostileInput, SmallerOnes) {
   EXPECT_EQ(nul.status, 2) << nul.err;
   EXPECT_EQ(Lines(nul.err), 1) << nul.err;
   for (char c : nul.err) EXPECT_TRUE(c == '\n' || static_cast<unsigned char>(c) >= 0x20) << static_cast<int>(c);
+
+  // Missing folders on an output's path are created (README: as mkdir -p);
+  // a file where a folder should be is reported, naming the output.
+  EXPECT_EQ(Hrl(D("policy init --method flat --out {d}/new/policies/flat.json")).status, 0);
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "new/policies/flat.json"));
+  const auto traj = Hrl(D("eval --policy {d}/new/policies/flat.json --path " + Source("paths/path1.yaml") +
+                          " --time-limit 0.1 --trajectory {d}/new/trajectories/t.csv"));
+  EXPECT_EQ(traj.status, 0) << traj.err;
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "new/trajectories/t.csv"));
+  const auto fig = Hrl(D("figure path --panel " + Source("paths/path1.yaml") + " --out {d}/new/figures/p.png"));
+  EXPECT_EQ(fig.status, 0) << fig.err;
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "new/figures/p.png"));
+  Write("in_the_way", "a file");
+  RunTable({{"a file where the output's folder should be", "policy init --method flat --out {d}/in_the_way/flat.json",
+             2, "{d}/in_the_way/flat.json"}});
+
+  // A jump in time between neighbouring valid steps is a gap (it was
+  // "gaps: 0": only invalid steps made one).
+  Write("jump.pb", RobotLogAt({{0, 0}, {0, 10000000}, {0, 20000000}, {0, 30000000}, {3000, 0}, {3000, 10000000}}));
+  const auto jump = Hrl(D("log show {d}/jump.pb"));
+  EXPECT_EQ(jump.status, 0) << jump.err;
+  EXPECT_THAT(jump.out, HasSubstr("gaps: 1 ("));
+  EXPECT_THAT(jump.out, HasSubstr("before step 4: 2999.970 s between valid steps"));
+
+  // A replay file's segment offset that moves the start off the path names
+  // the file, the line and the field.
+  std::string replay = Read(sample + "/replay.yaml");
+  const std::string offset = "offset_m: [0.4, 0.0]";
+  ASSERT_NE(replay.find(offset), std::string::npos);
+  replay.replace(replay.find(offset), offset.size(), "offset_m: [40.0, 0.0]");
+  replay = std::regex_replace(replay, std::regex("(robot_log|mocap|layout|policy): ([a-z_]+\\.[a-z]+)"),
+                              "$1: " + sample + "/$2");
+  replay = std::regex_replace(replay, std::regex("path: \\S+"), "path: " + Source("paths/bend_left.yaml"));
+  Write("replay.yaml", replay);
+  RunTable({{"a replay file's offset off the path", "replay --replay-file {d}/replay.yaml --out {d}/r", 2,
+             "{d}/replay.yaml:15: segments[1].offset_m: the shifted start"}});
+  EXPECT_FALSE(fs::exists(dir_ / "r"));
 }
 
 // Every float flag of every command refuses NaN, infinity and a number that

@@ -41,10 +41,8 @@ void AddOutputOptions(CLI::App* sub, std::vector<std::string>& outs, int& width,
 }
 
 void Save(const plot::Figure& f, const std::vector<std::string>& outs) {
-  for (const std::string& o : outs) {
-    plot::SaveFigure(f, o);
-    fmt::print("wrote {}\n", o);
-  }
+  plot::SaveFigureFiles(f, std::vector<std::filesystem::path>(outs.begin(), outs.end()));
+  for (const std::string& o : outs) fmt::print("wrote {}\n", o);
 }
 
 // "paths/path1.yaml=a.csv,b.csv" -> ("paths/path1.yaml", {"a.csv", "b.csv"});

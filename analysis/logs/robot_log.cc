@@ -203,6 +203,14 @@ RobotLogSummary Summarise(const RobotLog& log) {
   s.steps = static_cast<int>(log.steps.size());
   s.preallocated_unused = log.preallocated_unused;
   s.position_measured = log.position_measured;
+  // The intervals between valid steps; those between neighbours give the
+  // period, and a gap is one that skips invalid steps or lasts over 1.5
+  // periods (a time jump between neighbouring valid steps is a gap too).
+  struct Interval {
+    int first_step, skipped;
+    double dt;
+  };
+  std::vector<Interval> intervals;
   std::vector<double> periods;
   int prev_valid = -1;
   for (int i = 0; i < s.steps; ++i) {
@@ -213,22 +221,23 @@ RobotLogSummary Summarise(const RobotLog& log) {
       s.start_s = st.t_s;
     } else {
       const double dt = st.t_s - log.steps[prev_valid].t_s;
-      if (i == prev_valid + 1)
-        periods.push_back(dt);
-      else
-        s.gaps.push_back({prev_valid + 1, i - prev_valid - 1, dt});
+      intervals.push_back({prev_valid + 1, i - prev_valid - 1, dt});
+      if (i == prev_valid + 1) periods.push_back(dt);
     }
     s.end_s = st.t_s;
     prev_valid = i;
   }
-  // Invalid steps after the last valid one (not zero-time, so kept): a gap to the end.
-  if (prev_valid + 1 < s.steps) s.gaps.push_back({prev_valid + 1, s.steps - prev_valid - 1, NAN});
   s.duration_s = s.end_s - s.start_s;
   if (!periods.empty()) {
     std::nth_element(periods.begin(), periods.begin() + periods.size() / 2, periods.end());
     s.median_period_s = periods[periods.size() / 2];
-    s.rate_hz = 1.0 / s.median_period_s;
+    s.rate_hz = s.median_period_s > 0 ? 1.0 / s.median_period_s : 0;
   }
+  for (const Interval& v : intervals)
+    if (v.skipped > 0 || (s.median_period_s > 0 && v.dt > 1.5 * s.median_period_s))
+      s.gaps.push_back({v.first_step, v.skipped, v.dt});
+  // Invalid steps after the last valid one (not zero-time, so kept): a gap to the end.
+  if (prev_valid + 1 < s.steps) s.gaps.push_back({prev_valid + 1, s.steps - prev_valid - 1, NAN});
   return s;
 }
 
@@ -247,11 +256,17 @@ std::string FormatSummary(const RobotLogSummary& s, const std::string& source) {
     invalid_in_gaps += g.steps;
     if (std::isfinite(g.duration_s)) longest = std::max(longest, g.duration_s);
   }
-  o += fmt::format("gaps: {} ({} invalid steps; longest {:.3f} s)\n", s.gaps.size(), invalid_in_gaps, longest);
+  o += fmt::format("gaps: {} (invalid steps or intervals over 1.5 periods; {} invalid steps; longest {:.3f} s)\n",
+                   s.gaps.size(), invalid_in_gaps, longest);
   const size_t shown = std::min<size_t>(s.gaps.size(), 10);
-  for (size_t i = 0; i < shown; ++i)
-    o += fmt::format("  steps {}..{}: {} invalid, {:.3f} s\n", s.gaps[i].first_step,
-                     s.gaps[i].first_step + s.gaps[i].steps - 1, s.gaps[i].steps, s.gaps[i].duration_s);
+  for (size_t i = 0; i < shown; ++i) {
+    const auto& g = s.gaps[i];
+    if (g.steps == 0)
+      o += fmt::format("  before step {}: {:.3f} s between valid steps\n", g.first_step, g.duration_s);
+    else
+      o += fmt::format("  steps {}..{}: {} invalid, {:.3f} s\n", g.first_step, g.first_step + g.steps - 1, g.steps,
+                       g.duration_s);
+  }
   if (shown < s.gaps.size()) o += fmt::format("  ... {} more\n", s.gaps.size() - shown);
   return o;
 }

@@ -630,7 +630,12 @@ std::string FigureDataProblem(const Figure& f) {
   return "";
 }
 
-std::vector<PanelPlacement> SaveFigure(const Figure& f, const std::filesystem::path& out) {
+namespace {
+
+// The figure drawn for `out`'s format, as the file's bytes (nothing is
+// written at `out`); *placements where its panels went.
+std::string RenderFigure(const Figure& f, const std::filesystem::path& out,
+                         std::vector<PanelPlacement>* placements_out) {
   const std::string data = FigureDataProblem(f);
   if (!data.empty()) throw InputError(out.string(), 0, "", "cannot draw the figure: " + data);
   const std::string problem = FigureProblem(f);
@@ -651,6 +656,7 @@ std::vector<PanelPlacement> SaveFigure(const Figure& f, const std::filesystem::p
   }
 
   std::vector<PanelPlacement> placements;
+  std::string bytes;
   try {
     auto pls = std::make_unique<plstream>();
     pls->sdev(device.c_str());
@@ -691,16 +697,33 @@ std::vector<PanelPlacement> SaveFigure(const Figure& f, const std::filesystem::p
       placements.push_back(DrawPanel(*pls, f.panels[i], f, x0, x0 + cell_w, y1 - cell_h, y1));
     }
     pls.reset();  // plend1: flushes and closes the file
-    const std::string bytes = ReadFileOrThrow(tmp, InputKind::kOwnOutput);
+    bytes = ReadFileOrThrow(tmp, InputKind::kOwnOutput);
     if (!CompleteFigureFile(bytes, device))
       throw InputError(out.string(), 0, "", "write failed: the figure came out incomplete (is the disk full?)");
-    WriteFileAtomic(out, bytes);
   } catch (...) {
     std::filesystem::remove(tmp, ec);
     throw;
   }
   std::filesystem::remove(tmp, ec);
+  if (placements_out) *placements_out = std::move(placements);
+  return bytes;
+}
+
+}  // namespace
+
+std::vector<PanelPlacement> SaveFigure(const Figure& f, const std::filesystem::path& out) {
+  std::vector<PanelPlacement> placements;
+  const std::string bytes = RenderFigure(f, out, &placements);
+  WriteFileAtomic(out, bytes);
   return placements;
+}
+
+void SaveFigureFiles(const Figure& f, const std::vector<std::filesystem::path>& outs) {
+  std::vector<std::string> bytes;
+  for (const auto& out : outs) bytes.push_back(RenderFigure(f, out, nullptr));
+  std::vector<std::pair<std::filesystem::path, std::string_view>> files;
+  for (size_t i = 0; i < outs.size(); ++i) files.push_back({outs[i], bytes[i]});
+  WriteFilesAtomic(files);
 }
 
 std::vector<std::filesystem::path> SaveFigureAs(const Figure& figure, const std::filesystem::path& stem,
@@ -709,9 +732,9 @@ std::vector<std::filesystem::path> SaveFigureAs(const Figure& figure, const std:
   for (const std::string& ext : extensions) {
     std::filesystem::path p = stem;
     p += ext;
-    SaveFigure(figure, p);
     written.push_back(p);
   }
+  SaveFigureFiles(figure, written);
   return written;
 }
 

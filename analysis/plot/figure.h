@@ -178,6 +178,12 @@ struct PanelPlacement {
 // Returns each panel's placement, in panel order.
 std::vector<PanelPlacement> SaveFigure(const Figure& figure, const std::filesystem::path& out);
 
+// The figure in several files (one per format) as one output: all are drawn
+// and written to temporaries before the first replaces its file, so a
+// failure on any (a bad value, a full disk) replaces none
+// (WriteFilesAtomic).
+void SaveFigureFiles(const Figure& figure, const std::vector<std::filesystem::path>& outs);
+
 // SaveFigure to `stem` + each extension (e.g. {".png", ".pdf"}); returns the
 // files written.
 std::vector<std::filesystem::path> SaveFigureAs(const Figure& figure, const std::filesystem::path& stem,

@@ -206,7 +206,14 @@ AlignmentResult AlignClocksAndFrames(const logs::RobotLog& robot_log, const std:
     const double off = lo + c * h;
     double cost = 0, sc = 0, ss = 0;
     int n = 0;
-    for (const auto& f : frames) {
+    // Only the frames within the robot log's span at this offset (frames are
+    // in time order): the search costs candidates x frames in one robot-log
+    // span, linear in the capture's length, not quadratic.
+    const double first_t = off + tr0 - h, last_t = off + tr0 + grid * h;
+    const auto begin =
+        std::lower_bound(frames.begin(), frames.end(), first_t, [](const Frame& f, double t) { return f.t < t; });
+    for (auto it = begin; it != frames.end() && it->t <= last_t; ++it) {
+      const Frame& f = *it;
       const long g = std::lround((f.t - off - tr0) / h);
       if (g < 0 || g >= grid || std::isnan(groll[g])) continue;
       const double dr = f.rpy[0] - groll[g], dp = f.rpy[1] - gpitch[g];

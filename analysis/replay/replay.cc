@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/random.h"
 #include "io/yaml_fields.h"
+#include "io/yaml_tree.h"
 #include "logs/log_kind.h"
 #include "sim/minitaur_sim.h"
 
@@ -233,7 +234,7 @@ SegmentResult ReplaySegment(const HierarchicalPolicy& policy, std::shared_ptr<co
   PathSpecProblem problem;
   const auto sim_path = Path::TryCreate(spec, &problem);
   if (!sim_path)
-    throw InputError("segment " + seg.name, 0, "offset_m",
+    throw InputError(seg.source.empty() ? "segment " + seg.name : seg.source, seg.offset_line, seg.offset_field,
                      fmt::format("the shifted start ({:.3f}, {:.3f}) is not a valid start: {}", spec.start.xy.x(),
                                  spec.start.xy.y(), problem.message));
   // Independent runs on the available threads (one simulation each); each
@@ -481,6 +482,9 @@ ReplayFile ReadReplayFile(const std::filesystem::path& file, const SimOptions& s
     if (!offset.empty()) {
       if (offset.size() != 2) sf.Fail("offset_m", "expected [x, y] in m");
       seg.offset_m = {offset[0], offset[1]};
+      seg.source = src;
+      seg.offset_line = KeyLine(segs[i], "offset_m");
+      seg.offset_field = prefix + ".offset_m";
     }
     if (!runs || !runs.IsSequence() || runs.size() == 0)
       throw InputError(src, segs[i].Mark().line + 1, prefix + ".runs", "expected a non-empty list");

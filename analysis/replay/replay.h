@@ -64,6 +64,11 @@ struct RealRunInput {
 struct SegmentInput {
   std::string name;
   Eigen::Vector2d offset_m = Eigen::Vector2d::Zero();
+  // Where offset_m was read (replay file, line, field), named by its errors;
+  // empty source: "segment <name>".
+  std::string source;
+  int offset_line = 0;
+  std::string offset_field = "offset_m";
   std::optional<double> end_m;  // arc length of the segment's end; unset: the real runs' least reach
   std::vector<RealRunInput> runs;
 };

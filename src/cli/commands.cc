@@ -58,6 +58,7 @@ void RegisterAll(CLI::App& app) {
   std::sort(extensions.begin(), extensions.end(),
             [](const Extension& a, const Extension& b) { return a.first < b.first; });
   for (const auto& [name, register_fn] : extensions) register_fn(app);
+  AttachOutputPathChecks(app);
   const std::string unchecked = FloatFlagWithoutCheck(app);
   HRLQ_CHECK(unchecked.empty(), unchecked + " takes a float without the shared checks (cli/flag_checks.h)");
 }

@@ -4,9 +4,11 @@
 // CLI11's own Range and PositiveNumber let NaN through (every comparison
 // with NaN is false) and print bounds with all their digits.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <charconv>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/checks.h"
 
@@ -80,6 +82,42 @@ inline std::string FloatFlagWithoutCheck(const CLI::App& app, const std::string&
   for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
     if (const std::string s = FloatFlagWithoutCheck(*sub, path + " " + sub->get_name()); !s.empty()) return s;
   return "";
+}
+
+// The names of the options that name an output (file or folder); every
+// option of these names, in every command, gets OutputPathCheck from
+// AttachOutputPathChecks (RegisterAll), so a new output flag of one of these
+// names cannot skip it.
+inline const std::vector<std::string>& OutputFlagNames() {
+  static const std::vector<std::string> names = {"--out",     "--trajectory", "--csv",
+                                                 "--results", "--video",      "--log-proto"};
+  return names;
+}
+
+// An output path that the file system can hold with the project's staging,
+// lock and temporary names beside it (IsOutputPath, core/checks.h): checked
+// when the flag is read, before anything is computed.
+inline CLI::Validator OutputPathCheck() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        std::string why;
+        return IsOutputPath(s, &why) ? std::string() : why;
+      },
+      "", "output-path");
+}
+
+// Adds OutputPathCheck to every option named in OutputFlagNames, in `app`
+// and its subcommands.
+inline void AttachOutputPathChecks(CLI::App& app) {
+  for (CLI::Option* o : app.get_options()) {
+    const auto& names = OutputFlagNames();
+    for (const std::string& n : o->get_lnames())
+      if (std::find(names.begin(), names.end(), "--" + n) != names.end()) {
+        o->check(OutputPathCheck());
+        break;
+      }
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) AttachOutputPathChecks(*sub);
 }
 
 }  // namespace hrlq::cli

@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cstring>
+#include <memory>
 #include <mutex>
 #include <sstream>
 
@@ -207,13 +208,19 @@ AtomicOutputFile::~AtomicOutputFile() {
   UnregisterTemporary(slot_);
 }
 
-void AtomicOutputFile::Commit() {
+void AtomicOutputFile::Close() {
+  if (closed_) return;
   errno = 0;
   out_.flush();
   const bool ok = static_cast<bool>(out_);
   out_.close();
+  closed_ = true;
   if (!ok || out_.fail())
     OutputFail(path_, std::string("write failed: ") + (errno ? std::strerror(errno) : "I/O error"));
+}
+
+void AtomicOutputFile::Commit() {
+  Close();
   CheckOutputPath(path_);  // what is there now, not at the start
   std::error_code ec;
   fs::rename(tmp_, path_, ec);
@@ -223,13 +230,22 @@ void AtomicOutputFile::Commit() {
   slot_ = -1;
 }
 
-void WriteFileAtomic(const fs::path& path, std::string_view contents) {
-  AtomicOutputFile f(path);
-  f.stream().write(contents.data(), static_cast<std::streamsize>(contents.size()));
-  // A write of 1 KiB or more goes straight to the file: its errno (a full
-  // disk) is known only now, not in Commit().
-  if (!f.stream()) OutputFail(path, std::string("write failed: ") + std::strerror(errno));
-  f.Commit();
+void WriteFileAtomic(const fs::path& path, std::string_view contents) { WriteFilesAtomic({{path, contents}}); }
+
+void WriteFilesAtomic(const std::vector<std::pair<fs::path, std::string_view>>& files) {
+  std::vector<std::unique_ptr<AtomicOutputFile>> staged;
+  for (const auto& [path, contents] : files) {
+    staged.push_back(std::make_unique<AtomicOutputFile>(path));
+    AtomicOutputFile& f = *staged.back();
+    f.stream().write(contents.data(), static_cast<std::streamsize>(contents.size()));
+    // A write of 1 KiB or more goes straight to the file: its errno (a full
+    // disk) is known only now, not in Close().
+    if (!f.stream()) OutputFail(path, std::string("write failed: ") + std::strerror(errno));
+    f.Close();
+    CheckOutputPath(path);
+  }
+  // Every temporary is complete: only renames are left.
+  for (auto& f : staged) f->Commit();
 }
 
 const char* InputKindName(InputKind kind) {

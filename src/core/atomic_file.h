@@ -15,6 +15,8 @@
 #include <fstream>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace hrlq {
 
@@ -34,6 +36,11 @@ void CreateOutputFolder(const std::filesystem::path& dir);
 // Throws InputError on failure (the old file, if any, is untouched).
 void WriteFileAtomic(const std::filesystem::path& path, std::string_view contents);
 
+// Writes several files as one output: every temporary is written and
+// closed before the first is renamed over its target, so a failure to write
+// any of them (a full disk, a folder in the way) replaces none.
+void WriteFilesAtomic(const std::vector<std::pair<std::filesystem::path, std::string_view>>& files);
+
 // A stream that becomes `path` only when Commit() succeeds. If destroyed
 // without Commit() (an exception, an early return), the temporary is removed.
 class AtomicOutputFile {
@@ -45,6 +52,9 @@ class AtomicOutputFile {
 
   std::ostream& stream() { return out_; }
   const std::filesystem::path& path() const { return path_; }
+  // Flushes and closes the temporary; throws InputError if the write
+  // failed (nothing is replaced). Commit() does it if not done.
+  void Close();
   // Flushes, closes, renames over the target. Throws InputError on failure.
   void Commit();
 
@@ -54,6 +64,7 @@ class AtomicOutputFile {
   std::ofstream out_;
   int slot_ = -1;  // in the signal handler's registry of open temporaries
   bool committed_ = false;
+  bool closed_ = false;
 };
 
 // Removes every temporary of an AtomicOutputFile open now (what SIGINT and

@@ -1,5 +1,7 @@
 #include "core/checks.h"
 
+#include "core/limits.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -33,6 +35,26 @@ bool IsFolderName(std::string_view s, std::string* why) {
       return fail(
           fmt::format("'{}' must be one folder name: letters, digits, '_', '-', '.' (no '/')",
                       FirstControlCharacter(s) >= 0 ? std::string("(contains control characters)") : std::string(s)));
+  return true;
+}
+
+bool IsOutputPath(std::string_view s, std::string* why) {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (s.empty()) return fail("must not be empty");
+  if (FirstControlCharacter(s) >= 0) return fail("contains control characters");
+  if (s.size() > static_cast<size_t>(kMaxOutputPathBytes))
+    return fail(fmt::format("is {} bytes long; at most {}", s.size(), kMaxOutputPathBytes));
+  size_t begin = 0;
+  while (begin <= s.size()) {
+    const size_t end = std::min(s.find('/', begin), s.size());
+    if (end - begin > static_cast<size_t>(kMaxOutputNameBytes))
+      return fail(fmt::format("its name '{}...' is {} bytes long; at most {} per name", s.substr(begin, 24),
+                              end - begin, kMaxOutputNameBytes));
+    begin = end + 1;
+  }
   return true;
 }
 

@@ -23,6 +23,12 @@ std::string FormatDuration(double seconds);
 // says what is wrong (for "<field>: <why>").
 bool IsFolderName(std::string_view s, std::string* why = nullptr);
 
+// Whether `s` can name an output (file or folder) before anything is
+// computed: not empty, no control characters, each '/'-separated component
+// at most kMaxOutputNameBytes bytes and the whole at most
+// kMaxOutputPathBytes (core/limits.h). On failure, *why says what is wrong.
+bool IsOutputPath(std::string_view s, std::string* why = nullptr);
+
 // The first control character (other than tab and newline) in s, or -1: a
 // NUL or escape in a name or text field cuts reports short or garbles them.
 int FirstControlCharacter(std::string_view s);

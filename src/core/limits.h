@@ -12,4 +12,13 @@ namespace hrlq {
 // log's steps (since the robot's reset).
 inline constexpr double kMaxEpisodeS = 3600.0;
 
+// Output paths (every output flag, a batch's run folders): each component
+// at most kMaxOutputNameBytes, so that the project's staging folders
+// (".<name>.staging.<host>.<pid>"), locks (".<name>.hrl.lock") and
+// temporaries beside it still fit the file system's 255-byte names; the
+// whole at most kMaxOutputPathBytes, leaving room under PATH_MAX (4,096) for
+// the files written inside an output folder.
+inline constexpr int kMaxOutputNameBytes = 160;
+inline constexpr int kMaxOutputPathBytes = 3800;
+
 }  // namespace hrlq

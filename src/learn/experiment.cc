@@ -161,7 +161,12 @@ std::string SettingId(const TrainingConfig& c, const std::vector<std::string>& e
 }
 
 fs::path RunDir(const fs::path& results_dir, const std::string& stage, const std::string& setting_id, uint64_t seed) {
-  return results_dir / stage / setting_id / fmt::format("seed{}", seed);
+  fs::path dir = results_dir / stage / setting_id / fmt::format("seed{}", seed);
+  // Before anything trains: a run folder the file system cannot hold.
+  if (std::string why; !IsOutputPath(dir.string(), &why))
+    throw InputError(results_dir.string(), 0, "",
+                     fmt::format("run folder {}/{}/seed{}: {}", stage, setting_id, seed, why));
+  return dir;
 }
 
 std::vector<uint64_t> WinnerSeeds(const ExperimentStage& stage) {
