@@ -1,0 +1,81 @@
+name: quick/latent_path3/N8_b4_lr0.015_nu0.03_k2/seed4
+method: latent
+latent_dim: 2
+high_level_bias: false
+low_level_bias: false
+task: path
+path: paths/path3.yaml
+episode_time_limit_s: 0
+no_progress_s: 2
+no_progress_m: 0.10000000000000001
+init_policy: results/quick/latent_path1/N8_b4_lr0.015_nu0.03_k2/seed4/policy.json
+freeze: [low_level]
+ars:
+  version: V2
+  use_top_directions: true
+  step_size: 0.014999999999999999
+  noise_std: 0.029999999999999999
+  num_directions: 8
+  top_directions: 4
+  seed: 4
+  eval_episodes: 1
+  pair_shares_episode_seed: true
+max_iterations: 0
+max_env_steps: 500000
+checkpoint_every: 5
+stop_at_goal: true
+sim:
+  model:
+    merge_fixed_links: true
+    inertia: collision_shapes
+    ground_contact: legs_and_body
+    urdf_file: ""
+  physics:
+    time_step_s: 0.002
+    solver_iterations: 20
+    residual_threshold: 9.9999999999999995e-08
+    erp2: 0.080000000000000002
+    friction_erp: 0.20000000000000001
+    linear_slop: 1.0000000000000001e-05
+    warmstarting_factor: 0.10000000000000001
+    warmstarting: true
+    articulated_warmstarting_factor: 0.84999999999999998
+    friction_anchors: true
+    loop_erp: 0.20000000000000001
+    loop_inner_iterations: 1
+    gravity_mps2: 10
+    body_damping: 0
+    planar_loops: true
+    loop_max_impulse: 500
+    ground_friction: 1
+    ground_restitution: 0
+    soft_contact: true
+    cone_friction: false
+  motor:
+    kp: 1
+    kd: 0.014999999999999999
+    voltage_v: 16
+    resistance_ohm: 0.186
+    torque_constant_nm_per_a: 0.095399999999999999
+    viscous_damping: 0
+    voltage_clip_v: 50
+    observed_torque_limit_nm: 5.7000000000000002
+    current_table_a: [0, 10, 20, 30, 40, 50, 60]
+    torque_table_nm: [0, 1, 1.8999999999999999, 2.4500000000000002, 3, 3.25, 3.5]
+    strength_ratio: 1
+  sensors:
+    pd_latency_s: 0.0030000000000000001
+    control_latency_s: 0.02
+    noise_motor_angle_rad: 0
+    noise_motor_velocity_radps: 0
+    noise_rpy_rad: 0
+    noise_rate_radps: 0
+  control_period_s: 0.0060000000000000001
+  settle_s: 0.5
+expert:
+  alpha: 80
+  forward_cap_m: 0.0030000000000000001
+  window_steps: 50
+  max_turn_rate_radps: 0.59999999999999998
+  episode_steps: 1000
+  antithetic_command: false
