@@ -4,7 +4,11 @@
 # generator as the paper's authors published it (tg_simple: 4 decoupled
 # integrators, 1 intensity, 2 walking heights, a modulated swing/stance
 # ratio, the 3 Hz action filter; control/pmtg.h) and path 1 whose tautest
-# curve turns both ways (paths/path1.yaml: 52 degrees left, 30 right).
+# curve turns both ways (paths/path1.yaml: 52 degrees left, 30 right), and
+# the default physics (no friction cone, as the public environment).
+# Results (2026-12-23, 1 h 34 min of training on 2 cores):
+# results/reference/quick_v2/; verdict in bench/README.md, "The quick on the
+# published TG".
 #
 #   expert_pretrain            the expert's steering low level (5 seeds)
 #   {flat,expert,latent}_path1 every method on path 1 (expert: high level over
