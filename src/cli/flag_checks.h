@@ -100,8 +100,9 @@ inline const std::vector<std::string>& OutputFlagNames() {
 inline CLI::Validator OutputPathCheck() {
   return CLI::Validator(
       [](std::string& s) -> std::string {
+        // Empty is the command's to judge (render --video "": no video).
         std::string why;
-        return IsOutputPath(s, &why) ? std::string() : why;
+        return s.empty() || IsOutputPath(s, &why) ? std::string() : why;
       },
       "", "output-path");
 }
