@@ -96,14 +96,16 @@ TEST_F(ArsCheckpointTest, NanSurvivesAsNan) {
   EXPECT_TRUE(std::isnan(back.params[0]));
 }
 
-// The checkpoints committed with the study runs were written before the
-// options went through the shared visitor: read and written again, they
-// must come out byte for byte (the format did not change).
+// Checkpoints of the study runs (results/reference/study_budget, kept in
+// tests/data/old_checkpoints/ since reference results hold no checkpoints)
+// were written before the options went through the shared visitor: read
+// and written again, they must come out byte for byte (the format did not
+// change).
 TEST_F(ArsCheckpointTest, CommittedCheckpointsReadAndWriteBackByteForByte) {
-  const fs::path runs = fs::path(HRLQ_SOURCE_DIR) / "results/reference/study_budget";
+  const fs::path runs = fs::path(HRLQ_SOURCE_DIR) / "tests/data/old_checkpoints";
   int checked = 0;
   for (const auto& e : fs::recursive_directory_iterator(runs)) {
-    if (e.path().filename() != "checkpoint.json") continue;
+    if (e.path().extension() != ".json") continue;
     const ArsCheckpoint c = LoadArsCheckpoint(e.path());
     SaveArsCheckpoint(dir_ / "again.json", c);
     EXPECT_EQ(ReadFileOrThrow(dir_ / "again.json"), ReadFileOrThrow(e.path())) << e.path();
