@@ -79,7 +79,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS src/sim/minitaur.
 # The engine: one static library per layer (each folder of src/), with its
 # sources listed and its dependencies declared. The declared graph is the
 # design (src/../shared GUIDE): core <- sim <- io <- task <- control <- learn
-# <- cli. cmake/check_layers.cmake holds every layer to it: at build time a
+# <- study <- cli. cmake/check_layers.cmake holds every layer to it: at build time a
 # layer's files may include only its own and its declared layers' headers
 # (a back edge fails the build), and the `layers` test checks every file of
 # src/ belongs to its folder's target and, on the built archives, that no
@@ -90,7 +90,7 @@ include(cmake/layers.cmake)
 hrlq_layer(core
   SOURCES atomic_file.cc atomic_file.h checks.cc checks.h csv.cc csv.h error.cc error.h folder_lock.cc folder_lock.h
           limits.h staged_folder.cc staged_folder.h
-          obs_normalisation.h progress_line.h random.h running_stats.h
+          obs_normalisation.h progress_line.h random.h running_stats.h seed_tags.h
   PUBLIC_LIBS Eigen3::Eigen fmt::fmt spdlog::spdlog)
 target_include_directories(hrlq_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(hrlq_core hrlq_version)
@@ -121,12 +121,13 @@ hrlq_layer(control DEPENDS core sim io task
           rollout.cc rollout.h
   PUBLIC_LIBS nlohmann_json::nlohmann_json)
 
+# learn: the numeric core of training (ARS, the trainer, executors,
+# problems) and one run (its spec, folder and training).
 hrlq_layer(learn DEPENDS core sim io task control
-  SOURCES aggregate.cc aggregate.h ars.cc ars.h ars_checkpoint.cc ars_checkpoint.h
-          batch.cc batch.h executor.cc executor.h experiment.cc experiment.h
-          experiment_check.cc experiment_check.h
+  SOURCES ars.cc ars.h ars_checkpoint.cc ars_checkpoint.h
+          executor.cc executor.h
           learning_curve.cc learning_curve.h locomotion_problem.cc locomotion_problem.h
-          problem.h run_folder.cc run_folder.h selection.cc selection.h stage_graph.cc stage_graph.h
+          problem.h run_folder.cc run_folder.h run_spec.cc run_spec.h
           trainer.cc trainer.h training_config.cc training_config.h training_run.cc training_run.h
           unicycle_problem.cc unicycle_problem.h
   OPTIONAL_SOURCES executor_mpi.cc
@@ -140,11 +141,17 @@ if(HRLQ_WITH_MPI)
   target_compile_definitions(hrlq_learn PUBLIC HRLQ_HAVE_MPI=1)
 endif()
 
+# study: many runs as one experiment (experiment files, the stage graph, the
+# batch, selection, aggregation), above the runs it orchestrates.
+hrlq_layer(study DEPENDS core sim io task control learn
+  SOURCES aggregate.cc aggregate.h batch.cc batch.h experiment.cc experiment.h
+          experiment_check.cc experiment_check.h selection.cc selection.h stage_graph.cc stage_graph.h)
+
 # The umbrella: every engine layer, for the tests, benchmarks and analysis.
 add_library(hrlq INTERFACE)
-target_link_libraries(hrlq INTERFACE hrlq_core hrlq_sim hrlq_io hrlq_task hrlq_control hrlq_learn)
+target_link_libraries(hrlq INTERFACE hrlq_core hrlq_sim hrlq_io hrlq_task hrlq_control hrlq_learn hrlq_study)
 
-hrlq_layer(cli DEPENDS core sim io task control learn KIND EXECUTABLE TARGET hrl
+hrlq_layer(cli DEPENDS core sim io task control learn study KIND EXECUTABLE TARGET hrl
   SOURCES cmd_batch.cc cmd_eval.cc cmd_path.cc cmd_policy.cc cmd_sim.cc cmd_train.cc
           commands.cc commands.h flag_checks.h main.cc
   PRIVATE_LIBS CLI11::CLI11)
@@ -205,6 +212,13 @@ add_test(NAME layers_catch_include_back_edge
           -P ${CMAKE_SOURCE_DIR}/cmake/check_layers.cmake)
 set_tests_properties(layers_catch_include_back_edge PROPERTIES
   PASS_REGULAR_EXPRESSION "back_edge_include.h:[0-9]+: layer control may not include learn/")
+# learn (one run) may not reach up into study (an experiment of runs).
+add_test(NAME layers_catch_study_back_edge
+  COMMAND ${CMAKE_COMMAND} -DMODE=includes -DLAYER=learn -DALLOWED=learn,core,sim,io,task,control
+          -DFILES=${CMAKE_SOURCE_DIR}/tests/layers/back_edge_study.h
+          -P ${CMAKE_SOURCE_DIR}/cmake/check_layers.cmake)
+set_tests_properties(layers_catch_study_back_edge PROPERTIES
+  PASS_REGULAR_EXPRESSION "back_edge_study.h:[0-9]+: layer learn may not include study/")
 add_library(hrlq_layer_fixture_low STATIC tests/layers/low.cc)
 add_library(hrlq_layer_fixture_high STATIC tests/layers/high.cc)
 add_test(NAME layers_catch_link_back_edge

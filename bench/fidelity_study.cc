@@ -15,7 +15,7 @@
 // motor model, gains and timing (the pybullet preset's) and is compared with
 // the recorded base: heading change and distance in the recording's time, end
 // point, fall, and how long the two trajectories stay together. Criteria and
-// tables: bench/README.md ("Turning fidelity against the public simulator").
+// tables: bench/studies/turning_fidelity.md ("Turning fidelity against the public simulator").
 //
 //   fidelity_study [--quick] [--starts K] [--only TEXT...] [--csv results/fidelity_study.csv]
 //                  [--gaits DIR [--gaits-only] [--gait-csv results/turning_fidelity.csv]]
@@ -245,7 +245,7 @@ GaitOutcome Outcome(const std::vector<BasePose>& b) {
   return o;
 }
 
-// The criteria for one recording (bench/README.md): heading change within
+// The criteria for one recording (bench/studies/turning_fidelity.md): heading change within
 // max(0.1 rad, 30%) of the public environment's, distance within 20%, and the
 // same fall verdict.
 bool Matches(const GaitOutcome& ours, const GaitOutcome& ref) {
@@ -661,7 +661,7 @@ int main(int argc, char** argv) {
   if (gaits.empty()) {
     fmt::print(
         "\nturning fidelity (part 2) skipped: give --gaits DIR, a folder of recordings of the public simulator "
-        "(bench/README.md)\n");
+        "(bench/studies/turning_fidelity.md)\n");
     return 0;
   }
   return RunGaitStudy(gaits, only, gait_csv);

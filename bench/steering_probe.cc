@@ -1,4 +1,4 @@
-// How the Minitaur on PMTG can steer: measurements behind bench/README.md,
+// How the Minitaur on PMTG can steer: measurements behind bench/studies/study_gait.md,
 // "The gait".
 //
 // Open loop (default): the TGs with zero residuals, every leg at the default
@@ -20,7 +20,7 @@
 // --authority: the steering authority of a TG configuration
 // (analysis/steering/steering_authority.h): the fastest turn each way that
 // constant outputs reach without a fall, with its speed; --table does it for
-// every TG configuration of bench/README.md's table and writes --csv.
+// every TG configuration of bench/studies/steering_authority.md's table and writes --csv.
 //
 //   steering_probe [--gait trot] [--coupling 0] [--preset default]
 //   steering_probe --policy results/.../policy.json
@@ -28,6 +28,7 @@
 //                  [--walking-heights front_back] [--ratio variable] [--filter 1]
 //   steering_probe --table --csv results/steering_authority.csv [--threads 2]
 #include <fmt/format.h>
+#include <numbers>
 
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -49,10 +50,9 @@ using namespace hrlq;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kSteps = 1000;
 
-double Wrap(double a) { return std::remainder(a, 2 * kPi); }
+double Wrap(double a) { return std::remainder(a, 2 * std::numbers::pi); }
 
 struct Outcome {
   double turn_radps = 0, speed_mps = 0;
@@ -111,7 +111,7 @@ void OpenLoop(MinitaurSim& sim, const PmtgOptions& options) {
 void FixedCommands(MinitaurSim& sim, const HierarchicalPolicy& policy) {
   const int k = policy.spec().CommandDim();
   const ObsNormalisation norm = policy.normalisation();
-  const Eigen::Vector4d offsets = policy.spec().pmtg.leg_phase_offsets * 2 * kPi;
+  const Eigen::Vector4d offsets = policy.spec().pmtg.leg_phase_offsets * 2 * std::numbers::pi;
   fmt::print("command -> turning rate (rad/s), speed (m/s), largest phase-offset slip (rad), leg frequencies (Hz)\n");
   const double values[] = {-1, -0.5, 0, 0.5, 1};
   for (double a : values) {
@@ -148,7 +148,7 @@ void FixedCommands(MinitaurSim& sim, const HierarchicalPolicy& policy) {
   }
 }
 
-// The TG configurations of bench/README.md's steering-authority table.
+// The TG configurations of bench/studies/steering_authority.md's steering-authority table.
 std::vector<PmtgOptions> TableConfigurations(const std::string& gait) {
   std::vector<PmtgOptions> all;
   for (double c : {1.0, 0.0}) {
@@ -205,7 +205,8 @@ int main(int argc, char** argv) {
   int filter = 1;
   steering::AuthorityOptions ao;
   app.add_flag("--authority", authority, "steering authority of one TG configuration (the flags below)");
-  app.add_flag("--table", table, "steering authority of every TG configuration of bench/README.md's table");
+  app.add_flag("--table", table,
+               "steering authority of every TG configuration of bench/studies/steering_authority.md's table");
   app.add_option("--generator", generator, "tg_simple or per_leg")->check(CLI::IsMember({"tg_simple", "per_leg"}));
   std::vector<std::string> modes;
   for (const auto& [n, e] : LegCouplingNames()) modes.push_back(n);

@@ -2,7 +2,7 @@
 # dependencies declared. hrlq_layer() records the graph; check_layers.cmake and
 # check_layer_links.sh hold the code to it (see the top-level CMakeLists.txt).
 
-set(HRLQ_LAYER_NAMES core sim io task control learn cli)
+set(HRLQ_LAYER_NAMES core sim io task control learn study cli)
 set_property(GLOBAL PROPERTY HRLQ_LAYERS "")
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/layers)
 

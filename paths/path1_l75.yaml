@@ -8,7 +8,7 @@
 # and 0.29 M on path 3, whose first turns are 60 and 45 degrees. Measured on
 # generated L-then-R paths, the cost follows the first turn: 0.36-0.38 M at
 # 60 degrees, 0.84-0.95 M at 75 (curvature 0.75 /m), 3.8 M or never at 90,
-# whatever the second turn (bench/README.md, "A path 1 the paper's high level
+# whatever the second turn (bench/studies/path_grid.md, "A path 1 the paper's high level
 # can learn"). Here: 0.67 M. And paths/path1.yaml's right bend can be
 # skipped (its tautest curve turns 0 degrees right), so its low levels learn
 # no right turn; here the tautest curve turns 52 degrees left and 30 right.

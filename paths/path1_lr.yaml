@@ -4,7 +4,7 @@
 # the region (the shortest one from the start to the goal disc) turns 64
 # degrees left and 0 degrees right: the 0.55 m region absorbs the right bend
 # when the left bend is under-turned, so a policy never has to turn right,
-# and the path-1 low levels learn no right turn (bench/README.md, "Budgets
+# and the path-1 low levels learn no right turn (bench/studies/study_long.md, "Budgets
 # above 1 M env steps"), which paths 2 and 3 need (the tautest curves there
 # turn 33 and 38 degrees right). Here the tautest curve turns 80 degrees left
 # and 31 degrees right.

@@ -1,6 +1,6 @@
 # Path 1 mirrored (y -> -y): a long right bend of 90 degrees, then a left
 # bend of 50 degrees. Not a training or transfer path of any claim: a probe
-# of the simulated robot's left-right symmetry (bench/README.md, "A
+# of the simulated robot's left-right symmetry (bench/studies/study_mirror.md, "A
 # mirror-symmetric expert low level"): over a symmetric robot every method
 # would learn it as it learns path 1, with the turns swapped.
 name: path1_mirror

@@ -1,6 +1,6 @@
 // Aggregation of final runs: summary statistics, latent-vs-other ratios and
 // the CSV / Markdown files.
-#include "learn/aggregate.h"
+#include "study/aggregate.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // RunBatch with an injected trainer: run order, selection, reuse of sweep
 // runs, skip and resume, dry runs, --only, malformed files, aggregation and
 // the MPI protocol (a non-root rank follows the root's decisions).
-#include "learn/batch.h"
+#include "study/batch.h"
 
 #include <fmt/format.h>
 #include <gmock/gmock.h>

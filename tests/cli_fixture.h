@@ -24,10 +24,13 @@ class CliTest : public TempDirTest {
  protected:
   static std::string Source(const std::string& relative) { return std::string(HRLQ_SOURCE_DIR) + "/" + relative; }
   // Runs `hrl <args>` (args are passed to the shell as written), in `cwd`
-  // if given; with `timeout_s`, killed after that long (status 124).
-  HrlRun Hrl(const std::string& args, const std::string& cwd = "", int timeout_s = 0) const {
+  // if given; with `timeout_s`, killed after that long (status 124); `env`:
+  // variable assignments for the command ("NAME=value ...").
+  HrlRun Hrl(const std::string& args, const std::string& cwd = "", int timeout_s = 0,
+             const std::string& env = "") const {
     const auto out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
     const std::string cmd = (cwd.empty() ? std::string() : "cd '" + cwd + "' && ") +
+                            (env.empty() ? std::string() : env + " ") +
                             (timeout_s > 0 ? "timeout " + std::to_string(timeout_s) + " " : std::string()) + "'" +
                             HRLQ_HRL_BINARY + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
     const int raw = std::system(cmd.c_str());

@@ -122,5 +122,36 @@ TEST_F(TrainCli, TrainsResumesAndRefusesBadConfigs) {
   EXPECT_THAT(r.err, HasSubstr("bad2.yaml:3: latent_dim: must be in [1, 16], got 40"));
 }
 
+// A run is resolved once (learn/run_spec.h): a fresh `hrl train` opens its
+// path file once (it used to parse it three times), and so does a resume
+// (four before); the config once. Counted through HRLQ_TRACE_INPUTS, which
+// names every input the program opens.
+TEST_F(TrainCli, ARunReadsEachOfItsFilesOnce) {
+  fs::copy_file(Source("paths/path1.yaml"), Path("the_path.yaml"));
+  const std::string cfg =
+      Write("c.yaml", "name: once\nmethod: flat\npath: " + Path("the_path.yaml") +
+                          "\nepisode_time_limit_s: 0.3\nars: {num_directions: 2, top_directions: 1}\n"
+                          "max_iterations: 2\ncheckpoint_every: 1\n");
+  auto count = [](const std::string& err, const std::string& file) {
+    int n = 0;
+    for (size_t at = err.find("hrlq: read " + file + " "); at != std::string::npos;
+         at = err.find("hrlq: read " + file + " ", at + 1))
+      ++n;
+    return n;
+  };
+  auto r = Hrl("train " + cfg + " --out " + Path("run") + " --threads 1 --quiet", "", 0, "HRLQ_TRACE_INPUTS=1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(count(r.err, Path("the_path.yaml")), 1) << r.err;
+  EXPECT_EQ(count(r.err, cfg), 1) << r.err;
+  // A longer budget resumes from the checkpoint: the path is read once more, once.
+  r = Hrl("train " + cfg + " --out " + Path("run") + " --threads 1 --quiet --max-iterations 3", "", 0,
+          "HRLQ_TRACE_INPUTS=1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(count(r.err, Path("the_path.yaml")), 1) << r.err;
+  // Without the variable nothing is traced.
+  r = Hrl("train " + cfg + " --out " + Path("run") + " --threads 1 --quiet --max-iterations 3");
+  EXPECT_EQ(r.err.find("hrlq: read"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace hrlq

@@ -1,6 +1,6 @@
 // Experiment files: parsing, grid expansion, setting ids, dependencies and
 // every kind of malformed file.
-#include "learn/experiment.h"
+#include "study/experiment.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

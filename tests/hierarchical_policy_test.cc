@@ -351,7 +351,7 @@ TEST(HierarchicalPolicy, MirroredExpertActsAsItsOwnMirrorImage) {
 // In simulation: the mirrored low level turns one way at +l and the other way
 // at -l. Not by the same amount: the simulated robot is not left-right
 // symmetric (the public model's legs are not mirror images of each other:
-// bench/README.md, "A mirror-symmetric expert low level"), so from the
+// bench/studies/study_mirror.md, "A mirror-symmetric expert low level"), so from the
 // mirror image of the start (the trot with the right legs leading) the turn
 // at -l is the opposite of the turn at +l in sign only.
 double TurnOf(const HierarchicalPolicy& p, double command) {

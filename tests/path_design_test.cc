@@ -1,6 +1,7 @@
 #include "task/path_design.h"
 
 #include <gtest/gtest.h>
+#include <numbers>
 
 #include <cmath>
 #include <fstream>
@@ -13,8 +14,6 @@
 
 namespace hrlq {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 CurvatureSegment Parse(const std::string& text) {
   CurvatureSegment s;
@@ -29,11 +28,11 @@ TEST(PathDesign, ParsesTheThreeKinds) {
   EXPECT_DOUBLE_EQ(a.length_m, 0.3);
   const CurvatureSegment l = Parse("left:75:0.9:0.4");
   EXPECT_TRUE(l.turn);
-  EXPECT_DOUBLE_EQ(l.angle_rad, 75 * kPi / 180);
+  EXPECT_DOUBLE_EQ(l.angle_rad, 75 * std::numbers::pi / 180);
   EXPECT_DOUBLE_EQ(l.curvature_per_m, 0.9);
   EXPECT_DOUBLE_EQ(l.ramp_m, 0.4);
   const CurvatureSegment r = Parse("right:65:1.2:0");
-  EXPECT_DOUBLE_EQ(r.angle_rad, -65 * kPi / 180);
+  EXPECT_DOUBLE_EQ(r.angle_rad, -65 * std::numbers::pi / 180);
   EXPECT_DOUBLE_EQ(r.ramp_m, 0);
 }
 
@@ -91,15 +90,16 @@ TEST(PathDesign, TurnsTurnByTheirAngleWithOrWithoutRamps) {
   const auto q = CurveFromSegments({Parse("left:90:1:0")}, 0.001);
   EXPECT_NEAR(q.back().x(), 1, 2e-3);
   EXPECT_NEAR(q.back().y(), 1, 2e-3);
-  EXPECT_NEAR(EndHeading(q), kPi / 2, 2e-3);
+  EXPECT_NEAR(EndHeading(q), std::numbers::pi / 2, 2e-3);
   // Mirrored for a right turn.
   const auto m = CurveFromSegments({Parse("right:90:1:0")}, 0.001);
   EXPECT_NEAR(m.back().x(), q.back().x(), 1e-12);
   EXPECT_NEAR(m.back().y(), -q.back().y(), 1e-12);
   // With ramps the total turn is still the angle, over a longer arc.
   const auto r = CurveFromSegments({Parse("left:75:0.9:0.4"), Parse("straight:0.6"), Parse("right:65:1.2:0.4")}, 0.001);
-  EXPECT_NEAR(EndHeading(r), 10 * kPi / 180, 2e-3);
-  const double hold1 = (75 * kPi / 180 - 0.9 * 0.4) / 0.9, hold2 = (65 * kPi / 180 - 1.2 * 0.4) / 1.2;
+  EXPECT_NEAR(EndHeading(r), 10 * std::numbers::pi / 180, 2e-3);
+  const double hold1 = (75 * std::numbers::pi / 180 - 0.9 * 0.4) / 0.9,
+               hold2 = (65 * std::numbers::pi / 180 - 1.2 * 0.4) / 1.2;
   const double arc = 0.8 + hold1 + 0.6 + 0.8 + hold2;
   EXPECT_NEAR(static_cast<double>(r.size() - 1) * 0.001, arc, 2e-3);
   EXPECT_NEAR(ProfileLength({Parse("left:75:0.9:0.4"), Parse("straight:0.6"), Parse("right:65:1.2:0.4")}), arc, 1e-12);

@@ -1,6 +1,7 @@
 #include "task/path.h"
 
 #include <gtest/gtest.h>
+#include <numbers>
 
 #include <cmath>
 #include <limits>
@@ -13,8 +14,6 @@
 
 namespace hrlq {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 using testing::Polyline;
 
@@ -93,7 +92,7 @@ TEST(Path, CornerTurningAndLateralSign) {
   // Circle through (0,0), (2,0), (2,2): radius sqrt(2).
   EXPECT_NEAR(path->curvature().min_radius_m, std::sqrt(2.0), 1e-12);
   EXPECT_GT(path->sample_curvature()[1], 0);
-  EXPECT_NEAR(path->HeadingAt(3), kPi / 2, 1e-15);
+  EXPECT_NEAR(path->HeadingAt(3), std::numbers::pi / 2, 1e-15);
   EXPECT_GT(path->Project({1.9, 0.05}).lateral_m, 0);  // inside the bend: left
   EXPECT_GT(path->Project({1.95, 1}).lateral_m, 0);
   const PathProjection outer = path->Project({2.1, -0.1});  // the corner wedge
@@ -121,7 +120,7 @@ TEST(Path, ProjectionMatchesBruteForceOnRandomPoints) {
       } else {
         // Mostly where the robot is: within a width of the centreline.
         const double s = rng.Uniform(-0.2, path->Length() + 0.2);
-        const double a = rng.Uniform(0, 2 * kPi);
+        const double a = rng.Uniform(0, 2 * std::numbers::pi);
         q = path->PointAt(s) + rng.Uniform(0, path->width_m()) * Eigen::Vector2d(std::cos(a), std::sin(a));
       }
       const PathProjection fast = path->Project(q);
@@ -164,7 +163,7 @@ TEST(Path, InsideMatchesTheRegionDefinition) {
 }
 
 TEST(Path, CatmullRomPassesThroughControlPointsAtTheResolution) {
-  PathSpec spec = Arc(2.0, kPi / 2, 7);
+  PathSpec spec = Arc(2.0, std::numbers::pi / 2, 7);
   spec.resolution_m = 0.05;
   std::vector<int> source;
   const auto s = SampleCatmullRom(spec.points, spec.resolution_m, &source);
@@ -191,12 +190,12 @@ TEST(Path, CatmullRomPassesThroughControlPointsAtTheResolution) {
   for (const auto& q : s) worst = std::max(worst, std::abs((q - Eigen::Vector2d(0, 2)).norm() - 2.0));
   EXPECT_LT(worst, 2.3e-4);
   auto path = Path::Create(spec);
-  EXPECT_NEAR(path->Length(), kPi, 1e-3);
+  EXPECT_NEAR(path->Length(), std::numbers::pi, 1e-3);
   // The ends keep bending like the circle: a quarter turn, all to the left,
   // leaving the start along the circle's tangent.
   const double turned = std::atan2(s.back().y() - s[s.size() - 2].y(), s.back().x() - s[s.size() - 2].x()) -
                         std::atan2(s[1].y() - s[0].y(), s[1].x() - s[0].x());
-  EXPECT_NEAR(path->curvature().left_turn_deg, turned * 180 / kPi, 1e-9);
+  EXPECT_NEAR(path->curvature().left_turn_deg, turned * 180 / std::numbers::pi, 1e-9);
   EXPECT_EQ(path->curvature().right_turn_deg, 0.0);
   EXPECT_NEAR(path->HeadingAt(0), 0.5 * 0.05 / 2.0, 2e-3);  // half the first sample's arc
   for (size_t i = 1; i + 1 < s.size(); ++i) EXPECT_NEAR(path->sample_curvature()[i], 0.5, 0.05) << i;
@@ -217,7 +216,8 @@ TEST(Path, BoundariesLieAtHalfTheWidth) {
         // Exact, or a mitre point on the outer side of a bend of at most 5
         // degrees: outside by up to r (1 / cos(2.5 deg) - 1).
         EXPECT_GE(p.distance_m, r - 1e-9) << path->name() << " " << b.transpose();
-        EXPECT_LE(p.distance_m, r / std::cos(2.5 * kPi / 180) + 1e-12) << path->name() << " " << b.transpose();
+        EXPECT_LE(p.distance_m, r / std::cos(2.5 * std::numbers::pi / 180) + 1e-12)
+            << path->name() << " " << b.transpose();
         EXPECT_NEAR(p.beyond_end_m, 0.0, 1e-12);
         EXPECT_EQ(p.lateral_m > 0, left);
         const Eigen::Vector2d just_inside = b + (path->Project(b).point - b) * 2e-3;
@@ -272,7 +272,7 @@ TEST(Path, RegionChecksAcceptTightButValidCurvesAndRejectFolds) {
   // so the circle through any three is exactly it), a leg back 0.6 m away.
   std::vector<Eigen::Vector2d> pts = {{-1, 0}};
   for (int deg = -90; deg <= 90; deg += 10)
-    pts.emplace_back(0.3 * std::cos(deg * kPi / 180), 0.3 + 0.3 * std::sin(deg * kPi / 180));
+    pts.emplace_back(0.3 * std::cos(deg * std::numbers::pi / 180), 0.3 + 0.3 * std::sin(deg * std::numbers::pi / 180));
   pts.emplace_back(-1, 0.6);
   PathSpecProblem problem;
   // Width 0.58 m: tight but valid (radius above 0.29 m, legs 0.6 m apart).

@@ -1,6 +1,7 @@
 #include "control/pmtg.h"
 
 #include <gtest/gtest.h>
+#include <numbers>
 
 #include <cmath>
 
@@ -50,8 +51,6 @@ TEST(Pmtg, InvalidOptionsNameTheField) {
   }
 }
 
-constexpr double kPi = 3.14159265358979323846;
-
 TEST(Pmtg, FrequencyCouplingOutsideZeroToOneIsRefused) {
   std::string error;
   for (double c : {-0.1, 1.5, std::nan("")}) {
@@ -75,7 +74,7 @@ TEST(Pmtg, FrequencyCouplingHoldsTheLegsPhaseOffsets) {
     PmtgState s = pmtg.InitialState();
     for (int k = 0; k < 500; ++k) *tg = pmtg.Step(u, &s).tg;
     Eigen::Vector4d d;
-    for (int l = 0; l < 4; ++l) d[l] = std::remainder(s.phase_rad[l] - s.phase_rad[0], 2 * kPi);
+    for (int l = 0; l < 4; ++l) d[l] = std::remainder(s.phase_rad[l] - s.phase_rad[0], 2 * std::numbers::pi);
     return d;
   };
   const PmtgOptions defaults = PmtgOptions::PerLegDefaults();
@@ -83,18 +82,20 @@ TEST(Pmtg, FrequencyCouplingHoldsTheLegsPhaseOffsets) {
   for (int l = 0; l < 4; ++l) f[l] = MapUnitToRange(u[8 + l], defaults.frequency_hz);
   Eigen::Vector4d initial;
   for (int l = 0; l < 4; ++l)
-    initial[l] = std::remainder(2 * kPi * (defaults.leg_phase_offsets[l] - defaults.leg_phase_offsets[0]), 2 * kPi);
+    initial[l] = std::remainder(2 * std::numbers::pi * (defaults.leg_phase_offsets[l] - defaults.leg_phase_offsets[0]),
+                                2 * std::numbers::pi);
 
   TgParameters tg;
   const Eigen::Vector4d coupled = offsets_after(1.0, &tg);
   for (int l = 0; l < 4; ++l) {
     EXPECT_EQ(tg.frequency_hz[l], f.mean()) << l;
-    EXPECT_NEAR(std::remainder(coupled[l] - initial[l], 2 * kPi), 0.0, 1e-9) << l;
+    EXPECT_NEAR(std::remainder(coupled[l] - initial[l], 2 * std::numbers::pi), 0.0, 1e-9) << l;
   }
   const Eigen::Vector4d free = offsets_after(0.0, &tg);
   EXPECT_EQ(tg.frequency_hz, f);
   double drift = 0;
-  for (int l = 1; l < 4; ++l) drift = std::max(drift, std::abs(std::remainder(free[l] - initial[l], 2 * kPi)));
+  for (int l = 1; l < 4; ++l)
+    drift = std::max(drift, std::abs(std::remainder(free[l] - initial[l], 2 * std::numbers::pi)));
   EXPECT_GT(drift, 1.0);  // 3 s at frequencies 0.5 Hz apart or more
   offsets_after(0.25, &tg);
   for (int l = 0; l < 4; ++l) EXPECT_NEAR(tg.frequency_hz[l], 0.75 * f[l] + 0.25 * f.mean(), 1e-12) << l;
@@ -335,7 +336,7 @@ TEST(TgSimple, DefaultsAreThePapersCounts) {
   EXPECT_EQ(o.tg_intensity.max, 1.5);
   EXPECT_NEAR(PublicWalkingHeight(o.tg_walking_height.min), 1.0, 1e-12);
   EXPECT_NEAR(PublicWalkingHeight(o.tg_walking_height.max), -0.5, 1e-12);
-  EXPECT_NEAR(o.residual_range, 0.15 * 4 / kPi, 1e-12);
+  EXPECT_NEAR(o.residual_range, 0.15 * 4 / std::numbers::pi, 1e-12);
 }
 
 TEST(TgSimple, CouplingModesGroupTheLegs) {
@@ -423,7 +424,7 @@ TEST(TgSimple, FilterIsAButterworthLowPassAtItsCutOff) {
     const int n = 5000;
     for (int k = 0; k < n; ++k) {
       Vec16 u = Vec16::Zero();
-      u[12] = 0.5 * std::sin(2 * kPi * f_hz * k * o.control_period_s);  // intensity
+      u[12] = 0.5 * std::sin(2 * std::numbers::pi * f_hz * k * o.control_period_s);  // intensity
       pmtg.Step(u, &s);
       if (k > n / 2) peak = std::max(peak, std::abs(s.filter_out1[12]));
     }
@@ -440,7 +441,7 @@ TEST(TgSimple, FilterIsAButterworthLowPassAtItsCutOff) {
   double peak = 0;
   for (int k = 0; k < 5000; ++k) {
     Vec16 u = Vec16::Zero();
-    u[12] = 0.5 * std::sin(2 * kPi * 30.0 * k * o.control_period_s);
+    u[12] = 0.5 * std::sin(2 * std::numbers::pi * 30.0 * k * o.control_period_s);
     pmtg2.Step(u, &s);
     if (k > 2500) peak = std::max(peak, std::abs(s.filter_out1[12]));
   }

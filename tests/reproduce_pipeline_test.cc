@@ -17,8 +17,8 @@
 #include <sstream>
 #include <string>
 
-#include "learn/experiment.h"
 #include "learn/training_config.h"
+#include "study/experiment.h"
 #include "temp_dir_test.h"
 
 namespace hrlq {

@@ -1,5 +1,5 @@
 // Hyper-parameter selection: the rules, their tie-breaks and the records.
-#include "learn/selection.h"
+#include "study/selection.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,6 +1,7 @@
 #include "task/taut_curve.h"
 
 #include <gtest/gtest.h>
+#include <numbers>
 
 #include <chrono>
 #include <cmath>
@@ -10,8 +11,6 @@
 
 namespace hrlq {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 using testing::Polyline;
 
@@ -39,7 +38,7 @@ TEST(TautCurve, CornerPullsTheStringToTheInnerMitrePoint) {
   EXPECT_NEAR(t.length_m, exact, 1e-9);
   ASSERT_EQ(t.points.size(), 3u);
   EXPECT_NEAR((t.points[1] - corner).norm(), 0, 1e-12);
-  const double exact_left = std::atan2(1.8, 0.2) * 180 / kPi;
+  const double exact_left = std::atan2(1.8, 0.2) * 180 / std::numbers::pi;
   EXPECT_NEAR(t.left_turn_deg, exact_left, 1e-9);
   EXPECT_NEAR(t.right_turn_deg, 0, 1e-9);
   EXPECT_NEAR(t.final_heading_deg, exact_left, 1e-9);
@@ -56,26 +55,26 @@ TEST(TautCurve, HalfCircleFollowsTheInnerBoundary) {
   spec.width_m = 0.5;
   const double R = 1.5, r = R - 0.25;
   for (int i = 0; i <= 12; ++i) {
-    const double a = kPi * i / 12;
+    const double a = std::numbers::pi * i / 12;
     spec.points.emplace_back(R * std::sin(a), R * (1 - std::cos(a)));
   }
   const TautCurve t = ComputeTautCurve(*Path::Create(spec));
   const double alpha = std::acos(r / R);
-  const double exact = 2 * std::sqrt(R * R - r * r) + r * (kPi - 2 * alpha) - 0.25;
+  const double exact = 2 * std::sqrt(R * R - r * r) + r * (std::numbers::pi - 2 * alpha) - 0.25;
   // The sampled centreline is a polygon inscribed in the circle (2 cm
   // chords), so its inner boundary lies a few hundredths of a millimetre
   // inside r.
   EXPECT_NEAR(t.length_m, exact, 1e-3);
-  EXPECT_NEAR(t.left_turn_deg, (kPi - alpha) * 180 / kPi, 0.2);
+  EXPECT_NEAR(t.left_turn_deg, (std::numbers::pi - alpha) * 180 / std::numbers::pi, 0.2);
   EXPECT_NEAR(t.right_turn_deg, 0, 1e-6);
-  EXPECT_NEAR(t.final_heading_deg, (kPi - alpha) * 180 / kPi, 0.2);
+  EXPECT_NEAR(t.final_heading_deg, (std::numbers::pi - alpha) * 180 / std::numbers::pi, 0.2);
 }
 
 // The start heading counts: a robot facing -y at the start of a path along +x
 // must turn 90 degrees left before it can follow it.
 TEST(TautCurve, TurningCountsFromTheStartHeading) {
   PathSpec spec = Polyline({{0, 0}, {4, 0}}, 0.5);
-  spec.start.yaw_rad = -kPi / 2;
+  spec.start.yaw_rad = -std::numbers::pi / 2;
   const TautCurve t = ComputeTautCurve(*Path::Create(spec));
   EXPECT_NEAR(t.left_turn_deg, 90, 1e-6);
   EXPECT_NEAR(t.right_turn_deg, 0, 1e-6);

@@ -539,8 +539,8 @@ TEST_F(TrainingRun, ARunWhosePathGeometryChangedIsRefused) {
   ThreadExecutor exec(1);
   const RunOptions q = Quiet();
   RunTraining(c, dir_ / "run", exec, q);
-  EXPECT_EQ(PathGeometryHash(c.path).size(), 16u);
-  EXPECT_THAT(Read(dir_ / "run/manifest.json"), HasSubstr(PathGeometryHash(c.path)));
+  EXPECT_EQ(ResolveRun(c).path_hash.size(), 16u);
+  EXPECT_THAT(Read(dir_ / "run/manifest.json"), HasSubstr(ResolveRun(c).path_hash));
   // A comment and blank lines: the same path.
   Write("p.yaml", "# edited\n\n" + original);
   EXPECT_EQ(RunTraining(c, dir_ / "run", exec, q).status, RunStatus::kAlreadyFinished);

@@ -1,6 +1,7 @@
 #include "task/turn_demand.h"
 
 #include <gtest/gtest.h>
+#include <numbers>
 
 #include <cmath>
 #include <string>
@@ -11,8 +12,6 @@
 
 namespace hrlq {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 using testing::Polyline;
 
@@ -42,7 +41,7 @@ TEST(TurnDemand, StraightPathNeedsNoTurn) {
 // the least bound is (1 - cos a) / w, and no left turn is needed.
 TEST(TurnDemand, SlantedStartMatchesTheCircleThatGrazesTheBoundary) {
   PathSpec spec = Polyline({{0, 0}, {5, 0}}, 0.55);
-  const double a = 30 * kPi / 180;
+  const double a = 30 * std::numbers::pi / 180;
   spec.start.yaw_rad = a;
   auto path = Path::Create(spec);
   const double exact = (1 - std::cos(a)) / 0.275;  // 0.487 1/m
@@ -63,7 +62,7 @@ TEST(TurnDemand, UnreachableWithinTheBoundIsInfinite) {
   // Heading straight at the boundary (90 degrees): at most 2 1/m the robot
   // drifts 0.5 m sideways, more than the 0.275 m it has.
   PathSpec spec = Polyline({{0, 0}, {5, 0}}, 0.55);
-  spec.start.yaw_rad = kPi / 2;
+  spec.start.yaw_rad = std::numbers::pi / 2;
   auto path = Path::Create(spec);
   TurnDemandOptions o;
   o.max_curvature_per_m = 2;
@@ -145,7 +144,7 @@ TEST(TurnDemand, FastestRouteOverSteadyCommands) {
   // A start 30 degrees off: a fast straight command alone leaves the region;
   // with a slow right turn it arrives, later than going straight would.
   PathSpec spec = Polyline({{0, 0}, {5, 0}}, 0.55);
-  spec.start.yaw_rad = 30 * kPi / 180;
+  spec.start.yaw_rad = 30 * std::numbers::pi / 180;
   auto slanted = Path::Create(spec);
   EXPECT_TRUE(std::isinf(FastestRoute(*slanted, {{0, 1.0}})));
   const double t = FastestRoute(*slanted, {{0, 1.0}, {-1.0, 0.1}});

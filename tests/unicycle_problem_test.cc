@@ -144,7 +144,7 @@ TEST_F(PathUnicycleCli, ReportsEachSeedAndRefusesBadFlags) {
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("seed 3: goal at iteration"));
   EXPECT_THAT(r.out, HasSubstr("reached the goal: 1/1"));
-  // Over the path frame path 2 takes about 20 updates (bench/README.md).
+  // Over the path frame path 2 takes about 20 updates (bench/studies/path_grid.md).
   // With --csv, one row per seed says the same as the text.
   const std::string csv = Path("uni.csv");
   const auto frame = Hrl("path unicycle " + path2 + " --seeds 3 4 --iterations 100 --input path --csv " + csv);

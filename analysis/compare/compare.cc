@@ -1,7 +1,7 @@
 #include "compare/compare.h"
 
 #include "figures/run_curves.h"
-#include "learn/aggregate.h"
+#include "study/aggregate.h"
 
 #include <fmt/format.h>
 
@@ -89,62 +89,66 @@ std::string FinalPolicies(const SummaryRow& s) {
 }  // namespace
 
 std::vector<SummaryRow> ReadSummaryCsv(const fs::path& file) {
-  const Table tb = ReadTable(file, {{"path", "method", "stage", "setting"},
-                                    {"n_seeds", "n_reached_goal", "final_eval_return_mean", "final_eval_return_se"},
-                                    {"steps_to_goal_median"}});
+  const Table tb =
+      ReadTable(file, {{summary_csv::kPath, summary_csv::kMethod, summary_csv::kStage, summary_csv::kSetting},
+                       {summary_csv::kNSeeds, summary_csv::kNReachedGoal, summary_csv::kFinalEvalReturnMean,
+                        summary_csv::kFinalEvalReturnSe},
+                       {summary_csv::kStepsToGoalMedian}});
   std::vector<SummaryRow> out;
   for (size_t r = 0; r < tb.t.rows.size(); ++r) {
     SummaryRow s;
-    s.path = tb.t.Text(r, "path");
-    s.method = tb.t.Text(r, "method");
-    s.stage = tb.t.Text(r, "stage");
-    s.setting = tb.t.Text(r, "setting");
+    s.path = tb.t.Text(r, summary_csv::kPath);
+    s.method = tb.t.Text(r, summary_csv::kMethod);
+    s.stage = tb.t.Text(r, summary_csv::kStage);
+    s.setting = tb.t.Text(r, summary_csv::kSetting);
     s.line = tb.t.line_of_row[r];
-    if (s.stage.empty()) throw InputError(file.string(), s.line, "stage", "empty");
+    if (s.stage.empty()) throw InputError(file.string(), s.line, summary_csv::kStage, "empty");
     for (const SummaryRow& o : out)
       if (o.stage == s.stage)
-        throw InputError(file.string(), s.line, "stage",
+        throw InputError(file.string(), s.line, summary_csv::kStage,
                          fmt::format("stage {} appears twice (line {})", s.stage, o.line));
-    s.n_seeds = NonNegativeCount(tb, r, "n_seeds", false);
-    s.n_reached_goal = NonNegativeCount(tb, r, "n_reached_goal", true);
+    s.n_seeds = NonNegativeCount(tb, r, summary_csv::kNSeeds, false);
+    s.n_reached_goal = NonNegativeCount(tb, r, summary_csv::kNReachedGoal, true);
     if (s.n_reached_goal > s.n_seeds)
       throw InputError(
-          file.string(), s.line, "n_reached_goal",
+          file.string(), s.line, summary_csv::kNReachedGoal,
           fmt::format("{} seeds reached the goal of {}", FormatDouble(s.n_reached_goal), FormatDouble(s.n_seeds)));
     // Added later (files before it lack the column): NaN when absent.
-    s.n_final_reached_goal =
-        tb.t.HasColumn("n_final_reached_goal") ? NonNegativeCount(tb, r, "n_final_reached_goal", true) : kNaN;
+    s.n_final_reached_goal = tb.t.HasColumn(summary_csv::kNFinalReachedGoal)
+                                 ? NonNegativeCount(tb, r, summary_csv::kNFinalReachedGoal, true)
+                                 : kNaN;
     if (s.n_final_reached_goal > s.n_seeds)
-      throw InputError(file.string(), s.line, "n_final_reached_goal",
+      throw InputError(file.string(), s.line, summary_csv::kNFinalReachedGoal,
                        fmt::format("{} final policies reached the goal of {}", FormatDouble(s.n_final_reached_goal),
                                    FormatDouble(s.n_seeds)));
-    s.steps_to_goal_median = tb.Get(r, "steps_to_goal_median");
-    s.final_eval_return_mean = tb.Get(r, "final_eval_return_mean");
-    s.final_eval_return_se = tb.Get(r, "final_eval_return_se");
+    s.steps_to_goal_median = tb.Get(r, summary_csv::kStepsToGoalMedian);
+    s.final_eval_return_mean = tb.Get(r, summary_csv::kFinalEvalReturnMean);
+    s.final_eval_return_se = tb.Get(r, summary_csv::kFinalEvalReturnSe);
     out.push_back(std::move(s));
   }
   return out;
 }
 
 std::vector<RatioRow> ReadRatiosCsv(const fs::path& file) {
-  const Table tb = ReadTable(file, {{"path", "latent_stage", "other_stage", "other_method"},
-                                    {"latent_reached", "latent_seeds", "other_reached", "other_seeds"},
-                                    {"steps_ratio_of_medians", "steps_ratio_min", "steps_ratio_max"}});
+  const Table tb = ReadTable(
+      file, {{ratios_csv::kPath, ratios_csv::kLatentStage, ratios_csv::kOtherStage, ratios_csv::kOtherMethod},
+             {ratios_csv::kLatentReached, ratios_csv::kLatentSeeds, ratios_csv::kOtherReached, ratios_csv::kOtherSeeds},
+             {ratios_csv::kStepsRatioOfMedians, ratios_csv::kStepsRatioMin, ratios_csv::kStepsRatioMax}});
   std::vector<RatioRow> out;
   for (size_t r = 0; r < tb.t.rows.size(); ++r) {
     RatioRow x;
-    x.path = tb.t.Text(r, "path");
-    x.latent_stage = tb.t.Text(r, "latent_stage");
-    x.other_stage = tb.t.Text(r, "other_stage");
-    x.other_method = tb.t.Text(r, "other_method");
+    x.path = tb.t.Text(r, ratios_csv::kPath);
+    x.latent_stage = tb.t.Text(r, ratios_csv::kLatentStage);
+    x.other_stage = tb.t.Text(r, ratios_csv::kOtherStage);
+    x.other_method = tb.t.Text(r, ratios_csv::kOtherMethod);
     x.line = tb.t.line_of_row[r];
-    x.steps_ratio_of_medians = tb.Get(r, "steps_ratio_of_medians");
-    x.steps_ratio_min = tb.Get(r, "steps_ratio_min");
-    x.steps_ratio_max = tb.Get(r, "steps_ratio_max");
-    x.latent_reached = NonNegativeCount(tb, r, "latent_reached", false);
-    x.latent_seeds = NonNegativeCount(tb, r, "latent_seeds", false);
-    x.other_reached = NonNegativeCount(tb, r, "other_reached", false);
-    x.other_seeds = NonNegativeCount(tb, r, "other_seeds", false);
+    x.steps_ratio_of_medians = tb.Get(r, ratios_csv::kStepsRatioOfMedians);
+    x.steps_ratio_min = tb.Get(r, ratios_csv::kStepsRatioMin);
+    x.steps_ratio_max = tb.Get(r, ratios_csv::kStepsRatioMax);
+    x.latent_reached = NonNegativeCount(tb, r, ratios_csv::kLatentReached, false);
+    x.latent_seeds = NonNegativeCount(tb, r, ratios_csv::kLatentSeeds, false);
+    x.other_reached = NonNegativeCount(tb, r, ratios_csv::kOtherReached, false);
+    x.other_seeds = NonNegativeCount(tb, r, ratios_csv::kOtherSeeds, false);
     out.push_back(std::move(x));
   }
   return out;
@@ -416,7 +420,7 @@ Report MakeReport(const Results& fresh, const Results& ref, const ClaimOptions& 
       moved += c.moved;
     }
   const std::vector<Claim> cn = EvaluateClaims(fresh, o), cr = EvaluateClaims(ref, o);
-  t += "\nClaims (issue 13):\n";
+  t += "\nClaims:\n";
   int lost = 0;
   std::set<std::string> ids;
   for (const Claim& c : cr) ids.insert(c.id);
@@ -453,7 +457,7 @@ Report MakeReport(const Results& fresh, const Results& ref, const ClaimOptions& 
 
 Report ClaimsReport(const Results& r, const ClaimOptions& o) {
   Report rep;
-  rep.text = fmt::format("claims (issue 13) in {}:\n", r.dir.string());
+  rep.text = fmt::format("claims in {}:\n", r.dir.string());
   for (const Claim& c : EvaluateClaims(r, o)) {
     rep.text +=
         fmt::format("  {:13} {}: {}\n", c.evaluable ? (c.holds ? "holds" : "fails") : "not evaluable", c.id, c.text);

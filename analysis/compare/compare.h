@@ -1,7 +1,7 @@
 #pragma once
 // Two experiments' aggregates side by side (`hrl compare NEW REFERENCE`): what
 // moved beyond its standard error, per learning curve and per summary row, and
-// the paper's claims (issue 13) in both, with the claims that held in the
+// the paper's claims in both, with the claims that held in the
 // reference and no longer hold.
 //
 // It reads what `hrl batch` writes into an experiment folder
@@ -54,12 +54,12 @@ std::vector<RatioRow> ReadRatiosCsv(const std::filesystem::path& file);
 // A run folder, or a folder of run folders (hrl train's results/train),
 // instead: ResultsFromRunFolders of its runs.
 Results LoadResults(const std::filesystem::path& dir);
-// Run folders aggregated as hrl batch would (learn/aggregate.h): each a stage
+// Run folders aggregated as hrl batch would (study/aggregate.h): each a stage
 // named by its run name (figures/run_curves.h; runs given one label are seeds
 // of one stage), its path a group.
 Results ResultsFromRunFolders(const std::vector<std::filesystem::path>& dirs, const std::vector<std::string>& labels);
 
-// The claims the comparison checks, as issue 13 states them.
+// The claims the comparison checks: the paper's central ones, made testable.
 struct ClaimOptions {
   std::string train_path = "path1";   // claim 1's path; claim 2 on every other path with a latent stage
   double min_reached_fraction = 0.8;  // "at least 4 of 5 seeds"

@@ -7,9 +7,9 @@
 #include <map>
 
 #include "core/error.h"
-#include "learn/batch.h"
 #include "learn/learning_curve.h"
 #include "learn/training_config.h"
+#include "study/batch.h"
 #include "task/path_io.h"
 
 namespace hrlq::figures {

@@ -5,15 +5,15 @@
 // config.yaml says the method, the path (the panel, and the goal line) and the
 // seed; its progress.csv is the curve. Folders given one label are seeds of
 // one series (mean and standard error over them, by the aggregation of
-// `hrl batch`, learn/aggregate.h); a folder without a label is a series of
+// `hrl batch`, study/aggregate.h); a folder without a label is a series of
 // its own, labelled with its run name, made unique where two would read alike.
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "figures/learning_curves.h"
-#include "learn/aggregate.h"
 #include "learn/run_folder.h"
+#include "study/aggregate.h"
 
 namespace hrlq::figures {
 

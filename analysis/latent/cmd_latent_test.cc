@@ -31,7 +31,7 @@ fs::path Dir() {
 
 // The expert's steering input is a 1-D command: the sweep runs it as one row
 // of inputs -1 .. 1 (how the expert baseline's turning rates per input are
-// measured, issue 13).
+// measured in the learning-budget work).
 TEST(CmdLatent, ExpertPolicySweepsItsSteeringInput) {
   const fs::path ex = Dir() / "expert.json", out = Dir() / "expert_out";
   ASSERT_EQ(Hrl("policy init --method expert --out " + ex.string()).first, 0);

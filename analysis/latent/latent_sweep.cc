@@ -15,12 +15,11 @@
 #include "core/error.h"
 #include "core/progress_line.h"
 #include "core/random.h"
+#include "core/seed_tags.h"
 #include "sim/minitaur_sim.h"
 
 namespace hrlq::latent {
 namespace {
-
-constexpr uint64_t kTagCube = 1, kTagNoise = 2;
 
 double WrapPi(double a) { return std::remainder(a, 2 * std::numbers::pi); }
 
@@ -122,8 +121,10 @@ SweepResult RunLatentSweep(const HierarchicalPolicy& policy, const SweepOptions&
                                  MethodName(policy.method())));
   const int k = policy.spec().CommandDim();
   const std::string problem = o.Problem(k);
-  if (!problem.empty())
-    throw InputError(problem.substr(0, problem.find(':')), 0, "", problem.substr(problem.find(':') + 2));
+  if (!problem.empty()) {
+    const FieldProblem fp = SplitFieldProblem(problem);  // "--flag: problem"
+    throw InputError(fp.field, 0, "", fp.problem);
+  }
 
   SweepResult r;
   r.latent_dim = k;
@@ -147,7 +148,7 @@ SweepResult RunLatentSweep(const HierarchicalPolicy& policy, const SweepOptions&
       r.points.push_back(std::move(p));
     }
   if (k > 2) {
-    Rng rng(DeriveSeed(o.seed, {kTagCube}));
+    Rng rng(DeriveSeed(o.seed, {seed_tags::kSweepCube}));
     for (int n = 0; n < o.cube_samples; ++n) {
       SweepPoint p;
       p.set = SweepSet::kCube;
@@ -185,9 +186,9 @@ SweepResult RunLatentSweep(const HierarchicalPolicy& policy, const SweepOptions&
         const int c = e / o.starts, s = e % o.starts;
         Pose2 start;
         start.yaw_rad = WrapPi(2 * std::numbers::pi * s / o.starts);
-        const FixedCommandEpisode ep =
-            RunFixedCommandEpisode(policy, norm, *sim, r.points[c].latent, o.steps, start,
-                                   DeriveSeed(o.seed, {kTagNoise, static_cast<uint64_t>(c), static_cast<uint64_t>(s)}));
+        const FixedCommandEpisode ep = RunFixedCommandEpisode(
+            policy, norm, *sim, r.points[c].latent, o.steps, start,
+            DeriveSeed(o.seed, {seed_tags::kSweepNoise, static_cast<uint64_t>(c), static_cast<uint64_t>(s)}));
         outcomes[e] = Measure(ep, start, o.trajectory_every);
 #pragma omp critical
         {

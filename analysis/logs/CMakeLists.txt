@@ -15,7 +15,7 @@ add_library(hrlq_logs STATIC robot_log.cc mocap.cc log_kind.cc)
 target_include_directories(hrlq_logs PUBLIC ${CMAKE_SOURCE_DIR}/analysis)
 target_link_libraries(hrlq_logs PUBLIC hrlq PRIVATE hrlq_log_proto)
 
-target_sources(hrl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli_log.cc)
+target_sources(hrl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cmd_log.cc)
 target_link_libraries(hrl PRIVATE hrlq_logs)
 
 add_executable(hrlq_logs_tests robot_log_test.cc mocap_test.cc ${CMAKE_SOURCE_DIR}/tests/test_main.cc)

@@ -1,11 +1,11 @@
 # analysis/replay: marker pose solving, clock and frame alignment (Ceres),
 # the hardware emulator, replay through the high level, segments, metrics.
-add_library(hrlq_replay STATIC marker_pose.cc pose_track.cc align.cc emulator.cc replay.cc replay_figures.cc sysid.cc)
+add_library(hrlq_replay STATIC marker_pose.cc pose_track.cc align.cc emulator.cc replay.cc replay_figures.cc sysid.cc solve.h)
 target_include_directories(hrlq_replay PUBLIC ${CMAKE_SOURCE_DIR}/analysis)
 target_link_libraries(hrlq_replay PUBLIC hrlq hrlq_logs hrlq_plot hrlq_figures PRIVATE Ceres::ceres)
 
-target_sources(hrl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli_emulate.cc ${CMAKE_CURRENT_SOURCE_DIR}/cli_replay.cc
-                           ${CMAKE_CURRENT_SOURCE_DIR}/cli_sysid.cc)
+target_sources(hrl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cmd_emulate.cc ${CMAKE_CURRENT_SOURCE_DIR}/cmd_replay.cc
+                           ${CMAKE_CURRENT_SOURCE_DIR}/cmd_sysid.cc)
 target_link_libraries(hrl PRIVATE hrlq_replay)
 
 add_executable(hrlq_replay_tests marker_pose_test.cc align_test.cc replay_test.cc replay_figures_test.cc samples_test.cc sysid_test.cc ${CMAKE_SOURCE_DIR}/tests/test_main.cc)

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "replay/solve.h"
 
 namespace hrlq::replay {
 
@@ -255,11 +256,7 @@ AlignmentResult AlignClocksAndFrames(const logs::RobotLog& robot_log, const std:
     frame[2] = shift.y();
   }
 
-  ceres::Solver::Options so;
-  so.max_num_iterations = 100;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.logging_type = ceres::SILENT;
-  so.num_threads = 1;
+  constexpr int kMaxIterations = 100;
   ceres::Problem::Options po;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::HuberLoss loss(o.huber);
@@ -274,8 +271,7 @@ AlignmentResult AlignClocksAndFrames(const logs::RobotLog& robot_log, const std:
   p1.SetManifold(frame, new ceres::SubsetManifold(3, {1, 2}));
   const bool fit_drift = o.fit_drift && span >= o.min_span_for_drift_s;
   if (!fit_drift) p1.SetManifold(clock, new ceres::SubsetManifold(2, {1}));
-  ceres::Solver::Summary s1;
-  ceres::Solve(so, &p1, &s1);
+  const ceres::Solver::Summary s1 = SolveSmallProblem(&p1, kMaxIterations);
   // Stage 2, the frame (yaw and shift) with the clock held: the yaw residuals
   // and the start anchor.
   ceres::Problem p2(po);
@@ -286,8 +282,7 @@ AlignmentResult AlignClocksAndFrames(const logs::RobotLog& robot_log, const std:
       new ceres::AutoDiffCostFunction<StartResidual, 2, 2, 3>(new StartResidual{&ms, anchor, 1 / o.start_sigma_m}),
       nullptr, clock, frame);
   p2.SetParameterBlockConstant(clock);
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &p2, &summary);
+  const ceres::Solver::Summary summary = SolveSmallProblem(&p2, kMaxIterations);
 
   AlignmentResult a;
   a.clock_offset_s = clock[0];

@@ -9,6 +9,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/random.h"
+#include "core/seed_tags.h"
 #include "replay/pose_track.h"
 #include "sim/minitaur_sim.h"
 
@@ -70,13 +71,13 @@ EmulatedRun EmulateHardware(const HierarchicalPolicy& policy, std::shared_ptr<co
   RolloutOptions ro;
   ro.record_trajectory = true;
   ro.task.time_limit_s = o.time_limit_s;
-  ro.noise_seed = DeriveSeed(o.seed, {1});
+  ro.noise_seed = DeriveSeed(o.seed, {seed_tags::kEmulatorEpisode});
   const RolloutResult r = RunPathEpisode(policy, policy.normalisation(), path, sim, ro);
   run.truth = r.trajectory;
   run.decisions = r.decisions;
 
   // The robot's log.
-  Rng rng(DeriveSeed(o.seed, {2}));
+  Rng rng(DeriveSeed(o.seed, {seed_tags::kEmulatorLog}));
   run.robot = logs::RobotLogFromTrajectory(run.truth);
   run.robot.source = "emulated robot log";
   Eigen::Vector2d drift = Eigen::Vector2d::Zero();

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "replay/solve.h"
 #include "sim/world.h"
 
 namespace hrlq::replay {
@@ -93,13 +94,7 @@ MarkerPose SolveMarkerPose(const logs::MocapFrame& frame, const logs::MarkerLayo
     for (size_t i = 0; i < b.size(); ++i)
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<MarkerResidual, 3, 6>(new MarkerResidual(b[i], m[i])),
                                &loss, pose);
-    ceres::Solver::Options so;
-    so.max_num_iterations = options.max_iterations;
-    so.linear_solver_type = ceres::DENSE_QR;
-    so.logging_type = ceres::SILENT;
-    so.num_threads = 1;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
+    SolveSmallProblem(&problem, options.max_iterations);
   }
   double qv[4];
   ceres::AngleAxisToQuaternion(pose, qv);

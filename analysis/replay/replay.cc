@@ -33,6 +33,37 @@ bool ReplayOptions::IsValid(std::string* error) const {
   return marker.IsValid(error) && align.IsValid(error) && sim.IsValid(error);
 }
 
+void VisitReplayOptions(YamlFields& f, ReplayOptions* o) {
+  f.Field("high_level_rate_hz", &o->high_level_rate_hz);
+  f.Field("latency_s", &o->latency_s);
+  f.Field("sim_runs", &o->sim_runs);
+  f.Field("seed", &o->seed);
+  f.Section("marker", [&](YamlFields& m) {
+    m.Field("huber_m", &o->marker.huber_m);
+    m.Field("max_iterations", &o->marker.max_iterations);
+    m.Field("outlier_m", &o->marker.outlier_m);
+  });
+  f.Section("align", [&](YamlFields& a) {
+    AlignmentOptions& x = o->align;
+    for (auto [key, v] : {std::pair{"offset_min_s", &x.offset_min_s}, std::pair{"offset_max_s", &x.offset_max_s}}) {
+      if (a.reading() ? !a.Has(key) : !v->has_value()) continue;
+      double d = v->value_or(0);
+      a.Field(key, &d);
+      *v = d;
+    }
+    a.Field("offset_grid_s", &x.offset_grid_s);
+    a.Field("fit_drift", &x.fit_drift);
+    a.Field("min_span_for_drift_s", &x.min_span_for_drift_s);
+    a.Field("tilt_sigma_rad", &x.tilt_sigma_rad);
+    a.Field("yaw_sigma_rad", &x.yaw_sigma_rad);
+    a.Field("start_sigma_m", &x.start_sigma_m);
+    a.Field("huber", &x.huber);
+    a.Field("max_gap_s", &x.max_gap_s);
+    a.Field("sample_stride", &x.sample_stride);
+    a.Field("kernel_periods", &x.kernel_periods);
+  });
+}
+
 std::vector<HighLevelRecord> ReconstructDecisions(const HierarchicalPolicy& policy, const Path& path,
                                                   const PoseTrack& track, double end_s, double rate_hz,
                                                   double latency_s) {
@@ -292,149 +323,176 @@ SegmentResult ReplaySegment(const HierarchicalPolicy& policy, std::shared_ptr<co
   return r;
 }
 
+namespace {
+
+// alignment.yaml: the clock and frame alignment and the marker fit per real run.
+void WriteAlignmentYaml(const std::vector<SegmentResult>& segments, const std::filesystem::path& dir) {
+  std::string y = "# Clock and frame alignment per real run (analysis/replay/align.h)\n";
+  for (size_t s = 0; s < segments.size(); ++s)
+    for (const auto& rr : segments[s].real) {
+      y += fmt::format("- segment: {}\n  run: {}\n  pose_source: {}\n", segments[s].name, rr.name,
+                       rr.from_mocap ? "motion capture" : "robot log");
+      if (!rr.from_mocap) continue;
+      std::string a = FormatAlignment(rr.alignment);
+      std::string ind;
+      for (size_t i = 0; i < a.size(); ++i) {
+        if (i == 0 || a[i - 1] == '\n') ind += "  ";
+        ind += a[i];
+      }
+      y += ind;
+      y += fmt::format(
+          "  marker_frames: {{frames: {}, solved: {}, too_few_markers: {}, outlier_markers: {}, "
+          "mean_rms_m: {:.5f}}}\n",
+          rr.markers.frames, rr.markers.solved, rr.markers.too_few_markers, rr.markers.outlier_markers,
+          rr.markers.mean_rms_m);
+    }
+  WriteFileAtomic(dir / "alignment.yaml", y);
+}
+
+// decisions.csv: the reconstructed high-level decisions of the real runs.
+void WriteDecisionsCsv(const std::vector<SegmentResult>& segments, int command_dim, const std::filesystem::path& dir) {
+  AtomicOutputFile f(dir / "decisions.csv");
+  std::vector<std::string> h = {"segment", "run", "step", "t_s", "x_m", "y_m", "yaw_rad"};
+  for (int i = 0; i < command_dim; ++i) h.push_back(fmt::format("cmd_{}", i));
+  h.push_back("duration_steps");
+  CsvWriter w(f.stream(), h);
+  std::vector<double> row;
+  for (size_t s = 0; s < segments.size(); ++s)
+    for (size_t r = 0; r < segments[s].real.size(); ++r)
+      for (const auto& d : segments[s].real[r].decisions) {
+        row = {static_cast<double>(s),
+               static_cast<double>(r),
+               static_cast<double>(d.step),
+               d.t_s,
+               d.x_m,
+               d.y_m,
+               d.yaw_rad};
+        for (int i = 0; i < command_dim; ++i) row.push_back(d.command[i]);
+        row.push_back(d.duration_steps);
+        w.Row(row);
+      }
+  f.Commit();
+}
+
+// real_trajectories.csv: the real runs' base poses, in the path frame too.
+void WriteRealTrajectoriesCsv(const std::vector<SegmentResult>& segments, const Path& path,
+                              const std::filesystem::path& dir) {
+  const std::vector<std::string> th = {"segment", "run", "t_s", "x_m", "y_m", "yaw_rad", "s_m", "lateral_m"};
+  AtomicOutputFile f(dir / "real_trajectories.csv");
+  CsvWriter w(f.stream(), th);
+  for (size_t s = 0; s < segments.size(); ++s)
+    for (size_t r = 0; r < segments[s].real.size(); ++r) {
+      const PoseTrack& tr = segments[s].real[r].track;
+      for (size_t i = 0; i < tr.size(); ++i) {
+        const Eigen::Vector2d xy = tr.poses[i].position.head<2>();
+        const PathProjection p = path.Project(xy);
+        const double row[] = {static_cast<double>(s),
+                              static_cast<double>(r),
+                              tr.t_s[i],
+                              xy.x(),
+                              xy.y(),
+                              tr.poses[i].Yaw(),
+                              p.s_m,
+                              p.lateral_m};
+        w.Row(row);
+      }
+    }
+  f.Commit();
+}
+
+// sim_trajectories.csv: the simulated runs' base poses, in the path frame too.
+void WriteSimTrajectoriesCsv(const std::vector<SegmentResult>& segments, const Path& path,
+                             const std::filesystem::path& dir) {
+  const std::vector<std::string> th = {"segment", "run", "t_s", "x_m", "y_m", "yaw_rad", "s_m", "lateral_m"};
+  AtomicOutputFile f(dir / "sim_trajectories.csv");
+  CsvWriter w(f.stream(), th);
+  for (size_t s = 0; s < segments.size(); ++s)
+    for (size_t k = 0; k < segments[s].sims.size(); ++k)
+      for (const auto& ts : segments[s].sims[k].trajectory) {
+        const PathProjection p = path.Project(ts.base.head<2>());
+        const double row[] = {static_cast<double>(s),
+                              static_cast<double>(k),
+                              ts.t_s,
+                              ts.base.x(),
+                              ts.base.y(),
+                              ts.rpy[2],
+                              p.s_m,
+                              p.lateral_m};
+        w.Row(row);
+      }
+  f.Commit();
+}
+
+// metrics.csv: one row per run, real and simulated.
+void WriteMetricsCsv(const std::vector<SegmentResult>& segments, const std::filesystem::path& dir) {
+  AtomicOutputFile f(dir / "metrics.csv");
+  CsvWriter w(f.stream(),
+              {"segment", "simulated", "run", "duration_s", "along_path_m", "progress", "mean_abs_lateral_m",
+               "max_abs_lateral_m", "segment_end_m", "time_to_end_s", "real_to_sim_m", "final_x_m", "final_y_m"});
+  for (size_t s = 0; s < segments.size(); ++s)
+    for (const auto& m : segments[s].metrics) {
+      const double row[] = {static_cast<double>(s), m.simulated ? 1.0 : 0.0, static_cast<double>(m.run),
+                            m.duration_s,           m.along_path_m,          m.progress,
+                            m.mean_abs_lateral_m,   m.max_abs_lateral_m,     segments[s].end_m,
+                            m.time_to_end_s,        m.real_to_sim_m,         m.final_xy.x(),
+                            m.final_xy.y()};
+      w.Row(row);
+    }
+  f.Commit();
+}
+
+// spread.csv: one row per segment.
+void WriteSpreadCsv(const std::vector<SegmentResult>& segments, const std::filesystem::path& dir) {
+  AtomicOutputFile f(dir / "spread.csv");
+  CsvWriter w(f.stream(), {"segment", "real_runs", "sim_runs", "common_time_s", "real_spread_m", "sim_spread_m",
+                           "real_lateral_std_m", "sim_lateral_std_m", "mean_real_to_sim_m"});
+  for (size_t s = 0; s < segments.size(); ++s) {
+    const SegmentSpread& p = segments[s].spread;
+    const double row[] = {static_cast<double>(s),
+                          static_cast<double>(p.real_runs),
+                          static_cast<double>(p.sim_runs),
+                          p.common_time_s,
+                          p.real_spread_m,
+                          p.sim_spread_m,
+                          p.real_lateral_std_m,
+                          p.sim_lateral_std_m,
+                          p.mean_real_to_sim_m};
+    w.Row(row);
+  }
+  f.Commit();
+}
+
+// summary.txt: the above, for a reader.
+void WriteSummaryText(const std::vector<SegmentResult>& segments, const std::filesystem::path& dir) {
+  std::string t;
+  for (size_t s = 0; s < segments.size(); ++s) {
+    const auto& g = segments[s];
+    t += fmt::format("segment {} ({}): offset ({:.3f}, {:.3f}) m, end at {:.3f} m along the path\n", s, g.name,
+                     g.offset_m.x(), g.offset_m.y(), g.end_m);
+    for (const auto& m : g.metrics)
+      t += fmt::format(
+          "  {} run {}: {:.2f} s, along path {:.3f} m, mean |lateral| {:.3f} m, time to end {}, "
+          "real-to-sim {:.3f} m\n",
+          m.simulated ? "sim " : "real", m.run, m.duration_s, m.along_path_m, m.mean_abs_lateral_m,
+          std::isnan(m.time_to_end_s) ? "never" : fmt::format("{:.2f} s", m.time_to_end_s), m.real_to_sim_m);
+    t += fmt::format("  spread at {:.2f} s: real {:.3f} m ({} runs), sim {:.3f} m ({} runs)\n", g.spread.common_time_s,
+                     g.spread.real_spread_m, g.spread.real_runs, g.spread.sim_spread_m, g.spread.sim_runs);
+  }
+  WriteFileAtomic(dir / "summary.txt", t);
+}
+
+}  // namespace
+
 void WriteReplay(const std::vector<SegmentResult>& segments, const Path& path, int command_dim,
                  const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
-  {
-    std::string y = "# Clock and frame alignment per real run (analysis/replay/align.h)\n";
-    for (size_t s = 0; s < segments.size(); ++s)
-      for (const auto& rr : segments[s].real) {
-        y += fmt::format("- segment: {}\n  run: {}\n  pose_source: {}\n", segments[s].name, rr.name,
-                         rr.from_mocap ? "motion capture" : "robot log");
-        if (!rr.from_mocap) continue;
-        std::string a = FormatAlignment(rr.alignment);
-        std::string ind;
-        for (size_t i = 0; i < a.size(); ++i) {
-          if (i == 0 || a[i - 1] == '\n') ind += "  ";
-          ind += a[i];
-        }
-        y += ind;
-        y += fmt::format(
-            "  marker_frames: {{frames: {}, solved: {}, too_few_markers: {}, outlier_markers: {}, "
-            "mean_rms_m: {:.5f}}}\n",
-            rr.markers.frames, rr.markers.solved, rr.markers.too_few_markers, rr.markers.outlier_markers,
-            rr.markers.mean_rms_m);
-      }
-    WriteFileAtomic(dir / "alignment.yaml", y);
-  }
-  {
-    AtomicOutputFile f(dir / "decisions.csv");
-    std::vector<std::string> h = {"segment", "run", "step", "t_s", "x_m", "y_m", "yaw_rad"};
-    for (int i = 0; i < command_dim; ++i) h.push_back(fmt::format("cmd_{}", i));
-    h.push_back("duration_steps");
-    CsvWriter w(f.stream(), h);
-    std::vector<double> row;
-    for (size_t s = 0; s < segments.size(); ++s)
-      for (size_t r = 0; r < segments[s].real.size(); ++r)
-        for (const auto& d : segments[s].real[r].decisions) {
-          row = {static_cast<double>(s),
-                 static_cast<double>(r),
-                 static_cast<double>(d.step),
-                 d.t_s,
-                 d.x_m,
-                 d.y_m,
-                 d.yaw_rad};
-          for (int i = 0; i < command_dim; ++i) row.push_back(d.command[i]);
-          row.push_back(d.duration_steps);
-          w.Row(row);
-        }
-    f.Commit();
-  }
-  const std::vector<std::string> th = {"segment", "run", "t_s", "x_m", "y_m", "yaw_rad", "s_m", "lateral_m"};
-  {
-    AtomicOutputFile f(dir / "real_trajectories.csv");
-    CsvWriter w(f.stream(), th);
-    for (size_t s = 0; s < segments.size(); ++s)
-      for (size_t r = 0; r < segments[s].real.size(); ++r) {
-        const PoseTrack& tr = segments[s].real[r].track;
-        for (size_t i = 0; i < tr.size(); ++i) {
-          const Eigen::Vector2d xy = tr.poses[i].position.head<2>();
-          const PathProjection p = path.Project(xy);
-          const double row[] = {static_cast<double>(s),
-                                static_cast<double>(r),
-                                tr.t_s[i],
-                                xy.x(),
-                                xy.y(),
-                                tr.poses[i].Yaw(),
-                                p.s_m,
-                                p.lateral_m};
-          w.Row(row);
-        }
-      }
-    f.Commit();
-  }
-  {
-    AtomicOutputFile f(dir / "sim_trajectories.csv");
-    CsvWriter w(f.stream(), th);
-    for (size_t s = 0; s < segments.size(); ++s)
-      for (size_t k = 0; k < segments[s].sims.size(); ++k)
-        for (const auto& ts : segments[s].sims[k].trajectory) {
-          const PathProjection p = path.Project(ts.base.head<2>());
-          const double row[] = {static_cast<double>(s),
-                                static_cast<double>(k),
-                                ts.t_s,
-                                ts.base.x(),
-                                ts.base.y(),
-                                ts.rpy[2],
-                                p.s_m,
-                                p.lateral_m};
-          w.Row(row);
-        }
-    f.Commit();
-  }
-  {
-    AtomicOutputFile f(dir / "metrics.csv");
-    CsvWriter w(f.stream(),
-                {"segment", "simulated", "run", "duration_s", "along_path_m", "progress", "mean_abs_lateral_m",
-                 "max_abs_lateral_m", "segment_end_m", "time_to_end_s", "real_to_sim_m", "final_x_m", "final_y_m"});
-    for (size_t s = 0; s < segments.size(); ++s)
-      for (const auto& m : segments[s].metrics) {
-        const double row[] = {static_cast<double>(s), m.simulated ? 1.0 : 0.0, static_cast<double>(m.run),
-                              m.duration_s,           m.along_path_m,          m.progress,
-                              m.mean_abs_lateral_m,   m.max_abs_lateral_m,     segments[s].end_m,
-                              m.time_to_end_s,        m.real_to_sim_m,         m.final_xy.x(),
-                              m.final_xy.y()};
-        w.Row(row);
-      }
-    f.Commit();
-  }
-  {
-    AtomicOutputFile f(dir / "spread.csv");
-    CsvWriter w(f.stream(), {"segment", "real_runs", "sim_runs", "common_time_s", "real_spread_m", "sim_spread_m",
-                             "real_lateral_std_m", "sim_lateral_std_m", "mean_real_to_sim_m"});
-    for (size_t s = 0; s < segments.size(); ++s) {
-      const SegmentSpread& p = segments[s].spread;
-      const double row[] = {static_cast<double>(s),
-                            static_cast<double>(p.real_runs),
-                            static_cast<double>(p.sim_runs),
-                            p.common_time_s,
-                            p.real_spread_m,
-                            p.sim_spread_m,
-                            p.real_lateral_std_m,
-                            p.sim_lateral_std_m,
-                            p.mean_real_to_sim_m};
-      w.Row(row);
-    }
-    f.Commit();
-  }
-  {
-    std::string t;
-    for (size_t s = 0; s < segments.size(); ++s) {
-      const auto& g = segments[s];
-      t += fmt::format("segment {} ({}): offset ({:.3f}, {:.3f}) m, end at {:.3f} m along the path\n", s, g.name,
-                       g.offset_m.x(), g.offset_m.y(), g.end_m);
-      for (const auto& m : g.metrics)
-        t += fmt::format(
-            "  {} run {}: {:.2f} s, along path {:.3f} m, mean |lateral| {:.3f} m, time to end {}, "
-            "real-to-sim {:.3f} m\n",
-            m.simulated ? "sim " : "real", m.run, m.duration_s, m.along_path_m, m.mean_abs_lateral_m,
-            std::isnan(m.time_to_end_s) ? "never" : fmt::format("{:.2f} s", m.time_to_end_s), m.real_to_sim_m);
-      t +=
-          fmt::format("  spread at {:.2f} s: real {:.3f} m ({} runs), sim {:.3f} m ({} runs)\n", g.spread.common_time_s,
-                      g.spread.real_spread_m, g.spread.real_runs, g.spread.sim_spread_m, g.spread.sim_runs);
-    }
-    WriteFileAtomic(dir / "summary.txt", t);
-  }
+  WriteAlignmentYaml(segments, dir);
+  WriteDecisionsCsv(segments, command_dim, dir);
+  WriteRealTrajectoriesCsv(segments, path, dir);
+  WriteSimTrajectoriesCsv(segments, path, dir);
+  WriteMetricsCsv(segments, dir);
+  WriteSpreadCsv(segments, dir);
+  WriteSummaryText(segments, dir);
 }
 
 ReplayFile ReadReplayFile(const std::filesystem::path& file, const SimOptions& sim) {
@@ -450,10 +508,7 @@ ReplayFile ReadReplayFile(const std::filesystem::path& file, const SimOptions& s
   std::string policy, path;
   f.Field("policy", &policy);
   f.Field("path", &path);
-  f.Field("high_level_rate_hz", &rf.options.high_level_rate_hz);
-  f.Field("latency_s", &rf.options.latency_s);
-  f.Field("sim_runs", &rf.options.sim_runs);
-  f.Field("seed", &rf.options.seed);
+  VisitReplayOptions(f, &rf.options);
   const YAML::Node segs = f.Raw("segments");
   f.Finish();
   if (policy.empty()) f.Fail("policy", "missing required field");

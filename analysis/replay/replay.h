@@ -30,6 +30,7 @@
 
 #include "control/hierarchical_policy.h"
 #include "control/rollout.h"
+#include "io/yaml_fields.h"
 #include "logs/mocap.h"
 #include "logs/robot_log.h"
 #include "replay/align.h"
@@ -53,6 +54,12 @@ struct ReplayOptions {
 
   bool IsValid(std::string* error) const;
 };
+
+// Every option a replay file sets, through one visitor (reading, and
+// writing the resolved options): the top-level fields and the sections
+// `marker:` (MarkerPoseOptions) and `align:` (AlignmentOptions; its start
+// is the path's, not a field). The simulation is the command's (--sim).
+void VisitReplayOptions(YamlFields& f, ReplayOptions* o);
 
 struct RealRunInput {
   std::string name;

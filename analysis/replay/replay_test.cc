@@ -1,10 +1,12 @@
 #include "replay/replay.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <omp.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "cli_fixture.h"
 #include "control/policy_io.h"
@@ -202,6 +204,53 @@ TEST_F(ReplayCli, BadSegmentFileExitsTwoAndWritesNothing) {
   EXPECT_NE(r.err.find("missing.pb"), std::string::npos) << r.err;
   EXPECT_EQ(Lines(r.err), 1);
   EXPECT_FALSE(std::filesystem::exists(Path("out")));
+}
+
+}  // namespace
+}  // namespace hrlq::replay
+
+namespace hrlq::replay {
+namespace {
+
+// Every option of a replay file goes through VisitReplayOptions: the fit's
+// and the alignment's sections are read (they were not before), and a
+// misspelt key in them is refused with its file and field.
+TEST(Replay, FileSetsTheMarkerAndAlignmentOptions) {
+  const std::filesystem::path sample = std::filesystem::path(HRLQ_SOURCE_DIR) / "analysis/replay/samples/synthetic_run";
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "hrlq_replay_options_test";
+  std::filesystem::create_directories(dir);
+  const std::string head = fmt::format(
+      "policy: {0}/policy.json\npath: {1}/paths/bend_left.yaml\nsim_runs: 1\n"
+      "segments:\n  - runs:\n      - {{robot_log: {0}/robot_log.pb, mocap: {0}/mocap.csv, layout: {0}/layout.yaml}}\n",
+      sample.string(), HRLQ_SOURCE_DIR);
+  auto write = [&](const std::string& extra) {
+    std::ofstream(dir / "replay.yaml") << head << extra;
+    return dir / "replay.yaml";
+  };
+  const ReplayFile plain = ReadReplayFile(write(""), SimOptions{});
+  EXPECT_EQ(plain.options.marker.max_iterations, MarkerPoseOptions{}.max_iterations);
+  EXPECT_FALSE(plain.options.align.offset_min_s.has_value());
+
+  const ReplayFile set =
+      ReadReplayFile(write("marker: {max_iterations: 25, huber_m: 0.02}\nalign: {offset_min_s: -0.5, fit_drift: false, "
+                           "sample_stride: 3}\n"),
+                     SimOptions{});
+  EXPECT_EQ(set.options.marker.max_iterations, 25);
+  EXPECT_EQ(set.options.marker.huber_m, 0.02);
+  ASSERT_TRUE(set.options.align.offset_min_s.has_value());
+  EXPECT_EQ(*set.options.align.offset_min_s, -0.5);
+  EXPECT_FALSE(set.options.align.offset_max_s.has_value());
+  EXPECT_FALSE(set.options.align.fit_drift);
+  EXPECT_EQ(set.options.align.sample_stride, 3);
+
+  try {
+    ReadReplayFile(write("align: {sample_strid: 3}\n"), SimOptions{});
+    FAIL() << "a misspelt alignment key was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.source(), (dir / "replay.yaml").string());
+    EXPECT_NE(std::string(e.what()).find("sample_strid"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

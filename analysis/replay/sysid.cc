@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "replay/solve.h"
 #include "sim/minitaur_sim.h"
 
 namespace hrlq::replay {
@@ -161,13 +162,7 @@ SysIdResult IdentifySystem(const logs::RobotLog& log, const SimOptions& nominal,
     problem.SetParameterLowerBound(x.data(), i, lo);
     problem.SetParameterUpperBound(x.data(), i, hi);
   }
-  ceres::Solver::Options so;
-  so.max_num_iterations = o.max_iterations;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.logging_type = ceres::SILENT;
-  so.num_threads = 1;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
+  const ceres::Solver::Summary summary = SolveSmallProblem(&problem, o.max_iterations);
   r.iterations = static_cast<int>(summary.iterations.size());
   r.termination = ceres::TerminationTypeToString(summary.termination_type);
 

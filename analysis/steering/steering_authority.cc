@@ -9,14 +9,12 @@
 
 #include "core/error.h"
 #include "core/random.h"
+#include "core/seed_tags.h"
 #include "sim/minitaur_sim.h"
 #include "sim/robot_model.h"
 
 namespace hrlq::steering {
 namespace {
-
-// Seed tags of this tool's random streams.
-constexpr uint64_t kTagRandomSample = 1, kTagRefine = 2;
 
 double WrapPi(double a) { return std::remainder(a, 2 * std::numbers::pi); }
 
@@ -100,8 +98,8 @@ ConstantOutcome RunConstant(const PmtgOptions& pmtg_options, const SimOptions& s
 
 AuthorityResult MeasureAuthority(const PmtgOptions& pmtg_options, const AuthorityOptions& o) {
   if (const std::string p = o.Problem(); !p.empty()) {
-    const auto colon = p.find(": ");
-    throw InputError(p.substr(0, colon), 0, "", p.substr(colon + 2));
+    const FieldProblem fp = SplitFieldProblem(p);  // "--flag: problem"
+    throw InputError(fp.field, 0, "", fp.problem);
   }
   PmtgOptions po = pmtg_options;
   po.control_period_s = o.sim.control_period_s;
@@ -134,7 +132,7 @@ AuthorityResult MeasureAuthority(const PmtgOptions& pmtg_options, const Authorit
   // 2. Random constant vectors in the cube.
   batch.assign(static_cast<size_t>(o.random_samples), ConstantOutcome{});
   for (int j = 0; j < o.random_samples; ++j) {
-    Rng rng(DeriveSeed(o.seed, {kTagRandomSample, static_cast<uint64_t>(j)}));
+    Rng rng(DeriveSeed(o.seed, {seed_tags::kSteeringRandomSample, static_cast<uint64_t>(j)}));
     ConstantOutcome& c = batch[static_cast<size_t>(j)];
     for (int i = 0; i < kPmtgActionDim; ++i)
       c.u[i] = names[static_cast<size_t>(i)] == "unused" ? 0.0 : rng.Uniform(-1, 1);
@@ -160,8 +158,8 @@ AuthorityResult MeasureAuthority(const PmtgOptions& pmtg_options, const Authorit
     for (int round = 0; round < o.refine_rounds; ++round) {
       std::vector<ConstantOutcome> trial(static_cast<size_t>(o.refine_batch));
       for (int j = 0; j < o.refine_batch; ++j) {
-        Rng rng(
-            DeriveSeed(o.seed, {kTagRefine, left ? 0u : 1u, static_cast<uint64_t>(round), static_cast<uint64_t>(j)}));
+        Rng rng(DeriveSeed(o.seed, {seed_tags::kSteeringRefine, left ? 0u : 1u, static_cast<uint64_t>(round),
+                                    static_cast<uint64_t>(j)}));
         ConstantOutcome& c = trial[static_cast<size_t>(j)];
         for (int i = 0; i < kPmtgActionDim; ++i)
           c.u[i] = names[static_cast<size_t>(i)] == "unused"

@@ -18,7 +18,7 @@ description: trained policies for the analysis figures
 seeds: [1, 2, 3, 4, 5]
 defaults:
   pmtg: {generator: per_leg}  # the TG these results used (the default before tg_simple)
-  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
+  sim: {preset: v1}   # the physics its results were made with (bench/studies/turning_fidelity.md)
   max_iterations: 0
   max_env_steps: 1000000
   checkpoint_every: 10

@@ -17,7 +17,7 @@
 #
 # Budgets (training env steps per run, marked BUDGET): about 88 M env steps
 # in all (60 runs; path 3 added 30 M to the 58 M that ran in 2.7 hours at
-# ~6,500 env steps per second on the first design's paths, bench/README.md).
+# ~6,500 env steps per second on the first design's paths, bench/studies/paper.md).
 # Path-2 and path-3 runs get twice the path-1 budget (on the first design,
 # none of the methods completed path 2 reliably in 1 M steps). The results in
 # results/reference/paper/ are of the first design (paths bend_left and
@@ -31,7 +31,7 @@ seeds: [1, 2, 3, 4, 5]      # the 5 statistical runs of the figures
 sweep_seeds: [1, 2]         # hyper-parameters are compared on these
 select: {by: final_eval_return, last_evals: 5}   # mean of the last 5 evaluations
 defaults:
-  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
+  sim: {preset: v1}   # the physics its results were made with (bench/studies/turning_fidelity.md)
   max_iterations: 0           # no iteration limit: the budget is in env steps
   max_env_steps: 1000000      # BUDGET: path-1 runs
   checkpoint_every: 10

@@ -7,7 +7,7 @@
 # curve turns both ways (paths/path1.yaml: 52 degrees left, 30 right), and
 # the default physics (no friction cone, as the public environment).
 # Results (2026-12-23, 1 h 34 min of training on 2 cores):
-# results/reference/quick_v2/; verdict in bench/README.md, "The quick on the
+# results/reference/quick_v2/; verdict in bench/studies/quick.md, "The quick on the
 # published TG".
 #
 #   expert_pretrain            the expert's steering low level (5 seeds)

@@ -4,7 +4,7 @@
 # The quick scale of `make reproduce-all` is now bench/experiments/quick.yaml.
 # the paper's comparison at one setting per method, 5 seeds, with path 3 as a
 # check of generalisation. Hyper-parameters come from the studies
-# (bench/README.md, "Learning budget"); the full sweeps stay in
+# (bench/LEVERS.md, "Learning budget"); the full sweeps stay in
 # bench/experiments/paper.yaml.
 #
 #   expert_pretrain            the expert's steering low level (5 seeds)
@@ -40,7 +40,7 @@
 #
 # 52 runs, at most 64 M env steps (15 M of expert pre-training, 34 M on
 # path 1, 15 M of transfers; stop_at_goal makes it less). On the 2-core AMD
-# EPYC at 4,000-7,000 training env steps/s: bench/README.md, "The quick
+# EPYC at 4,000-7,000 training env steps/s: bench/studies/quick.md, "The quick
 # experiment", has the wall time measured.
 #
 # Run from the repository root:   hrl batch bench/experiments/quick_v1.yaml
@@ -73,7 +73,7 @@ stages:
     stop_at_goal: false       # no path, no goal
     # The paper's reward with the forward term's weight halved (alpha 40),
     # full steering at 0.3 rad/s and every direction in the update (b = N):
-    # bench/README.md, "A fair expert baseline" and "Levers for the second
+    # bench/studies/study_expert.md, "A fair expert baseline" and "Levers for the second
     # turn".
     ars: {top_directions: 8}
     expert: {max_turn_rate_radps: 0.3, alpha: 40}

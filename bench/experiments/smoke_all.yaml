@@ -16,7 +16,7 @@ seeds: [1, 2]
 sweep_seeds: [1]
 select: {by: final_eval_return}
 defaults:
-  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
+  sim: {preset: v1}   # the physics its results were made with (bench/studies/turning_fidelity.md)
   episode_time_limit_s: 1
   max_iterations: 2
   checkpoint_every: 1

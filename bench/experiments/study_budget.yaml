@@ -1,7 +1,7 @@
-# Learning-budget study, part 2 (issue 13): ARS's levers, one at a time, on
+# Learning-budget study, part 2: ARS's levers, one at a time, on
 # the sweep seeds, new path 1, with the no-progress rule of part 1 on
 # (study_stall.yaml; its latent_path1 runs at 1 M steps are this study's
-# baseline: N 8, b 4, step 0.015, noise 0.03). Results: bench/README.md,
+# baseline: N 8, b 4, step 0.015, noise 0.03). Results: bench/studies/study_budget.md,
 # "Learning budget".
 #
 # Run from the repository root:   hrl batch bench/experiments/study_budget.yaml
@@ -12,7 +12,7 @@ sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
   pmtg: {generator: per_leg}  # the TG these results used (the default before tg_simple)
-  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
+  sim: {preset: v1}   # the physics its results were made with (bench/studies/turning_fidelity.md)
   max_iterations: 0
   max_env_steps: 1000000      # BUDGET: every run
   checkpoint_every: 5
@@ -45,7 +45,7 @@ stages:
   # The expert's low level with antithetic commands (expert.antithetic_command:
   # the command for the first half of each episode, its negation for the
   # second), at the paper's alpha (80) and budget: with one command per
-  # episode, seed 2 learnt no left turn (study_stall.yaml, bench/README.md).
+  # episode, seed 2 learnt no left turn (study_stall.yaml, bench/studies/study_expert.md).
   - name: expert_pretrain
     method: expert
     task: expert_pretrain

@@ -1,7 +1,7 @@
-# Learning-budget study, part 3 (issue 13): a fair expert baseline, one whose
+# Learning-budget study, part 3: a fair expert baseline, one whose
 # pre-trained low level steers both ways for every seed. Paper's reward
 # (alpha 80, one command per episode) unless a stage says otherwise; sweep
-# seeds 1, 2; results: bench/README.md, "A fair expert baseline".
+# seeds 1, 2; results: bench/studies/study_expert.md, "A fair expert baseline".
 #
 # The hypothesis behind top_directions = num_directions: every direction of an
 # iteration is measured on its own steering command, so the top-b rule ranks
@@ -17,7 +17,7 @@ sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
   pmtg: {generator: per_leg}  # the TG these results used (the default before tg_simple)
-  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
+  sim: {preset: v1}   # the physics its results were made with (bench/studies/turning_fidelity.md)
   method: expert
   task: expert_pretrain
   max_iterations: 0
@@ -46,7 +46,7 @@ stages:
     sweep_seeds: [2]
   # b = N at twice the budget (2 M): does the low level turn more sharply?
   # Path 1's first bend needs 0.23-0.35 rad/s at the expert's speeds
-  # (bench/README.md, "Budgets above 1 M env steps"); at 1 M it turns left
+  # (bench/studies/study_long.md, "Budgets above 1 M env steps"); at 1 M it turns left
   # at 0.03-0.12 rad/s at input -0.5.
   - name: pre_allb_2m
     max_env_steps: 2000000    # BUDGET

@@ -1,4 +1,4 @@
-# A tighter left turn for the expert's pre-training (issue 13; bench/README.md,
+# A tighter left turn for the expert's pre-training (bench/studies/study_expert_turn.md,
 # "A path-frame input, beyond the paper"): over the path frame the expert
 # reaches path 1's goal on exactly the seeds whose pre-trained low level has
 # a steady route there, and seed 1's turns left at most +0.41 1/m, short of
@@ -15,7 +15,7 @@ seeds: [1, 2, 3, 4, 5]
 sweep_seeds: [1]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
-  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
+  sim: {preset: v1}   # the physics its results were made with (bench/studies/turning_fidelity.md)
   max_iterations: 0
   checkpoint_every: 5
   pmtg: {frequency_coupling: 1}

@@ -1,4 +1,4 @@
-# Learning-budget study, part 6 (issue 13): the PMTG's gait. With one
+# Learning-budget study, part 6: the PMTG's gait. With one
 # frequency output per leg (PmtgOptions::frequency_coupling 0, the default)
 # a learnt low level's legs run at different frequencies under a fixed
 # command, so the gait drifts: the path1_lr low level of study_turns.yaml
@@ -6,7 +6,7 @@
 # fixed commands of a 5 x 5 grid (the offsets slip by up to pi within 6 s,
 # leg frequencies 1.0-2.6 Hz). frequency_coupling 1 runs the four TGs at the
 # mean of the four frequency outputs, so the trot stays a trot. Same settings
-# as study_turns.yaml otherwise. Results: bench/README.md, "The gait".
+# as study_turns.yaml otherwise. Results: bench/studies/study_gait.md, "The gait".
 #
 # Run from the repository root:   hrl batch bench/experiments/study_gait.yaml
 experiment: study_gait
@@ -15,7 +15,7 @@ seeds: [1, 2]
 sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
-  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
+  sim: {preset: v1}   # the physics its results were made with (bench/studies/turning_fidelity.md)
   max_iterations: 0
   max_env_steps: 3000000      # BUDGET: path-1 runs
   checkpoint_every: 5

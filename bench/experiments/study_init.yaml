@@ -1,8 +1,8 @@
-# A random initial command map (issue 13, 2026-12-18): can a latent low level
+# A random initial command map (2026-12-18): can a latent low level
 # trained on a mostly-left path keep a right turn?
 #
 # Every latent path-1 low level so far learnt its path's first turn under
-# every command (bench/README.md, "What the low levels can steer"): with the
+# every command (bench/studies/study_gait.md, "What the low levels can steer"): with the
 # low level's command weights at zero (ARS's start) a command changes nothing
 # until ARS has grown them, and by then the command-independent part carries
 # the first bend. A random initial high level (high_level_init_std 0.3) did
@@ -30,7 +30,7 @@ seeds: [1, 2]
 sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
-  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
+  sim: {preset: v1}   # the physics its results were made with (bench/studies/turning_fidelity.md)
   max_iterations: 0
   max_env_steps: 3000000      # BUDGET: path-1 runs
   checkpoint_every: 5
@@ -85,7 +85,7 @@ stages:
     low_level_command_init_std: 0.3
   # The path1_lr low level under a new high level on paths 2 and 3, as the
   # path-1 transfers above (its seed 1 is the first latent low level with a
-  # steady route on both: bench/README.md, "A random initial command map").
+  # steady route on both: bench/studies/study_init.md, "A random initial command map").
   - name: latent_path2_lr_ll03
     max_env_steps: 500000     # BUDGET: transfer runs
     stop_at_goal: true

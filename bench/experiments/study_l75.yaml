@@ -1,4 +1,4 @@
-# A path 1 the paper's high level can learn (issue 13; bench/README.md, "A
+# A path 1 the paper's high level can learn (bench/studies/study_l75.md, "A
 # path 1 the paper's high level can learn"): the three methods on the
 # candidate paths/path1_l75.yaml (75 degrees left, then a right turn of 65
 # that cannot be skipped) at the quick's settings and path-1 budget, on the
@@ -25,7 +25,7 @@ seeds: [1, 2]
 sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
-  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
+  sim: {preset: v1}   # the physics its results were made with (bench/studies/turning_fidelity.md)
   max_iterations: 0
   max_env_steps: 2000000      # BUDGET: path-1 runs (the quick's)
   checkpoint_every: 5

@@ -1,6 +1,6 @@
 # The candidate path 1 that forces a right turn (paths/path1_l75.yaml: 75
 # degrees left, then 65 right that the region does not absorb) under the
-# path-frame high-level input (issue 13; bench/README.md, "A path-frame
+# path-frame high-level input (bench/studies/study_l75_pathframe.md, "A path-frame
 # input, beyond the paper"). Everything else is study_pathframe.yaml's: the
 # quick's reward, termination, ARS settings, budgets and the expert's
 # pre-trained low levels (one per seed through {seed}), 5 seeds.
@@ -29,7 +29,7 @@ seeds: [1, 2, 3, 4, 5]
 sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
-  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
+  sim: {preset: v1}   # the physics its results were made with (bench/studies/turning_fidelity.md)
   max_iterations: 0
   max_env_steps: 2000000      # BUDGET: path-1 runs (the quick's)
   checkpoint_every: 5

@@ -1,7 +1,7 @@
-# Learning-budget study, part 7 (issue 13): levers for the second turn.
+# Learning-budget study, part 7: levers for the second turn.
 # Every linear policy trained so far on a two-turn path (path 2, path1_lr;
 # flat and latent, coupled gait, 3 M env steps, sweep seeds 1 and 2) stops in
-# its second turn (bench/README.md, "What the low levels can steer"): on
+# its second turn (bench/studies/study_gait.md, "What the low levels can steer"): on
 # path 2 both methods' final policies turn right to a heading of about -0.7
 # rad and hold it until they leave the region, short of the left bend. Twice
 # the budget and N = 16 did not get flat past it. Here, one lever at a time
@@ -22,7 +22,7 @@
 #             to practise the second bend before it is fast enough to reach
 #             it in 20 s.
 #
-# And the expert's pre-training (bench/README.md, "What the low levels can
+# And the expert's pre-training (bench/studies/study_gait.md, "What the low levels can
 # steer"): with the coupled gait at alpha 40 and full steering at 0.3 rad/s
 # (study_gait.yaml's pre_turn03_a40_fc1) only seed 2 of 5 steers both ways;
 # seeds 3-5 walk at 0.40-0.57 m/s and hardly turn, as if the forward term
@@ -44,7 +44,7 @@
 #                        seed that steers (2) earns the highest return, so
 #                        the others may only need more updates
 #
-# Results: bench/README.md, "Levers for the second turn".
+# Results: bench/studies/study_levers.md, "Levers for the second turn".
 #
 # Run from the repository root:   hrl batch bench/experiments/study_levers.yaml
 experiment: study_levers
@@ -53,7 +53,7 @@ seeds: [1, 2]
 sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
-  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
+  sim: {preset: v1}   # the physics its results were made with (bench/studies/turning_fidelity.md)
   max_iterations: 0
   max_env_steps: 3000000      # BUDGET: path runs
   checkpoint_every: 5

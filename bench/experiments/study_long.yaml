@@ -1,9 +1,9 @@
-# Learning-budget study, part 4 (issue 13): budgets above 1 M env steps on
+# Learning-budget study, part 4: budgets above 1 M env steps on
 # path 1, every method, on the sweep seeds. At 0.5 M (quick.yaml) and 1 M
 # (study_stall.yaml, study_budget.yaml) no method reached the goal of path 1;
 # here each runs 3 M env steps at quick.yaml's settings, so its progress.csv
 # also says what 1 M and 2 M would have given (a longer budget continues a run
-# exactly). Results: bench/README.md, "Learning budget".
+# exactly). Results: bench/studies/study_long.md, "Learning budget".
 #
 # Run from the repository root:   hrl batch bench/experiments/study_long.yaml
 experiment: study_long
@@ -13,7 +13,7 @@ sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
   pmtg: {generator: per_leg}  # the TG these results used (the default before tg_simple)
-  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
+  sim: {preset: v1}   # the physics its results were made with (bench/studies/turning_fidelity.md)
   max_iterations: 0
   max_env_steps: 3000000      # BUDGET: path-1 runs
   checkpoint_every: 5

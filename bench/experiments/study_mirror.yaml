@@ -1,5 +1,5 @@
-# A mirror-symmetric expert low level (issue 13, "A fair expert baseline";
-# bench/README.md, "A mirror-symmetric expert low level"). Under every
+# A mirror-symmetric expert low level ("A fair expert baseline";
+# bench/studies/study_mirror.md, "A mirror-symmetric expert low level"). Under every
 # pre-training measured, about one seed in five learnt to turn one way only
 # (the quick's seed 3 turns right at every steering input); which seed it is
 # changes with the setting. The robot is left-right symmetric, so the
@@ -25,7 +25,7 @@ seeds: [1, 2, 3, 4, 5]
 sweep_seeds: [1]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
-  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
+  sim: {preset: v1}   # the physics its results were made with (bench/studies/turning_fidelity.md)
   max_iterations: 0
   max_env_steps: 2000000      # BUDGET: path-1 runs (the quick's)
   checkpoint_every: 5

@@ -1,6 +1,6 @@
 # Path 1 mirrored (paths/path1_mirror.yaml: 90 degrees right, then 50 left),
-# a probe of the simulated robot's left-right symmetry (issue 13;
-# bench/README.md, "A mirror-symmetric expert low level"). Flat and the
+# a probe of the simulated robot's left-right symmetry
+# (bench/studies/study_mirror_path.md). Flat and the
 # latent method (k 4) at the quick's settings on sweep seeds 1 and 2, against
 # the quick's own runs on path 1. Over a symmetric robot they would learn it
 # as they learn path 1, and the latent low levels would turn right only
@@ -13,7 +13,7 @@ seeds: [1, 2]
 sweep_seeds: [1]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
-  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
+  sim: {preset: v1}   # the physics its results were made with (bench/studies/turning_fidelity.md)
   max_iterations: 0
   max_env_steps: 2000000      # BUDGET: path-1 runs (the quick's)
   checkpoint_every: 5

@@ -1,4 +1,4 @@
-# A path-frame high-level input (issue 13; bench/README.md, "A path-frame
+# A path-frame high-level input (bench/studies/study_pathframe.md, "A path-frame
 # input, beyond the paper"): the quick's comparison with one change, declared
 # as a variant and not the paper's: every method's o_h (the high level's
 # input; flat: its first four inputs) is the robot's pose in the path's frame
@@ -27,7 +27,7 @@ seeds: [1, 2, 3, 4, 5]
 sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
-  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
+  sim: {preset: v1}   # the physics its results were made with (bench/studies/turning_fidelity.md)
   max_iterations: 0
   max_env_steps: 2000000      # BUDGET: path-1 runs (the quick's)
   checkpoint_every: 5

@@ -1,5 +1,5 @@
-# The levers of issue 13's learning-budget study that were measured only in
-# part (bench/LEVERS.md, last section; bench/README.md, "The levers measured
+# The levers of the learning-budget study that were measured only in
+# part (bench/LEVERS.md, last section; bench/studies/study_rest.md, "The levers measured
 # last"): the quick's path-1 runs on the sweep seeds, each stage with one
 # change. Everything else is the quick's: the paper's pose input, reward and
 # termination, ARS V2-t (N 8, b 4, step 0.015, noise 0.03), 2 M env steps,
@@ -28,7 +28,7 @@ seeds: [1, 2]
 sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
-  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
+  sim: {preset: v1}   # the physics its results were made with (bench/studies/turning_fidelity.md)
   max_iterations: 0
   max_env_steps: 2000000      # BUDGET: path-1 runs (the quick's)
   checkpoint_every: 5

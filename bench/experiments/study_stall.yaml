@@ -1,8 +1,8 @@
-# Learning-budget study, part 1 (issue 13): does ending an episode that has
+# Learning-budget study, part 1: does ending an episode that has
 # made no progress for a while (no_progress_s) buy more ARS updates per env
 # step without changing what is learned? One lever at a time, on the sweep
 # seeds only, new path 1, each method at bench/experiments/paper.yaml's
-# hyper-parameters. Results: bench/README.md, "Learning budget".
+# hyper-parameters. Results: bench/studies/study_stall.md, "Learning budget".
 #
 # Run from the repository root:   hrl batch bench/experiments/study_stall.yaml
 experiment: study_stall
@@ -12,7 +12,7 @@ sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
   pmtg: {generator: per_leg}  # the TG these results used (the default before tg_simple)
-  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
+  sim: {preset: v1}   # the physics its results were made with (bench/studies/turning_fidelity.md)
   max_iterations: 0
   max_env_steps: 1000000     # BUDGET (part 1 ran to 600000; raised to 1 M, its runs continued)
   checkpoint_every: 10
@@ -32,7 +32,7 @@ stages:
       no_progress_s: [2, 0]
   # The expert's low level with the steering term weighted twice as much as
   # in paper.yaml (alpha 40 against 80): at 80, the seed-2 low level of
-  # bench/figures.yaml (1 M steps) turns right for every input (bench/README.md).
+  # bench/figures.yaml (1 M steps) turns right for every input (bench/studies/study_expert.md).
   - name: expert_pretrain
     method: expert
     task: expert_pretrain

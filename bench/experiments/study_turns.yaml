@@ -1,4 +1,4 @@
-# Learning-budget study, part 5 (issue 13): a path 1 whose right turn cannot
+# Learning-budget study, part 5: a path 1 whose right turn cannot
 # be skipped. The path-1 low levels of study_long.yaml reach path 1's goal
 # but learn no right turn (their latent sweeps: every command turns left or
 # goes straight), because the tautest curve through path 1's region turns
@@ -7,7 +7,7 @@
 # right) is the candidate. Same settings as study_long.yaml: the latent
 # method (k = 4) for 3 M env steps on it, then its low level frozen under a
 # new high level on paths 2 and 3 for 1 M; then seed 2 for 6 M, and k = 2
-# for 3 M. Results: bench/README.md, "A path 1 whose right turn cannot be
+# for 3 M. Results: bench/studies/study_turns.md, "A path 1 whose right turn cannot be
 # skipped".
 #
 # Run from the repository root:   hrl batch bench/experiments/study_turns.yaml
@@ -18,7 +18,7 @@ sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
   pmtg: {generator: per_leg}  # the TG these results used (the default before tg_simple)
-  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
+  sim: {preset: v1}   # the physics its results were made with (bench/studies/turning_fidelity.md)
   max_iterations: 0
   max_env_steps: 3000000      # BUDGET: path-1 runs
   checkpoint_every: 5

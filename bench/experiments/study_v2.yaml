@@ -1,4 +1,4 @@
-# ARS V2 against V2-t (issue 13's levers; bench/README.md, "ARS V2 against
+# ARS V2 against V2-t (the learning-budget levers; bench/studies/study_v2.md, "ARS V2 against
 # V2-t"): the quick's path-1 runs on the sweep seeds with one change, every
 # direction in the update (use_top_directions: false, i.e. b = N = 8, V2)
 # instead of the top 4 of 8 (V2-t, the quick's). Everything else is the
@@ -14,7 +14,7 @@ seeds: [1, 2]
 sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
-  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
+  sim: {preset: v1}   # the physics its results were made with (bench/studies/turning_fidelity.md)
   max_iterations: 0
   max_env_steps: 2000000      # BUDGET: path-1 runs (the quick's)
   checkpoint_every: 5

@@ -1,5 +1,5 @@
-# The gait's phase offsets (issue 13's "PMTG's initial parameters";
-# bench/README.md, "The walk gait"): the quick's path-1 runs on the sweep
+# The gait's phase offsets (the learning-budget study's "PMTG's initial parameters";
+# bench/studies/study_walkgait.md, "The walk gait"): the quick's path-1 runs on the sweep
 # seeds with one change, the trajectory generator's leg phase offsets
 # [0, 0.25, 0.5, 0.75] (the four-beat walk of the public Minitaur
 # environment's trajectory generator) instead of the trot [0, 0.5, 0.5, 0]
@@ -17,7 +17,7 @@ seeds: [1, 2]
 sweep_seeds: [1, 2]
 select: {by: final_eval_return, last_evals: 5}
 defaults:
-  sim: {preset: v1}   # the physics its results were made with (bench/README.md, turning fidelity)
+  sim: {preset: v1}   # the physics its results were made with (bench/studies/turning_fidelity.md)
   max_iterations: 0
   max_env_steps: 2000000      # BUDGET: path-1 runs (the quick's)
   checkpoint_every: 5

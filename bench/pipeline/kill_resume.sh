@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The reliability check of `make reproduce-all` (issue 12): kill the pipeline
+# The reliability check of `make reproduce-all` (the reliability work): kill the pipeline
 # at random moments, rerun it until it finishes, and check that its final
 # outputs are byte-identical to an uninterrupted run's. Minutes at the smoke
 # scale; not a ctest entry (CI's time). Run from the repository root:

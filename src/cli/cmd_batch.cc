@@ -8,9 +8,9 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
-#include "learn/batch.h"
 #include "learn/executor.h"
 #include "learn/run_folder.h"
+#include "study/batch.h"
 
 namespace hrlq::cli {
 

@@ -8,8 +8,8 @@
 #include "core/error.h"
 #include "io/yaml_fields.h"
 #include "learn/executor.h"
+#include "learn/run_spec.h"
 #include "learn/training_run.h"
-#include "task/path_io.h"
 
 namespace hrlq::cli {
 
@@ -38,16 +38,6 @@ void RegisterTrain(CLI::App& app) {
   sub->add_flag("--restart", a->restart, "discard a previous run in the folder and start over");
   AddRunner(sub, [a] {
     TrainingConfig config = LoadStandaloneTrainingConfig(a->config, /*name_is_folder=*/a->out.empty());
-    // The path file now, so that its error names the config and its line
-    // (as hrl batch's do), not only the path file.
-    if (config.task == LearningTask::kPath) {
-      try {
-        LoadPathFile(config.path);
-      } catch (const InputError& e) {
-        YamlFields f(LoadYamlFile(a->config), a->config, "");
-        throw InputError(a->config, f.LineOf("path"), "path", std::string("path file: ") + e.what());
-      }
-    }
     if (a->max_iterations > 0) config.max_iterations = a->max_iterations;
     if (a->seed) {
       config.ars.seed = *a->seed;
@@ -55,12 +45,24 @@ void RegisterTrain(CLI::App& app) {
       if (a->out.empty()) config.name += fmt::format("_seed{}", *a->seed);
     }
     const std::string out = a->out.empty() ? "results/train/" + config.name : a->out;
+    // The run resolved once: its path file read and parsed, its initial
+    // policy loaded. A path file's error names the config and its line (as
+    // hrl batch's do), not only the path file.
+    const std::string path_file = config.task == LearningTask::kPath ? config.path : std::string();
+    RunSpec spec;
+    try {
+      spec = ResolveRun(std::move(config));
+    } catch (const InputError& e) {
+      if (path_file.empty() || e.source() != path_file) throw;
+      YamlFields f(LoadYamlFile(a->config), a->config, "");
+      throw InputError(a->config, f.LineOf("path"), "path", std::string("path file: ") + e.what());
+    }
     const auto mpi = MpiIfLaunched();
     auto executor = MakeExecutor(a->threads);
     RunOptions ro;
     ro.quiet = a->quiet;
     ro.restart = a->restart;
-    const RunOutcome r = RunTraining(config, out, *executor, ro);
+    const RunOutcome r = RunTraining(spec, out, *executor, ro);
     if (executor->IsRoot())
       fmt::print("{}: {} ({} iterations, {} env steps), policy {}\n", out,
                  r.status == RunStatus::kAlreadyFinished ? "already finished" : "finished", r.iterations, r.env_steps,

@@ -7,12 +7,12 @@
 
 #include "core/error.h"
 #include "core/random.h"
+#include "core/seed_tags.h"
 
 namespace hrlq {
 namespace {
 // Sub-stream tag of the steering command, so that other draws from the same
 // episode seed (noise, initial pose) are independent of it.
-constexpr uint64_t kTagSteeringCommand = 0x5354454552ULL;  // "STEER"
 
 double WrapAngle(double a) { return std::remainder(a, 2 * M_PI); }
 }  // namespace
@@ -48,7 +48,7 @@ bool ExpertRewardOptions::IsValid(std::string* error) const {
 }
 
 double SampleSteeringCommand(uint64_t episode_seed) {
-  Rng rng(DeriveSeed(episode_seed, {kTagSteeringCommand}));
+  Rng rng(DeriveSeed(episode_seed, {seed_tags::kSteeringCommand}));
   return rng.Uniform(-1.0, 1.0);
 }
 
@@ -62,10 +62,7 @@ double ExpertCommandAt(const ExpertRewardOptions& options, double command, int s
 
 ExpertSteeringReward::ExpertSteeringReward(const ExpertRewardOptions& options, double command) : options_(options) {
   std::string error;
-  if (!options_.IsValid(&error)) {
-    const auto colon = error.find(": ");
-    throw InputError("expert reward options", 0, error.substr(0, colon), error.substr(colon + 2));
-  }
+  if (!options_.IsValid(&error)) throw FieldError("expert reward options", 0, error);
   SetCommand(command);
   yaw_rate_.assign(options_.window_steps, 0.0);
 }

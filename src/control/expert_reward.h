@@ -37,7 +37,7 @@ struct ExpertRewardOptions {
   // Weight of the forward term. With the defaults the capped forward term is
   // worth alpha * forward_cap_m = 0.24 per step against the steering term's
   // maximum of |l|: larger favours speed over turning. Tuned by pre-training
-  // 0.8 M env steps (bench/README.md): at alpha = 200 (forward worth 0.6) the
+  // 0.8 M env steps (the expert study, bench/studies/study_expert.md): at alpha = 200 (forward worth 0.6) the
   // low level learnt to walk but hardly to steer; at 30 it turned but barely
   // walked; at 80 it turns left and right on command.
   double alpha = 80.0;
@@ -59,7 +59,7 @@ struct ExpertRewardOptions {
   // that every episode, and so both returns of every ARS direction, ask for
   // the same turn both ways. With one command per episode a direction's
   // return mostly says which way its episode asked to turn, and a seed can
-  // settle on one turning direction (bench/README.md, "A fair expert
+  // settle on one turning direction (bench/studies/study_expert.md, "A fair expert
   // baseline"). The reward is the same formula; the steering window carries
   // over the switch, so the first window_steps steps after it also reward
   // turning around quickly.

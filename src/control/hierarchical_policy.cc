@@ -14,9 +14,7 @@ double ClipUnit(double v) { return std::isnan(v) ? 0.0 : std::clamp(v, -1.0, 1.0
 
 // "field: problem" from IsValid -> InputError(source, 0, field, problem).
 [[noreturn]] void ThrowInvalid(const std::string& source, const std::string& error) {
-  const auto colon = error.find(": ");
-  if (colon == std::string::npos) throw InputError(source, 0, "", error);
-  throw InputError(source, 0, error.substr(0, colon), error.substr(colon + 2));
+  throw FieldError(source, 0, error);
 }
 
 const PolicySpec& Validated(const PolicySpec& spec, const std::string& source) {

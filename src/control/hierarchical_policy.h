@@ -120,10 +120,10 @@ struct PolicySpec {
   // Expert only, not the paper's (a declared variant): a low level that is
   // mirror-symmetric by construction. The robot is built left and right
   // alike (nearly: the simulated model is not exactly mirror-symmetric,
-  // bench/README.md, "A mirror-symmetric expert low level"), so a steering
+  // bench/studies/study_mirror.md, "A mirror-symmetric expert low level"), so a steering
   // policy should turn right at +l as it turns left at -l; an unconstrained
   // linear low level can settle on one turning direction for some seeds
-  // (bench/README.md, "A fair expert baseline"). With this set the
+  // (bench/studies/study_expert.md, "A fair expert baseline"). With this set the
   // low level acts as the average of its linear map and the mirror image of
   // that map:
   //   u(o, l) = 1/2 [ f(o, l) + M_a f(M_o o, -l) ],  f = W normalise(.) (+ b),

@@ -1,6 +1,7 @@
 #include "control/pmtg.h"
 
 #include <fmt/format.h>
+#include <numbers>
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +11,6 @@
 
 namespace hrlq {
 namespace {
-constexpr double kPi = M_PI;
 constexpr double kTwoPi = 2 * M_PI;
 
 double Clip1(double u) { return std::clamp(u, -1.0, 1.0); }
@@ -74,8 +74,8 @@ double MapUnitToBounds(double u, const ParameterBounds& b) {
   return b.min + 0.5 * (c + 1.0) * (b.max - b.min);
 }
 
-double PublicWalkingHeight(double extension) { return 0.25 * kPi * (0.5 - extension); }
-double ExtensionOfPublicWalkingHeight(double height_rad) { return 0.5 - 4.0 / kPi * height_rad; }
+double PublicWalkingHeight(double extension) { return 0.25 * std::numbers::pi * (0.5 - extension); }
+double ExtensionOfPublicWalkingHeight(double height_rad) { return 0.5 - 4.0 / std::numbers::pi * height_rad; }
 
 const std::vector<std::pair<std::string, TgGenerator>>& TgGeneratorNames() {
   static const std::vector<std::pair<std::string, TgGenerator>> names = {{"tg_simple", TgGenerator::kTgSimple},
@@ -216,21 +216,21 @@ bool PmtgOptions::IsValid(std::string* error) const {
 double AdvancePhase(double phase, double cycles, double ratio) {
   // Phase per cycle in each half, so that stance lasts ratio / (1 + ratio) of
   // a cycle and swing 1 / (1 + ratio): pi / (ratio / (1 + ratio)), and so on.
-  const double stance_rate = kPi * (1 + ratio) / ratio;  // rad per cycle
-  const double swing_rate = kPi * (1 + ratio);
+  const double stance_rate = std::numbers::pi * (1 + ratio) / ratio;  // rad per cycle
+  const double swing_rate = std::numbers::pi * (1 + ratio);
   double left = cycles;
   // Each pass either uses up `left` or crosses into the other half; the step
   // is small (f dt << 1), so this runs once or twice.
   while (left > 0) {
-    const bool stance = phase < kPi;
+    const bool stance = phase < std::numbers::pi;
     const double rate = stance ? stance_rate : swing_rate;
-    const double end = stance ? kPi : kTwoPi;
+    const double end = stance ? std::numbers::pi : kTwoPi;
     const double to_end = (end - phase) / rate;  // cycles to the end of this half
     if (left < to_end) {
       phase += left * rate;
       left = 0;
     } else {
-      phase = stance ? kPi : 0.0;
+      phase = stance ? std::numbers::pi : 0.0;
       left -= to_end;
     }
   }
@@ -240,7 +240,7 @@ double AdvancePhase(double phase, double cycles, double ratio) {
 
 void TrajectoryGeneratorPose(const PmtgOptions& o, double phase, double intensity, double* swing, double* extension) {
   const double s = std::sin(phase), c = std::cos(phase);
-  const double a = phase < kPi ? o.stance_amplitude : o.lift_amplitude;
+  const double a = phase < std::numbers::pi ? o.stance_amplitude : o.lift_amplitude;
   *swing = intensity * o.swing_amplitude * c;
   *extension = o.walking_height - intensity * a * s;
 }
@@ -290,23 +290,19 @@ PmtgBounds ComputePmtgBounds(const PmtgOptions& o) {
   b.min_extension = h_lo - r + std::min({0.0, stance_extreme, swing_extreme});
   b.max_extension = h_hi + r + std::max({0.0, stance_extreme, swing_extreme});
   // LegToMotorAngles: pi - (pi/4)(extension + 1.5) +- (pi/4) swing.
-  const double q = kPi / 4;
-  b.min_motor_angle_rad = kPi - q * (b.max_extension + 1.5) - q * b.max_abs_swing;
-  b.max_motor_angle_rad = kPi - q * (b.min_extension + 1.5) + q * b.max_abs_swing;
+  const double q = std::numbers::pi / 4;
+  b.min_motor_angle_rad = std::numbers::pi - q * (b.max_extension + 1.5) - q * b.max_abs_swing;
+  b.max_motor_angle_rad = std::numbers::pi - q * (b.min_extension + 1.5) + q * b.max_abs_swing;
   return b;
 }
 
 Pmtg::Pmtg(const PmtgOptions& options, const std::string& source) : options_(options) {
   std::string error;
-  if (!options_.IsValid(&error)) {
-    const auto colon = error.find(':');
-    throw InputError(source, 0, "pmtg." + error.substr(0, colon),
-                     colon == std::string::npos ? error : error.substr(colon + 2));
-  }
+  if (!options_.IsValid(&error)) throw FieldError(source, 0, error, "pmtg.");
   if (options_.generator == TgGenerator::kTgSimple && options_.filter_order > 0) {
     // Butterworth low-pass by the bilinear transform with pre-warping (as
     // scipy.signal.butter designs it): K = tan(pi fc / fs).
-    const double k = std::tan(kPi * options_.filter_cutoff_hz * options_.control_period_s);
+    const double k = std::tan(std::numbers::pi * options_.filter_cutoff_hz * options_.control_period_s);
     if (options_.filter_order == 1) {
       filter_b_[0] = filter_b_[1] = k / (1 + k);
       filter_a_[1] = (k - 1) / (k + 1);
@@ -397,7 +393,7 @@ PmtgOutput Pmtg::StepTgSimple(const Eigen::Ref<const Vec16>& u_in, PmtgState* s)
     s->phase_rad[l] = phase;
     s->sin_phase[l] = sn;
     s->cos_phase[l] = cs;
-    const double a = phase < kPi ? o.stance_amplitude : o.lift_amplitude;
+    const double a = phase < std::numbers::pi ? o.stance_amplitude : o.lift_amplitude;
     out.tg_pose.swing[l] = s->intensity * o.swing_amplitude * cs;
     out.tg_pose.extension[l] = s->walking_height[l] - s->intensity * a * sn;
     out.residual.swing[l] = o.residual_range * Clip1(u[2 * l]);
@@ -421,7 +417,7 @@ PmtgOutput Pmtg::Step(const Eigen::Ref<const Vec16>& u, PmtgState* s) const {
     s->phase_rad[l] = phase;
     s->sin_phase[l] = sn;
     s->cos_phase[l] = cs;
-    const double a = phase < kPi ? o.stance_amplitude : o.lift_amplitude;
+    const double a = phase < std::numbers::pi ? o.stance_amplitude : o.lift_amplitude;
     const double intensity = out.tg.intensity[l];
     // Same formula as TrajectoryGeneratorPose, reusing sin and cos.
     out.tg_pose.swing[l] = intensity * o.swing_amplitude * cs;

@@ -78,8 +78,8 @@ PmtgOptions ReadPmtg(const Reader& r, const Json& root) {
   VisitPmtgOptions(f, &o);
   std::string error;
   if (!o.IsValid(&error)) {
-    const auto colon = error.find(": ");
-    r.Fail("pmtg." + error.substr(0, colon), error.substr(colon + 2));
+    const FieldProblem p = SplitFieldProblem(error);
+    r.Fail("pmtg." + p.field, p.problem);
   }
   return o;
 }

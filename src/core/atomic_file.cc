@@ -9,6 +9,8 @@
 #include <atomic>
 #include <cerrno>
 #include <charconv>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <mutex>
@@ -287,6 +289,10 @@ std::string ReadFileOrThrow(const fs::path& path, InputKind kind) {
     int fd;
     ~Closer() { ::close(fd); }
   } closer{fd};
+  // HRLQ_TRACE_INPUTS set: every input opened, one line on stderr (which
+  // files a command reads, and how often).
+  static const bool trace = std::getenv("HRLQ_TRACE_INPUTS") != nullptr;
+  if (trace) std::fprintf(stderr, "hrlq: read %s (%s)\n", name.c_str(), std::string(InputKindName(kind)).c_str());
   struct stat st {};
   if (::fstat(fd, &st) != 0) throw InputError(name, 0, "", std::string("cannot read file: ") + std::strerror(errno));
   if (S_ISDIR(st.st_mode)) throw InputError(name, 0, "", "is a directory, not a file");

@@ -26,6 +26,19 @@ InputError::InputError(std::string source, int line, std::string field, std::str
       field_(std::move(field)),
       problem_(std::move(problem)) {}
 
+FieldProblem SplitFieldProblem(const std::string& message) {
+  const auto colon = message.find(": ");
+  if (colon == std::string::npos) return {"", message};
+  return {message.substr(0, colon), message.substr(colon + 2)};
+}
+
+InputError FieldError(std::string source, int line, const std::string& message, const std::string& field_prefix) {
+  FieldProblem p = SplitFieldProblem(message);
+  std::string field = field_prefix + p.field;
+  if (p.field.empty() && !field.empty() && field.back() == '.') field.pop_back();
+  return InputError(std::move(source), line, std::move(field), std::move(p.problem));
+}
+
 namespace {
 const char* g_exit_program = nullptr;  // set by ExitOnCheckFailure
 void (*g_exit_cleanup)() = nullptr;

@@ -34,6 +34,19 @@ class InputError : public std::runtime_error {
   std::string problem_;
 };
 
+// What an IsValid(std::string*) reports, "field: problem", read back into
+// its two parts: the one place that splits a validation message. A message
+// without ": " names no field.
+struct FieldProblem {
+  std::string field;
+  std::string problem;
+};
+FieldProblem SplitFieldProblem(const std::string& message);
+// The InputError of such a message: InputError(source, line, field_prefix +
+// field, problem) (a message naming no field: the prefix without its
+// trailing '.').
+InputError FieldError(std::string source, int line, const std::string& message, const std::string& field_prefix = "");
+
 [[noreturn]] void CheckFailed(const char* expr, const char* file, int line, const std::string& msg);
 
 // From now on a failed HRLQ_CHECK prints "<program>: internal error: ..." (one

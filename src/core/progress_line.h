@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <functional>
 #include <string>
 
 namespace hrlq {
@@ -40,6 +41,28 @@ class ProgressLine {
   long total_;
   bool terminal_;
   long reported_ = 0;
+};
+
+// Progress lines of a collective command (hrl train, hrl batch): printed by
+// the root process only (under MPI one rank speaks), to `sink` when given
+// (tests, a batch's runs) or to stdout, flushed so that a log follows the
+// work; nothing when quiet.
+class RootPrinter {
+ public:
+  RootPrinter(bool root, bool quiet, std::function<void(const std::string&)> sink = nullptr)
+      : on_(root && !quiet), sink_(std::move(sink)) {}
+  void operator()(const std::string& line) const {
+    if (!on_) return;
+    if (sink_)
+      sink_(line);
+    else
+      fmt::print("{}\n", line);
+    std::fflush(stdout);
+  }
+
+ private:
+  bool on_;
+  std::function<void(const std::string&)> sink_;
 };
 
 }  // namespace hrlq

@@ -17,7 +17,8 @@ inline uint64_t SplitMix64(uint64_t& state) {
   return z ^ (z >> 31);
 }
 
-// A seed for a named sub-stream: DeriveSeed(root, {kTagEpisode, iteration, k}).
+// A seed for a named sub-stream: DeriveSeed(root, {tag, iteration, k}), the
+// tags in one table (core/seed_tags.h).
 inline uint64_t DeriveSeed(uint64_t root, std::initializer_list<uint64_t> path) {
   uint64_t s = root;
   uint64_t out = SplitMix64(s);

@@ -10,14 +10,13 @@
 
 #include "core/error.h"
 #include "core/random.h"
+#include "core/seed_tags.h"
 
 namespace hrlq {
 
 namespace {
 // Sub-stream tags for DeriveSeed(seed, {tag, iteration, index, ...}).
-constexpr uint64_t kTagDirection = 1;
-constexpr uint64_t kTagPairEpisode = 2;
-constexpr uint64_t kTagEvalEpisode = 3;
+using seed_tags::kArsDirection, seed_tags::kArsPairEpisode, seed_tags::kArsEvalEpisode;
 }  // namespace
 
 std::string_view ToString(ArsVersion v) { return v == ArsVersion::kV1 ? "V1" : "V2"; }
@@ -93,7 +92,7 @@ ObsNormalisation NormalisationFor(ArsVersion version, const RunningStats& stats,
 }
 
 Eigen::VectorXd ArsDirection(uint64_t seed, int64_t iteration, int k, const Eigen::VectorXd& free_mask) {
-  Rng rng(DeriveSeed(seed, {kTagDirection, static_cast<uint64_t>(iteration), static_cast<uint64_t>(k)}));
+  Rng rng(DeriveSeed(seed, {kArsDirection, static_cast<uint64_t>(iteration), static_cast<uint64_t>(k)}));
   Eigen::VectorXd delta(free_mask.size());
   // Draw every entry, then mask, so freezing a block leaves the others' noise unchanged.
   for (Eigen::Index i = 0; i < delta.size(); ++i) {
@@ -105,12 +104,12 @@ Eigen::VectorXd ArsDirection(uint64_t seed, int64_t iteration, int k, const Eige
 
 uint64_t ArsPairEpisodeSeed(const ArsOptions& o, int64_t iteration, int k, int sign) {
   const auto it = static_cast<uint64_t>(iteration), kk = static_cast<uint64_t>(k);
-  if (o.pair_shares_episode_seed) return DeriveSeed(o.seed, {kTagPairEpisode, it, kk});
-  return DeriveSeed(o.seed, {kTagPairEpisode, it, kk, sign > 0 ? 0u : 1u});
+  if (o.pair_shares_episode_seed) return DeriveSeed(o.seed, {kArsPairEpisode, it, kk});
+  return DeriveSeed(o.seed, {kArsPairEpisode, it, kk, sign > 0 ? 0u : 1u});
 }
 
 uint64_t ArsEvalEpisodeSeed(const ArsOptions& o, int64_t iteration, int k) {
-  return DeriveSeed(o.seed, {kTagEvalEpisode, static_cast<uint64_t>(iteration), static_cast<uint64_t>(k)});
+  return DeriveSeed(o.seed, {kArsEvalEpisode, static_cast<uint64_t>(iteration), static_cast<uint64_t>(k)});
 }
 
 std::vector<int> SelectTopDirections(const std::vector<double>& r_plus, const std::vector<double>& r_minus, int b) {

@@ -55,8 +55,44 @@ LearningCurve ParseLearningCurve(const std::string& text, const std::string& sou
   return c;
 }
 
+ProgressCsv ProgressCsv::Read(const std::filesystem::path& progress_csv) {
+  ProgressCsv p;
+  p.source_ = progress_csv.string();
+  p.text_ = ReadFileOrThrow(progress_csv, InputKind::kTable);
+  return p;
+}
+
+std::string ProgressCsv::RowsUpTo(int64_t iteration, int64_t* count) const {
+  std::string kept;
+  int64_t n = 0;
+  std::istringstream in(text_);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    const std::string first = line.substr(0, line.find(','));
+    int64_t it = 0;
+    const auto [ptr, ec] = std::from_chars(first.data(), first.data() + first.size(), it);
+    if (ec == std::errc() && ptr == first.data() + first.size() && it <= iteration) {
+      kept += line;
+      kept += '\n';
+      ++n;
+    }
+  }
+  if (count) *count = n;
+  return kept;
+}
+
+int64_t ProgressCsv::Rows() const {
+  std::istringstream in(text_);
+  int64_t rows = -1;  // the header
+  for (std::string line; std::getline(in, line);) rows += !line.empty();
+  return std::max<int64_t>(rows, 0);
+}
+
+LearningCurve ProgressCsv::Curve() const { return ParseLearningCurve(text_, source_); }
+
 LearningCurve ReadLearningCurve(const std::filesystem::path& progress_csv) {
-  return ParseLearningCurve(ReadFileOrThrow(progress_csv, InputKind::kTable), progress_csv.string());
+  return ProgressCsv::Read(progress_csv).Curve();
 }
 
 double FinalEvalReturn(const LearningCurve& c, int last_evals) {

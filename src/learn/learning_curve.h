@@ -37,14 +37,37 @@ struct LearningCurve {
   double final_env_steps() const { return env_steps.empty() ? 0 : env_steps.back(); }
 };
 
+// A run's progress.csv, read: the one place the file is opened. Its one
+// schema is IterationReport::CsvHeader() (learn/ars.h), its one writer
+// RunFolder (learn/run_folder.h). The rows are kept as text, so that a
+// resume keeps them as they are (evaluation cells may be NaN) and a
+// truncated last row (a process killed while writing it) is only counted
+// when it reads.
+class ProgressCsv {
+ public:
+  // InputError naming the file if it does not read (ReadFileOrThrow).
+  static ProgressCsv Read(const std::filesystem::path& progress_csv);
+  const std::string& source() const { return source_; }
+  // The rows whose first cell (the iteration) is an integer of at most
+  // `iteration`, each with its newline: what a resume at that checkpoint keeps.
+  std::string RowsUpTo(int64_t iteration, int64_t* count) const;
+  // The rows written (non-empty lines after the header).
+  int64_t Rows() const;
+  // The learning curve (ParseLearningCurve).
+  LearningCurve Curve() const;
+
+ private:
+  std::string source_, text_;
+};
+
 // Reads the columns env_steps, eval_return, eval_progress, eval_success of a
 // progress.csv (IterationReport::CsvHeader()). Cells must be numbers; "nan"
 // is accepted in the evaluation columns. Throws InputError naming the file,
-// line and column.
+// line and column. ReadLearningCurve(f) is ProgressCsv::Read(f).Curve().
 LearningCurve ReadLearningCurve(const std::filesystem::path& progress_csv);
 LearningCurve ParseLearningCurve(const std::string& text, const std::string& source);
 
-// Scores of one run (see SelectionMetric in learn/experiment.h).
+// Scores of one run (see SelectionMetric in study/experiment.h).
 // Mean of the last `last_evals` finite eval returns; NaN if there are none.
 double FinalEvalReturn(const LearningCurve& c, int last_evals = 1);
 // Mean of the finite eval returns, each weighted by the env steps of its

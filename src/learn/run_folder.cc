@@ -12,10 +12,13 @@
 #include <sstream>
 #include <thread>
 
+#include "control/policy_io.h"
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
 #include "learn/ars_checkpoint.h"
+#include "learn/learning_curve.h"
+#include "learn/run_spec.h"
 
 namespace hrlq {
 namespace fs = std::filesystem;
@@ -94,25 +97,25 @@ RunFolderInfo ReadRunFolder(const fs::path& run_dir) {
   return info;
 }
 
-FolderMatch MatchRunFolder(const TrainingConfig& config, const RunFolderInfo& info, std::string* why) {
+FolderMatch MatchRunFolder(const RunSpec& spec, const RunFolderInfo& info, std::string* why) {
+  const TrainingConfig& config = spec.config;
   auto other = [&](const std::string& m) {
     if (why) *why = m;
     return FolderMatch::kOther;
   };
   if (info.config_hash.empty()) return FolderMatch::kEmpty;
-  if (!config.init_policy.empty() && !info.init_policy_hash.empty() &&
-      FileHash(config.init_policy) != info.init_policy_hash)
+  if (!config.init_policy.empty() && !info.init_policy_hash.empty() && spec.init_policy_hash != info.init_policy_hash)
     return other(fmt::format("its initial policy {} has changed since the run was trained", config.init_policy));
   // Runs trained before the manifest kept the path's hash are not checked.
-  if (!config.path.empty() && !info.path_hash.empty() && PathGeometryHash(config.path) != info.path_hash)
+  if (!config.path.empty() && !info.path_hash.empty() && spec.path_hash != info.path_hash)
     return other(
         fmt::format("its path file {} describes another path (geometry, width, start, goal or time limit) "
                     "than the one the run was trained on",
                     config.path));
-  const std::string hash = TrainingConfigHash(config);
+  const std::string& hash = spec.config_hash;
   if (info.config_hash == hash || (!info.resolved_hash.empty() && info.resolved_hash == hash))
     return FolderMatch::kSame;
-  if (info.budget_free_hash.empty() || info.budget_free_hash != TrainingConfigBudgetFreeHash(config))
+  if (info.budget_free_hash.empty() || info.budget_free_hash != spec.budget_free_hash)
     return other(fmt::format("this folder holds a run of another config ({} there, {} now)", info.config_hash, hash));
   if (info.checkpoint_iteration < 0)
     return other("this folder holds a run of the same config with another budget, and no checkpoint to continue from");
@@ -148,16 +151,17 @@ std::vector<fs::path> RunFoldersIn(const fs::path& dir) {
   return out;
 }
 
-std::string RunIdentityHash(const TrainingConfig& config) {
-  TrainingConfig c = config;
+std::string RunIdentityHash(const RunSpec& spec) {
+  TrainingConfig c = spec.config;
   c.name.clear();
-  if (!c.init_policy.empty()) c.init_policy = "bytes " + FileHash(c.init_policy);
-  if (!c.path.empty()) c.path = "geometry " + PathGeometryHash(c.path);
+  if (!c.init_policy.empty()) c.init_policy = "bytes " + spec.init_policy_hash;
+  if (!c.path.empty()) c.path = "geometry " + spec.path_hash;
   return FileHashOfText(TrainingConfigText(c));
 }
 
 std::vector<AdoptableRun> AdoptableRuns(const std::vector<fs::path>& dirs) {
   std::vector<AdoptableRun> out;
+  PathCache paths;
   for (const fs::path& dir : dirs) {
     const RunFolderInfo info = ReadRunFolder(dir);
     auto skip = [&](const std::string& why) { spdlog::warn("{}: not adopted: {}", dir.string(), why); };
@@ -165,32 +169,30 @@ std::vector<AdoptableRun> AdoptableRuns(const std::vector<fs::path>& dirs) {
       skip(info.status.empty() ? "no manifest" : "the run is " + info.status + ", not finished");
       continue;
     }
-    TrainingConfig c;
+    RunSpec spec;
     try {
-      c = LoadTrainingConfig((dir / "config.yaml").string());
+      spec = ResolveRun(LoadTrainingConfig((dir / "config.yaml").string()), &paths, ResolveMode::kProbe);
     } catch (const std::exception& e) {
       skip(std::string("its config does not read: ") + e.what());
       continue;
     }
-    if (TrainingConfigHash(c) != info.config_hash && info.resolved_hash != info.config_hash) {
+    if (spec.config_hash != info.config_hash && info.resolved_hash != info.config_hash) {
       skip("its config.yaml is not the config the run was trained with (the manifest's config_hash differs)");
       continue;
     }
     std::string why;
-    if (MatchRunFolder(c, info, &why) != FolderMatch::kSame) {
+    if (MatchRunFolder(spec, info, &why) != FolderMatch::kSame) {
       skip(why);
       continue;
     }
-    out.push_back({dir, RunIdentityHash(c)});
+    out.push_back({dir, spec.identity});
   }
   return out;
 }
 
-const AdoptableRun* FindAdoptable(const std::vector<AdoptableRun>& runs, const TrainingConfig& config) {
-  if (runs.empty()) return nullptr;
-  const std::string id = RunIdentityHash(config);
+const AdoptableRun* FindAdoptable(const std::vector<AdoptableRun>& runs, const RunSpec& spec) {
   for (const AdoptableRun& r : runs)
-    if (r.identity == id) return &r;
+    if (r.identity == spec.identity) return &r;
   return nullptr;
 }
 
@@ -226,27 +228,58 @@ std::string KeptProgressRows(const fs::path& progress_csv, const std::vector<std
                                  "(restore the file, or start over with --restart)",
                                  iteration));
   if (!resumed) return ss.str();
-  // Rows are kept as text (evaluation cells may be NaN): those whose
-  // iteration (first cell) is within the checkpoint.
   int64_t kept_rows = 0;
-  std::istringstream in(ReadFileOrThrow(progress_csv, InputKind::kTable));
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    const std::string first = line.substr(0, line.find(','));
-    int64_t it = 0;
-    const auto [ptr, ec] = std::from_chars(first.data(), first.data() + first.size(), it);
-    if (ec == std::errc() && ptr == first.data() + first.size() && it <= iteration) {
-      ss << line << '\n';
-      ++kept_rows;
-    }
-  }
+  ss << ProgressCsv::Read(progress_csv).RowsUpTo(iteration, &kept_rows);
   if (kept_rows != iteration)
     throw InputError(progress_csv.string(), 0, "",
                      fmt::format("has {} rows for iterations 1 to {}, the checkpoint's iterations: rows "
                                  "are missing (restore the file, or start over with --restart)",
                                  kept_rows, iteration));
   return ss.str();
+}
+
+void RunFolder::Lock() { lock_ = std::make_unique<FolderLock>(dir_); }
+
+void RunFolder::Start(const RunSpec& spec, nlohmann::json manifest, bool resumed, int64_t iteration) {
+  const std::vector<std::string> header = IterationReport::CsvHeader();
+  const std::string kept = KeptProgressRows(progress_csv(), header, resumed, iteration);
+  manifest_ = std::move(manifest);
+  CreateOutputFolder(dir_);
+  WriteFileAtomic(dir_ / "config.yaml", TrainingConfigText(spec.config));
+  WriteFileAtomic(this->manifest(), manifest_.dump(2) + "\n");
+  WriteFileAtomic(progress_csv(), kept);
+  csv_out_ = std::make_unique<std::ofstream>(progress_csv(), std::ios::app);
+  csv_ = std::make_unique<CsvWriter>(*csv_out_, header, CsvWriter::Text::kPlain, /*header_written=*/true);
+}
+
+void RunFolder::AppendProgress(const std::vector<double>& row) {
+  csv_->Row(row);
+  csv_out_->flush();
+}
+
+void RunFolder::CloseProgress() {
+  if (csv_out_) csv_out_->close();
+}
+
+void RunFolder::WritePolicy(const HierarchicalPolicy& policy) const { SavePolicy(policy, this->policy()); }
+
+void RunFolder::Finish(const nlohmann::json& fields) {
+  manifest_["status"] = "finished";
+  manifest_["finished_at"] = NowIso();
+  for (const auto& [k, v] : fields.items()) manifest_[k] = v;
+  WriteFileAtomic(manifest(), manifest_.dump(2) + "\n");
+}
+
+void RunFolder::MarkFailed(const std::string& error, int64_t iterations) noexcept {
+  try {
+    manifest_["status"] = "failed";
+    manifest_["failed_at"] = NowIso();
+    manifest_["error"] = error;
+    if (iterations >= 0) manifest_["iterations"] = iterations;
+    WriteFileAtomic(manifest(), manifest_.dump(2) + "\n");
+  } catch (const std::exception&) {
+    // The original error is the one to report.
+  }
 }
 
 }  // namespace hrlq

@@ -7,12 +7,19 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "control/hierarchical_policy.h"
+#include "core/csv.h"
+#include "core/folder_lock.h"
 #include "learn/training_config.h"
 
 namespace hrlq {
+
+struct RunSpec;
 
 // Reads a run folder's manifest status ("running", "finished") and config
 // hash; empty strings if there is none. Also what a budget extension needs:
@@ -46,7 +53,7 @@ RunFolderInfo ReadRunFolder(const std::filesystem::path& run_dir);
 //   kOther        anything else (*why says what: another config, a budget
 //                 the run already went past, a changed initial policy).
 enum class FolderMatch { kEmpty, kSame, kLongerBudget, kOther };
-FolderMatch MatchRunFolder(const TrainingConfig& config, const RunFolderInfo& info, std::string* why);
+FolderMatch MatchRunFolder(const RunSpec& spec, const RunFolderInfo& info, std::string* why);
 
 // Whether `dir` is a run folder (it holds manifest.json and config.yaml).
 bool IsRunFolder(const std::filesystem::path& dir);
@@ -56,9 +63,9 @@ bool IsRunFolder(const std::filesystem::path& dir);
 std::vector<std::filesystem::path> RunFoldersIn(const std::filesystem::path& dir);
 
 // What makes two runs the same run whatever they are called: the config
-// without its name, with the path file by its geometry (PathGeometryHash)
-// and the initial policy by its bytes (FileHash). 16 hex digits.
-std::string RunIdentityHash(const TrainingConfig& config);
+// without its name, with the path file by its geometry (spec.path_hash)
+// and the initial policy by its bytes (spec.init_policy_hash). 16 hex digits.
+std::string RunIdentityHash(const RunSpec& spec);
 
 // A finished run another command trained (hrl train's results/train/<name>)
 // that a batch can take as one of its runs instead of training it again.
@@ -71,7 +78,7 @@ struct AdoptableRun {
 // trained on are unchanged); the others are left out, each with a warning.
 std::vector<AdoptableRun> AdoptableRuns(const std::vector<std::filesystem::path>& dirs);
 // The first of `runs` that is the run of `config`, or nullptr.
-const AdoptableRun* FindAdoptable(const std::vector<AdoptableRun>& runs, const TrainingConfig& config);
+const AdoptableRun* FindAdoptable(const std::vector<AdoptableRun>& runs, const RunSpec& spec);
 // Copies the run folder `from` into the empty `to` as the run of `config`
 // (the same run under another name): its files as they are, but config.yaml
 // (config's text) and the manifest (config_hash and name of `config`,
@@ -86,6 +93,49 @@ void AdoptRunFolder(const std::filesystem::path& from, const TrainingConfig& con
 // header alone.
 std::string KeptProgressRows(const std::filesystem::path& progress_csv, const std::vector<std::string>& header,
                              bool resumed, int64_t iteration);
+
+// A run folder as its writer sees it: the one writer of its manifest,
+// config.yaml, progress.csv and policy.json (the checkpoint is the
+// trainer's, at checkpoint()). Root only under MPI.
+//   Lock()          one writer per folder (core/folder_lock.h), before Info();
+//   Info()          what is there (ReadRunFolder);
+//   Start()         config.yaml, the manifest saying running, progress.csv
+//                   with the rows a resume keeps (checked before anything is
+//                   written), then open for appending;
+//   AppendProgress  one row per iteration, flushed;
+//   WritePolicy     the current (at the end: final) policy;
+//   Finish          the manifest saying finished, with the run's numbers;
+//   MarkFailed      the manifest saying failed, with the error (never throws:
+//                   the original error is the one to report).
+class RunFolder {
+ public:
+  explicit RunFolder(std::filesystem::path dir) : dir_(std::move(dir)) {}
+  const std::filesystem::path& dir() const { return dir_; }
+  std::filesystem::path manifest() const { return dir_ / "manifest.json"; }
+  std::filesystem::path progress_csv() const { return dir_ / "progress.csv"; }
+  std::filesystem::path checkpoint() const { return dir_ / "checkpoint.json"; }
+  std::filesystem::path policy() const { return dir_ / "policy.json"; }
+  std::filesystem::path eval_trajectory() const { return dir_ / "eval_trajectory.csv"; }
+
+  void Lock();
+  RunFolderInfo Info() const { return ReadRunFolder(dir_); }
+  // `manifest` holds the run's entries (status running); resumed: the
+  // progress rows up to `iteration` are kept.
+  void Start(const RunSpec& spec, nlohmann::json manifest, bool resumed, int64_t iteration);
+  void AppendProgress(const std::vector<double>& row);
+  void CloseProgress();
+  void WritePolicy(const HierarchicalPolicy& policy) const;
+  // Sets status finished, finished_at and `fields`, and writes the manifest.
+  void Finish(const nlohmann::json& fields);
+  void MarkFailed(const std::string& error, int64_t iterations) noexcept;
+
+ private:
+  std::filesystem::path dir_;
+  std::unique_ptr<FolderLock> lock_;
+  nlohmann::json manifest_;
+  std::unique_ptr<std::ofstream> csv_out_;
+  std::unique_ptr<CsvWriter> csv_;
+};
 
 // "2026-01-31T12:00:00Z" (UTC, now).
 std::string NowIso();

@@ -13,7 +13,7 @@
 #include "core/error.h"
 #include "core/limits.h"
 #include "io/sim_config.h"
-#include "task/path_io.h"
+#include "task/path.h"
 
 namespace hrlq {
 namespace fs = std::filesystem;
@@ -203,9 +203,8 @@ TrainingConfig TrainingConfigFromYaml(const YAML::Node& node, const std::string&
   c.expert.control_period_s = c.sim.control_period_s;
   std::string err;
   if (!c.IsValid(&err)) {
-    const std::string field = err.substr(0, err.find(':'));
-    const std::string top = field.substr(0, field.find('.'));
-    throw InputError(source, f.LineOf(top.c_str()), field, err.substr(err.find(':') + 2));
+    const std::string field = SplitFieldProblem(err).field;
+    throw FieldError(source, f.LineOf(field.substr(0, field.find('.')).c_str()), err);
   }
   return c;
 }
@@ -272,13 +271,8 @@ std::string TrainingConfigBudgetFreeHash(const TrainingConfig& c) {
   return Fnv1a64(TrainingConfigText(free));
 }
 
-std::string PathGeometryHash(const std::string& path_file) {
-  std::shared_ptr<const Path> p;
-  try {
-    p = LoadPathFile(path_file);
-  } catch (const std::exception&) {
-    return "";
-  }
+std::string PathGeometryHash(const Path& path) {
+  const Path* p = &path;
   const PathSpec& s = p->spec();
   std::string text = fmt::format("{} {:.17g} {:.17g}", s.kind == CentrelineKind::kPolyline ? "polyline" : "catmull_rom",
                                  s.resolution_m, s.width_m);
@@ -286,14 +280,6 @@ std::string PathGeometryHash(const std::string& path_file) {
   text += fmt::format(" start {:.17g},{:.17g},{:.17g} goal_radius {:.17g} time_limit {:.17g}", s.start.xy.x(),
                       s.start.xy.y(), s.start.yaw_rad, p->goal_radius_m(), s.time_limit_s);
   return Fnv1a64(text);
-}
-
-std::string FileHash(const fs::path& file) {
-  try {
-    return Fnv1a64(ReadFileOrThrow(file, InputKind::kPolicy));  // an init_policy
-  } catch (const InputError&) {
-    return "";
-  }
 }
 
 }  // namespace hrlq

@@ -17,6 +17,7 @@
 #include "learn/ars.h"
 #include "learn/locomotion_problem.h"
 #include "sim/sim_options.h"
+#include "task/path.h"
 
 namespace hrlq {
 
@@ -126,14 +127,12 @@ std::string TrainingConfigHash(const TrainingConfig& c);
 std::string TrainingConfigBudgetFreeHash(const TrainingConfig& c);
 // 16 hex digits (FNV-1a 64) of `text`, as TrainingConfigHash hashes a config's.
 std::string FileHashOfText(const std::string& text);
-// 16 hex digits (FNV-1a 64) of a file's bytes; "" if it cannot be read.
-std::string FileHash(const std::filesystem::path& file);
-// 16 hex digits (FNV-1a 64) of the geometry a path file describes: its parsed
-// spec (centreline kind, points, resolution, width, start, goal radius, time
-// limit), so that comments and formatting do not count; "" if the file does
-// not read as a path. A run's config names its path file, not its contents:
-// the manifest keeps this hash so that a run is not resumed or reused on a
-// path whose geometry has changed since.
-std::string PathGeometryHash(const std::string& path_file);
+// 16 hex digits (FNV-1a 64) of the geometry of a path: its parsed spec
+// (centreline kind, points, resolution, width, start, goal radius, time
+// limit), so that a path file's comments and formatting do not count. A
+// run's config names its path file, not its contents: the manifest keeps
+// this hash so that a run is not resumed or reused on a path whose geometry
+// has changed since.
+std::string PathGeometryHash(const Path& path);
 
 }  // namespace hrlq

@@ -29,6 +29,7 @@
 #include "control/policy_io.h"
 #include "learn/executor.h"
 #include "learn/run_folder.h"
+#include "learn/run_spec.h"
 #include "learn/trainer.h"
 #include "learn/training_config.h"
 
@@ -70,8 +71,14 @@ HierarchicalPolicy StartingPolicy(const TrainingConfig& config, const Transferab
 // (its shapes and PMTG are known from its config; its weights do not matter).
 TransferableLowLevel PlannedLowLevel(const HierarchicalPolicy& policy, const std::string& source);
 
-// Runs (or resumes, or skips) the run of `config` in `run_dir`. Collective
-// under MPI: every rank calls it; only the root writes.
+// Runs (or resumes, or skips) the run of `spec` in `run_dir`: the problem,
+// the folder's lock and match, the starting state, the training with its
+// progress rows and checkpoints, the final policy and episode, the manifest
+// (RunFolder writes every file). Collective under MPI: every rank calls it;
+// only the root writes.
+RunOutcome RunTraining(const RunSpec& spec, const std::filesystem::path& run_dir, Executor& executor,
+                       const RunOptions& options = {});
+// The same, resolving `config` first (ResolveRun).
 RunOutcome RunTraining(const TrainingConfig& config, const std::filesystem::path& run_dir, Executor& executor,
                        const RunOptions& options = {});
 

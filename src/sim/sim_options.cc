@@ -125,7 +125,7 @@ SimOptions SimOptions::Preset(const std::string& name) {
     o.motor.kd = 0.02;
     o.sensors.pd_latency_s = 0;
     o.sensors.control_latency_s = 0;
-    // The rest of what the public environment does (bench/README.md, turning
+    // The rest of what the public environment does (bench/studies/turning_fidelity.md, turning
     // fidelity): no friction cone (enableConeFriction=0), self-collision (its
     // default self_collision_enabled=True), pybullet's default multibody
     // damping (remove_default_joint_damping=False), its plane.urdf box, its
@@ -139,7 +139,7 @@ SimOptions SimOptions::Preset(const std::string& name) {
     return o;
   }
   if (name == "v1") {
-    // The defaults before the turning fidelity study (bench/README.md), kept
+    // The defaults before the turning fidelity study (bench/studies/turning_fidelity.md), kept
     // so that anything run with them can be run again.
     o.physics.cone_friction = PhysicsV1::kConeFriction;
     o.physics.self_collision = PhysicsV1::kSelfCollision;

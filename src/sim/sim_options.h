@@ -1,7 +1,7 @@
 #pragma once
 // Options of the simulation: physics, actuation, sensing and timing. Plain
 // structs with documented defaults and IsValid(), in the Ceres style. The
-// defaults are the project's chosen settings (see bench/README.md, fidelity
+// defaults are the project's chosen settings (see bench/studies/fidelity.md, fidelity
 // study and turning fidelity); Preset() gives the named alternatives, "v1"
 // the defaults before the turning fidelity study.
 #include <string>
@@ -19,7 +19,7 @@ enum class GroundShape {
 };
 
 // Fields added after the first settings ("v1", the defaults until the turning
-// fidelity study against the public simulator; bench/README.md): a config
+// fidelity study against the public simulator; bench/studies/turning_fidelity.md): a config
 // that has a `physics` section without one of them keeps v1's value, so every
 // committed run config and experiment reads as it did; only the C++ defaults
 // (and a config with no physics section, or one that names a preset) give
@@ -80,7 +80,7 @@ struct PhysicsOptions {
   // Ground shape. pybullet's plane.urdf is a box, on which a lower leg's end
   // gets its contact points at once (on the plane, one a step): with
   // pybullet's numerics the trajectories stay with the public simulator's
-  // longer on the box; with the defaults' they do not (bench/README.md,
+  // longer on the box; with the defaults' they do not (bench/studies/turning_fidelity.md,
   // turning fidelity).
   GroundShape ground_shape = PhysicsV1::kGroundShape;
   // Collisions between the robot's own bodies, as pybullet's
@@ -93,14 +93,14 @@ struct PhysicsOptions {
   // (in its motor's body) and its chassis plate (in the base's). pybullet's
   // contact there shapes several gaits; checked between a body and its
   // parent, Bullet's contact on one multibody answers differently and the
-  // gaits fall apart (bench/README.md, turning fidelity), so it is left out.
+  // gaits fall apart (bench/studies/turning_fidelity.md), so it is left out.
   // Costs narrow-phase tests of nearby pairs.
   bool self_collision = PhysicsV1::kSelfCollision;
   // Bullet's implicit friction cone: the two friction rows of a contact solved
   // together and clipped to a circle of radius mu N. Off, each row is clipped
   // to +-mu N on its own (a square), as in the public Minitaur environment
   // (enableConeFriction=0). It is the main difference between our gaits and
-  // the public simulator's (bench/README.md, turning fidelity); v1: on.
+  // the public simulator's (bench/studies/turning_fidelity.md); v1: on.
   bool cone_friction = false;
 
   bool IsValid(std::string* error) const;
@@ -157,13 +157,13 @@ struct SimOptions {
 
   // Named settings:
   //  "default"       the project's defaults (fast; standing and loops within 5% of high_fidelity, open-loop gaits 4-9%:
-  //  bench/README.md) "high_fidelity" 1 ms step, 300 iterations, residual 1e-9, links as in the
+  //  bench/studies/fidelity.md) "high_fidelity" 1 ms step, 300 iterations, residual 1e-9, links as in the
   //                  URDF, solver as pybullet sets it (no contact warm start, no
   //                  friction anchors)
   //  "pybullet"      as the public pybullet environment builds it: 26 links,
   //                  2 ms step, 60 iterations, 10 ms control step, no friction
   //                  cone, self-collision, damping 0.04, its ground box and
-  //                  inertia rule, 0.2 s of settling (bench/README.md, turning
+  //                  inertia rule, 0.2 s of settling (bench/studies/turning_fidelity.md, turning
   //                  fidelity)
   //  "v1"            the defaults before the turning fidelity study (friction
   //                  cone, plane ground): what the committed results ran with

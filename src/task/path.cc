@@ -1,6 +1,7 @@
 #include "task/path.h"
 
 #include <fmt/format.h>
+#include <numbers>
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +15,6 @@
 namespace hrlq {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Input points closer than this count as repeated: a segment this short has
 // no usable direction.
@@ -32,7 +32,7 @@ constexpr double kMaxLengthInWidths = 1e5;
 // huge grid (still exact, only slower).
 constexpr double kMaxGridCells = 1 << 20;
 // Bends sharper than this get an arc on their outer boundary.
-constexpr double kArcStepRad = 5.0 * kPi / 180.0;
+constexpr double kArcStepRad = 5.0 * std::numbers::pi / 180.0;
 
 double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 Eigen::Vector2d LeftNormal(const Eigen::Vector2d& t) { return {-t.y(), t.x()}; }
@@ -217,18 +217,28 @@ std::shared_ptr<const Path> Path::Create(PathSpec spec, const std::string& sourc
 
 std::shared_ptr<const Path> Path::TryCreate(PathSpec spec, PathSpecProblem* problem) {
   if (!CheckScalars(spec, problem) || !CheckPoints(spec, problem)) return nullptr;
-  const double w = spec.width_m, r = 0.5 * w;
-
   std::shared_ptr<Path> path(new Path());
-  Path& P = *path;
+  if (!path->SampleCentreline(spec, problem)) return nullptr;
+  path->MeasureArcLength();
+  if (!path->CheckLength(spec.width_m, problem) || !path->MeasureCurvature(0.5 * spec.width_m, problem)) return nullptr;
+  path->spec_ = std::move(spec);
+  path->BuildGrid();
+  if (!path->CheckNoOverlap(problem) || !path->CheckStartAndGoal(problem)) return nullptr;
+  path->BuildBoundaries();
+  return path;
+}
+
+// The centreline's samples: a polyline's points, or the Catmull-Rom curve
+// through them at the spec's resolution (both bounded before allocating).
+bool Path::SampleCentreline(const PathSpec& spec, PathSpecProblem* problem) {
   if (spec.kind == CentrelineKind::kPolyline) {
     if (spec.points.size() > kMaxSamples) {
       Fail(problem, "centreline", -1, -1, fmt::format("has {} points, more than {}", spec.points.size(), kMaxSamples));
-      return nullptr;
+      return false;
     }
-    P.samples_ = spec.points;
-    P.source_point_.resize(spec.points.size());
-    std::iota(P.source_point_.begin(), P.source_point_.end(), 0);
+    samples_ = spec.points;
+    source_point_.resize(spec.points.size());
+    std::iota(source_point_.begin(), source_point_.end(), 0);
   } else {
     // The curve is at least as long as its chords; refuse before allocating.
     double chords = 0;
@@ -237,33 +247,49 @@ std::shared_ptr<const Path> Path::TryCreate(PathSpec spec, PathSpecProblem* prob
       Fail(problem, "centreline.resolution_m", -1, -1,
            fmt::format("{} m gives more than {} samples over a centreline of {:.1f} m", spec.resolution_m, kMaxSamples,
                        chords));
-      return nullptr;
+      return false;
     }
-    P.samples_ = SampleCatmullRom(spec.points, spec.resolution_m, &P.source_point_);
+    samples_ = SampleCatmullRom(spec.points, spec.resolution_m, &source_point_);
   }
 
-  const auto& q = P.samples_;
+  return true;
+}
+
+// Arc length at each sample and each segment's unit direction.
+void Path::MeasureArcLength() {
+  const auto& q = samples_;
   const int n = static_cast<int>(q.size()) - 1;  // segments
-  P.s_.assign(q.size(), 0.0);
-  P.tangent_.resize(n);
+  s_.assign(q.size(), 0.0);
+  tangent_.resize(n);
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector2d d = q[i + 1] - q[i];
     const double len = d.norm();
     HRLQ_CHECK(len > 0, "zero-length centreline segment");
-    P.s_[i + 1] = P.s_[i] + len;
-    P.tangent_[i] = d / len;
+    s_[i + 1] = s_[i] + len;
+    tangent_[i] = d / len;
   }
+}
 
-  if (P.s_.back() > kMaxLengthInWidths * w) {
+// The centreline at most kMaxLengthInWidths widths long.
+bool Path::CheckLength(double w, PathSpecProblem* problem) const {
+  if (s_.back() > kMaxLengthInWidths * w) {
     Fail(problem, "width_m", -1, -1,
-         fmt::format("the centreline is {:.1f} m long, more than {:g} times the width {:g} m", P.s_.back(),
+         fmt::format("the centreline is {:.1f} m long, more than {:g} times the width {:g} m", s_.back(),
                      kMaxLengthInWidths, w));
-    return nullptr;
+    return false;
   }
 
+  return true;
+}
+
+// Curvature at each vertex (the circle through it and its neighbours), the
+// turns' totals, and the region not folding (radius at least half the width `r`).
+bool Path::MeasureCurvature(double r, PathSpecProblem* problem) {
+  const auto& q = samples_;
+  const int n = num_segments();
   // Curvature: the circle through each vertex and its neighbours.
-  P.kappa_.assign(q.size(), 0.0);
-  CurvatureSummary& cs = P.curvature_;
+  kappa_.assign(q.size(), 0.0);
+  CurvatureSummary& cs = curvature_;
   cs.min_radius_at = q[0];
   int sharpest = -1;
   for (int i = 1; i < n; ++i) {
@@ -271,9 +297,9 @@ std::shared_ptr<const Path> Path::TryCreate(PathSpec spec, PathSpecProblem* prob
     const double cr = Cross(a, b);
     const double cn = c.norm();
     const double kappa = cn > 0 ? 2.0 * cr / (a.norm() * b.norm() * cn) : kInf;
-    P.kappa_[i] = kappa;
+    kappa_[i] = kappa;
     const double turn = std::atan2(cr, a.dot(b));
-    (turn > 0 ? cs.left_turn_deg : cs.right_turn_deg) += std::abs(turn) * 180.0 / kPi;
+    (turn > 0 ? cs.left_turn_deg : cs.right_turn_deg) += std::abs(turn) * 180.0 / std::numbers::pi;
     if (std::abs(kappa) > cs.max_curvature_per_m) {
       cs.max_curvature_per_m = std::abs(kappa);
       cs.min_radius_at = q[i];
@@ -282,16 +308,20 @@ std::shared_ptr<const Path> Path::TryCreate(PathSpec spec, PathSpecProblem* prob
   }
   cs.min_radius_m = cs.max_curvature_per_m > 0 ? 1.0 / cs.max_curvature_per_m : kInf;
   if (sharpest >= 0 && cs.min_radius_m < r) {
-    Fail(problem, "centreline", P.source_point_[sharpest], -1,
+    Fail(problem, "centreline", source_point_[sharpest], -1,
          fmt::format("the region folds: radius of curvature {:.3f} m at {} is below half the "
                      "width ({:g} m)",
                      cs.min_radius_m, Xy(q[sharpest]), r));
-    return nullptr;
+    return false;
   }
 
-  P.spec_ = std::move(spec);
-  P.BuildGrid();
+  return true;
+}
 
+bool Path::CheckNoOverlap(PathSpecProblem* problem) const {
+  const double w = spec_.width_m, r = 0.5 * w;
+  const auto& q = samples_;
+  const int n = num_segments();
   // Overlap: a point of the centreline must not come within the width of a
   // part of the centreline more than pi * r further along it. (On a curve
   // whose radius of curvature is at least r, the chord between two points
@@ -301,7 +331,7 @@ std::shared_ptr<const Path> Path::TryCreate(PathSpec spec, PathSpecProblem* prob
   // passed, and only farther parts are compared.) The near point is probed
   // every w / 20 along each segment and compared with the exact far part of
   // every segment nearby, forwards only.
-  const double far_m = kPi * r;
+  const double far_m = std::numbers::pi * r;
   const double probe_m = w / 20.0;
   // The closest such approach is reported, not the first found, so that the
   // message shows how far the parts are from the width.
@@ -312,38 +342,38 @@ std::shared_ptr<const Path> Path::TryCreate(PathSpec spec, PathSpecProblem* prob
     double along_m = 0;
   } worst;
   for (int i = 0; i < n; ++i) {
-    const double len = P.s_[i + 1] - P.s_[i];
+    const double len = s_[i + 1] - s_[i];
     const int probes = std::max(1, static_cast<int>(std::ceil(len / probe_m)));
     for (int k = 0; k < probes; ++k) {
       const double f = static_cast<double>(k) / probes;
       const Eigen::Vector2d p = q[i] + f * (q[i + 1] - q[i]);
-      const double sp = P.s_[i] + f * len;
-      if (sp + far_m >= P.Length()) break;
-      const auto cell = [&](double v, double o) { return static_cast<int>(std::floor((v - o) / P.grid_cell_m_)); };
-      const int x0 = std::max(0, cell(p.x() - w, P.grid_origin_.x()));
-      const int x1 = std::min(P.grid_nx_ - 1, cell(p.x() + w, P.grid_origin_.x()));
-      const int y0 = std::max(0, cell(p.y() - w, P.grid_origin_.y()));
-      const int y1 = std::min(P.grid_ny_ - 1, cell(p.y() + w, P.grid_origin_.y()));
+      const double sp = s_[i] + f * len;
+      if (sp + far_m >= Length()) break;
+      const auto cell = [&](double v, double o) { return static_cast<int>(std::floor((v - o) / grid_cell_m_)); };
+      const int x0 = std::max(0, cell(p.x() - w, grid_origin_.x()));
+      const int x1 = std::min(grid_nx_ - 1, cell(p.x() + w, grid_origin_.x()));
+      const int y0 = std::max(0, cell(p.y() - w, grid_origin_.y()));
+      const int y1 = std::min(grid_ny_ - 1, cell(p.y() + w, grid_origin_.y()));
       for (int cy = y0; cy <= y1; ++cy)
         for (int cx = x0; cx <= x1; ++cx) {
-          const int c = cy * P.grid_nx_ + cx;
-          for (int e = P.grid_offsets_[c]; e < P.grid_offsets_[c + 1]; ++e) {
-            const int j = P.grid_segments_[e];
-            const double lo = std::max(P.s_[j], sp + far_m);
-            if (lo >= P.s_[j + 1]) continue;
+          const int c = cy * grid_nx_ + cx;
+          for (int e = grid_offsets_[c]; e < grid_offsets_[c + 1]; ++e) {
+            const int j = grid_segments_[e];
+            const double lo = std::max(s_[j], sp + far_m);
+            if (lo >= s_[j + 1]) continue;
             // The part of segment j at least far_m further along.
-            const Eigen::Vector2d a = q[j] + (lo - P.s_[j]) * P.tangent_[j];
+            const Eigen::Vector2d a = q[j] + (lo - s_[j]) * tangent_[j];
             const Eigen::Vector2d b = q[j + 1];
             const Eigen::Vector2d cpt =
                 (b - a).squaredNorm() > 0 ? Eigen::Vector2d(a + ClosestOnSegment(p, a, b).t * (b - a)) : a;
             const double d = (p - cpt).norm();
             if (d < w && d < worst.d) {
-              const double s_far = P.s_[j] + (cpt - q[j]).norm();
+              const double s_far = s_[j] + (cpt - q[j]).norm();
               worst.d = d;
               worst.near = p;
               worst.far = cpt;
               worst.near_sample = f < 0.5 ? i : i + 1;
-              worst.far_sample = s_far - P.s_[j] <= P.s_[j + 1] - s_far ? j : j + 1;
+              worst.far_sample = s_far - s_[j] <= s_[j + 1] - s_far ? j : j + 1;
               worst.along_m = s_far - sp;
             }
           }
@@ -351,36 +381,41 @@ std::shared_ptr<const Path> Path::TryCreate(PathSpec spec, PathSpecProblem* prob
     }
   }
   if (worst.far_sample >= 0) {
-    Fail(problem, "centreline", P.source_point_[worst.far_sample], P.source_point_[worst.near_sample],
+    Fail(problem, "centreline", source_point_[worst.far_sample], source_point_[worst.near_sample],
          fmt::format("the region overlaps itself: the centreline at {} comes within {:.3f} m of "
                      "its part at {}, {:.2f} m before it along the path; parts more than {:.3f} m "
                      "apart along it must be at least the width ({:g} m) apart",
                      Xy(worst.far), worst.d, Xy(worst.near), worst.along_m, far_m, w));
-    return nullptr;
+    return false;
   }
 
+  return true;
+}
+
+// The start inside the region and outside the goal disc; the goal radius.
+bool Path::CheckStartAndGoal(PathSpecProblem* problem) {
+  const double r = 0.5 * spec_.width_m;
   // The start.
-  const PathProjection sp = P.Project(P.spec_.start.xy);
-  if (!P.Inside(sp)) {
+  const PathProjection sp = Project(spec_.start.xy);
+  if (!Inside(sp)) {
     std::string why =
         sp.beyond_end_m > 0
             ? fmt::format("lies {:.3f} m beyond the flat cap at the {} of the path", sp.beyond_end_m,
                           sp.s_m == 0 ? "start" : "end")
             : fmt::format("is {:.3f} m from the centreline, more than half the width ({:g} m)", sp.distance_m, r);
-    Fail(problem, "start", -1, -1, fmt::format("{} is outside the path region: it {}", Xy(P.spec_.start.xy), why));
-    return nullptr;
+    Fail(problem, "start", -1, -1, fmt::format("{} is outside the path region: it {}", Xy(spec_.start.xy), why));
+    return false;
   }
-  P.goal_radius_m_ = P.spec_.goal_radius_m.value_or(r);
-  const double start_to_goal = (P.spec_.start.xy - P.goal()).norm();
-  if (!(start_to_goal > P.goal_radius_m_)) {
-    Fail(problem, P.spec_.goal_radius_m ? "goal_radius_m" : "start", -1, -1,
+  goal_radius_m_ = spec_.goal_radius_m.value_or(r);
+  const double start_to_goal = (spec_.start.xy - goal()).norm();
+  if (!(start_to_goal > goal_radius_m_)) {
+    Fail(problem, spec_.goal_radius_m ? "goal_radius_m" : "start", -1, -1,
          fmt::format("the start is {:.3f} m from the goal, within the goal radius {:g} m: the "
                      "episode would end at once",
-                     start_to_goal, P.goal_radius_m_));
-    return nullptr;
+                     start_to_goal, goal_radius_m_));
+    return false;
   }
-  P.BuildBoundaries();
-  return path;
+  return true;
 }
 
 void Path::BuildGrid() {

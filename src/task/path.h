@@ -170,6 +170,13 @@ class Path {
   PathProjection Finish(const Eigen::Vector2d& xy, int segment) const;
   void BuildGrid();
   void BuildBoundaries();
+  // TryCreate's stages, in order; each false (with *problem) refuses the spec.
+  bool SampleCentreline(const PathSpec& spec, PathSpecProblem* problem);
+  void MeasureArcLength();
+  bool CheckLength(double w, PathSpecProblem* problem) const;
+  bool MeasureCurvature(double r, PathSpecProblem* problem);
+  bool CheckNoOverlap(PathSpecProblem* problem) const;
+  bool CheckStartAndGoal(PathSpecProblem* problem);
 
   PathSpec spec_;
   double goal_radius_m_ = 0;

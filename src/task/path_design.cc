@@ -1,6 +1,7 @@
 #include "task/path_design.h"
 
 #include <fmt/format.h>
+#include <numbers>
 
 #include <algorithm>
 #include <charconv>
@@ -11,7 +12,6 @@
 
 namespace hrlq {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 std::vector<std::string> Split(const std::string& s, char sep) {
   std::vector<std::string> parts;
@@ -52,10 +52,10 @@ bool ParseCurvatureSegment(const std::string& text, CurvatureSegment* out, std::
       return fail("the curvature must be a number in (0, 1000] 1/m");
     if (!Number(p[3], &s.ramp_m) || !FiniteInRange(s.ramp_m, 0, 1000))
       return fail("the ramp must be a number in [0, 1000] m");
-    s.angle_rad = (p[0] == "left" ? 1 : -1) * deg * kPi / 180;
+    s.angle_rad = (p[0] == "left" ? 1 : -1) * deg * std::numbers::pi / 180;
     if (s.curvature_per_m * s.ramp_m > std::abs(s.angle_rad))
       return fail(fmt::format("the two ramps alone turn {:.1f} degrees, more than the turn's {:g}",
-                              s.curvature_per_m * s.ramp_m * 180 / kPi, deg));
+                              s.curvature_per_m * s.ramp_m * 180 / std::numbers::pi, deg));
   } else {
     return fail("the kind must be straight, left or right");
   }
@@ -85,10 +85,12 @@ std::vector<Eigen::Vector2d> CurveFromSegments(const std::vector<CurvatureSegmen
     const double hold = (std::abs(s.angle_rad) - s.curvature_per_m * s.ramp_m) / s.curvature_per_m;
     const long n = std::lround(s.ramp_m / step_m);
     for (long i = 0; i < n; ++i)
-      k.push_back(sign * s.curvature_per_m * 0.5 * (1 - std::cos(kPi * (static_cast<double>(i) + 0.5) / n)));
+      k.push_back(sign * s.curvature_per_m * 0.5 *
+                  (1 - std::cos(std::numbers::pi * (static_cast<double>(i) + 0.5) / n)));
     k.insert(k.end(), static_cast<size_t>(std::lround(hold / step_m)), sign * s.curvature_per_m);
     for (long i = 0; i < n; ++i)
-      k.push_back(sign * s.curvature_per_m * 0.5 * (1 + std::cos(kPi * (static_cast<double>(i) + 0.5) / n)));
+      k.push_back(sign * s.curvature_per_m * 0.5 *
+                  (1 + std::cos(std::numbers::pi * (static_cast<double>(i) + 0.5) / n)));
   }
   std::vector<Eigen::Vector2d> curve{Eigen::Vector2d::Zero()};
   curve.reserve(k.size() + 1);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
+#include <numbers>
 
 #include <cmath>
 #include <map>
@@ -13,8 +14,6 @@
 
 namespace hrlq {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Where each value of the file came from, to name lines in geometric errors.
 struct PathFileLines {
@@ -95,7 +94,7 @@ PathSpec ReadSpec(std::string_view text, const std::string& source, PathFileLine
     s.Field("y", &spec.start.xy.y());
     s.Field("yaw_deg", &yaw_deg);
     if (std::abs(yaw_deg) > 360) s.Fail("yaw_deg", fmt::format("must be in [-360, 360] degrees, got {}", yaw_deg));
-    spec.start.yaw_rad = yaw_deg * kPi / 180.0;
+    spec.start.yaw_rad = yaw_deg * std::numbers::pi / 180.0;
   });
 
   for (const char* key : {"goal_radius_m", "time_limit_s"})

@@ -18,7 +18,7 @@
 //               arc length reached has not grown by no_progress_m in the
 //               last no_progress_s seconds: the robot stands, circles or
 //               creeps inside the region. Not the paper's rule: a training
-//               economy (bench/README.md, "Learning budget"). It never
+//               economy (bench/studies/study_stall.md, "Learning budget"). It never
 //               changes the steps an episode shares with the paper's rules,
 //               only where it stops, so an episode that reaches the goal
 //               under it reaches it under the paper's rules too.

@@ -2,18 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace hrlq {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 double WrapAngle(double a) {
-  a = std::fmod(a + kPi, 2 * kPi);
-  if (a < 0) a += 2 * kPi;
-  return a - kPi;
+  a = std::fmod(a + std::numbers::pi, 2 * std::numbers::pi);
+  if (a < 0) a += 2 * std::numbers::pi;
+  return a - std::numbers::pi;
 }
 
 // Portal ends built in different ways (a station's inner end and the mitre
@@ -92,7 +91,7 @@ TautCurve ComputeTautCurve(const Path& path) {
   // needs none between its ends; the shipped paths have about 500).
   constexpr double kMaxPortals = 2e6;
   const double ds = std::max(std::min(0.02, h / 4), path.Length() / kMaxPortals);
-  constexpr double kFanStep = 5 * kPi / 180;
+  constexpr double kFanStep = 5 * std::numbers::pi / 180;
 
   std::vector<Eigen::Vector2d> t(n - 1);
   for (int i = 0; i + 1 < n; ++i) t[i] = (v[i + 1] - v[i]).normalized();
@@ -171,9 +170,9 @@ TautCurve ComputeTautCurve(const Path& path) {
       right -= dh;
     heading = next;
   }
-  out.left_turn_deg = left * 180 / kPi;
-  out.right_turn_deg = right * 180 / kPi;
-  out.final_heading_deg = WrapAngle(heading) * 180 / kPi;
+  out.left_turn_deg = left * 180 / std::numbers::pi;
+  out.right_turn_deg = right * 180 / std::numbers::pi;
+  out.final_heading_deg = WrapAngle(heading) * 180 / std::numbers::pi;
   return out;
 }
 

@@ -1,6 +1,7 @@
 #include "task/turn_demand.h"
 
 #include <fmt/format.h>
+#include <numbers>
 
 #include <algorithm>
 #include <cmath>
@@ -16,8 +17,6 @@
 
 namespace hrlq {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Bounds of the search's grids (see Search).
 constexpr double kMaxRasterCells = 2e6;
@@ -92,9 +91,9 @@ class Search {
   int64_t Cell(const State& s) const {
     const int i = static_cast<int>(std::floor((s.x - origin_.x()) / o_.cell_m));
     const int j = static_cast<int>(std::floor((s.y - origin_.y()) / o_.cell_m));
-    double h = std::fmod(s.heading, 2 * kPi);
-    if (h < 0) h += 2 * kPi;
-    const int k = std::min(o_.heading_cells - 1, static_cast<int>(h / (2 * kPi) * o_.heading_cells));
+    double h = std::fmod(s.heading, 2 * std::numbers::pi);
+    if (h < 0) h += 2 * std::numbers::pi;
+    const int k = std::min(o_.heading_cells - 1, static_cast<int>(h / (2 * std::numbers::pi) * o_.heading_cells));
     if (i < 0 || j < 0 || i >= cx_ || j >= cy_) return -1;
     return (static_cast<int64_t>(k) * cy_ + j) * cx_ + i;
   }

@@ -9,9 +9,9 @@
 #include "core/error.h"
 #include "fuzz_targets.h"
 #include "io/sim_config.h"
-#include "learn/experiment.h"
 #include "learn/training_run.h"
 #include "sim/motor_commands.h"
+#include "study/experiment.h"
 #include "task/path_io.h"
 
 namespace hrlq::fuzz {

@@ -1,4 +1,4 @@
-#include "learn/aggregate.h"
+#include "study/aggregate.h"
 
 #include <fmt/format.h>
 
@@ -120,12 +120,38 @@ std::string CurvesCsv(const std::vector<StageRuns>& runs) {
   return out.str();
 }
 
+const std::vector<std::string>& SummaryCsvHeader() {
+  using namespace summary_csv;
+  static const std::vector<std::string> header = {kPath,
+                                                  kMethod,
+                                                  kStage,
+                                                  kSetting,
+                                                  kNSeeds,
+                                                  kNReachedGoal,
+                                                  kNNeverReachedGoal,
+                                                  kStepsToGoalMedian,
+                                                  kStepsToGoalQ1,
+                                                  kStepsToGoalQ3,
+                                                  kStepsToGoalMin,
+                                                  kStepsToGoalMax,
+                                                  kFinalEvalReturnMean,
+                                                  kFinalEvalReturnSe,
+                                                  kFinalEvalProgressMean,
+                                                  kNFinalReachedGoal};
+  return header;
+}
+
+const std::vector<std::string>& RatiosCsvHeader() {
+  using namespace ratios_csv;
+  static const std::vector<std::string> header = {
+      kPath,          kLatentStage,   kOtherStage,  kOtherMethod,  kStepsRatioOfMedians, kStepsRatioMin,
+      kStepsRatioMax, kLatentReached, kLatentSeeds, kOtherReached, kOtherSeeds};
+  return header;
+}
+
 std::string SummaryCsv(const std::vector<StageSummary>& summaries) {
   std::ostringstream out;
-  CsvWriter w(out,
-              {"path", "method", "stage", "setting", "n_seeds", "n_reached_goal", "n_never_reached_goal",
-               "steps_to_goal_median", "steps_to_goal_q1", "steps_to_goal_q3", "steps_to_goal_min", "steps_to_goal_max",
-               "final_eval_return_mean", "final_eval_return_se", "final_eval_progress_mean", "n_final_reached_goal"});
+  CsvWriter w(out, SummaryCsvHeader());
   for (const auto& x : summaries)
     w.Row({x.group, MethodName(x.method), x.stage, x.setting, x.n_seeds,
            x.has_goal ? CsvCell(x.n_reached) : CsvCell(kNaN),
@@ -137,8 +163,7 @@ std::string SummaryCsv(const std::vector<StageSummary>& summaries) {
 
 std::string RatiosCsv(const std::vector<StepsRatio>& ratios) {
   std::ostringstream out;
-  CsvWriter w(out, {"path", "latent_stage", "other_stage", "other_method", "steps_ratio_of_medians", "steps_ratio_min",
-                    "steps_ratio_max", "latent_reached", "latent_seeds", "other_reached", "other_seeds"});
+  CsvWriter w(out, RatiosCsvHeader());
   for (const auto& r : ratios)
     w.Row({r.group, r.latent_stage, r.other_stage, MethodName(r.other_method), r.ratio_of_medians, r.ratio_min,
            r.ratio_max, r.latent_reached, r.latent_seeds, r.other_reached, r.other_seeds});

@@ -76,6 +76,43 @@ struct StepsRatio {
 // For every path, every latent stage against every non-latent stage.
 std::vector<StepsRatio> LatentStepsRatios(const std::vector<StageSummary>& summaries);
 
+// summary.csv and ratios.csv: each table's columns spelled once, for its
+// writer (SummaryCsv, RatiosCsv: the header in the order of
+// SummaryCsvHeader, RatiosCsvHeader) and its readers (hrl compare).
+namespace summary_csv {
+inline constexpr char kPath[] = "path";
+inline constexpr char kMethod[] = "method";
+inline constexpr char kStage[] = "stage";
+inline constexpr char kSetting[] = "setting";
+inline constexpr char kNSeeds[] = "n_seeds";
+inline constexpr char kNReachedGoal[] = "n_reached_goal";
+inline constexpr char kNNeverReachedGoal[] = "n_never_reached_goal";
+inline constexpr char kStepsToGoalMedian[] = "steps_to_goal_median";
+inline constexpr char kStepsToGoalQ1[] = "steps_to_goal_q1";
+inline constexpr char kStepsToGoalQ3[] = "steps_to_goal_q3";
+inline constexpr char kStepsToGoalMin[] = "steps_to_goal_min";
+inline constexpr char kStepsToGoalMax[] = "steps_to_goal_max";
+inline constexpr char kFinalEvalReturnMean[] = "final_eval_return_mean";
+inline constexpr char kFinalEvalReturnSe[] = "final_eval_return_se";
+inline constexpr char kFinalEvalProgressMean[] = "final_eval_progress_mean";
+inline constexpr char kNFinalReachedGoal[] = "n_final_reached_goal";
+}  // namespace summary_csv
+namespace ratios_csv {
+inline constexpr char kPath[] = "path";
+inline constexpr char kLatentStage[] = "latent_stage";
+inline constexpr char kOtherStage[] = "other_stage";
+inline constexpr char kOtherMethod[] = "other_method";
+inline constexpr char kStepsRatioOfMedians[] = "steps_ratio_of_medians";
+inline constexpr char kStepsRatioMin[] = "steps_ratio_min";
+inline constexpr char kStepsRatioMax[] = "steps_ratio_max";
+inline constexpr char kLatentReached[] = "latent_reached";
+inline constexpr char kLatentSeeds[] = "latent_seeds";
+inline constexpr char kOtherReached[] = "other_reached";
+inline constexpr char kOtherSeeds[] = "other_seeds";
+}  // namespace ratios_csv
+const std::vector<std::string>& SummaryCsvHeader();
+const std::vector<std::string>& RatiosCsvHeader();
+
 // File contents (see the top of this file). `runs` of one group for CurvesCsv.
 std::string CurvesCsv(const std::vector<StageRuns>& runs);
 std::string SummaryCsv(const std::vector<StageSummary>& summaries);

@@ -112,7 +112,7 @@ struct ExperimentStage {
   // method's path-1 winner.
   std::vector<std::string> inherit;
   std::string inherit_from;  // "" (nothing inherited) or a stage
-  // The stage graph's (learn/stage_graph.h) indices of init_from's and
+  // The stage graph's (study/stage_graph.h) indices of init_from's and
   // inherit_from's stages, -1 for none.
   int init_dep = -1;
   int inherit_dep = -1;

@@ -3,7 +3,7 @@
 // seeds by the stage's rule, pick the best, and say why (selection.json and
 // selection.md in the stage's folder).
 //
-// Ranking (SelectionMetric in learn/experiment.h):
+// Ranking (SelectionMetric in study/experiment.h):
 //   final_eval_return, area_under_curve: the higher mean over the sweep seeds
 //     wins; a setting with a seed that has no score (no finite evaluation)
 //     has no mean and ranks below every setting that has one.
@@ -19,8 +19,8 @@
 #include <utility>
 #include <vector>
 
-#include "learn/experiment.h"
 #include "learn/learning_curve.h"
+#include "study/experiment.h"
 
 namespace hrlq {
 

@@ -1,5 +1,5 @@
 #pragma once
-// The last check of an experiment file (learn/experiment.cc's ParseExperiment):
+// The last check of an experiment file (study/experiment.cc's ParseExperiment):
 // every config any stage could run, for every setting its dependencies could
 // select, is built and validated; a reused low level must fit the stage's
 // policies; every run's dependency run exists; selection has evaluations;
@@ -8,7 +8,7 @@
 
 #include <vector>
 
-#include "learn/experiment.h"
+#include "study/experiment.h"
 
 namespace hrlq {
 

@@ -1,4 +1,4 @@
-#include "learn/stage_graph.h"
+#include "study/stage_graph.h"
 
 #include <algorithm>
 #include <functional>

@@ -1,4 +1,4 @@
-#include "learn/selection.h"
+#include "study/selection.h"
 
 #include <fmt/format.h>
 

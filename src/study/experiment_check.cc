@@ -1,4 +1,4 @@
-#include "learn/experiment_check.h"
+#include "study/experiment_check.h"
 
 #include <fmt/format.h>
 

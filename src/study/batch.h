@@ -1,7 +1,7 @@
 #pragma once
-// Running an experiment (learn/experiment.h): every needed training run in
+// Running an experiment (study/experiment.h): every needed training run in
 // dependency order, the selection of each stage's setting, and the
-// aggregation of the final runs (learn/aggregate.h). `hrl batch` is a thin
+// aggregation of the final runs (study/aggregate.h). `hrl batch` is a thin
 // wrapper around RunBatch.
 //
 // Results folder (results_dir, default results/<experiment>):
@@ -33,9 +33,9 @@
 #include <vector>
 
 #include "learn/executor.h"
-#include "learn/experiment.h"
-#include "learn/selection.h"
 #include "learn/training_run.h"
+#include "study/experiment.h"
+#include "study/selection.h"
 
 namespace hrlq {
 

@@ -1,4 +1,4 @@
-#include "learn/experiment.h"
+#include "study/experiment.h"
 
 #include <fmt/format.h>
 
@@ -13,26 +13,33 @@
 #include "core/error.h"
 #include "io/yaml_fields.h"
 #include "io/yaml_tree.h"
-#include "learn/experiment_check.h"
-#include "learn/stage_graph.h"
+#include "study/experiment_check.h"
+#include "study/stage_graph.h"
 #include "task/path_io.h"
 
 namespace hrlq {
 namespace fs = std::filesystem;
 
+namespace {
+// The metrics' names, once: for ToString, the parser and the YAML reader.
+const std::vector<std::pair<std::string, SelectionMetric>>& MetricNames() {
+  static const std::vector<std::pair<std::string, SelectionMetric>> names = {
+      {"final_eval_return", SelectionMetric::kFinalEvalReturn},
+      {"area_under_curve", SelectionMetric::kAreaUnderCurve},
+      {"steps_to_success", SelectionMetric::kStepsToSuccess}};
+  return names;
+}
+}  // namespace
+
 std::string_view ToString(SelectionMetric m) {
-  switch (m) {
-    case SelectionMetric::kFinalEvalReturn: return "final_eval_return";
-    case SelectionMetric::kAreaUnderCurve: return "area_under_curve";
-    case SelectionMetric::kStepsToSuccess: return "steps_to_success";
-  }
+  for (const auto& [name, metric] : MetricNames())
+    if (metric == m) return name;
   return "?";
 }
 
 std::optional<SelectionMetric> SelectionMetricFromString(std::string_view s) {
-  for (SelectionMetric m :
-       {SelectionMetric::kFinalEvalReturn, SelectionMetric::kAreaUnderCurve, SelectionMetric::kStepsToSuccess})
-    if (ToString(m) == s) return m;
+  for (const auto& [name, metric] : MetricNames())
+    if (name == s) return metric;
   return std::nullopt;
 }
 
@@ -112,10 +119,7 @@ std::vector<uint64_t> ReadSeeds(const YAML::Node& n, const std::string& source, 
 }
 
 void VisitSelectionRule(YamlFields& f, SelectionRule* r) {
-  f.Enum("by", &r->by,
-         {{"final_eval_return", SelectionMetric::kFinalEvalReturn},
-          {"area_under_curve", SelectionMetric::kAreaUnderCurve},
-          {"steps_to_success", SelectionMetric::kStepsToSuccess}});
+  f.Enum("by", &r->by, MetricNames());
   f.Field("last_evals", &r->last_evals);
 }
 
@@ -398,9 +402,7 @@ ExperimentStage ParseStage(const YAML::Node& sn, int index, const std::string& s
       throw InputError(
           source, KeyLine(sn, "name"), field + ".name",
           fmt::format("duplicate stage name '{}' (also stages[{}], line {})", st.name, other.index, other.line));
-  if (!st.select.IsValid(&err))
-    throw InputError(source, KeyLine(sn, "select"), field + ".select." + err.substr(0, err.find(':')),
-                     err.substr(err.find(':') + 2));
+  if (!st.select.IsValid(&err)) throw FieldError(source, KeyLine(sn, "select"), err, field + ".select.");
   CheckNotBatchOwned(sn, source, field, st.init_from.empty());
   if (!st.init_from.empty() && defaults && defaults.IsMap() && defaults["init_policy"])
     throw InputError(source, KeyLine(sn, "init_from"), field + ".init_from",
@@ -476,9 +478,7 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
     throw InputError(source, KeyLine(root, "results_dir"), "results_dir", "must not be empty");
   e.results_dir = results_dir.empty() ? fs::path("results") / e.name : fs::path(results_dir);
   std::string err;
-  if (!default_rule.IsValid(&err))
-    throw InputError(source, KeyLine(root, "select"), "select." + err.substr(0, err.find(':')),
-                     err.substr(err.find(':') + 2));
+  if (!default_rule.IsValid(&err)) throw FieldError(source, KeyLine(root, "select"), err, "select.");
   const std::vector<uint64_t> default_seeds =
       seeds_node ? ReadSeeds(seeds_node, source, "seeds") : std::vector<uint64_t>{};
   const std::vector<uint64_t> default_sweep =

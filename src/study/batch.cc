@@ -1,4 +1,4 @@
-#include "learn/batch.h"
+#include "study/batch.h"
 
 #include <fmt/format.h>
 
@@ -15,9 +15,10 @@
 #include "core/checks.h"
 #include "core/error.h"
 #include "core/folder_lock.h"
-#include "learn/aggregate.h"
+#include "core/progress_line.h"
 #include "learn/learning_curve.h"
-#include "task/path_io.h"
+#include "learn/run_spec.h"
+#include "study/aggregate.h"
 
 namespace hrlq {
 namespace fs = std::filesystem;
@@ -76,15 +77,7 @@ class Batch {
     TrainingConfig representative;  // a config this stage could run (for estimates)
   };
 
-  void Print(const std::string& line) const {
-    if (!o_.is_root) return;
-    if (o_.print)
-      o_.print(line);
-    else {
-      fmt::print("{}\n", line);
-      std::fflush(stdout);
-    }
-  }
+  void Print(const std::string& line) const { RootPrinter(o_.is_root, /*quiet=*/false, o_.print)(line); }
   int64_t Share(int64_t v) const { return o_.share_from_root ? o_.share_from_root(v) : v; }
 
   // Runs `f` on the root and gives its result to every rank; an exception on
@@ -108,6 +101,10 @@ class Batch {
     return Share(v);
   }
 
+  // A run's spec for probing its folder (its initial policy may not be
+  // trained yet); the batch's path files are read once.
+  RunSpec ProbeSpec(const TrainingConfig& c) const { return ResolveRun(c, &paths_, ResolveMode::kProbe); }
+
   const ExperimentStage& Stage(int i) const { return e_.stages[i]; }
   int InitDep(int i) const { return Stage(i).init_dep; }
   int InheritDep(int i) const { return Stage(i).inherit_dep; }
@@ -126,7 +123,8 @@ class Batch {
     const RunFolderInfo info = read_(dir);
     if (iterations) *iterations = info.iterations;
     std::string why;
-    const FolderMatch match = MatchRunFolder(c, info, &why);
+    // No manifest's hash: nothing to match (and nothing to resolve).
+    const FolderMatch match = info.config_hash.empty() ? FolderMatch::kEmpty : MatchRunFolder(ProbeSpec(c), info, &why);
     if (match == FolderMatch::kOther) {
       if (!strict) return RunState::kToDo;
       throw InputError((dir / "manifest.json").string(), 0, "config_hash",
@@ -141,12 +139,8 @@ class Batch {
     if (info.status.empty()) return RunState::kToDo;
     // An interrupted run's manifest holds the iteration it started from; its
     // progress file tells how far it got.
-    if (iterations && fs::exists(dir / "progress.csv")) {
-      std::istringstream in(ReadFileOrThrow(dir / "progress.csv", InputKind::kTable));
-      int64_t rows = -1;  // the header
-      for (std::string line; std::getline(in, line);) rows += !line.empty();
-      *iterations = std::max(*iterations, rows);
-    }
+    if (iterations && fs::exists(dir / "progress.csv"))
+      *iterations = std::max(*iterations, ProgressCsv::Read(dir / "progress.csv").Rows());
     return RunState::kPartial;
   }
 
@@ -234,6 +228,7 @@ class Batch {
   const RunFunction& run_;
   const RunFolderReader& read_;
   const fs::path results_;
+  mutable PathCache paths_;
   std::vector<StageState> st_;
   // Progress.
   int calls_total_ = 0, calls_done_ = 0;
@@ -282,7 +277,8 @@ std::vector<std::string> Batch::PlanLines() {
       todo += state == RunState::kToDo;
       std::string line = fmt::format("  {:<5} {}  {}", role, DirOf(i, set, seed).string(), ToString(state));
       if (state == RunState::kToDo)
-        if (const AdoptableRun* a = FindAdoptable(o_.adopt, ConfigOf(i, set, seed)))
+        if (const AdoptableRun* a =
+                o_.adopt.empty() ? nullptr : FindAdoptable(o_.adopt, ProbeSpec(ConfigOf(i, set, seed))))
           line += " (adopts the finished run " + a->dir.string() + ")";
       if (state == RunState::kDone) line += fmt::format(" ({} iterations)", iterations);
       if (state == RunState::kPartial) line += fmt::format(" ({} iterations logged)", iterations);
@@ -342,7 +338,7 @@ void Batch::DoRun(int i, const StageSetting& s, uint64_t seed, bool sweep, Batch
   br.before = static_cast<RunState>(RootDecides([&]() -> int64_t {
     RunState state = Probe(config, br.dir, &iterations);
     if (state == RunState::kToDo)
-      if (const AdoptableRun* a = FindAdoptable(o_.adopt, config)) {
+      if (const AdoptableRun* a = o_.adopt.empty() ? nullptr : FindAdoptable(o_.adopt, ProbeSpec(config))) {
         AdoptRunFolder(a->dir, config, br.dir);
         adopted = a->dir.string();
         state = Probe(config, br.dir, &iterations);
@@ -444,7 +440,7 @@ void Batch::Aggregate(BatchResult* r) {
     }
     if (w.config.task == LearningTask::kPath) {
       auto it = path_names.find(w.config.path);
-      if (it == path_names.end()) it = path_names.emplace(w.config.path, LoadPathFile(w.config.path)->name()).first;
+      if (it == path_names.end()) it = path_names.emplace(w.config.path, paths_.Get(w.config.path)->name()).first;
       sr.group = it->second;
     } else {
       sr.group = TaskName(w.config.task);
@@ -563,11 +559,12 @@ std::string BatchRunLabel(const std::string& run_name) {
 BatchResult RunBatchFile(const fs::path& file, BatchOptions options, Executor& executor, bool quiet) {
   options.is_root = executor.IsRoot();
   options.share_from_root = [&executor](int64_t v) { return executor.ShareFromRoot(v); };
-  const RunFunction run = [&executor, quiet](const TrainingConfig& config, const fs::path& dir) {
+  auto paths = std::make_shared<PathCache>();
+  const RunFunction run = [&executor, quiet, paths](const TrainingConfig& config, const fs::path& dir) {
     RunOptions ro;
     ro.quiet = quiet;
     ro.label = BatchRunLabel(config.name);
-    return RunTraining(config, dir, executor, ro);
+    return RunTraining(ResolveRun(config, paths.get()), dir, executor, ro);
   };
   return RunBatchFile(file, options, run);
 }
