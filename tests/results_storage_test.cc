@@ -1,11 +1,14 @@
 // results/README.md's storage policy for the committed reference results:
 // at most 25 MB in all and 1 MB per file; no ARS checkpoints, videos, sweep
 // tracks or simulated replay trajectories.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cstdint>
 #include <filesystem>
 #include <string>
+
+#include "cli_fixture.h"
 
 namespace hrlq {
 namespace {
@@ -32,6 +35,24 @@ TEST(ResultsStorage, ReferenceFolderKeepsItsPolicy) {
   }
   EXPECT_GT(files, 0);
   EXPECT_LE(total, kMaxTotal) << files << " files";
+}
+
+// The committed quick references are the runs of their experiment files:
+// `hrl batch --dry-run` over them plans nothing to train. They were trained
+// elsewhere (results/quick_v2, then moved) and before the run identity's
+// schema, the older one under the experiment name quick and on the v1
+// physics: the runs match by identity (learn/run_folder.h), not by the
+// names of their files.
+using CommittedResults = hrlq::testing::CliTest;
+TEST_F(CommittedResults, TheQuickReferencesAreTheRunsOfTheirExperimentFiles) {
+  for (const auto& [experiment, folder] : {std::pair{"bench/experiments/quick.yaml", "results/reference/quick_v2"},
+                                           std::pair{"bench/experiments/quick_v1.yaml", "results/reference/quick"}}) {
+    const auto r = Hrl(std::string("batch ") + experiment + " --results " + folder + " --dry-run", HRLQ_SOURCE_DIR);
+    EXPECT_EQ(r.status, 0) << experiment << ": " << r.err;
+    EXPECT_THAT(r.out, ::testing::ContainsRegex("total: [0-9]+ runs: [0-9]+ done, 0 partial, 0 to do"))
+        << experiment << ":\n"
+        << r.out.substr(r.out.size() > 2000 ? r.out.size() - 2000 : 0);
+  }
 }
 
 }  // namespace

@@ -108,12 +108,12 @@ TEST(SimConfig, APhysicsSectionWithoutTheNewFieldsReadsAsV1) {
   EXPECT_THAT(ErrorOf("physics:\n  ground_shape: hill\n").problem(), HasSubstr("plane, box"));
 }
 
-// A config of v1's settings is written as it was before the new fields (so
-// its text, and a run's config hash, are unchanged); other values are written.
-TEST(SimConfig, V1SettingsAreWrittenWithoutTheNewFields) {
+// Every field is written, the ones added since v1 too; a physics section
+// without them (a config written before them) reads as v1.
+TEST(SimConfig, EveryFieldIsWrittenAndAnOldSectionReadsAsV1) {
   const std::string v1 = Dump(SimOptions::Preset("v1"));
   for (const char* key : {"self_collision", "cone_friction", "ground_shape"}) {
-    EXPECT_EQ(v1.find(key), std::string::npos) << key;
+    EXPECT_NE(v1.find(key), std::string::npos) << key;
     EXPECT_NE(Dump(SimOptions::Preset("pybullet")).find(key), std::string::npos) << key;
   }
   EXPECT_EQ(Dump(SimOptionsFromYaml(SimOptionsToYaml(SimOptions::Preset("v1")), "sim.yaml")), v1);
@@ -124,7 +124,7 @@ TEST(SimConfig, V1SettingsAreWrittenWithoutTheNewFields) {
   const SimOptions c = LoadSimOptions(committed);
   EXPECT_EQ(c.physics.cone_friction, PhysicsV1::kConeFriction);
   EXPECT_EQ(c.physics.self_collision, PhysicsV1::kSelfCollision);
-  EXPECT_EQ(Dump(c).find("cone_friction"), std::string::npos);
+  EXPECT_THAT(Dump(c), HasSubstr("cone_friction: true"));
 }
 
 TEST(SimConfig, AnUnknownPresetNamesTheFileLineAndField) {

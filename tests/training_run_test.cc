@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cstring>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 
 #include "cli_fixture.h"
@@ -131,7 +133,7 @@ TEST_F(TrainingRun, AnUnreadableCheckpointOrConfigIsAWarningNotASilence) {
   const RunFolderInfo info = ReadRunFolder(dir_ / "run");
   EXPECT_EQ(info.status, "finished");
   EXPECT_EQ(info.checkpoint_iteration, -1);
-  EXPECT_EQ(info.budget_free_hash, "");
+  EXPECT_FALSE(info.saved.has_value());
   const std::vector<std::string> warnings = expect.messages();
   ASSERT_EQ(warnings.size(), 2u);
   EXPECT_THAT(warnings[0], HasSubstr("config.yaml: the run's config no longer reads"));
@@ -261,7 +263,7 @@ TEST_F(TrainingRun, APmtgSectionSetsThePmtgAndATransferCarriesIt) {
 // weights; another seed, others), zeros without it; absent from the config
 // text at 0; range-checked, and refused for a flat policy.
 TEST_F(TrainingRun, ARandomInitialHighLevelComesFromTheSeed) {
-  EXPECT_EQ(TrainingConfigText(Tiny("latent")).find("high_level_init_std"), std::string::npos);
+  EXPECT_THAT(TrainingConfigText(Tiny("latent")), HasSubstr("high_level_init_std: 0\n"));
   auto high_weights = [&](double std_dev, uint64_t seed, const std::string& name) {
     TrainingConfig c = Tiny("latent");
     c.high_level_init_std = std_dev;
@@ -295,7 +297,7 @@ TEST_F(TrainingRun, ARandomInitialHighLevelComesFromTheSeed) {
 // update they hold only ARS's step); absent from the config text at 0;
 // range-checked, refused for a flat policy and with a transferred low level.
 TEST_F(TrainingRun, ARandomInitialCommandMapComesFromTheSeed) {
-  EXPECT_EQ(TrainingConfigText(Tiny("latent")).find("low_level_command_init_std"), std::string::npos);
+  EXPECT_THAT(TrainingConfigText(Tiny("latent")), HasSubstr("low_level_command_init_std: 0\n"));
   auto low_weights = [&](double std_dev, uint64_t seed, const std::string& name) {
     TrainingConfig c = Tiny("latent");
     c.low_level_command_init_std = std_dev;
@@ -333,7 +335,7 @@ TEST_F(TrainingRun, ARandomInitialCommandMapComesFromTheSeed) {
 // the trained policy (flat too) and its file; refused for the pre-training,
 // which has no path.
 TEST_F(TrainingRun, AHighLevelInputReachesThePolicy) {
-  EXPECT_EQ(TrainingConfigText(Tiny("latent")).find("high_level_input"), std::string::npos);
+  EXPECT_THAT(TrainingConfigText(Tiny("latent")), HasSubstr("high_level_input: pose\n"));
   for (const std::string method : {"latent", "flat"}) {
     TrainingConfig c = Tiny(method);
     c.high_level_input = HighLevelInput::kPathFrame;
@@ -412,7 +414,7 @@ TEST_F(TrainingRun, StopAtGoalEndsAtTheFirstEvaluationThatReachesTheGoal) {
   c.path = path;
   c.episode_time_limit_s = 2.5;
   c.max_iterations = 3;
-  EXPECT_EQ(TrainingConfigText(c).find("stop_at_goal"), std::string::npos);
+  EXPECT_THAT(TrainingConfigText(c), HasSubstr("stop_at_goal: false\n"));
   RunTraining(c, dir_ / "full", exec, q);
   const LearningCurve full = ReadLearningCurve(dir_ / "full/progress.csv");
   ASSERT_EQ(full.env_steps.size(), 3u);
@@ -423,7 +425,7 @@ TEST_F(TrainingRun, StopAtGoalEndsAtTheFirstEvaluationThatReachesTheGoal) {
   TrainingConfig stop = c;
   stop.stop_at_goal = true;
   EXPECT_NE(TrainingConfigText(stop).find("stop_at_goal: true"), std::string::npos);
-  EXPECT_EQ(TrainingConfigBudgetFreeHash(stop), TrainingConfigBudgetFreeHash(c));
+  EXPECT_EQ(ResolveRun(stop).budget_free_identity, ResolveRun(c).budget_free_identity);
   const RunOutcome r = RunTraining(stop, dir_ / "stop", exec, q);
   EXPECT_EQ(r.iterations, static_cast<int64_t>(first + 1));
   EXPECT_THAT(Read(dir_ / "stop/manifest.json"), HasSubstr("reached the goal (stop_at_goal)"));
@@ -461,7 +463,7 @@ TEST_F(TrainingRun, EvalTimeLimitLengthensOnlyTheEvaluationEpisodes) {
   TrainingConfig c = Tiny("flat");  // training episodes of 0.3 s: 50 steps
   c.max_iterations = 2;
   c.ars.step_size = c.ars.noise_std = 1e-4;  // near the zero policy: the robot walks on for 0.9 s
-  EXPECT_EQ(TrainingConfigText(c).find("eval_time_limit_s"), std::string::npos);
+  EXPECT_THAT(TrainingConfigText(c), HasSubstr("eval_time_limit_s: 0\n"));
   RunTraining(c, dir_ / "plain", exec, q);
   TrainingConfig longer = c;
   longer.eval_time_limit_s = 0.9;  // 150 steps
@@ -614,7 +616,7 @@ TEST_F(TrainingRun, ExpertPretrainingRuns) {
 // flat and latent, in the pre-trained policy file, and carried by the
 // transfer to a high-level run whose config does not mention it.
 TEST_F(TrainingRun, AMirroredExpertLowLevelIsPreTrainedAndTransferred) {
-  EXPECT_EQ(TrainingConfigText(Tiny("expert")).find("low_level_mirror"), std::string::npos);
+  EXPECT_THAT(TrainingConfigText(Tiny("expert")), HasSubstr("low_level_mirror: false\n"));
   auto error = [](const std::string& text) {
     try {
       TrainingConfigFromYaml(LoadYamlString(text, "c.yaml"), "c.yaml");
@@ -643,6 +645,63 @@ TEST_F(TrainingRun, AMirroredExpertLowLevelIsPreTrainedAndTransferred) {
   t.freeze = {"low_level"};
   RunTraining(t, dir_ / "high", exec, q);
   EXPECT_TRUE(LoadPolicy(dir_ / "high/policy.json").spec().low_level_mirror);
+}
+
+// A run's identity (RunIdentity, schema 2) is its config without its name,
+// its path by geometry and its initial policy by its bytes: a run under
+// another name, or on a copy of its path file under another name, is the
+// same run; another geometry is not. A manifest of a later schema is
+// another config; one written before the schema (config_hash of a config
+// text that lacks the fields added since) still matches its config.
+TEST_F(TrainingRun, ARunIsTheSameRunWhateverItAndItsFilesAreCalled) {
+  ThreadExecutor exec(1);
+  const RunOptions q = Quiet();
+  TrainingConfig c = Tiny("flat");
+  c.max_iterations = 2;
+  RunTraining(c, dir_ / "run", exec, q);
+  const std::string manifest = Read(dir_ / "run/manifest.json");
+  EXPECT_THAT(manifest, HasSubstr("\"identity_schema\": 2"));
+  EXPECT_THAT(manifest, HasSubstr("\"identity\": \"" + ResolveRun(c).identity + "\""));
+
+  TrainingConfig renamed = c;
+  renamed.name = "another_name";
+  fs::copy_file(c.path, dir_ / "copy_of_path1.yaml");
+  renamed.path = (dir_ / "copy_of_path1.yaml").string();
+  EXPECT_EQ(ResolveRun(renamed).identity, ResolveRun(c).identity);
+  EXPECT_EQ(RunTraining(renamed, dir_ / "run", exec, q).status, RunStatus::kAlreadyFinished);
+
+  TrainingConfig moved = c;
+  moved.path = std::string(HRLQ_SOURCE_DIR) + "/paths/path2.yaml";
+  EXPECT_NE(ResolveRun(moved).identity, ResolveRun(c).identity);
+  EXPECT_THROW(RunTraining(moved, dir_ / "run", exec, q), InputError);
+
+  // Before the schema: a manifest with config_hash only, of a text without
+  // the fields written since (every field is written now).
+  std::string old_text;
+  {
+    std::istringstream in(Read(dir_ / "run/config.yaml"));
+    for (std::string line; std::getline(in, line);)
+      if (line != "stop_at_goal: false" && line != "eval_time_limit_s: 0" && line != "low_level_mirror: false" &&
+          line != "high_level_input: pose")
+        old_text += line + "\n";
+  }
+  ASSERT_NE(old_text, Read(dir_ / "run/config.yaml"));
+  nlohmann::json m = nlohmann::json::parse(manifest);
+  m.erase("identity_schema");
+  m.erase("identity");
+  m["config_hash"] = FileHashOfText(old_text);
+  Write("run/config.yaml", old_text);
+  Write("run/manifest.json", m.dump(2));
+  EXPECT_EQ(RunTraining(c, dir_ / "run", exec, q).status, RunStatus::kAlreadyFinished);
+
+  m["identity_schema"] = kRunIdentitySchema + 1;
+  Write("run/manifest.json", m.dump(2));
+  try {
+    RunTraining(c, dir_ / "run", exec, q);
+    FAIL() << "a manifest of a later identity schema was taken as this run";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("identity schema 3"));
+  }
 }
 
 }  // namespace

@@ -10,10 +10,10 @@
 namespace hrlq::seed_tags {
 
 // A training run's root seed (ars.seed).
-inline constexpr uint64_t kArsDirection = 1;             // ARS's perturbation k of an iteration
-inline constexpr uint64_t kArsPairEpisode = 2;           // the episodes of direction k's +/- pair
-inline constexpr uint64_t kArsEvalEpisode = 3;           // evaluation episode k of an iteration
-inline constexpr uint64_t kHighLevelInit = 0x484c494e4954ULL;  // "HLINIT": random initial high level
+inline constexpr uint64_t kArsDirection = 1;                       // ARS's perturbation k of an iteration
+inline constexpr uint64_t kArsPairEpisode = 2;                     // the episodes of direction k's +/- pair
+inline constexpr uint64_t kArsEvalEpisode = 3;                     // evaluation episode k of an iteration
+inline constexpr uint64_t kHighLevelInit = 0x484c494e4954ULL;      // "HLINIT": random initial high level
 inline constexpr uint64_t kLowLevelCommandInit = 0x4c4c434d44ULL;  // "LLCMD": random initial command map
 
 // An expert pre-training episode's seed.

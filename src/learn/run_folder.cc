@@ -16,6 +16,7 @@
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "io/yaml_fields.h"
 #include "learn/ars_checkpoint.h"
 #include "learn/learning_curve.h"
 #include "learn/run_spec.h"
@@ -45,6 +46,22 @@ nlohmann::json MachineJson() {
   return {{"hostname", host}, {"cpu", cpu}, {"hardware_threads", std::thread::hardware_concurrency()}};
 }
 
+std::string RunIdentity(TrainingConfig c, const std::string& path_hash, const std::string& init_policy_hash,
+                        bool budget_free) {
+  c.name.clear();
+  // A new policy without a pmtg section gets the default PMTG (as
+  // StartingPolicy): the same run as one that names it.
+  if (!c.pmtg && c.init_policy.empty()) c.pmtg = PmtgOptions{};
+  if (!c.init_policy.empty()) c.init_policy = "bytes " + init_policy_hash;
+  if (!c.path.empty()) c.path = "geometry " + path_hash;
+  if (budget_free) {
+    c.max_iterations = 0;
+    c.max_env_steps = 0;
+    c.stop_at_goal = false;
+  }
+  return FileHashOfText(fmt::format("hrlq run identity, schema {}\n", kRunIdentitySchema) + TrainingConfigText(c));
+}
+
 RunFolderInfo ReadRunFolder(const fs::path& run_dir) {
   RunFolderInfo info;
   std::optional<int64_t> manifest_iterations, manifest_env_steps;
@@ -55,6 +72,7 @@ RunFolderInfo ReadRunFolder(const fs::path& run_dir) {
     info.status = j.value("status", "");
     info.config_hash = j.value("config_hash", "");
     info.iterations = j.value("iterations", int64_t{0});
+    info.identity_schema = j.value("identity_schema", 1);
     info.init_policy_hash = j.value("init_policy_hash", "");
     info.path_hash = j.value("path_hash", "");
     if (j.contains("max_iterations")) manifest_iterations = j.at("max_iterations").get<int64_t>();
@@ -62,26 +80,33 @@ RunFolderInfo ReadRunFolder(const fs::path& run_dir) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(m.string(), 0, "", std::string("corrupt manifest: ") + e.what());
   }
-  // The folder's resolved config, for a comparison without budgets (a
-  // folder whose config no longer reads is simply not extensible).
+  // The folder's config as today's reader resolves it (a field added since
+  // the run was trained reads as its default, the old behaviour), with the
+  // budgets the run was trained to, the manifest's: a config.yaml edited in
+  // the folder to ask for more is then a longer budget (the run continues),
+  // not the run's own config (which would say finished). A folder whose
+  // config no longer reads matches only by its text's hash.
+  const fs::path config_file = run_dir / "config.yaml";
   try {
-    if (fs::exists(run_dir / "config.yaml")) {
-      TrainingConfig saved = LoadTrainingConfig((run_dir / "config.yaml").string());
-      // The budgets the run was trained to are the manifest's: a config.yaml
-      // edited in the folder to ask for more is then a longer budget (the
-      // run continues), not the run's own config (which would say finished).
+    if (fs::exists(config_file)) {
+      const std::string text = ReadFileOrThrow(config_file, InputKind::kConfig);
+      info.saved_text_hash = FileHashOfText(text);
+      TrainingConfig saved = TrainingConfigFromYaml(LoadYamlString(text, config_file.string()), config_file.string());
       if (manifest_iterations) saved.max_iterations = *manifest_iterations;
       if (manifest_env_steps) saved.max_env_steps = *manifest_env_steps;
-      info.budget_free_hash = TrainingConfigBudgetFreeHash(saved);
-      info.resolved_hash = TrainingConfigHash(saved);
+      // Before the schema, a new policy's config without a pmtg section
+      // trained the default PMTG of its day (per_leg until tg_simple): the
+      // run's policy file says which.
+      if (info.identity_schema < 2 && !saved.pmtg && saved.init_policy.empty() && fs::exists(run_dir / "policy.json"))
+        saved.pmtg = LoadPolicy(run_dir / "policy.json").spec().pmtg;
+      info.saved = std::move(saved);
     }
   } catch (const std::exception& e) {
-    // Not an error here: only a budget extension needs it, and that is then
-    // refused. Said, so that the refusal has its cause.
-    spdlog::warn("{}: the run's config no longer reads, so the run cannot be extended: {}",
-                 (run_dir / "config.yaml").string(), e.what());
-    info.budget_free_hash.clear();
-    info.resolved_hash.clear();
+    // Not an error here: only a match by identity needs it. Said, so that a
+    // refusal has its cause.
+    spdlog::warn("{}: the run's config no longer reads, so the run matches only a config of its exact text: {}",
+                 config_file.string(), e.what());
+    info.saved.reset();
   }
   try {
     if (fs::exists(run_dir / "checkpoint.json")) {
@@ -104,6 +129,11 @@ FolderMatch MatchRunFolder(const RunSpec& spec, const RunFolderInfo& info, std::
     return FolderMatch::kOther;
   };
   if (info.config_hash.empty()) return FolderMatch::kEmpty;
+  if (info.identity_schema > kRunIdentitySchema)
+    return other(
+        fmt::format("this folder's run has identity schema {}, this program knows {} at most (a newer "
+                    "hrlq wrote it)",
+                    info.identity_schema, kRunIdentitySchema));
   if (!config.init_policy.empty() && !info.init_policy_hash.empty() && spec.init_policy_hash != info.init_policy_hash)
     return other(fmt::format("its initial policy {} has changed since the run was trained", config.init_policy));
   // Runs trained before the manifest kept the path's hash are not checked.
@@ -112,11 +142,20 @@ FolderMatch MatchRunFolder(const RunSpec& spec, const RunFolderInfo& info, std::
         fmt::format("its path file {} describes another path (geometry, width, start, goal or time limit) "
                     "than the one the run was trained on",
                     config.path));
-  const std::string& hash = spec.config_hash;
-  if (info.config_hash == hash || (!info.resolved_hash.empty() && info.resolved_hash == hash))
-    return FolderMatch::kSame;
-  if (info.budget_free_hash.empty() || info.budget_free_hash != spec.budget_free_hash)
-    return other(fmt::format("this folder holds a run of another config ({} there, {} now)", info.config_hash, hash));
+  if (info.config_hash == spec.config_hash) return FolderMatch::kSame;
+  // The folder's identity, from its config and the files it was trained on
+  // (the spec's where the manifest does not say).
+  std::string identity, budget_free;
+  if (info.saved) {
+    const std::string& path_hash = info.path_hash.empty() ? spec.path_hash : info.path_hash;
+    const std::string& policy_hash = info.init_policy_hash.empty() ? spec.init_policy_hash : info.init_policy_hash;
+    identity = RunIdentity(*info.saved, path_hash, policy_hash, false);
+    budget_free = RunIdentity(*info.saved, path_hash, policy_hash, true);
+  }
+  if (!identity.empty() && identity == spec.identity) return FolderMatch::kSame;
+  if (budget_free.empty() || budget_free != spec.budget_free_identity)
+    return other(fmt::format("this folder holds a run of another config ({} there, {} now)", info.config_hash,
+                             spec.config_hash));
   if (info.checkpoint_iteration < 0)
     return other("this folder holds a run of the same config with another budget, and no checkpoint to continue from");
   const bool past = (config.max_iterations > 0 && info.checkpoint_iteration >= config.max_iterations) ||
@@ -152,11 +191,7 @@ std::vector<fs::path> RunFoldersIn(const fs::path& dir) {
 }
 
 std::string RunIdentityHash(const RunSpec& spec) {
-  TrainingConfig c = spec.config;
-  c.name.clear();
-  if (!c.init_policy.empty()) c.init_policy = "bytes " + spec.init_policy_hash;
-  if (!c.path.empty()) c.path = "geometry " + spec.path_hash;
-  return FileHashOfText(TrainingConfigText(c));
+  return RunIdentity(spec.config, spec.path_hash, spec.init_policy_hash, false);
 }
 
 std::vector<AdoptableRun> AdoptableRuns(const std::vector<fs::path>& dirs) {
@@ -176,7 +211,7 @@ std::vector<AdoptableRun> AdoptableRuns(const std::vector<fs::path>& dirs) {
       skip(std::string("its config does not read: ") + e.what());
       continue;
     }
-    if (spec.config_hash != info.config_hash && info.resolved_hash != info.config_hash) {
+    if (info.saved_text_hash != info.config_hash) {
       skip("its config.yaml is not the config the run was trained with (the manifest's config_hash differs)");
       continue;
     }

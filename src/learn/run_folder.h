@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,21 +22,42 @@ namespace hrlq {
 
 struct RunSpec;
 
+// The identity of a run: what makes two runs the same run whatever they or
+// their files are called. Schema 2 (kRunIdentitySchema): FNV-1a 64 of the
+// schema's name and the config's full text (every field, defaults
+// included) without its name, with the path by its geometry
+// (PathGeometryHash) and the initial policy by its bytes; budget-free:
+// without max_iterations, max_env_steps and stop_at_goal (two such runs
+// train the same iterations, one stops later). 16 hex digits.
+// A new policy's config without a pmtg section counts as one naming the
+// default PMTG. Schema 1 was the config text's hash alone (manifests
+// before the schema have only config_hash): such a folder's identity is
+// recomputed from its config.yaml, as today's reader resolves it (its PMTG,
+// when the section is absent, from its policy file: the default of its
+// day), and its manifest's path and policy hashes, so that old and
+// committed runs still match. A change of
+// what the identity covers bumps the schema; a manifest of a later schema
+// than this program's is another config.
+inline constexpr int kRunIdentitySchema = 2;
+std::string RunIdentity(TrainingConfig config, const std::string& path_hash, const std::string& init_policy_hash,
+                        bool budget_free);
+
 // Reads a run folder's manifest status ("running", "finished") and config
-// hash; empty strings if there is none. Also what a budget extension needs:
-// the budget-free hash of the folder's config.yaml, the iteration and steps
-// of its checkpoint (-1: none), and the hash of the initial policy it was
-// trained from (manifest; "" for folders written before it was recorded).
+// hash (of its config.yaml's text as written); empty strings if there is
+// none. Also what matching it to a spec needs: the folder's config as
+// today's reader resolves it, with the manifest's budgets (none when it
+// does not read), the hash of its config.yaml's bytes, the manifest's
+// identity schema (1 before the schema), the iteration and steps of its
+// checkpoint (-1: none), and the hashes of the initial policy and the path
+// it was trained on (manifest; "" for folders written before they were
+// recorded).
 struct RunFolderInfo {
   std::string status;
   std::string config_hash;
   int64_t iterations = 0;
-  std::string budget_free_hash;
-  // TrainingConfigHash of the folder's config.yaml as today's reader resolves
-  // it: a field added since the run was trained reads as its default (the old
-  // behaviour), so the run still matches the config it was trained with
-  // although the saved text, and so config_hash, lack the field.
-  std::string resolved_hash;
+  int identity_schema = 1;
+  std::optional<TrainingConfig> saved;
+  std::string saved_text_hash;  // FNV-1a of config.yaml's bytes
   int64_t checkpoint_iteration = -1;
   int64_t checkpoint_env_steps = -1;
   std::string init_policy_hash;
@@ -62,9 +84,7 @@ bool IsRunFolder(const std::filesystem::path& dir);
 // if it is not a folder or holds none.
 std::vector<std::filesystem::path> RunFoldersIn(const std::filesystem::path& dir);
 
-// What makes two runs the same run whatever they are called: the config
-// without its name, with the path file by its geometry (spec.path_hash)
-// and the initial policy by its bytes (spec.init_policy_hash). 16 hex digits.
+// RunIdentity of a spec (its budgets included).
 std::string RunIdentityHash(const RunSpec& spec);
 
 // A finished run another command trained (hrl train's results/train/<name>)

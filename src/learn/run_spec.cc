@@ -45,8 +45,8 @@ RunSpec ResolveRun(TrainingConfig config, PathCache* paths, ResolveMode mode) {
     }
   }
   s.config_hash = TrainingConfigHash(c);
-  s.budget_free_hash = TrainingConfigBudgetFreeHash(c);
-  s.identity = RunIdentityHash(s);
+  s.identity = RunIdentity(c, s.path_hash, s.init_policy_hash, false);
+  s.budget_free_identity = RunIdentity(c, s.path_hash, s.init_policy_hash, true);
   return s;
 }
 

@@ -23,11 +23,11 @@ struct RunSpec {
   // config.init_policy's low level; null without one (or, when probing, when
   // the file is not there yet).
   std::shared_ptr<const TransferableLowLevel> init_low_level;
-  std::string path_hash;         // PathGeometryHash of *path; "" without
-  std::string init_policy_hash;  // FNV-1a of the initial policy's bytes; "" without
-  std::string config_hash;       // TrainingConfigHash(config)
-  std::string budget_free_hash;  // TrainingConfigBudgetFreeHash(config)
-  std::string identity;          // RunIdentityHash: the run whatever it is called
+  std::string path_hash;             // PathGeometryHash of *path; "" without
+  std::string init_policy_hash;      // FNV-1a of the initial policy's bytes; "" without
+  std::string config_hash;           // TrainingConfigHash(config): its text's, as config.yaml has it
+  std::string identity;              // RunIdentity (learn/run_folder.h): the run whatever it is called
+  std::string budget_free_identity;  // the same without budgets
 };
 
 // Path files parsed once for many runs (a batch's runs share a few paths).

@@ -114,12 +114,12 @@ class PmtgYamlFields {
     f_.Enum(key, v, names);
   }
   // Reading: absent = the default (a pmtg section without `generator` is
-  // per_leg); writing: only a value other than the default.
+  // per_leg, as every config written before tg_simple); writing: always.
   template <class E>
   void EnumWithDefault(const char* key, E* v, const std::vector<std::pair<std::string, E>>& names, E default_value) {
-    if (f_.reading() ? f_.Has(key) : *v != default_value)
+    if (!f_.reading() || f_.Has(key))
       f_.Enum(key, v, names);
-    else if (f_.reading())
+    else
       *v = default_value;
   }
   void Field(const char* key, Eigen::Vector4d* v) {
@@ -153,27 +153,23 @@ void VisitTrainingConfig(YamlFields& f, TrainingConfig* c) {
   f.Field("latent_dim", &c->latent_dim);
   f.Field("high_level_bias", &c->high_level_bias);
   f.Field("low_level_bias", &c->low_level_bias);
-  if (f.reading() ? f.Has("low_level_mirror") : c->low_level_mirror) f.Field("low_level_mirror", &c->low_level_mirror);
-  if (f.reading() ? f.Has("high_level_input") : c->high_level_input != HighLevelInput::kPose)
-    f.Enum("high_level_input", &c->high_level_input, HighLevelInputNames());
+  f.Field("low_level_mirror", &c->low_level_mirror);
+  f.Enum("high_level_input", &c->high_level_input, HighLevelInputNames());
   f.Enum("task", &c->task, TaskNames());
   f.Field("path", &c->path);
   f.Field("episode_time_limit_s", &c->episode_time_limit_s);
-  if (f.reading() ? f.Has("eval_time_limit_s") : c->eval_time_limit_s != 0)
-    f.Field("eval_time_limit_s", &c->eval_time_limit_s);
+  f.Field("eval_time_limit_s", &c->eval_time_limit_s);
   f.Field("no_progress_s", &c->no_progress_s);
   f.Field("no_progress_m", &c->no_progress_m);
   f.Field("init_policy", &c->init_policy);
-  if (f.reading() ? f.Has("high_level_init_std") : c->high_level_init_std != 0)
-    f.Field("high_level_init_std", &c->high_level_init_std);
-  if (f.reading() ? f.Has("low_level_command_init_std") : c->low_level_command_init_std != 0)
-    f.Field("low_level_command_init_std", &c->low_level_command_init_std);
+  f.Field("high_level_init_std", &c->high_level_init_std);
+  f.Field("low_level_command_init_std", &c->low_level_command_init_std);
   f.Field("freeze", &c->freeze);
   f.Section("ars", [&](YamlFields& a) { VisitArsOptions(a, &c->ars); });
   f.Field("max_iterations", &c->max_iterations);
   f.Field("max_env_steps", &c->max_env_steps);
   f.Field("checkpoint_every", &c->checkpoint_every);
-  if (f.reading() ? f.Has("stop_at_goal") : c->stop_at_goal) f.Field("stop_at_goal", &c->stop_at_goal);
+  f.Field("stop_at_goal", &c->stop_at_goal);
   if (f.reading()) {
     const YAML::Node s = f.Raw("sim");
     if (s) {
@@ -262,14 +258,6 @@ std::string Fnv1a64(const std::string& bytes) {
 std::string TrainingConfigHash(const TrainingConfig& c) { return Fnv1a64(TrainingConfigText(c)); }
 
 std::string FileHashOfText(const std::string& text) { return Fnv1a64(text); }
-
-std::string TrainingConfigBudgetFreeHash(const TrainingConfig& c) {
-  TrainingConfig free = c;
-  free.max_iterations = 0;
-  free.max_env_steps = 0;
-  free.stop_at_goal = false;
-  return Fnv1a64(TrainingConfigText(free));
-}
 
 std::string PathGeometryHash(const Path& path) {
   const Path* p = &path;

@@ -1,8 +1,8 @@
 #pragma once
 // A training run's config: the struct, its validation, its one visitor (YAML
-// in and out; the saved text is what the hashes identify), and the hashes
-// that match a run folder to a config. The format is documented in
-// bench/EXPERIMENTS.md.
+// in and out: every field is written, defaults included), and the hashes of
+// its text and of a path's geometry (a run's identity, built from them, is
+// in learn/run_folder.h). The format is documented in bench/EXPERIMENTS.md.
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
@@ -30,13 +30,11 @@ struct TrainingConfig {
   bool low_level_bias = false;
   // Expert only: a mirror-symmetric low level (PolicySpec::low_level_mirror,
   // a declared variant, not the paper's). Set on the pre-training; a stage
-  // that reuses the low level gets it from the policy file. Written only when
-  // true (hashes of configs without it stay).
+  // that reuses the low level gets it from the policy file.
   bool low_level_mirror = false;
   // What the high level (flat: its first four inputs) sees: "pose", the
   // paper's world pose, or "path", the pose in the path's frame (a declared
-  // variant; PolicySpec::high_level_input). Task path only. Written only
-  // when not pose (hashes of configs without it stay).
+  // variant; PolicySpec::high_level_input). Task path only.
   HighLevelInput high_level_input = HighLevelInput::kPose;
   // Task.
   LearningTask task = LearningTask::kPath;  // "path" | "expert_pretrain"
@@ -48,8 +46,7 @@ struct TrainingConfig {
   // recorded final episode), s; 0: as the training episodes. With
   // episode_time_limit_s longer than the path's limit and this at the
   // path's, training episodes run on past the limit while the goal is
-  // judged within it. Written only when not 0 (hashes of configs without it
-  // stay).
+  // judged within it.
   double eval_time_limit_s = 0;
   // End an episode (training and evaluation) that has not advanced
   // no_progress_m along the path for no_progress_s seconds (0: never, the
@@ -64,15 +61,14 @@ struct TrainingConfig {
   // starts at a saddle: a command is 0 whatever the pose, so perturbing the
   // low level's command weights changes nothing, and perturbing the high
   // level changes nothing while those weights are 0. 0 (default): zeros, as
-  // ARS starts. Written only when not 0 (hashes of configs without it stay).
+  // ARS starts.
   double high_level_init_std = 0;
   // The low level's weights on the command inputs (the last CommandDim()
   // columns of low_level.weights) drawn from N(0, std^2) (another stream of
   // ars.seed) instead of zeros, the rest of the low level at zero: from the
   // first update every command moves the PMTG's parameters, so the low level
   // starts with a repertoire for ARS to shape rather than none. A new low
-  // level only (not with init_policy). 0 (default): zeros. Written only when
-  // not 0 (hashes of configs without it stay).
+  // level only (not with init_policy). 0 (default): zeros.
   double low_level_command_init_std = 0;
   // Parameter blocks held fixed: [low_level] for transfer.
   std::vector<std::string> freeze;
@@ -87,9 +83,8 @@ struct TrainingConfig {
   // those of the same run without it, which would go on to the budget. For
   // experiments that measure steps until the goal and need no more (the
   // transfer stages). Task path only. Like the budgets, not part of the
-  // budget-free hash: such a run can be continued with a larger budget or
-  // without the stop. Written only when true (hashes of configs without it
-  // stay).
+  // budget-free identity: such a run can be continued with a larger budget
+  // or without the stop.
   bool stop_at_goal = false;
   SimOptions sim;
   ExpertRewardOptions expert;  // task expert_pretrain
@@ -97,8 +92,7 @@ struct TrainingConfig {
   // control_period_s, which is the sim's; absent fields keep their
   // defaults). Absent: the defaults, or, with init_policy, the transferred
   // low level's PMTG (a low level runs only on the PMTG it was trained on).
-  // Written only when present, so configs without it keep their text and
-  // hashes.
+  // Written when present.
   std::optional<PmtgOptions> pmtg;
 
   bool IsValid(std::string* error) const;
@@ -121,10 +115,6 @@ std::string TrainingConfigText(const TrainingConfig& c);  // the YAML, as saved
 // 16 hex digits (FNV-1a 64 of TrainingConfigText), identifies a config.
 std::string TrainingConfigHash(const TrainingConfig& c);
 
-// Hash of the config without its budgets (max_iterations, max_env_steps):
-// two configs with the same budget-free hash train the same sequence of
-// iterations, one just stops later.
-std::string TrainingConfigBudgetFreeHash(const TrainingConfig& c);
 // 16 hex digits (FNV-1a 64) of `text`, as TrainingConfigHash hashes a config's.
 std::string FileHashOfText(const std::string& text);
 // 16 hex digits (FNV-1a 64) of the geometry of a path: its parsed spec

@@ -136,6 +136,8 @@ nlohmann::json StartManifest(const RunSpec& spec, const Executor& executor, cons
                              {"version", kVersion},
                              {"git", kGitDescribe},
                              {"config_hash", spec.config_hash},
+                             {"identity_schema", kRunIdentitySchema},
+                             {"identity", spec.identity},
                              {"name", config.name},
                              {"seed", config.ars.seed},
                              {"status", "running"},

@@ -181,9 +181,10 @@ void VisitSimOptions(Fields& f, SimOptions* o) {
   // A physics section read without a preset starts from v1's values of the
   // fields added since (see PhysicsV1).
   const bool physics_is_v1 = f.reading() && f.Has("physics") && !f.Has("preset");
-  // Such a field is written only when it differs from v1's value.
-  auto since_v1 = [](Fields& p, const char* key, auto* v, auto v1, auto visit) {
-    if (p.reading() ? p.Has(key) : *v != v1) visit(p, key, v);
+  // Such a field is read when present (absent: v1's value, above) and
+  // always written.
+  auto since_v1 = [](Fields& p, const char* key, auto* v, auto /*v1*/, auto visit) {
+    if (!p.reading() || p.Has(key)) visit(p, key, v);
   };
   f.Section("model", [&](Fields& m) {
     m.Field("merge_fixed_links", &o->model.merge_fixed_links);
