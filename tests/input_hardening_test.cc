@@ -1,4 +1,4 @@
-// The classes of failure a hostile probe of every command found (issue 9),
+// The classes of failure a hostile probe of every command found,
 // one table per class, each case run through the real `hrl`: outputs,
 // numbers, YAML/JSON strictness, run names and folders, messages.
 #include <gmock/gmock.h>

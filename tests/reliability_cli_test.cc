@@ -1,4 +1,4 @@
-// Outputs under adverse conditions, through the real `hrl` (issue 12): a full
+// Outputs under adverse conditions, through the real `hrl`: a full
 // disk, a read-only results folder and a missing input, for hrl train, batch,
 // eval and figure. Each must fail with exit status 2 and one line on stderr
 // naming what is wrong, and leave the good outputs already there byte for

@@ -116,7 +116,7 @@ TEST(CmdFigure, UnwritableOutputAndWrongPolicies) {
   EXPECT_FALSE(fs::exists(Dir() / "e.png"));
 }
 
-// Seeds of the analysis commands are checked like the engine's (issue 9):
+// Seeds of the analysis commands are checked like the engine's:
 // CLI11 alone wraps -1 and saturates overflows to 2^64 - 1.
 TEST(CmdFigure, SeedsOutsideTheirRangeAreRefused) {
   const fs::path pol = Dir() / "latent_seed.json";

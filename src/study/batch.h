@@ -41,6 +41,9 @@ namespace hrlq {
 
 using RunFunction = std::function<RunOutcome(const TrainingConfig&, const std::filesystem::path& run_dir)>;
 using RunFolderReader = std::function<RunFolderInfo(const std::filesystem::path& run_dir)>;
+// What a batch reads of a run folder by default: the RunFolder's own state
+// (RunFolder::Info, the object RunTraining writes through).
+inline RunFolderInfo ReadRunFolderState(const std::filesystem::path& run_dir) { return RunFolder(run_dir).Info(); }
 
 struct BatchOptions {
   // Stages to run (names); empty: all. A stage's dependencies that are not
@@ -95,11 +98,11 @@ struct BatchResult {
 // Runs the experiment; see the top of this file. Throws InputError for a bad
 // plan (before anything runs) or what the RunFunction throws.
 BatchResult RunBatch(const Experiment& experiment, const BatchOptions& options, const RunFunction& run,
-                     const RunFolderReader& read_folder = ReadRunFolder);
+                     const RunFolderReader& read_folder = ReadRunFolderState);
 
 // LoadExperiment(file), then RunBatch: a malformed file runs nothing.
 BatchResult RunBatchFile(const std::filesystem::path& file, const BatchOptions& options, const RunFunction& run,
-                         const RunFolderReader& read_folder = ReadRunFolder);
+                         const RunFolderReader& read_folder = ReadRunFolderState);
 
 // The label of a batch run in progress lines: its name without the
 // experiment ("stage/setting/seed<k>" of "experiment/stage/setting/seed<k>").
