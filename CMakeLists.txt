@@ -37,6 +37,12 @@ endif()
 
 option(HRLQ_WITH_MPI "Build MPI support (Open MPI) for multi-machine training" ON)
 option(HRLQ_WITH_ANALYSIS "Build the analysis tools (OpenCV, OSMesa, Ceres)" ON)
+# The Python module (python/, pybind11) links the engine's static libraries
+# into a shared object, so they are compiled position-independent.
+option(HRLQ_WITH_PYTHON "Build the Python module hrlq (pybind11, Debian's /usr/bin/python3)" ON)
+if(HRLQ_WITH_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 find_package(PkgConfig REQUIRED)
 # Double-precision Bullet: the pkg-config module carries BT_USE_DOUBLE_PRECISION.
@@ -117,7 +123,7 @@ hrlq_layer(task DEPENDS core io
 
 hrlq_layer(control DEPENDS core sim io task
   SOURCES evaluation.cc evaluation.h expert_reward.cc expert_reward.h hierarchical_policy.cc hierarchical_policy.h
-          linear_policy.cc linear_policy.h pmtg.cc pmtg.h policy_io.cc policy_io.h
+          linear_policy.cc linear_policy.h path_episode.cc path_episode.h pmtg.cc pmtg.h policy_io.cc policy_io.h
           rollout.cc rollout.h
   PUBLIC_LIBS nlohmann_json::nlohmann_json)
 
@@ -252,6 +258,13 @@ if(HRLQ_WITH_ANALYSIS AND EXISTS ${CMAKE_SOURCE_DIR}/analysis/CMakeLists.txt)
   add_subdirectory(analysis)
   # The steering probe measures steering authority (analysis/steering).
   target_link_libraries(steering_probe PRIVATE hrlq_steering)
+endif()
+
+# ---------------------------------------------------------------------------
+# The Python module: build/python/hrlq (README.md, "Python").
+# ---------------------------------------------------------------------------
+if(HRLQ_WITH_PYTHON)
+  add_subdirectory(python)
 endif()
 
 # ---------------------------------------------------------------------------

@@ -12,7 +12,8 @@ DEB_PACKAGES := build-essential cmake pkg-config git \
   libgtest-dev libgmock-dev libbenchmark-dev libopenmpi-dev openmpi-bin \
   libosmesa6-dev libopencv-dev libceres-dev libplplot-dev plplot-driver-cairo \
   gnuplot-nox fonts-dejavu-core libprotobuf-dev protobuf-compiler \
-  clang libclang-rt-dev libomp-dev clang-format
+  clang libclang-rt-dev libomp-dev clang-format \
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 
 .PHONY: all build deps test test-fast bench clean run format format-check figures sanitize tsan fuzz reproduce-all pipeline compare
 
@@ -282,7 +283,9 @@ format-check:
 # build is untouched; not run by CI (they take longer than its 20 minutes).
 # Run them niced on a shared machine: `nice -n 15 make sanitize JOBS=1`.
 # ---------------------------------------------------------------------------
-SAN_COMMON := -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+# The Python module is left out: a sanitized extension needs the sanitizer's
+# runtime loaded before the interpreter.
+SAN_COMMON := -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DHRLQ_WITH_PYTHON=OFF \
   $(if $(CCACHE),-DCMAKE_CXX_COMPILER_LAUNCHER=$(CCACHE))
 # EIGEN_MALLOC_ALREADY_ALIGNED=1: under -fsanitize=address Eigen switches to its
 # hand-made aligned allocator (malloc + 16 bytes, pointer shifted), while

@@ -48,6 +48,7 @@ class ProgressCsv {
   // InputError naming the file if it does not read (ReadFileOrThrow).
   static ProgressCsv Read(const std::filesystem::path& progress_csv);
   const std::string& source() const { return source_; }
+  const std::string& text() const { return text_; }  // the file as read
   // The rows whose first cell (the iteration) is an integer of at most
   // `iteration`, each with its newline: what a resume at that checkpoint keeps.
   std::string RowsUpTo(int64_t iteration, int64_t* count) const;

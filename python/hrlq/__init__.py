@@ -1,0 +1,149 @@
+"""hrlq from Python: the simulated Minitaur path task, policies and results.
+
+The simulation, the PMTG and the task run in C++ (the compiled ``hrlq._hrlq``)
+with the GIL released; this file gives them gymnasium's conventions. Build
+with ``make``, then ``PYTHONPATH=build/python /usr/bin/python3``::
+
+    import hrlq
+    env = hrlq.PathEnv("paths/path1.yaml")
+    obs, info = env.reset(seed=0)
+    obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+
+gymnasium is optional (Debian does not package it): when it is importable the
+spaces are ``gymnasium.spaces.Box`` and ``PathEnv`` is registered as
+``hrlq/Path-v0``; otherwise ``hrlq.Box`` has the same attributes.
+"""
+
+import math
+
+import numpy as np
+
+from . import _hrlq
+from ._hrlq import Policy, episode_seed, evaluate, path_geometry, read_progress, read_table
+
+__all__ = ["PathEnv", "Policy", "Box", "episode_seed", "evaluate", "path_geometry", "read_progress", "read_table",
+           "read_trajectory", "read_summary", "to_pandas"]
+
+try:  # pragma: no cover - depends on the machine
+    import gymnasium as _gym
+except ImportError:  # Debian 12 has no gymnasium package
+    _gym = None
+
+
+class Box:
+    """A box of float64 values, as gymnasium.spaces.Box (low, high, shape, dtype, sample, contains)."""
+
+    def __init__(self, low, high, shape, dtype=np.float64, seed=None):
+        self.shape = tuple(shape)
+        self.dtype = np.dtype(dtype)
+        self.low = np.full(self.shape, low, dtype=self.dtype)
+        self.high = np.full(self.shape, high, dtype=self.dtype)
+        self._rng = np.random.default_rng(seed)
+
+    def seed(self, seed=None):
+        self._rng = np.random.default_rng(seed)
+
+    def sample(self):
+        lo = np.where(np.isfinite(self.low), self.low, -1.0)
+        hi = np.where(np.isfinite(self.high), self.high, 1.0)
+        return self._rng.uniform(lo, hi).astype(self.dtype)
+
+    def contains(self, x):
+        x = np.asarray(x)
+        return x.shape == self.shape and bool(np.all(x >= self.low) and np.all(x <= self.high))
+
+    def __repr__(self):
+        return f"Box({self.low.min()}, {self.high.max()}, {self.shape}, {self.dtype})"
+
+
+def _box(low, high, shape):
+    if _gym is not None:  # pragma: no cover
+        return _gym.spaces.Box(low=low, high=high, shape=shape, dtype=np.float64)
+    return Box(low, high, shape)
+
+
+class PathEnv:
+    """The path task at the low-level step (the paper's flat method).
+
+    Action: the PMTG's 16 inputs (a low level's outputs: 8 leg residuals and
+    8 trajectory-generator parameters), each clipped to [-1, 1] by the PMTG.
+    Observation: the flat policy's 16 raw inputs (base x, y, cos and sin of
+    yaw or, with ``observation="path"``, the path frame; the PMTG's 8 phase
+    values; the 4 IMU values). Reward: metres gained along the path.
+    ``terminated``: goal, fall, left the path; ``truncated``: the time limit.
+    ``info``: progress, goal_reached, fell, termination, position, yaw,
+    time_s, steps, along_path_m, episode_return.
+
+    Seeding: ``reset(seed=s)`` starts a sequence of episodes whose sensor
+    noise is episode e's of ``hrl eval --seed s`` (``episode_seed(s, e)``),
+    so a policy acting here gives hrl eval's episodes; ``reset()`` goes on
+    to the next episode of the sequence.
+
+    Arguments: ``path`` (a path file), ``preset`` or ``sim_config`` (a YAML
+    simulation config), ``time_limit_s`` (0: the path file's), ``pmtg`` (a
+    ``Policy`` whose PMTG to use, or "tg_simple" (default) or "per_leg"),
+    ``observation`` ("pose" or "path"). A bad argument raises ValueError
+    naming it.
+    """
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, path, preset="default", sim_config="", time_limit_s=0.0, pmtg=None, observation="pose"):
+        self._episode = _hrlq.PathEpisode(str(path), preset=preset, sim_config=str(sim_config),
+                                          time_limit_s=float(time_limit_s), pmtg=pmtg, observation=observation)
+        self.observation_space = _box(-math.inf, math.inf, (_hrlq.PathEpisode.obs_dim,))
+        self.action_space = _box(-1.0, 1.0, (_hrlq.PathEpisode.action_dim,))
+        self.control_period_s = self._episode.control_period_s
+        self._root = 0
+        self._next = 0
+        self._running = False
+
+    def reset(self, seed=None, options=None):
+        if options:
+            raise ValueError(f"options: PathEnv takes none, got {sorted(options)}")
+        if seed is not None:
+            if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+                raise ValueError(f"seed: expected a non-negative integer, got {seed!r}")
+            self._root, self._next = int(seed), 0
+            self.action_space.seed(int(seed))
+        obs = self._episode.reset(episode_seed(self._root, self._next))
+        self._next += 1
+        self._running = True
+        return obs, self._episode.info()
+
+    def step(self, action):
+        if not self._running:
+            raise ValueError("step: the episode is over (or not started); call reset()")
+        a = np.asarray(action, dtype=np.float64)
+        obs, reward, terminated, truncated = self._episode.step(a)
+        if terminated or truncated:
+            self._running = False
+        return obs, reward, terminated, truncated, self._episode.info()
+
+    def close(self):
+        self._running = False
+
+
+def read_trajectory(file):
+    """A trajectory CSV (hrl eval --trajectory, a run's eval_trajectory.csv) as columns of numpy arrays."""
+    return read_table(str(file))
+
+
+def read_summary(folder):
+    """An experiment's summary.csv (hrl batch) as columns; names as lists of str, numbers as arrays."""
+    import os
+    return read_table(os.path.join(str(folder), "summary.csv"),
+                      text_columns=["path", "method", "stage", "setting"])
+
+
+def to_pandas(columns):
+    """Columns (read_progress, read_trajectory, read_summary) as a pandas DataFrame, when pandas is installed."""
+    import pandas as pd  # optional
+    return pd.DataFrame({k: list(v) if isinstance(v, list) else v for k, v in columns.items()})
+
+
+if _gym is not None:  # pragma: no cover
+    try:
+        _gym.register(id="hrlq/Path-v0", entry_point="hrlq:PathEnv")
+    except Exception:  # already registered
+        pass

@@ -1,0 +1,324 @@
+// The compiled part of the Python module `hrlq` (python/hrlq/__init__.py
+// wraps it in gymnasium's conventions): the low-level path episode, policy
+// files, evaluation as `hrl eval` runs it, and the readers of run folders and
+// tables. The simulation runs with the GIL released. Every InputError (a bad
+// file, field or argument) is a ValueError naming it.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "control/evaluation.h"
+#include "control/path_episode.h"
+#include "control/policy_io.h"
+#include "core/atomic_file.h"
+#include "core/csv.h"
+#include "core/error.h"
+#include "core/random.h"
+#include "io/sim_config.h"
+#include "learn/ars.h"
+#include "learn/learning_curve.h"
+#include "task/path_io.h"
+
+namespace py = pybind11;
+namespace fs = std::filesystem;
+
+namespace hrlq::python {
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// A 1-D float64 array of `n` values from `a`, or ValueError naming `what`.
+Eigen::Map<const Eigen::VectorXd> Vector(const Array& a, int n, const char* what) {
+  if (a.ndim() != 1 || a.shape(0) != n)
+    throw InputError(
+        what, 0, "", "expected a 1-D array of " + std::to_string(n) + " numbers, got shape " + [&] {
+          std::string s = "(";
+          for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
+          return s + (a.ndim() == 1 ? ",)" : ")");
+        }());
+  return Eigen::Map<const Eigen::VectorXd>(a.data(), n);
+}
+
+py::array_t<double> ToArray(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  py::array_t<double> out(v.size());
+  std::copy(v.data(), v.data() + v.size(), out.mutable_data());
+  return out;
+}
+
+SimOptions SimFrom(const std::string& preset, const std::string& sim_config) {
+  if (!sim_config.empty()) return LoadSimOptions(sim_config);
+  const auto names = SimOptions::PresetNames();
+  if (std::find(names.begin(), names.end(), preset) == names.end()) {
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw InputError("preset", 0, "", "unknown preset '" + preset + "' (" + list + ")");
+  }
+  return SimOptions::Preset(preset);
+}
+
+HighLevelInput InputFrom(const std::string& observation) {
+  if (observation == "pose") return HighLevelInput::kPose;
+  if (observation == "path") return HighLevelInput::kPathFrame;
+  throw InputError("observation", 0, "", "expected 'pose' or 'path', got '" + observation + "'");
+}
+
+void CheckTimeLimit(double time_limit_s) {
+  if (!(std::isfinite(time_limit_s) && time_limit_s >= 0 && time_limit_s <= 3600))
+    throw InputError("time_limit_s", 0, "",
+                     "must be in [0, 3600] s (0: the path file's), got " + std::to_string(time_limit_s));
+}
+
+struct Policy {
+  explicit Policy(const std::string& policy_file)
+      : file(policy_file), policy(LoadPolicy(policy_file)), norm(policy.normalisation()) {}
+  std::string file;
+  HierarchicalPolicy policy;
+  ObsNormalisation norm;
+};
+
+class Episode {
+ public:
+  Episode(const std::string& path_file, const std::string& preset, const std::string& sim_config, double time_limit_s,
+          const py::object& pmtg, const std::string& observation) {
+    CheckTimeLimit(time_limit_s);
+    PathEpisodeOptions o;
+    o.sim = SimFrom(preset, sim_config);
+    o.input = InputFrom(observation);
+    if (time_limit_s > 0) o.task.time_limit_s = time_limit_s;
+    if (pmtg.is_none()) {
+      o.pmtg = PmtgOptions{};
+    } else if (py::isinstance<Policy>(pmtg)) {
+      o.pmtg = pmtg.cast<const Policy&>().policy.spec().pmtg;
+    } else if (py::isinstance<py::str>(pmtg)) {
+      const std::string g = pmtg.cast<std::string>();
+      if (g == "tg_simple")
+        o.pmtg = PmtgOptions::TgSimpleDefaults();
+      else if (g == "per_leg")
+        o.pmtg = PmtgOptions::PerLegDefaults();
+      else
+        throw InputError("pmtg", 0, "", "expected a Policy, 'tg_simple' or 'per_leg', got '" + g + "'");
+    } else {
+      throw InputError("pmtg", 0, "", "expected a Policy, 'tg_simple' or 'per_leg'");
+    }
+    episode_ = std::make_unique<PathEpisode>(LoadPathFile(path_file), o);
+    obs_.setZero(PathEpisode::kObsDim);
+  }
+
+  py::array_t<double> Reset(uint64_t noise_seed) {
+    {
+      py::gil_scoped_release release;
+      episode_->Reset(noise_seed, obs_);
+    }
+    started_ = true;
+    return ToArray(obs_);
+  }
+
+  py::tuple Step(const Array& action) {
+    if (!started_) throw InputError("step", 0, "", "call reset() first");
+    if (episode_->done()) throw InputError("step", 0, "", "the episode is over; call reset()");
+    const Eigen::Map<const Eigen::VectorXd> a = Vector(action, PathEpisode::kActionDim, "action");
+    for (int i = 0; i < a.size(); ++i)
+      if (!std::isfinite(a[i]))
+        throw InputError("action", 0, "", "holds a NaN or infinite value at " + std::to_string(i));
+    const Vec16 u = a;
+    PathEpisodeStep s;
+    {
+      py::gil_scoped_release release;
+      s = episode_->Step(u, obs_);
+    }
+    return py::make_tuple(ToArray(obs_), s.reward, s.terminated, s.truncated);
+  }
+
+  py::dict Info() const {
+    py::dict d;
+    const Eigen::Vector3d p = episode_->base_position(), rpy = episode_->base_rpy();
+    d["progress"] = episode_->progress();
+    d["goal_reached"] = episode_->termination() == Termination::kGoal;
+    d["fell"] = episode_->fell();
+    d["termination"] = std::string(ToString(episode_->termination()));
+    d["position"] = py::make_tuple(p.x(), p.y(), p.z());
+    d["yaw"] = rpy.z();
+    d["time_s"] = episode_->time_s();
+    d["steps"] = episode_->steps();
+    d["along_path_m"] = episode_->along_path_m();
+    d["episode_return"] = episode_->episode_return();
+    return d;
+  }
+
+  double ControlPeriod() const { return episode_->options().sim.control_period_s; }
+
+ private:
+  std::unique_ptr<PathEpisode> episode_;
+  Eigen::VectorXd obs_;
+  bool started_ = false;
+};
+
+py::dict Columns(const CsvTable& t) {
+  py::dict d;
+  for (size_t c = 0; c < t.header.size(); ++c) {
+    const std::string& name = t.header[c];
+    if (std::find(t.text_columns.begin(), t.text_columns.end(), name) != t.text_columns.end()) {
+      py::list cells;
+      for (size_t r = 0; r < t.rows.size(); ++r) cells.append(t.Text(r, name));
+      d[name.c_str()] = cells;
+      continue;
+    }
+    py::array_t<double> col(static_cast<py::ssize_t>(t.rows.size()));
+    for (size_t r = 0; r < t.rows.size(); ++r) col.mutable_data()[r] = t.rows[r][c];
+    d[name.c_str()] = col;
+  }
+  return d;
+}
+
+}  // namespace
+
+}  // namespace hrlq::python
+
+using namespace hrlq;
+using namespace hrlq::python;
+
+PYBIND11_MODULE(_hrlq, m) {
+  m.doc() = "hrlq: the simulated Minitaur path task, policies and results (compiled part)";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  py::class_<Policy>(m, "Policy", "A policy file (hrl train's policy.json)")
+      .def(py::init<const std::string&>(), py::arg("file"))
+      .def_property_readonly("file", [](const Policy& p) { return p.file; })
+      .def_property_readonly("method", [](const Policy& p) { return std::string(MethodName(p.policy.method())); })
+      .def_property_readonly("command_dim", [](const Policy& p) { return p.policy.spec().CommandDim(); })
+      .def_property_readonly("num_parameters", [](const Policy& p) { return p.policy.NumParameters(); })
+      .def_property_readonly("control_period_s", [](const Policy& p) { return p.policy.spec().pmtg.control_period_s; })
+      .def(
+          "flat_outputs",
+          [](const Policy& p, const Array& obs) {
+            const Eigen::Map<const Eigen::VectorXd> o = Vector(obs, PathEpisode::kObsDim, "obs");
+            return ToArray(FlatLowLevelOutputs(p.policy, p.norm, o));
+          },
+          py::arg("obs"), "A flat policy's 16 PMTG inputs for a PathEpisode observation");
+
+  py::class_<Episode>(m, "PathEpisode", "One low-level path episode, stepped from Python")
+      .def(py::init<const std::string&, const std::string&, const std::string&, double, const py::object&,
+                    const std::string&>(),
+           py::arg("path"), py::arg("preset") = "default", py::arg("sim_config") = "", py::arg("time_limit_s") = 0.0,
+           py::arg("pmtg") = py::none(), py::arg("observation") = "pose")
+      .def("reset", &Episode::Reset, py::arg("noise_seed"))
+      .def("step", &Episode::Step, py::arg("action"))
+      .def("info", &Episode::Info)
+      .def_property_readonly("control_period_s", &Episode::ControlPeriod)
+      .def_property_readonly_static("obs_dim", [](py::object) { return PathEpisode::kObsDim; })
+      .def_property_readonly_static("action_dim", [](py::object) { return PathEpisode::kActionDim; });
+
+  m.def(
+      "path_geometry",
+      [](const std::string& file) {
+        const auto p = LoadPathFile(file);
+        auto xy = [](const std::vector<Eigen::Vector2d>& v) {
+          py::array_t<double> a({static_cast<py::ssize_t>(v.size()), py::ssize_t{2}});
+          for (size_t i = 0; i < v.size(); ++i) {
+            a.mutable_at(i, 0) = v[i].x();
+            a.mutable_at(i, 1) = v[i].y();
+          }
+          return a;
+        };
+        py::dict d;
+        d["name"] = p->name();
+        d["centreline"] = xy(p->samples());
+        d["left"] = xy(p->left_boundary());
+        d["right"] = xy(p->right_boundary());
+        d["start"] = py::make_tuple(p->start().xy.x(), p->start().xy.y(), p->start().yaw_rad);
+        d["goal"] = py::make_tuple(p->goal().x(), p->goal().y());
+        d["goal_radius_m"] = p->goal_radius_m();
+        d["width_m"] = p->spec().width_m;
+        d["length_m"] = p->Length();
+        d["time_limit_s"] = p->spec().time_limit_s;
+        return d;
+      },
+      py::arg("path"), "A path file's geometry: centreline, boundaries (n x 2 arrays), start, goal, width");
+
+  m.def(
+      "episode_seed", [](uint64_t root, uint64_t e) { return DeriveSeed(root, {e}); }, py::arg("root"),
+      py::arg("episode"), "Episode e's sensor-noise seed under root seed `root`, as hrl eval derives it");
+
+  m.def(
+      "evaluate",
+      [](const Policy& p, const std::string& path_file, int episodes, uint64_t seed, const std::string& preset,
+         const std::string& sim_config, double time_limit_s) {
+        if (episodes < 1 || episodes > 100000)
+          throw InputError("episodes", 0, "", "must be in [1, 100000], got " + std::to_string(episodes));
+        CheckTimeLimit(time_limit_s);
+        const SimOptions sim = SimFrom(preset, sim_config);
+        const auto path = LoadPathFile(path_file);
+        EvaluationOptions o;
+        o.episodes = episodes;
+        o.seed = seed;
+        o.time_limit_s = time_limit_s;
+        std::vector<RolloutResult> results;
+        EvaluationSummary s;
+        {
+          py::gil_scoped_release release;
+          s = EvaluateOnPath(p.policy, path, sim, o, [&](int, const RolloutResult& r) { results.push_back(r); });
+        }
+        py::dict d;
+        d["episodes"] = s.episodes;
+        d["mean_return"] = s.mean_return;
+        d["mean_along_path_m"] = s.mean_along_path_m;
+        d["goals"] = s.goals;
+        py::list per;
+        for (const RolloutResult& r : results) {
+          py::dict e;
+          e["return"] = r.episode_return;
+          e["steps"] = r.steps;
+          e["duration_s"] = r.duration_s;
+          e["termination"] = std::string(ToString(r.termination));
+          e["goal_reached"] = r.reached_goal;
+          e["progress"] = r.progress;
+          e["along_path_m"] = r.along_path_m;
+          per.append(e);
+        }
+        d["per_episode"] = per;
+        return d;
+      },
+      py::arg("policy"), py::arg("path"), py::arg("episodes") = 1, py::arg("seed") = 0, py::arg("preset") = "default",
+      py::arg("sim_config") = "", py::arg("time_limit_s") = 0.0,
+      "Episodes of a policy on a path, as hrl eval runs them (the same numbers)");
+
+  m.def(
+      "read_progress",
+      [](const std::string& where) {
+        fs::path f = where;
+        if (fs::is_directory(f)) f /= "progress.csv";
+        const ProgressCsv p = ProgressCsv::Read(f);  // the one reader of progress.csv
+        p.Curve();                                   // its schema's checks
+        return Columns(
+            ParseNumericCsv(p.text(), p.source(), CsvSchema{{}, IterationReport::CsvHeader(), {}, {}, nullptr}));
+      },
+      py::arg("run"), "A run folder's progress.csv (or the file) as columns of numpy arrays");
+  m.def(
+      "read_table",
+      [](const std::string& file, const std::vector<std::string>& text_columns) {
+        const std::string text = ReadFileOrThrow(file, InputKind::kTable);
+        // Every column may hold NaN and +-inf (an aggregate's "never").
+        std::vector<std::string> header;
+        std::string first = text.substr(0, text.find('\n'));
+        if (first.rfind("\xEF\xBB\xBF", 0) == 0) first = first.substr(3);
+        for (size_t at = 0; at <= first.size();) {
+          const size_t comma = std::min(first.find(',', at), first.size());
+          header.push_back(TrimCsvSpace(first.substr(at, comma - at)));
+          at = comma + 1;
+        }
+        return Columns(ParseNumericCsv(text, file, CsvSchema{{}, header, header, text_columns, nullptr}));
+      },
+      py::arg("file"), py::arg("text_columns") = std::vector<std::string>{},
+      "A numeric CSV of the project (a trajectory, an experiment's summary.csv) as columns");
+}

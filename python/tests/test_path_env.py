@@ -1,0 +1,151 @@
+"""The Python module against its contract: gymnasium's API, hrl eval's numbers, errors as ValueError."""
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+import hrlq
+
+SRC = os.environ.get("HRLQ_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+HRL = os.environ.get("HRLQ_HRL", os.path.join(SRC, "build", "hrl"))
+PATH1 = os.path.join(SRC, "paths", "path1.yaml")
+QUICK = os.path.join(SRC, "results", "reference", "quick_v2")
+FLAT = os.path.join(QUICK, "flat_path1", "N8_b4_lr0.015_nu0.03", "seed1")
+LATENT = os.path.join(QUICK, "latent_path1", "N8_b4_lr0.015_nu0.03_k2", "seed1")
+
+
+def test_spaces_and_one_step_follow_gymnasium():
+    env = hrlq.PathEnv(PATH1, time_limit_s=0.3)
+    assert env.observation_space.shape == (16,) and env.action_space.shape == (16,)
+    assert env.action_space.dtype == np.float64
+    assert np.all(env.action_space.low == -1.0) and np.all(env.action_space.high == 1.0)
+    obs, info = env.reset(seed=1)
+    assert obs.shape == (16,) and obs.dtype == np.float64
+    assert env.observation_space.contains(obs)
+    for key in ("progress", "goal_reached", "fell", "position", "time_s", "termination"):
+        assert key in info
+    out = env.step(env.action_space.sample())
+    assert len(out) == 5
+    obs, reward, terminated, truncated, info = out
+    assert obs.shape == (16,) and isinstance(reward, float)
+    assert isinstance(terminated, bool) and isinstance(truncated, bool)
+    assert info["steps"] == 1
+    env.close()
+
+
+def test_the_time_limit_truncates_and_a_finished_episode_needs_a_reset():
+    env = hrlq.PathEnv(PATH1, time_limit_s=0.12)
+    env.reset(seed=0)
+    steps, done = 0, False
+    while not done:
+        _, _, terminated, truncated, info = env.step(np.zeros(16))
+        steps += 1
+        done = terminated or truncated
+    assert truncated and not terminated and info["termination"] == "time_limit"
+    assert steps == pytest.approx(0.12 / env.control_period_s, abs=1)
+    with pytest.raises(ValueError, match="reset"):
+        env.step(np.zeros(16))
+    obs, info = env.reset()
+    assert info["steps"] == 0
+
+
+def test_same_seed_same_actions_same_episode():
+    def run(seed):
+        env = hrlq.PathEnv(PATH1, time_limit_s=0.5)
+        obs, _ = env.reset(seed=seed)
+        rng = np.random.default_rng(7)
+        rows = [obs]
+        for _ in range(40):
+            obs, *_ = env.step(rng.uniform(-1, 1, 16))
+            rows.append(obs)
+        return np.array(rows)
+    a, b = run(3), run(3)
+    assert np.array_equal(a, b)
+
+
+def test_a_flat_policy_through_the_env_is_hrl_eval_bit_for_bit(tmp_path):
+    """The committed quick flat policy on path 1, seed 5: hrl eval's trajectory, row for row."""
+    policy = hrlq.Policy(os.path.join(FLAT, "policy.json"))
+    traj = tmp_path / "eval.csv"
+    subprocess.run([HRL, "eval", "--policy", policy.file, "--path", PATH1, "--seed", "5", "--trajectory", str(traj)],
+                   check=True, capture_output=True)
+    want = hrlq.read_trajectory(traj)
+    env = hrlq.PathEnv(PATH1, pmtg=policy)
+    obs, info = env.reset(seed=5)
+    xs, ys, yaws, returns = [info["position"][0]], [info["position"][1]], [info["yaw"]], [0.0]
+    done = False
+    while not done:
+        obs, reward, terminated, truncated, info = env.step(policy.flat_outputs(obs))
+        xs.append(info["position"][0])
+        ys.append(info["position"][1])
+        yaws.append(info["yaw"])
+        returns.append(info["episode_return"])
+        done = terminated or truncated
+    assert len(xs) == len(want["x"])
+    assert np.array_equal(np.array(xs), want["x"])
+    assert np.array_equal(np.array(ys), want["y"])
+    assert np.array_equal(np.array(yaws), want["yaw"])
+    assert np.array_equal(np.array(returns), want["return"])
+    ev = hrlq.evaluate(policy, PATH1, episodes=1, seed=5)
+    assert ev["mean_return"] == returns[-1]
+    assert ev["per_episode"][0]["steps"] == len(xs) - 1
+
+
+def test_bad_arguments_raise_value_error_naming_them():
+    with pytest.raises(ValueError, match="no_such_path.yaml"):
+        hrlq.PathEnv("no_such_path.yaml")
+    with pytest.raises(ValueError, match="preset"):
+        hrlq.PathEnv(PATH1, preset="fastest")
+    with pytest.raises(ValueError, match="time_limit_s"):
+        hrlq.PathEnv(PATH1, time_limit_s=-1)
+    with pytest.raises(ValueError, match="observation"):
+        hrlq.PathEnv(PATH1, observation="camera")
+    with pytest.raises(ValueError, match="pmtg"):
+        hrlq.PathEnv(PATH1, pmtg="sine")
+    env = hrlq.PathEnv(PATH1)
+    with pytest.raises(ValueError, match="reset"):
+        env.step(np.zeros(16))
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="action"):
+        env.step(np.zeros(15))
+    with pytest.raises(ValueError, match="action"):
+        env.step(np.full(16, np.nan))
+    with pytest.raises(ValueError, match="seed"):
+        env.reset(seed=-1)
+    with pytest.raises(ValueError, match="episodes"):
+        hrlq.evaluate(hrlq.Policy(os.path.join(FLAT, "policy.json")), PATH1, episodes=0)
+    with pytest.raises(ValueError, match="nope.json"):
+        hrlq.Policy("nope.json")
+
+
+def test_a_policy_of_another_method_is_refused_by_the_flat_step():
+    latent = hrlq.Policy(os.path.join(LATENT, "policy.json"))
+    assert latent.method == "latent" and latent.command_dim == 2
+    env = hrlq.PathEnv(PATH1, pmtg=latent)
+    obs, _ = env.reset(seed=0)
+    with pytest.raises(ValueError, match="method"):
+        latent.flat_outputs(obs)
+
+
+def test_run_folders_and_tables_read_into_numpy():
+    p = hrlq.read_progress(FLAT)
+    assert p["iteration"][0] == 1 and len(p["iteration"]) == len(p["env_steps"]) > 1
+    assert np.all(np.diff(p["env_steps"]) >= 0)
+    s = hrlq.read_summary(QUICK)
+    assert "flat" in s["method"] and len(s["method"]) == len(s["n_seeds"])
+    with pytest.raises(ValueError, match="progress.csv"):
+        hrlq.read_progress(SRC)
+
+
+def test_path_geometry_and_the_rollout_example(tmp_path):
+    g = hrlq.path_geometry(PATH1)
+    assert g["centreline"].shape[1] == 2 and g["left"].shape == g["right"].shape
+    assert g["length_m"] > 0 and g["width_m"] > 0
+    out = tmp_path / "rollout.png"
+    env = dict(os.environ)
+    r = subprocess.run(["/usr/bin/python3", os.path.join(SRC, "python", "examples", "rollout_plot.py"), "--out", str(out)],
+                       capture_output=True, text=True, env=env)
+    assert r.returncode == 0, r.stderr
+    assert out.stat().st_size > 10000
+    assert "progress" in r.stdout
