@@ -12,7 +12,7 @@ set(HRLQ_PY_DIR ${CMAKE_BINARY_DIR}/python/hrlq)
 # NO_EXTRAS: no link-time optimisation (its serial-LTRANS warning on every
 # link) and no stripping; the engine it links is already -O2.
 pybind11_add_module(_hrlq NO_EXTRAS hrlq_module.cc)
-target_link_libraries(_hrlq PRIVATE hrlq)
+target_link_libraries(_hrlq PRIVATE hrlq OpenMP::OpenMP_CXX)
 set_target_properties(_hrlq PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${HRLQ_PY_DIR})
 add_custom_command(TARGET _hrlq POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/hrlq/__init__.py ${HRLQ_PY_DIR}/__init__.py

@@ -151,10 +151,173 @@ class Episode {
   }
 
   double ControlPeriod() const { return episode_->options().sim.control_period_s; }
+  PathEpisode& episode() { return *episode_; }
 
  private:
   std::unique_ptr<PathEpisode> episode_;
   Eigen::VectorXd obs_;
+  bool started_ = false;
+};
+
+class HighEpisode {
+ public:
+  HighEpisode(const std::string& path_file, const Policy& policy, const std::string& preset,
+              const std::string& sim_config, double time_limit_s) {
+    CheckTimeLimit(time_limit_s);
+    PathTaskOptions task;
+    if (time_limit_s > 0) task.time_limit_s = time_limit_s;
+    episode_ =
+        std::make_unique<HighLevelEpisode>(LoadPathFile(path_file), policy.policy, SimFrom(preset, sim_config), task);
+    obs_.setZero(HighLevelEpisode::kObsDim);
+  }
+
+  py::array_t<double> Reset(uint64_t noise_seed) {
+    {
+      py::gil_scoped_release release;
+      episode_->Reset(noise_seed, obs_);
+    }
+    started_ = true;
+    return ToArray(obs_);
+  }
+
+  py::tuple Step(const Array& action) {
+    if (!started_) throw InputError("step", 0, "", "call reset() first");
+    if (episode_->done()) throw InputError("step", 0, "", "the episode is over; call reset()");
+    const Eigen::Map<const Eigen::VectorXd> a = Vector(action, episode_->action_dim(), "action");
+    for (int i = 0; i < a.size(); ++i)
+      if (!std::isfinite(a[i]))
+        throw InputError("action", 0, "", "holds a NaN or infinite value at " + std::to_string(i));
+    const Eigen::VectorXd u = a;
+    HighLevelStep s;
+    {
+      py::gil_scoped_release release;
+      s = episode_->Step(u, obs_);
+    }
+    return py::make_tuple(ToArray(obs_), s.reward, s.terminated, s.truncated, s.low_level_steps);
+  }
+
+  py::dict Info() const {
+    py::dict d;
+    const Eigen::Vector3d p = episode_->base_position(), rpy = episode_->base_rpy();
+    d["progress"] = episode_->progress();
+    d["goal_reached"] = episode_->termination() == Termination::kGoal;
+    d["fell"] = episode_->fell();
+    d["termination"] = std::string(ToString(episode_->termination()));
+    d["position"] = py::make_tuple(p.x(), p.y(), p.z());
+    d["yaw"] = rpy.z();
+    d["time_s"] = episode_->time_s();
+    d["steps"] = episode_->steps();
+    d["along_path_m"] = episode_->along_path_m();
+    d["episode_return"] = episode_->episode_return();
+    return d;
+  }
+  int ActionDim() const { return episode_->action_dim(); }
+  int MinDuration() const { return episode_->policy().spec().min_duration_steps; }
+  int MaxDuration() const { return episode_->policy().spec().max_duration_steps; }
+
+ private:
+  std::unique_ptr<HighLevelEpisode> episode_;
+  Eigen::VectorXd obs_;
+  bool started_ = false;
+};
+
+// N low-level path episodes stepped together, each in its own simulation,
+// over `threads` OpenMP threads with the GIL released. Env i runs the
+// episodes of a PathEnv seeded root + i (as gymnasium's vector envs seed
+// theirs), so the results do not depend on the number of threads. An env
+// whose episode ends is reset at once (gymnasium's same-step autoreset):
+// the returned observation is its next episode's first, the last one is
+// returned beside it.
+class VectorEpisode {
+ public:
+  VectorEpisode(const std::string& path_file, int num_envs, const std::string& preset, const std::string& sim_config,
+                double time_limit_s, const py::object& pmtg, const std::string& observation, int threads)
+      : threads_(threads) {
+    if (num_envs < 1 || num_envs > 4096)
+      throw InputError("num_envs", 0, "", "must be in [1, 4096], got " + std::to_string(num_envs));
+    if (threads < 1 || threads > 1024)
+      throw InputError("threads", 0, "", "must be in [1, 1024], got " + std::to_string(threads));
+    for (int i = 0; i < num_envs; ++i)
+      envs_.push_back(std::make_unique<Episode>(path_file, preset, sim_config, time_limit_s, pmtg, observation));
+    next_.assign(num_envs, 0);
+  }
+  int size() const { return static_cast<int>(envs_.size()); }
+
+  py::array_t<double> Reset(uint64_t root) {
+    root_ = root;
+    const int n = size();
+    py::array_t<double> obs({static_cast<py::ssize_t>(n), py::ssize_t{PathEpisode::kObsDim}});
+    double* out = obs.mutable_data();
+    {
+      py::gil_scoped_release release;
+#pragma omp parallel for num_threads(threads_) schedule(static)
+      for (int i = 0; i < n; ++i) {
+        next_[i] = 0;
+        StartNext(i, out + static_cast<size_t>(i) * PathEpisode::kObsDim);
+      }
+    }
+    started_ = true;
+    return obs;
+  }
+
+  py::tuple Step(const py::array_t<double, py::array::c_style | py::array::forcecast>& actions) {
+    if (!started_) throw InputError("step", 0, "", "call reset() first");
+    const int n = size();
+    if (actions.ndim() != 2 || actions.shape(0) != n || actions.shape(1) != PathEpisode::kActionDim)
+      throw InputError("actions", 0, "",
+                       "expected an array of shape (" + std::to_string(n) + ", 16), got " +
+                           std::to_string(actions.ndim()) + " dimensions");
+    const double* a = actions.data();
+    for (py::ssize_t i = 0; i < actions.size(); ++i)
+      if (!std::isfinite(a[i]))
+        throw InputError("actions", 0, "", "holds a NaN or infinite value (env " + std::to_string(i / 16) + ")");
+    const auto N = static_cast<py::ssize_t>(n);
+    py::array_t<double> obs({N, py::ssize_t{16}}), final_obs({N, py::ssize_t{16}}), reward(N), progress(N),
+        episode_return(N);
+    py::array_t<bool> terminated(N), truncated(N), goal(N), fell(N);
+    double *o = obs.mutable_data(), *fo = final_obs.mutable_data(), *rw = reward.mutable_data(),
+           *pg = progress.mutable_data(), *er = episode_return.mutable_data();
+    bool *te = terminated.mutable_data(), *tr = truncated.mutable_data(), *gl = goal.mutable_data(),
+         *fl = fell.mutable_data();
+    {
+      py::gil_scoped_release release;
+#pragma omp parallel for num_threads(threads_) schedule(static)
+      for (int i = 0; i < n; ++i) {
+        PathEpisode& e = envs_[i]->episode();
+        double* oi = o + static_cast<size_t>(i) * 16;
+        const Vec16 u = Eigen::Map<const Vec16>(a + static_cast<size_t>(i) * 16);
+        const PathEpisodeStep s = e.Step(u, Eigen::Map<Eigen::VectorXd>(oi, 16));
+        rw[i] = s.reward;
+        te[i] = s.terminated;
+        tr[i] = s.truncated;
+        pg[i] = e.progress();
+        er[i] = e.episode_return();
+        gl[i] = e.termination() == Termination::kGoal;
+        fl[i] = e.fell();
+        std::copy(oi, oi + 16, fo + static_cast<size_t>(i) * 16);
+        if (s.terminated || s.truncated) StartNext(i, oi);
+      }
+    }
+    py::dict info;
+    info["final_observation"] = final_obs;
+    info["progress"] = progress;
+    info["episode_return"] = episode_return;
+    info["goal_reached"] = goal;
+    info["fell"] = fell;
+    return py::make_tuple(obs, reward, terminated, truncated, info);
+  }
+
+ private:
+  void StartNext(int i, double* obs) {
+    envs_[i]->episode().Reset(DeriveSeed(root_ + static_cast<uint64_t>(i), {next_[i]}),
+                              Eigen::Map<Eigen::VectorXd>(obs, PathEpisode::kObsDim));
+    ++next_[i];
+  }
+
+  int threads_;
+  uint64_t root_ = 0;
+  std::vector<std::unique_ptr<Episode>> envs_;
+  std::vector<uint64_t> next_;
   bool started_ = false;
 };
 
@@ -205,7 +368,15 @@ PYBIND11_MODULE(_hrlq, m) {
             const Eigen::Map<const Eigen::VectorXd> o = Vector(obs, PathEpisode::kObsDim, "obs");
             return ToArray(FlatLowLevelOutputs(p.policy, p.norm, o));
           },
-          py::arg("obs"), "A flat policy's 16 PMTG inputs for a PathEpisode observation");
+          py::arg("obs"), "A flat policy's 16 PMTG inputs for a PathEpisode observation")
+      .def(
+          "high_level_outputs",
+          [](const Policy& p, const Array& obs) {
+            const Eigen::Map<const Eigen::VectorXd> o = Vector(obs, HighLevelEpisode::kObsDim, "obs");
+            return ToArray(HighLevelOutputs(p.policy, p.norm, o));
+          },
+          py::arg("obs"),
+          "A latent or expert policy's k + 1 raw high-level outputs for a HighLevelEpisode observation");
 
   py::class_<Episode>(m, "PathEpisode", "One low-level path episode, stepped from Python")
       .def(py::init<const std::string&, const std::string&, const std::string&, double, const py::object&,
@@ -218,6 +389,28 @@ PYBIND11_MODULE(_hrlq, m) {
       .def_property_readonly("control_period_s", &Episode::ControlPeriod)
       .def_property_readonly_static("obs_dim", [](py::object) { return PathEpisode::kObsDim; })
       .def_property_readonly_static("action_dim", [](py::object) { return PathEpisode::kActionDim; });
+
+  py::class_<VectorEpisode>(m, "VectorPathEpisode", "N low-level path episodes in C++ threads, autoreset")
+      .def(py::init<const std::string&, int, const std::string&, const std::string&, double, const py::object&,
+                    const std::string&, int>(),
+           py::arg("path"), py::arg("num_envs"), py::arg("preset") = "default", py::arg("sim_config") = "",
+           py::arg("time_limit_s") = 0.0, py::arg("pmtg") = py::none(), py::arg("observation") = "pose",
+           py::arg("threads") = 1)
+      .def("reset", &VectorEpisode::Reset, py::arg("root_seed"))
+      .def("step", &VectorEpisode::Step, py::arg("actions"))
+      .def_property_readonly("num_envs", &VectorEpisode::size);
+
+  py::class_<HighEpisode>(m, "HighLevelEpisode", "A path episode at the high-level step over a policy's low level")
+      .def(py::init<const std::string&, const Policy&, const std::string&, const std::string&, double>(),
+           py::arg("path"), py::arg("policy"), py::arg("preset") = "default", py::arg("sim_config") = "",
+           py::arg("time_limit_s") = 0.0)
+      .def("reset", &HighEpisode::Reset, py::arg("noise_seed"))
+      .def("step", &HighEpisode::Step, py::arg("action"))
+      .def("info", &HighEpisode::Info)
+      .def_property_readonly("action_dim", &HighEpisode::ActionDim)
+      .def_property_readonly("min_duration_steps", &HighEpisode::MinDuration)
+      .def_property_readonly("max_duration_steps", &HighEpisode::MaxDuration)
+      .def_property_readonly_static("obs_dim", [](py::object) { return HighLevelEpisode::kObsDim; });
 
   m.def(
       "path_geometry",

@@ -21,7 +21,7 @@ import numpy as np
 from . import _hrlq
 from ._hrlq import Policy, episode_seed, evaluate, path_geometry, read_progress, read_table
 
-__all__ = ["PathEnv", "Policy", "Box", "episode_seed", "evaluate", "path_geometry", "read_progress", "read_table",
+__all__ = ["PathEnv", "HierarchicalEnv", "VectorPathEnv", "Policy", "Box", "episode_seed", "evaluate", "path_geometry", "read_progress", "read_table",
            "read_trajectory", "read_summary", "to_pandas"]
 
 try:  # pragma: no cover - depends on the machine
@@ -124,6 +124,101 @@ class PathEnv:
         self._running = False
 
 
+class HierarchicalEnv:
+    """The path task at the high-level step, over a frozen low level from a policy file (latent or expert).
+
+    Action (k + 1 values): the command (k, each clipped to [-1, 1]) and the
+    duration output, mapped onto [min_duration_steps, max_duration_steps]
+    low-level steps as the paper's high level's (the policy file's bounds);
+    exactly what the policy's own high level makes of its outputs
+    (``policy.high_level_outputs(obs)``), so that it reproduces hrl eval.
+    The step runs the low level (and its PMTG) in C++ for that many steps or
+    until the episode ends. Observation: the high level's 4 inputs (x, y,
+    cos and sin of yaw; the path frame if the policy was trained on it).
+    Reward: metres gained along the path during the step. ``info`` as
+    PathEnv's, plus ``low_level_steps``. Seeding as PathEnv's.
+    """
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, path, policy, preset="default", sim_config="", time_limit_s=0.0):
+        if isinstance(policy, (str, bytes)) or hasattr(policy, "__fspath__"):
+            policy = Policy(str(policy))
+        if not isinstance(policy, Policy):
+            raise ValueError(f"policy: expected a Policy or a policy file, got {type(policy).__name__}")
+        self.policy = policy
+        self._episode = _hrlq.HighLevelEpisode(str(path), policy, preset=preset, sim_config=str(sim_config),
+                                               time_limit_s=float(time_limit_s))
+        self.observation_space = _box(-math.inf, math.inf, (_hrlq.HighLevelEpisode.obs_dim,))
+        self.action_space = _box(-1.0, 1.0, (self._episode.action_dim,))
+        self.min_duration_steps = self._episode.min_duration_steps
+        self.max_duration_steps = self._episode.max_duration_steps
+        self._root = 0
+        self._next = 0
+        self._running = False
+
+    reset = PathEnv.reset
+
+    def step(self, action):
+        if not self._running:
+            raise ValueError("step: the episode is over (or not started); call reset()")
+        obs, reward, terminated, truncated, n = self._episode.step(np.asarray(action, dtype=np.float64))
+        if terminated or truncated:
+            self._running = False
+        info = self._episode.info()
+        info["low_level_steps"] = n
+        return obs, reward, terminated, truncated, info
+
+    def close(self):
+        self._running = False
+
+
+class VectorPathEnv:
+    """``num_envs`` PathEnvs stepped together in C++ threads (``threads``), with the GIL released.
+
+    Arrays in and out: actions (num_envs, 16), observations (num_envs, 16),
+    rewards, terminated, truncated (num_envs,). Env i runs the episodes of a
+    PathEnv seeded ``seed + i`` (gymnasium's convention), so every result is
+    the same whatever the number of threads. An env whose episode ends is
+    reset in the same step (gymnasium's autoreset before 1.0): its returned
+    observation is its next episode's first; ``info["final_observation"]``
+    holds the last one and ``info["_final_observation"]`` says which rows
+    ended. ``info`` also carries progress, episode_return, goal_reached and
+    fell of the step's episode (before a reset).
+    """
+
+    metadata = {"render_modes": [], "autoreset_mode": "same-step"}
+
+    def __init__(self, path, num_envs, threads=1, preset="default", sim_config="", time_limit_s=0.0, pmtg=None,
+                 observation="pose"):
+        self._vec = _hrlq.VectorPathEpisode(str(path), int(num_envs), preset=preset, sim_config=str(sim_config),
+                                            time_limit_s=float(time_limit_s), pmtg=pmtg, observation=observation,
+                                            threads=int(threads))
+        self.num_envs = self._vec.num_envs
+        self.single_observation_space = _box(-math.inf, math.inf, (_hrlq.PathEpisode.obs_dim,))
+        self.single_action_space = _box(-1.0, 1.0, (_hrlq.PathEpisode.action_dim,))
+        self.observation_space = _box(-math.inf, math.inf, (self.num_envs, _hrlq.PathEpisode.obs_dim))
+        self.action_space = _box(-1.0, 1.0, (self.num_envs, _hrlq.PathEpisode.action_dim))
+        self._seed = 0
+
+    def reset(self, seed=None, options=None):
+        if options:
+            raise ValueError(f"options: VectorPathEnv takes none, got {sorted(options)}")
+        if seed is not None:
+            if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+                raise ValueError(f"seed: expected a non-negative integer, got {seed!r}")
+            self._seed = int(seed)
+        return self._vec.reset(self._seed), {}
+
+    def step(self, actions):
+        obs, reward, terminated, truncated, info = self._vec.step(np.asarray(actions, dtype=np.float64))
+        info["_final_observation"] = terminated | truncated
+        return obs, reward, terminated, truncated, info
+
+    def close(self):
+        pass
+
+
 def read_trajectory(file):
     """A trajectory CSV (hrl eval --trajectory, a run's eval_trajectory.csv) as columns of numpy arrays."""
     return read_table(str(file))
@@ -145,5 +240,6 @@ def to_pandas(columns):
 if _gym is not None:  # pragma: no cover
     try:
         _gym.register(id="hrlq/Path-v0", entry_point="hrlq:PathEnv")
+        _gym.register(id="hrlq/HierarchicalPath-v0", entry_point="hrlq:HierarchicalEnv")
     except Exception:  # already registered
         pass

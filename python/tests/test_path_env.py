@@ -149,3 +149,78 @@ def test_path_geometry_and_the_rollout_example(tmp_path):
     assert r.returncode == 0, r.stderr
     assert out.stat().st_size > 10000
     assert "progress" in r.stdout
+
+
+def test_a_latent_high_level_through_the_hierarchical_env_is_hrl_eval_bit_for_bit(tmp_path):
+    """The committed quick latent policy (k = 2) on path 1: its own high level acting through
+    HierarchicalEnv makes hrl eval's decisions and ends where hrl eval's episode ends."""
+    policy = hrlq.Policy(os.path.join(LATENT, "policy.json"))
+    traj = tmp_path / "eval.csv"
+    subprocess.run([HRL, "eval", "--policy", policy.file, "--path", PATH1, "--seed", "2", "--trajectory", str(traj)],
+                   check=True, capture_output=True)
+    want = hrlq.read_trajectory(traj)
+    decided = want["decided"] == 1
+    want_cmd = np.stack([want["cmd_0"][decided], want["cmd_1"][decided]], axis=1)
+    want_dur = want["duration_steps"][decided]
+    env = hrlq.HierarchicalEnv(PATH1, policy)
+    assert env.action_space.shape == (3,) and env.observation_space.shape == (4,)
+    obs, _ = env.reset(seed=2)
+    cmds, durs, done, steps = [], [], False, 0
+    while not done:
+        y = policy.high_level_outputs(obs)
+        cmds.append(np.clip(y[:2], -1, 1))
+        obs, reward, terminated, truncated, info = env.step(y)
+        durs.append(info["low_level_steps"])
+        steps += info["low_level_steps"]
+        done = terminated or truncated
+    assert np.array_equal(np.array(cmds), want_cmd)
+    assert np.array_equal(np.array(durs[:-1]), want_dur[:-1])  # the last one is cut by the episode's end
+    assert steps == len(want["x"]) - 1
+    assert info["position"][0] == want["x"][-1] and info["position"][1] == want["y"][-1]
+    assert info["episode_return"] == want["return"][-1]
+    with pytest.raises(ValueError, match="action"):
+        env.reset(seed=0)
+        env.step(np.zeros(2))
+    with pytest.raises(ValueError, match="method"):
+        hrlq.HierarchicalEnv(PATH1, hrlq.Policy(os.path.join(FLAT, "policy.json")))
+
+
+def test_the_vector_env_is_its_envs_whatever_the_threads():
+    """4 envs on 1 and 2 threads, and 4 single PathEnvs seeded 10..13: the same numbers, autoreset included."""
+    rng = np.random.default_rng(0)
+    actions = rng.uniform(-1, 1, (60, 4, 16))
+
+    def vector(threads):
+        env = hrlq.VectorPathEnv(PATH1, 4, threads=threads, time_limit_s=0.1)
+        obs, _ = env.reset(seed=10)
+        steps = [(obs, None, None, None)]
+        for a in actions:
+            obs, reward, terminated, truncated, info = env.step(a)
+            steps.append((obs, info["final_observation"], reward, info["_final_observation"]))
+        return steps
+
+    one, two = vector(1), vector(2)
+    for x, y in zip(one, two):
+        for u, v in zip(x, y):
+            assert (u is None and v is None) or np.array_equal(u, v)
+    ends = np.array([s[3] for s in one[1:]])
+    assert ends.any(), "the 0.1 s limit ends episodes within 60 steps: autoreset is exercised"
+    # Env i is a PathEnv seeded 10 + i, its next episode started when one ends.
+    for i in range(4):
+        env = hrlq.PathEnv(PATH1, time_limit_s=0.1)
+        obs, _ = env.reset(seed=10 + i)
+        assert np.array_equal(obs, one[0][0][i])
+        for t, a in enumerate(actions[:, i]):
+            obs, reward, terminated, truncated, _ = env.step(a)
+            vobs, vfinal, vreward, vend = one[t + 1]
+            assert np.array_equal(obs, vfinal[i]) and reward == vreward[i]
+            assert vend[i] == (terminated or truncated)
+            if terminated or truncated:
+                obs, _ = env.reset()
+            assert np.array_equal(obs, vobs[i])
+    venv = hrlq.VectorPathEnv(PATH1, 2)
+    venv.reset(seed=0)
+    with pytest.raises(ValueError, match="actions"):
+        venv.step(np.zeros((3, 16)))
+    with pytest.raises(ValueError, match="num_envs"):
+        hrlq.VectorPathEnv(PATH1, 0)
