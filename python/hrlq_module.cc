@@ -6,6 +6,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include <cmath>
 #include <filesystem>
@@ -50,8 +51,8 @@ py::array_t<double> ToArray(const Eigen::Ref<const Eigen::VectorXd>& v) {
   return out;
 }
 
-SimOptions SimFrom(const std::string& preset, const std::string& sim_config) {
-  if (!sim_config.empty()) return LoadSimOptions(sim_config);
+SimOptions SimFrom(const std::string& preset, const fs::path& sim_config) {
+  if (!sim_config.empty()) return LoadSimOptions(sim_config.string());
   const auto names = SimOptions::PresetNames();
   if (std::find(names.begin(), names.end(), preset) == names.end()) {
     std::string list;
@@ -74,8 +75,8 @@ void CheckTimeLimit(double time_limit_s) {
 }
 
 struct Policy {
-  explicit Policy(const std::string& policy_file)
-      : file(policy_file), policy(LoadPolicy(policy_file)), norm(policy.normalisation()) {}
+  explicit Policy(const fs::path& policy_file)
+      : file(policy_file.string()), policy(LoadPolicy(policy_file)), norm(policy.normalisation()) {}
   std::string file;
   HierarchicalPolicy policy;
   ObsNormalisation norm;
@@ -83,7 +84,7 @@ struct Policy {
 
 class Episode {
  public:
-  Episode(const std::string& path_file, const std::string& preset, const std::string& sim_config, double time_limit_s,
+  Episode(const fs::path& path_file, const std::string& preset, const fs::path& sim_config, double time_limit_s,
           const py::object& pmtg, const std::string& observation) {
     CheckTimeLimit(time_limit_s);
     PathEpisodeOptions o;
@@ -161,8 +162,8 @@ class Episode {
 
 class HighEpisode {
  public:
-  HighEpisode(const std::string& path_file, const Policy& policy, const std::string& preset,
-              const std::string& sim_config, double time_limit_s) {
+  HighEpisode(const fs::path& path_file, const Policy& policy, const std::string& preset, const fs::path& sim_config,
+              double time_limit_s) {
     CheckTimeLimit(time_limit_s);
     PathTaskOptions task;
     if (time_limit_s > 0) task.time_limit_s = time_limit_s;
@@ -230,7 +231,7 @@ class HighEpisode {
 // returned beside it.
 class VectorEpisode {
  public:
-  VectorEpisode(const std::string& path_file, int num_envs, const std::string& preset, const std::string& sim_config,
+  VectorEpisode(const fs::path& path_file, int num_envs, const std::string& preset, const fs::path& sim_config,
                 double time_limit_s, const py::object& pmtg, const std::string& observation, int threads)
       : threads_(threads) {
     if (num_envs < 1 || num_envs > 4096)
@@ -356,7 +357,7 @@ PYBIND11_MODULE(_hrlq, m) {
   });
 
   py::class_<Policy>(m, "Policy", "A policy file (hrl train's policy.json)")
-      .def(py::init<const std::string&>(), py::arg("file"))
+      .def(py::init<const fs::path&>(), py::arg("file"))
       .def_property_readonly("file", [](const Policy& p) { return p.file; })
       .def_property_readonly("method", [](const Policy& p) { return std::string(MethodName(p.policy.method())); })
       .def_property_readonly("command_dim", [](const Policy& p) { return p.policy.spec().CommandDim(); })
@@ -379,7 +380,7 @@ PYBIND11_MODULE(_hrlq, m) {
           "A latent or expert policy's k + 1 raw high-level outputs for a HighLevelEpisode observation");
 
   py::class_<Episode>(m, "PathEpisode", "One low-level path episode, stepped from Python")
-      .def(py::init<const std::string&, const std::string&, const std::string&, double, const py::object&,
+      .def(py::init<const fs::path&, const std::string&, const fs::path&, double, const py::object&,
                     const std::string&>(),
            py::arg("path"), py::arg("preset") = "default", py::arg("sim_config") = "", py::arg("time_limit_s") = 0.0,
            py::arg("pmtg") = py::none(), py::arg("observation") = "pose")
@@ -391,7 +392,7 @@ PYBIND11_MODULE(_hrlq, m) {
       .def_property_readonly_static("action_dim", [](py::object) { return PathEpisode::kActionDim; });
 
   py::class_<VectorEpisode>(m, "VectorPathEpisode", "N low-level path episodes in C++ threads, autoreset")
-      .def(py::init<const std::string&, int, const std::string&, const std::string&, double, const py::object&,
+      .def(py::init<const fs::path&, int, const std::string&, const fs::path&, double, const py::object&,
                     const std::string&, int>(),
            py::arg("path"), py::arg("num_envs"), py::arg("preset") = "default", py::arg("sim_config") = "",
            py::arg("time_limit_s") = 0.0, py::arg("pmtg") = py::none(), py::arg("observation") = "pose",
@@ -401,9 +402,8 @@ PYBIND11_MODULE(_hrlq, m) {
       .def_property_readonly("num_envs", &VectorEpisode::size);
 
   py::class_<HighEpisode>(m, "HighLevelEpisode", "A path episode at the high-level step over a policy's low level")
-      .def(py::init<const std::string&, const Policy&, const std::string&, const std::string&, double>(),
-           py::arg("path"), py::arg("policy"), py::arg("preset") = "default", py::arg("sim_config") = "",
-           py::arg("time_limit_s") = 0.0)
+      .def(py::init<const fs::path&, const Policy&, const std::string&, const fs::path&, double>(), py::arg("path"),
+           py::arg("policy"), py::arg("preset") = "default", py::arg("sim_config") = "", py::arg("time_limit_s") = 0.0)
       .def("reset", &HighEpisode::Reset, py::arg("noise_seed"))
       .def("step", &HighEpisode::Step, py::arg("action"))
       .def("info", &HighEpisode::Info)
@@ -414,7 +414,7 @@ PYBIND11_MODULE(_hrlq, m) {
 
   m.def(
       "path_geometry",
-      [](const std::string& file) {
+      [](const fs::path& file) {
         const auto p = LoadPathFile(file);
         auto xy = [](const std::vector<Eigen::Vector2d>& v) {
           py::array_t<double> a({static_cast<py::ssize_t>(v.size()), py::ssize_t{2}});
@@ -445,8 +445,8 @@ PYBIND11_MODULE(_hrlq, m) {
 
   m.def(
       "evaluate",
-      [](const Policy& p, const std::string& path_file, int episodes, uint64_t seed, const std::string& preset,
-         const std::string& sim_config, double time_limit_s) {
+      [](const Policy& p, const fs::path& path_file, int episodes, uint64_t seed, const std::string& preset,
+         const fs::path& sim_config, double time_limit_s) {
         if (episodes < 1 || episodes > 100000)
           throw InputError("episodes", 0, "", "must be in [1, 100000], got " + std::to_string(episodes));
         CheckTimeLimit(time_limit_s);
@@ -488,7 +488,7 @@ PYBIND11_MODULE(_hrlq, m) {
 
   m.def(
       "read_progress",
-      [](const std::string& where) {
+      [](const fs::path& where) {
         fs::path f = where;
         if (fs::is_directory(f)) f /= "progress.csv";
         const ProgressCsv p = ProgressCsv::Read(f);  // the one reader of progress.csv
@@ -499,7 +499,7 @@ PYBIND11_MODULE(_hrlq, m) {
       py::arg("run"), "A run folder's progress.csv (or the file) as columns of numpy arrays");
   m.def(
       "read_table",
-      [](const std::string& file, const std::vector<std::string>& text_columns) {
+      [](const fs::path& file, const std::vector<std::string>& text_columns) {
         const std::string text = ReadFileOrThrow(file, InputKind::kTable);
         // Every column may hold NaN and +-inf (an aggregate's "never").
         std::vector<std::string> header;
@@ -510,7 +510,7 @@ PYBIND11_MODULE(_hrlq, m) {
           header.push_back(TrimCsvSpace(first.substr(at, comma - at)));
           at = comma + 1;
         }
-        return Columns(ParseNumericCsv(text, file, CsvSchema{{}, header, header, text_columns, nullptr}));
+        return Columns(ParseNumericCsv(text, file.string(), CsvSchema{{}, header, header, text_columns, nullptr}));
       },
       py::arg("file"), py::arg("text_columns") = std::vector<std::string>{},
       "A numeric CSV of the project (a trajectory, an experiment's summary.csv) as columns");

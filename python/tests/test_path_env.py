@@ -224,3 +224,12 @@ def test_the_vector_env_is_its_envs_whatever_the_threads():
         venv.step(np.zeros((3, 16)))
     with pytest.raises(ValueError, match="num_envs"):
         hrlq.VectorPathEnv(PATH1, 0)
+
+
+def test_the_numpy_ars_example_runs_beside_hrl_train(tmp_path):
+    r = subprocess.run(["/usr/bin/python3", os.path.join(SRC, "python", "examples", "ars_path.py"), "--iterations", "2",
+                        "--directions", "2", "--top", "1", "--episode-s", "0.5", "--out", str(tmp_path), "--hrl", HRL],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "numpy ARS iter 2" in r.stdout and "hrl train, same settings" in r.stdout
+    assert hrlq.read_progress(tmp_path / "hrl_run")["iteration"][-1] == 2
