@@ -331,7 +331,7 @@ tsan:
 FUZZ_SECONDS ?= 60
 fuzz:
 	cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-	  -DCMAKE_CXX_COMPILER=clang++ -DHRLQ_FUZZ=ON -DHRLQ_WITH_MPI=OFF \
+	  -DCMAKE_CXX_COMPILER=clang++ -DHRLQ_FUZZ=ON -DHRLQ_WITH_MPI=OFF -DHRLQ_WITH_PYTHON=OFF \
 	  $(if $(CCACHE),-DCMAKE_CXX_COMPILER_LAUNCHER=$(CCACHE)) $(CMAKE_ARGS)
 	cmake --build build-fuzz -j $(JOBS) --target hrlq_fuzz
 	tests/fuzz/run_all.sh build-fuzz $(FUZZ_SECONDS)

@@ -11,14 +11,14 @@ target_link_libraries(hrlq_log_proto PUBLIC protobuf::libprotobuf)
 # Generated code is not ours to warn about.
 target_compile_options(hrlq_log_proto PRIVATE -w)
 
-add_library(hrlq_logs STATIC robot_log.cc mocap.cc log_kind.cc)
+add_library(hrlq_logs STATIC robot_log.cc mocap.cc c3d.cc log_kind.cc)
 target_include_directories(hrlq_logs PUBLIC ${CMAKE_SOURCE_DIR}/analysis)
 target_link_libraries(hrlq_logs PUBLIC hrlq PRIVATE hrlq_log_proto)
 
 target_sources(hrl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cmd_log.cc)
 target_link_libraries(hrl PRIVATE hrlq_logs)
 
-add_executable(hrlq_logs_tests robot_log_test.cc mocap_test.cc ${CMAKE_SOURCE_DIR}/tests/test_main.cc)
+add_executable(hrlq_logs_tests robot_log_test.cc mocap_test.cc c3d_test.cc ${CMAKE_SOURCE_DIR}/tests/test_main.cc)
 target_include_directories(hrlq_logs_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(hrlq_logs_tests PRIVATE hrlq_logs hrlq_log_proto GTest::gtest)
 target_compile_definitions(hrlq_logs_tests PRIVATE

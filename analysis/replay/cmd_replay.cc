@@ -82,8 +82,7 @@ void RegisterReplay(CLI::App& app) {
       in.name = a->robot_log;
       in.robot = logs::ReadRobotLog(a->robot_log);
       if (!a->flags.layout.empty()) in.layout = logs::ReadMarkerLayout(a->flags.layout);
-      if (!a->mocap.empty())
-        in.mocap = logs::ReadMocapCsv(a->mocap, a->flags.Format(), in.layout ? &*in.layout : nullptr);
+      if (!a->mocap.empty()) in.mocap = logs::ReadMocap(a->mocap, a->flags.Format(), in.layout ? &*in.layout : nullptr);
       seg.runs.push_back(std::move(in));
       rf.segments.push_back(std::move(seg));
       std::string err;

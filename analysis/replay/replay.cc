@@ -555,7 +555,7 @@ ReplayFile ReadReplayFile(const std::filesystem::path& file, const SimOptions& s
       in.name = log;
       in.robot = logs::ReadRobotLog(rel(log));
       if (!layout.empty()) in.layout = logs::ReadMarkerLayout(rel(layout));
-      if (!mocap.empty()) in.mocap = logs::ReadMocapCsv(rel(mocap), {}, in.layout ? &*in.layout : nullptr);
+      if (!mocap.empty()) in.mocap = logs::ReadMocap(rel(mocap), {}, in.layout ? &*in.layout : nullptr);
       seg.runs.push_back(std::move(in));
     }
     rf.segments.push_back(std::move(seg));

@@ -6,7 +6,7 @@
 # libFuzzer executable per target, fuzz_<name>, all built by `hrlq_fuzz`.
 set(HRLQ_FUZZ_SOURCES fuzz_targets.h engine_targets.cc)
 set(HRLQ_FUZZ_ENGINE_TARGETS path experiment training_config sim_config policy motor_commands trajectory)
-set(HRLQ_FUZZ_LOG_TARGETS robot_log mocap marker_layout)
+set(HRLQ_FUZZ_LOG_TARGETS robot_log mocap c3d marker_layout)
 if(TARGET hrlq_logs)
   list(APPEND HRLQ_FUZZ_SOURCES log_targets.cc)
   set(HRLQ_FUZZ_ALL_TARGETS ${HRLQ_FUZZ_ENGINE_TARGETS} ${HRLQ_FUZZ_LOG_TARGETS})

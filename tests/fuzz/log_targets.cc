@@ -1,9 +1,10 @@
-// Fuzz targets of the analysis parsers: robot logs, motion capture, marker
+// Fuzz targets of the analysis parsers: robot logs, motion capture (CSV, C3D), marker
 // layouts (see fuzz_targets.h).
 #include <string>
 
 #include "core/error.h"
 #include "fuzz_targets.h"
+#include "logs/c3d.h"
 #include "logs/mocap.h"
 #include "logs/robot_log.h"
 
@@ -27,12 +28,30 @@ void Mocap(const std::string& in) {
   logs::ParseMocapCsv(in, "fuzz_mocap.csv", {}, &SampleLayout());
 }
 
+// A C3D capture, formats from the file alone and then declared (so that a
+// file without them goes on to its points), and with the layout.
+void C3d(const std::string& in) {
+  try {
+    logs::ParseMocapC3d(in, "fuzz.c3d");
+  } catch (const InputError&) {
+  }
+  logs::MocapFormat declared;
+  declared.units = logs::LengthUnit::kMillimetre;
+  declared.up = logs::UpAxis::kZ;
+  try {
+    logs::ParseMocapC3d(in, "fuzz.c3d", declared);
+  } catch (const InputError&) {
+  }
+  logs::ParseMocapC3d(in, "fuzz.c3d", {}, &SampleLayout());
+}
+
 }  // namespace
 
 const std::vector<FuzzTarget>& LogFuzzTargets() {
   static const std::vector<FuzzTarget> targets = {
       {"robot_log", [](const std::string& in) { logs::ParseRobotLog(in, "fuzz_log.pb"); }},
       {"mocap", Mocap},
+      {"c3d", C3d},
       {"marker_layout", [](const std::string& in) { logs::ParseMarkerLayout(in, "fuzz_layout.yaml"); }},
   };
   return targets;
