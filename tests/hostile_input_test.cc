@@ -27,6 +27,15 @@
 
 namespace hrlq {
 namespace {
+
+// How much slower the sanitizer builds run the program (make sanitize: -O1
+// and AddressSanitizer's checks, about 5-8x here), for the one test that
+// bounds a command's time: it bounds how the work grows, not the speed.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr int kSanitizerSlowdown = 10;
+#else
+constexpr int kSanitizerSlowdown = 1;
+#endif
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
@@ -651,7 +660,7 @@ TEST_F(HostileInput, ChecksComeBeforeTheWorkAndTheWorkScales) {
   const auto r = Hrl(D("replay --robot-log " + sample + "/robot_log.pb --mocap {d}/long_capture.csv --layout " +
                        sample + "/layout.yaml --policy " + sample + "/policy.json --path " +
                        Source("paths/bend_left.yaml") + " --sim-runs 1 --out {d}/long_replay"),
-                     "", 20);
+                     "", 20 * kSanitizerSlowdown);
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir_ / "long_replay"));
 }

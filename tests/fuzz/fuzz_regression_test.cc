@@ -104,7 +104,9 @@ TEST(FuzzInputsFolders, NameTargets) {
     for (const auto& e : fs::directory_iterator(kFuzzDir / kind)) {
       const std::string name = e.path().filename().string();
       // The log parsers' targets exist only with the analysis tools.
-      if (LogFuzzTargets().empty() && (name == "robot_log" || name == "mocap" || name == "c3d" || name == "marker_layout")) continue;
+      if (LogFuzzTargets().empty() &&
+          (name == "robot_log" || name == "mocap" || name == "c3d" || name == "marker_layout"))
+        continue;
       EXPECT_NE(FindFuzzTarget(name), nullptr) << e.path();
     }
   }
