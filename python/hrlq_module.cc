@@ -51,7 +51,25 @@ py::array_t<double> ToArray(const Eigen::Ref<const Eigen::VectorXd>& v) {
   return out;
 }
 
-SimOptions SimFrom(const std::string& preset, const fs::path& sim_config) {
+// The simulation of a preset or a config file, with the IMU noise the
+// caller asks for (standard deviations; None: the preset's or file's).
+struct Noise {
+  std::optional<double> imu_rad, imu_rate_radps;
+};
+SimOptions SimOf(const std::string& preset, const fs::path& sim_config);
+SimOptions SimFrom(const std::string& preset, const fs::path& sim_config, const Noise& noise = {}) {
+  SimOptions o = SimOf(preset, sim_config);
+  auto set = [](const char* what, const std::optional<double>& v, double* field) {
+    if (!v) return;
+    if (!(std::isfinite(*v) && *v >= 0 && *v <= 1))
+      throw InputError(what, 0, "", "must be in [0, 1], got " + std::to_string(*v));
+    *field = *v;
+  };
+  set("imu_noise_rad", noise.imu_rad, &o.sensors.noise_rpy_rad);
+  set("imu_rate_noise_radps", noise.imu_rate_radps, &o.sensors.noise_rate_radps);
+  return o;
+}
+SimOptions SimOf(const std::string& preset, const fs::path& sim_config) {
   if (!sim_config.empty()) return LoadSimOptions(sim_config.string());
   const auto names = SimOptions::PresetNames();
   if (std::find(names.begin(), names.end(), preset) == names.end()) {
@@ -85,10 +103,10 @@ struct Policy {
 class Episode {
  public:
   Episode(const fs::path& path_file, const std::string& preset, const fs::path& sim_config, double time_limit_s,
-          const py::object& pmtg, const std::string& observation) {
+          const py::object& pmtg, const std::string& observation, const Noise& noise) {
     CheckTimeLimit(time_limit_s);
     PathEpisodeOptions o;
-    o.sim = SimFrom(preset, sim_config);
+    o.sim = SimFrom(preset, sim_config, noise);
     o.input = InputFrom(observation);
     if (time_limit_s > 0) o.task.time_limit_s = time_limit_s;
     if (pmtg.is_none()) {
@@ -163,12 +181,12 @@ class Episode {
 class HighEpisode {
  public:
   HighEpisode(const fs::path& path_file, const Policy& policy, const std::string& preset, const fs::path& sim_config,
-              double time_limit_s) {
+              double time_limit_s, const Noise& noise) {
     CheckTimeLimit(time_limit_s);
     PathTaskOptions task;
     if (time_limit_s > 0) task.time_limit_s = time_limit_s;
-    episode_ =
-        std::make_unique<HighLevelEpisode>(LoadPathFile(path_file), policy.policy, SimFrom(preset, sim_config), task);
+    episode_ = std::make_unique<HighLevelEpisode>(LoadPathFile(path_file), policy.policy,
+                                                  SimFrom(preset, sim_config, noise), task);
     obs_.setZero(HighLevelEpisode::kObsDim);
   }
 
@@ -232,14 +250,15 @@ class HighEpisode {
 class VectorEpisode {
  public:
   VectorEpisode(const fs::path& path_file, int num_envs, const std::string& preset, const fs::path& sim_config,
-                double time_limit_s, const py::object& pmtg, const std::string& observation, int threads)
+                double time_limit_s, const py::object& pmtg, const std::string& observation, int threads,
+                const Noise& noise)
       : threads_(threads) {
     if (num_envs < 1 || num_envs > 4096)
       throw InputError("num_envs", 0, "", "must be in [1, 4096], got " + std::to_string(num_envs));
     if (threads < 1 || threads > 1024)
       throw InputError("threads", 0, "", "must be in [1, 1024], got " + std::to_string(threads));
     for (int i = 0; i < num_envs; ++i)
-      envs_.push_back(std::make_unique<Episode>(path_file, preset, sim_config, time_limit_s, pmtg, observation));
+      envs_.push_back(std::make_unique<Episode>(path_file, preset, sim_config, time_limit_s, pmtg, observation, noise));
     next_.assign(num_envs, 0);
   }
   int size() const { return static_cast<int>(envs_.size()); }
@@ -380,10 +399,15 @@ PYBIND11_MODULE(_hrlq, m) {
           "A latent or expert policy's k + 1 raw high-level outputs for a HighLevelEpisode observation");
 
   py::class_<Episode>(m, "PathEpisode", "One low-level path episode, stepped from Python")
-      .def(py::init<const fs::path&, const std::string&, const fs::path&, double, const py::object&,
-                    const std::string&>(),
+      .def(py::init([](const fs::path& path, const std::string& preset, const fs::path& sim_config, double time_limit_s,
+                       const py::object& pmtg, const std::string& observation, std::optional<double> imu_noise_rad,
+                       std::optional<double> imu_rate_noise_radps) {
+             return std::make_unique<Episode>(path, preset, sim_config, time_limit_s, pmtg, observation,
+                                              Noise{imu_noise_rad, imu_rate_noise_radps});
+           }),
            py::arg("path"), py::arg("preset") = "default", py::arg("sim_config") = "", py::arg("time_limit_s") = 0.0,
-           py::arg("pmtg") = py::none(), py::arg("observation") = "pose")
+           py::arg("pmtg") = py::none(), py::arg("observation") = "pose", py::arg("imu_noise_rad") = py::none(),
+           py::arg("imu_rate_noise_radps") = py::none())
       .def("reset", &Episode::Reset, py::arg("noise_seed"))
       .def("step", &Episode::Step, py::arg("action"))
       .def("info", &Episode::Info)
@@ -392,18 +416,29 @@ PYBIND11_MODULE(_hrlq, m) {
       .def_property_readonly_static("action_dim", [](py::object) { return PathEpisode::kActionDim; });
 
   py::class_<VectorEpisode>(m, "VectorPathEpisode", "N low-level path episodes in C++ threads, autoreset")
-      .def(py::init<const fs::path&, int, const std::string&, const fs::path&, double, const py::object&,
-                    const std::string&, int>(),
+      .def(py::init([](const fs::path& path, int num_envs, const std::string& preset, const fs::path& sim_config,
+                       double time_limit_s, const py::object& pmtg, const std::string& observation, int threads,
+                       std::optional<double> imu_noise_rad, std::optional<double> imu_rate_noise_radps) {
+             return std::make_unique<VectorEpisode>(path, num_envs, preset, sim_config, time_limit_s, pmtg, observation,
+                                                    threads, Noise{imu_noise_rad, imu_rate_noise_radps});
+           }),
            py::arg("path"), py::arg("num_envs"), py::arg("preset") = "default", py::arg("sim_config") = "",
            py::arg("time_limit_s") = 0.0, py::arg("pmtg") = py::none(), py::arg("observation") = "pose",
-           py::arg("threads") = 1)
+           py::arg("threads") = 1, py::arg("imu_noise_rad") = py::none(), py::arg("imu_rate_noise_radps") = py::none())
       .def("reset", &VectorEpisode::Reset, py::arg("root_seed"))
       .def("step", &VectorEpisode::Step, py::arg("actions"))
       .def_property_readonly("num_envs", &VectorEpisode::size);
 
   py::class_<HighEpisode>(m, "HighLevelEpisode", "A path episode at the high-level step over a policy's low level")
-      .def(py::init<const fs::path&, const Policy&, const std::string&, const fs::path&, double>(), py::arg("path"),
-           py::arg("policy"), py::arg("preset") = "default", py::arg("sim_config") = "", py::arg("time_limit_s") = 0.0)
+      .def(py::init([](const fs::path& path, const Policy& policy, const std::string& preset,
+                       const fs::path& sim_config, double time_limit_s, std::optional<double> imu_noise_rad,
+                       std::optional<double> imu_rate_noise_radps) {
+             return std::make_unique<HighEpisode>(path, policy, preset, sim_config, time_limit_s,
+                                                  Noise{imu_noise_rad, imu_rate_noise_radps});
+           }),
+           py::arg("path"), py::arg("policy"), py::arg("preset") = "default", py::arg("sim_config") = "",
+           py::arg("time_limit_s") = 0.0, py::arg("imu_noise_rad") = py::none(),
+           py::arg("imu_rate_noise_radps") = py::none())
       .def("reset", &HighEpisode::Reset, py::arg("noise_seed"))
       .def("step", &HighEpisode::Step, py::arg("action"))
       .def("info", &HighEpisode::Info)

@@ -82,15 +82,19 @@ class PathEnv:
     Arguments: ``path`` (a path file), ``preset`` or ``sim_config`` (a YAML
     simulation config), ``time_limit_s`` (0: the path file's), ``pmtg`` (a
     ``Policy`` whose PMTG to use, or "tg_simple" (default) or "per_leg"),
-    ``observation`` ("pose" or "path"). A bad argument raises ValueError
-    naming it.
+    ``observation`` ("pose" or "path"), ``imu_noise_rad`` and
+    ``imu_rate_noise_radps`` (the IMU's Gaussian noise, standard deviations;
+    None: the preset's or config's, which for the presets is none). A bad
+    argument raises ValueError naming it.
     """
 
     metadata = {"render_modes": []}
 
-    def __init__(self, path, preset="default", sim_config="", time_limit_s=0.0, pmtg=None, observation="pose"):
+    def __init__(self, path, preset="default", sim_config="", time_limit_s=0.0, pmtg=None, observation="pose",
+                 imu_noise_rad=None, imu_rate_noise_radps=None):
         self._episode = _hrlq.PathEpisode(str(path), preset=preset, sim_config=str(sim_config),
-                                          time_limit_s=float(time_limit_s), pmtg=pmtg, observation=observation)
+                                          time_limit_s=float(time_limit_s), pmtg=pmtg, observation=observation,
+                                          imu_noise_rad=imu_noise_rad, imu_rate_noise_radps=imu_rate_noise_radps)
         self.observation_space = _box(-math.inf, math.inf, (_hrlq.PathEpisode.obs_dim,))
         self.action_space = _box(-1.0, 1.0, (_hrlq.PathEpisode.action_dim,))
         self.control_period_s = self._episode.control_period_s
@@ -141,14 +145,16 @@ class HierarchicalEnv:
 
     metadata = {"render_modes": []}
 
-    def __init__(self, path, policy, preset="default", sim_config="", time_limit_s=0.0):
+    def __init__(self, path, policy, preset="default", sim_config="", time_limit_s=0.0, imu_noise_rad=None,
+                 imu_rate_noise_radps=None):
         if isinstance(policy, (str, bytes)) or hasattr(policy, "__fspath__"):
             policy = Policy(str(policy))
         if not isinstance(policy, Policy):
             raise ValueError(f"policy: expected a Policy or a policy file, got {type(policy).__name__}")
         self.policy = policy
         self._episode = _hrlq.HighLevelEpisode(str(path), policy, preset=preset, sim_config=str(sim_config),
-                                               time_limit_s=float(time_limit_s))
+                                               time_limit_s=float(time_limit_s), imu_noise_rad=imu_noise_rad,
+                                               imu_rate_noise_radps=imu_rate_noise_radps)
         self.observation_space = _box(-math.inf, math.inf, (_hrlq.HighLevelEpisode.obs_dim,))
         self.action_space = _box(-1.0, 1.0, (self._episode.action_dim,))
         self.min_duration_steps = self._episode.min_duration_steps
@@ -190,10 +196,11 @@ class VectorPathEnv:
     metadata = {"render_modes": [], "autoreset_mode": "same-step"}
 
     def __init__(self, path, num_envs, threads=1, preset="default", sim_config="", time_limit_s=0.0, pmtg=None,
-                 observation="pose"):
+                 observation="pose", imu_noise_rad=None, imu_rate_noise_radps=None):
         self._vec = _hrlq.VectorPathEpisode(str(path), int(num_envs), preset=preset, sim_config=str(sim_config),
                                             time_limit_s=float(time_limit_s), pmtg=pmtg, observation=observation,
-                                            threads=int(threads))
+                                            threads=int(threads), imu_noise_rad=imu_noise_rad,
+                                            imu_rate_noise_radps=imu_rate_noise_radps)
         self.num_envs = self._vec.num_envs
         self.single_observation_space = _box(-math.inf, math.inf, (_hrlq.PathEpisode.obs_dim,))
         self.single_action_space = _box(-1.0, 1.0, (_hrlq.PathEpisode.action_dim,))

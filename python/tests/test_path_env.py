@@ -233,3 +233,22 @@ def test_the_numpy_ars_example_runs_beside_hrl_train(tmp_path):
     assert r.returncode == 0, r.stderr
     assert "numpy ARS iter 2" in r.stdout and "hrl train, same settings" in r.stdout
     assert hrlq.read_progress(tmp_path / "hrl_run")["iteration"][-1] == 2
+
+
+def test_imu_noise_is_seeded_and_named_when_wrong():
+    def first_steps(seed, noise):
+        env = hrlq.PathEnv(PATH1, time_limit_s=0.2, imu_noise_rad=noise, imu_rate_noise_radps=noise)
+        obs, _ = env.reset(seed=seed)
+        rows = [obs]
+        for _ in range(10):
+            obs, *_ = env.step(np.zeros(16))
+            rows.append(obs)
+        return np.array(rows)
+    quiet = first_steps(1, None)
+    assert np.array_equal(first_steps(2, None), quiet), "the default preset has no sensor noise: seeds do not matter"
+    a, b, c = first_steps(1, 0.01), first_steps(1, 0.01), first_steps(2, 0.01)
+    assert np.array_equal(a, b) and not np.array_equal(a, c) and not np.array_equal(a, quiet)
+    with pytest.raises(ValueError, match="imu_noise_rad"):
+        hrlq.PathEnv(PATH1, imu_noise_rad=-0.1)
+    with pytest.raises(ValueError, match="imu_rate_noise_radps"):
+        hrlq.PathEnv(PATH1, imu_rate_noise_radps=float("nan"))
