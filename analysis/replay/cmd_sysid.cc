@@ -15,7 +15,7 @@ namespace {
 void RegisterSysId(CLI::App& app) {
   auto* sub = app.add_subcommand("sysid", "Fit motor strength, gains, latency and friction to a robot log (Ceres)");
   struct Args {
-    std::string log, out, preset = "default", sim_config;
+    std::string log, out, sim_out, preset = "default", sim_config;
     SysIdOptions o;
   };
   auto a = std::make_shared<Args>();
@@ -29,6 +29,9 @@ void RegisterSysId(CLI::App& app) {
   sub->add_option("--preset", a->preset, "nominal simulation preset")->check(CLI::IsMember(SimOptions::PresetNames()));
   sub->add_option("--sim-config", a->sim_config, "nominal YAML simulation config")->check(CLI::ExistingFile);
   sub->add_option("--out", a->out, "write the result (YAML) here");
+  sub->add_option("--sim-out", a->sim_out,
+                  "write the fitted simulation config here (YAML: the nominal one with the fitted values), for "
+                  "--sim-config of hrl eval, replay and sysid");
   cli::AddRunner(sub, [a] {
     const SimOptions nominal = a->sim_config.empty() ? SimOptions::Preset(a->preset) : LoadSimOptions(a->sim_config);
     const logs::RobotLog log = logs::ReadRobotLog(a->log);
@@ -38,6 +41,17 @@ void RegisterSysId(CLI::App& app) {
     const std::string text = FormatSysId(r);
     fmt::print("{}", text);
     if (!a->out.empty()) WriteFileAtomic(a->out, text);
+    if (!a->sim_out.empty()) {
+      YAML::Emitter e;
+      e << SimOptionsToYaml(r.fitted);
+      std::string fitted = fmt::format("# hrl sysid: {} with {} fitted to {}\n",
+                                       a->sim_config.empty() ? "preset " + a->preset : a->sim_config,
+                                       fmt::join(a->o.parameters, ", "), a->log);
+      for (const auto& p : r.parameters)
+        fitted += fmt::format("#   {}: {:.6g} (nominal {:.6g}, std {:.3g})\n", p.name, p.fitted, p.nominal, p.std);
+      WriteFileAtomic(a->sim_out, fitted + e.c_str() + "\n");
+      fmt::print("wrote {}: the fitted simulation config\n", a->sim_out);
+    }
     return 0;
   });
 }

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include "cli_fixture.h"
 #include "core/error.h"
+#include "io/sim_config.h"
 #include "replay/emulator.h"
 #include "task/path_io.h"
 
@@ -54,6 +56,30 @@ TEST(SysId, WindowBeyondTheLogIsAnInputError) {
   }
   SysIdOptions o;
   EXPECT_THROW(IdentifySystem(log, SimOptions::Preset("default"), o), InputError);
+}
+
+}  // namespace
+}  // namespace hrlq::replay
+
+namespace hrlq::replay {
+namespace {
+
+// hrl sysid --sim-out writes the fitted simulation config, which hrl eval
+// --sim-config reads: the identified parameters flow on.
+using SysIdCli = hrlq::testing::CliTest;
+TEST_F(SysIdCli, TheFittedSimConfigIsASimConfig) {
+  const std::string sample = Source("analysis/replay/samples/synthetic_run");
+  const auto fit = Hrl("sysid --robot-log " + sample + "/robot_log.pb --params strength --fit-end 0.6 --test-end 0.9 " +
+                       "--iterations 2 --preset v1 --out " + Path("result.yaml") + " --sim-out " + Path("fitted.yaml"));
+  ASSERT_EQ(fit.status, 0) << fit.err;
+  const SimOptions fitted = LoadSimOptions(Path("fitted.yaml"));
+  const std::string result = Read(Path("result.yaml"));
+  const size_t at = result.find("fitted: ");
+  ASSERT_NE(at, std::string::npos) << result;
+  EXPECT_NEAR(fitted.motor.strength_ratio, std::stod(result.substr(at + 8)), 1e-5) << result;
+  const auto eval = Hrl("eval --policy " + sample + "/policy.json --path " + Source("paths/bend_left.yaml") +
+                        " --sim-config " + Path("fitted.yaml"));
+  EXPECT_EQ(eval.status, 0) << eval.err;
 }
 
 }  // namespace

@@ -89,8 +89,8 @@ inline std::string FloatFlagWithoutCheck(const CLI::App& app, const std::string&
 // AttachOutputPathChecks (RegisterAll), so a new output flag of one of these
 // names cannot skip it.
 inline const std::vector<std::string>& OutputFlagNames() {
-  static const std::vector<std::string> names = {"--out",     "--trajectory", "--csv",
-                                                 "--results", "--video",      "--log-proto"};
+  static const std::vector<std::string> names = {"--out",   "--trajectory", "--csv",    "--results",
+                                                 "--video", "--log-proto",  "--sim-out"};
   return names;
 }
 
