@@ -14,11 +14,13 @@ set(HRLQ_PY_DIR ${CMAKE_BINARY_DIR}/python/hrlq)
 pybind11_add_module(_hrlq NO_EXTRAS hrlq_module.cc)
 target_link_libraries(_hrlq PRIVATE hrlq OpenMP::OpenMP_CXX)
 set_target_properties(_hrlq PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${HRLQ_PY_DIR})
-add_custom_command(TARGET _hrlq POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/hrlq/__init__.py ${HRLQ_PY_DIR}/__init__.py
-  VERBATIM)
-# A change of the Python files alone rebuilds the copy.
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hrlq/__init__.py)
+# The package's Python files beside it, copied whenever they change (a
+# change to them alone must reach build/python too).
+add_custom_command(OUTPUT ${HRLQ_PY_DIR}/__init__.py
+  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/hrlq/__init__.py ${HRLQ_PY_DIR}/__init__.py
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hrlq/__init__.py VERBATIM)
+add_custom_target(hrlq_python_files ALL DEPENDS ${HRLQ_PY_DIR}/__init__.py)
+add_dependencies(_hrlq hrlq_python_files)
 add_dependencies(_hrlq hrl)
 
 # The module's pytest suite, as a ctest entry (make test, CI).

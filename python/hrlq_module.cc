@@ -100,7 +100,72 @@ struct Policy {
   ObsNormalisation norm;
 };
 
-class Episode {
+// What both episodes' bindings share: the observation buffer, reset, the
+// checks of a step's action, the step with the GIL released, and info.
+template <class E>
+class Stepper {
+ public:
+  py::array_t<double> Reset(uint64_t noise_seed) {
+    {
+      py::gil_scoped_release release;
+      episode_->Reset(noise_seed, obs_);
+    }
+    started_ = true;
+    return ToArray(obs_);
+  }
+
+  // (obs, reward, terminated, truncated, low-level steps of the step).
+  py::tuple Step(const Array& action) {
+    if (!started_) throw InputError("step", 0, "", "call reset() first");
+    if (episode_->done()) throw InputError("step", 0, "", "the episode is over; call reset()");
+    const Eigen::Map<const Eigen::VectorXd> a = Vector(action, ActionDim(), "action");
+    for (int i = 0; i < a.size(); ++i)
+      if (!std::isfinite(a[i]))
+        throw InputError("action", 0, "", "holds a NaN or infinite value at " + std::to_string(i));
+    const Eigen::VectorXd u = a;
+    PathEpisodeStep s;
+    {
+      py::gil_scoped_release release;
+      s = episode_->Step(u, obs_);
+    }
+    return py::make_tuple(ToArray(obs_), s.reward, s.terminated, s.truncated, s.low_level_steps);
+  }
+
+  py::dict Info() const {
+    py::dict d;
+    const Eigen::Vector3d p = episode_->base_position(), rpy = episode_->base_rpy();
+    d["progress"] = episode_->progress();
+    d["goal_reached"] = episode_->termination() == Termination::kGoal;
+    d["fell"] = episode_->fell();
+    d["termination"] = std::string(ToString(episode_->termination()));
+    d["position"] = py::make_tuple(p.x(), p.y(), p.z());
+    d["yaw"] = rpy.z();
+    d["time_s"] = episode_->time_s();
+    d["steps"] = episode_->steps();
+    d["along_path_m"] = episode_->along_path_m();
+    d["episode_return"] = episode_->episode_return();
+    return d;
+  }
+
+  double ControlPeriod() const { return episode_->control_period_s(); }
+  E& episode() { return *episode_; }
+  const E& episode() const { return *episode_; }
+  virtual int ActionDim() const = 0;
+  virtual ~Stepper() = default;
+
+ protected:
+  void Start(std::unique_ptr<E> e) {
+    episode_ = std::move(e);
+    obs_.setZero(E::kObsDim);
+  }
+
+ private:
+  std::unique_ptr<E> episode_;
+  Eigen::VectorXd obs_;
+  bool started_ = false;
+};
+
+class Episode : public Stepper<PathEpisode> {
  public:
   Episode(const fs::path& path_file, const std::string& preset, const fs::path& sim_config, double time_limit_s,
           const py::object& pmtg, const std::string& observation, const Noise& noise) {
@@ -124,120 +189,25 @@ class Episode {
     } else {
       throw InputError("pmtg", 0, "", "expected a Policy, 'tg_simple' or 'per_leg'");
     }
-    episode_ = std::make_unique<PathEpisode>(LoadPathFile(path_file), o);
-    obs_.setZero(PathEpisode::kObsDim);
+    Start(std::make_unique<PathEpisode>(LoadPathFile(path_file), o));
   }
 
-  py::array_t<double> Reset(uint64_t noise_seed) {
-    {
-      py::gil_scoped_release release;
-      episode_->Reset(noise_seed, obs_);
-    }
-    started_ = true;
-    return ToArray(obs_);
-  }
-
-  py::tuple Step(const Array& action) {
-    if (!started_) throw InputError("step", 0, "", "call reset() first");
-    if (episode_->done()) throw InputError("step", 0, "", "the episode is over; call reset()");
-    const Eigen::Map<const Eigen::VectorXd> a = Vector(action, PathEpisode::kActionDim, "action");
-    for (int i = 0; i < a.size(); ++i)
-      if (!std::isfinite(a[i]))
-        throw InputError("action", 0, "", "holds a NaN or infinite value at " + std::to_string(i));
-    const Vec16 u = a;
-    PathEpisodeStep s;
-    {
-      py::gil_scoped_release release;
-      s = episode_->Step(u, obs_);
-    }
-    return py::make_tuple(ToArray(obs_), s.reward, s.terminated, s.truncated);
-  }
-
-  py::dict Info() const {
-    py::dict d;
-    const Eigen::Vector3d p = episode_->base_position(), rpy = episode_->base_rpy();
-    d["progress"] = episode_->progress();
-    d["goal_reached"] = episode_->termination() == Termination::kGoal;
-    d["fell"] = episode_->fell();
-    d["termination"] = std::string(ToString(episode_->termination()));
-    d["position"] = py::make_tuple(p.x(), p.y(), p.z());
-    d["yaw"] = rpy.z();
-    d["time_s"] = episode_->time_s();
-    d["steps"] = episode_->steps();
-    d["along_path_m"] = episode_->along_path_m();
-    d["episode_return"] = episode_->episode_return();
-    return d;
-  }
-
-  double ControlPeriod() const { return episode_->options().sim.control_period_s; }
-  PathEpisode& episode() { return *episode_; }
-
- private:
-  std::unique_ptr<PathEpisode> episode_;
-  Eigen::VectorXd obs_;
-  bool started_ = false;
+  int ActionDim() const override { return PathEpisode::kActionDim; }
 };
 
-class HighEpisode {
+class HighEpisode : public Stepper<HighLevelEpisode> {
  public:
   HighEpisode(const fs::path& path_file, const Policy& policy, const std::string& preset, const fs::path& sim_config,
               double time_limit_s, const Noise& noise) {
     CheckTimeLimit(time_limit_s);
     PathTaskOptions task;
     if (time_limit_s > 0) task.time_limit_s = time_limit_s;
-    episode_ = std::make_unique<HighLevelEpisode>(LoadPathFile(path_file), policy.policy,
-                                                  SimFrom(preset, sim_config, noise), task);
-    obs_.setZero(HighLevelEpisode::kObsDim);
+    Start(std::make_unique<HighLevelEpisode>(LoadPathFile(path_file), policy.policy, SimFrom(preset, sim_config, noise),
+                                             task));
   }
-
-  py::array_t<double> Reset(uint64_t noise_seed) {
-    {
-      py::gil_scoped_release release;
-      episode_->Reset(noise_seed, obs_);
-    }
-    started_ = true;
-    return ToArray(obs_);
-  }
-
-  py::tuple Step(const Array& action) {
-    if (!started_) throw InputError("step", 0, "", "call reset() first");
-    if (episode_->done()) throw InputError("step", 0, "", "the episode is over; call reset()");
-    const Eigen::Map<const Eigen::VectorXd> a = Vector(action, episode_->action_dim(), "action");
-    for (int i = 0; i < a.size(); ++i)
-      if (!std::isfinite(a[i]))
-        throw InputError("action", 0, "", "holds a NaN or infinite value at " + std::to_string(i));
-    const Eigen::VectorXd u = a;
-    HighLevelStep s;
-    {
-      py::gil_scoped_release release;
-      s = episode_->Step(u, obs_);
-    }
-    return py::make_tuple(ToArray(obs_), s.reward, s.terminated, s.truncated, s.low_level_steps);
-  }
-
-  py::dict Info() const {
-    py::dict d;
-    const Eigen::Vector3d p = episode_->base_position(), rpy = episode_->base_rpy();
-    d["progress"] = episode_->progress();
-    d["goal_reached"] = episode_->termination() == Termination::kGoal;
-    d["fell"] = episode_->fell();
-    d["termination"] = std::string(ToString(episode_->termination()));
-    d["position"] = py::make_tuple(p.x(), p.y(), p.z());
-    d["yaw"] = rpy.z();
-    d["time_s"] = episode_->time_s();
-    d["steps"] = episode_->steps();
-    d["along_path_m"] = episode_->along_path_m();
-    d["episode_return"] = episode_->episode_return();
-    return d;
-  }
-  int ActionDim() const { return episode_->action_dim(); }
-  int MinDuration() const { return episode_->policy().spec().min_duration_steps; }
-  int MaxDuration() const { return episode_->policy().spec().max_duration_steps; }
-
- private:
-  std::unique_ptr<HighLevelEpisode> episode_;
-  Eigen::VectorXd obs_;
-  bool started_ = false;
+  int ActionDim() const override { return episode().action_dim(); }
+  int MinDuration() const { return episode().policy().spec().min_duration_steps; }
+  int MaxDuration() const { return episode().policy().spec().max_duration_steps; }
 };
 
 // N low-level path episodes stepped together, each in its own simulation,
@@ -529,23 +499,16 @@ PYBIND11_MODULE(_hrlq, m) {
         const ProgressCsv p = ProgressCsv::Read(f);  // the one reader of progress.csv
         p.Curve();                                   // its schema's checks
         return Columns(
-            ParseNumericCsv(p.text(), p.source(), CsvSchema{{}, IterationReport::CsvHeader(), {}, {}, nullptr}));
+            ParseNumericCsv(p.text(), p.source(), CsvSchema{{}, IterationReport::CsvHeader(), {}, {}, nullptr, false}));
       },
       py::arg("run"), "A run folder's progress.csv (or the file) as columns of numpy arrays");
   m.def(
       "read_table",
       [](const fs::path& file, const std::vector<std::string>& text_columns) {
-        const std::string text = ReadFileOrThrow(file, InputKind::kTable);
-        // Every column may hold NaN and +-inf (an aggregate's "never").
-        std::vector<std::string> header;
-        std::string first = text.substr(0, text.find('\n'));
-        if (first.rfind("\xEF\xBB\xBF", 0) == 0) first = first.substr(3);
-        for (size_t at = 0; at <= first.size();) {
-          const size_t comma = std::min(first.find(',', at), first.size());
-          header.push_back(TrimCsvSpace(first.substr(at, comma - at)));
-          at = comma + 1;
-        }
-        return Columns(ParseNumericCsv(text, file.string(), CsvSchema{{}, header, header, text_columns, nullptr}));
+        CsvSchema schema;
+        schema.text = text_columns;
+        schema.any_nonfinite = true;  // an aggregate's "never" is inf, a missing evaluation NaN
+        return Columns(ReadNumericCsv(file, schema));
       },
       py::arg("file"), py::arg("text_columns") = std::vector<std::string>{},
       "A numeric CSV of the project (a trajectory, an experiment's summary.csv) as columns");

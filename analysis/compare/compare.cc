@@ -37,7 +37,7 @@ Table ReadTable(const fs::path& file, const Columns& c) {
   required.insert(required.end(), c.extended.begin(), c.extended.end());
   const std::set<std::string> wanted(required.begin(), required.end());
   return {ReadNumericCsv(file, CsvSchema{required, c.numbers, c.extended, c.text,
-                                         [&](const std::string& h) { return wanted.count(h) > 0; }})};
+                                         [&](const std::string& h) { return wanted.count(h) > 0; }, false})};
 }
 
 double NonNegativeCount(const Table& tb, size_t r, const std::string& column, bool nan_ok) {

@@ -238,34 +238,24 @@ MocapLog ParseMocapC3d(const std::string& bytes, const std::string& source, cons
   if (frames < 1 || frames > kMaxFrames) b.Fail(8, fmt::format("{} frames (1 to {})", frames, kMaxFrames));
   if (points < 1) b.Fail(2, "no 3-D points");
 
-  // Units and up axis: the file's, checked against the caller's declarations.
-  MocapFormat f = declared;
-  if (f.kind && *f.kind != MocapKind::kMarkers)
-    throw InputError(source, 0, "kind", "a C3D file holds markers, but rigid_body was declared");
+  // Units and up axis: the file's, merged with the caller's declarations.
+  MocapFormat f;
   f.kind = MocapKind::kMarkers;
   if (const Parameter* u = Find(params, "POINT:UNITS")) {
     const std::string text = StringOf(*u);
-    const std::optional<LengthUnit> file = text == "mm"  ? std::optional(LengthUnit::kMillimetre)
-                                           : text == "m" ? std::optional(LengthUnit::kMetre)
-                                                         : std::nullopt;
-    if (!file) b.Fail(u->at, fmt::format("POINT:UNITS '{}' (mm or m)", text));
-    if (f.units && *f.units != *file)
-      throw InputError(source, 0, "units",
-                       fmt::format("the file says {}, the flag {}", ToString(*file), ToString(*f.units)));
-    f.units = file;
+    if (!(f.units = ParseLengthUnit(text))) b.Fail(u->at, fmt::format("POINT:UNITS '{}' (mm or m)", text));
   }
   if (const Parameter* y = Find(params, "POINT:Y_SCREEN")) {
     const std::string text = Upper(StringOf(*y));
-    const std::optional<UpAxis> file = text == "+Z"   ? std::optional(UpAxis::kZ)
-                                       : text == "+Y" ? std::optional(UpAxis::kY)
-                                                      : std::nullopt;
-    if (!file) b.Fail(y->at, fmt::format("POINT:Y_SCREEN '{}' (+Z or +Y: the up axis)", text));
-    if (f.up && *f.up != *file)
-      throw InputError(source, 0, "up",
-                       fmt::format("the file says {} up, the flag {}", ToString(*file), ToString(*f.up)));
-    f.up = file;
+    if (text == "+Z" || text == "+Y")
+      f.up = text == "+Z" ? UpAxis::kZ : UpAxis::kY;
+    else
+      b.Fail(y->at, fmt::format("POINT:Y_SCREEN '{}' (+Z or +Y: the up axis)", text));
   }
   if (const Parameter* syn = Find(params, "SUBJECTS:SYNTHETIC")) f.synthetic = StringOf(*syn);
+  MergeDeclaration(source, 0, "kind", f.kind, declared.kind);
+  MergeDeclaration(source, 0, "units", f.units, declared.units);
+  MergeDeclaration(source, 0, "up", f.up, declared.up);
   if (!f.units) throw InputError(source, 0, "units", "no POINT:UNITS in the file: declare them (--mocap-units)");
   if (!f.up) throw InputError(source, 0, "up", "no POINT:Y_SCREEN in the file: declare the up axis (--mocap-up)");
   const double to_m = *f.units == LengthUnit::kMillimetre ? 1e-3 : 1.0;

@@ -166,7 +166,7 @@ TEST(C3d, BadFilesAreOneLineNamingTheFileAndTheByte) {
   EXPECT_NE(ErrorOf(units).find("POINT:UNITS 'ft'"), std::string::npos);
   MocapFormat metres;
   metres.units = LengthUnit::kMetre;
-  EXPECT_NE(ErrorOf(good, metres).find("units: the file says mm, the flag m"), std::string::npos);
+  EXPECT_NE(ErrorOf(good, metres).find("units: the file declares 'mm' but the flag says 'm'"), std::string::npos);
   std::string nan = good;
   F32(nan, 12, std::numeric_limits<float>::quiet_NaN());
   EXPECT_NE(ErrorOf(nan).find("byte 12: scale factor"), std::string::npos);

@@ -54,16 +54,6 @@ std::string Trim(std::string s) { return TrimCsvSpace(std::move(s)); }
 // The rotation taking Y-up coordinates to Z-up ones (ToZUp as a quaternion).
 Eigen::Quaterniond YUpToZUp() { return Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX())); }
 
-template <class T>
-void Merge(const std::string& source, int line, const char* key, std::optional<T>& file_value,
-           const std::optional<T>& flag_value) {
-  if (file_value && flag_value && *file_value != *flag_value)
-    throw InputError(
-        source, line, key,
-        fmt::format("the file declares '{}' but the flag says '{}'", ToString(*file_value), ToString(*flag_value)));
-  if (!file_value) file_value = flag_value;
-}
-
 }  // namespace
 
 int MarkerLayout::IndexOf(int id) const {
@@ -175,10 +165,10 @@ MocapLog ParseMocapCsv(const std::string& with_bom, const std::string& source, c
     (void)magic;  // the version line is optional; when present it must be 1
   }
   auto line_of = [&](const char* key) { return directive_line.count(key) ? directive_line[key] : 0; };
-  Merge(source, line_of("kind"), "kind", ff.kind, declared.kind);
-  Merge(source, line_of("units"), "units", ff.units, declared.units);
-  Merge(source, line_of("up"), "up", ff.up, declared.up);
-  Merge(source, line_of("quaternion"), "quaternion", ff.quaternion, declared.quaternion);
+  MergeDeclaration(source, line_of("kind"), "kind", ff.kind, declared.kind);
+  MergeDeclaration(source, line_of("units"), "units", ff.units, declared.units);
+  MergeDeclaration(source, line_of("up"), "up", ff.up, declared.up);
+  MergeDeclaration(source, line_of("quaternion"), "quaternion", ff.quaternion, declared.quaternion);
   if (!ff.kind) throw InputError(source, 0, "kind", "not declared: add '# kind: markers|rigid_body' or --mocap-kind");
   if (!ff.units) throw InputError(source, 0, "units", "not declared: add '# units: m|mm' or --mocap-units");
   if (!ff.up) throw InputError(source, 0, "up", "not declared: add '# up: y|z' or --mocap-up");

@@ -30,6 +30,8 @@
 #include <string>
 #include <vector>
 
+#include "core/error.h"
+
 namespace hrlq::logs {
 
 enum class MocapKind { kMarkers, kRigidBody };
@@ -118,10 +120,28 @@ std::string ToString(MocapKind k);
 std::string ToString(LengthUnit u);
 std::string ToString(UpAxis u);
 std::string ToString(QuaternionOrder q);
+// A declaration of the file's merged with the flag's: the flag fills what
+// the file leaves out; a flag that contradicts the file is an InputError
+// naming the source, the line (0: a binary file's) and the key. Both capture
+// readers (CSV, C3D) merge through it.
+template <class T>
+void MergeDeclaration(const std::string& source, int line, const char* key, std::optional<T>& file_value,
+                      const std::optional<T>& flag_value);
+
 // Parse a directive or flag value; nullopt if unknown.
 std::optional<MocapKind> ParseMocapKind(const std::string& s);
 std::optional<LengthUnit> ParseLengthUnit(const std::string& s);
 std::optional<UpAxis> ParseUpAxis(const std::string& s);
 std::optional<QuaternionOrder> ParseQuaternionOrder(const std::string& s);
+
+template <class T>
+void MergeDeclaration(const std::string& source, int line, const char* key, std::optional<T>& file_value,
+                      const std::optional<T>& flag_value) {
+  if (file_value && flag_value && *file_value != *flag_value)
+    throw InputError(
+        source, line, key,
+        "the file declares '" + ToString(*file_value) + "' but the flag says '" + ToString(*flag_value) + "'");
+  if (!file_value) file_value = flag_value;
+}
 
 }  // namespace hrlq::logs

@@ -56,6 +56,17 @@ class Box:
         return f"Box({self.low.min()}, {self.high.max()}, {self.shape}, {self.dtype})"
 
 
+def _reset_arguments(env, seed, options):
+    """reset()'s checks, shared by the envs: the seed as an int (or None), no options."""
+    if options:
+        raise ValueError(f"options: {type(env).__name__} takes none, got {sorted(options)}")
+    if seed is None:
+        return None
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed: expected a non-negative integer, got {seed!r}")
+    return int(seed)
+
+
 def _box(low, high, shape):
     if _gym is not None:  # pragma: no cover
         return _gym.spaces.Box(low=low, high=high, shape=shape, dtype=np.float64)
@@ -103,13 +114,10 @@ class PathEnv:
         self._running = False
 
     def reset(self, seed=None, options=None):
-        if options:
-            raise ValueError(f"options: PathEnv takes none, got {sorted(options)}")
+        seed = _reset_arguments(self, seed, options)
         if seed is not None:
-            if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-                raise ValueError(f"seed: expected a non-negative integer, got {seed!r}")
-            self._root, self._next = int(seed), 0
-            self.action_space.seed(int(seed))
+            self._root, self._next = seed, 0
+            self.action_space.seed(seed)
         obs = self._episode.reset(episode_seed(self._root, self._next))
         self._next += 1
         self._running = True
@@ -119,7 +127,7 @@ class PathEnv:
         if not self._running:
             raise ValueError("step: the episode is over (or not started); call reset()")
         a = np.asarray(action, dtype=np.float64)
-        obs, reward, terminated, truncated = self._episode.step(a)
+        obs, reward, terminated, truncated, _ = self._episode.step(a)
         if terminated or truncated:
             self._running = False
         return obs, reward, terminated, truncated, self._episode.info()
@@ -209,12 +217,9 @@ class VectorPathEnv:
         self._seed = 0
 
     def reset(self, seed=None, options=None):
-        if options:
-            raise ValueError(f"options: VectorPathEnv takes none, got {sorted(options)}")
+        seed = _reset_arguments(self, seed, options)
         if seed is not None:
-            if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-                raise ValueError(f"seed: expected a non-negative integer, got {seed!r}")
-            self._seed = int(seed)
+            self._seed = seed
         return self._vec.reset(self._seed), {}
 
     def step(self, actions):

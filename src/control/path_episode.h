@@ -27,19 +27,57 @@ namespace hrlq {
 
 struct PathEpisodeOptions {
   SimOptions sim;
-  PmtgOptions pmtg;  // its control_period_s is set from sim
+  PmtgOptions pmtg;  // its control_period_s is the sim's
   PathTaskOptions task;
   HighLevelInput input = HighLevelInput::kPose;
 };
 
+// What a step of either episode reports.
 struct PathEpisodeStep {
-  double reward = 0;        // m along the path (the task's reward)
+  double reward = 0;        // m along the path (the task's reward), summed over the step
   bool terminated = false;  // goal, fall, left the path, no progress
   bool truncated = false;   // the time limit
   Termination termination = Termination::kRunning;
+  int low_level_steps = 0;  // simulated in this step
 };
 
-class PathEpisode {
+// The simulation and the path task that both episodes step: reset at the
+// path's start, one low-level step of motor angles (RunPathEpisode's
+// simulation-then-task order), the state the caller reads.
+class PathTaskEpisode {
+ public:
+  bool done() const { return task_->done(); }
+  double progress() const { return task_->termination() == Termination::kGoal ? 1.0 : task_->progress(); }
+  double episode_return() const { return task_->episode_return(); }
+  double along_path_m() const { return task_->along_path_m(); }
+  Termination termination() const { return task_->termination(); }
+  bool fell() const { return sim_->HasFallen(); }
+  double time_s() const { return sim_->time_s(); }
+  int64_t steps() const { return steps_; }
+  Eigen::Vector3d base_position() const { return sim_->TrueBase().position; }
+  Eigen::Vector3d base_rpy() const { return sim_->TrueRollPitchYaw(); }
+  const Path& path() const { return *path_; }
+  double control_period_s() const { return sim_->options().control_period_s; }
+
+ protected:
+  // Throws InputError naming the sim's field at fault.
+  PathTaskEpisode(std::shared_ptr<const Path> path, const SimOptions& sim, const PathTaskOptions& task);
+  void ResetTask(uint64_t noise_seed);
+  // One low-level step: the reward; *r gets the step counted and the ending.
+  double StepTask(const Vec8& motor_angles);
+  void Finish(PathEpisodeStep* r) const;
+  // The robot as a policy of `view`'s high_level_input sees it.
+  PolicyObservation View(const PolicySpec& view) const;
+  const MinitaurSim& sim() const { return *sim_; }
+
+ private:
+  std::shared_ptr<const Path> path_;
+  std::unique_ptr<MinitaurSim> sim_;
+  std::unique_ptr<PathTask> task_;
+  int64_t steps_ = 0;
+};
+
+class PathEpisode : public PathTaskEpisode {
  public:
   static constexpr int kObsDim = 16;
   static constexpr int kActionDim = kPmtgActionDim;
@@ -53,29 +91,12 @@ class PathEpisode {
   // called once the episode is over (done()).
   PathEpisodeStep Step(const Eigen::Ref<const Vec16>& action, Eigen::Ref<Eigen::VectorXd> obs);
 
-  bool done() const { return task_->done(); }
-  double progress() const { return task_->termination() == Termination::kGoal ? 1.0 : task_->progress(); }
-  double episode_return() const { return task_->episode_return(); }
-  double along_path_m() const { return task_->along_path_m(); }
-  Termination termination() const { return task_->termination(); }
-  bool fell() const { return sim_->HasFallen(); }
-  double time_s() const { return sim_->time_s(); }
-  int64_t steps() const { return steps_; }
-  Eigen::Vector3d base_position() const { return sim_->TrueBase().position; }
-  Eigen::Vector3d base_rpy() const { return sim_->TrueRollPitchYaw(); }
-  const Path& path() const { return *path_; }
-  const PathEpisodeOptions& options() const { return options_; }
-
  private:
   void Observe(Eigen::Ref<Eigen::VectorXd> obs) const;
 
-  std::shared_ptr<const Path> path_;
-  PathEpisodeOptions options_;
+  PolicySpec view_;  // what the observation's pose is (high_level_input)
   Pmtg pmtg_;
   PmtgState pmtg_state_;
-  std::unique_ptr<MinitaurSim> sim_;
-  std::unique_ptr<PathTask> task_;
-  int64_t steps_ = 0;
 };
 
 // The path task at the high-level step, over a policy's low level (latent or
@@ -88,14 +109,7 @@ class PathEpisode {
 // through it (HighLevelOutputs) drives the trajectory `hrl eval` records.
 // Observation (4): the high level's raw inputs, x, y, cos and sin of yaw (or
 // the path frame under the policy's high_level_input).
-struct HighLevelStep {
-  double reward = 0;  // summed over the low-level steps
-  bool terminated = false, truncated = false;
-  Termination termination = Termination::kRunning;
-  int low_level_steps = 0;  // run in this step
-};
-
-class HighLevelEpisode {
+class HighLevelEpisode : public PathTaskEpisode {
  public:
   static constexpr int kObsDim = kHighLevelObsDim;
 
@@ -104,32 +118,16 @@ class HighLevelEpisode {
   HighLevelEpisode(std::shared_ptr<const Path> path, const HierarchicalPolicy& policy, const SimOptions& sim,
                    const PathTaskOptions& task);
   int action_dim() const { return policy_.spec().CommandDim() + 1; }
-
-  void Reset(uint64_t noise_seed, Eigen::Ref<Eigen::VectorXd> obs);
-  HighLevelStep Step(const Eigen::Ref<const Eigen::VectorXd>& action, Eigen::Ref<Eigen::VectorXd> obs);
-
-  bool done() const { return task_->done(); }
-  double progress() const { return task_->termination() == Termination::kGoal ? 1.0 : task_->progress(); }
-  double episode_return() const { return task_->episode_return(); }
-  double along_path_m() const { return task_->along_path_m(); }
-  Termination termination() const { return task_->termination(); }
-  bool fell() const { return sim_->HasFallen(); }
-  double time_s() const { return sim_->time_s(); }
-  int64_t steps() const { return steps_; }
-  Eigen::Vector3d base_position() const { return sim_->TrueBase().position; }
-  Eigen::Vector3d base_rpy() const { return sim_->TrueRollPitchYaw(); }
   const HierarchicalPolicy& policy() const { return policy_; }
 
+  void Reset(uint64_t noise_seed, Eigen::Ref<Eigen::VectorXd> obs);
+  PathEpisodeStep Step(const Eigen::Ref<const Eigen::VectorXd>& action, Eigen::Ref<Eigen::VectorXd> obs);
+
  private:
-  PolicyObservation View() const;
   void Observe(Eigen::Ref<Eigen::VectorXd> obs) const;
 
-  std::shared_ptr<const Path> path_;
   HierarchicalPolicy policy_;
-  std::unique_ptr<MinitaurSim> sim_;
-  std::unique_ptr<PathTask> task_;
   PolicyState state_;
-  int64_t steps_ = 0;
 };
 
 // A policy's k + 1 raw high-level outputs for a HighLevelEpisode observation,

@@ -20,13 +20,6 @@ PolicyObservation Observe(const MinitaurSim& sim) {
   return o;
 }
 
-void CheckPeriods(const HierarchicalPolicy& policy, const MinitaurSim& sim) {
-  const double a = policy.spec().pmtg.control_period_s, b = sim.options().control_period_s;
-  if (std::abs(a - b) > 1e-12)
-    throw InputError("policy", 0, "pmtg.control_period_s",
-                     fmt::format("{} s differs from the simulation's control period {} s", a, b));
-}
-
 TrajectorySample Sample(const MinitaurSim& sim, int64_t step, const PolicyObservation& o,
                         const Eigen::VectorXd& command) {
   TrajectorySample s;
@@ -47,6 +40,13 @@ TrajectorySample Sample(const MinitaurSim& sim, int64_t step, const PolicyObserv
 
 }  // namespace
 
+void CheckControlPeriod(const HierarchicalPolicy& policy, const MinitaurSim& sim) {
+  const double a = policy.spec().pmtg.control_period_s, b = sim.options().control_period_s;
+  if (std::abs(a - b) > 1e-12)
+    throw InputError("policy", 0, "pmtg.control_period_s",
+                     fmt::format("{} s differs from the simulation's control period {} s", a, b));
+}
+
 PolicyObservation PolicyView(const PolicySpec& spec, const Path& path, const Eigen::Vector2d& xy, double yaw_rad,
                              const Eigen::Vector4d& imu) {
   if (spec.high_level_input == HighLevelInput::kPose) return {xy.x(), xy.y(), yaw_rad, imu};
@@ -57,7 +57,7 @@ PolicyObservation PolicyView(const PolicySpec& spec, const Path& path, const Eig
 RolloutResult RunPathEpisode(const HierarchicalPolicy& policy, const ObsNormalisation& norm,
                              std::shared_ptr<const Path> path_ptr, MinitaurSim& sim, const RolloutOptions& options) {
   const Path& path = *path_ptr;
-  CheckPeriods(policy, sim);
+  CheckControlPeriod(policy, sim);
   RolloutResult r;
   if (options.collect_obs_stats) r.obs_stats = RunningStats(policy.ObsStatsDim());
   const Pose2& start = path.start();
@@ -119,7 +119,7 @@ ExpertEpisodeResult RunExpertEpisode(const HierarchicalPolicy& policy, const Obs
                                      const ExpertRewardOptions& options, double command, bool collect_obs_stats,
                                      bool record_trajectory, uint64_t noise_seed) {
   HRLQ_CHECK(policy.method() == PolicyMethod::kExpert, "expert episodes need an expert policy");
-  CheckPeriods(policy, sim);
+  CheckControlPeriod(policy, sim);
   ExpertEpisodeResult r;
   r.command = command;
   if (collect_obs_stats) r.obs_stats = RunningStats(policy.ObsStatsDim());
@@ -171,7 +171,7 @@ FixedCommandEpisode RunFixedCommandEpisode(const HierarchicalPolicy& policy, con
                                            int steps, const Pose2& start, uint64_t noise_seed) {
   HRLQ_CHECK(policy.method() != PolicyMethod::kFlat, "a flat policy has no command");
   HRLQ_CHECK(command.size() == policy.spec().CommandDim(), "command of the wrong dimension");
-  CheckPeriods(policy, sim);
+  CheckControlPeriod(policy, sim);
   FixedCommandEpisode r;
   sim.Reset(start.xy.x(), start.xy.y(), start.yaw_rad, noise_seed);
   PolicyState state = policy.NewState(norm);

@@ -91,6 +91,10 @@ struct RolloutResult {
 PolicyObservation PolicyView(const PolicySpec& spec, const Path& path, const Eigen::Vector2d& xy, double yaw_rad,
                              const Eigen::Vector4d& imu = Eigen::Vector4d::Zero());
 
+// InputError (pmtg.control_period_s) unless the policy's PMTG runs at the
+// simulation's control period; every episode checks it.
+void CheckControlPeriod(const HierarchicalPolicy& policy, const MinitaurSim& sim);
+
 // Runs one path episode. `sim` is reset to the path's start pose. Checks that
 // the policy's PMTG period equals the simulation's control period.
 RolloutResult RunPathEpisode(const HierarchicalPolicy& policy, const ObsNormalisation& norm,

@@ -102,11 +102,11 @@ std::vector<std::string> SplitComma(const std::string& line) {
 CsvTable ParseNumericCsv(const std::string& text, const std::string& source, const std::vector<std::string>& required,
                          const std::vector<std::string>& nan_allowed, const std::vector<std::string>& text_columns,
                          const std::function<bool(const std::string&)>& wanted) {
-  return ParseNumericCsv(text, source, CsvSchema{required, nan_allowed, {}, text_columns, wanted});
+  return ParseNumericCsv(text, source, CsvSchema{required, nan_allowed, {}, text_columns, wanted, false});
 }
 
 CsvTable ParseNumericCsv(const std::string& text, const std::string& source, const CsvSchema& schema) {
-  const auto& [required, nan_allowed, inf_allowed, text_columns, wanted] = schema;
+  const auto& [required, nan_allowed, inf_allowed, text_columns, wanted, any_nonfinite] = schema;
   const auto listed = [](const std::vector<std::string>& names, const std::string& h) {
     return std::find(names.begin(), names.end(), h) != names.end();
   };
@@ -133,7 +133,7 @@ CsvTable ParseNumericCsv(const std::string& text, const std::string& source, con
       }
       have_header = true;
       for (const auto& h : t.header) {
-        inf_ok.push_back(listed(inf_allowed, h));
+        inf_ok.push_back(any_nonfinite || listed(inf_allowed, h));
         nan_ok.push_back(inf_ok.back() || listed(nan_allowed, h));
         parsed.push_back(!wanted || wanted(h) || listed(required, h) || inf_ok.back());
         const bool is_text = listed(text_columns, h);

@@ -86,6 +86,9 @@ struct CsvSchema {
   // When set, only the columns it accepts (and the required and text ones)
   // are parsed; the others are ignored (their cells read as NaN, whatever they hold).
   std::function<bool(const std::string&)> wanted;
+  // Every column may hold NaN and +-inf (a generic reader of the project's
+  // tables, which does not know their columns: the Python module's).
+  bool any_nonfinite = false;
 };
 
 // Reads a numeric CSV. `required` columns must exist; every cell must be a

@@ -253,6 +253,12 @@ void AdoptRunFolder(const fs::path& from, const TrainingConfig& config, const fs
   WriteFileAtomic(to / "manifest.json", manifest.dump(2) + "\n");
 }
 
+namespace {
+// The text of progress.csv to keep when resuming at checkpoint iteration
+// `iteration`: the header and the rows of iterations 1..iteration, as they
+// are (evaluation cells may be NaN). Throws InputError, before anything is
+// written, if the file is missing or rows are missing. Not resuming: the
+// header alone.
 std::string KeptProgressRows(const fs::path& progress_csv, const std::vector<std::string>& header, bool resumed,
                              int64_t iteration) {
   std::ostringstream ss;
@@ -272,6 +278,8 @@ std::string KeptProgressRows(const fs::path& progress_csv, const std::vector<std
                                  kept_rows, iteration));
   return ss.str();
 }
+
+}  // namespace
 
 void RunFolder::Lock() { lock_ = std::make_unique<FolderLock>(dir_); }
 

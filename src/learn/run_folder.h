@@ -106,14 +106,6 @@ const AdoptableRun* FindAdoptable(const std::vector<AdoptableRun>& runs, const R
 // last, so that an interrupted adoption leaves no finished-looking folder.
 void AdoptRunFolder(const std::filesystem::path& from, const TrainingConfig& config, const std::filesystem::path& to);
 
-// The text of progress.csv to keep when resuming at checkpoint iteration
-// `iteration`: the header and the rows of iterations 1..iteration, as they
-// are (evaluation cells may be NaN). Throws InputError, before anything is
-// written, if the file is missing or rows are missing. Not resuming: the
-// header alone.
-std::string KeptProgressRows(const std::filesystem::path& progress_csv, const std::vector<std::string>& header,
-                             bool resumed, int64_t iteration);
-
 // A run folder as its writer sees it: the one writer of its manifest,
 // config.yaml, progress.csv and policy.json (the checkpoint is the
 // trainer's, at checkpoint()). Root only under MPI.

@@ -260,13 +260,12 @@ std::string TrainingConfigHash(const TrainingConfig& c) { return Fnv1a64(Trainin
 std::string FileHashOfText(const std::string& text) { return Fnv1a64(text); }
 
 std::string PathGeometryHash(const Path& path) {
-  const Path* p = &path;
-  const PathSpec& s = p->spec();
+  const PathSpec& s = path.spec();
   std::string text = fmt::format("{} {:.17g} {:.17g}", s.kind == CentrelineKind::kPolyline ? "polyline" : "catmull_rom",
                                  s.resolution_m, s.width_m);
   for (const auto& q : s.points) text += fmt::format(" {:.17g},{:.17g}", q.x(), q.y());
   text += fmt::format(" start {:.17g},{:.17g},{:.17g} goal_radius {:.17g} time_limit {:.17g}", s.start.xy.x(),
-                      s.start.xy.y(), s.start.yaw_rad, p->goal_radius_m(), s.time_limit_s);
+                      s.start.xy.y(), s.start.yaw_rad, path.goal_radius_m(), s.time_limit_s);
   return Fnv1a64(text);
 }
 

@@ -5,16 +5,12 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
-#include <fstream>
-#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "control/policy_io.h"
 #include "core/atomic_file.h"
 #include "core/checks.h"
-#include "core/csv.h"
 #include "core/error.h"
-#include "core/folder_lock.h"
 #include "core/progress_line.h"
 #include "core/random.h"
 #include "core/seed_tags.h"

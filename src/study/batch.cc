@@ -5,11 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <set>
-#include <sstream>
 
 #include "core/atomic_file.h"
 #include "core/checks.h"
