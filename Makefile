@@ -126,7 +126,19 @@ RENDER_ARGS := $(RENDER_ARGS_$(SCALE))
 EXPERT_ARGS := $(EXPERT_ARGS_$(SCALE))
 EXPERT_SWEEP_ARGS := $(EXPERT_SWEEP_ARGS_$(SCALE))
 REPLAY_SAMPLE := analysis/replay/samples/synthetic_run
-REPLAY_INPUTS := $(wildcard $(REPLAY_SAMPLE)/*) paths/bend_left.yaml
+REPLAY_INPUTS := $(wildcard $(REPLAY_SAMPLE)/*) paths/bend_left.yaml paths/path1.yaml
+# Real versus sim on path 1 (stage 6): the emulated run's length, the fit and
+# held-out windows of hrl sysid and its iterations, simulated runs per
+# simulation. Smoke: a pipeline check in seconds.
+HARDWARE_ARGS_smoke := --time-limit 2
+SYSID_ARGS_smoke := --fit-end 0.6 --test-end 1.2 --iterations 1
+HW_REPLAY_ARGS_smoke := --sim-runs 2
+HARDWARE_ARGS_quick := --time-limit 20
+SYSID_ARGS_quick := --fit-end 1.5 --test-end 3 --iterations 6
+HW_REPLAY_ARGS_quick := --sim-runs 8
+HARDWARE_ARGS := $(or $(HARDWARE_ARGS_$(SCALE)),--time-limit 20)
+SYSID_ARGS := $(or $(SYSID_ARGS_$(SCALE)),--fit-end 1.5 --test-end 3 --iterations 6)
+HW_REPLAY_ARGS := $(or $(HW_REPLAY_ARGS_$(SCALE)),--sim-runs 8)
 
 PIPE := bench/pipeline/pipeline.sh
 PIPE_STAGES := train curves sweeps figures render replay compare index
@@ -232,11 +244,28 @@ $(ST)/render.done: $(ST)/train.sum paths/path1.yaml $(HRL)
 	  --video render.mp4 --composite 6 $(RENDER_ARGS)
 	$(call END,render)
 
-# 6. The hardware-replay comparison on the shipped SYNTHETIC sample logs
-#    (analysis/replay/README.md); independent of the training.
-$(ST)/replay.done: $(REPLAY_INPUTS) $(HRL)
+# 6. Real versus sim on a whole path, on SYNTHETIC hardware data
+#    (analysis/replay/README.md): for the selected latent and expert
+#    settings of path 1 (first seed), the policy on a perturbed robot
+#    recorded as a robot log and a C3D capture (hrl emulate-hardware:
+#    friction, strength, latency, body mass and centre, drops, dead
+#    reckoning, clock and frame), the motor model identified from the log
+#    (hrl sysid), and the replay against the nominal and the identified
+#    simulation (hrl replay --identified-config); then the shipped sample.
+$(ST)/replay.done: $(ST)/train.sum $(REPLAY_INPUTS) $(HRL)
 	$(call BEGIN,replay)
-	@$(RUN) replay $(HRL) replay --replay-file $(REPLAY_SAMPLE)/replay.yaml --out $(OUT)/replay
+	@rm -rf $(OUT)/replay
+	@set -e; for m in latent expert; do \
+	  run=$$($(PIPE) first $(OUT) $${m}_path1); d=$(OUT)/replay/$${m}_path1; mkdir -p $$d; \
+	  $(RUN) replay $(HRL) emulate-hardware --policy $$run/policy.json --path paths/path1.yaml --out $$d/emulated \
+	    --mocap-format c3d --seed 1 $(HARDWARE_ARGS); \
+	  $(RUN) replay $(HRL) sysid --robot-log $$d/emulated/robot_log.pb --params strength,latency,friction $(SYSID_ARGS) \
+	    --out $$d/sysid.yaml --sim-out $$d/identified_sim.yaml; \
+	  $(RUN) replay $(HRL) replay --robot-log $$d/emulated/robot_log.pb --mocap $$d/emulated/mocap.c3d \
+	    --layout $$d/emulated/layout.yaml --policy $$run/policy.json --path paths/path1.yaml \
+	    --identified-config $$d/identified_sim.yaml $(HW_REPLAY_ARGS) --out $$d/comparison; \
+	done
+	@$(RUN) replay $(HRL) replay --replay-file $(REPLAY_SAMPLE)/replay.yaml --out $(OUT)/replay/sample
 	$(call END,replay)
 
 # 7. What changed against the reference results of the scale, when there are

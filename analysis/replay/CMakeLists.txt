@@ -1,6 +1,6 @@
 # analysis/replay: marker pose solving, clock and frame alignment (Ceres),
 # the hardware emulator, replay through the high level, segments, metrics.
-add_library(hrlq_replay STATIC marker_pose.cc pose_track.cc align.cc emulator.cc replay.cc replay_figures.cc sysid.cc solve.h)
+add_library(hrlq_replay STATIC marker_pose.cc pose_track.cc align.cc emulator.cc replay.cc replay_figures.cc sysid.cc solve.cc solve.h)
 target_include_directories(hrlq_replay PUBLIC ${CMAKE_SOURCE_DIR}/analysis)
 target_link_libraries(hrlq_replay PUBLIC hrlq hrlq_logs hrlq_plot hrlq_figures PRIVATE Ceres::ceres)
 

@@ -1,6 +1,8 @@
 // hrl replay: real runs through the high level, against simulated runs.
 #include <fmt/format.h>
 
+#include <optional>
+
 #include "cli/commands.h"
 #include "cli/flag_checks.h"
 #include "control/policy_io.h"
@@ -20,10 +22,12 @@ void RegisterReplay(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "replay", "Replay robot logs (and motion capture) through the high level; compare with simulated runs");
   struct Args {
-    std::string replay_file, robot_log, mocap, policy, path, out, preset = "default", sim_config;
+    std::string replay_file, robot_log, mocap, policy, path, out, preset = "default", sim_config, identified_config,
+                                                                  sim_start;
     logs::MocapFlags flags;
     double rate = 10, latency = 0.05, imu_noise = 0.005, rate_noise = 0.05;
     int sim_runs = 5;
+    std::optional<double> arena_margin;
     uint64_t seed = 0;
     bool no_figures = false, pdf = false;
   };
@@ -52,12 +56,29 @@ void RegisterReplay(CLI::App& app) {
       ->check(cli::FiniteRange(0, 10));
   sub->add_option("--preset", a->preset, "simulation preset")->check(CLI::IsMember(SimOptions::PresetNames()));
   sub->add_option("--sim-config", a->sim_config, "YAML simulation config")->check(CLI::ExistingFile);
+  sub->add_option("--identified-config", a->identified_config,
+                  "a second simulation (YAML, e.g. hrl sysid --sim-out): its runs too, and every metric against both "
+                  "(the gap before and after identification)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--arena-margin", a->arena_margin,
+                  "simulated runs stop on leaving the path's region widened by this much per side, m (default 0.3)")
+      ->check(cli::FiniteRange(0, 100));
+  sub->add_option("--sim-start", a->sim_start,
+                  "where the simulated runs start: measured (the real runs' pose at t = 0; default) or path (its "
+                  "start, plus a segment's offset)")
+      ->check(CLI::IsMember({"measured", "path"}));
   sub->add_flag("--no-figures", a->no_figures, "skip hardware.png, timeline.png, motors.png");
   sub->add_flag("--pdf", a->pdf, "also write the figures as PDF");
   cli::AddRunner(sub, [a] {
     SimOptions sim = a->sim_config.empty() ? SimOptions::Preset(a->preset) : LoadSimOptions(a->sim_config);
     sim.sensors.noise_rpy_rad = a->imu_noise;
     sim.sensors.noise_rate_radps = a->rate_noise;
+    std::optional<SimOptions> identified;
+    if (!a->identified_config.empty()) {
+      identified = LoadSimOptions(a->identified_config);
+      identified->sensors.noise_rpy_rad = a->imu_noise;
+      identified->sensors.noise_rate_radps = a->rate_noise;
+    }
     ReplayFile rf;
     if (!a->replay_file.empty()) {
       if (!a->robot_log.empty() || !a->mocap.empty())
@@ -88,12 +109,17 @@ void RegisterReplay(CLI::App& app) {
       std::string err;
       if (!rf.options.IsValid(&err)) throw InputError("options", 0, "", err);
     }
+    rf.options.identified_sim = identified;
+    if (a->arena_margin) rf.options.arena_margin_m = *a->arena_margin;
+    if (!a->sim_start.empty())
+      rf.options.sim_start =
+          a->sim_start == "path" ? ReplayOptions::SimStart::kPath : ReplayOptions::SimStart::kMeasured;
     const HierarchicalPolicy policy = LoadPolicy(rf.policy);
     const auto path = LoadPathFile(rf.path);
     std::vector<SegmentResult> results;
     for (size_t s = 0; s < rf.segments.size(); ++s) {
-      fmt::print("segment {} ({}): {} real runs, {} simulated\n", s, rf.segments[s].name, rf.segments[s].runs.size(),
-                 rf.options.sim_runs);
+      fmt::print("segment {} ({}): {} real runs, {} simulated{}\n", s, rf.segments[s].name, rf.segments[s].runs.size(),
+                 rf.options.sim_runs, identified ? " under each simulation" : "");
       results.push_back(ReplaySegment(policy, path, rf.segments[s], static_cast<int>(s), rf.options));
       for (const auto& rr : results.back().real)
         if (rr.from_mocap)
@@ -105,6 +131,10 @@ void RegisterReplay(CLI::App& app) {
               rr.alignment.frame_shift_m.x(), rr.alignment.frame_shift_m.y(), rr.decisions.size());
         else
           fmt::print("  {}: pose from the robot log; {} decisions\n", rr.name, rr.decisions.size());
+      const SegmentResult& g = results.back();
+      fmt::print("  mean real-to-sim distance: {:.3f} m nominal", g.spread.mean_real_to_sim_m);
+      if (identified) fmt::print(", {:.3f} m identified", g.identified_spread.mean_real_to_sim_m);
+      fmt::print("\n");
     }
     // Every file into a staging folder, swapped in whole at the end: a replay
     // refused on its last file writes nothing.
@@ -114,7 +144,8 @@ void RegisterReplay(CLI::App& app) {
     if (!a->no_figures) WriteReplayFigures(results, *path, policy.spec().CommandDim(), staged.dir(), a->pdf);
     staged.Commit();
     fmt::print(
-        "wrote {}/ (metrics.csv, spread.csv, decisions.csv, trajectories, alignment.yaml, summary.txt, figures)\n",
+        "wrote {}/ (metrics.csv, comparison.csv, spread.csv, decisions.csv, trajectories, alignment.yaml, "
+        "summary.txt, figures)\n",
         a->out);
     return 0;
   });

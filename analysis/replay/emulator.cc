@@ -10,6 +10,9 @@
 #include "core/error.h"
 #include "core/random.h"
 #include "core/seed_tags.h"
+#include "io/sim_config.h"
+#include "logs/c3d.h"
+#include "replay/arena.h"
 #include "replay/pose_track.h"
 #include "sim/minitaur_sim.h"
 
@@ -26,7 +29,12 @@ bool HardwareEmulatorOptions::IsValid(std::string* error) const {
   if (!(ground_friction > 0)) return fail("ground_friction", ground_friction, "must be > 0");
   if (!(motor_strength_ratio > 0)) return fail("motor_strength_ratio", motor_strength_ratio, "must be > 0");
   if (!(extra_latency_s >= 0)) return fail("extra_latency_s", extra_latency_s, "must be >= 0");
+  if (!(std::abs(payload_kg) <= 100)) return fail("payload_kg", payload_kg, "must be within +-100 kg");
+  if (!(payload_position_m.allFinite() && payload_position_m.cwiseAbs().maxCoeff() <= 10))
+    return fail("payload_position_m", payload_position_m.cwiseAbs().maxCoeff(), "must be within +-10 m");
   if (!(time_limit_s > 0)) return fail("time_limit_s", time_limit_s, "must be > 0");
+  if (!(arena_margin_m >= 0 && arena_margin_m <= 100))
+    return fail("arena_margin_m", arena_margin_m, "must be in [0, 100] m");
   if (!(drop_rate_per_s >= 0)) return fail("drop_rate_per_s", drop_rate_per_s, "must be >= 0");
   if (drop_max_steps < 1) return fail("drop_max_steps", drop_max_steps, "must be >= 1");
   if (preallocated_unused_steps < 0)
@@ -65,6 +73,8 @@ EmulatedRun EmulateHardware(const HierarchicalPolicy& policy, std::shared_ptr<co
   so.motor.strength_ratio = o.motor_strength_ratio;
   so.sensors.pd_latency_s += o.extra_latency_s;
   so.sensors.control_latency_s += o.extra_latency_s;
+  so.model.payload_kg += o.payload_kg;
+  for (int c = 0; c < 3; ++c) so.model.payload_position_m[c] += o.payload_position_m[c];
   if (!so.IsValid(&err)) throw InputError("emulator options", 0, "", err);
   run.sim = so;
   MinitaurSim sim(RobotModel::Create(so.model), so);
@@ -72,7 +82,13 @@ EmulatedRun EmulateHardware(const HierarchicalPolicy& policy, std::shared_ptr<co
   ro.record_trajectory = true;
   ro.task.time_limit_s = o.time_limit_s;
   ro.noise_seed = DeriveSeed(o.seed, {seed_tags::kEmulatorEpisode});
-  const RolloutResult r = RunPathEpisode(policy, policy.normalisation(), path, sim, ro);
+  PathSpecProblem problem;
+  const auto arena = ArenaPath(*path, path->spec().start, o.arena_margin_m, o.time_limit_s, &problem);
+  if (!arena)
+    throw InputError(path->name(), 0, "arena_margin_m",
+                     fmt::format("the region widened by {} m per side is not a valid region: {}", o.arena_margin_m,
+                                 problem.message));
+  const RolloutResult r = RunPathEpisode(policy, policy.normalisation(), arena, sim, ro);
   run.truth = r.trajectory;
   run.decisions = r.decisions;
 
@@ -110,11 +126,25 @@ EmulatedRun EmulateHardware(const HierarchicalPolicy& policy, std::shared_ptr<co
   const double t_end = run.truth.back().t_s;
   const double tm0 = o.clock_offset_s + (1 + o.clock_drift) * (-o.capture_lead_s);
   const double tm1 = o.clock_offset_s + (1 + o.clock_drift) * (t_end + o.capture_tail_s);
-  const int frames = static_cast<int>(std::floor((tm1 - tm0) * o.capture_rate_hz)) + 1;
-  for (int k = 0; k < frames; ++k) {
-    // The capture clock ticks at whole periods of its own.
-    const double t_m = std::round((tm0 + k / o.capture_rate_hz) * 1e6) / 1e6;
-    if (rng.Uniform() < o.frame_drop) continue;
+  // Frame n at n periods of the capture's own clock (to the microsecond).
+  const int64_t n0 = static_cast<int64_t>(std::ceil(tm0 * o.capture_rate_hz));
+  const int64_t n1 = static_cast<int64_t>(std::floor(tm1 * o.capture_rate_hz));
+  if (o.mocap_format == HardwareEmulatorOptions::MocapFormat::kC3d && (n0 < 0 || n1 + 1 >= 65536))
+    throw InputError("--clock-offset", 0, "",
+                     fmt::format("the capture's frames {} .. {} (clock offset {} s at {} Hz) do not fit a C3D "
+                                 "header's frame numbers (1 .. 65535)",
+                                 n0, n1, o.clock_offset_s, o.capture_rate_hz));
+  for (int64_t n = n0; n <= n1; ++n) {
+    const double t_m = std::round(static_cast<double>(n) / o.capture_rate_hz * 1e6) / 1e6;
+    if (rng.Uniform() < o.frame_drop) {
+      // A C3D file has every frame: a dropped one has no marker.
+      if (o.mocap_format == HardwareEmulatorOptions::MocapFormat::kC3d) {
+        logs::MocapFrame empty;
+        empty.t_s = t_m;
+        run.mocap.frames.push_back(empty);
+      }
+      continue;
+    }
     const double t_r = (t_m - o.clock_offset_s) / (1 + o.clock_drift);
     const Pose3 p = truth.At(t_r);
     const Eigen::Quaterniond q_m = to_mocap_q * p.orientation;
@@ -147,7 +177,16 @@ EmulatedRun EmulateHardware(const HierarchicalPolicy& policy, std::shared_ptr<co
 void WriteEmulatedRun(const EmulatedRun& run, const HardwareEmulatorOptions& o, const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
   logs::WriteRobotLog(run.robot, dir / "robot_log.pb");
-  WriteFileAtomic(dir / "mocap.csv", logs::FormatMocapCsv(run.mocap, run.mocap.format));
+  if (o.mocap_format == HardwareEmulatorOptions::MocapFormat::kC3d) {
+    logs::C3dWriteOptions c;
+    c.rate_hz = o.capture_rate_hz;
+    c.units = run.mocap.format.units.value_or(logs::LengthUnit::kMillimetre);
+    c.up = run.mocap.format.up.value_or(logs::UpAxis::kY);
+    c.synthetic = kSyntheticLabel;
+    WriteFileAtomic(dir / "mocap.c3d", logs::FormatMocapC3d(run.mocap, c));
+  } else {
+    WriteFileAtomic(dir / "mocap.csv", logs::FormatMocapCsv(run.mocap, run.mocap.format));
+  }
   WriteFileAtomic(dir / "layout.yaml", fmt::format("# {}\nsynthetic: \"{}\"\n", kSyntheticLabel, kSyntheticLabel) +
                                            logs::FormatMarkerLayout(run.layout));
   YAML::Emitter y;
@@ -162,11 +201,23 @@ void WriteEmulatedRun(const EmulatedRun& run, const HardwareEmulatorOptions& o, 
   y << YAML::Key << "ground_friction" << YAML::Value << o.ground_friction;
   y << YAML::Key << "motor_strength_ratio" << YAML::Value << o.motor_strength_ratio;
   y << YAML::Key << "extra_latency_s" << YAML::Value << o.extra_latency_s;
+  y << YAML::Key << "pd_latency_s" << YAML::Value << run.sim.sensors.pd_latency_s;
+  y << YAML::Key << "payload_kg" << YAML::Value << o.payload_kg;
+  y << YAML::Key << "payload_position_m" << YAML::Value << YAML::Flow << YAML::BeginSeq << o.payload_position_m.x()
+    << o.payload_position_m.y() << o.payload_position_m.z() << YAML::EndSeq;
+  y << YAML::Key << "mocap_format" << YAML::Value
+    << (o.mocap_format == HardwareEmulatorOptions::MocapFormat::kC3d ? "c3d" : "csv");
+  y << YAML::Key << "arena_margin_m" << YAML::Value << o.arena_margin_m;
   y << YAML::Key << "capture_rate_hz" << YAML::Value << o.capture_rate_hz;
   y << YAML::Key << "marker_noise_m" << YAML::Value << o.marker_noise_m;
   y << YAML::Key << "seed" << YAML::Value << o.seed;
   y << YAML::EndMap;
   WriteFileAtomic(dir / "truth.yaml", std::string(y.c_str()) + "\n");
+  YAML::Emitter sim;
+  sim << SimOptionsToYaml(run.sim);
+  WriteFileAtomic(
+      dir / "truth_sim.yaml",
+      fmt::format("# {}\n# The perturbed simulation the emulated robot ran.\n", kSyntheticLabel) + sim.c_str() + "\n");
   AtomicOutputFile traj(dir / "truth_trajectory.csv");
   const int k = run.truth.empty() ? 0 : static_cast<int>(run.truth.front().command.size());
   WriteTrajectoryCsv(run.truth, k, traj.stream());

@@ -19,8 +19,13 @@
 //   Gaussian marker noise, markers hidden when they face away from the
 //   cameras (the body occludes them) or at random (legs), dropped frames;
 //   written in millimetres, Y up.
-// Not modelled: mass or inertia errors (the model has no mass option yet),
-// camera calibration error, marker swaps.
+//   every frame at a whole period of the capture's own clock (frame n at
+//   n / capture_rate_hz, as a capture system numbers its frames: the clock
+//   offset need not be a whole frame); written as CSV, or as C3D (a dropped
+//   frame is then a frame in which every marker is a gap).
+// The body: a point mass (payload_kg at payload_position_m, ModelOptions)
+// added to the base, for the body's mass and its centre.
+// Not modelled: camera calibration error, marker swaps.
 #include <Eigen/Core>
 #include <filesystem>
 #include <string>
@@ -38,17 +43,25 @@ struct HardwareEmulatorOptions {
   double ground_friction = 0.6;       // nominal 1.0: the feet slip more
   double motor_strength_ratio = 0.9;  // nominal 1.0
   double extra_latency_s = 0.004;     // added to the PD and control latencies
-  double time_limit_s = 10;           // episode length, s
-  double drop_rate_per_s = 2;         // communication drops (bursts), per second
-  int drop_max_steps = 4;             // a burst lasts 1 .. this many steps
+  // The body's mass and its centre: a point mass on the base (the robot's
+  // battery and cabling against its URDF), kg and m in the base frame.
+  double payload_kg = 0.25;
+  Eigen::Vector3d payload_position_m = Eigen::Vector3d(0.03, -0.015, 0.0);
+  double time_limit_s = 10;  // episode length, s
+  // The run stops at a fall, the goal or the time limit, or on leaving the
+  // arena: the path's region widened by this much per side (arena.h), m.
+  double arena_margin_m = 0.3;
+  double drop_rate_per_s = 2;  // communication drops (bursts), per second
+  int drop_max_steps = 4;      // a burst lasts 1 .. this many steps
   int preallocated_unused_steps = 100;
   double imu_noise_rad = 0.002;  // on the logged roll, pitch, yaw
   bool log_position = true;      // dead-reckoned base position; false: zeros
   double odometry_drift_m_per_sqrt_s = 0.01;
   // --- motion capture ---
   double capture_rate_hz = 120;
-  double clock_offset_s = 12.345;  // mocap clock at the robot's t = 0
-  double clock_drift = 2e-4;       // relative rate error of the robot's clock
+  enum class MocapFormat { kCsv, kC3d } mocap_format = MocapFormat::kCsv;  // mocap.csv or mocap.c3d
+  double clock_offset_s = 12.345;                                          // mocap clock at the robot's t = 0
+  double clock_drift = 2e-4;                                               // relative rate error of the robot's clock
   double frame_yaw_rad = 0.5;
   Eigen::Vector2d frame_shift_m = Eigen::Vector2d(0.8, -0.4);
   double marker_noise_m = 0.0015;
@@ -77,8 +90,10 @@ struct EmulatedRun {
 EmulatedRun EmulateHardware(const HierarchicalPolicy& policy, std::shared_ptr<const Path> path,
                             const SimOptions& nominal, const HardwareEmulatorOptions& options);
 
-// Writes robot_log.pb, mocap.csv, layout.yaml, truth.yaml (the known
-// perturbation, offsets and transform) and truth_trajectory.csv into `dir`.
+// Writes robot_log.pb, mocap.csv (or mocap.c3d), layout.yaml, truth.yaml
+// (the known perturbation, offsets and transform, and the perturbed
+// simulation's config, truth_sim.yaml, for `--sim-config`) and
+// truth_trajectory.csv into `dir`.
 void WriteEmulatedRun(const EmulatedRun& run, const HardwareEmulatorOptions& options, const std::filesystem::path& dir);
 
 }  // namespace hrlq::replay

@@ -16,8 +16,13 @@
 //     `latency_s` old; each decision (latent command, duration) is what the
 //     robot received, given the pose stream;
 // Per segment, `sim_runs` simulated runs of the same policy from the
-// segment's start (the path's start pose plus the offset), each with its own
-// seed of the simulation's sensor noise, for the spread; then the metrics.
+// segment's start, each with its own seed of the simulation's sensor noise,
+// for the spread; then the metrics. The start is the measured one (the real
+// runs' mean pose at the robot's t = 0, the offset included) or, with
+// `sim_start: path`, the path's start pose plus the offset. With an
+// identified simulation (`identified_sim`, e.g. hrl sysid --sim-out), a
+// second set of simulated runs under it: every metric is then reported real
+// against both, the gap before and after identification.
 //
 // Positions compared are the base's (what the capture tracks), projected on
 // the path's centreline (task/path.h): lateral deviation, arc length.
@@ -48,7 +53,14 @@ struct ReplayOptions {
   double latency_s = 0.05;  // age of the pose the high level sees, s
   int sim_runs = 5;
   uint64_t seed = 0;  // root of the simulated runs' noise seeds
-  SimOptions sim;     // of the simulated runs (noise included)
+  SimOptions sim;     // of the simulated runs (noise included): the nominal simulation
+  // A second simulation (its noise as `sim`'s), e.g. the identified one.
+  std::optional<SimOptions> identified_sim;
+  enum class SimStart { kMeasured, kPath } sim_start = SimStart::kMeasured;
+  // The simulated runs last as long as the longest real run, stopped only by
+  // a fall, the goal or leaving the arena: the region widened by this much
+  // per side (arena.h; the emulator's default), m.
+  double arena_margin_m = 0.3;
   MarkerPoseOptions marker;
   AlignmentOptions align;  // `start` is set from the path
 
@@ -85,6 +97,7 @@ struct RealRun {
   logs::RobotLog robot;  // as read (motor angles for the figures)
   PoseTrack track;       // path frame (offset applied), robot clock
   bool from_mocap = false;
+  std::string synthetic;                   // the capture's SYNTHETIC label; empty for real data
   AlignmentResult alignment;               // when from_mocap
   MarkerPoseSummary markers;               // when from_mocap
   std::vector<HighLevelRecord> decisions;  // reconstructed
@@ -92,12 +105,20 @@ struct RealRun {
 
 struct RunMetrics {
   bool simulated = false;
+  bool identified = false;  // a simulated run under the identified simulation
   int run = 0;
   double duration_s = 0;
   double along_path_m = 0;  // largest arc length reached minus the start's
   double progress = 0;      // largest arc length reached / path length
   double mean_abs_lateral_m = 0, max_abs_lateral_m = 0;
-  double time_to_end_s = NAN;  // first time at the segment's end; NaN if never
+  double time_to_end_s = NAN;   // first time at the segment's end; NaN if never
+  double time_to_goal_s = NAN;  // first time within the path's goal radius; NaN if never
+  // Cross-track error (mean_abs_lateral_m) has a heading counterpart: the
+  // mean |yaw - the centreline's heading at the projection|, wrapped.
+  double mean_abs_heading_error_rad = 0;
+  // The high level's decisions (real: reconstructed) and their mean interval.
+  int decisions = 0;
+  double mean_decision_interval_s = NAN;
   double real_to_sim_m = NAN;  // mean distance to the other kind's runs at equal times
   Eigen::Vector2d final_xy = Eigen::Vector2d::Zero();
 };
@@ -110,14 +131,36 @@ struct SegmentSpread {
   double mean_real_to_sim_m = NAN;
 };
 
+// One metric real against one simulation's runs: the real runs' mean (and
+// standard deviation over real runs: NaN with one), the simulated runs'
+// mean, standard deviation, least and largest value; `z` is (real mean -
+// sim mean) / sim std, the gap in units of the simulated spread. A time
+// that some runs never reach is averaged over those that reach it
+// (`reached` of `runs`).
+struct MetricComparison {
+  std::string metric;
+  std::string sim;  // "nominal" or "identified"
+  double real_mean = NAN, real_std = NAN;
+  int real_reached = 0, real_runs = 0;
+  double sim_mean = NAN, sim_std = NAN, sim_min = NAN, sim_max = NAN;
+  int sim_reached = 0, sim_runs = 0;
+  double z = NAN;
+};
+
 struct SegmentResult {
   std::string name;
   Eigen::Vector2d offset_m = Eigen::Vector2d::Zero();
   double end_m = 0;
+  Pose2 sim_start;  // where the simulated runs started
   std::vector<RealRun> real;
-  std::vector<RolloutResult> sims;  // trajectories recorded
-  std::vector<RunMetrics> metrics;  // real runs first, then the simulated ones
-  SegmentSpread spread;
+  std::vector<RolloutResult> sims;             // trajectories recorded
+  std::vector<RolloutResult> identified_sims;  // under identified_sim; empty without
+  // Real runs first, then the simulated ones, then the identified ones.
+  std::vector<RunMetrics> metrics;
+  SegmentSpread spread;             // against the nominal simulation
+  SegmentSpread identified_spread;  // against the identified one (sim_runs 0 without)
+  std::vector<MetricComparison> comparison;
+  bool Synthetic() const;  // some real run's capture is labelled SYNTHETIC
 };
 
 // Step 1 and 2 for one run. Throws InputError naming the run's files for a

@@ -10,21 +10,38 @@ namespace hrlq::replay {
 
 namespace {
 const plot::Color kSimColor{120, 150, 200};
+const plot::Color kIdentifiedColor{150, 90, 200};
+bool Synthetic(const std::vector<SegmentResult>& segments) {
+  return std::any_of(segments.begin(), segments.end(), [](const SegmentResult& s) { return s.Synthetic(); });
 }
+std::string SyntheticPrefix(const std::vector<SegmentResult>& segments) {
+  return Synthetic(segments) ? "SYNTHETIC (emulated robot): " : "";
+}
+}  // namespace
 
 plot::Figure HardwareFigure(const std::vector<SegmentResult>& segments, const Path& path, int w, int h) {
   std::vector<figures::RolloutTrace> traces;
   bool sim_labelled = false;
   // Simulated runs first, so the real ones are drawn on top.
-  for (const auto& s : segments)
+  bool identified_labelled = false;
+  for (const auto& s : segments) {
     for (const auto& sim : s.sims) {
       figures::RolloutTrace t;
       for (const auto& ts : sim.trajectory) t.xy.push_back(ts.base.head<2>());
       t.color = kSimColor;
-      if (!sim_labelled) t.label = "simulated";
+      if (!sim_labelled) t.label = s.identified_sims.empty() ? "simulated" : "simulated, nominal";
       sim_labelled = true;
       traces.push_back(std::move(t));
     }
+    for (const auto& sim : s.identified_sims) {
+      figures::RolloutTrace t;
+      for (const auto& ts : sim.trajectory) t.xy.push_back(ts.base.head<2>());
+      t.color = kIdentifiedColor;
+      if (!identified_labelled) t.label = "simulated, identified";
+      identified_labelled = true;
+      traces.push_back(std::move(t));
+    }
+  }
   int real_index = 0;
   for (const auto& s : segments)
     for (const auto& r : s.real) {
@@ -37,7 +54,8 @@ plot::Figure HardwareFigure(const std::vector<SegmentResult>& segments, const Pa
       traces.push_back(std::move(t));
     }
   figures::PathPanelOptions o;
-  o.title = fmt::format("{}: real (motion capture, dots: high-level decisions) and simulated runs", path.name());
+  o.title = fmt::format("{}{}: real (motion capture, dots: high-level decisions) and simulated runs",
+                        SyntheticPrefix(segments), path.name());
   figures::PathPanelOptions po = o;
   po.trace_width = 2.0;
   plot::Figure f;
@@ -48,7 +66,9 @@ plot::Figure HardwareFigure(const std::vector<SegmentResult>& segments, const Pa
   // set the simulated ones after.
   for (auto& e : f.panels[0].elements)
     if (auto* l = std::get_if<plot::Line>(&e);
-        l && l->color.r == kSimColor.r && l->color.g == kSimColor.g && l->color.b == kSimColor.b)
+        l &&
+        ((l->color.r == kSimColor.r && l->color.g == kSimColor.g && l->color.b == kSimColor.b) ||
+         (l->color.r == kIdentifiedColor.r && l->color.g == kIdentifiedColor.g && l->color.b == kIdentifiedColor.b)))
       l->width = 1.0;
   return f;
 }
@@ -57,7 +77,7 @@ plot::Figure TimelineFigure(const std::vector<SegmentResult>& segments, int comm
   plot::Figure f;
   f.width_px = w;
   f.height_px = h;
-  f.title = "Reconstructed high-level decisions";
+  f.title = SyntheticPrefix(segments) + "Reconstructed high-level decisions";
   for (const auto& s : segments)
     for (const auto& r : s.real) {
       if (f.panels.size() >= 4) break;
@@ -105,7 +125,8 @@ plot::Figure MotorFigure(const SegmentResult& s, int w, int h, double window_s) 
   f.height_px = h;
   f.rows = 2;
   f.cols = 4;
-  f.title = fmt::format("Motor angles, segment {}, first {:g} s: real (robot log) and simulated", s.name, window_s);
+  f.title = fmt::format("{}Motor angles, segment {}, first {:g} s: real (robot log) and simulated",
+                        s.Synthetic() ? "SYNTHETIC (emulated robot): " : "", s.name, window_s);
   for (int m = 0; m < 8; ++m) {
     plot::Panel p;
     p.title = fmt::format("motor {}", m);

@@ -43,6 +43,9 @@ ReplayOptions ExactOptions() {
   o.latency_s = 0;
   o.sim_runs = 1;
   o.sim = SimOptions::Preset("default");  // no sensor noise
+  // The logs below were simulated from the path's start: re-simulated from
+  // it, step for step.
+  o.sim_start = ReplayOptions::SimStart::kPath;
   return o;
 }
 
@@ -78,6 +81,14 @@ TEST(Replay, SimulatedLogReplaysToTheSameDecisionsAndTrajectory) {
   EXPECT_LT(worst, 1e-9);
   EXPECT_LT(r.metrics[0].real_to_sim_m, 1e-9);
   EXPECT_NEAR(r.metrics[0].along_path_m, r.metrics[1].along_path_m, 1e-9);
+  // From the measured pose (the log's first, after settling): the reset
+  // pose corrected by the settling's drift is the path's start again, and
+  // the simulated run starts where the log does.
+  ReplayOptions measured = ExactOptions();
+  measured.sim_start = ReplayOptions::SimStart::kMeasured;
+  const SegmentResult m = ReplaySegment(policy, path, seg, 0, measured);
+  EXPECT_LT((m.sim_start.xy - path->spec().start.xy).norm(), 1e-6);
+  EXPECT_LT((m.sims[0].trajectory[0].base - eval.trajectory[0].base).norm(), 1e-6);
 }
 
 TEST(Replay, EmulatedRunGivesTheRobotsDecisionsBackFromMotionCapture) {
@@ -193,6 +204,39 @@ TEST_F(ReplayCli, EmulateThenReplayAFileOfSegments) {
   for (const auto& row : t.rows)
     if (std::isnan(x0[static_cast<int>(row[seg])])) x0[static_cast<int>(row[seg])] = row[x];
   EXPECT_NEAR(x0[1] - x0[0], 0.3, 1e-9);
+}
+
+// The emulator's capture as C3D: the same markers as its CSV (same seed),
+// read back by hrl replay to the same decisions, labelled SYNTHETIC.
+TEST_F(ReplayCli, EmulatedC3dCaptureReplaysAsItsCsv) {
+  ASSERT_EQ(Hrl("policy init --method latent --latent-dim 2 --out " + Path("p.json")).status, 0);
+  const std::string path = Source("paths/path1.yaml");
+  for (const char* format : {"csv", "c3d"}) {
+    auto e = Hrl("emulate-hardware --policy " + Path("p.json") + " --path " + path + " --time-limit 2 --out " +
+                 Path(std::string("emu_") + format) + " --mocap-format " + format);
+    ASSERT_EQ(e.status, 0) << e.err;
+    auto r = Hrl("replay --robot-log " + Path(std::string("emu_") + format + "/robot_log.pb") + " --mocap " +
+                 Path(std::string("emu_") + format + "/mocap." + format) + " --layout " +
+                 Path(std::string("emu_") + format + "/layout.yaml") + " --policy " + Path("p.json") + " --path " +
+                 path + " --sim-runs 1 --no-figures --out " + Path(std::string("out_") + format));
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(Path("emu_c3d/mocap.csv")));
+  auto show = Hrl("log show " + Path("emu_c3d/mocap.c3d"));
+  ASSERT_EQ(show.status, 0) << show.err;
+  EXPECT_NE(show.out.find("SYNTHETIC"), std::string::npos) << show.out;
+  // The same decisions (C3D keeps float32 millimetres: poses within 1e-4 m).
+  const CsvTable da = ParseNumericCsv(Read(Path("out_csv/decisions.csv")), "csv");
+  const CsvTable db = ParseNumericCsv(Read(Path("out_c3d/decisions.csv")), "c3d");
+  ASSERT_EQ(da.rows.size(), db.rows.size());
+  for (size_t i = 0; i < da.rows.size(); ++i)
+    for (size_t c = 0; c < da.header.size(); ++c) EXPECT_NEAR(da.rows[i][c], db.rows[i][c], 1e-4) << i << " " << c;
+  EXPECT_NE(Read(Path("out_c3d/summary.txt")).find("SYNTHETIC"), std::string::npos);
+  const CsvTable a = ParseNumericCsv(Read(Path("out_csv/real_trajectories.csv")), "csv");
+  const CsvTable b = ParseNumericCsv(Read(Path("out_c3d/real_trajectories.csv")), "c3d");
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  const size_t x = a.Column("x_m");
+  for (size_t i = 0; i < a.rows.size(); ++i) EXPECT_NEAR(a.rows[i][x], b.rows[i][x], 1e-4) << i;
 }
 
 TEST_F(ReplayCli, BadSegmentFileExitsTwoAndWritesNothing) {

@@ -2,8 +2,12 @@
 // The one Ceres solve of the replay tools (marker pose, alignment, system
 // identification): their problems have a few parameters, so dense QR;
 // silent (the tools report their own one line); one thread, so that a fit
-// is bit-identical on any machine.
+// is bit-identical on any machine. And the uncertainty of such a fit when
+// its residuals are correlated in time (BlockBootstrapStd).
 #include <ceres/ceres.h>
+
+#include <cstdint>
+#include <vector>
 
 namespace hrlq::replay {
 
@@ -17,5 +21,29 @@ inline ceres::Solver::Summary SolveSmallProblem(ceres::Problem* problem, int max
   ceres::Solve(so, problem, &summary);
   return summary;
 }
+
+// 1-sigma uncertainties of a solved problem's parameters (all its parameter
+// blocks, in order) from a moving-block bootstrap of the fit, linearised at
+// the solution. Residuals of a time series are correlated (a gait's phase, a
+// contact, a marker's occlusion span several samples): the covariance of
+// Ceres, scaled by the reduced chi-square, assumes they are independent and
+// is too small by about the square root of the correlation length.
+//
+// The problem's (robustified) residuals r and Jacobian J at the solution;
+// residual i belongs to time step step_of_residual[i] (non-decreasing,
+// 0 .. T - 1); the step's score is g_t = J_t' r_t, centred. Each replicate
+// draws ceil(T / L) blocks of L consecutive steps (with replacement, start
+// anywhere), and its parameter error is (J'J)^-1 sum g*; the result is the
+// standard deviation over `replicates`. L is the scores' correlation length:
+// the first lag from which their mean absolute autocorrelation over
+// [lag, 2 lag] falls below 0.1 (at least 1, at most T / 4). With L = 1
+// this is the sandwich covariance, which for independent residuals is
+// Ceres' scaled one. Deterministic for a seed. Empty if J'J is singular.
+struct BlockBootstrap {
+  std::vector<double> std;
+  int block_steps = 0;
+};
+BlockBootstrap BlockBootstrapStd(ceres::Problem* problem, const std::vector<int>& step_of_residual, int replicates,
+                                 uint64_t seed);
 
 }  // namespace hrlq::replay

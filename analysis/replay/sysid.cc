@@ -14,8 +14,8 @@ namespace hrlq::replay {
 
 bool SysIdOptions::IsValid(std::string* error) const {
   for (const auto& p : parameters)
-    if (p != "strength" && p != "kp" && p != "kd" && p != "latency" && p != "friction") {
-      *error = fmt::format("unknown parameter '{}' (strength, kp, kd, latency, friction)", p);
+    if (p != "strength" && p != "kp" && p != "kd" && p != "latency" && p != "friction" && p != "payload") {
+      *error = fmt::format("unknown parameter '{}' (strength, kp, kd, latency, friction, payload)", p);
       return false;
     }
   if (parameters.empty()) {
@@ -33,8 +33,8 @@ bool SysIdOptions::IsValid(std::string* error) const {
                          fit_end_s, test_end_s);
     return false;
   }
-  if (max_iterations < 0 || !(huber_rad > 0)) {
-    *error = "max_iterations must be >= 0 and huber_rad > 0";
+  if (max_iterations < 0 || !(huber_rad > 0) || bootstrap_replicates < 2) {
+    *error = "max_iterations must be >= 0, huber_rad > 0 and bootstrap_replicates >= 2";
     return false;
   }
   return true;
@@ -48,6 +48,7 @@ double Get(const SimOptions& s, const std::string& p) {
   if (p == "kp") return 1.0;
   if (p == "kd") return 1.0;
   if (p == "latency") return s.sensors.pd_latency_s * 1e3;  // ms
+  if (p == "payload") return s.model.payload_kg;            // kg
   return s.physics.ground_friction;
 }
 
@@ -62,6 +63,7 @@ SimOptions With(const SimOptions& nominal, const std::vector<std::string>& names
     if (p == "kd") s.motor.kd = nominal.motor.kd * v[i];
     if (p == "latency") s.sensors.pd_latency_s = std::max(0.0, v[i] * 1e-3);
     if (p == "friction") s.physics.ground_friction = v[i];
+    if (p == "payload") s.model.payload_kg = v[i];
   }
   return s;
 }
@@ -157,8 +159,12 @@ SysIdResult IdentifySystem(const logs::RobotLog& log, const SimOptions& nominal,
   problem.AddResidualBlock(cost, new ceres::HuberLoss(o.huber_rad), x.data());
   for (int i = 0; i < n; ++i) {
     const std::string& p = o.parameters[i];
-    const double lo = p == "latency" ? 0.0 : 0.05;
-    const double hi = p == "latency" ? 50.0 : p == "friction" ? 3.0 : p == "strength" ? 1.0 : 5.0;
+    const double lo = p == "latency" ? 0.0 : p == "payload" ? -1.0 : 0.05;
+    const double hi = p == "latency"    ? 50.0
+                      : p == "friction" ? 3.0
+                      : p == "strength" ? 1.0
+                      : p == "payload"  ? 3.0
+                                        : 5.0;
     problem.SetParameterLowerBound(x.data(), i, lo);
     problem.SetParameterUpperBound(x.data(), i, hi);
   }
@@ -182,10 +188,18 @@ SysIdResult IdentifySystem(const logs::RobotLog& log, const SimOptions& nominal,
       for (int i = 0; i < n; ++i) stds[i] = std::sqrt(chi2 * c[i * n + i]);
     }
   }
+  // The residuals of neighbouring steps are correlated: the uncertainty
+  // stated is the block bootstrap's (8 residuals a step).
+  std::vector<int> step_of(8 * steps);
+  for (size_t i = 0; i < step_of.size(); ++i) step_of[i] = static_cast<int>(i / 8);
+  const BlockBootstrap boot = BlockBootstrapStd(&problem, step_of, o.bootstrap_replicates, o.bootstrap_seed);
+  r.bootstrap_block_steps = boot.block_steps;
   r.fitted = With(nominal, o.parameters, x.data());
   for (int i = 0; i < n; ++i) {
     const double scale = o.parameters[i] == "latency" ? 1e-3 : 1.0;
-    r.parameters.push_back({o.parameters[i], Get(nominal, o.parameters[i]) * scale, x[i] * scale, stds[i] * scale});
+    const double block_std = boot.std.empty() ? NAN : boot.std[i];
+    r.parameters.push_back(
+        {o.parameters[i], Get(nominal, o.parameters[i]) * scale, x[i] * scale, block_std * scale, stds[i] * scale});
   }
   r.fit_rms_nominal_rad = Rms(log, nominal, o.fit_start_s, o.fit_end_s);
   r.fit_rms_fitted_rad = Rms(log, r.fitted, o.fit_start_s, o.fit_end_s);
@@ -197,11 +211,13 @@ SysIdResult IdentifySystem(const logs::RobotLog& log, const SimOptions& nominal,
 std::string FormatSysId(const SysIdResult& r) {
   std::string o = "parameters:\n";
   for (const auto& p : r.parameters)
-    o += fmt::format("  {}: {{nominal: {:.6g}, fitted: {:.6g}, std: {:.3g}}}\n", p.name, p.nominal, p.fitted, p.std);
+    o += fmt::format("  {}: {{nominal: {:.6g}, fitted: {:.6g}, std: {:.3g}, std_iid: {:.3g}}}\n", p.name, p.nominal,
+                     p.fitted, p.std, p.std_iid);
   o += fmt::format(
       "motor_angle_rms_rad:\n  fit: {{nominal: {:.5f}, fitted: {:.5f}}}\n  held_out: {{nominal: {:.5f}, "
       "fitted: {:.5f}}}\n",
       r.fit_rms_nominal_rad, r.fit_rms_fitted_rad, r.test_rms_nominal_rad, r.test_rms_fitted_rad);
+  o += fmt::format("bootstrap_block_steps: {}\n", r.bootstrap_block_steps);
   o += fmt::format("fit_steps: {}\nceres: {{iterations: {}, termination: {}}}\n", r.residual_steps, r.iterations,
                    r.termination);
   return o;

@@ -14,7 +14,8 @@
 //
 // Parameters (any subset): "strength" (MotorOptions::strength_ratio), "kp"
 // and "kd" (scales of the nominal gains), "latency" (SensorOptions::
-// pd_latency_s, s), "friction" (PhysicsOptions::ground_friction). Derivatives
+// pd_latency_s, s), "friction" (PhysicsOptions::ground_friction), "payload"
+// (ModelOptions::payload_kg: a point mass at the base's payload position). Derivatives
 // by central differences (each evaluation is a simulation of the window).
 #include <string>
 #include <vector>
@@ -29,13 +30,21 @@ struct SysIdOptions {
   double fit_start_s = 0, fit_end_s = 2;  // fit window, robot clock
   double test_end_s = 4;                  // held-out window: [fit_end_s, test_end_s]
   int max_iterations = 15;
-  double huber_rad = 0.1;  // robust loss on each angle residual
+  double huber_rad = 0.1;          // robust loss on each angle residual
+  int bootstrap_replicates = 400;  // of the block bootstrap (cheap: linearised at the fit)
+  uint64_t bootstrap_seed = 1;
   bool IsValid(std::string* error) const;
 };
 
 struct SysIdParameter {
   std::string name;
-  double nominal = 0, fitted = 0, std = NAN;  // std: 1 sigma from Ceres' covariance (NaN if unavailable)
+  double nominal = 0, fitted = 0;
+  // 1 sigma. `std`: a moving-block bootstrap of the fit's scores (the
+  // residuals of neighbouring steps are correlated: the same gait phase, the
+  // same contact; BlockBootstrapStd in solve.h); `std_iid`: Ceres'
+  // covariance scaled by the reduced chi-square, which assumes independent
+  // residuals. NaN if unavailable.
+  double std = NAN, std_iid = NAN;
 };
 
 struct SysIdResult {
@@ -43,6 +52,7 @@ struct SysIdResult {
   double fit_rms_nominal_rad = 0, fit_rms_fitted_rad = 0;    // motor-angle RMS gap, fit window
   double test_rms_nominal_rad = 0, test_rms_fitted_rad = 0;  // held-out window
   int residual_steps = 0;
+  int bootstrap_block_steps = 0;  // the bootstrap's block length, steps (residual autocorrelation)
   int iterations = 0;
   std::string termination;
   SimOptions fitted;  // the nominal options with the fitted values

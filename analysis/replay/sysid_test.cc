@@ -2,10 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "cli_fixture.h"
+#include "control/policy_io.h"
 #include "core/error.h"
 #include "io/sim_config.h"
 #include "replay/emulator.h"
+#include "replay/replay.h"
 #include "task/path_io.h"
 
 namespace hrlq::replay {
@@ -44,6 +48,67 @@ TEST(SysId, MovesTowardsTheEmulatorsPerturbationAndClosesTheHeldOutGap) {
   EXPECT_LT(r.fit_rms_fitted_rad, r.fit_rms_nominal_rad);
   // The held-out gap shrinks (seen: 0.038 -> 0.031 rad, 19%).
   EXPECT_LT(r.test_rms_fitted_rad, 0.9 * r.test_rms_nominal_rad) << FormatSysId(r);
+}
+
+// Known parameters within the fit's model (the emulator's body-mass error and
+// communication drops off: the fit models neither): the quick's latent
+// policy on path 1 for 4 s, strength 0.9, PD latency 7 ms, friction 0.6.
+// Each parameter is fitted within 3 of its stated sigmas (the block
+// bootstrap's; seen 2026-12-24: 1.0, 0.2 and 1.7 sigma, where Ceres'
+// independent-residual sigmas, 3 to 4 times smaller, put strength and
+// friction at 3.4 and 7.8), and the replay of the emulated run is closer to
+// the simulation under the identified parameters than under the nominal.
+TEST(SysId, RecoversKnownParametersWithinTheirUncertaintyAndTheReplayGapShrinks) {
+  const SimOptions nominal = SimOptions::Preset("default");
+  const auto path = LoadPathFile(std::string(HRLQ_SOURCE_DIR) + "/paths/path1.yaml");
+  const HierarchicalPolicy policy =
+      LoadPolicy(std::string(HRLQ_SOURCE_DIR) +
+                 "/results/reference/quick_v2/latent_path1/N8_b4_lr0.015_nu0.03_k2/seed1/policy.json");
+  HardwareEmulatorOptions eo;
+  eo.time_limit_s = 4;
+  eo.payload_kg = 0;
+  eo.drop_rate_per_s = 0;
+  const EmulatedRun run = EmulateHardware(policy, path, nominal, eo);
+  SysIdOptions o;
+  o.parameters = {"strength", "latency", "friction"};
+  o.fit_end_s = 1.5;
+  o.test_end_s = 3;
+  o.max_iterations = 6;
+  const SysIdResult r = IdentifySystem(run.robot, nominal, o);
+  ASSERT_EQ(r.parameters.size(), 3u);
+  const double truth[] = {eo.motor_strength_ratio, nominal.sensors.pd_latency_s + eo.extra_latency_s,
+                          eo.ground_friction};
+  for (int i = 0; i < 3; ++i) {
+    const SysIdParameter& p = r.parameters[i];
+    ASSERT_TRUE(p.std > 0) << FormatSysId(r);
+    EXPECT_LT(std::abs(p.fitted - truth[i]), 3 * p.std) << p.name << " (truth " << truth[i] << ")\n" << FormatSysId(r);
+  }
+  EXPECT_LT(r.test_rms_fitted_rad, 0.5 * r.test_rms_nominal_rad) << FormatSysId(r);
+
+  ReplayOptions ro;
+  ro.sim = nominal;
+  ro.identified_sim = r.fitted;
+  ro.sim_runs = 2;
+  SegmentInput seg;
+  seg.name = "emulated";
+  RealRunInput in;
+  in.name = "emulated";
+  in.robot = run.robot;
+  in.mocap = run.mocap;
+  in.layout = run.layout;
+  seg.runs.push_back(in);
+  const SegmentResult g = ReplaySegment(policy, path, seg, 0, ro);
+  ASSERT_EQ(g.identified_sims.size(), 2u);
+  // The simulated runs start where the capture saw the robot at t = 0.
+  // (Its first pose is the capture's first frame, within a frame of t = 0.)
+  const Eigen::Vector2d first_real = g.real[0].track.poses.front().position.head<2>();
+  EXPECT_LT((g.sims[0].trajectory.front().base.head<2>() - first_real).norm(), 2e-3);
+  EXPECT_LT((g.identified_sims[0].trajectory.front().base.head<2>() - first_real).norm(), 2e-3);
+  EXPECT_LT(g.identified_spread.mean_real_to_sim_m, g.spread.mean_real_to_sim_m);
+  // Every metric is reported against both simulations.
+  int identified_rows = 0;
+  for (const auto& c : g.comparison) identified_rows += c.sim == "identified";
+  EXPECT_EQ(identified_rows * 2, static_cast<int>(g.comparison.size()));
 }
 
 TEST(SysId, WindowBeyondTheLogIsAnInputError) {

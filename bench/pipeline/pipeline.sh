@@ -331,10 +331,30 @@ cmd_index() {
       local first; first=$(cd "$out" && ls render/frame_*.png 2>/dev/null | head -n 1 || true)
       [[ -n $first ]] && printf 'First frame of %s: ![%s](%s)\n\n' "$(ls "$out"/render/frame_*.png | wc -l)" "$first" "$first"
     fi
-    md_stage "$state" replay "Hardware replay on the SYNTHETIC sample logs (\`hrl replay\`)"
-    for f in "$out"/replay/*.csv; do [[ -f $f ]] && printf '[replay/%s](replay/%s) ' "$(basename "$f")" "$(basename "$f")"; done
-    printf '\n\n'
-    md_images "$out" replay
+    md_stage "$state" replay "Real versus sim on path 1, SYNTHETIC hardware (\`hrl emulate-hardware\`, \`hrl sysid\`, \`hrl replay\`)"
+    printf '**SYNTHETIC.** No real robot ran: the "real" runs are the policies on a perturbed simulated robot\n'
+    printf 'recorded as a robot log and a C3D motion capture (`hrl emulate-hardware`: its perturbation in each\n'
+    printf '`emulated/truth.yaml`). The replay reconstructs the high level'"'"'s decisions from the capture and compares\n'
+    printf 'the runs with simulated ones under the nominal simulation and under the one `hrl sysid` identified from\n'
+    printf 'the robot log (analysis/replay/README.md).\n\n'
+    for d in "$out"/replay/*_path1; do
+      [[ -d $d/comparison ]] || continue
+      local m; m=$(basename "$d")
+      printf '### %s\n\n' "$m"
+      printf 'Files: '
+      for f in emulated/truth.yaml sysid.yaml identified_sim.yaml comparison/comparison.csv comparison/metrics.csv \
+               comparison/spread.csv comparison/decisions.csv comparison/alignment.yaml comparison/summary.txt; do
+        [[ -f $d/$f ]] && printf '[%s](replay/%s/%s) ' "$f" "$m" "$f"
+      done
+      printf '\n\n'
+      if [[ -f $d/sysid.yaml ]]; then printf 'Identified (`hrl sysid`; 1 sigma: block bootstrap, and assuming independent residuals):\n\n```\n'; cat "$d/sysid.yaml"; printf '```\n\n'; fi
+      if [[ -f $d/comparison/summary.txt ]]; then printf 'Real against sim:\n\n```\n'; cat "$d/comparison/summary.txt"; printf '```\n\n'; fi
+      md_images "$out" "replay/$m/comparison"
+    done
+    if [[ -d $out/replay/sample ]]; then
+      printf '### The shipped SYNTHETIC sample (3 s, two segments)\n\n'
+      md_images "$out" replay/sample
+    fi
   } > "$tmp"
   mv "$tmp" "$out/README.md"
   trap - EXIT

@@ -17,7 +17,19 @@ const std::array<const char*, 8> MinitaurLayout::kKneeJointNames = {
     "knee_front_rightL_link", "knee_front_rightR_link", "knee_back_rightL_link", "knee_back_rightR_link"};
 
 bool ModelOptions::IsValid(std::string* error) const {
-  (void)error;
+  if (!std::isfinite(payload_kg) || std::abs(payload_kg) > 100) {
+    *error = fmt::format("model.payload_kg must be finite and within +-100 kg, got {}", payload_kg);
+    return false;
+  }
+  if (payload_position_m.size() != 3) {
+    *error = fmt::format("model.payload_position_m must be [x, y, z] in m, got {} values", payload_position_m.size());
+    return false;
+  }
+  for (double v : payload_position_m)
+    if (!std::isfinite(v) || std::abs(v) > 10) {
+      *error = fmt::format("model.payload_position_m must be finite and within +-10 m, got {}", v);
+      return false;
+    }
   return true;
 }
 
@@ -78,6 +90,30 @@ struct Group {
   int joint = -1;  // description joint that attaches the root link to its parent
 };
 
+// The payload point mass folded into the root link: its mass, centre and
+// inertia about the new centre (parallel axes).
+void AddPayload(const ModelOptions& o, RobotDescription* d) {
+  LinkDescription& l = d->links.at(0);
+  const Eigen::Vector3d p(o.payload_position_m[0], o.payload_position_m[1], o.payload_position_m[2]);
+  const double mass = l.mass_kg + o.payload_kg;
+  const std::string field = "model.payload_kg";
+  if (!(mass > 0))
+    throw InputError(
+        d->source, 0, field,
+        fmt::format("{} kg leaves the base link {} ({} kg) without mass", o.payload_kg, l.name, l.mass_kg));
+  const Eigen::Vector3d c = (l.mass_kg * l.com + o.payload_kg * p) / mass;
+  const Eigen::Vector3d a = l.com - c, b = p - c;
+  const Eigen::Matrix3d inertia = l.inertia - l.mass_kg * Skew(a) * Skew(a) - o.payload_kg * Skew(b) * Skew(b);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(inertia);
+  if (!(es.eigenvalues().minCoeff() > 0))
+    throw InputError(d->source, 0, field,
+                     fmt::format("{} kg at ({}, {}, {}) m leaves the base link {} without a positive inertia",
+                                 o.payload_kg, p.x(), p.y(), p.z(), l.name));
+  l.mass_kg = mass;
+  l.com = c;
+  l.inertia = inertia;
+}
+
 }  // namespace
 
 std::shared_ptr<const RobotModel> RobotModel::Create(const ModelOptions& options) {
@@ -88,6 +124,9 @@ std::shared_ptr<const RobotModel> RobotModel::FromDescription(RobotDescription d
   std::shared_ptr<RobotModel> m(new RobotModel());
   m->options_ = options;
   const std::string& src = d.source;
+  std::string problem;
+  if (!options.IsValid(&problem)) throw InputError(src, 0, "model", problem);
+  if (options.payload_kg != 0) AddPayload(options, &d);
 
   // 1. Group links into bodies.
   std::vector<int> group_of(d.links.size(), -1);

@@ -34,6 +34,15 @@ struct ModelOptions {
   // against the (infinite) ground plane, contact or not.
   GroundContact ground_contact = GroundContact::kLegsAndBody;
   std::string urdf_file;  // empty: the description compiled into the program
+  // A point mass added to the base (the URDF's root link), for the body's
+  // mass and its centre: a battery, a payload, or the real robot's own
+  // difference from its URDF (the hardware emulator's mass perturbation). kg;
+  // negative for a lighter body, as long as the base keeps a positive mass
+  // and inertia. The base's mass, centre and inertia (parallel axes) are
+  // recomputed exactly; 0: the URDF's.
+  double payload_kg = 0;
+  // Where it sits, in the base link's frame (x forward, y left, z up), m.
+  std::vector<double> payload_position_m = {0, 0, 0};
 
   bool IsValid(std::string* error) const;
 };

@@ -197,6 +197,8 @@ void VisitSimOptions(Fields& f, SimOptions* o) {
             {"legs_and_body", GroundContact::kLegsAndBody},
             {"lower_legs", GroundContact::kLowerLegs}});
     m.Field("urdf_file", &o->model.urdf_file);
+    m.Field("payload_kg", &o->model.payload_kg);
+    m.Field("payload_position_m", &o->model.payload_position_m);
   });
   f.Section("physics", [&](Fields& p) {
     PhysicsOptions& x = o->physics;
