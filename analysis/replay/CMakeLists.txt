@@ -8,7 +8,7 @@ target_sources(hrl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cmd_emulate.cc ${CMAKE_CU
                            ${CMAKE_CURRENT_SOURCE_DIR}/cmd_sysid.cc)
 target_link_libraries(hrl PRIVATE hrlq_replay)
 
-add_executable(hrlq_replay_tests marker_pose_test.cc align_test.cc replay_test.cc replay_figures_test.cc samples_test.cc sysid_test.cc ${CMAKE_SOURCE_DIR}/tests/test_main.cc)
+add_executable(hrlq_replay_tests marker_pose_test.cc align_test.cc replay_test.cc replay_figures_test.cc samples_test.cc solve_test.cc sysid_test.cc ${CMAKE_SOURCE_DIR}/tests/test_main.cc)
 target_include_directories(hrlq_replay_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(hrlq_replay_tests PRIVATE hrlq_replay hrlq_analysis_testing GTest::gtest)
 target_compile_definitions(hrlq_replay_tests PRIVATE

@@ -314,8 +314,13 @@ AlignmentResult AlignClocksAndFrames(const logs::RobotLog& robot_log, const std:
     if (use_position) a.position_rms_m = std::sqrt(sp / a.samples);
   }
 
-  // Covariances: the clock's from stage 1, the frame's from stage 2 (given
-  // the clock), each scaled by its reduced chi-square.
+  // Uncertainties: the clock's and the frame yaw's from stage 1 by the
+  // block bootstrap (the residuals of neighbouring frames are correlated:
+  // the gait's oscillation, the capture's occlusions; solve.h), the shift's
+  // from stage 2 (given the clock: it rests on the start anchor, one
+  // residual, nothing to resample) by Ceres' covariance scaled by its
+  // reduced chi-square. Ceres' independent-residual sigmas of the clock and
+  // yaw are kept for comparison.
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
   co.null_space_rank = -1;
@@ -341,17 +346,35 @@ AlignmentResult AlignClocksAndFrames(const logs::RobotLog& robot_log, const std:
       a.frame_shift_std_m = {std::sqrt(chi2 * cf[4]), std::sqrt(chi2 * cf[8])};
     }
   }
+  a.clock_offset_std_iid_s = a.clock_offset_std_s;
+  a.clock_drift_std_iid = a.clock_drift_std;
+  a.frame_yaw_std_iid_rad = a.frame_yaw_std_rad;
+  {
+    std::vector<int> step_of(3 * frames.size());
+    for (size_t i = 0; i < step_of.size(); ++i) step_of[i] = static_cast<int>(i / 3);
+    const BlockBootstrap b = BlockBootstrapStd(&p1, step_of, 400, 1, {clock, frame});
+    // Columns: the clock's tangent (offset, and drift when fitted), then the yaw.
+    if (b.std.size() == (fit_drift ? 3u : 2u)) {
+      a.bootstrap_block_frames = b.block_steps;
+      a.clock_offset_std_s = b.std[0];
+      if (fit_drift) a.clock_drift_std = b.std[1];
+      a.frame_yaw_std_rad = b.std.back();
+    }
+  }
   return a;
 }
 
 std::string FormatAlignment(const AlignmentResult& a) {
   std::string o;
-  o += fmt::format("clock_offset_s: {:.6f}  # +- {:.6f} (1 sigma)\n", a.clock_offset_s, a.clock_offset_std_s);
+  o += fmt::format("clock_offset_s: {:.6f}  # +- {:.6f} (1 sigma, block bootstrap; {:.6f} for independent residuals)\n",
+                   a.clock_offset_s, a.clock_offset_std_s, a.clock_offset_std_iid_s);
   if (a.drift_fitted)
     o += fmt::format("clock_drift: {:.3e}  # +- {:.3e}\n", a.clock_drift, a.clock_drift_std);
   else
     o += "clock_drift: 0  # held: the log is too short to observe it\n";
-  o += fmt::format("frame_yaw_rad: {:.6f}  # +- {:.6f}\n", a.frame_yaw_rad, a.frame_yaw_std_rad);
+  o += fmt::format("frame_yaw_rad: {:.6f}  # +- {:.6f} ({:.6f} for independent residuals)\n", a.frame_yaw_rad,
+                   a.frame_yaw_std_rad, a.frame_yaw_std_iid_rad);
+  o += fmt::format("bootstrap_block_frames: {}\n", a.bootstrap_block_frames);
   o += fmt::format("frame_shift_m: [{:.5f}, {:.5f}]  # +- [{:.5f}, {:.5f}]\n", a.frame_shift_m.x(), a.frame_shift_m.y(),
                    a.frame_shift_std_m.x(), a.frame_shift_std_m.y());
   o += fmt::format("samples: {}\n", a.samples);

@@ -80,7 +80,13 @@ struct AlignmentResult {
   double clock_offset_s = 0, clock_drift = 0, frame_yaw_rad = 0;
   Eigen::Vector2d frame_shift_m = Eigen::Vector2d::Zero();
   // One standard deviation (NaN when the covariance could not be computed).
+  // 1 sigma: the clock's and the yaw's by a block bootstrap of the
+  // orientation fit (correlated residuals; solve.h), the shift's by Ceres'
+  // covariance (it rests on the start anchor); the *_iid ones: Ceres'
+  // covariance, which assumes independent residuals.
   double clock_offset_std_s = NAN, clock_drift_std = NAN, frame_yaw_std_rad = NAN;
+  double clock_offset_std_iid_s = NAN, clock_drift_std_iid = NAN, frame_yaw_std_iid_rad = NAN;
+  int bootstrap_block_frames = 0;
   Eigen::Vector2d frame_shift_std_m = Eigen::Vector2d::Constant(NAN);
   int samples = 0;  // capture frames matched to the robot log
   double tilt_rms_rad = 0, yaw_rms_rad = 0;

@@ -228,13 +228,18 @@ RunMetrics Measure(const XyTrack& tr, const std::vector<HighLevelRecord>& decisi
   return m;
 }
 
+// The mean distance at equal times over the longer run's span, the shorter
+// one held where it ended (a fallen robot stays where it fell; a run that
+// ends early does not shorten its gap), at the longer one's samples.
 double MeanDistance(const XyTrack& a, const XyTrack& b) {
-  const double t0 = std::max(a.t.front(), b.t.front()), t1 = std::min(a.t.back(), b.t.back());
+  const XyTrack& longer = a.t.back() >= b.t.back() ? a : b;
+  const XyTrack& other = &longer == &a ? b : a;
+  const double t0 = std::max(a.t.front(), b.t.front());
   double sum = 0;
   int n = 0;
-  for (size_t i = 0; i < a.t.size(); ++i) {
-    if (a.t[i] < t0 || a.t[i] > t1) continue;
-    sum += (a.xy[i] - b.At(a.t[i])).norm();
+  for (size_t i = 0; i < longer.t.size(); ++i) {
+    if (longer.t[i] < t0) continue;
+    sum += (longer.xy[i] - other.At(longer.t[i])).norm();
     ++n;
   }
   return n ? sum / n : NAN;
@@ -338,6 +343,7 @@ void MeasureSims(const std::vector<RolloutResult>& sims, bool identified, const 
 
 // The compared metrics, by name.
 const std::vector<std::pair<const char*, double RunMetrics::*>> kComparedMetrics = {
+    {"duration_s", &RunMetrics::duration_s},
     {"progress", &RunMetrics::progress},
     {"along_path_m", &RunMetrics::along_path_m},
     {"mean_abs_lateral_m", &RunMetrics::mean_abs_lateral_m},

@@ -34,12 +34,14 @@ int CorrelationLength(const Eigen::MatrixXd& g) {
 }  // namespace
 
 BlockBootstrap BlockBootstrapStd(ceres::Problem* problem, const std::vector<int>& step_of_residual, int replicates,
-                                 uint64_t seed) {
+                                 uint64_t seed, const std::vector<double*>& parameter_blocks) {
   BlockBootstrap out;
   double cost = 0;
   std::vector<double> r;
   ceres::CRSMatrix jac;
-  if (!problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, &r, nullptr, &jac)) return out;
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = parameter_blocks;
+  if (!problem->Evaluate(eo, &cost, &r, nullptr, &jac)) return out;
   HRLQ_CHECK(static_cast<int>(r.size()) == jac.num_rows && step_of_residual.size() == r.size(),
              "one step per residual");
   const int n = jac.num_cols;
@@ -60,7 +62,11 @@ BlockBootstrap BlockBootstrapStd(ceres::Problem* problem, const std::vector<int>
   if (!lu.isInvertible()) return out;
   const Eigen::MatrixXd h_inv = lu.inverse();
   g.rowwise() -= g.colwise().mean();
-  const int block = CorrelationLength(g);
+  // Three correlation lengths: a block bootstrap's variance falls short of
+  // the truth by about the share of the covariance that crosses block
+  // boundaries, which one correlation length leaves at a half for AR(1)
+  // errors of phi = 0.9 (test: solve_test.cc).
+  const int block = std::min(std::max(1, steps / 4), 3 * CorrelationLength(g));
   out.block_steps = block;
   const int blocks = (steps + block - 1) / block;
   const int starts = steps - block + 1;

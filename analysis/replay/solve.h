@@ -34,16 +34,21 @@ inline ceres::Solver::Summary SolveSmallProblem(ceres::Problem* problem, int max
 // 0 .. T - 1); the step's score is g_t = J_t' r_t, centred. Each replicate
 // draws ceil(T / L) blocks of L consecutive steps (with replacement, start
 // anywhere), and its parameter error is (J'J)^-1 sum g*; the result is the
-// standard deviation over `replicates`. L is the scores' correlation length:
-// the first lag from which their mean absolute autocorrelation over
-// [lag, 2 lag] falls below 0.1 (at least 1, at most T / 4). With L = 1
-// this is the sandwich covariance, which for independent residuals is
-// Ceres' scaled one. Deterministic for a seed. Empty if J'J is singular.
+// standard deviation over `replicates`. L is three of the scores'
+// correlation lengths (the first lag from which their mean absolute
+// autocorrelation over [lag, 2 lag] falls below 0.1), at most T / 4: on
+// AR(1) errors of phi = 0.9 the stated sigma is then 0.90 of the true
+// spread (one length: 0.71; independent residuals: 0.23; solve_test.cc).
+// With L = 1 this is the sandwich covariance, which for independent
+// residuals is Ceres' scaled one. Deterministic for a seed. Empty if J'J is
+// singular.
 struct BlockBootstrap {
   std::vector<double> std;
   int block_steps = 0;
 };
+// `parameter_blocks`: the blocks to state (empty: all, in the order they
+// were added); a block with a manifold counts its tangent space, in order.
 BlockBootstrap BlockBootstrapStd(ceres::Problem* problem, const std::vector<int>& step_of_residual, int replicates,
-                                 uint64_t seed);
+                                 uint64_t seed, const std::vector<double*>& parameter_blocks = {});
 
 }  // namespace hrlq::replay

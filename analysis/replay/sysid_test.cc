@@ -54,8 +54,8 @@ TEST(SysId, MovesTowardsTheEmulatorsPerturbationAndClosesTheHeldOutGap) {
 // communication drops off: the fit models neither): the quick's latent
 // policy on path 1 for 4 s, strength 0.9, PD latency 7 ms, friction 0.6.
 // Each parameter is fitted within 3 of its stated sigmas (the block
-// bootstrap's; seen 2026-12-24: 1.0, 0.2 and 1.7 sigma, where Ceres'
-// independent-residual sigmas, 3 to 4 times smaller, put strength and
+// bootstrap's; seen 2026-12-24: 1.4, 0.3 and 2.1 sigma, where Ceres'
+// independent-residual sigmas, 2.5 to 3.6 times smaller, put strength and
 // friction at 3.4 and 7.8), and the replay of the emulated run is closer to
 // the simulation under the identified parameters than under the nominal.
 TEST(SysId, RecoversKnownParametersWithinTheirUncertaintyAndTheReplayGapShrinks) {
