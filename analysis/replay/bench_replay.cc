@@ -56,12 +56,7 @@ int main(int argc, char** argv) {
   // 2. The replay.
   SegmentInput seg;
   seg.name = "bench";
-  RealRunInput in;
-  in.name = "emulated";
-  in.robot = run.robot;
-  in.mocap = run.mocap;
-  in.layout = run.layout;
-  seg.runs.push_back(in);
+  seg.runs.push_back(AsRealRun(run, "emulated"));
   ReplayOptions ro;
   ro.sim_runs = sim_runs;
   ro.sim = SimOptions::Preset("default");

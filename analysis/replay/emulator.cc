@@ -174,6 +174,15 @@ EmulatedRun EmulateHardware(const HierarchicalPolicy& policy, std::shared_ptr<co
   return run;
 }
 
+RealRunInput AsRealRun(const EmulatedRun& run, const std::string& name) {
+  RealRunInput in;
+  in.name = name;
+  in.robot = run.robot;
+  in.mocap = run.mocap;
+  in.layout = run.layout;
+  return in;
+}
+
 void WriteEmulatedRun(const EmulatedRun& run, const HardwareEmulatorOptions& o, const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
   logs::WriteRobotLog(run.robot, dir / "robot_log.pb");

@@ -33,6 +33,7 @@
 #include "control/hierarchical_policy.h"
 #include "logs/mocap.h"
 #include "logs/robot_log.h"
+#include "replay/replay.h"
 #include "sim/sim_options.h"
 #include "task/path.h"
 
@@ -89,6 +90,10 @@ struct EmulatedRun {
 
 EmulatedRun EmulateHardware(const HierarchicalPolicy& policy, std::shared_ptr<const Path> path,
                             const SimOptions& nominal, const HardwareEmulatorOptions& options);
+
+// The emulated run as a real run for the replay: its robot log, capture and
+// marker layout.
+RealRunInput AsRealRun(const EmulatedRun& run, const std::string& name);
 
 // Writes robot_log.pb, mocap.csv (or mocap.c3d), layout.yaml, truth.yaml
 // (the known perturbation, offsets and transform, and the perturbed

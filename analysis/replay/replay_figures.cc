@@ -133,12 +133,15 @@ plot::Figure MotorFigure(const SegmentResult& s, int w, int h, double window_s) 
     p.x_label = "time (s)";
     p.y_label = m % 4 == 0 ? "angle (rad)" : "";
     p.legend = m == 0 ? plot::LegendPosition::kBest : plot::LegendPosition::kNone;
-    if (!s.sims.empty()) {
+    // The first simulated run of each simulation.
+    for (const bool identified : {false, true}) {
+      const auto& sims = identified ? s.identified_sims : s.sims;
+      if (sims.empty()) continue;
       plot::Line l;
-      l.color = kSimColor;
+      l.color = identified ? kIdentifiedColor : kSimColor;
       l.width = 1.5;
-      l.label = "simulated";
-      for (const auto& ts : s.sims[0].trajectory) {
+      l.label = identified ? "simulated, identified" : s.identified_sims.empty() ? "simulated" : "simulated, nominal";
+      for (const auto& ts : sims[0].trajectory) {
         if (ts.t_s > window_s) break;
         l.x.push_back(ts.t_s);
         l.y.push_back(ts.motor_angle[m]);

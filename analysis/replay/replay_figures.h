@@ -7,8 +7,9 @@
 //  - the reconstructed high-level timeline: each latent command component
 //    over time, held between decisions, a dot at each decision, one panel
 //    per real run (up to 4);
-//  - per-motor angles, real (the robot log) against the first simulated run,
-//    of the first real run of the first segment: 8 panels.
+//  - per-motor angles, real (the robot log) against the first simulated run
+//    (of each simulation: nominal and identified), of the first real run of
+//    the first segment: 8 panels.
 #include <filesystem>
 #include <vector>
 

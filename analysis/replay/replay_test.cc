@@ -100,11 +100,7 @@ TEST(Replay, EmulatedRunGivesTheRobotsDecisionsBackFromMotionCapture) {
   const EmulatedRun run = EmulateHardware(policy, path, SimOptions::Preset("default"), eo);
   ASSERT_GE(run.decisions.size(), 2u);
   SegmentInput seg;
-  RealRunInput in;
-  in.robot = run.robot;
-  in.mocap = run.mocap;
-  in.layout = run.layout;
-  seg.runs.push_back(in);
+  seg.runs.push_back(AsRealRun(run, ""));
   ReplayOptions o = ExactOptions();
   o.sim_runs = 2;
   const SegmentResult r = ReplaySegment(policy, path, seg, 0, o);
@@ -133,12 +129,9 @@ TEST(Replay, CaptureWithoutPosesIsAnErrorNamingTheFile) {
   const EmulatedRun run = EmulateHardware(policy, Path1(), SimOptions::Preset("default"), eo);
   SegmentInput seg;
   seg.name = "late";
-  RealRunInput in;
-  in.robot = run.robot;
-  in.mocap = run.mocap;
+  RealRunInput in = AsRealRun(run, "");
   in.mocap->source = "cap.csv";
   for (auto& f : in.mocap->frames) f.markers.resize(2);  // no frame has enough markers
-  in.layout = run.layout;
   seg.runs.push_back(in);
   try {
     ReplaySegment(policy, Path1(), seg, 0, ExactOptions());
@@ -154,11 +147,7 @@ TEST(Replay, SimulatedRunsDoNotDependOnTheNumberOfThreads) {
   eo.time_limit_s = 1;
   const EmulatedRun run = EmulateHardware(policy, Path1(), SimOptions::Preset("default"), eo);
   SegmentInput seg;
-  RealRunInput in;
-  in.robot = run.robot;
-  in.mocap = run.mocap;
-  in.layout = run.layout;
-  seg.runs.push_back(in);
+  seg.runs.push_back(AsRealRun(run, ""));
   ReplayOptions o = ExactOptions();
   o.sim_runs = 3;
   o.sim.sensors.noise_rpy_rad = 0.01;

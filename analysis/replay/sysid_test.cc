@@ -91,12 +91,7 @@ TEST(SysId, RecoversKnownParametersWithinTheirUncertaintyAndTheReplayGapShrinks)
   ro.sim_runs = 2;
   SegmentInput seg;
   seg.name = "emulated";
-  RealRunInput in;
-  in.name = "emulated";
-  in.robot = run.robot;
-  in.mocap = run.mocap;
-  in.layout = run.layout;
-  seg.runs.push_back(in);
+  seg.runs.push_back(AsRealRun(run, "emulated"));
   const SegmentResult g = ReplaySegment(policy, path, seg, 0, ro);
   ASSERT_EQ(g.identified_sims.size(), 2u);
   // The simulated runs start where the capture saw the robot at t = 0.
