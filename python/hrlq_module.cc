@@ -451,11 +451,12 @@ PYBIND11_MODULE(_hrlq, m) {
   m.def(
       "evaluate",
       [](const Policy& p, const fs::path& path_file, int episodes, uint64_t seed, const std::string& preset,
-         const fs::path& sim_config, double time_limit_s) {
+         const fs::path& sim_config, double time_limit_s, std::optional<double> imu_noise_rad,
+         std::optional<double> imu_rate_noise_radps) {
         if (episodes < 1 || episodes > 100000)
           throw InputError("episodes", 0, "", "must be in [1, 100000], got " + std::to_string(episodes));
         CheckTimeLimit(time_limit_s);
-        const SimOptions sim = SimFrom(preset, sim_config);
+        const SimOptions sim = SimFrom(preset, sim_config, Noise{imu_noise_rad, imu_rate_noise_radps});
         const auto path = LoadPathFile(path_file);
         EvaluationOptions o;
         o.episodes = episodes;
@@ -488,8 +489,9 @@ PYBIND11_MODULE(_hrlq, m) {
         return d;
       },
       py::arg("policy"), py::arg("path"), py::arg("episodes") = 1, py::arg("seed") = 0, py::arg("preset") = "default",
-      py::arg("sim_config") = "", py::arg("time_limit_s") = 0.0,
-      "Episodes of a policy on a path, as hrl eval runs them (the same numbers)");
+      py::arg("sim_config") = "", py::arg("time_limit_s") = 0.0, py::arg("imu_noise_rad") = py::none(),
+      py::arg("imu_rate_noise_radps") = py::none(),
+      "Episodes of a policy on a path, as hrl eval runs them (the same numbers); IMU noise as the envs take it");
 
   m.def(
       "read_progress",

@@ -76,7 +76,9 @@ TEST_F(PolicyCli, BadFlagsExitTwoAndWriteNothing) {
   }
   EXPECT_EQ(Hrl("policy init --method latent"), 2);  // --out is required
   EXPECT_EQ(Hrl("policy init --method latent --out " + dir_.string()), 2);
-  EXPECT_EQ(err_, "hrl: error: " + dir_.string() + ": is a directory; an output replaces only a regular file\n");
+  // Refused when the flag is read (OutputFileCheck), naming it.
+  EXPECT_EQ(err_, "hrl: error: --out: " + dir_.string() +
+                      ": is a directory; an output replaces only a regular file (see --help)\n");
 }
 
 TEST_F(PolicyCli, ShowReportsACorruptFileOnOneLine) {

@@ -627,6 +627,20 @@ TEST_F(HostileInput, ChecksComeBeforeTheWorkAndTheWorkScales) {
                              Source("paths/path1.yaml") + "\n");
        }},
   };
+  // An output file that names a folder is refused when the flag is read,
+  // not after the work (before: hrl sysid fitted for seconds, then failed
+  // on --sim-out).
+  fs::create_directories(dir_ / "a_folder");
+  cases.push_back({"eval --trajectory naming a folder",
+                   "eval --policy {d}/flat.json --path " + Source("paths/path1.yaml") + " --trajectory {d}/a_folder", 2,
+                   "a_folder: is a directory"});
+  cases.push_back({"policy init --out naming a folder", "policy init --method flat --out {d}/a_folder", 2,
+                   "a_folder: is a directory"});
+  if (HasAnalysis())
+    cases.push_back({"sysid --sim-out naming a folder",
+                     "sysid --robot-log " + Source("analysis/replay/samples/synthetic_run/robot_log.pb") +
+                         " --params strength --fit-end 0.6 --test-end 0.9 --sim-out {d}/a_folder",
+                     2, "--sim-out: {d}/a_folder: is a directory"});
   RunTable(cases, 30);
   std::error_code ec;  // the name is too long to ask about: nothing may be there
   EXPECT_FALSE(fs::exists(dir_ / long_name, ec));

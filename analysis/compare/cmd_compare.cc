@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/flag_checks.h"
 #include "compare/compare.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -32,7 +33,7 @@ void RegisterCompare(CLI::App& app) {
   sub->add_option("--train-path", a->claims.train_path,
                   "the path of claim 1 (every method reaches the goal); claim 2 is checked on "
                   "every other path");
-  sub->add_option("--out", a->out, "also write the report to this file");
+  sub->add_option("--out", a->out, "also write the report to this file")->check(cli::OutputFileCheck());
   AddRunner(sub, [a] {
     if (a->claims.train_path.empty()) throw InputError("--train-path", 0, "", "empty path name");
     if (!a->out.empty()) CheckOutputPath(a->out);

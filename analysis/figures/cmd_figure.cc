@@ -35,7 +35,9 @@ namespace {
 namespace fs = std::filesystem;
 
 void AddOutputOptions(CLI::App* sub, std::vector<std::string>& outs, int& width, int& height) {
-  sub->add_option("--out", outs, "figure file(s): .png, .pdf or .svg (repeat for several formats)")->required();
+  sub->add_option("--out", outs, "figure file(s): .png, .pdf or .svg (repeat for several formats)")
+      ->required()
+      ->check(hrlq::cli::OutputFileCheck());
   sub->add_option("--width", width, "width, px (PDF/SVG: pt)")->check(CLI::Range(64, 8000));
   sub->add_option("--height", height, "height, px (PDF/SVG: pt)")->check(CLI::Range(64, 8000));
 }

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "cli/commands.h"
+#include "cli/flag_checks.h"
 #include "control/rollout.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -44,7 +45,7 @@ void RegisterLog(CLI::App& app) {
     auto out = std::make_shared<std::string>();
     auto flags = std::make_shared<MocapFlags>();
     sub->add_option("LOG", *file, "robot log or mocap CSV")->required()->check(CLI::ExistingFile);
-    sub->add_option("--out", *out, "CSV to write")->required();
+    sub->add_option("--out", *out, "CSV to write")->required()->check(hrlq::cli::OutputFileCheck());
     AddFormatFlags(sub, flags.get());
     cli::AddRunner(sub, [file, out, flags] {
       const AnyLog l = ReadAnyLog(*file, *flags);

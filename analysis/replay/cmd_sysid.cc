@@ -28,7 +28,7 @@ void RegisterSysId(CLI::App& app) {
   sub->add_option("--iterations", a->o.max_iterations, "Ceres iterations")->check(CLI::Range(1, 100000));
   sub->add_option("--preset", a->preset, "nominal simulation preset")->check(CLI::IsMember(SimOptions::PresetNames()));
   sub->add_option("--sim-config", a->sim_config, "nominal YAML simulation config")->check(CLI::ExistingFile);
-  sub->add_option("--out", a->out, "write the result (YAML) here");
+  sub->add_option("--out", a->out, "write the result (YAML) here")->check(cli::OutputFileCheck());
   sub->add_option("--sim-out", a->sim_out,
                   "write the fitted simulation config here (YAML: the nominal one with the fitted values), for "
                   "--sim-config of hrl eval, replay and sysid");

@@ -252,3 +252,25 @@ def test_imu_noise_is_seeded_and_named_when_wrong():
         hrlq.PathEnv(PATH1, imu_noise_rad=-0.1)
     with pytest.raises(ValueError, match="imu_rate_noise_radps"):
         hrlq.PathEnv(PATH1, imu_rate_noise_radps=float("nan"))
+
+
+def test_evaluate_takes_the_envs_imu_noise():
+    """evaluate(imu_noise_rad=...) runs the episodes a noisy PathEnv runs: the same return, seed for seed."""
+    policy = hrlq.Policy(os.path.join(FLAT, "policy.json"))
+
+    def env_return(seed, rad, rate):
+        env = hrlq.PathEnv(PATH1, pmtg=policy, time_limit_s=1.0, imu_noise_rad=rad, imu_rate_noise_radps=rate)
+        obs, info = env.reset(seed=seed)
+        done = False
+        while not done:
+            obs, _, terminated, truncated, info = env.step(policy.flat_outputs(obs))
+            done = terminated or truncated
+        return info["episode_return"]
+
+    noisy = hrlq.evaluate(policy, PATH1, episodes=1, seed=3, time_limit_s=1.0, imu_noise_rad=0.02,
+                          imu_rate_noise_radps=0.2)
+    quiet = hrlq.evaluate(policy, PATH1, episodes=1, seed=3, time_limit_s=1.0)
+    assert noisy["mean_return"] == env_return(3, 0.02, 0.2)
+    assert noisy["mean_return"] != quiet["mean_return"]
+    with pytest.raises(ValueError, match="imu_noise_rad"):
+        hrlq.evaluate(policy, PATH1, imu_noise_rad=2.0)

@@ -143,7 +143,7 @@ void RegisterPath(CLI::App& app) {
   gen->add_option("--segment", g->segments,
                   "straight:LENGTH_M, left:DEGREES:CURVATURE_PER_M:RAMP_M or right:...; in order (repeatable)")
       ->required();
-  gen->add_option("--out", g->out, "path file to write (YAML)")->required();
+  gen->add_option("--out", g->out, "path file to write (YAML)")->required()->check(cli::OutputFileCheck());
   gen->add_option("--name", g->name, "the path's name (default: the file's stem)");
   gen->add_option("--description", g->description, "free text");
   gen->add_option("--width", g->width_m, "full width of the allowed region, m")->check(PositiveAtMost(1000));

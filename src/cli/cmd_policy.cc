@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/flag_checks.h"
 #include "control/policy_io.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -93,7 +94,7 @@ void RegisterPolicy(CLI::App& app) {
   init->add_option("--method", args->method, "flat, expert or latent")->required();
   CLI::Option* latent =
       init->add_option("--latent-dim", args->latent_dim, "Latent dimension k, 1..16 (latent only; default 4)");
-  init->add_option("--out", args->out, "Policy file to write (JSON)")->required();
+  init->add_option("--out", args->out, "Policy file to write (JSON)")->required()->check(cli::OutputFileCheck());
   init->add_flag("--high-level-bias", args->high_level_bias, "Give the high level a bias");
   init->add_flag("--low-level-bias", args->low_level_bias, "Give the low level a bias");
   init->add_flag("--low-level-mirror", args->low_level_mirror,

@@ -26,7 +26,9 @@ void RegisterSim(CLI::App& app) {
                   "see README)")
       ->check(CLI::ExistingFile);
   sub->add_option("--gait", a->gait, "built-in open-loop gait instead of a file")->check(CLI::IsMember({"sine"}));
-  sub->add_option("--out", a->out, "output CSV: t, x, y, z, roll, pitch, yaw, 8 motor angles")->required();
+  sub->add_option("--out", a->out, "output CSV: t, x, y, z, roll, pitch, yaw, 8 motor angles")
+      ->required()
+      ->check(cli::OutputFileCheck());
   sub->add_option("--path", a->path, "path file: start at its start pose")->check(CLI::ExistingFile);
   sub->add_option("--duration", a->duration,
                   "simulated seconds after settling (default: last command time + 1 s; 10 s for a gait)")

@@ -10,7 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "core/atomic_file.h"
 #include "core/checks.h"
+#include "core/error.h"
 
 namespace hrlq::cli {
 
@@ -107,16 +109,42 @@ inline CLI::Validator OutputPathCheck() {
       "", "output-path");
 }
 
-// Adds OutputPathCheck to every option named in OutputFlagNames, in `app`
-// and its subcommands.
+// The output flags that always name a file (not a folder, and not a name
+// inside another flag's folder, as render's --video): each also gets
+// OutputFileCheck. A command's --out that names a file adds the check itself.
+inline const std::vector<std::string>& OutputFileFlagNames() {
+  static const std::vector<std::string> names = {"--trajectory", "--csv", "--log-proto", "--sim-out"};
+  return names;
+}
+
+// An output file: nothing but a regular file may be where it goes (a folder,
+// a device, a symbolic link are refused, CheckOutputPath in
+// core/atomic_file.h), checked when the flag is read, before the work.
+inline CLI::Validator OutputFileCheck() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        if (s.empty()) return std::string();
+        try {
+          CheckOutputPath(s);
+        } catch (const InputError& e) {
+          return e.what();
+        }
+        return std::string();
+      },
+      "", "output-file");
+}
+
+// Adds OutputPathCheck to every option named in OutputFlagNames, and
+// OutputFileCheck to those in OutputFileFlagNames, in `app` and its
+// subcommands.
 inline void AttachOutputPathChecks(CLI::App& app) {
   for (CLI::Option* o : app.get_options()) {
     const auto& names = OutputFlagNames();
-    for (const std::string& n : o->get_lnames())
-      if (std::find(names.begin(), names.end(), "--" + n) != names.end()) {
-        o->check(OutputPathCheck());
-        break;
-      }
+    const auto& files = OutputFileFlagNames();
+    for (const std::string& n : o->get_lnames()) {
+      if (std::find(names.begin(), names.end(), "--" + n) != names.end()) o->check(OutputPathCheck());
+      if (std::find(files.begin(), files.end(), "--" + n) != files.end()) o->check(OutputFileCheck());
+    }
   }
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) AttachOutputPathChecks(*sub);
 }
