@@ -78,44 +78,61 @@ plot::Figure TimelineFigure(const std::vector<SegmentResult>& segments, int comm
   f.width_px = w;
   f.height_px = h;
   f.title = SyntheticPrefix(segments) + "Reconstructed high-level decisions";
+  auto add_panel = [&](const std::string& title, const std::vector<HighLevelRecord>& decisions, double t_end) {
+    plot::Panel p;
+    p.title = title;
+    p.x_label = "time (s)";
+    p.y_label = "command";
+    p.y_range = plot::AxisRange{-1.1, 1.1};
+    p.legend = plot::LegendPosition::kOutsideRight;
+    for (int k = 0; k < command_dim; ++k) {
+      plot::Line l;
+      l.color = plot::PaletteColor(k);
+      l.width = 2;
+      l.label = fmt::format("l_{}", k);
+      plot::Markers m;
+      m.color = l.color;
+      m.size = 0.8;
+      for (size_t i = 0; i < decisions.size(); ++i) {
+        const double t0 = decisions[i].t_s;
+        const double t1 = i + 1 < decisions.size() ? decisions[i + 1].t_s : std::max(t0, t_end);
+        const double v = decisions[i].command[k];
+        l.x.insert(l.x.end(), {t0, t1});
+        l.y.insert(l.y.end(), {v, v});
+        m.x.push_back(t0);
+        m.y.push_back(v);
+      }
+      p.Add(std::move(l));
+      p.Add(std::move(m));
+    }
+    f.panels.push_back(std::move(p));
+  };
   for (const auto& s : segments)
     for (const auto& r : s.real) {
       if (f.panels.size() >= 4) break;
-      plot::Panel p;
-      p.title = fmt::format("segment {}, {}", s.name, r.name);
-      p.x_label = "time (s)";
-      p.y_label = "command";
-      p.y_range = plot::AxisRange{-1.1, 1.1};
-      p.legend = plot::LegendPosition::kOutsideRight;
-      const double t_end = r.track.t_s.back();
-      for (int k = 0; k < command_dim; ++k) {
-        plot::Line l;
-        l.color = plot::PaletteColor(k);
-        l.width = 2;
-        l.label = fmt::format("l_{}", k);
-        plot::Markers m;
-        m.color = l.color;
-        m.size = 0.8;
-        for (size_t i = 0; i < r.decisions.size(); ++i) {
-          const double t0 = r.decisions[i].t_s;
-          const double t1 = i + 1 < r.decisions.size() ? r.decisions[i + 1].t_s : std::max(t0, t_end);
-          const double v = r.decisions[i].command[k];
-          l.x.insert(l.x.end(), {t0, t1});
-          l.y.insert(l.y.end(), {v, v});
-          m.x.push_back(t0);
-          m.y.push_back(v);
-        }
-        p.Add(std::move(l));
-        p.Add(std::move(m));
-      }
-      f.panels.push_back(std::move(p));
+      add_panel(fmt::format("segment {}, {}", s.name, r.name), r.decisions, r.track.t_s.back());
     }
+  // The first segment's first simulated run of each simulation, for the
+  // decisions' timing against the real ones.
+  if (!segments.empty() && !f.panels.empty()) {
+    const SegmentResult& s = segments.front();
+    for (const bool identified : {false, true}) {
+      const auto& sims = identified ? s.identified_sims : s.sims;
+      if (sims.empty() || sims[0].decisions.empty()) continue;
+      add_panel(fmt::format("segment {}, simulated run 0{}", s.name,
+                            identified                  ? " (identified)"
+                            : s.identified_sims.empty() ? ""
+                                                        : " (nominal)"),
+                sims[0].decisions, sims[0].duration_s);
+    }
+  }
   if (f.panels.empty()) {
     plot::Panel p;
     p.title = "no real runs";
     f.panels.push_back(p);
   }
   f.rows = static_cast<int>(f.panels.size());
+  f.height_px = std::max(h, 200 * f.rows + 60);  // at least 200 px a panel
   return f;
 }
 

@@ -6,7 +6,8 @@
 //    simulated runs (thin, grey-blue), all segments on one top-down panel;
 //  - the reconstructed high-level timeline: each latent command component
 //    over time, held between decisions, a dot at each decision, one panel
-//    per real run (up to 4);
+//    per real run (up to 4), then the first segment's first simulated run
+//    of each simulation (nominal, identified), whose decisions are its own;
 //  - per-motor angles, real (the robot log) against the first simulated run
 //    (of each simulation: nominal and identified), of the first real run of
 //    the first segment: 8 panels.

@@ -117,6 +117,27 @@ TEST(ReplayFigures, TimelineHoldsEachCommandUntilTheNextDecision) {
   EXPECT_GT(count(0.75, -0.5, c1), 2);  // l_1 = -0.5
 }
 
+// The first simulated run's own decisions get a panel under the real ones.
+TEST(ReplayFigures, TimelineShowsTheFirstSimulatedRunsDecisions) {
+  SegmentResult s = Segment();
+  ASSERT_FALSE(s.sims.empty());
+  HighLevelRecord d;
+  d.t_s = 0;
+  d.command = Eigen::Vector2d(0.9, 0.0);
+  s.sims[0].decisions = {d};
+  s.sims[0].duration_s = 3;
+  const plot::Figure f = TimelineFigure({s}, 2, 480, 480);
+  ASSERT_EQ(f.panels.size(), 2u);
+  const auto pls = plot::SaveFigure(f, Out("tl_sim.png"));
+  ImageProbe img(Out("tl_sim.png"));
+  const auto& pl = pls[1];
+  auto count = [&](double x, double y, const plot::Color& c) {
+    return img.Count(c, 40, pl.ColumnOf(x) - 2, pl.RowOf(y) - 2, pl.ColumnOf(x) + 3, pl.RowOf(y) + 3);
+  };
+  EXPECT_GT(count(2.0, 0.9, plot::PaletteColor(0)), 2);   // held to the run's end
+  EXPECT_EQ(count(2.0, -0.8, plot::PaletteColor(0)), 0);  // the real run's second command is not here
+}
+
 TEST(ReplayFigures, MotorPanelsShowRealAndSimulatedAngles) {
   const plot::Figure f = MotorFigure(Segment(), 800, 400);
   const auto pls = plot::SaveFigure(f, Out("m.png"));
