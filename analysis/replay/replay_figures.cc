@@ -77,7 +77,7 @@ plot::Figure TimelineFigure(const std::vector<SegmentResult>& segments, int comm
   plot::Figure f;
   f.width_px = w;
   f.height_px = h;
-  f.title = SyntheticPrefix(segments) + "Reconstructed high-level decisions";
+  f.title = SyntheticPrefix(segments) + "High-level decisions: the real runs' reconstructed, the simulated runs' own";
   auto add_panel = [&](const std::string& title, const std::vector<HighLevelRecord>& decisions, double t_end) {
     plot::Panel p;
     p.title = title;
