@@ -77,8 +77,10 @@ plot::Figure TimelineFigure(const std::vector<SegmentResult>& segments, int comm
   plot::Figure f;
   f.width_px = w;
   f.height_px = h;
-  f.title = SyntheticPrefix(segments) + "High-level decisions: the real runs' reconstructed, the simulated runs' own";
+  f.title = SyntheticPrefix(segments) + "High-level decisions (real: reconstructed; simulated: their own)";
+  double t_max = 0;  // one time axis for every panel
   auto add_panel = [&](const std::string& title, const std::vector<HighLevelRecord>& decisions, double t_end) {
+    t_max = std::max(t_max, t_end);
     plot::Panel p;
     p.title = title;
     p.x_label = "time (s)";
@@ -131,6 +133,8 @@ plot::Figure TimelineFigure(const std::vector<SegmentResult>& segments, int comm
     p.title = "no real runs";
     f.panels.push_back(p);
   }
+  if (t_max > 0)
+    for (auto& p : f.panels) p.x_range = plot::AxisRange{0, t_max};
   f.rows = static_cast<int>(f.panels.size());
   f.height_px = std::max(h, 200 * f.rows + 60);  // at least 200 px a panel
   return f;
