@@ -134,7 +134,7 @@ plot::Figure TimelineFigure(const std::vector<SegmentResult>& segments, int comm
     f.panels.push_back(p);
   }
   if (t_max > 0)
-    for (auto& p : f.panels) p.x_range = plot::AxisRange{0, t_max};
+    for (auto& p : f.panels) p.x_range = plot::AxisRange{-0.02 * t_max, 1.02 * t_max};
   f.rows = static_cast<int>(f.panels.size());
   f.height_px = std::max(h, 200 * f.rows + 60);  // at least 200 px a panel
   return f;
