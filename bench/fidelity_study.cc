@@ -315,14 +315,7 @@ std::vector<Candidate> GaitCandidates() {
     return o;
   };
   std::vector<Candidate> c;
-  SimOptions before = env;  // the pybullet preset before this study
-  before.physics.cone_friction = PhysicsV1::kConeFriction;
-  before.physics.self_collision = PhysicsV1::kSelfCollision;
-  before.physics.ground_shape = PhysicsV1::kGroundShape;
-  before.physics.body_damping = 0;
-  before.model.inertia = InertiaSource::kCollisionShapes;
-  before.settle_s = 0.5;
-  c.push_back({"pybullet preset before this study", before});
+  c.push_back({"pybullet preset before this study", SimOptions::WithV1Contact(env)});
   c.push_back({"pybullet preset", env});
   // One lever at a time back to what it was.
   auto lever = [&](const std::string& name, const std::function<void(SimOptions*)>& change) {

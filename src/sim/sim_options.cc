@@ -141,15 +141,19 @@ SimOptions SimOptions::Preset(const std::string& name) {
   if (name == "v1") {
     // The defaults before the turning fidelity study (bench/studies/turning_fidelity.md), kept
     // so that anything run with them can be run again.
-    o.physics.cone_friction = PhysicsV1::kConeFriction;
-    o.physics.self_collision = PhysicsV1::kSelfCollision;
-    o.physics.ground_shape = PhysicsV1::kGroundShape;
-    o.physics.body_damping = 0;
-    o.model.inertia = InertiaSource::kCollisionShapes;
-    o.settle_s = 0.5;
-    return o;
+    return WithV1Contact(o);
   }
   throw InputError("--preset", 0, "", "unknown preset '" + name + "' (default, high_fidelity, pybullet, v1)");
+}
+
+SimOptions SimOptions::WithV1Contact(SimOptions o) {
+  o.physics.cone_friction = PhysicsV1::kConeFriction;
+  o.physics.self_collision = PhysicsV1::kSelfCollision;
+  o.physics.ground_shape = PhysicsV1::kGroundShape;
+  o.physics.body_damping = 0;
+  o.model.inertia = InertiaSource::kCollisionShapes;
+  o.settle_s = 0.5;
+  return o;
 }
 
 std::vector<std::string> SimOptions::PresetNames() { return {"default", "high_fidelity", "pybullet", "v1"}; }

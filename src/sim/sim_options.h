@@ -168,6 +168,12 @@ struct SimOptions {
   //  "v1"            the defaults before the turning fidelity study (friction
   //                  cone, plane ground): what the committed results ran with
   static SimOptions Preset(const std::string& name);
+  // `o` with what v1 had of the settings the turning fidelity study changed
+  // (friction cone on, no self-collision, the plane ground, no body damping,
+  // inertia from the collision shapes, 0.5 s of settling), the rest kept:
+  // Preset("v1") is the defaults so, and the fidelity study's "pybullet
+  // preset before this study" the pybullet preset so.
+  static SimOptions WithV1Contact(SimOptions o);
   static std::vector<std::string> PresetNames();
 };
 
