@@ -24,7 +24,10 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", seconds, "length of the emulated run, s");
   app.add_option("--sim-runs", sim_runs, "simulated runs in the replay");
   CLI11_PARSE(app, argc, argv);
-  // A wide straight path: the zero policy's gait stays on it for the whole run.
+  // A wide straight path: the zero policy's gait stays on it for the whole
+  // run. On the v1 physics: on the default physics (no friction cone) the
+  // zero policy's gait falls within seconds (seen 2026-12-24: 1.4 s with the
+  // emulator's payload, 2.8 s without), which would leave nothing to time.
   PathSpec spec;
   spec.name = "wide";
   spec.kind = CentrelineKind::kPolyline;
@@ -36,7 +39,8 @@ int main(int argc, char** argv) {
   HardwareEmulatorOptions eo;
   eo.time_limit_s = seconds;
   fmt::print("emulating {:.0f} s (SYNTHETIC logs)...\n", seconds);
-  const EmulatedRun run = EmulateHardware(policy, path, SimOptions::Preset("default"), eo);
+  const SimOptions physics = SimOptions::Preset("v1");
+  const EmulatedRun run = EmulateHardware(policy, path, physics, eo);
   fmt::print("robot log {} steps, capture {} frames, {:.2f} markers per frame\n", run.robot.steps.size(),
              run.mocap.frames.size(), logs::Summarise(run.mocap).mean_markers);
 
@@ -59,7 +63,7 @@ int main(int argc, char** argv) {
   seg.runs.push_back(AsRealRun(run, "emulated"));
   ReplayOptions ro;
   ro.sim_runs = sim_runs;
-  ro.sim = SimOptions::Preset("default");
+  ro.sim = physics;
   ro.sim.sensors.noise_rpy_rad = 0.005;
   ro.sim.sensors.noise_rate_radps = 0.05;
   const auto t1 = Clock::now();
