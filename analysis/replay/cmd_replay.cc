@@ -70,15 +70,16 @@ void RegisterReplay(CLI::App& app) {
   sub->add_flag("--no-figures", a->no_figures, "skip hardware.png, timeline.png, motors.png");
   sub->add_flag("--pdf", a->pdf, "also write the figures as PDF");
   cli::AddRunner(sub, [a] {
-    SimOptions sim = a->sim_config.empty() ? SimOptions::Preset(a->preset) : LoadSimOptions(a->sim_config);
-    sim.sensors.noise_rpy_rad = a->imu_noise;
-    sim.sensors.noise_rate_radps = a->rate_noise;
+    // Both simulations with the simulated IMU noise of the flags.
+    auto with_noise = [&a](SimOptions o) {
+      o.sensors.noise_rpy_rad = a->imu_noise;
+      o.sensors.noise_rate_radps = a->rate_noise;
+      return o;
+    };
+    const SimOptions sim =
+        with_noise(a->sim_config.empty() ? SimOptions::Preset(a->preset) : LoadSimOptions(a->sim_config));
     std::optional<SimOptions> identified;
-    if (!a->identified_config.empty()) {
-      identified = LoadSimOptions(a->identified_config);
-      identified->sensors.noise_rpy_rad = a->imu_noise;
-      identified->sensors.noise_rate_radps = a->rate_noise;
-    }
+    if (!a->identified_config.empty()) identified = with_noise(LoadSimOptions(a->identified_config));
     ReplayFile rf;
     if (!a->replay_file.empty()) {
       if (!a->robot_log.empty() || !a->mocap.empty())

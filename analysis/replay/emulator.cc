@@ -73,8 +73,13 @@ EmulatedRun EmulateHardware(const HierarchicalPolicy& policy, std::shared_ptr<co
   so.motor.strength_ratio = o.motor_strength_ratio;
   so.sensors.pd_latency_s += o.extra_latency_s;
   so.sensors.control_latency_s += o.extra_latency_s;
-  so.model.payload_kg += o.payload_kg;
-  for (int c = 0; c < 3; ++c) so.model.payload_position_m[c] += o.payload_position_m[c];
+  // The emulator's point mass and the nominal's (if any) as one: their sum
+  // at their centre of mass.
+  const double m0 = so.model.payload_kg, m1 = o.payload_kg;
+  if (m0 + m1 != 0)
+    for (int c = 0; c < 3; ++c)
+      so.model.payload_position_m[c] = (m0 * so.model.payload_position_m[c] + m1 * o.payload_position_m[c]) / (m0 + m1);
+  so.model.payload_kg = m0 + m1;
   if (!so.IsValid(&err)) throw InputError("emulator options", 0, "", err);
   run.sim = so;
   MinitaurSim sim(RobotModel::Create(so.model), so);

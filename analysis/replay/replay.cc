@@ -267,10 +267,6 @@ void Spread(const std::vector<Eigen::Vector2d>& pts, const Path& path, double* s
   *lateral_std = std::sqrt(l2 / static_cast<double>(pts.size() - 1));
 }
 
-}  // namespace
-
-namespace {
-
 // Where the simulated runs start: the real runs' mean pose at their first
 // sample (the robot's t = 0; the offset is in the track), or the path's
 // start plus the offset.
@@ -317,7 +313,7 @@ void MeasureSims(const std::vector<RolloutResult>& sims, bool identified, const 
     double sum = 0;
     for (const auto& x : sim_xy) sum += MeanDistance(real_xy[i], x);
     const double d = sim_xy.empty() ? NAN : sum / static_cast<double>(sim_xy.size());
-    if (!identified) r->metrics[i].real_to_sim_m = d;
+    if (!identified) r->metrics[i].real_to_sim_m = d;  // metrics[i] is real run i (measured first)
     if (std::isfinite(d)) {
       r2s_sum += d;
       ++r2s_n;
@@ -354,12 +350,8 @@ const std::vector<std::pair<const char*, double RunMetrics::*>> kComparedMetrics
     {"mean_decision_interval_s", &RunMetrics::mean_decision_interval_s},
 };
 
-struct Moments {
-  double mean = NAN, std = NAN, min = NAN, max = NAN;
-  int reached = 0, runs = 0;
-};
-Moments MomentsOf(const std::vector<double>& v) {
-  Moments m;
+MetricMoments MomentsOf(const std::vector<double>& v) {
+  MetricMoments m;
   m.runs = static_cast<int>(v.size());
   std::vector<double> f;
   for (double x : v)
@@ -387,22 +379,8 @@ void Compare(SegmentResult* r) {
     return v;
   };
   auto is_real = [](const RunMetrics& m) { return !m.simulated; };
-  auto add = [&](const char* name, const Moments& real, const Moments& sim, const char* label) {
-    MetricComparison c;
-    c.metric = name;
-    c.sim = label;
-    c.real_mean = real.mean;
-    c.real_std = real.std;
-    c.real_reached = real.reached;
-    c.real_runs = real.runs;
-    c.sim_mean = sim.mean;
-    c.sim_std = sim.std;
-    c.sim_min = sim.min;
-    c.sim_max = sim.max;
-    c.sim_reached = sim.reached;
-    c.sim_runs = sim.runs;
-    c.z = sim.std > 0 ? (real.mean - sim.mean) / sim.std : NAN;
-    r->comparison.push_back(c);
+  auto add = [&](const char* name, const MetricMoments& real, const MetricMoments& sim, const char* label) {
+    r->comparison.push_back({name, label, real, sim, sim.std > 0 ? (real.mean - sim.mean) / sim.std : NAN});
   };
   for (const bool identified : {false, true}) {
     if (identified && r->identified_sims.empty()) continue;
@@ -418,7 +396,7 @@ void Compare(SegmentResult* r) {
     add("decisions", MomentsOf(real_d), MomentsOf(sim_d), label);
     // The gap itself: the real runs' mean distance to this simulation's runs
     // at equal times, and each simulated run's to the real ones.
-    Moments gap;
+    MetricMoments gap;
     gap.mean = identified ? r->identified_spread.mean_real_to_sim_m : r->spread.mean_real_to_sim_m;
     gap.runs = static_cast<int>(real_d.size());
     gap.reached = std::isfinite(gap.mean) ? gap.runs : 0;
@@ -491,16 +469,18 @@ SegmentResult ReplaySegment(const HierarchicalPolicy& policy, std::shared_ptr<co
                                  shifted ? "shifted" : "measured", r.sim_start.xy.x(), r.sim_start.xy.y(),
                                  o.arena_margin_m, problem.message));
   }
+  // Decisions' durations are in the policy's control steps (its PMTG period).
+  const double dt = policy.spec().pmtg.control_period_s;
   for (size_t i = 0; i < real_xy.size(); ++i) {
-    RunMetrics m = Measure(real_xy[i], r.real[i].decisions, o.sim.control_period_s, *path, r.end_m);
+    RunMetrics m = Measure(real_xy[i], r.real[i].decisions, dt, *path, r.end_m);
     m.run = static_cast<int>(i);
     r.metrics.push_back(m);
   }
   r.sims = RunSims(policy, sim_path, o.sim, o.sim_runs, o.seed, segment_index);
-  MeasureSims(r.sims, false, real_xy, *path, o.sim.control_period_s, &r, &r.spread);
+  MeasureSims(r.sims, false, real_xy, *path, dt, &r, &r.spread);
   if (o.identified_sim) {
     r.identified_sims = RunSims(policy, sim_path, *o.identified_sim, o.sim_runs, o.seed, segment_index);
-    MeasureSims(r.identified_sims, true, real_xy, *path, o.sim.control_period_s, &r, &r.identified_spread);
+    MeasureSims(r.identified_sims, true, real_xy, *path, dt, &r, &r.identified_spread);
   }
   Compare(&r);
   return r;
@@ -653,8 +633,8 @@ void WriteComparisonCsv(const std::vector<SegmentResult>& segments, const std::f
                            "sim_std", "sim_min", "sim_max", "sim_reached", "sim_runs", "z", "data"});
   for (size_t s = 0; s < segments.size(); ++s)
     for (const auto& c : segments[s].comparison)
-      w.Row({static_cast<int>(s), c.metric, c.sim, c.real_mean, c.real_std, c.real_reached, c.real_runs, c.sim_mean,
-             c.sim_std, c.sim_min, c.sim_max, c.sim_reached, c.sim_runs, c.z,
+      w.Row({static_cast<int>(s), c.metric, c.simulation, c.real.mean, c.real.std, c.real.reached, c.real.runs,
+             c.sim.mean, c.sim.std, c.sim.min, c.sim.max, c.sim.reached, c.sim.runs, c.z,
              segments[s].Synthetic() ? "SYNTHETIC" : "real"});
   f.Commit();
 }
@@ -709,10 +689,10 @@ void WriteSummaryText(const std::vector<SegmentResult>& segments, const std::fil
     t += "  real against sim (sim: mean +- std [min, max] over its runs; z: the gap in sim stds):\n";
     for (const auto& c : g.comparison)
       t += fmt::format("    {:<27} {:<10} real {:>9.4f}  sim {:>9.4f} +- {:<8.4f} [{:.4f}, {:.4f}]  z {:+.2f}{}\n",
-                       c.metric, c.sim, c.real_mean, c.sim_mean, c.sim_std, c.sim_min, c.sim_max, c.z,
-                       c.sim_reached < c.sim_runs || c.real_reached < c.real_runs
-                           ? fmt::format("  (reached: real {}/{}, sim {}/{})", c.real_reached, c.real_runs,
-                                         c.sim_reached, c.sim_runs)
+                       c.metric, c.simulation, c.real.mean, c.sim.mean, c.sim.std, c.sim.min, c.sim.max, c.z,
+                       c.sim.reached < c.sim.runs || c.real.reached < c.real.runs
+                           ? fmt::format("  (reached: real {}/{}, sim {}/{})", c.real.reached, c.real.runs,
+                                         c.sim.reached, c.sim.runs)
                            : "");
     if (!g.identified_sims.empty())
       t +=

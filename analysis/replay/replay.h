@@ -131,19 +131,20 @@ struct SegmentSpread {
   double mean_real_to_sim_m = NAN;
 };
 
-// One metric real against one simulation's runs: the real runs' mean (and
-// standard deviation over real runs: NaN with one), the simulated runs'
-// mean, standard deviation, least and largest value; `z` is (real mean -
-// sim mean) / sim std, the gap in units of the simulated spread. A time
-// that some runs never reach is averaged over those that reach it
-// (`reached` of `runs`).
+// A metric over some runs: mean, standard deviation (NaN with fewer than 2),
+// least and largest over the runs where it is finite (`reached` of `runs`:
+// a time that some runs never reach is averaged over those that reach it).
+struct MetricMoments {
+  double mean = NAN, std = NAN, min = NAN, max = NAN;
+  int reached = 0, runs = 0;
+};
+
+// One metric real against one simulation's runs; `z` is (real mean - sim
+// mean) / sim std, the gap in units of the simulated spread.
 struct MetricComparison {
   std::string metric;
-  std::string sim;  // "nominal" or "identified"
-  double real_mean = NAN, real_std = NAN;
-  int real_reached = 0, real_runs = 0;
-  double sim_mean = NAN, sim_std = NAN, sim_min = NAN, sim_max = NAN;
-  int sim_reached = 0, sim_runs = 0;
+  std::string simulation;  // "nominal" or "identified"
+  MetricMoments real, sim;
   double z = NAN;
 };
 

@@ -122,6 +122,22 @@ TEST(Replay, EmulatedRunGivesTheRobotsDecisionsBackFromMotionCapture) {
   EXPECT_LT(r.metrics[0].real_to_sim_m, 0.55);
 }
 
+// The emulator's body-mass error and a nominal payload are one point mass:
+// their sum at their centre of mass.
+TEST(Emulator, PayloadAddsToTheNominalOnesAtTheirCentreOfMass) {
+  SimOptions nominal = SimOptions::Preset("default");
+  nominal.model.payload_kg = 0.5;
+  nominal.model.payload_position_m = {0.1, 0, 0};
+  HardwareEmulatorOptions eo;
+  eo.time_limit_s = 0.05;
+  eo.payload_kg = 0.25;
+  eo.payload_position_m = {-0.2, 0.03, 0};
+  const EmulatedRun run = EmulateHardware(HierarchicalPolicy{PolicySpec{}}, Path1(), nominal, eo);
+  EXPECT_DOUBLE_EQ(run.sim.model.payload_kg, 0.75);
+  EXPECT_NEAR(run.sim.model.payload_position_m[0], (0.5 * 0.1 - 0.25 * 0.2) / 0.75, 1e-15);
+  EXPECT_NEAR(run.sim.model.payload_position_m[1], 0.25 * 0.03 / 0.75, 1e-15);
+}
+
 TEST(Replay, CaptureWithoutPosesIsAnErrorNamingTheFile) {
   const HierarchicalPolicy policy = RandomPolicy(9);
   HardwareEmulatorOptions eo;

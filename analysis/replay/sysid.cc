@@ -12,10 +12,59 @@
 
 namespace hrlq::replay {
 
+namespace {
+
+// A fitted parameter: its solver value (of order 1) read from the options
+// and written back, its bounds in solver units, and the factor from solver
+// units to the reported ones.
+struct Parameter {
+  const char* name;
+  double (*get)(const SimOptions& s);
+  void (*set)(const SimOptions& nominal, double v, SimOptions* s);
+  double lo, hi, to_reported;
+};
+const Parameter kParameters[] = {
+    // Clamped to its valid range [0, 1]: a central difference at the
+    // nominal 1.0 probes just above it (then sees half the slope).
+    {"strength", [](const SimOptions& s) { return s.motor.strength_ratio; },
+     [](const SimOptions&, double v, SimOptions* s) { s->motor.strength_ratio = std::clamp(v, 0.0, 1.0); }, 0.05, 1.0,
+     1.0},
+    // Scales of the nominal gains.
+    {"kp", [](const SimOptions&) { return 1.0; },
+     [](const SimOptions& n, double v, SimOptions* s) { s->motor.kp = n.motor.kp * v; }, 0.05, 5.0, 1.0},
+    {"kd", [](const SimOptions&) { return 1.0; },
+     [](const SimOptions& n, double v, SimOptions* s) { s->motor.kd = n.motor.kd * v; }, 0.05, 5.0, 1.0},
+    // In ms.
+    {"latency", [](const SimOptions& s) { return s.sensors.pd_latency_s * 1e3; },
+     [](const SimOptions&, double v, SimOptions* s) { s->sensors.pd_latency_s = std::max(0.0, v * 1e-3); }, 0.0, 50.0,
+     1e-3},
+    {"friction", [](const SimOptions& s) { return s.physics.ground_friction; },
+     [](const SimOptions&, double v, SimOptions* s) { s->physics.ground_friction = v; }, 0.05, 3.0, 1.0},
+    // kg, at the configured payload position.
+    {"payload", [](const SimOptions& s) { return s.model.payload_kg; },
+     [](const SimOptions&, double v, SimOptions* s) { s->model.payload_kg = v; }, -1.0, 3.0, 1.0},
+};
+
+const Parameter* FindParameter(const std::string& name) {
+  for (const Parameter& p : kParameters)
+    if (name == p.name) return &p;
+  return nullptr;
+}
+
+SimOptions With(const SimOptions& nominal, const std::vector<std::string>& names, const double* v) {
+  SimOptions s = nominal;
+  for (size_t i = 0; i < names.size(); ++i) FindParameter(names[i])->set(nominal, v[i], &s);
+  return s;
+}
+
+}  // namespace
+
 bool SysIdOptions::IsValid(std::string* error) const {
   for (const auto& p : parameters)
-    if (p != "strength" && p != "kp" && p != "kd" && p != "latency" && p != "friction" && p != "payload") {
-      *error = fmt::format("unknown parameter '{}' (strength, kp, kd, latency, friction, payload)", p);
+    if (!FindParameter(p)) {
+      std::string names;
+      for (const Parameter& q : kParameters) names += std::string(names.empty() ? "" : ", ") + q.name;
+      *error = fmt::format("unknown parameter '{}' ({})", p, names);
       return false;
     }
   if (parameters.empty()) {
@@ -41,32 +90,6 @@ bool SysIdOptions::IsValid(std::string* error) const {
 }
 
 namespace {
-
-// Parameter values, in units that make them of order 1 for the solver.
-double Get(const SimOptions& s, const std::string& p) {
-  if (p == "strength") return s.motor.strength_ratio;
-  if (p == "kp") return 1.0;
-  if (p == "kd") return 1.0;
-  if (p == "latency") return s.sensors.pd_latency_s * 1e3;  // ms
-  if (p == "payload") return s.model.payload_kg;            // kg
-  return s.physics.ground_friction;
-}
-
-SimOptions With(const SimOptions& nominal, const std::vector<std::string>& names, const double* v) {
-  SimOptions s = nominal;
-  for (size_t i = 0; i < names.size(); ++i) {
-    const std::string& p = names[i];
-    // Clamped to its valid range [0, 1]: a central difference at the
-    // nominal 1.0 probes just above it (then sees half the slope).
-    if (p == "strength") s.motor.strength_ratio = std::clamp(v[i], 0.0, 1.0);
-    if (p == "kp") s.motor.kp = nominal.motor.kp * v[i];
-    if (p == "kd") s.motor.kd = nominal.motor.kd * v[i];
-    if (p == "latency") s.sensors.pd_latency_s = std::max(0.0, v[i] * 1e-3);
-    if (p == "friction") s.physics.ground_friction = v[i];
-    if (p == "payload") s.model.payload_kg = v[i];
-  }
-  return s;
-}
 
 // Open-loop replay up to t_end; residuals (8 per valid step) in [t0, t1].
 struct Replayer {
@@ -141,7 +164,7 @@ SysIdResult IdentifySystem(const logs::RobotLog& log, const SimOptions& nominal,
   SysIdResult r;
   const int n = static_cast<int>(o.parameters.size());
   std::vector<double> x(n);
-  for (int i = 0; i < n; ++i) x[i] = Get(nominal, o.parameters[i]);
+  for (int i = 0; i < n; ++i) x[i] = FindParameter(o.parameters[i])->get(nominal);
   Replayer rep{&log, o.fit_start_s, o.fit_end_s};
   const int steps = rep.Count();
   if (steps == 0) throw InputError(log.source, 0, "", "no valid step in the fit window");
@@ -158,15 +181,9 @@ SysIdResult IdentifySystem(const logs::RobotLog& log, const SimOptions& nominal,
   ceres::Problem problem;
   problem.AddResidualBlock(cost, new ceres::HuberLoss(o.huber_rad), x.data());
   for (int i = 0; i < n; ++i) {
-    const std::string& p = o.parameters[i];
-    const double lo = p == "latency" ? 0.0 : p == "payload" ? -1.0 : 0.05;
-    const double hi = p == "latency"    ? 50.0
-                      : p == "friction" ? 3.0
-                      : p == "strength" ? 1.0
-                      : p == "payload"  ? 3.0
-                                        : 5.0;
-    problem.SetParameterLowerBound(x.data(), i, lo);
-    problem.SetParameterUpperBound(x.data(), i, hi);
+    const Parameter& p = *FindParameter(o.parameters[i]);
+    problem.SetParameterLowerBound(x.data(), i, p.lo);
+    problem.SetParameterUpperBound(x.data(), i, p.hi);
   }
   const ceres::Solver::Summary summary = SolveSmallProblem(&problem, o.max_iterations);
   r.iterations = static_cast<int>(summary.iterations.size());
@@ -196,10 +213,10 @@ SysIdResult IdentifySystem(const logs::RobotLog& log, const SimOptions& nominal,
   r.bootstrap_block_steps = boot.block_steps;
   r.fitted = With(nominal, o.parameters, x.data());
   for (int i = 0; i < n; ++i) {
-    const double scale = o.parameters[i] == "latency" ? 1e-3 : 1.0;
+    const Parameter& p = *FindParameter(o.parameters[i]);
+    const double scale = p.to_reported;
     const double block_std = boot.std.empty() ? NAN : boot.std[i];
-    r.parameters.push_back(
-        {o.parameters[i], Get(nominal, o.parameters[i]) * scale, x[i] * scale, block_std * scale, stds[i] * scale});
+    r.parameters.push_back({o.parameters[i], p.get(nominal) * scale, x[i] * scale, block_std * scale, stds[i] * scale});
   }
   r.fit_rms_nominal_rad = Rms(log, nominal, o.fit_start_s, o.fit_end_s);
   r.fit_rms_fitted_rad = Rms(log, r.fitted, o.fit_start_s, o.fit_end_s);

@@ -102,7 +102,7 @@ TEST(SysId, RecoversKnownParametersWithinTheirUncertaintyAndTheReplayGapShrinks)
   EXPECT_LT(g.identified_spread.mean_real_to_sim_m, g.spread.mean_real_to_sim_m);
   // Every metric is reported against both simulations.
   int identified_rows = 0;
-  for (const auto& c : g.comparison) identified_rows += c.sim == "identified";
+  for (const auto& c : g.comparison) identified_rows += c.simulation == "identified";
   EXPECT_EQ(identified_rows * 2, static_cast<int>(g.comparison.size()));
 }
 
